@@ -1,0 +1,78 @@
+"""The scenario catalog: bundled scenarios and how a name or path becomes a :class:`~physplan.Scenario`."""
+
+from __future__ import annotations
+
+import importlib.resources
+from pathlib import Path
+
+from physplan.errors import ScenarioError
+from physplan.models import Scenario
+from physplan.plugins import get_plugin_manager
+
+__all__ = ["bundled_scenarios", "knowledge_source_for", "load_scenario", "resolve_scenario"]
+
+_SUFFIXES = (".ttl", ".owl", ".rdf", ".nt", ".xml", ".pddl")
+
+
+def bundled_scenarios() -> dict[str, Path]:
+    """Name → file of every scenario shipped with physplan (the package data ``physplan.scenarios``)."""
+    root = importlib.resources.files("physplan.scenarios")
+    found: dict[str, Path] = {}
+    for entry in root.iterdir():
+        name = entry.name
+        if entry.is_file() and name.endswith(_SUFFIXES) and not name.startswith("_"):
+            found[name.rsplit(".", 1)[0]] = Path(str(entry))
+    return dict(sorted(found.items()))
+
+
+def resolve_scenario(name_or_path: str | Path) -> Path:
+    """A bundled name (``two-rooms``) or a path → an existing file.
+
+    :raises ScenarioError: if it is neither.
+    """
+    text = str(name_or_path)
+    path = Path(text)
+    if path.exists():
+        if path.is_dir():
+            raise ScenarioError("is a directory, expected a scenario file", source=text)
+        return path
+    bundled = bundled_scenarios()
+    if text in bundled:
+        return bundled[text]
+    if path.suffix or "/" in text or "\\" in text:
+        raise ScenarioError("no such file", source=text)
+    names = ", ".join(bundled) or "none"
+    raise ScenarioError(f"no such file or bundled scenario; bundled: {names}", source=text)
+
+
+def knowledge_source_for(path: Path, name: str | None = None) -> tuple[str, object]:
+    """The knowledge source (name, instance) that reads ``path``.
+
+    :param name: force a knowledge source by name.
+    :raises ComponentNotFound: for an unknown ``name``.
+    :raises ScenarioError: if no installed source reads the file.
+    """
+    registry = get_plugin_manager().registry("knowledge")
+    if name is not None:
+        component = registry.get(name)
+        return component.name, component.create()
+    for component in registry:
+        source = component.create()
+        if source.can_load(path):
+            return component.name, source
+    readers = ", ".join(f"{c.name} ({' '.join(sorted(c.capabilities))})" for c in registry) or "none installed"
+    raise ScenarioError(f"no knowledge source reads this kind of file; installed: {readers}", source=str(path))
+
+
+def load_scenario(name_or_path: str | Path, *, knowledge: str | None = None) -> Scenario:
+    """Load a bundled scenario by name or any scenario file by path.
+
+    :param name_or_path: ``"two-rooms"`` or a path to a Turtle, RDF/XML, N-Triples file.
+    :param knowledge: force the knowledge source (default: the first that reads the file).
+    :raises ScenarioError: naming the file and the offending element.
+    :raises ComponentNotFound: for an unknown knowledge source.
+    """
+    path = resolve_scenario(name_or_path)
+    _, source = knowledge_source_for(path, knowledge)
+    scenario: Scenario = source.load(path)  # type: ignore[attr-defined]
+    return scenario

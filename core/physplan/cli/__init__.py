@@ -1,0 +1,68 @@
+"""The ``physplan`` command line: thin click commands over the library.
+
+Each command group lives in its own module and attaches itself to :data:`cli`.
+A :class:`~physplan.PhysplanError` anywhere becomes one line on stderr and
+exit status 2.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from typing import Any
+
+import click
+
+from physplan.errors import PhysplanError
+
+__all__ = ["cli", "main"]
+
+
+class HandledError(click.ClickException):
+    """A :class:`PhysplanError` as the CLI reports it: one line, exit status 2."""
+
+    exit_code = 2
+
+    def show(self, file: Any = None) -> None:
+        click.echo(f"physplan: error: {self.format_message()}", err=True)
+
+
+class PhysplanGroup(click.Group):
+    """A click group that reports physplan errors without a traceback."""
+
+    def invoke(self, ctx: click.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except PhysplanError as exc:
+            raise HandledError(" ".join(str(exc).split("\n"))) from exc
+
+
+def _version() -> str:
+    from physplan import __version__
+
+    return __version__
+
+
+@click.group(cls=PhysplanGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(version=_version(), prog_name="physplan", message="%(prog)s %(version)s")
+def cli() -> None:
+    """Physics-based task and motion planning: every task plan, played out in physics, ranked."""
+
+
+def main() -> None:
+    """Console entry point."""
+    try:
+        cli.main(prog_name="physplan")
+        code: int = 0
+    except SystemExit as exc:
+        code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    if "ompl" in sys.modules:
+        # nanobind reports "leaked" OMPL objects at interpreter exit; they are
+        # harmless (see NOTES.md) but alarm users, so skip that teardown.
+        os._exit(code)
+    sys.exit(code)
+
+
+from physplan.cli import _info  # noqa: E402,F401  (commands attach themselves to cli)

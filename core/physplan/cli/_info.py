@@ -1,0 +1,51 @@
+"""``physplan plugins`` and ``physplan scenarios``: what is installed."""
+
+from __future__ import annotations
+
+import json
+
+import click
+from rich.console import Console
+from rich.table import Table
+
+from physplan.cli import cli
+from physplan.plugins import get_plugin_manager
+from physplan.catalog import bundled_scenarios
+
+
+@cli.command()
+@click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
+def plugins(as_json: bool) -> None:
+    """List installed plugins, their components and load errors."""
+    infos = get_plugin_manager().plugins()
+    if as_json:
+        click.echo(json.dumps([info.as_dict() for info in infos], indent=2, sort_keys=True))
+        return
+    table = Table(title="physplan plugins")
+    for column in ("plugin", "distribution", "version", "components", "errors"):
+        table.add_column(column)
+    for info in infos:
+        components = "\n".join(f"{kind}: {', '.join(sorted(names))}" for kind, names in sorted(info.components.items()))
+        table.add_row(
+            info.name, info.distribution, info.version, components or "-", "\n".join(info.errors) or "-"
+        )
+    Console().print(table)
+
+
+@cli.command()
+@click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
+def scenarios(as_json: bool) -> None:
+    """List the bundled scenarios."""
+    found = bundled_scenarios()
+    if as_json:
+        click.echo(json.dumps({name: str(path) for name, path in found.items()}, indent=2, sort_keys=True))
+        return
+    if not found:
+        click.echo("no bundled scenarios")
+        return
+    table = Table(title="bundled scenarios")
+    table.add_column("name")
+    table.add_column("file")
+    for name, path in found.items():
+        table.add_row(name, path.name)
+    Console().print(table)

@@ -1,0 +1,107 @@
+"""Physics: step logs, motion requests and the outcome of executing one action."""
+
+from __future__ import annotations
+
+from enum import Enum
+
+from pydantic import Field
+
+from physplan.models._base import Finite, FrozenModel
+from physplan.models.tasks import GroundAction, MotionKind
+from physplan.models.world import World
+
+__all__ = [
+    "ActionOutcome",
+    "ActionStatus",
+    "Application",
+    "MotionRequest",
+    "StepLog",
+    "Trajectory",
+]
+
+
+class StepLog(FrozenModel):
+    """What happened during one propagator step."""
+
+    robot_distance: Finite = Field(ge=0, description="path length the robot travelled [m]")
+    displacements: tuple[Finite, ...] = Field(description="straight-line displacement of each movable object [m]")
+    impulses: tuple[Finite, ...] = Field(description="contact impulse the robot gave each movable object [N·s]")
+    touched_fixed: bool = Field(False, description="whether any body touched a fixed obstacle")
+
+
+class Application(FrozenModel):
+    """One application of a control: a maximal run of equal consecutive controls."""
+
+    force: tuple[Finite, Finite] = Field(description="planar force on the robot (fx, fy) [N]")
+    duration: Finite = Field(gt=0, description="how long it was applied [s]")
+    robot_distance: Finite = Field(ge=0, description="distance the robot covered [m]")
+    displacements: tuple[Finite, ...] = Field(description="displacement of each movable object [m]")
+    impulses: tuple[Finite, ...] = Field((), description="contact impulse on each movable object [N·s]")
+
+    @property
+    def magnitude(self) -> float:
+        """|f| [N]."""
+        fx, fy = self.force
+        return float((fx * fx + fy * fy) ** 0.5)
+
+
+class Trajectory(FrozenModel):
+    """A solution path: states[0] is the start; control i takes states[i] to states[i+1]."""
+
+    states: tuple[tuple[Finite, ...], ...] = Field((), description="world state vectors (SI units)")
+    controls: tuple[tuple[Finite, Finite], ...] = Field((), description="forces (fx, fy) [N]")
+    durations: tuple[Finite, ...] = Field((), description="duration of each control [s]")
+
+
+class ActionStatus(str, Enum):
+    """How the execution of one action ended."""
+
+    SOLVED = "solved"
+    NO_PATH = "no-path"
+    TOO_HEAVY = "too-heavy"
+    TIMEOUT = "timeout"
+    INVALID = "invalid"
+    SKIPPED = "skipped"
+    """Not attempted because an earlier action of the plan failed."""
+
+
+class MotionRequest(FrozenModel):
+    """Everything a motion planner needs to play out one ground action."""
+
+    world: World = Field(description="the static world description")
+    state: tuple[Finite, ...] = Field(description="current world state vector")
+    action: GroundAction = Field(description="the ground action")
+    kind: MotionKind = Field(description="move or push")
+    roles: tuple[tuple[str, str], ...] = Field((), description="(role, object) pairs resolved from the schema")
+    seed: int = Field(1, ge=1, description="random seed of the planner and simulator")
+    budget: int = Field(20000, ge=1, description="propagation budget (number of propagator calls)")
+    time_limit: Finite | None = Field(None, gt=0, description="optional wall-clock cap [s]; breaks reproducibility")
+    step_size: Finite = Field(0.1, gt=0, description="propagation step size [s]")
+    min_control_steps: int = Field(1, ge=1, description="shortest control duration, in steps")
+    max_control_steps: int = Field(10, ge=1, description="longest control duration, in steps")
+
+    def role(self, role: str) -> str | None:
+        """The object bound to ``role``, or None."""
+        for name, value in self.roles:
+            if name == role:
+                return value
+        return None
+
+    def roles_all(self, role: str) -> tuple[str, ...]:
+        """Every object bound to ``role`` (a role may repeat)."""
+        return tuple(value for name, value in self.roles if name == role)
+
+
+class ActionOutcome(FrozenModel):
+    """The result of playing out one ground action in physics."""
+
+    action: GroundAction = Field(description="the ground action")
+    kind: MotionKind = Field(description="move or push")
+    status: ActionStatus = Field(description="how it ended")
+    trajectory: Trajectory = Field(Trajectory(), description="the solution path")
+    applications: tuple[Application, ...] = Field((), description="physics log per application")
+    end_state: tuple[Finite, ...] = Field(description="world state after the action (start of the next)")
+    propagations: int = Field(0, ge=0, description="propagator calls spent")
+    planning_time: Finite = Field(0.0, ge=0, description="wall time [s] (not part of reproducible output)")
+    object: str | None = Field(None, description="for a push: the object pushed")
+    message: str = Field("", description="why it failed, for people")

@@ -1,0 +1,1 @@
+"""physplan plugin 'graphplan' (bundled). It registers no component yet."""

@@ -1,0 +1,1 @@
+"""physplan plugin 'ompl' (bundled). It registers no component yet."""

@@ -1,0 +1,1 @@
+"""physplan plugin 'owl' (bundled). It registers no component yet."""

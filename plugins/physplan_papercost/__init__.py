@@ -1,0 +1,1 @@
+"""physplan plugin 'papercost' (bundled). It registers no component yet."""

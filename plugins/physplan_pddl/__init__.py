@@ -1,0 +1,1 @@
+"""physplan plugin 'pddl' (bundled). It registers no component yet."""

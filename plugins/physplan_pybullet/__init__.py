@@ -1,0 +1,1 @@
+"""physplan plugin 'pybullet' (bundled). It registers no component yet."""

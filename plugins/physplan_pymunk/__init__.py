@@ -1,0 +1,1 @@
+"""physplan plugin 'pymunk' (bundled). It registers no component yet."""
