@@ -15,6 +15,7 @@ import importlib.metadata
 from collections.abc import Callable
 from typing import Any
 
+from physplan.catalog import bundled_scenarios, load_scenario
 from physplan.errors import (
     CapabilityError,
     ComponentNotFound,
@@ -67,7 +68,6 @@ from physplan.pipeline import run
 from physplan.planning import plan_all
 from physplan.plugins import get_plugin_manager
 from physplan.registry import KINDS, Component, ComponentKind, Registry
-from physplan.catalog import bundled_scenarios, load_scenario
 
 try:
     __version__ = importlib.metadata.version("physplan")

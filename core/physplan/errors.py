@@ -75,7 +75,8 @@ class ScenarioValidationError(ScenarioError):
         self.problems = tuple(problems)
         count = len(self.problems)
         first = self.problems[0] if self.problems else "invalid scenario"
-        more = f" (and {count - 1} more problem{'s' if count > 2 else ''}; run 'physplan validate')" if count > 1 else ""
+        plural = "s" if count > 2 else ""
+        more = f" (and {count - 1} more problem{plural}; run 'physplan validate')" if count > 1 else ""
         super().__init__(f"{first}{more}", source=source)
 
 

@@ -175,9 +175,8 @@ class PluginManager:
             try:
                 impl.function(*({"registry": registry}[arg] for arg in impl.argnames))
             except Exception as exc:  # a plugin's bug must not take the others down
-                self._record(
-                    PluginLoadError(impl.plugin_name, dist or None, f"{_HOOKS[kind]} raised {type(exc).__name__}: {exc}")
-                )
+                reason = f"{_HOOKS[kind]} raised {type(exc).__name__}: {exc}"
+                self._record(PluginLoadError(impl.plugin_name, dist or None, reason))
         self._registries[kind] = registry
         return registry
 
@@ -204,21 +203,19 @@ class PluginManager:
             for impl in self._pm.get_hookcallers(plugin) or []:
                 info.hooks.append(impl.name)
             infos[name] = info
-        for dist_plugin, dist in self._pm.list_plugin_distributions():
-            name = self._pm.get_name(dist_plugin)
-            if name in infos and not infos[name].distribution:
-                infos[name].distribution = dist.project_name
-                infos[name].version = dist.version
+        for dist_plugin, facade in self._pm.list_plugin_distributions():
+            plugin_name = self._pm.get_name(dist_plugin)
+            if plugin_name is not None and plugin_name in infos and not infos[plugin_name].distribution:
+                infos[plugin_name].distribution = facade.metadata["name"]
+                infos[plugin_name].version = facade.version
         for kind in KINDS:
             for component in self._registries[kind]:
                 info = infos.setdefault(component.plugin, PluginInfo(name=component.plugin))
                 info.components.setdefault(kind, []).append(component.name)
-        for plugin_name, errors in self._errors.items():
-            info = infos.get(plugin_name)
-            if info is None:
-                first = errors[0]
-                info = infos[plugin_name] = PluginInfo(name=plugin_name, distribution=first.distribution or "")
-            info.errors.extend(e.reason for e in errors)
+        for failed, errors in self._errors.items():
+            if failed not in infos:
+                infos[failed] = PluginInfo(name=failed, distribution=errors[0].distribution or "")
+            infos[failed].errors.extend(e.reason for e in errors)
         return [infos[name] for name in sorted(infos)]
 
 

@@ -8,9 +8,9 @@ import click
 from rich.console import Console
 from rich.table import Table
 
+from physplan.catalog import bundled_scenarios
 from physplan.cli import cli
 from physplan.plugins import get_plugin_manager
-from physplan.catalog import bundled_scenarios
 
 
 @cli.command()

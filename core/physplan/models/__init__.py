@@ -16,8 +16,8 @@ from physplan.models.tasks import (
     Predicate,
     Problem,
     RoleBinding,
-    TypedObject,
     TypeDeclaration,
+    TypedObject,
 )
 from physplan.models.world import GRAVITY, Bounds, FixedObstacle, MovableObject, Path, Region, RegionKind, Robot, World
 

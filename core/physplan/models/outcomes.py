@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import StrEnum
 
 from pydantic import Field
 
@@ -53,7 +53,7 @@ class Trajectory(FrozenModel):
     durations: tuple[Finite, ...] = Field((), description="duration of each control [s]")
 
 
-class ActionStatus(str, Enum):
+class ActionStatus(StrEnum):
     """How the execution of one action ended."""
 
     SOLVED = "solved"

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import StrEnum
 
 from pydantic import Field
 
@@ -50,7 +50,7 @@ class PlanLimits(FrozenModel):
     mode: str = Field("all", description="'all' plans or the 'shortest' one only")
 
 
-class PlanStatus(str, Enum):
+class PlanStatus(StrEnum):
     """Whether the task planner found any plan."""
 
     SOLVED = "solved"

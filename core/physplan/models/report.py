@@ -110,7 +110,9 @@ class Report(FrozenModel):
             "seed": self.seed,
             "mu": self.mu,
             "horizon": self.horizon,
-            "components": {stage: {"name": c.name, "plugin": c.plugin, "version": c.version} for stage, c in self.components},
+            "components": {
+                stage: {"name": c.name, "plugin": c.plugin, "version": c.version} for stage, c in self.components
+            },
             "plans": plans,
             "best": self.ranking.best,
             "order": list(self.ranking.order),

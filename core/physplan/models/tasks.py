@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import re
-from enum import Enum
+from enum import StrEnum
 
 from pydantic import Field, model_validator
 
@@ -19,8 +19,8 @@ __all__ = [
     "Predicate",
     "Problem",
     "RoleBinding",
-    "TypedObject",
     "TypeDeclaration",
+    "TypedObject",
 ]
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_\-]*$")
@@ -32,7 +32,7 @@ def _check_name(value: str, what: str) -> str:
     return value
 
 
-class MotionKind(str, Enum):
+class MotionKind(StrEnum):
     """How a ground action is played out in physics."""
 
     MOVE = "move"

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from enum import Enum
+from enum import StrEnum
 
 from pydantic import Field, model_validator
 
@@ -88,7 +88,7 @@ class MovableObject(FrozenModel):
         return self.friction * self.mass * GRAVITY
 
 
-class RegionKind(str, Enum):
+class RegionKind(StrEnum):
     """The roles a region plays (a region may have several)."""
 
     INITIAL = "initial"
