@@ -1,0 +1,5 @@
+"""``python -m physplan`` runs the CLI."""
+
+from physplan.cli import main
+
+main()

@@ -1,0 +1,76 @@
+"""The CLI frame: version, error reporting, info commands."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import click
+import pytest
+
+import physplan
+from physplan import ScenarioError
+from physplan.cli import cli
+
+
+def test_version(physplan_cli) -> None:
+    result = physplan_cli("--version")
+    assert result.exit_code == 0
+    assert result.stdout.strip() == f"physplan {physplan.__version__}"
+
+
+@pytest.fixture
+def failing_command():
+    @cli.command("raise-for-test", hidden=True)
+    def raise_for_test() -> None:
+        raise ScenarioError("mass must be positive, got -1 kg", source="world.ttl", element="ex:box_a")
+
+    yield
+    cli.commands.pop("raise-for-test")
+
+
+def test_physplan_errors_are_one_line_and_exit_2(physplan_cli, failing_command) -> None:
+    result = physplan_cli("raise-for-test")
+    assert result.exit_code == 2
+    assert result.stdout == ""
+    assert result.stderr == "physplan: error: world.ttl: ex:box_a: mass must be positive, got -1 kg\n"
+
+
+def test_unexpected_usage_is_exit_2(physplan_cli) -> None:
+    result = physplan_cli("no-such-command")
+    assert result.exit_code == 2
+    assert "No such command" in result.stderr
+
+
+def test_scenarios_json(physplan_cli) -> None:
+    result = physplan_cli("scenarios", "--json")
+    assert result.exit_code == 0
+    listing = json.loads(result.stdout)
+    assert listing == {name: str(path) for name, path in physplan.bundled_scenarios().items()}
+
+
+def test_plugins_table(physplan_cli) -> None:
+    result = physplan_cli("plugins")
+    assert result.exit_code == 0
+    assert "papercost" in result.stdout
+
+
+def test_console_script_error_has_no_traceback(tmp_path) -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "physplan", "plugins", "--bogus"], capture_output=True, text=True, cwd=tmp_path
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+
+
+def test_unknown_scenario_is_a_scenario_error() -> None:
+    with pytest.raises(ScenarioError, match="no-such-world: no such file or bundled scenario; bundled:"):
+        physplan.load_scenario("no-such-world")
+    with pytest.raises(ScenarioError, match="missing.ttl: no such file"):
+        physplan.load_scenario("missing.ttl")
+
+
+def test_click_group_is_extensible() -> None:
+    assert isinstance(cli, click.Group)
+    assert {"plugins", "scenarios"} <= set(cli.commands)
