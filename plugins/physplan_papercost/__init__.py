@@ -1,1 +1,36 @@
-"""physplan plugin 'papercost' (bundled). It registers no component yet."""
+"""physplan plugin 'papercost' (bundled): the paper's physical costs and α ranking.
+
+Registers the cost model ``paper``:
+
+- push cost ``c_p = Σ_k |f_k|·d_k/Δt_k`` [J/s] per push action,
+- move cost ``c_m = Σ_i |f_i|·Δt_i·ρ_i`` [N·m·s] per move action,
+- task-feasibility ``α_j = μ·C_p^j/max C_p + (1−μ)·C_m^j/max C_m`` over the feasible plans.
+
+The implementation lives in :mod:`physplan_papercost.cost` and
+:mod:`physplan_papercost.ranking`, imported when the component is created.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from physplan import Registry, hookimpl
+
+__all__ = ["physplan_register_cost_models"]
+
+
+def _paper_cost(**options: Any) -> Any:
+    from physplan_papercost.cost import PaperCost
+
+    return PaperCost(**options)
+
+
+@hookimpl
+def physplan_register_cost_models(registry: Registry) -> None:
+    """Register the ``paper`` cost model."""
+    registry.add(
+        "paper",
+        _paper_cost,
+        description="the paper's push cost Σ|f|·d/Δt and move cost Σ|f|·Δt·ρ, ranked by α (Akbari et al. 2015)",
+        capabilities={"move", "push"},
+    )

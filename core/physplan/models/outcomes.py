@@ -104,4 +104,10 @@ class ActionOutcome(FrozenModel):
     propagations: int = Field(0, ge=0, description="propagator calls spent")
     planning_time: Finite = Field(0.0, ge=0, description="wall time [s] (not part of reproducible output)")
     object: str | None = Field(None, description="for a push: the object pushed")
+    object_index: int | None = Field(
+        None,
+        ge=0,
+        description="for a push: position of the pushed object in World.movable, hence in each "
+        "application's displacements (the pipeline fills it in from ``object`` when a planner leaves it out)",
+    )
     message: str = Field("", description="why it failed, for people")

@@ -1,0 +1,122 @@
+"""The paper's action costs (Akbari et al., ETFA 2015, Section IV-B, eqs. 1–2).
+
+Push cost, per push action (eq. 1 generalised to unequal applications)::
+
+    c_p = Σ_k |f_k| · d_k / Δt_k        [N·m/s = J/s]
+
+Move cost, per move action (eq. 2)::
+
+    c_m = Σ_i |f_i| · Δt_i · ρ_i        [N·m·s]
+
+where the sums run over the *applications* of the action: maximal runs of
+equal consecutive controls. ``d_k`` is the displacement of the pushed object
+and ``ρ_i`` the distance the robot covers during application ``k``/``i``.
+
+Why applications and not raw controls: KPIECE returns one control split into
+pieces of identical value, and a cost summed over those pieces depends on how
+the planner happened to cut the path (NOTES.md, "Costs depend on how the path
+is cut"). :func:`merge_applications` fixes one segmentation, so two outcomes
+that apply the same forces for the same times cost the same.
+
+An action that was not solved (no path, too heavy, timeout, invalid,
+skipped) costs ``math.inf``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+
+from physplan.models import ActionOutcome, ActionStatus, Application, MotionKind, PlanEvaluation, Ranking
+
+from physplan_papercost.ranking import rank
+
+__all__ = ["PaperCost", "action_cost", "merge_applications", "move_cost", "push_cost"]
+
+
+def merge_applications(applications: Iterable[Application]) -> tuple[Application, ...]:
+    """Merge consecutive applications of the same force into one.
+
+    Durations, robot distances, displacements and impulses add up. A motion
+    planner normally hands over merged applications already; merging again
+    changes nothing then, and makes the cost independent of the planner's
+    segmentation when it did not.
+    """
+    merged: list[Application] = []
+    for app in applications:
+        if merged and merged[-1].force == app.force and len(merged[-1].displacements) == len(app.displacements):
+            last = merged[-1]
+            impulses = last.impulses
+            if len(last.impulses) == len(app.impulses):
+                impulses = tuple(a + b for a, b in zip(last.impulses, app.impulses, strict=True))
+            merged[-1] = Application(
+                force=last.force,
+                duration=last.duration + app.duration,
+                robot_distance=last.robot_distance + app.robot_distance,
+                displacements=tuple(a + b for a, b in zip(last.displacements, app.displacements, strict=True)),
+                impulses=impulses,
+            )
+        else:
+            merged.append(app)
+    return tuple(merged)
+
+
+def push_cost(applications: Sequence[Application], object_index: int) -> float:
+    """c_p = Σ_k |f_k| · d_k / Δt_k [J/s] over merged applications.
+
+    :param applications: the push's applications, in order.
+    :param object_index: position of the pushed object in each application's
+        ``displacements`` (its index in ``World.movable``).
+    :raises IndexError: if an application has no displacement at that index.
+    """
+    total = 0.0
+    for app in merge_applications(applications):
+        total += app.magnitude * app.displacements[object_index] / app.duration
+    return total
+
+
+def move_cost(applications: Sequence[Application]) -> float:
+    """c_m = Σ_i |f_i| · Δt_i · ρ_i [N·m·s] over merged applications."""
+    total = 0.0
+    for app in merge_applications(applications):
+        total += app.magnitude * app.duration * app.robot_distance
+    return total
+
+
+def _pushed_index(outcome: ActionOutcome) -> int:
+    if outcome.object_index is not None:
+        return outcome.object_index
+    widths = {len(app.displacements) for app in outcome.applications}
+    if widths <= {1}:
+        # A world with one movable object: nothing to choose.
+        return 0
+    raise ValueError(
+        f"{outcome.action}: push outcome does not say which object was pushed (object_index is unset); "
+        "physplan.run fills it in from the scenario"
+    )
+
+
+def action_cost(outcome: ActionOutcome) -> float:
+    """The paper's cost of one executed action: c_p for a push, c_m for a move.
+
+    ``math.inf`` unless the action was solved; 0 for an action without motion.
+    """
+    if outcome.status is not ActionStatus.SOLVED:
+        return math.inf
+    if outcome.kind is MotionKind.PUSH:
+        return push_cost(outcome.applications, _pushed_index(outcome))
+    if outcome.kind is MotionKind.MOVE:
+        return move_cost(outcome.applications)
+    return 0.0
+
+
+class PaperCost:
+    """The cost model registered as ``paper``: eqs. 1–2 per action, α (eq. 4) to rank."""
+
+    def action_cost(self, outcome: ActionOutcome) -> float:
+        """See :func:`action_cost`."""
+        return action_cost(outcome)
+
+    def rank(self, evaluations: Sequence[PlanEvaluation], mu: float) -> Ranking:
+        """Rank by the task-feasibility parameter α; see :func:`physplan_papercost.ranking.rank`."""
+        return rank(evaluations, mu)

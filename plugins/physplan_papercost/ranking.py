@@ -1,0 +1,123 @@
+"""The task-feasibility parameter α and the ranking of plans (paper eq. 4).
+
+For the feasible plans j (every action solved)::
+
+    α_j = μ · C_p^j / max_k C_p^k  +  (1 − μ) · C_m^j / max_k C_m^k
+
+where the maxima run over the feasible plans and a zero maximum contributes
+0 (no plan pushes, or no plan moves). The lowest α wins; ties go to the plan
+with fewer actions, then to the one whose actions read first. Infeasible
+plans have no α and come last, in plan-id order.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from physplan.errors import PlanningError
+from physplan.models import ActionStatus, PlanEvaluation, Ranking
+
+__all__ = ["rank", "task_feasibility"]
+
+# α values closer than this are ties: sums of the same costs in another order
+# may differ in the last bits, and that must not decide a ranking.
+_TIE = 1e-12
+
+
+def _check_mu(mu: float) -> None:
+    if not 0.0 <= mu <= 1.0:
+        raise PlanningError(f"mu must be between 0 and 1 (the weight of the push cost in α), got {mu}")
+
+
+def task_feasibility(evaluations: Sequence[PlanEvaluation], mu: float) -> dict[int, float | None]:
+    """α of every plan (``None`` for an infeasible one), keyed by plan id.
+
+    :param mu: weight of the push cost, in [0, 1].
+    :raises PlanningError: if ``mu`` is outside [0, 1].
+    """
+    _check_mu(mu)
+    feasible = [ev for ev in evaluations if ev.feasible]
+    max_push = max((ev.push_cost or 0.0 for ev in feasible), default=0.0)
+    max_move = max((ev.move_cost or 0.0 for ev in feasible), default=0.0)
+    alphas: dict[int, float | None] = {}
+    for ev in evaluations:
+        if not ev.feasible:
+            alphas[ev.plan_id] = None
+            continue
+        push = (ev.push_cost or 0.0) / max_push if max_push > 0 else 0.0
+        move = (ev.move_cost or 0.0) / max_move if max_move > 0 else 0.0
+        alphas[ev.plan_id] = mu * push + (1.0 - mu) * move
+    return alphas
+
+
+def _num(value: float | None) -> str:
+    return "inf" if value is None else f"{value:.5g}"
+
+
+def _failure(ev: PlanEvaluation) -> str:
+    """Why an infeasible plan failed: its first unsolved action."""
+    total = len(ev.outcomes)
+    for position, outcome in enumerate(ev.outcomes, start=1):
+        if outcome.status is ActionStatus.SOLVED:
+            continue
+        why = f"infeasible: action {position} of {total} {outcome.action} ended {outcome.status.value}"
+        if outcome.message:
+            why += f" ({outcome.message})"
+        skipped = total - position
+        if skipped:
+            plural = skipped > 1
+            why += f"; the {skipped} action{'s' if plural else ''} after it {'were' if plural else 'was'} skipped"
+        return why
+    return "infeasible: an action has an infinite cost"
+
+
+def _lost(ev: PlanEvaluation, alpha: float, best: PlanEvaluation, best_alpha: float) -> str:
+    """Why a feasible plan lost against the chosen one."""
+    if abs(alpha - best_alpha) > _TIE:
+        return (
+            f"α {alpha:.5f} > {best_alpha:.5f} of plan {best.plan_id}: "
+            f"push cost {_num(ev.push_cost)} vs {_num(best.push_cost)} J/s, "
+            f"move cost {_num(ev.move_cost)} vs {_num(best.move_cost)} N·m·s"
+        )
+    mine, theirs = len(ev.plan.actions), len(best.plan.actions)
+    if mine != theirs:
+        return f"α {alpha:.5f} ties with plan {best.plan_id}, which has fewer actions ({theirs} < {mine})"
+    return f"α {alpha:.5f} and {mine} actions tie with plan {best.plan_id}, whose actions come first"
+
+
+def rank(evaluations: Sequence[PlanEvaluation], mu: float) -> Ranking:
+    """Order the plans by α (best first) and explain why each other plan lost or failed.
+
+    :param evaluations: priced plans (their ``alpha`` field is ignored and recomputed).
+    :param mu: weight of the push cost, in [0, 1].
+    :raises PlanningError: if ``mu`` is outside [0, 1] or plan ids repeat.
+    """
+    ids = [ev.plan_id for ev in evaluations]
+    if len(set(ids)) != len(ids):
+        raise PlanningError(f"plan ids must be unique, got {ids}")
+    alphas = task_feasibility(evaluations, mu)
+
+    def key(ev: PlanEvaluation) -> tuple[float, int, tuple[str, ...]]:
+        alpha = alphas[ev.plan_id]
+        assert alpha is not None
+        # Round α onto the tie grid so that float noise cannot beat the tie-breaks.
+        return (round(alpha / _TIE) * _TIE, len(ev.plan.actions), tuple(str(a) for a in ev.plan.actions))
+
+    feasible = sorted((ev for ev in evaluations if ev.feasible), key=key)
+    infeasible = sorted((ev for ev in evaluations if not ev.feasible), key=lambda ev: ev.plan_id)
+    best = feasible[0] if feasible else None
+    reasons: list[tuple[int, str]] = []
+    for ev in feasible[1:]:
+        assert best is not None
+        alpha, best_alpha = alphas[ev.plan_id], alphas[best.plan_id]
+        assert alpha is not None
+        assert best_alpha is not None
+        reasons.append((ev.plan_id, _lost(ev, alpha, best, best_alpha)))
+    for ev in infeasible:
+        reasons.append((ev.plan_id, _failure(ev)))
+    return Ranking(
+        alphas=tuple((ev.plan_id, alphas[ev.plan_id]) for ev in sorted(evaluations, key=lambda e: e.plan_id)),
+        order=tuple(ev.plan_id for ev in (*feasible, *infeasible)),
+        best=best.plan_id if best is not None else None,
+        reasons=tuple(sorted(reasons)),
+    )

@@ -1,0 +1,223 @@
+"""The paper's costs and α ranking (Section IV-B, Table I)."""
+
+from __future__ import annotations
+
+import math
+
+import physplan
+import pytest
+from physplan.errors import PlanningError
+from physplan.models import (
+    ActionOutcome,
+    ActionStatus,
+    Application,
+    GroundAction,
+    MotionKind,
+    PlanEvaluation,
+    TaskPlan,
+)
+from physplan.protocols import CostModel
+from physplan_papercost.cost import PaperCost, action_cost, merge_applications, move_cost, push_cost
+from physplan_papercost.ranking import rank, task_feasibility
+
+PLAN_A = (
+    "(move robot m_a p1)",
+    "(push robot box_a m_a m_b1 p2 p1)",
+    "(move robot m_b1 p2)",
+    "(push robot box_b m_b1 corridor1 p4 p2)",
+    "(move robot goal p4)",
+)
+PLAN_B = (
+    "(move robot m_c p3)",
+    "(push robot box_c m_c corridor2 p5 p3)",
+    "(move robot goal p5)",
+)
+# Table I of the paper, per action in plan order.
+TABLE_A = (0.07903, 7.46064, 0.01401, 9.46279, 0.03955)
+TABLE_B = (0.05736, 17.73759, 0.09372)
+
+
+def _outcome(text: str, cost: float | None, status: ActionStatus = ActionStatus.SOLVED) -> ActionOutcome:
+    """An outcome whose one application costs exactly ``cost`` under the paper's formulas."""
+    action = GroundAction.parse(text)
+    kind = MotionKind(action.name)
+    apps: tuple[Application, ...] = ()
+    if status is ActionStatus.SOLVED:
+        assert cost is not None
+        # |f| = cost, Δt = 1 s, ρ = 1 m, d = 1 m for the one object: c_m = c_p = cost.
+        apps = (Application(force=(cost, 0.0), duration=1.0, robot_distance=1.0, displacements=(1.0,)),)
+    return ActionOutcome(
+        action=action,
+        kind=kind,
+        status=status,
+        applications=apps,
+        end_state=(0.0, 0.0, 0.0, 0.0),
+        object=action.args[1] if kind is MotionKind.PUSH else None,
+        object_index=0 if kind is MotionKind.PUSH else None,
+    )
+
+
+def _evaluation(plan_id: int, outcomes: list[ActionOutcome], model: PaperCost) -> PlanEvaluation:
+    costs = [model.action_cost(o) for o in outcomes]
+    push = sum(c for o, c in zip(outcomes, costs, strict=True) if o.kind is MotionKind.PUSH)
+    move = sum(c for o, c in zip(outcomes, costs, strict=True) if o.kind is MotionKind.MOVE)
+    return PlanEvaluation(
+        plan_id=plan_id,
+        plan=TaskPlan(steps=tuple((o.action,) for o in outcomes)),
+        outcomes=tuple(outcomes),
+        costs=tuple(None if math.isinf(c) else c for c in costs),
+        push_cost=None if math.isinf(push) else push,
+        move_cost=None if math.isinf(move) else move,
+    )
+
+
+def _plan(plan_id: int, texts: tuple[str, ...], costs: tuple[float, ...], model: PaperCost) -> PlanEvaluation:
+    return _evaluation(plan_id, [_outcome(t, c) for t, c in zip(texts, costs, strict=True)], model)
+
+
+@pytest.fixture
+def model() -> PaperCost:
+    return physplan.component("cost", "paper").create()
+
+
+def test_registered_component_is_a_cost_model(model: PaperCost) -> None:
+    assert isinstance(model, PaperCost)
+    assert isinstance(model, CostModel)
+    assert {"move", "push"} <= physplan.component("cost", "paper").capabilities
+
+
+def test_table_one_alpha(model: PaperCost) -> None:
+    # plan id 1 = B, plan id 2 = A (plans are listed by (length, actions)).
+    plan_b = _plan(1, PLAN_B, TABLE_B, model)
+    plan_a = _plan(2, PLAN_A, TABLE_A, model)
+    assert plan_a.push_cost == pytest.approx(16.92343)
+    assert plan_a.move_cost == pytest.approx(0.13259)
+    assert plan_b.push_cost == pytest.approx(17.73759)
+    assert plan_b.move_cost == pytest.approx(0.15108)
+    ranking = model.rank([plan_b, plan_a], 0.5)
+    assert ranking.alpha(2) == pytest.approx(0.91585, abs=1e-5)
+    assert ranking.alpha(1) == pytest.approx(1.0)
+    assert ranking.best == 2
+    assert ranking.order == (2, 1)
+    (lost_id, why), = ranking.reasons
+    assert lost_id == 1
+    assert "plan 2" in why
+    assert "1.00000 > 0.91586" in why
+
+
+def test_mu_weights_push_against_move(model: PaperCost) -> None:
+    plan_b = _plan(1, PLAN_B, (0.01, 10.0, 0.01), model)  # cheap moves, dear push
+    plan_a = _plan(2, PLAN_A, (1.0, 1.0, 1.0, 1.0, 1.0), model)  # dear moves, cheap pushes
+    assert model.rank([plan_b, plan_a], 1.0).best == 2  # only pushes count
+    assert model.rank([plan_b, plan_a], 0.0).best == 1  # only moves count
+    alphas = task_feasibility([plan_b, plan_a], 0.0)
+    assert alphas[2] == pytest.approx(1.0)
+    assert alphas[1] == pytest.approx(0.02 / 3.0)
+
+
+def test_zero_maximum_contributes_nothing(model: PaperCost) -> None:
+    moves_only = _evaluation(1, [_outcome("(move robot goal p1)", 2.0)], model)
+    other = _evaluation(2, [_outcome("(move robot goal p2)", 4.0)], model)
+    alphas = task_feasibility([moves_only, other], 0.5)
+    assert alphas == {1: pytest.approx(0.25), 2: pytest.approx(0.5)}
+
+
+@pytest.mark.parametrize(
+    "status", [ActionStatus.NO_PATH, ActionStatus.TOO_HEAVY, ActionStatus.TIMEOUT, ActionStatus.INVALID,
+               ActionStatus.SKIPPED]
+)
+def test_unsolved_actions_cost_infinity(status: ActionStatus) -> None:
+    assert action_cost(_outcome("(push robot box_c m_c corridor2 p5 p3)", None, status)) == math.inf
+    assert action_cost(_outcome("(move robot m_c p3)", None, status)) == math.inf
+
+
+def test_infeasible_plan_is_last_and_explained(model: PaperCost) -> None:
+    heavy = _evaluation(
+        1,
+        [
+            _outcome(PLAN_B[0], 0.05),
+            _outcome(PLAN_B[1], None, ActionStatus.TOO_HEAVY).model_copy(update={"message": "needs 300 N > 50 N"}),
+            _outcome(PLAN_B[2], None, ActionStatus.SKIPPED),
+        ],
+        model,
+    )
+    assert not heavy.feasible
+    plan_a = _plan(2, PLAN_A, TABLE_A, model)
+    ranking = rank([heavy, plan_a], 0.5)
+    assert ranking.best == 2
+    assert ranking.order == (2, 1)
+    assert ranking.alpha(1) is None
+    # The only feasible plan is its own maximum.
+    assert ranking.alpha(2) == pytest.approx(1.0)
+    why = dict(ranking.reasons)[1]
+    assert "infeasible" in why
+    assert "action 2 of 3" in why
+    assert "too-heavy" in why
+    assert "300 N" in why
+    assert "1 action after it was skipped" in why
+
+
+def test_no_feasible_plan_has_no_best(model: PaperCost) -> None:
+    failed = _evaluation(1, [_outcome(PLAN_B[0], None, ActionStatus.NO_PATH)], model)
+    ranking = rank([failed], 0.5)
+    assert ranking.best is None
+    assert ranking.order == (1,)
+    assert "no-path" in dict(ranking.reasons)[1]
+
+
+def test_ties_go_to_fewer_actions_then_actions_text(model: PaperCost) -> None:
+    long_plan = _plan(1, PLAN_A, (1.0, 1.0, 1.0, 1.0, 1.0), model)
+    short_plan = _plan(2, PLAN_B, (1.5, 2.0, 1.5), model)  # same C_p = 2 and C_m = 3
+    ranking = rank([long_plan, short_plan], 0.5)
+    assert ranking.alpha(1) == ranking.alpha(2) == pytest.approx(1.0)
+    assert ranking.best == 2
+    assert "fewer actions" in dict(ranking.reasons)[1]
+
+    first = _plan(3, ("(move robot a p1)",), (1.0,), model)
+    second = _plan(4, ("(move robot b p1)",), (1.0,), model)
+    ranking = rank([second, first], 0.5)
+    assert ranking.best == 3
+    assert ranking.order == (3, 4)
+    assert "come first" in dict(ranking.reasons)[4]
+
+
+@pytest.mark.parametrize("mu", [-0.1, 1.5, math.nan])
+def test_mu_outside_unit_interval_is_an_error(model: PaperCost, mu: float) -> None:
+    with pytest.raises(PlanningError, match="mu must be between 0 and 1"):
+        model.rank([_plan(1, PLAN_B, TABLE_B, model)], mu)
+
+
+def test_cost_does_not_depend_on_how_the_path_is_cut() -> None:
+    whole = Application(force=(3.0, 4.0), duration=0.6, robot_distance=0.9, displacements=(0.0, 0.3))
+    pieces = [
+        Application(force=(3.0, 4.0), duration=0.2, robot_distance=0.3, displacements=(0.0, 0.1))
+        for _ in range(3)
+    ]
+    merged = merge_applications(pieces)
+    assert len(merged) == 1
+    assert merged[0].duration == pytest.approx(0.6)
+    assert move_cost(pieces) == pytest.approx(move_cost([whole])) == pytest.approx(5.0 * 0.6 * 0.9)
+    assert push_cost(pieces, 1) == pytest.approx(push_cost([whole], 1)) == pytest.approx(5.0 * 0.3 / 0.6)
+    # Different forces stay separate applications: n·f·d/Δt for n equal ones, eq. (1).
+    alternating = [
+        Application(force=(f, 0.0), duration=0.5, robot_distance=0.1, displacements=(0.2,))
+        for f in (2.0, 1.0, 2.0)
+    ]
+    assert len(merge_applications(alternating)) == 3
+    assert push_cost(alternating, 0) == pytest.approx((2.0 + 1.0 + 2.0) * 0.2 / 0.5)
+
+
+def test_push_cost_uses_the_pushed_object_displacement() -> None:
+    app = Application(force=(10.0, 0.0), duration=1.0, robot_distance=1.0, displacements=(0.5, 2.0, 0.0))
+    outcome = ActionOutcome(
+        action=GroundAction.parse("(push robot box_b m_b1 corridor1 p4 p2)"),
+        kind=MotionKind.PUSH,
+        status=ActionStatus.SOLVED,
+        applications=(app,),
+        end_state=(0.0,) * 22,
+        object="box_b",
+        object_index=1,
+    )
+    assert action_cost(outcome) == pytest.approx(20.0)
+    with pytest.raises(ValueError, match="object_index"):
+        action_cost(outcome.model_copy(update={"object_index": None}))
