@@ -7,9 +7,8 @@ import subprocess
 import sys
 
 import click
-import pytest
-
 import physplan
+import pytest
 from physplan import ScenarioError
 from physplan.cli import cli
 

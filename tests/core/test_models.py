@@ -7,7 +7,6 @@ import math
 
 import pydantic
 import pytest
-
 from physplan import (
     ActionOutcome,
     ActionStatus,

@@ -9,9 +9,8 @@ import sys
 import textwrap
 from pathlib import Path
 
-import pytest
-
 import physplan
+import pytest
 from physplan import ComponentNotFound, PluginLoadError, hookimpl
 from physplan.plugins import PluginManager, use_plugin_manager
 
@@ -120,7 +119,7 @@ def test_broken_plugins_are_reported_and_the_others_work(third_party: Path) -> N
     assert component.plugin == "good"
     assert component.version == "1.2.3"
     assert component.create().action_cost(None) == 1.0
-    assert BUNDLED <= set(infos)
+    assert set(infos) >= BUNDLED
 
 
 def test_allow_list(third_party: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -225,7 +224,7 @@ def test_cli_plugins_json_from_another_directory(third_party: Path, tmp_path: Pa
     )
     assert proc.returncode == 0, proc.stderr
     infos = {info["name"]: info for info in json.loads(proc.stdout)}
-    assert BUNDLED <= set(infos)
+    assert set(infos) >= BUNDLED
     assert infos["good"]["components"] == {"cost": ["shout"]}
     assert infos["broken"]["errors"]
     assert "Traceback" not in proc.stderr
