@@ -1,0 +1,565 @@
+"""Kinodynamic planning of one move or push with OMPL's control planners over a propagator.
+
+One :meth:`OmplMotionPlanner.solve` call turns a :class:`~physplan.MotionRequest`
+into an OMPL control problem, solves it under a propagation budget, and plays
+the solution back through the propagator to log the physics of every control.
+
+The problem (DESIGN.md "Motion planning per action"):
+
+* **State space**: the robot ``(x, y, vx, vy)`` plus, for a push, the pushed
+  object's ``(x, y, yaw, vx, vy, wz)``; every other movable object is frozen by
+  the propagator and stays an obstacle. One extra coordinate, a 0/1 *contact
+  flag*, records that the propagate which produced the state touched a fixed
+  obstacle: OMPL copies states freely, so the flag has to live in the state for
+  the validity checker to see it. Valid states all have flag 0, so it does not
+  affect distances between them.
+* **Control space**: a planar force (fx, fy) [N], sampled in the square
+  ±max_force and clipped to the disc |f| <= max_force before it is applied; the
+  clipped force is what the trajectory records.
+* **Goal**: a :class:`~physplan_ompl.goals.MoveGoal` or
+  :class:`~physplan_ompl.goals.PushGoal` distance with threshold ``goal_tolerance``.
+* **Validity**: contact flag clear, robot disc and pushed footprint inside the
+  world bounds and clear of every fixed obstacle (the propagator's
+  ``touched_fixed`` covers the sub-steps, the geometric test the sampled state).
+* **Projection** (KPIECE1, EST, PDST): C++ orthogonal projection on robot
+  (x, y) for a move and (object x, object y, robot x) for a push.
+* **Termination**: after ``request.budget`` propagator calls (reproducible), or
+  at ``request.time_limit`` seconds of wall time when one is given.
+
+Frozen objects keep their positions with zero velocity in every state of the
+outcome. ``propagations`` counts the search's propagator calls only, not the
+play-back.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from physplan.errors import NotAvailableError, PlanningError
+from physplan.models import (
+    ActionOutcome,
+    ActionStatus,
+    Application,
+    MotionKind,
+    MotionRequest,
+    StepLog,
+    Trajectory,
+    World,
+)
+from physplan.protocols import Propagator
+
+from physplan_ompl.goals import MoveGoal, PushGoal
+from physplan_ompl.planar import ConvexShape, disc_polygon_clearance, penetration_depth, shape_at
+
+__all__ = ["ALGORITHMS", "OmplMotionPlanner"]
+
+ALGORITHMS: dict[str, str] = {
+    "kpiece1": "KPIECE1",
+    "rrt": "RRT",
+    "sst": "SST",
+    "est": "EST",
+    "pdst": "PDST",
+}
+"""physplan name → OMPL control planner class."""
+
+_ROBOT_SLOTS = (0, 1, 2, 3)
+_FLAG_INVALID = 1.0
+
+
+@dataclass(frozen=True)
+class _Obstacle:
+    polygon: tuple[tuple[float, float], ...]
+    cx: float
+    cy: float
+    radius: float
+
+
+class _Geometry:
+    """Bounds and fixed-obstacle tests for the robot and one pushed object."""
+
+    def __init__(self, world: World, pushed: str | None) -> None:
+        self.bounds = world.bounds
+        self.radius = world.robot.shape.radius
+        self.obstacles: list[_Obstacle] = []
+        for body in world.fixed:
+            polygon = shape_at(body.shape, body.pose)
+            cx = sum(p[0] for p in polygon) / len(polygon)
+            cy = sum(p[1] for p in polygon) / len(polygon)
+            radius = max(math.hypot(px - cx, py - cy) for px, py in polygon)
+            self.obstacles.append(_Obstacle(polygon, cx, cy, radius))
+        self.pushed = ConvexShape(world.movable[world.movable_index(pushed)].shape) if pushed else None
+
+    def robot_ok(self, x: float, y: float) -> bool:
+        """Robot disc at (x, y) [m] inside the bounds and clear of every fixed obstacle."""
+        r = self.radius
+        b = self.bounds
+        if not (b.x_min + r <= x <= b.x_max - r and b.y_min + r <= y <= b.y_max - r):
+            return False
+        for ob in self.obstacles:
+            if math.hypot(x - ob.cx, y - ob.cy) > ob.radius + r:
+                continue
+            if disc_polygon_clearance(x, y, r, ob.polygon) < 0.0:
+                return False
+        return True
+
+    def object_ok(self, x: float, y: float, yaw: float) -> bool:
+        """Pushed footprint at (x, y, yaw) inside the bounds and not overlapping a fixed obstacle."""
+        assert self.pushed is not None
+        corners = self.pushed.placed(x, y, yaw)
+        b = self.bounds
+        for px, py in corners:
+            if not (b.x_min <= px <= b.x_max and b.y_min <= py <= b.y_max):
+                return False
+        reach = self.pushed.bounding_radius
+        for ob in self.obstacles:
+            if math.hypot(x - ob.cx, y - ob.cy) > ob.radius + reach:
+                continue
+            if penetration_depth(corners, ob.polygon) > 0.0:
+                return False
+        return True
+
+
+class _Layout:
+    """Maps the planner's reduced state onto the propagator's full state vector."""
+
+    def __init__(self, request: MotionRequest, pushed: str | None) -> None:
+        world = request.world
+        self.slots: tuple[int, ...] = _ROBOT_SLOTS
+        self.object_offset: int | None = None
+        if pushed is not None:
+            offset = 4 + 6 * world.movable_index(pushed)
+            self.object_offset = 4
+            self.slots = _ROBOT_SLOTS + tuple(range(offset, offset + 6))
+        base = [float(v) for v in request.state]
+        # Frozen bodies do not move during the action: their velocities are zero.
+        for i in range(len(world.movable)):
+            if world.movable[i].name != pushed:
+                o = 4 + 6 * i
+                base[o + 3] = base[o + 4] = base[o + 5] = 0.0
+        self.base = base
+        self.dim = len(self.slots)
+
+    def reduce(self, full: Sequence[float]) -> list[float]:
+        return [float(full[i]) for i in self.slots]
+
+    def expand(self, reduced: Sequence[float]) -> list[float]:
+        full = list(self.base)
+        for k, i in enumerate(self.slots):
+            full[i] = float(reduced[k])
+        return full
+
+
+def _clip(fx: float, fy: float, limit: float) -> tuple[float, float]:
+    norm = math.hypot(fx, fy)
+    if norm > limit:
+        scale = limit / norm
+        return fx * scale, fy * scale
+    return fx, fy
+
+
+class OmplMotionPlanner:
+    """A :class:`~physplan.protocols.MotionPlanner` over one OMPL control planner.
+
+    :param algorithm: one of :data:`ALGORITHMS` (``kpiece1``, ``rrt``, ``sst``, ``est``, ``pdst``).
+    :param goal_tolerance: goal threshold [m] on the goal distance (must be > 0).
+    :param cell_size: KPIECE/EST/PDST projection cell size [m].
+    :param quiet: silence OMPL's informational log lines.
+
+    The instance holds plain settings only, so it pickles; OMPL objects live
+    inside one :meth:`solve` call.
+    """
+
+    def __init__(
+        self,
+        algorithm: str = "kpiece1",
+        *,
+        goal_tolerance: float = 1e-3,
+        cell_size: float = 0.25,
+        quiet: bool = True,
+    ) -> None:
+        if algorithm not in ALGORITHMS:
+            raise PlanningError(f"unknown OMPL planner {algorithm!r}; known: {', '.join(ALGORITHMS)}")
+        if not goal_tolerance > 0:
+            raise PlanningError(f"goal_tolerance must be > 0 m, got {goal_tolerance!r}")
+        if not cell_size > 0:
+            raise PlanningError(f"cell_size must be > 0 m, got {cell_size!r}")
+        _require_constructor(algorithm)
+        self.algorithm = algorithm
+        self.goal_tolerance = goal_tolerance
+        self.cell_size = cell_size
+        self.quiet = quiet
+
+    # -- the protocol ----------------------------------------------------------
+
+    def solve(self, request: MotionRequest, propagator: Propagator) -> ActionOutcome:
+        """Plan ``request.action`` from ``request.state`` with ``propagator``.
+
+        Never raises for a failed search: too heavy, invalid start, no path and
+        timeout are statuses. :raises PlanningError: for a request that names
+        no robot role target, object or critical region, or a motion kind
+        other than move and push.
+        """
+        started = time.perf_counter()
+        world = request.world
+        if len(request.state) != world.state_size:
+            raise PlanningError(
+                f"{request.action}: state has {len(request.state)} values, the world needs {world.state_size}"
+            )
+        pushed, goal_distance = self._goal(request)
+        outcome = _Outcome(request, pushed, started)
+
+        propagator.reset(world)
+        if pushed is not None:
+            needed = float(propagator.required_push_force(pushed))
+            if needed > world.robot.max_force:
+                return outcome.finish(
+                    ActionStatus.TOO_HEAVY,
+                    message=f"{pushed} needs {needed:.3g} N to slide, the robot pushes at most "
+                    f"{world.robot.max_force:.3g} N",
+                )
+        propagator.freeze([body.name for body in world.movable if body.name != pushed])
+
+        layout = _Layout(request, pushed)
+        geometry = _Geometry(world, pushed)
+        start = layout.reduce(layout.base)
+        if not _state_ok(start, geometry, layout):
+            return outcome.finish(ActionStatus.INVALID, message="the start state is out of bounds or touches a wall")
+        if goal_distance(start) < self.goal_tolerance:
+            return outcome.finish(ActionStatus.SOLVED, states=[layout.base], message="already satisfied at the start")
+        return self._search(
+            request,
+            propagator=propagator,
+            layout=layout,
+            geometry=geometry,
+            goal_distance=goal_distance,
+            outcome=outcome,
+        )
+
+    # -- pieces ----------------------------------------------------------------
+
+    def _goal(self, request: MotionRequest) -> tuple[str | None, Callable[[Sequence[float]], float]]:
+        world = request.world
+        action = request.action
+        if request.kind == MotionKind.MOVE:
+            target = request.role("target")
+            if target is None:
+                raise PlanningError(f"{action}: a move needs a 'target' role")
+            try:
+                move = MoveGoal(world.region(target))
+            except KeyError:
+                raise PlanningError(f"{action}: target {target!r} is not a region of the world") from None
+            return None, lambda s: move.distance(s[0], s[1])
+        if request.kind == MotionKind.PUSH:
+            obj = request.role("object")
+            critical = request.roles_all("critical")
+            if obj is None or not critical:
+                raise PlanningError(f"{action}: a push needs an 'object' and at least one 'critical' role")
+            try:
+                push = PushGoal(world, obj, critical)
+            except KeyError as exc:
+                raise PlanningError(f"{action}: {exc.args[0]!r} is not an object or region of the world") from None
+            return obj, lambda s: push.distance(s[4], s[5], s[6])
+        raise PlanningError(f"{action}: motion kind {request.kind.value!r} is not supported (move, push)")
+
+    def _search(
+        self,
+        request: MotionRequest,
+        *,
+        propagator: Propagator,
+        layout: _Layout,
+        geometry: _Geometry,
+        goal_distance: Callable[[Sequence[float]], float],
+        outcome: _Outcome,
+    ) -> ActionOutcome:
+        import ompl.base as ob
+        import ompl.control as oc
+        import ompl.util as ou
+
+        if self.quiet:
+            ou.setLogLevel(ou.LOG_ERROR)
+        # Re-seeding makes OMPL complain that sampling already started; it is
+        # still deterministic (NOTES.md), so hide that one message.
+        level = ou.getLogLevel()
+        ou.setLogLevel(ou.LOG_NONE)
+        ou.RNG.setSeed(request.seed)
+        ou.setLogLevel(level)
+        world = request.world
+        dim = layout.dim
+        space = ob.RealVectorStateSpace(dim + 1)
+        space.setBounds(_state_bounds(ob, world, layout))
+        controls = oc.RealVectorControlSpace(space, 2)
+        force_bounds = ob.RealVectorBounds(2)
+        force_bounds.setLow(-world.robot.max_force)
+        force_bounds.setHigh(world.robot.max_force)
+        controls.setBounds(force_bounds)
+        projected = [0, 1] if layout.object_offset is None else [4, 5, 0]
+        space.registerDefaultProjection(
+            ob.RealVectorOrthogonalProjectionEvaluator(space, [self.cell_size] * len(projected), projected)
+        )
+
+        setup = oc.SimpleSetup(controls)
+        info = setup.getSpaceInformation()
+        info.setPropagationStepSize(request.step_size)
+        shortest = request.min_control_steps
+        info.setMinMaxControlDuration(shortest, max(shortest, request.max_control_steps))
+
+        limit = world.robot.max_force
+        calls = 0
+
+        def propagate(start: object, control: object, duration: float, result: object) -> None:
+            nonlocal calls
+            calls += 1
+            reduced = [start[i] for i in range(dim)]  # type: ignore[index]  # read all before writing
+            fx, fy = _clip(control[0], control[1], limit)  # type: ignore[index]
+            propagator.set_state(layout.expand(reduced))
+            log = propagator.step((fx, fy), duration)
+            full = propagator.get_state()
+            values = [float(full[i]) for i in layout.slots]
+            if log.touched_fixed or not all(math.isfinite(v) for v in values):
+                for i in range(dim):
+                    result[i] = reduced[i]  # type: ignore[index]
+                result[dim] = _FLAG_INVALID  # type: ignore[index]
+                return
+            for i in range(dim):
+                result[i] = values[i]  # type: ignore[index]
+            result[dim] = 0.0  # type: ignore[index]
+
+        def valid(state: object) -> bool:
+            if state[dim] > 0.5:  # type: ignore[index]
+                return False
+            return _state_ok([state[i] for i in range(dim)], geometry, layout)  # type: ignore[index]
+
+        setup.setStatePropagator(propagate)
+        setup.setStateValidityChecker(valid)
+
+        class _Goal(ob.GoalRegion):  # type: ignore[misc]
+            def distanceGoal(self, state: object) -> float:  # OMPL's name
+                return float(goal_distance([state[i] for i in range(dim)]))  # type: ignore[index]
+
+        goal = _Goal(info)
+        goal.setThreshold(self.goal_tolerance)
+        setup.setGoal(goal)
+        start = space.allocState()
+        for i, value in enumerate(layout.reduce(layout.base)):
+            start[i] = value
+        start[dim] = 0.0
+        setup.setStartState(start)
+        setup.setPlanner(getattr(oc, ALGORITHMS[self.algorithm])(info))
+
+        budget = request.budget
+        time_limit = request.time_limit
+        began = time.perf_counter()
+        timed_out = False
+
+        def stop() -> bool:
+            nonlocal timed_out
+            if calls >= budget:
+                return True
+            if time_limit is not None and time.perf_counter() - began >= time_limit:
+                timed_out = True
+                return True
+            return False
+
+        status = setup.solve(ob.PlannerTerminationCondition(stop))
+        outcome.propagations = calls
+        exact = status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION and setup.haveExactSolutionPath()
+        if not exact:
+            if timed_out:
+                message = f"no path within {time_limit:g} s ({calls} propagations)"
+                return outcome.finish(ActionStatus.TIMEOUT, message=message)
+            return outcome.finish(ActionStatus.NO_PATH, message=f"no path within {calls} propagations")
+
+        path = setup.getSolutionPath()
+        states = [[path.getState(k)[i] for i in range(dim)] for k in range(path.getStateCount())]
+        pieces = [
+            (
+                _clip(path.getControl(k)[0], path.getControl(k)[1], limit),
+                max(1, round(path.getControlDuration(k) / request.step_size)),
+            )
+            for k in range(path.getControlCount())
+        ]
+        if goal_distance(states[-1]) >= self.goal_tolerance:  # defensive: OMPL said exact
+            return outcome.finish(ActionStatus.NO_PATH, message="the planner's path does not reach the goal")
+        return _play_back(request, propagator=propagator, layout=layout, states=states, pieces=pieces, outcome=outcome)
+
+
+_CONSTRUCTIBLE: dict[str, bool] = {}
+
+
+def _constructible(algorithm: str) -> bool:
+    """Whether the installed OMPL bindings can build the control planner ``algorithm`` (cached)."""
+    if algorithm not in _CONSTRUCTIBLE:
+        import ompl.base as ob
+        import ompl.control as oc
+
+        space = ob.RealVectorStateSpace(1)
+        bounds = ob.RealVectorBounds(1)
+        bounds.setLow(0.0)
+        bounds.setHigh(1.0)
+        space.setBounds(bounds)
+        controls = oc.RealVectorControlSpace(space, 1)
+        controls.setBounds(bounds)
+        try:
+            getattr(oc, ALGORITHMS[algorithm])(oc.SpaceInformation(space, controls))
+            _CONSTRUCTIBLE[algorithm] = True
+        except (TypeError, AttributeError):
+            _CONSTRUCTIBLE[algorithm] = False
+    return _CONSTRUCTIBLE[algorithm]
+
+
+def _require_constructor(algorithm: str) -> None:
+    """Raise :class:`NotAvailableError` when the installed OMPL bindings cannot build ``algorithm``.
+
+    OMPL 2.0.1's Python bindings declare ``SST`` and ``PDST`` without a
+    constructor; a later release may add them, so this is probed, not assumed.
+    """
+    if not _constructible(algorithm):
+        working = ", ".join(name for name in ALGORITHMS if _constructible(name))
+        raise NotAvailableError(
+            f"motion planner {algorithm!r}: the installed OMPL Python bindings cannot construct "
+            f"ompl.control.{ALGORITHMS[algorithm]}; use one of: {working}"
+        )
+
+
+def _state_ok(reduced: Sequence[float], geometry: _Geometry, layout: _Layout) -> bool:
+    if not geometry.robot_ok(reduced[0], reduced[1]):
+        return False
+    if layout.object_offset is not None:
+        o = layout.object_offset
+        return geometry.object_ok(reduced[o], reduced[o + 1], reduced[o + 2])
+    return True
+
+
+def _state_bounds(ob: object, world: World, layout: _Layout) -> object:
+    """Bounds of every coordinate: positions from the world, generous speeds, the flag in [0, 1]."""
+    robot = world.robot
+    # Terminal speed under full force and drag, or 5 s of full thrust without drag.
+    speed = robot.max_force / robot.drag if robot.drag > 0 else 5.0 * robot.max_force / robot.mass
+    speed = max(1.0, 2.0 * speed)
+    b = world.bounds
+    low = [b.x_min, b.y_min, -speed, -speed]
+    high = [b.x_max, b.y_max, speed, speed]
+    if layout.object_offset is not None:
+        yaw = layout.base[layout.slots[6]]
+        low += [b.x_min, b.y_min, yaw - 4 * math.pi, -speed, -speed, -50.0]
+        high += [b.x_max, b.y_max, yaw + 4 * math.pi, speed, speed, 50.0]
+    low.append(0.0)
+    high.append(1.0)
+    bounds = ob.RealVectorBounds(len(low))  # type: ignore[attr-defined]
+    for i, (lo, hi) in enumerate(zip(low, high, strict=True)):
+        bounds.setLow(i, lo)
+        bounds.setHigh(i, hi)
+    return bounds
+
+
+class _Outcome:
+    """Collects what an :class:`ActionOutcome` needs while a solve goes on."""
+
+    def __init__(self, request: MotionRequest, pushed: str | None, started: float) -> None:
+        self.request = request
+        self.pushed = pushed
+        self.started = started
+        self.propagations = 0
+
+    def finish(
+        self,
+        status: ActionStatus,
+        *,
+        states: Sequence[Sequence[float]] = (),
+        controls: Sequence[tuple[float, float]] = (),
+        durations: Sequence[float] = (),
+        applications: Sequence[Application] = (),
+        message: str = "",
+    ) -> ActionOutcome:
+        request = self.request
+        end = tuple(states[-1]) if states else tuple(request.state)
+        return ActionOutcome(
+            action=request.action,
+            kind=request.kind,
+            status=status,
+            trajectory=Trajectory(
+                states=tuple(tuple(s) for s in states), controls=tuple(controls), durations=tuple(durations)
+            ),
+            applications=tuple(applications),
+            end_state=end,
+            propagations=self.propagations,
+            planning_time=time.perf_counter() - self.started,
+            object=self.pushed,
+            object_index=None if self.pushed is None else request.world.movable_index(self.pushed),
+            message=message,
+        )
+
+
+def _play_back(
+    request: MotionRequest,
+    *,
+    propagator: Propagator,
+    layout: _Layout,
+    states: Sequence[Sequence[float]],
+    pieces: Sequence[tuple[tuple[float, float], int]],
+    outcome: _Outcome,
+) -> ActionOutcome:
+    """Re-run each piece of the solution from the planner's own state, one step at a time.
+
+    The planner's states are the truth (pushing is chaotic: an open-loop replay
+    drifts), so each piece restarts from its stored state and ends on the next
+    stored state; the steps in between come from the propagator, with their logs.
+    """
+    step = request.step_size
+    full_states = [layout.expand(states[0])]
+    controls: list[tuple[float, float]] = []
+    logs: list[StepLog] = []
+    for k, (force, steps) in enumerate(pieces):
+        propagator.set_state(layout.expand(states[k]))
+        for j in range(steps):
+            logs.append(propagator.step(force, step))
+            if j == steps - 1:
+                full_states.append(layout.expand(states[k + 1]))
+            else:
+                full_states.append(layout.expand(layout.reduce(propagator.get_state())))
+            controls.append(force)
+    applications = _applications(request.world, full_states, controls, logs, step)
+    return outcome.finish(
+        ActionStatus.SOLVED,
+        states=full_states,
+        controls=controls,
+        durations=[step] * len(controls),
+        applications=applications,
+    )
+
+
+def _applications(
+    world: World,
+    states: Sequence[Sequence[float]],
+    controls: Sequence[tuple[float, float]],
+    logs: Sequence[StepLog],
+    step: float,
+) -> list[Application]:
+    """Merge maximal runs of equal consecutive controls into applications (DESIGN.md "Costs")."""
+    count = len(world.movable)
+    result: list[Application] = []
+    first = 0
+    while first < len(controls):
+        last = first
+        while last + 1 < len(controls) and controls[last + 1] == controls[first]:
+            last += 1
+        run = logs[first : last + 1]
+        begin, end = states[first], states[last + 1]
+        displacements = tuple(
+            math.hypot(end[4 + 6 * i] - begin[4 + 6 * i], end[5 + 6 * i] - begin[5 + 6 * i]) for i in range(count)
+        )
+        impulses = tuple(sum(log.impulses[i] for log in run if i < len(log.impulses)) for i in range(count))
+        result.append(
+            Application(
+                force=controls[first],
+                duration=step * (last - first + 1),
+                robot_distance=sum(log.robot_distance for log in run),
+                displacements=displacements,
+                impulses=impulses,
+            )
+        )
+        first = last + 1
+    return result
