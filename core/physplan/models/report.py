@@ -77,46 +77,45 @@ class Report(FrozenModel):
         return None
 
     def to_dict(self) -> dict[str, Any]:
-        """The report as documented in DESIGN.md ("The report")."""
+        """The report as documented in DESIGN.md ("The report"), plus each
+        action's ``propagations`` (the budget it spent).
+
+        Infinite costs are ``None`` (JSON ``null``) next to a non-"solved"
+        status. Everything but ``timings`` is a pure function of the inputs and
+        the seed.
+        """
+        alphas = dict(self.ranking.alphas)
         plans = []
         for ev in self.evaluations:
-            actions = []
-            for outcome, cost in zip(ev.outcomes, ev.costs, strict=True):
-                actions.append(
-                    {
-                        "action": str(outcome.action),
-                        "kind": outcome.kind.value,
-                        "status": outcome.status.value,
-                        "cost": cost,
-                        "applications": len(outcome.applications),
-                        "propagations": outcome.propagations,
-                        "end_state": list(outcome.end_state),
-                    }
-                )
+            actions = [
+                {
+                    "action": str(outcome.action),
+                    "kind": outcome.kind.value,
+                    "status": outcome.status.value,
+                    "cost": cost,
+                    "applications": len(outcome.applications),
+                    "propagations": outcome.propagations,
+                    "end_state": list(outcome.end_state),
+                }
+                for outcome, cost in zip(ev.outcomes, ev.costs, strict=True)
+            ]
             plans.append(
                 {
                     "id": ev.plan_id,
                     "actions": actions,
-                    "steps": [[str(a) for a in step] for step in ev.plan.steps],
-                    "goal": ev.plan.goal,
                     "push_cost": ev.push_cost,
                     "move_cost": ev.move_cost,
                     "feasible": ev.feasible,
-                    "alpha": self.ranking.alpha(ev.plan_id),
+                    "alpha": alphas.get(ev.plan_id),
                 }
             )
         return {
             "scenario": self.scenario,
             "seed": self.seed,
             "mu": self.mu,
-            "horizon": self.horizon,
-            "components": {
-                stage: {"name": c.name, "plugin": c.plugin, "version": c.version} for stage, c in self.components
-            },
+            "components": {stage: {"name": c.name, "version": c.version} for stage, c in self.components},
             "plans": plans,
             "best": self.ranking.best,
-            "order": list(self.ranking.order),
-            "reasons": {str(pid): why for pid, why in self.ranking.reasons},
             "timings": dict(self.timings),
         }
 
