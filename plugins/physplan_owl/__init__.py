@@ -1,1 +1,33 @@
-"""physplan plugin 'owl' (bundled). It registers no component yet."""
+"""physplan plugin 'owl' (bundled): scenarios written in the physplan ontology.
+
+Registers the knowledge source ``owl``, which reads Turtle, RDF/XML and
+N-Triples files (see ``ontologies/physplan.ttl``). rdflib and pyshacl are
+imported only when a scenario is read, so ``physplan plugins`` stays fast.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from physplan import hookimpl
+
+__all__ = ["physplan_register_knowledge_sources"]
+
+SUFFIXES = (".ttl", ".owl", ".rdf", ".xml", ".nt")
+
+
+def _factory(**options: Any) -> Any:
+    from physplan_owl.source import OwlKnowledgeSource
+
+    return OwlKnowledgeSource(**options)
+
+
+@hookimpl
+def physplan_register_knowledge_sources(registry: Any) -> None:
+    """Register the ``owl`` knowledge source."""
+    registry.add(
+        "owl",
+        _factory,
+        description="physplan ontology scenarios (Turtle, RDF/XML, N-Triples) via rdflib, SHACL validation",
+        capabilities=SUFFIXES,
+    )

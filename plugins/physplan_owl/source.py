@@ -1,0 +1,131 @@
+"""The ``owl`` knowledge source: Turtle, RDF/XML and N-Triples scenarios into a :class:`~physplan.Scenario`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from physplan.errors import ScenarioError, ScenarioValidationError
+from physplan.models import Problem, Scenario
+from rdflib import OWL, RDF, RDFS
+
+from physplan_owl.checks import check_world
+from physplan_owl.issues import Issue
+from physplan_owl.reader import GraphReader
+from physplan_owl.reasoning import goal_alternatives, initial_facts
+from physplan_owl.vocabulary import PP, LoadedGraph, load_with_imports
+
+__all__ = ["SUFFIXES", "OwlKnowledgeSource", "Reading", "read_scenario"]
+
+SUFFIXES = frozenset({".ttl", ".owl", ".rdf", ".xml", ".nt"})
+"""File suffixes the source reads."""
+
+
+@dataclass
+class Reading:
+    """The result of reading one file: the scenario when it is sound, and every problem found."""
+
+    scenario: Scenario | None
+    issues: list[Issue] = field(default_factory=list)
+    graph: LoadedGraph | None = None
+
+
+def _scenario_id(path: Path) -> str:
+    return path.name.rsplit(".", 1)[0]
+
+
+def read_scenario(path: Path, *, source: str | None = None) -> Reading:
+    """Parse ``path`` and build the Scenario, collecting every problem.
+
+    :raises ScenarioError: only when the file cannot be parsed at all (missing, syntax error, bad import).
+    """
+    loaded = load_with_imports(path)
+    reader = GraphReader(loaded.merged, loaded.user)
+    reader.check_terms()
+    world = reader.read_world()
+    domain = reader.read_domain()
+    issues = list(reader.issues)
+    if world is not None:
+        issues += check_world(world)
+    if world is None or domain is None or issues:
+        return Reading(None, issues, loaded)
+    declared = {p.name: p.arity for p in domain.predicates}
+    init = initial_facts(world, set(declared))
+    static = reader.read_static_facts(declared)
+    if reader.issues:
+        return Reading(None, list(reader.issues), loaded)
+    init += [fact for fact in static if fact not in init]
+    if "at" not in declared:
+        return Reading(None, [Issue("domain", "the domain declares no predicate 'at': goal alternatives "
+                                    "(at robot goal path) cannot be stated")], loaded)
+    goal = goal_alternatives(world)
+    nodes = reader.instances(PP.Robot) + reader.instances(PP.ManipulatableObject)
+    nodes += reader.instances(PP.Region)
+    objects = reader.object_types(nodes)
+    objects += reader.object_types(reader.instances(PP.Path))
+    # Regions in the World's order (initial, goal, manipulatable, critical), not alphabetical.
+    order = {name: i for i, name in enumerate([world.robot.name, *(b.name for b in world.movable),
+                                               *(r.name for r in world.regions),
+                                               *(p.name for p in sorted(world.paths, key=lambda p: p.name))])}
+    objects.sort(key=lambda o: order.get(o.name, len(order)))
+    scenario_id = _scenario_id(path)
+    description = ""
+    for onto in loaded.user.subjects(RDF.type, OWL.Ontology):
+        comment = loaded.user.value(onto, RDFS.comment)
+        if comment is not None:
+            description = " ".join(str(comment).split())
+            break
+    try:
+        problem = Problem(name=scenario_id, domain=domain.name, objects=tuple(objects), init=tuple(init),
+                          goal=tuple(goal) or ((),))
+        scenario = Scenario(id=scenario_id, source=source or str(path), knowledge="owl", world=world,
+                            domain=domain, problem=problem, description=description)
+    except ValueError as exc:
+        return Reading(None, [Issue("problem", str(exc).splitlines()[0])], loaded)
+    return Reading(scenario, [], loaded)
+
+
+class OwlKnowledgeSource:
+    """Reads physplan scenarios written in the physplan ontology (Turtle, RDF/XML, N-Triples).
+
+    ``load`` is fast (no SHACL, no OWL reasoner): a bundled scenario loads in a
+    few tens of milliseconds. ``validate`` adds the SHACL shapes.
+    """
+
+    suffixes = SUFFIXES
+
+    def can_load(self, path: Path) -> bool:
+        """Whether ``path`` has an RDF suffix (.ttl .owl .rdf .xml .nt)."""
+        return Path(path).suffix.lower() in SUFFIXES
+
+    def load(self, path: Path) -> Scenario:
+        """Read ``path`` into a Scenario.
+
+        :raises ScenarioError: naming the file and the first offending element (all of them: ``validate``).
+        """
+        path = Path(path)
+        reading = read_scenario(path)
+        if reading.scenario is None:
+            issues = reading.issues or [Issue("scenario", "could not be read")]
+            if len(issues) == 1:
+                raise ScenarioError(issues[0].message, source=str(path), element=issues[0].element)
+            error = ScenarioValidationError([f"{i.element}: {i.message}" for i in issues], source=str(path))
+            error.element = issues[0].element
+            raise error
+        return reading.scenario
+
+    def validate(self, path: Path) -> list[str]:
+        """Every problem of ``path`` (SHACL shapes and model checks), one line each; empty when clean."""
+        from physplan_owl.shapes import shacl_issues
+
+        path = Path(path)
+        try:
+            reading = read_scenario(path)
+        except ScenarioError as exc:
+            return [str(exc)]
+        issues: list[Issue] = []
+        if reading.graph is not None:
+            issues = shacl_issues(reading.graph)
+        seen = {(i.element, i.prop) for i in issues}
+        issues += [i for i in reading.issues if (i.element, i.prop) not in seen or i.prop is None]
+        return [issue.line(str(path)) for issue in issues]
