@@ -129,6 +129,10 @@ def run_with_scenario(
     motion_c = manager.component("motion", motion or default_component("motion"))
     cost_c = manager.component("cost", cost or default_component("cost"))
     cost_model = cost_c.create()
+    # Build the simulator and motion planner once here, so a broken one fails
+    # before any work and forked workers inherit their (already imported) modules.
+    physics_c.create()
+    motion_c.create()
 
     timings: dict[str, float] = {}
     began = clock = time.perf_counter()
