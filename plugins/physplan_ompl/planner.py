@@ -80,8 +80,9 @@ class _Obstacle:
 class _Geometry:
     """Bounds and fixed-obstacle tests for the robot and one pushed object."""
 
-    def __init__(self, world: World, pushed: str | None) -> None:
+    def __init__(self, world: World, pushed: str | None, max_speed: float | None) -> None:
         self.bounds = world.bounds
+        self.max_speed = math.inf if max_speed is None else max_speed
         self.radius = world.robot.shape.radius
         self.obstacles: list[_Obstacle] = []
         for body in world.fixed:
@@ -178,6 +179,7 @@ class OmplMotionPlanner:
         *,
         goal_tolerance: float = 1e-3,
         cell_size: float = 0.25,
+        max_speed: float | None = 1.0,
         quiet: bool = True,
     ) -> None:
         if algorithm not in ALGORITHMS:
@@ -186,10 +188,13 @@ class OmplMotionPlanner:
             raise PlanningError(f"goal_tolerance must be > 0 m, got {goal_tolerance!r}")
         if not cell_size > 0:
             raise PlanningError(f"cell_size must be > 0 m, got {cell_size!r}")
+        if max_speed is not None and not max_speed > 0:
+            raise PlanningError(f"max_speed must be > 0 m/s or None, got {max_speed!r}")
         _require_constructor(algorithm)
         self.algorithm = algorithm
         self.goal_tolerance = goal_tolerance
         self.cell_size = cell_size
+        self.max_speed = max_speed
         self.quiet = quiet
 
     # -- the protocol ----------------------------------------------------------
@@ -223,7 +228,7 @@ class OmplMotionPlanner:
         propagator.freeze([body.name for body in world.movable if body.name != pushed])
 
         layout = _Layout(request, pushed)
-        geometry = _Geometry(world, pushed)
+        geometry = _Geometry(world, pushed, self.max_speed)
         start = layout.reduce(layout.base)
         if not _state_ok(start, geometry, layout):
             return outcome.finish(ActionStatus.INVALID, message="the start state is out of bounds or touches a wall")
@@ -289,7 +294,7 @@ class OmplMotionPlanner:
         world = request.world
         dim = layout.dim
         space = ob.RealVectorStateSpace(dim + 1)
-        space.setBounds(_state_bounds(ob, world, layout))
+        space.setBounds(_state_bounds(ob, world, layout, self.max_speed))
         controls = oc.RealVectorControlSpace(space, 2)
         force_bounds = ob.RealVectorBounds(2)
         force_bounds.setLow(-world.robot.max_force)
@@ -425,6 +430,8 @@ def _require_constructor(algorithm: str) -> None:
 
 
 def _state_ok(reduced: Sequence[float], geometry: _Geometry, layout: _Layout) -> bool:
+    if math.hypot(reduced[2], reduced[3]) > geometry.max_speed:
+        return False
     if not geometry.robot_ok(reduced[0], reduced[1]):
         return False
     if layout.object_offset is not None:
@@ -433,15 +440,17 @@ def _state_ok(reduced: Sequence[float], geometry: _Geometry, layout: _Layout) ->
     return True
 
 
-def _state_bounds(ob: object, world: World, layout: _Layout) -> object:
-    """Bounds of every coordinate: positions from the world, generous speeds, the flag in [0, 1]."""
+def _state_bounds(ob: object, world: World, layout: _Layout, max_speed: float | None) -> object:
+    """Bounds of every coordinate: positions from the world, speeds (the robot's capped by
+    ``max_speed``), the flag in [0, 1]."""
     robot = world.robot
     # Terminal speed under full force and drag, or 5 s of full thrust without drag.
     speed = robot.max_force / robot.drag if robot.drag > 0 else 5.0 * robot.max_force / robot.mass
     speed = max(1.0, 2.0 * speed)
+    robot_speed = min(speed, max_speed) if max_speed is not None else speed
     b = world.bounds
-    low = [b.x_min, b.y_min, -speed, -speed]
-    high = [b.x_max, b.y_max, speed, speed]
+    low = [b.x_min, b.y_min, -robot_speed, -robot_speed]
+    high = [b.x_max, b.y_max, robot_speed, robot_speed]
     if layout.object_offset is not None:
         yaw = layout.base[layout.slots[6]]
         low += [b.x_min, b.y_min, yaw - 4 * math.pi, -speed, -speed, -50.0]
