@@ -1,1 +1,32 @@
-"""physplan plugin 'graphplan' (bundled). It registers no component yet."""
+"""physplan plugin 'graphplan' (bundled): the paper's all-plans GraphPlan task planner.
+
+Registers the task planner ``graphplan``: every trace class of perfectly
+justified plans up to the horizon (DESIGN.md, "What all plans means"), or with
+``PlanLimits(mode="shortest")`` the classic first plan. Capability ``graph``:
+the planner also has ``graph_dot(domain, problem, limits, noops=, mutexes=)``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from physplan import hookimpl
+
+__all__ = ["physplan_register_task_planners"]
+
+
+def _factory(**options: Any) -> Any:
+    from physplan_graphplan.planner import GraphplanPlanner
+
+    return GraphplanPlanner(**options)
+
+
+@hookimpl
+def physplan_register_task_planners(registry: Any) -> None:
+    """Register the ``graphplan`` task planner."""
+    registry.add(
+        "graphplan",
+        _factory,
+        description="all-plans GraphPlan: every perfectly justified plan class up to the horizon (Foata form)",
+        capabilities={"typing", "negative-preconditions", "disjunctive-goals", "all-plans", "shortest", "graph"},
+    )

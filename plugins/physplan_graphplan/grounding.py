@@ -1,0 +1,308 @@
+"""Grounding by reachability: from a typed STRIPS domain + problem to integer facts and actions.
+
+Only the action instances whose positive preconditions can become true (in
+the delete relaxation) are built, by joining each schema's preconditions over
+the facts reached so far until nothing new appears — never over every
+permutation of the objects.
+
+Negative preconditions are compiled away for the planning graph: an atom
+``f`` that some action requires to be false gets a complementary fact
+``(not f)``, added by the actions that delete ``f`` and deleted by those that
+add it. The original ground sets are kept next to the compiled ones because
+the trace dependence relation of DESIGN.md is defined on them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+
+from physplan.errors import DomainError
+from physplan.models import ActionSchema, Atom, Domain, GroundAction, Problem
+
+__all__ = ["GroundOp", "GroundTask", "bits", "ground"]
+
+Fact = tuple[str, tuple[str, ...]]
+
+
+def bits(value: int) -> Iterator[int]:
+    """The indices of the set bits of ``value``, lowest first."""
+    while value:
+        low = value & -value
+        yield low.bit_length() - 1
+        value ^= low
+
+
+@dataclass
+class GroundOp:
+    """One ground action.
+
+    ``pre``/``add``/``delete`` are bitsets over the task's compiled facts (what
+    the planning graph uses); ``dep_*`` are bitsets over every atom the action
+    mentions (static ones included), for the trace dependence relation.
+    """
+
+    action: GroundAction
+    text: str
+    pre: int
+    add: int
+    delete: int
+    dep_pre: int = 0
+    dep_add: int = 0
+    dep_del: int = 0
+
+
+@dataclass
+class GroundTask:
+    """A grounded problem: compiled facts, actions, the initial state and the goal alternatives.
+
+    ``goals[i]`` is the bitset of alternative *i*, or None when some atom of it
+    can never be true (a false static fact or an unreachable atom).
+    """
+
+    facts: list[str]
+    ops: list[GroundOp]
+    init: int
+    goals: list[int | None]
+    negated: dict[int, int] = field(default_factory=dict)
+    """positive fact id → id of its compiled ``(not f)`` fact."""
+
+    def applicable(self, state: int, op: GroundOp) -> bool:
+        """Whether ``op`` can be applied in compiled ``state``."""
+        return op.pre & ~state == 0
+
+    def apply(self, state: int, op: GroundOp) -> int:
+        """The compiled state after ``op`` (delete first, then add)."""
+        return (state & ~op.delete) | op.add
+
+    def satisfied(self, state: int) -> int | None:
+        """The lowest goal alternative ``state`` satisfies, or None."""
+        for index, goal in enumerate(self.goals):
+            if goal is not None and goal & ~state == 0:
+                return index
+        return None
+
+
+def _subtypes(domain: Domain) -> dict[str, set[str]]:
+    children: dict[str, set[str]] = {}
+    for t in domain.types:
+        children.setdefault(t.parent or "object", set()).add(t.name)
+    closure: dict[str, set[str]] = {}
+
+    def walk(name: str, seen: set[str]) -> set[str]:
+        if name in closure:
+            return closure[name]
+        result = {name}
+        for child in children.get(name, ()):
+            if child not in seen:
+                result |= walk(child, seen | {child})
+        closure[name] = result
+        return result
+
+    for name in {"object", *(t.name for t in domain.types), *children}:
+        walk(name, {name})
+    return closure
+
+
+def _objects_by_type(domain: Domain, problem: Problem) -> dict[str, list[str]]:
+    subtypes = _subtypes(domain)
+    declared: dict[str, str] = {}
+    for obj in (*domain.constants, *problem.objects):
+        declared.setdefault(obj.name, obj.type)
+    by_type: dict[str, list[str]] = {}
+    for name, kind in sorted(declared.items()):
+        for super_type, subs in subtypes.items():
+            if kind in subs:
+                by_type.setdefault(super_type, []).append(name)
+    by_type.setdefault("object", sorted(declared))
+    return by_type
+
+
+def _bind(atom: Atom, binding: dict[str, str]) -> Fact:
+    return atom.predicate, tuple(binding.get(a, a) if a.startswith("?") else a for a in atom.args)
+
+
+def _groundings(
+    schema: ActionSchema,
+    reached: dict[str, set[tuple[str, ...]]],
+    by_type: dict[str, list[str]],
+    static_true: set[Fact],
+    static_predicates: set[str],
+) -> Iterator[dict[str, str]]:
+    """Every binding of ``schema``'s parameters whose positive preconditions are in ``reached``."""
+    typed = {p.name: set(by_type.get(p.type, ())) for p in schema.parameters}
+    # join the most constraining (static, then fewest tuples) preconditions first
+    pres = sorted(
+        schema.preconditions,
+        key=lambda a: (a.predicate not in static_predicates, len(reached.get(a.predicate, ()))),
+    )
+    free_params = [p.name for p in schema.parameters]
+
+    def join(index: int, binding: dict[str, str]) -> Iterator[dict[str, str]]:
+        if index == len(pres):
+            rest = [p for p in free_params if p not in binding]
+            yield from enumerate_rest(rest, 0, binding)
+            return
+        atom = pres[index]
+        for values in reached.get(atom.predicate, ()):
+            new = binding
+            ok = True
+            for arg, value in zip(atom.args, values, strict=True):
+                if arg.startswith("?"):
+                    bound = new.get(arg)
+                    if bound is None:
+                        if value not in typed[arg]:
+                            ok = False
+                            break
+                        if new is binding:
+                            new = dict(binding)
+                        new[arg] = value
+                    elif bound != value:
+                        ok = False
+                        break
+                elif arg != value:
+                    ok = False
+                    break
+            if ok:
+                yield from join(index + 1, new)
+
+    def enumerate_rest(rest: list[str], index: int, binding: dict[str, str]) -> Iterator[dict[str, str]]:
+        if index == len(rest):
+            for atom in schema.negative_preconditions:
+                fact = _bind(atom, binding)
+                if fact[0] in static_predicates and fact in static_true:
+                    return
+            yield binding
+            return
+        name = rest[index]
+        for value in sorted(typed[name]):
+            yield from enumerate_rest(rest, index + 1, {**binding, name: value})
+
+    yield from join(0, {})
+
+
+def _fact_text(fact: Fact) -> str:
+    return "(" + " ".join((fact[0], *fact[1])) + ")"
+
+
+def ground(domain: Domain, problem: Problem) -> GroundTask:
+    """Ground ``problem`` of ``domain`` by reachability.
+
+    :raises DomainError: if the problem names a predicate or object the domain does not know.
+    """
+    predicates = {p.name: p.arity for p in domain.predicates}
+    for fact in (*problem.init, *(a for alt in problem.goal for a in alt)):
+        if fact.predicate not in predicates:
+            raise DomainError(f"problem {problem.name!r}: {fact} uses unknown predicate {fact.predicate!r}")
+        if len(fact.args) != predicates[fact.predicate]:
+            raise DomainError(f"problem {problem.name!r}: {fact} has the wrong number of arguments")
+    fluent_predicates = {a.predicate for s in domain.actions for a in (*s.add, *s.delete)}
+    static_predicates = set(predicates) - fluent_predicates
+    by_type = _objects_by_type(domain, problem)
+    init_facts: set[Fact] = {(a.predicate, a.args) for a in problem.init}
+    static_true = {f for f in init_facts if f[0] in static_predicates}
+
+    reached: dict[str, set[tuple[str, ...]]] = {}
+    for pred, args in init_facts:
+        reached.setdefault(pred, set()).add(args)
+    instances: dict[tuple[str, tuple[str, ...]], tuple[ActionSchema, dict[str, str]]] = {}
+    changed = True
+    while changed:
+        changed = False
+        new_facts: list[Fact] = []
+        for schema in domain.actions:
+            for binding in _groundings(schema, reached, by_type, static_true, static_predicates):
+                key = (schema.name, tuple(binding[p.name] for p in schema.parameters))
+                if key in instances:
+                    continue
+                instances[key] = (schema, dict(binding))
+                new_facts.extend(_bind(a, binding) for a in schema.add)
+        for pred, args in new_facts:
+            bucket = reached.setdefault(pred, set())
+            if args not in bucket:
+                bucket.add(args)
+                changed = True
+
+    reachable: set[Fact] = {(p, args) for p, tuples in reached.items() for args in tuples}
+    # compiled fact ids: reachable fluent atoms, sorted for determinism
+    fluents = sorted(f for f in reachable if f[0] in fluent_predicates)
+    fact_id = {f: i for i, f in enumerate(fluents)}
+    facts = [_fact_text(f) for f in fluents]
+
+    # atoms required false somewhere (and reachable, else the condition always holds)
+    negated_atoms: set[Fact] = set()
+    bound_instances = []
+    for (name, args), (schema, binding) in sorted(instances.items()):
+        negs = [_bind(a, binding) for a in schema.negative_preconditions]
+        bound_instances.append((name, args, schema, binding, negs))
+        negated_atoms.update(f for f in negs if f in fact_id)
+    negated: dict[int, int] = {}
+    for fact in sorted(negated_atoms):
+        negated[fact_id[fact]] = len(facts)
+        facts.append("(not " + _fact_text(fact) + ")")
+
+    # every atom mentioned, for the dependence bitsets
+    atom_id: dict[Fact, int] = {}
+
+    def aid(fact: Fact) -> int:
+        if fact not in atom_id:
+            atom_id[fact] = len(atom_id)
+        return 1 << atom_id[fact]
+
+    ops: list[GroundOp] = []
+    for name, args, schema, binding, negs in bound_instances:
+        pre = 0
+        dep_pre = 0
+        for atom in schema.preconditions:
+            fact = _bind(atom, binding)
+            dep_pre |= aid(fact)
+            if fact in fact_id:
+                pre |= 1 << fact_id[fact]
+        for fact in negs:
+            dep_pre |= aid(fact)
+            if fact in fact_id:
+                pre |= 1 << negated[fact_id[fact]]
+        add_facts = {_bind(a, binding) for a in schema.add}
+        del_facts = {_bind(a, binding) for a in schema.delete}
+        dep_add = 0
+        dep_del = 0
+        for fact in add_facts:
+            dep_add |= aid(fact)
+        for fact in del_facts:
+            dep_del |= aid(fact)
+        add = 0
+        delete = 0
+        for fact in add_facts:
+            i = fact_id[fact]
+            add |= 1 << i
+            if i in negated and fact not in del_facts:
+                delete |= 1 << negated[i]
+        for fact in del_facts - add_facts:  # PDDL: an atom both added and deleted ends up true
+            if fact in fact_id:
+                i = fact_id[fact]
+                delete |= 1 << i
+                if i in negated:
+                    add |= 1 << negated[i]
+        action = GroundAction(name=name, args=args)
+        ops.append(GroundOp(action, str(action), pre, add, delete, dep_pre, dep_add, dep_del))
+    ops.sort(key=lambda op: op.text)
+
+    init = 0
+    for fact in init_facts:
+        if fact in fact_id:
+            init |= 1 << fact_id[fact]
+    for i, neg in negated.items():
+        if not init >> i & 1:
+            init |= 1 << neg
+
+    goals: list[int | None] = []
+    for alternative in problem.goal:
+        goal: int | None = 0
+        for atom in alternative:
+            fact = (atom.predicate, atom.args)
+            if fact in fact_id:
+                goal = None if goal is None else goal | 1 << fact_id[fact]
+            elif not (fact[0] in static_predicates and fact in static_true):
+                goal = None
+        goals.append(goal)
+    return GroundTask(facts=facts, ops=ops, init=init, goals=goals, negated=negated)

@@ -1,0 +1,198 @@
+"""Backward search in the planning graph: every way to reach a goal set, memoised.
+
+``solve(k, G)`` answers "how can the facts ``G`` hold at level ``k``?" with
+every choice of action set at level ``k`` (each child: the actions and the
+subgoals they leave at level ``k-1``) whose subgoals are solvable in turn, or
+None when ``G`` is a nogood at ``k``. The answers form a DAG cached per
+(level, goal set) — failures are the memoised nogoods, successes the solution
+sets — so a goal set reached along many paths is solved once. It does not
+depend on the horizon, so searches at growing horizons share it.
+
+Choice of actions at one level: each goal is covered by an action that adds it
+or, if no chosen action adds it, by its no-op; the chosen nodes are pairwise
+non-mutex; and each action adds a goal no other chosen action adds. That last
+rule only drops action sets that no perfectly justified plan uses (the other
+adder of that goal would make the action removable) and keeps every solvable
+goal set solvable, so nogoods and level-off stay exact.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+from physplan_graphplan.graph import PlanningGraph
+from physplan_graphplan.grounding import bits
+
+__all__ = ["LEAF", "BackwardSearch"]
+
+Child = tuple[int, int]
+"""(action nodes chosen at this level, as a bitset over ground-action node ids; subgoals at the level below)."""
+
+LEAF: tuple[Child, ...] = ()
+"""The solution of a goal set at level 0 that holds initially: nothing left to do."""
+
+
+class BackwardSearch:
+    """All-solutions backward search with per-level memo tables.
+
+    :param graph: the planning graph (expanded on demand).
+    """
+
+    def __init__(self, graph: PlanningGraph) -> None:
+        self.graph = graph
+        self.memo: list[dict[int, tuple[Child, ...] | None]] = []
+        self._min: dict[tuple[int, int], int] = {}
+        self._max: dict[tuple[int, int], int] = {}
+        self._first_fail: list[set[int]] = []
+
+    def _table(self, k: int) -> dict[int, tuple[Child, ...] | None]:
+        while len(self.memo) <= k:
+            self.memo.append({})
+        return self.memo[k]
+
+    def nogood_count(self, k: int) -> int:
+        """How many goal sets are memoised as unsolvable at level ``k``."""
+        table = self._table(k)
+        return sum(1 for entry in table.values() if entry is None) + len(self._fails(k))
+
+    def _fails(self, k: int) -> set[int]:
+        while len(self._first_fail) <= k:
+            self._first_fail.append(set())
+        return self._first_fail[k]
+
+    # -- choices at one level ---------------------------------------------------
+
+    def choices(self, k: int, goals: int) -> Iterator[tuple[int, int]]:
+        """Every (action nodes, subgoals) for ``goals`` at level ``k`` ≥ 1, each action set once."""
+        graph = self.graph
+        level = graph.level(k)
+        below = graph.level(k - 1).facts
+        nodes = level.nodes
+        mutex = level.node_mutex
+        assert mutex is not None
+        add = graph.add
+        pre = graph.pre
+        # fewest achievers first: fail early, branch late
+        order = sorted(bits(goals), key=lambda g: ((graph.adders[g] & nodes).bit_count(), g))
+        achievers = {g: list(bits(graph.adders[g] & nodes & graph.op_nodes)) for g in order}
+        seen: set[int] = set()
+        m = len(order)
+
+        def choose(i: int, chosen: int, covered: int, nooped: int, blocked: int) -> Iterator[tuple[int, int]]:
+            while i < m and covered >> order[i] & 1:
+                i += 1
+            if i == m:
+                if chosen in seen:
+                    return
+                ops = list(bits(chosen))
+                if len(ops) > 1:
+                    for u in ops:
+                        others = 0
+                        for v in ops:
+                            if v != u:
+                                others |= add[v]
+                        if not add[u] & goals & ~others:
+                            return
+                seen.add(chosen)
+                sub = nooped
+                for u in ops:
+                    sub |= pre[u]
+                yield chosen, sub
+                return
+            g = order[i]
+            bit = 1 << g
+            if below & bit and not blocked & bit:
+                yield from choose(i + 1, chosen, covered, nooped | bit, blocked | mutex[g])
+            for u in achievers[g]:
+                if blocked >> u & 1 or add[u] & nooped:
+                    continue
+                yield from choose(i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u])
+
+        yield from choose(0, 0, 0, 0, 0)
+
+    # -- all solutions ------------------------------------------------------------
+
+    def solve(self, k: int, goals: int) -> tuple[Child, ...] | None:
+        """Every way to have ``goals`` at level ``k`` (children of the DAG node), or None (a nogood).
+
+        ``goals`` must be present and pairwise non-mutex at level ``k``
+        (true of every subgoal set the search itself produces).
+        """
+        table = self._table(k)
+        if goals in table:
+            return table[goals]
+        if k == 0:
+            result: tuple[Child, ...] | None = LEAF if goals & ~self.graph.task.init == 0 else None
+            table[goals] = result
+            return result
+        children = []
+        # an explicit stack would avoid Python's recursion limit only for horizons in the hundreds
+        for chosen, sub in self.choices(k, goals):
+            if self.solve(k - 1, sub) is not None:
+                children.append((chosen, sub))
+        result = tuple(children) if children else None
+        table[goals] = result
+        return result
+
+    def min_actions(self, k: int, goals: int) -> int:
+        """The fewest ground actions of a solution of a solvable (``k``, ``goals``)."""
+        key = (k, goals)
+        if key not in self._min:
+            children = self.memo[k][goals]
+            assert children is not None
+            if k == 0:
+                self._min[key] = 0
+            else:
+                self._min[key] = min(c.bit_count() + self.min_actions(k - 1, s) for c, s in children)
+        return self._min[key]
+
+    def max_actions(self, k: int, goals: int) -> int:
+        """The most ground actions of a solution of a solvable (``k``, ``goals``)."""
+        key = (k, goals)
+        if key not in self._max:
+            children = self.memo[k][goals]
+            assert children is not None
+            if k == 0:
+                self._max[key] = 0
+            else:
+                self._max[key] = max(c.bit_count() + self.max_actions(k - 1, s) for c, s in children)
+        return self._max[key]
+
+    def layouts(self, k: int, goals: int, length: int) -> Iterator[list[int]]:
+        """Every solution of (``k``, ``goals``) with exactly ``length`` ground actions.
+
+        A solution is the list of chosen action-node sets for levels 1..k.
+        """
+        if k == 0:
+            if length == 0:
+                yield []
+            return
+        children = self.memo[k][goals]
+        assert children is not None
+        for chosen, sub in children:
+            rest = length - chosen.bit_count()
+            if rest < 0 or not self.min_actions(k - 1, sub) <= rest <= self.max_actions(k - 1, sub):
+                continue
+            for lower in self.layouts(k - 1, sub, rest):
+                lower.append(chosen)
+                yield lower
+
+    # -- one solution (classic GraphPlan) -------------------------------------------
+
+    def first(self, k: int, goals: int) -> list[int] | None:
+        """One solution of (``k``, ``goals``), stopping at the first (failures memoised), or None."""
+        if k == 0:
+            return [] if goals & ~self.graph.task.init == 0 else None
+        table = self._table(k)
+        if table.get(goals, ()) is None:
+            return None
+        fails = self._fails(k)
+        if goals in fails:
+            return None
+        for chosen, sub in self.choices(k, goals):
+            lower = self.first(k - 1, sub)
+            if lower is not None:
+                lower.append(chosen)
+                return lower
+        fails.add(goals)
+        return None
