@@ -1,0 +1,395 @@
+"""Generated regions of the docs: code included from real files, reference tables built from the code.
+
+A Markdown page in ``docs/`` may contain regions like::
+
+    <!-- begin: include examples/physplan-example/pyproject.toml -->
+    ...a fenced copy of the file...
+    <!-- end: include -->
+
+    <!-- begin: generated models physplan.models.world -->
+    ...tables built from the pydantic models...
+    <!-- end: generated -->
+
+Everything between the markers is owned by this module. ``python tests/docs/docgen.py``
+rewrites the regions in place; ``python tests/docs/docgen.py --check`` (and the test
+``tests/docs/test_generated.py``) fails when a region differs from what the code and the
+files say now, so the docs cannot drift from them.
+
+Generators (``<!-- begin: generated NAME ARGS -->``):
+
+``models MODULE``       one table per public pydantic model of MODULE: field, type, default,
+                        constraints and description (the description carries the unit).
+``ontology PART``       the classes or properties of ``ontologies/physplan.ttl``
+                        (PART: classes, object-properties, datatype-properties,
+                        annotation-properties), with domain, range and QUDT unit.
+``cli``                 ``--help`` of every ``physplan`` command.
+``hooks``               the list of hooks (names and signatures) in ``physplan.hookspecs``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import re
+import sys
+import types
+import typing
+from collections.abc import Callable
+from enum import Enum
+from pathlib import Path
+from typing import Any
+
+ROOT = Path(__file__).resolve().parents[2]
+DOCS = ROOT / "docs"
+ONTOLOGY = ROOT / "ontologies" / "physplan.ttl"
+
+_REGION = re.compile(
+    r"(?P<begin><!-- begin: (?P<kind>include|generated) (?P<arg>[^>]*?) -->\n)"
+    r"(?P<body>.*?)"
+    r"(?P<end><!-- end: (?P=kind) -->)",
+    re.DOTALL,
+)
+
+_LANGUAGES = {".py": "python", ".toml": "toml", ".ttl": "turtle", ".md": "markdown", ".yml": "yaml", ".cfg": "ini"}
+
+
+# --- includes ------------------------------------------------------------------------------
+
+
+def render_include(path: str) -> str:
+    """A fenced copy of the repository file ``path`` (relative to the repository root)."""
+    file = ROOT / path
+    text = file.read_text(encoding="utf-8")
+    if not text.endswith("\n"):
+        text += "\n"
+    fence = "````" if "```" in text else "```"
+    return f"{fence}{_LANGUAGES.get(file.suffix, '')}\n{text}{fence}\n"
+
+
+# --- pydantic models -----------------------------------------------------------------------
+
+
+def _type_name(tp: Any) -> str:
+    """A short, readable spelling of a field's type."""
+    origin = typing.get_origin(tp)
+    args = typing.get_args(tp)
+    if origin is typing.Annotated:
+        base = args[0]
+        names = {getattr(m, "func", None).__name__ for m in args[1:] if hasattr(m, "func")}  # type: ignore[union-attr]
+        if base is float and "_finite" in names:
+            return "finite float"
+        return _type_name(base)
+    if origin is typing.Literal:
+        return " | ".join(repr(a) for a in args)
+    if origin in (typing.Union, types.UnionType):
+        return " | ".join(_type_name(a) for a in args)
+    if origin is tuple:
+        if len(args) == 2 and args[1] is Ellipsis:
+            return f"tuple[{_type_name(args[0])}, ...]"
+        return "tuple[" + ", ".join(_type_name(a) for a in args) + "]"
+    if tp is type(None):
+        return "None"
+    if isinstance(tp, type):
+        return tp.__name__
+    return str(tp)
+
+
+def _constraints(info: Any) -> str:
+    parts = []
+    for meta in info.metadata:
+        for attr, symbol in (("gt", ">"), ("ge", "≥"), ("lt", "<"), ("le", "≤")):
+            if getattr(meta, attr, None) is not None:
+                parts.append(f"{symbol} {getattr(meta, attr)}")
+        if getattr(meta, "min_length", None) is not None:
+            parts.append(f"length ≥ {meta.min_length}")
+        if getattr(meta, "max_length", None) is not None:
+            parts.append(f"length ≤ {meta.max_length}")
+    return ", ".join(parts)
+
+
+def _default(info: Any) -> str:
+    if info.is_required():
+        return "required"
+    value = info.default
+    if isinstance(value, Enum):
+        return f"`{value.value}`"
+    if hasattr(value, "model_dump"):
+        return f"`{type(value).__name__}()`"
+    return f"`{value!r}`"
+
+
+def _cell(text: str) -> str:
+    return " ".join(text.split()).replace("|", "\\|")
+
+
+_ROLE = re.compile(r":\w+:`(?P<tilde>~?)(?P<target>[\w.]+)`")
+
+
+def _first_paragraph(doc: str | None) -> str:
+    """The first paragraph of a docstring, on one line, Sphinx roles turned into code spans."""
+    if not doc:
+        return ""
+    text = " ".join(inspect.cleandoc(doc).split("\n\n")[0].split())
+    return _ROLE.sub(lambda m: f"`{m['target'].rsplit('.', 1)[-1] if m['tilde'] else m['target']}`", text)
+
+
+def render_models(module_name: str) -> str:
+    """One section per public model (or enum) of ``module_name``, in ``__all__`` order."""
+    from pydantic import BaseModel
+
+    module = importlib.import_module(module_name)
+    out: list[str] = []
+    for name in module.__all__:
+        obj = getattr(module, name)
+        if isinstance(obj, type) and issubclass(obj, BaseModel):
+            out.append(f"### {name}\n")
+            out.append(f"{_cell(_first_paragraph(obj.__doc__))}\n")
+            out.append("| field | type | default | constraints | description |")
+            out.append("|---|---|---|---|---|")
+            for field, info in obj.model_fields.items():
+                type_name = _type_name(info.annotation)
+                if type_name == "float" and any(getattr(getattr(m, "func", None), "__name__", "") == "_finite"
+                                                for m in info.metadata):
+                    type_name = "finite float"
+                out.append(
+                    f"| `{field}` | {_cell(type_name)} | {_default(info)} | "
+                    f"{_constraints(info)} | {_cell(info.description or '')} |"
+                )
+            out.append("")
+        elif isinstance(obj, type) and issubclass(obj, Enum):
+            out.append(f"### {name}\n")
+            out.append(f"{_cell(_first_paragraph(obj.__doc__))}\n")
+            out.append("| value | meaning |")
+            out.append("|---|---|")
+            for member in obj:
+                doc = member.__doc__ if member.__doc__ != obj.__doc__ else ""
+                out.append(f"| `{member.value}` | {_cell(_first_paragraph(doc))} |")
+            out.append("")
+    return "\n".join(out)
+
+
+# --- the ontology --------------------------------------------------------------------------
+
+_PP = "https://w3id.org/physplan/onto#"
+_QUDT_SYMBOLS = {
+    "M": "m",
+    "RAD": "rad",
+    "KiloGM": "kg",
+    "N": "N",
+    "UNITLESS": "-",
+    "N-SEC-PER-M": "N·s/m",
+    "M-PER-SEC2": "m/s²",
+    "SEC": "s",
+}
+
+
+def _curie(term: Any) -> str:
+    text = str(term)
+    for prefix, ns in (
+        ("pp", _PP),
+        ("xsd", "http://www.w3.org/2001/XMLSchema#"),
+        ("unit", "http://qudt.org/vocab/unit/"),
+        ("owl", "http://www.w3.org/2002/07/owl#"),
+        ("rdfs", "http://www.w3.org/2000/01/rdf-schema#"),
+    ):
+        if text.startswith(ns):
+            return f"{prefix}:{text[len(ns):]}"
+    return f"<{text}>"
+
+
+def ontology_terms(path: Path = ONTOLOGY) -> dict[str, list[dict[str, str]]]:
+    """Every class and property the TBox declares, grouped by kind, sorted by IRI.
+
+    Each term: ``iri`` (as a CURIE), ``label``, ``comment``, ``parent`` (rdfs:subClassOf or
+    rdfs:subPropertyOf), ``domain``, ``range``, ``unit`` (QUDT CURIE), ``symbol`` (unit
+    symbol), ``task_type``, ``region_kind``.
+    """
+    from rdflib import OWL, RDF, RDFS, Graph, Namespace, URIRef
+
+    pp = Namespace(_PP)
+    graph = Graph()
+    graph.parse(path, format="turtle")
+    kinds = {
+        "classes": OWL.Class,
+        "object-properties": OWL.ObjectProperty,
+        "datatype-properties": OWL.DatatypeProperty,
+        "annotation-properties": OWL.AnnotationProperty,
+    }
+
+    def one(subject: URIRef, predicate: URIRef) -> str:
+        values = sorted(str(v) for v in graph.objects(subject, predicate))
+        return ", ".join(values)
+
+    def curies(subject: URIRef, predicate: URIRef) -> str:
+        return ", ".join(sorted(_curie(v) for v in graph.objects(subject, predicate)))
+
+    result: dict[str, list[dict[str, str]]] = {}
+    for kind, owl_type in kinds.items():
+        terms = []
+        for subject in sorted(set(graph.subjects(RDF.type, owl_type)), key=str):
+            if not isinstance(subject, URIRef) or not str(subject).startswith(_PP):
+                continue
+            unit = curies(subject, pp.unit)
+            terms.append(
+                {
+                    "iri": _curie(subject),
+                    "label": one(subject, RDFS.label),
+                    "comment": one(subject, RDFS.comment),
+                    "parent": curies(subject, RDFS.subClassOf) or curies(subject, RDFS.subPropertyOf),
+                    "domain": curies(subject, RDFS.domain),
+                    "range": curies(subject, RDFS.range),
+                    "unit": unit,
+                    "symbol": _QUDT_SYMBOLS.get(unit.removeprefix("unit:"), unit),
+                    "task_type": one(subject, pp.taskType),
+                    "region_kind": one(subject, pp.regionKind),
+                    "functional": "yes" if (subject, RDF.type, OWL.FunctionalProperty) in graph else "",
+                }
+            )
+        result[kind] = terms
+    return result
+
+
+def render_ontology(part: str) -> str:
+    """A table of one part of the ontology (see :func:`ontology_terms`)."""
+    terms = ontology_terms()[part]
+    out: list[str] = []
+    if part == "classes":
+        out += ["| class | subclass of | task type | region kind | meaning |", "|---|---|---|---|---|"]
+        for t in terms:
+            out.append(
+                f"| `{t['iri']}` | {_code(t['parent'])} | {_code(t['task_type'])} | {_code(t['region_kind'])} | "
+                f"{_cell(t['comment'])} |"
+            )
+    elif part == "datatype-properties":
+        out += ["| property | domain | range | unit | functional | meaning |", "|---|---|---|---|---|---|"]
+        for t in terms:
+            unit = f"`{t['unit']}` [{t['symbol']}]" if t["unit"] else ""
+            out.append(
+                f"| `{t['iri']}` | {_code(t['domain'])} | {_code(t['range'])} | {unit} | {t['functional']} | "
+                f"{_cell(t['comment'])} |"
+            )
+    elif part in ("object-properties", "annotation-properties"):
+        out += ["| property | subproperty of | domain | range | functional | meaning |", "|---|---|---|---|---|---|"]
+        for t in terms:
+            out.append(
+                f"| `{t['iri']}` | {_code(t['parent'])} | {_code(t['domain'])} | {_code(t['range'])} | "
+                f"{t['functional']} | {_cell(t['comment'])} |"
+            )
+    else:
+        raise ValueError(f"unknown ontology part {part!r}")
+    return "\n".join(out) + "\n"
+
+
+def _code(text: str) -> str:
+    return ", ".join(f"`{part}`" for part in text.split(", ")) if text else ""
+
+
+# --- the CLI and the hooks -----------------------------------------------------------------
+
+
+def render_cli() -> str:
+    """``physplan COMMAND --help`` for every command, in name order."""
+    import click
+    from physplan.cli import cli
+
+    out: list[str] = []
+    group_ctx = click.Context(cli, info_name="physplan", **cli.context_settings)
+    for name in sorted(cli.list_commands(group_ctx)):
+        command = cli.get_command(group_ctx, name)
+        assert command is not None
+        ctx = click.Context(command, info_name=name, parent=group_ctx, terminal_width=100, max_content_width=100)
+        help_text = command.get_help(ctx)
+        out.append(f"### physplan {name}\n")
+        out.append(f"```text\n{help_text}\n```\n")
+    return "\n".join(out)
+
+
+def hook_signature(function: Callable[..., Any]) -> str:
+    """``name(param: Type, ...) -> Return`` exactly as the hookspec declares it."""
+    sig = inspect.signature(function)
+    params = []
+    for param in sig.parameters.values():
+        annotation = param.annotation
+        text = param.name
+        if annotation is not inspect.Parameter.empty:
+            text += f": {annotation if isinstance(annotation, str) else _type_name(annotation)}"
+        params.append(text)
+    ret = sig.return_annotation
+    ret_text = "" if ret is inspect.Signature.empty else f" -> {ret if isinstance(ret, str) else _type_name(ret)}"
+    return f"{function.__name__}({', '.join(params)}){ret_text}"
+
+
+def hookspecs() -> dict[str, Callable[..., Any]]:
+    """Every hook ``physplan.hookspecs`` declares (marked with ``@hookspec``), by name."""
+    from physplan import hookspecs as module
+
+    return {
+        name: obj
+        for name, obj in vars(module).items()
+        if name.startswith("physplan_") and callable(obj) and hasattr(obj, f"{module.PROJECT}_spec")
+    }
+
+
+def render_hooks() -> str:
+    """A table of the hooks, their signatures and the first line of their docs."""
+    out = ["| hook | registers |", "|---|---|"]
+    for name, function in hookspecs().items():  # declaration order: pipeline order
+        out.append(f"| [`{hook_signature(function)}`](#{name}) | {_cell(_first_paragraph(function.__doc__))} |")
+    return "\n".join(out) + "\n"
+
+
+# --- regions -------------------------------------------------------------------------------
+
+_GENERATORS: dict[str, Callable[..., str]] = {
+    "models": render_models,
+    "ontology": render_ontology,
+    "cli": render_cli,
+    "hooks": render_hooks,
+}
+
+
+def render_region(kind: str, arg: str) -> str:
+    """The content a region should have now."""
+    if kind == "include":
+        return render_include(arg.strip())
+    name, *args = arg.split()
+    return _GENERATORS[name](*args)
+
+
+def regenerate(text: str) -> str:
+    """``text`` with every region rendered afresh."""
+
+    def replace(match: re.Match[str]) -> str:
+        return match["begin"] + render_region(match["kind"], match["arg"]) + match["end"]
+
+    return _REGION.sub(replace, text)
+
+
+def regions(text: str) -> list[tuple[str, str, str]]:
+    """(kind, argument, current body) of every region in ``text``."""
+    return [(m["kind"], m["arg"], m["body"]) for m in _REGION.finditer(text)]
+
+
+def pages() -> list[Path]:
+    """Every Markdown page of the docs."""
+    return sorted(DOCS.rglob("*.md"))
+
+
+def stale_pages() -> list[Path]:
+    """Pages whose regions differ from what would be generated now."""
+    return [page for page in pages() if regenerate(page.read_text(encoding="utf-8")) != page.read_text("utf-8")]
+
+
+def main(argv: list[str]) -> int:
+    """``docgen.py`` rewrites stale pages; ``docgen.py --check`` only lists them (exit 1 if any)."""
+    check = "--check" in argv
+    stale = stale_pages()
+    for page in stale:
+        print(f"{'stale' if check else 'regenerated'}: {page.relative_to(ROOT)}")
+        if not check:
+            page.write_text(regenerate(page.read_text(encoding="utf-8")), encoding="utf-8")
+    return 1 if check and stale else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,207 @@
+"""The docs cannot go stale: hooks documented, examples run, generated regions fresh, build clean.
+
+Conventions (see docs/contributing-docs.md):
+
+- a fenced ``python`` block right after the line ``<!-- test: run -->`` is run as a script
+  in a subprocess, in a fresh temporary directory that stands for the repository root (it
+  holds copies of ``examples/`` and ``docs/examples/``); it passes when it exits 0;
+- a fenced ``bash`` block right after ``<!-- test: shell -->`` is run the same way by
+  ``bash -euo pipefail`` with the venv's ``physplan`` first on ``PATH``;
+- a block needing a component that is not installed names it:
+  ``<!-- test: run needs=knowledge:owl,propagator:pymunk -->``; it is skipped (with the
+  reason) while the component is missing.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import re
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+_spec = importlib.util.spec_from_file_location("physplan_docgen", Path(__file__).with_name("docgen.py"))
+assert _spec is not None
+assert _spec.loader is not None
+docgen = importlib.util.module_from_spec(_spec)
+sys.modules["physplan_docgen"] = docgen
+_spec.loader.exec_module(docgen)
+
+ROOT: Path = docgen.ROOT
+DOCS: Path = docgen.DOCS
+EXAMPLES = DOCS / "examples"
+HOOK_REFERENCE = DOCS / "reference" / "hooks.md"
+
+_MARKED = re.compile(
+    r"^<!-- test: (?P<mode>run|shell)(?: needs=(?P<needs>[\w:,\-]+))? -->\n"
+    r"(?P<fence>`{3,})(?P<lang>\w+)\n(?P<code>.*?)^(?P=fence)$",
+    re.DOTALL | re.MULTILINE,
+)
+
+
+@dataclass(frozen=True)
+class Block:
+    """One marked code block of a page."""
+
+    page: Path
+    line: int
+    mode: str
+    lang: str
+    code: str
+    needs: tuple[tuple[str, str], ...]
+
+    @property
+    def id(self) -> str:
+        return f"{self.page.relative_to(DOCS)}:{self.line}"
+
+
+def marked_blocks() -> list[Block]:
+    """Every ``<!-- test: ... -->`` block of every page, in page order."""
+    blocks = []
+    for page in docgen.pages():
+        text = page.read_text(encoding="utf-8")
+        for match in _MARKED.finditer(text):
+            needs = tuple(
+                tuple(item.split(":", 1)) for item in (match["needs"] or "").split(",") if item
+            )
+            blocks.append(
+                Block(
+                    page=page,
+                    line=text.count("\n", 0, match.start()) + 1,
+                    mode=match["mode"],
+                    lang=match["lang"],
+                    code=match["code"],
+                    needs=needs,  # type: ignore[arg-type]
+                )
+            )
+    return blocks
+
+
+BLOCKS = marked_blocks()
+
+
+def _missing(needs: tuple[tuple[str, str], ...]) -> list[str]:
+    import physplan
+
+    missing = []
+    for kind, name in needs:
+        if name not in physplan.components(kind):  # type: ignore[arg-type]
+            missing.append(f"{kind} {name!r}")
+    return missing
+
+
+# --- hooks -----------------------------------------------------------------------------------
+
+
+def _hook_headings() -> dict[str, str]:
+    """Section headings of the hook reference: signature text → anchor id."""
+    headings = {}
+    for line in HOOK_REFERENCE.read_text(encoding="utf-8").splitlines():
+        match = re.match(r"^## `(?P<sig>[^`]+)`\s*\{:?\s*#(?P<anchor>[\w\-]+)\s*\}\s*$", line)
+        if match:
+            headings[match["sig"]] = match["anchor"]
+    return headings
+
+
+@pytest.mark.parametrize("hook", sorted(docgen.hookspecs()))
+def test_every_hook_has_a_section_headed_by_its_exact_signature(hook: str) -> None:
+    signature = docgen.hook_signature(docgen.hookspecs()[hook])
+    headings = _hook_headings()
+    assert signature in headings, (
+        f"docs/reference/hooks.md has no section '## `{signature}` {{ #{hook} }}'; "
+        f"headings found: {sorted(headings)}"
+    )
+    assert headings[signature] == hook
+
+
+def test_the_hook_reference_documents_no_hook_that_does_not_exist() -> None:
+    documented = set(_hook_headings())
+    declared = {docgen.hook_signature(f) for f in docgen.hookspecs().values()}
+    assert documented == declared, f"documented but not declared: {sorted(documented - declared)}"
+
+
+def test_hookspecs_are_found() -> None:
+    # Guards the two tests above: a broken discovery would make them vacuous.
+    assert "physplan_register_cost_models" in docgen.hookspecs()
+    assert len(docgen.hookspecs()) >= 5
+
+
+# --- examples --------------------------------------------------------------------------------
+
+
+def test_the_docs_have_runnable_examples() -> None:
+    assert sum(b.mode == "run" for b in BLOCKS) >= 5
+    assert all(b.lang in ("python", "bash") for b in BLOCKS), [b.id for b in BLOCKS if b.lang not in ("python", "bash")]
+    for block in BLOCKS:
+        assert (block.mode == "run") == (block.lang == "python"), f"{block.id}: 'run' is for python, 'shell' for bash"
+
+
+def _mirror_repository(target: Path) -> None:
+    """Give ``target`` the repository's ``examples/`` and ``docs/examples/``, as at the repository root."""
+    ignore = shutil.ignore_patterns("build", "*.egg-info", "__pycache__")
+    shutil.copytree(ROOT / "examples", target / "examples", ignore=ignore)
+    if EXAMPLES.is_dir():
+        shutil.copytree(EXAMPLES, target / "docs" / "examples", ignore=ignore)
+
+
+@pytest.mark.parametrize("block", BLOCKS, ids=[b.id for b in BLOCKS])
+def test_marked_example_runs(block: Block, tmp_path: Path) -> None:
+    missing = _missing(block.needs)
+    if missing:
+        pytest.skip(f"{block.id} needs {', '.join(missing)} (not installed yet)")
+    _mirror_repository(tmp_path)
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+    env.pop("PYTHONPATH", None)
+    if block.mode == "run":
+        script = tmp_path / "example.py"
+        script.write_text(block.code, encoding="utf-8")
+        argv = [sys.executable, str(script)]
+    else:
+        script = tmp_path / "example.sh"
+        script.write_text(block.code, encoding="utf-8")
+        argv = ["bash", "-euo", "pipefail", str(script)]
+    proc = subprocess.run(argv, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120, check=False)
+    assert proc.returncode == 0, (
+        f"the example at {block.id} failed (exit {proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
+    )
+
+
+# --- generated regions and the build ----------------------------------------------------------
+
+
+def test_generated_regions_match_the_code() -> None:
+    stale = [str(p.relative_to(ROOT)) for p in docgen.stale_pages()]
+    assert not stale, f"stale generated docs: {stale}; run: python tests/docs/docgen.py"
+
+
+def test_mkdocs_builds_strictly_without_warnings(tmp_path: Path) -> None:
+    proc = subprocess.run(
+        [sys.executable, "-m", "mkdocs", "build", "--strict",
+         "--config-file", str(ROOT / "mkdocs.yml"), "--site-dir", str(tmp_path / "site")],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "WARNING" not in proc.stderr, proc.stderr
+    assert (tmp_path / "site" / "reference" / "hooks" / "index.html").is_file()
+
+
+# --- references to the repository --------------------------------------------------------------
+
+_REPO_PATH = re.compile(r"`((?:core|plugins|ontologies|scenarios|examples|tests|docs|benchmarks)/[\w./\-]*)`")
+
+
+def test_every_repository_path_the_docs_name_exists() -> None:
+    missing = []
+    for page in docgen.pages():
+        for match in _REPO_PATH.finditer(page.read_text(encoding="utf-8")):
+            if not (ROOT / match[1]).exists():
+                missing.append(f"{page.relative_to(DOCS)}: {match[1]}")
+    assert not missing, f"the docs name files that do not exist: {missing}"
