@@ -123,9 +123,9 @@ class OwlKnowledgeSource:
             reading = read_scenario(path)
         except ScenarioError as exc:
             return [str(exc)]
-        issues: list[Issue] = []
-        if reading.graph is not None:
-            issues = shacl_issues(reading.graph)
+        # The reader's messages are the more specific ones; SHACL adds what the reader does not check.
+        issues = list(reading.issues)
         seen = {(i.element, i.prop) for i in issues}
-        issues += [i for i in reading.issues if (i.element, i.prop) not in seen or i.prop is None]
+        if reading.graph is not None:
+            issues += [i for i in shacl_issues(reading.graph) if (i.element, i.prop) not in seen]
         return [issue.line(str(path)) for issue in issues]

@@ -68,3 +68,4 @@ def main() -> None:
 from physplan.cli import _info  # noqa: E402,F401  (commands attach themselves to cli)
 from physplan.cli import _execute  # noqa: E402,F401
 from physplan.cli import _run  # noqa: E402,F401
+from physplan.cli import _knowledge  # noqa: E402,F401

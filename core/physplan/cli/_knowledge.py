@@ -1,0 +1,202 @@
+"""``physplan validate``, ``physplan show`` and ``physplan export-pddl``: the scenario as physplan reads it."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import click
+from rich.console import Console
+from rich.table import Table
+
+from physplan.catalog import knowledge_source_for, resolve_scenario
+from physplan.cli import cli
+from physplan.errors import ScenarioError
+from physplan.models import ActionSchema, Scenario, World
+from physplan.pddl_export import write_pddl
+
+__all__ = ["scenario_summary"]
+
+
+def _load(name_or_path: str, knowledge: str | None) -> Scenario:
+    path = resolve_scenario(name_or_path)
+    _, source = knowledge_source_for(path, knowledge)
+    scenario: Scenario = source.load(path)  # type: ignore[attr-defined]
+    return scenario
+
+
+def _action_summary(action: ActionSchema) -> dict[str, Any]:
+    return {
+        "name": action.name,
+        "motion": action.motion.value,
+        "parameters": [{"name": p.name, "type": p.type} for p in action.parameters],
+        "roles": {b.role: b.parameter for b in action.roles},
+        "preconditions": [str(a) for a in action.preconditions],
+        "negative_preconditions": [str(a) for a in action.negative_preconditions],
+        "add": [str(a) for a in action.add],
+        "delete": [str(a) for a in action.delete],
+    }
+
+
+def _world_summary(world: World) -> dict[str, Any]:
+    def body(model: Any) -> dict[str, Any]:
+        data: dict[str, Any] = model.model_dump(mode="json")
+        return data
+
+    return {
+        "bounds": world.bounds.model_dump(mode="json"),
+        "gravity": world.gravity,
+        "robot": body(world.robot),
+        "fixed": [body(b) for b in world.fixed],
+        "movable": [dict(body(b), required_push_force=round(b.required_push_force, 6)) for b in world.movable],
+    }
+
+
+def scenario_summary(scenario: Scenario) -> dict[str, Any]:
+    """The JSON form of ``physplan show --json``: objects, regions, paths, initial facts, goal alternatives,
+    predicates and action schemas (stable keys; units: metres, radians, kilograms, newtons)."""
+    problem, domain, world = scenario.problem, scenario.domain, scenario.world
+    summary: dict[str, Any] = {
+        "scenario": scenario.id,
+        "source": scenario.source,
+        "knowledge": scenario.knowledge,
+        "description": scenario.description,
+        "domain": domain.name,
+        "objects": [{"name": o.name, "type": o.type} for o in problem.objects],
+        "regions": [],
+        "paths": [],
+        "init": [str(a) for a in problem.init],
+        "goal": [[str(a) for a in alternative] for alternative in problem.goal],
+        "predicates": [{"name": p.name, "types": list(p.types)} for p in domain.predicates],
+        "actions": [_action_summary(a) for a in domain.actions],
+        "world": None,
+    }
+    if world is not None:
+        summary["regions"] = [
+            {"name": r.name, "kinds": [k.value for k in r.kinds], "owner": r.owner,
+             "pose": r.pose.model_dump(mode="json"), "shape": r.shape.model_dump(mode="json")}
+            for r in world.regions
+        ]
+        summary["paths"] = [{"name": p.name, "from": p.source, "to": p.target, "via": list(p.via)}
+                            for p in world.paths]
+        summary["world"] = _world_summary(world)
+    return summary
+
+
+def _print_summary(summary: dict[str, Any], console: Console) -> None:
+    console.print(f"[bold]{summary['scenario']}[/bold]  ({summary['source']}, read by {summary['knowledge']})")
+    if summary["description"]:
+        console.print(summary["description"])
+    by_type: dict[str, list[str]] = {}
+    for obj in summary["objects"]:
+        by_type.setdefault(obj["type"], []).append(obj["name"])
+    console.print("\n[bold]objects[/bold]")
+    for kind, names in by_type.items():
+        console.print(f"  {kind}: {' '.join(names)}")
+    world = summary["world"]
+    if world is not None:
+        robot = world["robot"]
+        console.print(f"\n[bold]robot[/bold] {robot['name']}: disc r={robot['shape']['radius']} m at "
+                      f"({robot['pose']['x']}, {robot['pose']['y']}) m, {robot['mass']} kg, "
+                      f"max force {robot['max_force']} N, drag {robot['drag']} N·s/m")
+        table = Table(title="movable objects", title_justify="left")
+        for column in ("name", "x, y [m]", "size [m]", "mass [kg]", "μ", "μ·m·g [N]"):
+            table.add_column(column)
+        for b in world["movable"]:
+            shape = b["shape"]
+            size = f"{shape['size_x']} × {shape['size_y']}" if shape["kind"] == "box" else f"r {shape.get('radius')}"
+            table.add_row(b["name"], f"{b['pose']['x']}, {b['pose']['y']}", size, str(b["mass"]), str(b["friction"]),
+                          f"{b['required_push_force']:.1f}")
+        console.print(table)
+        regions = Table(title="regions", title_justify="left")
+        for column in ("name", "kinds", "centre [m]", "size [m]", "owner"):
+            regions.add_column(column)
+        for r in summary["regions"]:
+            regions.add_row(r["name"], ", ".join(r["kinds"]), f"{r['pose']['x']}, {r['pose']['y']}",
+                            f"{r['shape'].get('size_x')} × {r['shape'].get('size_y')}", r["owner"] or "")
+        console.print(regions)
+        paths = Table(title="paths", title_justify="left")
+        for column in ("name", "from", "to", "via"):
+            paths.add_column(column)
+        for p in summary["paths"]:
+            paths.add_row(p["name"], p["from"], p["to"], ", ".join(p["via"]))
+        console.print(paths)
+    console.print("\n[bold]initial facts[/bold]")
+    for fact in summary["init"]:
+        console.print(f"  {fact}", markup=False)
+    console.print("\n[bold]goal alternatives[/bold] (any one)")
+    for alternative in summary["goal"]:
+        console.print("  " + (" ∧ ".join(alternative) or "(true)"), markup=False)
+    console.print(f"\n[bold]action schemas[/bold] (domain {summary['domain']})")
+    for action in summary["actions"]:
+        params = " ".join(f"{p['name']} - {p['type']}" for p in action["parameters"])
+        console.print(f"  ({action['name']} {params})", markup=False)
+        console.print(f"      motion: {action['motion']}", markup=False)
+        if action["roles"]:
+            roles = " ".join(f"{role}={param}" for role, param in action["roles"].items())
+            console.print(f"      roles: {roles}", markup=False)
+        pre = action["preconditions"] + [f"(not {a})" for a in action["negative_preconditions"]]
+        console.print(f"      pre: {' '.join(pre) or '-'}", markup=False)
+        console.print(f"      add: {' '.join(action['add']) or '-'}", markup=False)
+        console.print(f"      del: {' '.join(action['delete']) or '-'}", markup=False)
+
+
+_KNOWLEDGE = click.option("--knowledge", default=None, metavar="NAME",
+                          help="Knowledge source to read the file with (default: by file type).")
+
+
+@cli.command()
+@click.argument("scenario")
+@_KNOWLEDGE
+@click.pass_context
+def validate(ctx: click.Context, scenario: str, knowledge: str | None) -> None:
+    """Check SCENARIO (a bundled name or a file) and list every problem, one per line.
+
+    Exit status 0 when it is clean, 2 otherwise.
+    """
+    path = resolve_scenario(scenario)
+    _, source = knowledge_source_for(path, knowledge)
+    if hasattr(source, "validate"):
+        problems: list[str] = list(source.validate(path))  # type: ignore[attr-defined]
+    else:  # a source that only loads: a load failure is its one problem
+        try:
+            source.load(path)  # type: ignore[attr-defined]
+            problems = []
+        except ScenarioError as exc:
+            problems = [str(exc)]
+    if problems:
+        for line in problems:
+            click.echo(" ".join(line.split("\n")))
+        click.echo(f"physplan: {len(problems)} problem{'s' if len(problems) != 1 else ''} in {path}", err=True)
+        ctx.exit(2)
+    click.echo(f"{path}: ok")
+
+
+@cli.command()
+@click.argument("scenario")
+@click.option("--json", "as_json", is_flag=True, help="Print JSON instead of text.")
+@_KNOWLEDGE
+def show(scenario: str, as_json: bool, knowledge: str | None) -> None:
+    """Show SCENARIO as physplan understood it: objects, regions, paths, initial facts, goals, actions."""
+    summary = scenario_summary(_load(scenario, knowledge))
+    if as_json:
+        click.echo(json.dumps(summary, indent=2, ensure_ascii=False))
+        return
+    _print_summary(summary, Console(highlight=False))
+
+
+@cli.command("export-pddl")
+@click.argument("scenario")
+@click.argument("directory", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--force", is_flag=True, help="Overwrite existing domain.pddl / problem.pddl.")
+@_KNOWLEDGE
+def export_pddl(scenario: str, directory: Path, force: bool, knowledge: str | None) -> None:
+    """Write SCENARIO's task level as DIRECTORY/domain.pddl and DIRECTORY/problem.pddl.
+
+    Goal alternatives become an (or ...). Existing files are kept unless --force.
+    """
+    loaded = _load(scenario, knowledge)
+    written = write_pddl(loaded.domain, loaded.problem, directory, force=force)
+    for target in written:
+        click.echo(str(target))
