@@ -75,7 +75,7 @@ class PlanningGraph:
                 mask |= consumers[f] | adders[f]
             for f in bits(self.pre[u] | self.add[u]):
                 mask |= deleters[f]
-            interference[u] = mask
+            interference[u] = mask & ~(1 << u)  # deleting its own precondition is fine
         self.interference = interference
         self.op_nodes = ((1 << n) - 1) & ~((1 << nf) - 1)
         self.levels: list[Level] = [Level(facts=task.init, fact_mutex=[0] * nf)]

@@ -8,7 +8,10 @@ form, listed by (length, actions); ``mode="shortest"`` is classic GraphPlan
 The horizon T is by default the first level at which every goal alternative
 that can be reached at all appears without mutex and can be extracted (an
 alternative is given up when the graph and the memoised nogoods level off),
-plus ``extra_levels``; ``horizon`` sets it explicitly.
+plus ``extra_levels``; ``horizon`` sets it explicitly. In the rare case where
+``ALL(T)`` is empty at that level (GraphPlan let a producer share a level with
+a consumer whose precondition already held, which the trace dependence
+forbids) T grows to the first level with a plan before ``extra_levels`` is added.
 """
 
 from __future__ import annotations
@@ -171,33 +174,58 @@ class GraphplanStream:
         self.status: PlanStatus = PlanStatus.UNSOLVABLE
         self.solver: Solver | None = None
 
-    def _levels(self, solver: Solver) -> int:
+    def _shortest_levels(self, solver: Solver) -> int:
         limits = self.limits
-        shortest = limits.mode == "shortest"
-        if limits.horizon is not None and not shortest:
-            solver.graph.expand(limits.horizon)
-            return limits.horizon
+        if limits.horizon is None:
+            return solver.horizon(shortest=True).levels
+        # the first level ≤ horizon with a plan
+        for k in range(limits.horizon + 1):
+            for goals in solver.task.goals:
+                if (
+                    goals is not None
+                    and solver.graph.goals_possible(k, goals)
+                    and solver.search.first(k, goals) is not None
+                ):
+                    return k
+        return limits.horizon
+
+    def _all(self, solver: Solver) -> Iterator[TaskPlan]:
+        limits = self.limits
         if limits.horizon is not None:
-            # shortest within an explicit horizon: the first level ≤ horizon with a plan
-            for k in range(limits.horizon + 1):
-                for goals in solver.task.goals:
-                    if (
-                        goals is not None
-                        and solver.graph.goals_possible(k, goals)
-                        and solver.search.first(k, goals) is not None
-                    ):
-                        return k
-            return limits.horizon
-        found = solver.horizon(shortest=shortest)
+            self.horizon = limits.horizon
+            yield from solver.all_plans(limits.horizon)
+            return
+        found = solver.horizon()
+        levels = found.levels
         if not found.first:
-            return found.levels
-        return found.levels + (0 if shortest else limits.extra_levels)
+            self.horizon = levels
+            return
+        # GraphPlan may place a producer in the same level as a consumer whose
+        # precondition already held; such a plan's Foata form is one step higher,
+        # so ALL(T) can be empty at the paper's T. Then T is the first level with
+        # a plan (at most the length of a shortest plan, so this ends).
+        while True:
+            plans = solver.all_plans(levels)
+            head = next(plans, None)
+            if head is not None:
+                break
+            levels += 1
+        if limits.extra_levels:
+            levels += limits.extra_levels
+            self.horizon = levels
+            yield from solver.all_plans(levels)
+            return
+        self.horizon = levels
+        yield head
+        yield from plans
 
     def __iter__(self) -> Iterator[TaskPlan]:
         solver = self.solver = Solver(self.domain, self.problem)
-        levels = self._levels(solver)
-        self.horizon = levels
-        plans = solver.shortest_plan(levels) if self.limits.mode == "shortest" else solver.all_plans(levels)
+        if self.limits.mode == "shortest":
+            self.horizon = self._shortest_levels(solver)
+            plans = solver.shortest_plan(self.horizon)
+        else:
+            plans = self._all(solver)
         for count, plan in enumerate(plans, start=1):
             self.status = PlanStatus.SOLVED
             yield plan

@@ -1,0 +1,228 @@
+"""The planner against a brute-force oracle on many small random STRIPS problems.
+
+The oracle knows nothing of planning graphs: it enumerates action sequences
+(depth-first, pruned only by the Foata height bound and by actions that change
+nothing, which no perfectly justified plan contains), keeps those that reach a
+goal alternative and that no proper subsequence does, and canonicalises them to
+Foata normal form with the dependence relation of DESIGN.md. The default
+horizon is checked against a breadth-first search over GraphPlan's parallel steps.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from physplan.models import ActionSchema, Atom, Domain, PlanLimits, PlanStatus, Predicate, Problem
+from physplan_graphplan.planner import GraphplanPlanner
+
+
+@dataclass(frozen=True)
+class Op:
+    name: str
+    pre: frozenset[int]
+    neg: frozenset[int]
+    add: frozenset[int]
+    delete: frozenset[int]
+
+    def applicable(self, state: frozenset[int]) -> bool:
+        return self.pre <= state and not (self.neg & state)
+
+    def apply(self, state: frozenset[int]) -> frozenset[int]:
+        return (state - self.delete) | self.add
+
+
+@dataclass(frozen=True)
+class Task:
+    facts: int
+    ops: tuple[Op, ...]
+    init: frozenset[int]
+    goals: tuple[frozenset[int], ...]
+
+    def reached(self, state: frozenset[int]) -> bool:
+        return any(g <= state for g in self.goals)
+
+    def as_models(self) -> tuple[Domain, Problem]:
+        def atoms(ids: frozenset[int]) -> tuple[Atom, ...]:
+            return tuple(Atom(predicate=f"f{i}") for i in sorted(ids))
+
+        domain = Domain(
+            name="random",
+            predicates=tuple(Predicate(name=f"f{i}") for i in range(self.facts)),
+            actions=tuple(
+                ActionSchema(
+                    name=op.name,
+                    preconditions=atoms(op.pre),
+                    negative_preconditions=atoms(op.neg),
+                    add=atoms(op.add),
+                    delete=atoms(op.delete),
+                )
+                for op in self.ops
+            ),
+        )
+        problem = Problem(
+            name="p", domain="random", init=atoms(self.init), goal=tuple(atoms(g) for g in self.goals)
+        )
+        return domain, problem
+
+
+def dependent(a: Op, b: Op) -> bool:
+    """DESIGN.md: equal; effects touching the other's (positive or negative) preconditions; delete vs add."""
+    if a == b:
+        return True
+    eff_a, eff_b = a.add | a.delete, b.add | b.delete
+    return bool(eff_a & (b.pre | b.neg) or eff_b & (a.pre | a.neg) or a.delete & b.add or b.delete & a.add)
+
+
+def foata(plan: tuple[Op, ...]) -> tuple[tuple[str, ...], ...]:
+    level: list[int] = []
+    for i, op in enumerate(plan):
+        level.append(1 + max((level[j] for j in range(i) if dependent(plan[j], op)), default=0))
+    height = max(level, default=0)
+    return tuple(tuple(sorted(f"({plan[i].name})" for i in range(len(plan)) if level[i] == k)) for k in range(1, height + 1))
+
+
+def is_plan(task: Task, plan: tuple[Op, ...]) -> bool:
+    state = task.init
+    for op in plan:
+        if not op.applicable(state):
+            return False
+        state = op.apply(state)
+    return task.reached(state)
+
+
+def perfectly_justified(task: Task, plan: tuple[Op, ...]) -> bool:
+    n = len(plan)
+    for size in range(n):
+        for keep in itertools.combinations(range(n), size):
+            if is_plan(task, tuple(plan[i] for i in keep)):
+                return False
+    return True
+
+
+def oracle_all(task: Task, horizon: int) -> set[tuple[tuple[str, ...], ...]]:
+    """ALL(horizon) by brute force."""
+    found: set[tuple[tuple[str, ...], ...]] = set()
+
+    def dfs(state: frozenset[int], plan: tuple[Op, ...], levels: tuple[int, ...]) -> None:
+        if task.reached(state):
+            if perfectly_justified(task, plan):
+                found.add(foata(plan))
+            return  # any extension has this plan as a proper subsequence
+        for op in task.ops:
+            if not op.applicable(state):
+                continue
+            after = op.apply(state)
+            if after == state:
+                continue  # a no-change action is always removable
+            level = 1 + max((levels[j] for j in range(len(plan)) if dependent(plan[j], op)), default=0)
+            if level > horizon:
+                continue
+            dfs(after, (*plan, op), (*levels, level))
+
+    dfs(task.init, (), ())
+    return found
+
+
+def interfere(a: Op, b: Op) -> bool:
+    """GraphPlan's interference / inconsistent effects, negative preconditions compiled to (not f) facts."""
+    return bool(a.delete & (b.pre | b.add) or a.add & b.neg or b.delete & (a.pre | a.add) or b.add & a.neg)
+
+
+def parallel_depths(task: Task) -> list[int | None]:
+    """Per goal alternative: the fewest GraphPlan parallel steps that reach it (None: unreachable)."""
+    depth: dict[frozenset[int], int] = {task.init: 0}
+    frontier = [task.init]
+    while frontier:
+        nxt = []
+        for state in frontier:
+            usable = [op for op in task.ops if op.applicable(state)]
+            for size in range(1, len(usable) + 1):
+                for group in itertools.combinations(usable, size):
+                    if any(interfere(a, b) for a, b in itertools.combinations(group, 2)):
+                        continue
+                    after = state - frozenset().union(*(o.delete for o in group))
+                    after |= frozenset().union(*(o.add for o in group))
+                    if after not in depth:
+                        depth[after] = depth[state] + 1
+                        nxt.append(after)
+        frontier = nxt
+    result: list[int | None] = []
+    for goal in task.goals:
+        hits = [d for s, d in depth.items() if goal <= s]
+        result.append(min(hits) if hits else None)
+    return result
+
+
+@st.composite
+def tasks(draw: st.DrawFn) -> Task:
+    n = draw(st.integers(3, 6))
+    facts = st.frozensets(st.integers(0, n - 1), max_size=2)
+    negative = draw(st.booleans())
+    ops = []
+    for j in range(draw(st.integers(3, 7))):
+        pre = draw(facts)
+        neg = draw(facts) - pre if negative else frozenset()
+        add = draw(st.frozensets(st.integers(0, n - 1), min_size=1, max_size=2))
+        delete = draw(facts) - add
+        ops.append(Op(f"a{j}", pre, neg, add, delete))
+    init = draw(st.frozensets(st.integers(0, n - 1), max_size=n - 1))
+    goals = tuple(draw(st.lists(st.frozensets(st.integers(0, n - 1), min_size=1, max_size=3), min_size=1, max_size=3)))
+    if draw(st.integers(0, 9)):  # mostly: no alternative holds initially
+        init -= frozenset(min(g) for g in goals)
+    return Task(n, tuple(ops), init, goals)
+
+
+def planner_plans(task: Task, limits: PlanLimits) -> tuple[list[tuple[tuple[str, ...], ...]], object]:
+    domain, problem = task.as_models()
+    stream = GraphplanPlanner().plans(domain, problem, limits)
+    plans = list(stream)
+    return [tuple(tuple(str(a) for a in step) for step in p.steps) for p in plans], stream
+
+
+@settings(max_examples=400, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(task=tasks(), horizon=st.integers(1, 4))
+def test_explicit_horizon_matches_oracle(task: Task, horizon: int) -> None:
+    got, stream = planner_plans(task, PlanLimits(horizon=horizon))
+    assert len(got) == len(set(got)), "a class was returned twice"
+    assert set(got) == oracle_all(task, horizon)
+    keys = [(sum(len(s) for s in p), tuple(a for s in p for a in s)) for p in got]
+    assert keys == sorted(keys), "plans are not listed by (length, actions)"
+    assert stream.horizon == horizon  # type: ignore[attr-defined]
+    assert stream.status == (PlanStatus.SOLVED if got else PlanStatus.UNSOLVABLE)  # type: ignore[attr-defined]
+
+
+@settings(max_examples=400, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(task=tasks(), extra=st.integers(0, 1))
+def test_default_horizon_matches_oracle(task: Task, extra: int) -> None:
+    depths = [d for d in parallel_depths(task) if d is not None]
+    got, stream = planner_plans(task, PlanLimits(extra_levels=extra))
+    if not depths:
+        assert got == []
+        assert stream.status == PlanStatus.UNSOLVABLE  # type: ignore[attr-defined]
+        return
+    # the paper's rule; if ALL(T) is empty there, the first level with a plan
+    horizon = max(depths)
+    while not oracle_all(task, horizon):
+        horizon += 1
+    horizon += extra
+    assert stream.horizon == horizon  # type: ignore[attr-defined]
+    assert set(got) == oracle_all(task, horizon)
+    assert got
+
+
+@settings(max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(task=tasks())
+def test_shortest_mode_is_classic_graphplan(task: Task) -> None:
+    depths = [d for d in parallel_depths(task) if d is not None]
+    got, stream = planner_plans(task, PlanLimits(mode="shortest"))
+    if not depths:
+        assert got == []
+        return
+    assert stream.horizon == min(depths)  # type: ignore[attr-defined]
+    assert len(got) == 1
+    by_name = {f"({op.name})": op for op in task.ops}
+    assert is_plan(task, tuple(by_name[a] for step in got[0] for a in step))
