@@ -1,1 +1,29 @@
-"""physplan plugin 'pymunk' (bundled). It registers no component yet."""
+"""physplan plugin 'pymunk' (bundled): a 2-D top-down propagator on pymunk (Chipmunk2D).
+
+The implementation lives in :mod:`physplan_pymunk.propagator`; it is imported
+only when a propagator is created, so listing plugins stays fast.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from physplan import hookimpl
+
+
+def _factory(**options: Any) -> Any:
+    """Build a :class:`physplan_pymunk.propagator.PymunkPropagator` (options: see its constructor)."""
+    from physplan_pymunk.propagator import PymunkPropagator
+
+    return PymunkPropagator(**options)
+
+
+@hookimpl
+def physplan_register_propagators(registry: Any) -> None:
+    """Register the ``pymunk`` propagator."""
+    registry.add(
+        "pymunk",
+        _factory,
+        description="pymunk 2-D top-down physics (floor friction by pivot/gear joints)",
+        capabilities={"2d", "freeze", "exact-state", "reference"},
+    )

@@ -1,0 +1,662 @@
+"""The pymunk propagator: a :class:`~physplan.protocols.Propagator` on Chipmunk2D, seen from above.
+
+Model (shared with the pybullet propagator, so a World behaves alike in both):
+
+- Gravity is zero in the plane; the floor acts only through friction.
+- The robot is a disc of the robot's mass with infinite moment (it never spins),
+  driven by the control force, clipped to ``max_force`` [N], minus the floor
+  drag ``drag·v`` [N], applied at every sub-step.
+- Every movable object slides with Coulomb floor friction: a pivot joint to the
+  static world with ``max_bias = 0`` and ``max_force = F`` (``F`` = the object's
+  required push force, μ·m·g unless ``min_push_force`` is given) holds the
+  object's centre still unless pushed harder than ``F``; a gear joint limited to
+  ``F·r̄`` [N·m] (``r̄`` the mean distance of the footprint from its centre:
+  uniform pressure) does the same for rotation.
+- Contacts between bodies are inelastic with friction ``contact_friction``.
+- Fixed obstacles are static shapes (boxes, discs, polygons; concave polygons
+  are split into convex pieces).
+- The world bounds are modelled as four static walls just outside the bounds
+  rectangle: bodies cannot leave, and touching them is *not* reported as a
+  fixed-obstacle contact (the motion planner checks bounds on the state).
+
+History independence: Chipmunk warm-starts its solver with the impulses of the
+previous step (joint and contact caches). With ``exact=True`` (the default) every
+:meth:`PymunkPropagator.step` starts from empty caches: joints that carry an
+impulse are replaced by fresh ones, and shapes that are in contact are removed
+and added again (which drops their contact cache). Then a step's result is a
+function of the state vector and the frozen set only.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import pymunk
+from physplan.errors import PhysicsError
+from physplan.models import Box, Disc, Polygon, StepLog, World
+
+__all__ = ["PymunkPropagator", "mean_radius"]
+
+_ROBOT, _MOVABLE, _FIXED, _BOUND = 1, 2, 3, 4
+_OVERLAP_TOLERANCE = 1e-4
+"""Penetration [m] tolerated between bodies at reset (touching is fine)."""
+
+
+def mean_radius(shape: Box | Disc) -> float:
+    """Mean distance [m] of a footprint's points from its centre (uniform pressure).
+
+    The floor's friction torque on a sliding-in-place object is μ·m·g times this.
+    """
+    if isinstance(shape, Disc):
+        return 2.0 * shape.radius / 3.0
+    p, q = shape.size_x / 2.0, shape.size_y / 2.0
+    d = math.hypot(p, q)
+    return (d + p * p / (2 * q) * math.log((q + d) / p) + q * q / (2 * p) * math.log((p + d) / q)) / 3.0
+
+
+
+
+class PymunkPropagator:
+    """Top-down 2-D physics of a :class:`~physplan.World` with pymunk.
+
+    :param substep: physics sub-step [s]; a step of ``duration`` runs
+        ``ceil(duration / substep)`` equal sub-steps.
+    :param iterations: Chipmunk solver iterations per sub-step.
+    :param contact_friction: friction coefficient of body-body contacts [-].
+    :param exact: start every step from empty solver caches (history independence,
+        see the module docs); ``False`` is faster while bodies touch, and lets a
+        step depend on earlier ones by about 1e-6.
+    :param collision_slop: penetration Chipmunk allows between touching bodies [m].
+    :param wall_thickness: thickness of the bound walls [m].
+    :param seed: accepted for interface compatibility; the simulation is deterministic.
+    """
+
+    def __init__(
+        self,
+        *,
+        substep: float = 1.0 / 60.0,
+        iterations: int = 10,
+        contact_friction: float = 0.3,
+        exact: bool = True,
+        collision_slop: float = 1e-3,
+        wall_thickness: float = 1.0,
+        seed: int | None = None,
+    ) -> None:
+        if not (math.isfinite(substep) and substep > 0):
+            raise PhysicsError(f"substep must be a positive number of seconds, got {substep!r}")
+        if iterations < 1:
+            raise PhysicsError(f"iterations must be at least 1, got {iterations!r}")
+        if not (math.isfinite(contact_friction) and contact_friction >= 0):
+            raise PhysicsError(f"contact_friction must be >= 0, got {contact_friction!r}")
+        self.substep = float(substep)
+        self.iterations = int(iterations)
+        self.contact_friction = float(contact_friction)
+        self.exact = bool(exact)
+        self.collision_slop = float(collision_slop)
+        self.wall_thickness = float(wall_thickness)
+        self.seed = seed
+        self._world: World | None = None
+
+    # -- building -----------------------------------------------------------
+
+    def reset(self, world: World) -> None:
+        """Build the simulation of ``world`` at its start state; nothing is frozen.
+
+        :raises PhysicsError: for an unsupported shape, a body outside the bounds,
+            or bodies that overlap, naming the body.
+        """
+        robot = world.robot
+        if not isinstance(robot.shape, Disc):
+            raise PhysicsError(f"robot {robot.name!r}: the robot must be a disc")
+        for obj in world.movable:
+            if not isinstance(obj.shape, Box | Disc):
+                raise PhysicsError(f"movable object {obj.name!r}: only box and disc shapes can move, got a polygon")
+        self._world = world
+        self._robot_name = robot.name
+        self._max_force = robot.max_force
+        self._drag = robot.drag
+        self._names = [obj.name for obj in world.movable]
+        self._index = {name: i for i, name in enumerate(self._names)}
+        self._push_force = [obj.required_push_force for obj in world.movable]
+        self._push_torque = [
+            f * mean_radius(obj.shape)  # type: ignore[arg-type]
+            for f, obj in zip(self._push_force, world.movable, strict=True)
+        ]
+        self._frozen: set[int] = set()
+        self._frozen_state: dict[int, npt.NDArray[np.float64]] = {}
+        self._build(np.array(world.initial_state(), dtype=np.float64))
+        self._check_placement(world)
+
+    def _build(self, state: npt.NDArray[np.float64]) -> None:
+        """A fresh space for the current world, frozen set and ``state``.
+
+        Static shapes go in first, in a fixed order (fixed obstacles, bound walls,
+        frozen objects), then the robot and the moving objects: the space's
+        internal structure is a function of the state and the frozen set only.
+        """
+        world = self._require_world()
+        values = state.tolist()
+        space = pymunk.Space()
+        space.gravity = (0.0, 0.0)
+        space.damping = 1.0
+        space.iterations = self.iterations
+        space.collision_slop = self.collision_slop
+        # Drop contact caches one step after a contact ends, so that only current
+        # contacts carry impulses (and ``exact`` can clear them).
+        space.collision_persistence = 1
+        self._space = space
+        # Friction of a contact is the product of both shapes' values.
+        friction = math.sqrt(self.contact_friction)
+
+        self._fixed_bodies: list[pymunk.Body] = []
+        for obstacle in world.fixed:
+            body = pymunk.Body(body_type=pymunk.Body.STATIC)
+            body.position = (obstacle.pose.x, obstacle.pose.y)
+            body.angle = obstacle.pose.yaw
+            shapes = self._static_shapes(body, obstacle.shape, obstacle.name)
+            for shape in shapes:
+                shape.collision_type = _FIXED
+                shape.friction = friction
+                shape.elasticity = 0.0
+            space.add(body, *shapes)
+            self._fixed_bodies.append(body)
+        self._add_bound_walls(world, friction)
+
+        self._bodies: list[pymunk.Body] = []
+        self._shapes: list[pymunk.Shape] = []
+        for i, obj in enumerate(world.movable):
+            k = 4 + 6 * i
+            frozen = i in self._frozen
+            body = pymunk.Body(body_type=pymunk.Body.STATIC) if frozen else pymunk.Body()
+            body.position = (values[k], values[k + 1])
+            body.angle = values[k + 2]
+            if isinstance(obj.shape, Box):
+                shape: pymunk.Shape = pymunk.Poly.create_box(body, (obj.shape.size_x, obj.shape.size_y))
+            else:
+                shape = pymunk.Circle(body, obj.shape.radius)  # type: ignore[union-attr]
+            if not frozen:
+                shape.mass = obj.mass
+                body.velocity = (values[k + 3], values[k + 4])
+                body.angular_velocity = values[k + 5]
+            shape.collision_type = _MOVABLE
+            shape.friction = friction
+            shape.elasticity = 0.0
+            self._bodies.append(body)
+            self._shapes.append(shape)
+        for i in sorted(self._frozen):
+            space.add(self._bodies[i], self._shapes[i])
+
+        robot = world.robot
+        rbody = pymunk.Body(robot.mass, math.inf)
+        rbody.position = (values[0], values[1])
+        rbody.velocity = (values[2], values[3])
+        rshape = pymunk.Circle(rbody, robot.shape.radius)  # type: ignore[union-attr]
+        rshape.collision_type = _ROBOT
+        rshape.friction = friction
+        rshape.elasticity = 0.0
+        # Moving shapes get consecutive ids from here; _clear_caches re-adds them
+        # with the same ids, so the broad phase orders contacts as in a fresh space.
+        self._first_dynamic_id = _shape_id_counter(space)
+        space.add(rbody, rshape)
+        self._robot = rbody
+        self._robot_shape = rshape
+        self._moving = [i for i in range(len(self._bodies)) if i not in self._frozen]
+        for i in self._moving:
+            space.add(self._bodies[i], self._shapes[i])
+        self._dynamic_shapes = [rshape] + [self._shapes[i] for i in self._moving]
+        self._shape_index = {shape: i for i, shape in enumerate(self._shapes)}
+        self._pivots: list[pymunk.Constraint | None] = [None] * len(self._bodies)
+        self._gears: list[pymunk.Constraint | None] = [None] * len(self._bodies)
+        for i in self._moving:
+            self._add_joints(i)
+
+        self._contacts: dict[pymunk.Shape, int] = {}
+        self._live = 0
+        self._crowded = False
+        self._fixed_contacts = 0
+        self._touched_fixed = False
+        self._impulses = [0.0] * len(self._bodies)
+        self._install_handlers()
+
+    def _add_joints(self, i: int) -> None:
+        """Fresh floor-friction joints (no cached impulse) for movable object ``i``."""
+        body = self._bodies[i]
+        static = self._space.static_body
+        pivot = pymunk.PivotJoint(static, body, (0.0, 0.0), (0.0, 0.0))
+        pivot.max_bias = 0.0
+        pivot.max_force = self._push_force[i]
+        gear = pymunk.GearJoint(static, body, 0.0, 1.0)
+        gear.max_bias = 0.0
+        gear.max_force = self._push_torque[i]
+        self._space.add(pivot, gear)
+        self._pivots[i] = pivot
+        self._gears[i] = gear
+
+    def _remove_joints(self, i: int) -> None:
+        pivot, gear = self._pivots[i], self._gears[i]
+        if pivot is not None and gear is not None:
+            self._space.remove(pivot, gear)
+        # Drop every reference: a body can only turn static once no constraint refers to it.
+        self._pivots[i] = self._gears[i] = None
+
+    @staticmethod
+    def _static_shapes(body: pymunk.Body, shape: Box | Disc | Polygon, name: str) -> list[pymunk.Shape]:
+        if isinstance(shape, Box):
+            return [pymunk.Poly.create_box(body, (shape.size_x, shape.size_y))]
+        if isinstance(shape, Disc):
+            return [pymunk.Circle(body, shape.radius)]
+        points = [tuple(p) for p in shape.points]
+        hull = pymunk.autogeometry.to_convex_hull([*points, points[0]], 1e-9)
+        if _polygon_area(points) >= _polygon_area([tuple(p) for p in hull]) * (1 - 1e-9):
+            return [pymunk.Poly(body, points)]
+        pieces = _triangulate(points, name)
+        return [pymunk.Poly(body, piece) for piece in pieces]
+
+    def _add_bound_walls(self, world: World, friction: float) -> None:
+        b, t = world.bounds, self.wall_thickness
+        w, h = b.x_max - b.x_min, b.y_max - b.y_min
+        walls = [
+            ((b.x_min - t / 2, (b.y_min + b.y_max) / 2), (t, h + 2 * t)),
+            ((b.x_max + t / 2, (b.y_min + b.y_max) / 2), (t, h + 2 * t)),
+            (((b.x_min + b.x_max) / 2, b.y_min - t / 2), (w + 2 * t, t)),
+            (((b.x_min + b.x_max) / 2, b.y_max + t / 2), (w + 2 * t, t)),
+        ]
+        for centre, size in walls:
+            body = pymunk.Body(body_type=pymunk.Body.STATIC)
+            body.position = centre
+            shape = pymunk.Poly.create_box(body, size)
+            shape.collision_type = _BOUND
+            shape.friction = friction
+            shape.elasticity = 0.0
+            self._space.add(body, shape)
+
+    def _install_handlers(self) -> None:
+        space = self._space
+
+        # ``_live`` counts the contacts (arbiters) that exist now; ``_crowded``
+        # records that two existed at once during a step, when their solving
+        # order (which depends on the space's history) can matter.
+        def begin(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
+            self._live += 1
+            if self._live > 1:
+                self._crowded = True
+
+        def separate(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
+            self._live -= 1
+
+        def begin_fixed(arbiter: pymunk.Arbiter, space_: Any, data: Any) -> None:
+            begin(arbiter, space_, data)
+            self._fixed_contacts += 1
+            self._touched_fixed = True
+
+        def separate_fixed(arbiter: pymunk.Arbiter, space_: Any, data: Any) -> None:
+            separate(arbiter, space_, data)
+            self._fixed_contacts -= 1
+
+        shape_index = self._shape_index
+        impulses = self._impulses
+
+        def post_solve_push(arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
+            j = arbiter.total_impulse
+            impulses[shape_index[arbiter.shapes[1]]] += math.hypot(j.x, j.y)
+
+        space.on_collision(_ROBOT, _MOVABLE, begin=begin, separate=separate, post_solve=post_solve_push)
+        space.on_collision(_MOVABLE, _MOVABLE, begin=begin, separate=separate)
+        space.on_collision(_ROBOT, _BOUND, begin=begin, separate=separate)
+        space.on_collision(_MOVABLE, _BOUND, begin=begin, separate=separate)
+        space.on_collision(_ROBOT, _FIXED, begin=begin_fixed, separate=separate_fixed)
+        space.on_collision(_MOVABLE, _FIXED, begin=begin_fixed, separate=separate_fixed)
+
+    def _check_placement(self, world: World) -> None:
+        bounds = world.bounds
+        names = {self._robot_shape: f"robot {self._robot_name!r}"}
+        names.update({s: f"movable object {n!r}" for s, n in zip(self._shapes, self._names, strict=True)})
+        for body in self._space.bodies:
+            if body.body_type == pymunk.Body.STATIC:
+                continue
+            for shape in body.shapes:
+                bb = shape.cache_bb()
+                inside = (
+                    bb.left >= bounds.x_min - _OVERLAP_TOLERANCE
+                    and bb.right <= bounds.x_max + _OVERLAP_TOLERANCE
+                    and bb.bottom >= bounds.y_min - _OVERLAP_TOLERANCE
+                    and bb.top <= bounds.y_max + _OVERLAP_TOLERANCE
+                )
+                if not inside:
+                    raise PhysicsError(f"{names[shape]} lies outside the world bounds")
+        fixed_names: dict[pymunk.Shape, str] = {}
+        for obstacle, body in zip(world.fixed, self._fixed_bodies, strict=True):
+            for shape in body.shapes:
+                fixed_names[shape] = f"fixed obstacle {obstacle.name!r}"
+        for shape, label in names.items():
+            for hit in self._space.shape_query(shape):
+                depth = max((-p.distance for p in hit.contact_point_set.points), default=0.0)
+                if depth > _OVERLAP_TOLERANCE and hit.shape is not None:
+                    other = names.get(hit.shape) or fixed_names.get(hit.shape, "a world bound")
+                    raise PhysicsError(f"{label} overlaps {other} by {depth:.4g} m at its start pose")
+
+    def _require_world(self) -> World:
+        if self._world is None:
+            raise PhysicsError("the propagator has no world yet: call reset(world) first")
+        return self._world
+
+    # -- state --------------------------------------------------------------
+
+    @property
+    def state_size(self) -> int:
+        """Length of the state vector: 4 + 6 per movable object."""
+        return self._require_world().state_size
+
+    def get_state(self) -> npt.NDArray[np.float64]:
+        """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
+        self._require_world()
+        r = self._robot
+        p, v = r.position, r.velocity
+        out = [p.x, p.y, v.x, v.y]
+        frozen = self._frozen_state
+        for i, body in enumerate(self._bodies):
+            if i in frozen:
+                out.extend(frozen[i])
+                continue
+            p, v = body.position, body.velocity
+            out.extend((p.x, p.y, body.angle, v.x, v.y, body.angular_velocity))
+        return np.array(out, dtype=np.float64)
+
+    def set_state(self, state: Sequence[float] | npt.NDArray[np.float64]) -> None:
+        """Write a state vector (layout of :meth:`get_state`).
+
+        A frozen object takes the pose given and keeps its slice of the vector
+        verbatim (it does not move, whatever velocity it is given).
+
+        :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
+        """
+        values = self._checked_state(state)
+        r = self._robot
+        r.position = (values[0], values[1])
+        r.velocity = (values[2], values[3])
+        bodies = self._bodies
+        for i in self._moving:
+            body = bodies[i]
+            k = 4 + 6 * i
+            body.position = (values[k], values[k + 1])
+            body.angle = values[k + 2]
+            body.velocity = (values[k + 3], values[k + 4])
+            body.angular_velocity = values[k + 5]
+        if self._frozen:
+            self._set_frozen(values)
+
+    def _checked_state(self, state: Sequence[float] | npt.NDArray[np.float64]) -> list[float]:
+        world = self._require_world()
+        s = np.asarray(state, dtype=np.float64)
+        if s.ndim != 1 or s.shape[0] != world.state_size:
+            raise PhysicsError(
+                f"state vector must have {world.state_size} entries (4 + 6 per movable object), got shape {s.shape}"
+            )
+        if not np.isfinite(s).all():
+            bad = int(np.flatnonzero(~np.isfinite(s))[0])
+            who = f"robot {self._robot_name!r}" if bad < 4 else f"movable object {self._names[(bad - 4) // 6]!r}"
+            raise PhysicsError(f"state vector entry {bad} ({who}) is not finite: {float(s[bad])!r}")
+        values: list[float] = s.tolist()
+        return values
+
+    def _set_frozen(self, values: list[float]) -> None:
+        moved = False
+        for i, old in self._frozen_state.items():
+            k = 4 + 6 * i
+            new = values[k : k + 6]
+            if new[:3] != old.tolist()[:3]:
+                moved = True
+            self._frozen_state[i] = np.array(new, dtype=np.float64)
+        if moved:
+            # A frozen object is part of the static scenery: rebuild, so the space's
+            # structure stays a function of the state (see _build).
+            self._build(self._full_state(values))
+
+    def _full_state(self, values: list[float]) -> npt.NDArray[np.float64]:
+        return np.array(values, dtype=np.float64)
+
+    # -- freezing -----------------------------------------------------------
+
+    def freeze(self, names: Iterable[str]) -> None:
+        """Hold exactly the named movable objects still; every other object moves.
+
+        A frozen object becomes a static body: it costs nothing to simulate and
+        stays an obstacle. Its slice of the state vector is kept as it was.
+        ``freeze([])`` thaws everything. It rebuilds the space (about as costly as
+        :meth:`reset`), so call it once per action, not per step.
+
+        :raises PhysicsError: for a name that is not a movable object.
+        """
+        self._require_world()
+        wanted: set[int] = set()
+        for name in names:
+            try:
+                wanted.add(self._index[name])
+            except KeyError:
+                raise PhysicsError(
+                    f"cannot freeze {name!r}: not a movable object (movable: {', '.join(self._names) or 'none'})"
+                ) from None
+        if wanted == self._frozen:
+            return
+        state = self.get_state()
+        for i in self._frozen - wanted:
+            del self._frozen_state[i]
+        for i in wanted - self._frozen:
+            self._frozen_state[i] = state[4 + 6 * i : 10 + 6 * i].copy()
+        self._frozen = wanted
+        self._build(state)
+
+    @property
+    def frozen(self) -> frozenset[str]:
+        """Names of the frozen objects."""
+        return frozenset(self._names[i] for i in self._frozen)
+
+    # -- stepping -----------------------------------------------------------
+
+    def _clear_caches(self) -> None:
+        """Put the moving part of the space in its canonical form (see the module docs).
+
+        All moving shapes are taken out and put back in a fixed order (dropping
+        every cached contact), each body's pending position correction is cleared,
+        and every floor joint is replaced by a fresh one.
+        """
+        space = self._space
+        shapes = self._dynamic_shapes
+        if self._first_dynamic_id is None:  # pymunk without the id counter API: rebuild
+            self._build(self.get_state())
+            return
+        space.remove(*shapes)
+        update_position = pymunk.Body.update_position
+        for shape in shapes:
+            # Contacts leave a position-correction velocity that Chipmunk applies
+            # at the start of the next step; integrating over dt = 0 clears it.
+            update_position(shape.body, 0.0)
+        _set_shape_id_counter(space, self._first_dynamic_id)
+        space.add(*shapes)
+        pivots, gears = self._pivots, self._gears
+        for i in self._moving:
+            pivot, gear = pivots[i], gears[i]
+            if pivot is not None and gear is not None and (pivot.impulse != 0.0 or gear.impulse != 0.0):
+                space.remove(pivot, gear)
+                self._add_joints(i)
+        self._live = 0
+        self._fixed_contacts = 0
+
+    def step(self, control: Sequence[float], duration: float) -> StepLog:
+        """Push the robot with ``control`` = (fx, fy) [N] for ``duration`` [s].
+
+        The force is clipped to the robot's ``max_force`` (keeping its direction)
+        and the floor drag ``-drag·v`` is added at every sub-step.
+
+        :returns: the robot's path length [m], each object's straight-line
+            displacement [m], the contact impulse the robot gave each object
+            [N·s] and whether any body touched a fixed obstacle.
+        :raises PhysicsError: for a non-finite control or a duration that is not
+            a positive finite number.
+        """
+        if self._world is None:
+            self._require_world()
+        try:
+            fx, fy = control
+            fx = float(fx)
+            fy = float(fy)
+            duration = float(duration)
+        except (TypeError, ValueError):
+            raise PhysicsError(
+                f"control must be two numbers (fx, fy) [N] and duration a number, got {control!r}, {duration!r}"
+            ) from None
+        if not (math.isfinite(fx) and math.isfinite(fy)):
+            raise PhysicsError(f"control force must be finite, got ({fx!r}, {fy!r}) N")
+        if not (duration > 0.0 and math.isfinite(duration)):
+            raise PhysicsError(f"duration must be a positive finite number of seconds, got {duration!r}")
+        norm = math.hypot(fx, fy)
+        if norm > self._max_force:
+            scale = self._max_force / norm
+            fx *= scale
+            fy *= scale
+        n = max(1, math.ceil(duration / self.substep - 1e-9))
+        dt = duration / n
+
+        if not self.exact:
+            return self._run(fx, fy, n, dt)
+        # Exact mode: a step that starts with contacts or with loaded floor joints
+        # starts from the canonical space. One that starts clean needs it only if
+        # two contacts coexist during the step (their order then matters): it is
+        # rerun from the canonical space.
+        if self._live > 0 or self._joints_loaded():
+            self._clear_caches()
+            return self._run(fx, fy, n, dt)
+        start = self.get_state()
+        self._crowded = False
+        log = self._run(fx, fy, n, dt)
+        if self._crowded:
+            self.set_state(start)
+            self._clear_caches()
+            log = self._run(fx, fy, n, dt)
+            self._crowded = False
+        return log
+
+    def _joints_loaded(self) -> bool:
+        pivots, gears = self._pivots, self._gears
+        return any(pivots[i].impulse != 0.0 or gears[i].impulse != 0.0 for i in self._moving)  # type: ignore[union-attr]
+
+    def _run(self, fx: float, fy: float, n: int, dt: float) -> StepLog:
+        impulses = self._impulses
+        for i in range(len(impulses)):
+            impulses[i] = 0.0
+        self._touched_fixed = self._fixed_contacts > 0
+        bodies = self._bodies
+        moving = self._moving
+        starts = [bodies[i].position for i in moving]
+        robot = self._robot
+        space = self._space
+        drag = self._drag
+        p = robot.position
+        px, py = p.x, p.y
+        distance = 0.0
+        hypot = math.hypot
+        for _ in range(n):
+            if drag:
+                v = robot.velocity
+                robot.force = (fx - drag * v.x, fy - drag * v.y)
+            else:
+                robot.force = (fx, fy)
+            space.step(dt)
+            p = robot.position
+            distance += hypot(p.x - px, p.y - py)
+            px, py = p.x, p.y
+        displacements = [0.0] * len(bodies)
+        for i, start in zip(moving, starts, strict=True):
+            q = bodies[i].position
+            displacements[i] = hypot(q.x - start.x, q.y - start.y)
+        if not math.isfinite(px + py + distance):
+            raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
+        # Values are finite floats computed here: skip pydantic validation on the hot path.
+        return StepLog.model_construct(
+            robot_distance=distance,
+            displacements=tuple(displacements),
+            impulses=tuple(impulses),
+            touched_fixed=self._touched_fixed,
+        )
+
+    # -- queries ------------------------------------------------------------
+
+    def required_push_force(self, name: str) -> float:
+        """Force [N] needed to slide movable object ``name``: ``min_push_force`` or μ·m·g.
+
+        :raises PhysicsError: if ``name`` is not a movable object.
+        """
+        self._require_world()
+        try:
+            return self._push_force[self._index[name]]
+        except KeyError:
+            raise PhysicsError(f"{name!r} is not a movable object") from None
+
+    @property
+    def world(self) -> World:
+        """The world the simulation was built from."""
+        return self._require_world()
+
+
+def _shape_id_counter(space: pymunk.Space) -> int | None:
+    """Chipmunk's next shape id (pymunk exposes it for pickling), or None if unavailable."""
+    try:
+        from pymunk._chipmunk import lib
+
+        return int(lib.cpSpaceGetShapeIDCounter(space._space))
+    except (ImportError, AttributeError):
+        return None
+
+
+def _set_shape_id_counter(space: pymunk.Space, value: int) -> None:
+    from pymunk._chipmunk import lib
+
+    lib.cpSpaceSetShapeIDCounter(space._space, value)
+
+
+def _polygon_area(points: Sequence[tuple[float, float]]) -> float:
+    area = 0.0
+    for (x0, y0), (x1, y1) in zip(points, [*points[1:], points[0]], strict=True):
+        area += x0 * y1 - x1 * y0
+    return abs(area) / 2.0
+
+
+def _triangulate(points: Sequence[tuple[float, float]], name: str) -> list[list[tuple[float, float]]]:
+    """Ear-clipping triangulation of a simple polygon (concave fixed obstacles)."""
+    pts = [tuple(map(float, p)) for p in points]
+    signed = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, [*pts[1:], pts[0]], strict=True))
+    if signed < 0:
+        pts.reverse()
+    idx = list(range(len(pts)))
+    triangles: list[list[tuple[float, float]]] = []
+
+    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    guard = 0
+    while len(idx) > 3:
+        guard += 1
+        if guard > 10 * len(pts) ** 2:
+            raise PhysicsError(f"fixed obstacle {name!r}: polygon is not simple, cannot split it into convex pieces")
+        for k in range(len(idx)):
+            i0, i1, i2 = idx[k - 1], idx[k], idx[(k + 1) % len(idx)]
+            a, b, c = pts[i0], pts[i1], pts[i2]
+            if cross(a, b, c) <= 1e-15:
+                continue
+            if any(
+                cross(a, b, pts[j]) >= 0 and cross(b, c, pts[j]) >= 0 and cross(c, a, pts[j]) >= 0
+                for j in idx
+                if j not in (i0, i1, i2)
+            ):
+                continue
+            triangles.append([a, b, c])
+            del idx[k]
+            break
+        else:
+            raise PhysicsError(f"fixed obstacle {name!r}: polygon is not simple, cannot split it into convex pieces")
+    triangles.append([pts[i] for i in idx])
+    return triangles
