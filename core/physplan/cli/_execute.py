@@ -73,11 +73,11 @@ def execute(
     loaded = load_scenario(scenario)
 
     def show(position: int, outcome: ActionOutcome) -> None:
-        if not as_json:
-            click.echo(_outcome_line(position, outcome))
-
-    if not as_json:
-        click.echo(f"{loaded.id}: plan {plan_id}, seed {seed}")
+        if as_json:
+            return
+        if position == 0:
+            click.echo(f"{loaded.id}: plan {plan_id}, seed {seed}")
+        click.echo(_outcome_line(position, outcome))
     result: PlanExecution = execute_task_plan(
         loaded, plan_id, physics=physics, motion=motion, planner=planner, seed=seed, budget=budget, progress=show
     )
