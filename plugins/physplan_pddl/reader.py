@@ -384,8 +384,9 @@ def parse_domain(text: str, source: str) -> Domain:
 def domain_name(text: str, source: str) -> str | None:
     """The name in ``(define (domain NAME) ...)``, or None if ``text`` is not a domain."""
     top = read_sexpr(text, source)
-    if len(top) >= 2 and top[0] == "define" and isinstance(top[1], SExpr) and len(top[1]) == 2 and top[1][0] == "domain":
-        return str(top[1][1])
+    head = top[1] if len(top) >= 2 and top[0] == "define" else None
+    if isinstance(head, SExpr) and len(head) == 2 and head[0] == "domain":
+        return str(head[1])
     return None
 
 

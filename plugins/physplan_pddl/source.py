@@ -78,7 +78,7 @@ class PddlKnowledgeSource:
         parsed_domain = parse_domain(read_file(domain), str(domain))
         parsed_problem = parse_problem(read_file(problem), str(problem), parsed_domain)
         return Scenario(
-            id=problem.stem,
+            id=parsed_problem.name,
             source=str(problem),
             knowledge="pddl",
             world=None,

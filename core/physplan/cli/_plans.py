@@ -1,0 +1,130 @@
+"""``physplan plans`` and ``physplan graph``: the task plans of a scenario and its planning graph."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import click
+
+from physplan.catalog import load_scenario
+from physplan.cli import cli
+from physplan.errors import ScenarioError
+from physplan.models import PlanSet, Scenario
+from physplan.planning import plan_all
+from physplan.tasklevel import load_domain_problem, planning_graph_dot
+
+
+def _scenario(files: tuple[str, ...], knowledge: str | None) -> Scenario:
+    if len(files) == 1:
+        return load_scenario(files[0], knowledge=knowledge)
+    if len(files) == 2:
+        return load_domain_problem(files[0], files[1], knowledge=knowledge)
+    raise click.UsageError("give SCENARIO or DOMAIN.pddl PROBLEM.pddl")
+
+
+def plans_json(plans: PlanSet) -> dict[str, Any]:
+    """The documented ``plans --json`` form."""
+    return {
+        "horizon": plans.horizon,
+        "status": plans.status.value,
+        "plans": [
+            {
+                "steps": [[str(a) for a in step] for step in plan.steps],
+                "actions": [str(a) for a in plan.actions],
+                "goal": plan.goal,
+            }
+            for plan in plans.plans
+        ],
+    }
+
+
+_horizon = click.option("--horizon", type=click.IntRange(min=0), help="Number of levels T (default: the paper's rule).")
+_extra = click.option(
+    "--extra-levels", type=click.IntRange(min=0), default=0, show_default=True, help="Levels added to the default horizon."
+)
+_planner = click.option("--planner", help="Task planner (default: graphplan).")
+_knowledge = click.option("--knowledge", help="Force the knowledge source.")
+
+
+@cli.command()
+@click.argument("files", nargs=-1, required=True, metavar="SCENARIO | DOMAIN.pddl PROBLEM.pddl")
+@click.option("--json", "as_json", is_flag=True, help="Print JSON to stdout.")
+@_horizon
+@_extra
+@click.option("--max-plans", type=click.IntRange(min=1), help="Stop after this many plans.")
+@_planner
+@click.option("--shortest", is_flag=True, help="Classic GraphPlan: the first plan only.")
+@_knowledge
+def plans(
+    files: tuple[str, ...],
+    as_json: bool,
+    horizon: int | None,
+    extra_levels: int,
+    max_plans: int | None,
+    planner: str | None,
+    shortest: bool,
+    knowledge: str | None,
+) -> None:
+    """List every task plan of a scenario (trace classes, Foata steps, by length)."""
+    if horizon is not None and extra_levels:
+        raise click.UsageError("--horizon and --extra-levels exclude each other")
+    scenario = _scenario(files, knowledge)
+    found = plan_all(
+        scenario,
+        planner,
+        horizon=horizon,
+        extra_levels=extra_levels,
+        max_plans=max_plans,
+        mode="shortest" if shortest else "all",
+    )
+    if as_json:
+        click.echo(json.dumps(plans_json(found), indent=2))
+        return
+    count = len(found.plans)
+    click.echo(
+        f"{scenario.id}: {found.status.value}, horizon {found.horizon}, {count} plan{'s' if count != 1 else ''}"
+        f" ({found.planner})"
+    )
+    for number, plan in enumerate(found.plans, start=1):
+        click.echo(f"plan {number}: {len(plan.actions)} actions, {plan.height} steps, goal alternative {plan.goal}")
+        for index, step in enumerate(plan.steps, start=1):
+            click.echo(f"  {index:>3}. " + "  ".join(str(a) for a in step))
+
+
+@cli.command()
+@click.argument("files", nargs=-1, required=True, metavar="SCENARIO | DOMAIN.pddl PROBLEM.pddl")
+@click.option("--dot", "dot_file", required=True, help="Write the DOT graph here ('-' for stdout).")
+@click.option("--no-noops", is_flag=True, help="Leave the no-op actions out.")
+@click.option("--mutexes", is_flag=True, help="Draw the mutex pairs (dashed red).")
+@_horizon
+@_extra
+@_planner
+@_knowledge
+def graph(
+    files: tuple[str, ...],
+    dot_file: str,
+    no_noops: bool,
+    mutexes: bool,
+    horizon: int | None,
+    extra_levels: int,
+    planner: str | None,
+    knowledge: str | None,
+) -> None:
+    """Write the planning graph up to the horizon as Graphviz DOT (the paper's Fig. 2)."""
+    scenario = _scenario(files, knowledge)
+    text = planning_graph_dot(
+        scenario, planner, horizon=horizon, extra_levels=extra_levels, noops=not no_noops, mutexes=mutexes
+    )
+    if dot_file == "-":
+        click.echo(text, nl=False)
+        return
+    target = Path(dot_file)
+    if target.resolve() in {Path(f).resolve() for f in files}:
+        raise ScenarioError("refusing to overwrite an input file with the graph", source=dot_file)
+    try:
+        target.write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise ScenarioError(f"cannot write: {exc.strerror or exc}", source=dot_file) from None
+    click.echo(f"wrote {target} ({text.count(' -> ')} edges)")
