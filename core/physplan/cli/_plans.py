@@ -42,7 +42,11 @@ def plans_json(plans: PlanSet) -> dict[str, Any]:
 
 _horizon = click.option("--horizon", type=click.IntRange(min=0), help="Number of levels T (default: the paper's rule).")
 _extra = click.option(
-    "--extra-levels", type=click.IntRange(min=0), default=0, show_default=True, help="Levels added to the default horizon."
+    "--extra-levels",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Levels added to the default horizon.",
 )
 _planner = click.option("--planner", help="Task planner (default: graphplan).")
 _knowledge = click.option("--knowledge", help="Force the knowledge source.")
@@ -57,7 +61,7 @@ _knowledge = click.option("--knowledge", help="Force the knowledge source.")
 @_planner
 @click.option("--shortest", is_flag=True, help="Classic GraphPlan: the first plan only.")
 @_knowledge
-def plans(
+def plans(  # noqa: PLR0917  (one parameter per click option)
     files: tuple[str, ...],
     as_json: bool,
     horizon: int | None,
@@ -102,7 +106,7 @@ def plans(
 @_extra
 @_planner
 @_knowledge
-def graph(
+def graph(  # noqa: PLR0917  (one parameter per click option)
     files: tuple[str, ...],
     dot_file: str,
     no_noops: bool,
