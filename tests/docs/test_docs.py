@@ -7,9 +7,9 @@ Conventions (see docs/contributing-docs.md):
   holds copies of ``examples/`` and ``docs/examples/``); it passes when it exits 0;
 - a fenced ``bash`` block right after ``<!-- test: shell -->`` is run the same way by
   ``bash -euo pipefail`` with the venv's ``physplan`` first on ``PATH``;
-- a block needing a component that is not installed names it:
-  ``<!-- test: run needs=knowledge:owl,propagator:pymunk -->``; it is skipped (with the
-  reason) while the component is missing.
+- a block needing a component or a command that is not installed names it:
+  ``<!-- test: run needs=knowledge:owl,propagator:pymunk,command:validate -->``; it is
+  skipped (with the reason) while one is missing.
 """
 
 from __future__ import annotations
@@ -86,11 +86,18 @@ BLOCKS = marked_blocks()
 
 
 def _missing(needs: tuple[tuple[str, str], ...]) -> list[str]:
+    """What a block needs that is not installed: ``command:NAME`` or ``KIND:NAME`` of a component."""
+    import click
     import physplan
+    from physplan.cli import cli
 
+    commands = set(cli.list_commands(click.Context(cli)))
     missing = []
     for kind, name in needs:
-        if name not in physplan.components(kind):  # type: ignore[arg-type]
+        if kind == "command":
+            if name not in commands:
+                missing.append(f"command 'physplan {name}'")
+        elif name not in physplan.components(kind):  # type: ignore[arg-type]
             missing.append(f"{kind} {name!r}")
     return missing
 
