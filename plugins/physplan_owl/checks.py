@@ -13,8 +13,12 @@ OVERLAP_TOLERANCE = 1e-6
 """Bodies overlapping by more than this [m] at the start are an error (touching is allowed)."""
 
 
-def check_world(world: World) -> list[Issue]:
-    """Every problem of ``world``, one :class:`Issue` each."""
+def check_world(world: World, *, geometry_only: bool = False) -> list[Issue]:
+    """Every problem of ``world``, one :class:`Issue` each.
+
+    :param geometry_only: check bounds and overlaps only (for a partly read world, whose
+        missing paths or regions would make reachability checks report false problems).
+    """
     issues: list[Issue] = []
     bounds = world.bounds
     bodies = [(world.robot.name, "robot", outline(world.robot.shape, world.robot.pose))]
@@ -47,6 +51,8 @@ def check_world(world: World) -> list[Issue]:
                 issues.append(Issue(name_a, f"overlaps fixed obstacle {wall} by {depth:.3f} m at the start",
                                     "pp:x"))
 
+    if geometry_only:
+        return issues
     initial = [r for r in world.regions if r.has(RegionKind.INITIAL)]
     goals = [r for r in world.regions if r.has(RegionKind.GOAL)]
     if not initial:

@@ -69,6 +69,8 @@ class GraphReader:
         self.issues: list[Issue] = []
         self._supers: dict[Node, set[Node]] = {}
         self._names: dict[Node, str] = {}
+        self.partial_world: World | None = None
+        """When the world has problems: the part that could be read (for geometry checks only)."""
 
     # -- small helpers -------------------------------------------------------
 
@@ -316,7 +318,20 @@ class GraphReader:
             else:
                 paths.append(path)
 
-        if not ok or bounds is None or robot is None:
+        if bounds is None or robot is None:
+            return None
+        if not ok:
+            # Keep what could be read, so geometry checks still report their problems too.
+            names = {b.name for b in movable}
+            regions = [r if r.owner is None or r.owner in names else r.model_copy(update={"owner": None})
+                       for r in regions]
+            known = {r.name for r in regions}
+            paths = [p for p in paths if {p.source, p.target, *p.via} <= known]
+            try:
+                self.partial_world = World(bounds=bounds, robot=robot, fixed=tuple(fixed), movable=tuple(movable),
+                                           regions=tuple(regions), paths=tuple(paths), gravity=gravity)
+            except ValueError:
+                self.partial_world = None
             return None
         try:
             return World(bounds=bounds, robot=robot, fixed=tuple(fixed), movable=tuple(movable),

@@ -47,6 +47,8 @@ def read_scenario(path: Path, *, source: str | None = None) -> Reading:
     issues = list(reader.issues)
     if world is not None:
         issues += check_world(world)
+    elif reader.partial_world is not None:
+        issues += check_world(reader.partial_world, geometry_only=True)
     if world is None or domain is None or issues:
         return Reading(None, issues, loaded)
     declared = {p.name: p.arity for p in domain.predicates}
