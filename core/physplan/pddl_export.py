@@ -35,7 +35,7 @@ def _atom(atom: Atom) -> str:
     return str(atom)
 
 
-def _conjunction(atoms: Iterable[str], indent: str = "") -> str:
+def _conjunction(atoms: Iterable[str]) -> str:
     items = list(atoms)
     if len(items) == 1:
         return items[0]
@@ -85,8 +85,8 @@ def domain_text(domain: Domain, problem: Problem | None = None) -> str:
         params = _typed((p.name, p.type) for p in action.parameters)
         lines.append(f"    :parameters ({params})")
         pre = [_atom(a) for a in action.preconditions] + [f"(not {_atom(a)})" for a in action.negative_preconditions]
-        if pre:
-            lines.append(f"    :precondition {_conjunction(pre)}")
+        # An empty precondition is written as (and): some parsers (pddl 0.5.1) need the key.
+        lines.append(f"    :precondition {_conjunction(pre)}")
         effects = [_atom(a) for a in action.add] + [f"(not {_atom(a)})" for a in action.delete]
         lines.append(f"    :effect {_conjunction(effects) if effects else '(and)'})")
     lines.append(")")
