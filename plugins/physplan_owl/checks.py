@@ -73,6 +73,13 @@ def check_world(world: World, *, geometry_only: bool = False) -> list[Issue]:
         if not any(p.target == goal.name for p in world.paths):
             issues.append(Issue(goal.name, "no path reaches the goal region (add a pp:Path with "
                                 f"pp:toRegion :{goal.name})", "pp:toRegion"))
+    diameter = 2 * world.robot.shape.radius
+    entered = {p.target for p in world.paths} | {v for p in world.paths for v in p.via}
+    for region in world.regions:
+        shape = region.shape
+        if region.name in entered and shape.kind == "box" and min(shape.size_x, shape.size_y) < diameter:
+            issues.append(Issue(region.name, f"is {min(shape.size_x, shape.size_y)} m across, narrower than the "
+                                f"robot ({diameter} m): the robot cannot enter it", "pp:sizeX"))
     for path in world.paths:
         if path.source == path.target:
             issues.append(Issue(path.name, f"path leaves and reaches the same region {path.source}", "pp:toRegion"))

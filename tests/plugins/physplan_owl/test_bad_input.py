@@ -31,6 +31,7 @@ CASES: dict[str, tuple[str, str]] = {
     "out-of-bounds.ttl": ("goal", "region lies (partly) outside the workspace (x 0.0..10.0 m, y 0.0..8.0 m)"),
     "unknown-import.ttl": ("http://example.org/some-other-domain",
                            "cannot resolve owl:imports <http://example.org/some-other-domain>"),
+    "narrow-region.ttl": ("m_a", "is 0.3 m across, narrower than the robot (0.4 m): the robot cannot enter it"),
     "no-robot.ttl": ("robot", "unknown class pp:Robott (did you mean pp:Robot?)"),
 }
 
