@@ -178,7 +178,7 @@ class OmplMotionPlanner:
         algorithm: str = "kpiece1",
         *,
         goal_tolerance: float = 1e-3,
-        cell_size: float = 0.25,
+        cell_size: float = 0.1,
         max_speed: float | None = 1.0,
         quiet: bool = True,
     ) -> None:

@@ -78,7 +78,7 @@ class MotionRequest(FrozenModel):
     time_limit: Finite | None = Field(None, gt=0, description="optional wall-clock cap [s]; breaks reproducibility")
     step_size: Finite = Field(0.1, gt=0, description="propagation step size [s]")
     min_control_steps: int = Field(1, ge=1, description="shortest control duration, in steps")
-    max_control_steps: int = Field(10, ge=1, description="longest control duration, in steps")
+    max_control_steps: int = Field(20, ge=1, description="longest control duration, in steps")
 
     def role(self, role: str) -> str | None:
         """The object bound to ``role``, or None."""
