@@ -1,1 +1,29 @@
-"""physplan plugin 'pybullet' (bundled). It registers no component yet."""
+"""physplan plugin 'pybullet' (bundled): bodies as planar jointed multibodies in pybullet.
+
+The implementation lives in :mod:`physplan_pybullet.propagator`; it is imported
+only when a propagator is created, so listing plugins stays fast.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from physplan import hookimpl
+
+
+def _factory(**options: Any) -> Any:
+    """Build a :class:`physplan_pybullet.propagator.PybulletPropagator` (options: see its constructor)."""
+    from physplan_pybullet.propagator import PybulletPropagator
+
+    return PybulletPropagator(**options)
+
+
+@hookimpl
+def physplan_register_propagators(registry: Any) -> None:
+    """Register the ``pybullet`` propagator."""
+    registry.add(
+        "pybullet",
+        _factory,
+        description="pybullet physics, every body a planar jointed multibody (prismatic x/y, revolute z)",
+        capabilities={"2d", "freeze", "exact-state"},
+    )

@@ -334,7 +334,8 @@ class PymunkPropagator:
                 fixed_names[shape] = f"fixed obstacle {obstacle.name!r}"
         for shape, label in names.items():
             for hit in self._space.shape_query(shape):
-                depth = max((-p.distance for p in hit.contact_point_set.points), default=0.0)
+                # Chipmunk flips the sign of the distance for some shape pairs: a hit is an overlap.
+                depth = max((abs(p.distance) for p in hit.contact_point_set.points), default=0.0)
                 if depth > _OVERLAP_TOLERANCE and hit.shape is not None:
                     other = names.get(hit.shape) or fixed_names.get(hit.shape, "a world bound")
                     raise PhysicsError(f"{label} overlaps {other} by {depth:.4g} m at its start pose")

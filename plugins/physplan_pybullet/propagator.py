@@ -1,0 +1,603 @@
+"""The pybullet propagator: every body a planar jointed multibody (see NOTES.md for why).
+
+Model (the same as the pymunk propagator's, so a World behaves alike in both):
+
+- No gravity and no ground plane. The robot is a fixed-base multibody with a
+  prismatic x and a prismatic y joint carrying a cylinder of the robot's mass;
+  each movable object adds a revolute z joint (its yaw) and carries a box or
+  cylinder. Joint positions and velocities are then the whole dynamic state.
+- The control force, clipped to ``max_force`` [N], minus the floor drag
+  ``drag·v`` [N], is a ``TORQUE_CONTROL`` command on the robot's joints at every
+  sub-step (their default velocity motors are switched off).
+- Floor friction is a ``VELOCITY_CONTROL`` motor with target velocity 0 on each
+  object joint: the x and y motors together may use at most ``F`` [N] (``F`` =
+  the required push force, μ·m·g unless ``min_push_force`` is given), split
+  between the axes along the object's current velocity (at rest each axis may
+  use all of ``F``); the yaw motor at most ``F·r̄`` [N·m] (``r̄`` the mean
+  distance of the footprint from its centre).
+- Body-body contacts are inelastic, with friction ``contact_friction``.
+- Fixed obstacles (boxes, discs, convex or concave polygons) and the four walls
+  that model the world bounds are static bodies; touching a bound wall is *not*
+  reported as a fixed-obstacle contact.
+- A frozen object is rebuilt as a static body (no joints to solve).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+import numpy.typing as npt
+import pybullet
+from physplan.errors import PhysicsError
+from physplan.models import Box, Disc, Polygon, StepLog, World
+
+__all__ = ["PybulletPropagator", "mean_radius"]
+
+_OVERLAP_TOLERANCE = 1e-4
+"""Penetration [m] tolerated between bodies at reset (touching is fine)."""
+_TOUCH_DISTANCE = 1e-3
+"""Contact points farther apart than this [m] are Bullet's look-ahead, not touching."""
+
+
+def mean_radius(shape: Box | Disc) -> float:
+    """Mean distance [m] of a footprint's points from its centre (uniform pressure)."""
+    if isinstance(shape, Disc):
+        return 2.0 * shape.radius / 3.0
+    p, q = shape.size_x / 2.0, shape.size_y / 2.0
+    d = math.hypot(p, q)
+    return (d + p * p / (2 * q) * math.log((q + d) / p) + q * q / (2 * p) * math.log((p + d) / q)) / 3.0
+
+
+class PybulletPropagator:
+    """Planar physics of a :class:`~physplan.World` with pybullet (DIRECT mode, one client each).
+
+    :param substep: physics sub-step [s]; a step of ``duration`` runs
+        ``ceil(duration / substep)`` equal sub-steps.
+    :param iterations: Bullet solver iterations per sub-step.
+    :param contact_friction: friction coefficient of body-body contacts [-].
+    :param wall_thickness: thickness of the bound walls [m].
+    :param exact: start every step without Bullet's contact manifolds, so that a
+        step depends on the state vector only (history independence).
+    :param engine_parameters: extra ``pybullet.setPhysicsEngineParameter`` keywords.
+    :param seed: accepted for interface compatibility; the simulation is deterministic.
+    """
+
+    def __init__(
+        self,
+        *,
+        substep: float = 1.0 / 60.0,
+        iterations: int = 50,
+        contact_friction: float = 0.3,
+        wall_thickness: float = 1.0,
+        exact: bool = True,
+        engine_parameters: dict[str, float] | None = None,
+        seed: int | None = None,
+    ) -> None:
+        if not (math.isfinite(substep) and substep > 0):
+            raise PhysicsError(f"substep must be a positive number of seconds, got {substep!r}")
+        if iterations < 1:
+            raise PhysicsError(f"iterations must be at least 1, got {iterations!r}")
+        if not (math.isfinite(contact_friction) and contact_friction >= 0):
+            raise PhysicsError(f"contact_friction must be >= 0, got {contact_friction!r}")
+        self.substep = float(substep)
+        self.iterations = int(iterations)
+        self.contact_friction = float(contact_friction)
+        self.wall_thickness = float(wall_thickness)
+        self.exact = bool(exact)
+        self.engine_parameters = dict(engine_parameters or {})
+        self.seed = seed
+        self._world: World | None = None
+        self._client = pybullet.connect(pybullet.DIRECT)
+        self._dt_set = -1.0
+
+    def close(self) -> None:
+        """Disconnect from the pybullet server (also done when garbage collected)."""
+        if self._client is not None and self._client >= 0:
+            with contextlib.suppress(pybullet.error):  # already gone at interpreter shutdown
+                pybullet.disconnect(physicsClientId=self._client)
+            self._client = -1
+
+    def __del__(self) -> None:
+        with contextlib.suppress(Exception):
+            self.close()
+
+    # -- building -----------------------------------------------------------
+
+    def reset(self, world: World) -> None:
+        """Build the simulation of ``world`` at its start state; nothing is frozen.
+
+        :raises PhysicsError: for an unsupported shape, a body outside the bounds,
+            or bodies that overlap, naming the body.
+        """
+        robot = world.robot
+        if not isinstance(robot.shape, Disc):
+            raise PhysicsError(f"robot {robot.name!r}: the robot must be a disc")
+        for obj in world.movable:
+            if not isinstance(obj.shape, Box | Disc):
+                raise PhysicsError(f"movable object {obj.name!r}: only box and disc shapes can move, got a polygon")
+        self._world = world
+        self._robot_name = robot.name
+        self._max_force = robot.max_force
+        self._drag = robot.drag
+        self._names = [obj.name for obj in world.movable]
+        self._index = {name: i for i, name in enumerate(self._names)}
+        self._push_force = [obj.required_push_force for obj in world.movable]
+        self._push_torque = [
+            f * mean_radius(obj.shape)  # type: ignore[arg-type]
+            for f, obj in zip(self._push_force, world.movable, strict=True)
+        ]
+        self._frozen: set[int] = set()
+        self._frozen_state: dict[int, npt.NDArray[np.float64]] = {}
+        self._build(np.array(world.initial_state(), dtype=np.float64))
+        self._check_placement(world)
+
+    def _build(self, state: npt.NDArray[np.float64]) -> None:
+        """A fresh simulation of the world with the current frozen set, at ``state``."""
+        world = self._require_world()
+        c = self._client
+        pybullet.resetSimulation(physicsClientId=c)
+        pybullet.setGravity(0, 0, 0, physicsClientId=c)
+        pybullet.setPhysicsEngineParameter(
+            fixedTimeStep=self.substep,
+            numSubSteps=0,
+            numSolverIterations=self.iterations,
+            deterministicOverlappingPairs=1,
+            # A step must not depend on the impulses of earlier ones.
+            warmStartingFactor=0.0,
+            physicsClientId=c,
+        )
+        if self.engine_parameters:
+            pybullet.setPhysicsEngineParameter(**self.engine_parameters, physicsClientId=c)
+        self._dt_set = self.substep
+        friction = math.sqrt(self.contact_friction)
+        self._fixed_ids: set[int] = set()
+        self._labels: dict[int, str] = {}
+        for obstacle in world.fixed:
+            pose = (obstacle.pose.x, obstacle.pose.y, obstacle.pose.yaw)
+            for body in self._static_bodies(obstacle.shape, pose, obstacle.name, friction):
+                self._fixed_ids.add(body)
+                self._labels[body] = f"fixed obstacle {obstacle.name!r}"
+        self._add_bound_walls(world, friction)
+
+        values = state.tolist()
+        self._ids: list[int] = []
+        for i, obj in enumerate(world.movable):
+            k = 4 + 6 * i
+            if i in self._frozen:
+                pose = (values[k], values[k + 1], values[k + 2])
+                (body,) = self._static_bodies(obj.shape, pose, obj.name, friction)
+            else:
+                body = self._planar_body(obj.shape, obj.mass, friction, yaw=True)
+                self._set_joint_friction(body, self._push_force[i], self._push_force[i], self._push_torque[i])
+            self._ids.append(body)
+            self._labels[body] = f"movable object {obj.name!r}"
+        self._robot = self._planar_body(world.robot.shape, world.robot.mass, friction, yaw=False)
+        self._labels[self._robot] = f"robot {self._robot_name!r}"
+        # Switch the robot's default velocity motors off so that torque commands act.
+        pybullet.setJointMotorControlArray(
+            self._robot, [0, 1], pybullet.VELOCITY_CONTROL, forces=[0.0, 0.0], physicsClientId=c
+        )
+        self._moving = [i for i in range(len(self._ids)) if i not in self._frozen]
+        self._moving_ids = [self._ids[i] for i in self._moving]
+        self._id_index = {body: i for i, body in enumerate(self._ids)}
+        self._friction_split = dict.fromkeys(self._moving, (1.0, 1.0))
+        self._write_state(values)
+
+    def _shape(self, shape: Box | Disc, friction: float) -> int:
+        c = self._client
+        if isinstance(shape, Box):
+            return int(
+                pybullet.createCollisionShape(
+                    pybullet.GEOM_BOX, halfExtents=[shape.size_x / 2, shape.size_y / 2, shape.size_z / 2],
+                    physicsClientId=c,
+                )
+            )
+        return int(
+            pybullet.createCollisionShape(
+                pybullet.GEOM_CYLINDER, radius=shape.radius, height=shape.height, physicsClientId=c
+            )
+        )
+
+    def _planar_body(self, shape: Box | Disc, mass: float, friction: float, *, yaw: bool) -> int:
+        """A fixed-base multibody: prismatic x, prismatic y (, revolute z) carrying ``shape``."""
+        c = self._client
+        col = self._shape(shape, friction)
+        height = shape.size_z if isinstance(shape, Box) else shape.height
+        n = 3 if yaw else 2
+        masses = [0.0] * (n - 1) + [mass]
+        shapes = [-1] * (n - 1) + [col]
+        axes = [[1, 0, 0], [0, 1, 0], [0, 0, 1]][:n]
+        types = [pybullet.JOINT_PRISMATIC, pybullet.JOINT_PRISMATIC, pybullet.JOINT_REVOLUTE][:n]
+        body = pybullet.createMultiBody(
+            baseMass=0.0,
+            baseCollisionShapeIndex=-1,
+            basePosition=[0.0, 0.0, height / 2],
+            linkMasses=masses,
+            linkCollisionShapeIndices=shapes,
+            linkVisualShapeIndices=[-1] * n,
+            linkPositions=[[0, 0, 0]] * n,
+            linkOrientations=[[0, 0, 0, 1]] * n,
+            linkInertialFramePositions=[[0, 0, 0]] * n,
+            linkInertialFrameOrientations=[[0, 0, 0, 1]] * n,
+            linkParentIndices=list(range(n)),
+            linkJointTypes=types,
+            linkJointAxis=axes,
+            useMaximalCoordinates=0,
+            physicsClientId=c,
+        )
+        for link in range(-1, n):
+            pybullet.changeDynamics(
+                body, link, lateralFriction=friction, restitution=0.0, spinningFriction=0.0, rollingFriction=0.0,
+                linearDamping=0.0, angularDamping=0.0, jointDamping=0.0, maxJointVelocity=1e4,
+                physicsClientId=c,
+            )
+        return int(body)
+
+    def _set_joint_friction(self, body: int, fx: float, fy: float, torque: float) -> None:
+        pybullet.setJointMotorControlArray(
+            body, [0, 1, 2], pybullet.VELOCITY_CONTROL, targetVelocities=[0.0, 0.0, 0.0],
+            forces=[fx, fy, torque], physicsClientId=self._client,
+        )
+
+    def _static_bodies(
+        self, shape: Box | Disc | Polygon, pose: tuple[float, float, float], name: str, friction: float
+    ) -> list[int]:
+        c = self._client
+        if isinstance(shape, Polygon):
+            points = [tuple(map(float, p)) for p in shape.points]
+            pieces = [points] if _is_convex(points) else _triangulate(points, name)
+            height = shape.height
+            cols = [
+                pybullet.createCollisionShape(
+                    pybullet.GEOM_MESH,
+                    vertices=[[px, py, z] for px, py in piece for z in (-height / 2, height / 2)],
+                    physicsClientId=c,
+                )
+                for piece in pieces
+            ]
+        else:
+            cols = [self._shape(shape, friction)]
+            height = shape.size_z if isinstance(shape, Box) else shape.height
+        x, y, yaw = pose
+        orientation = pybullet.getQuaternionFromEuler([0.0, 0.0, yaw])
+        bodies = []
+        for col in cols:
+            body = pybullet.createMultiBody(
+                baseMass=0.0, baseCollisionShapeIndex=col, basePosition=[x, y, height / 2],
+                baseOrientation=orientation, physicsClientId=c,
+            )
+            pybullet.changeDynamics(body, -1, lateralFriction=friction, restitution=0.0, physicsClientId=c)
+            bodies.append(int(body))
+        return bodies
+
+    def _add_bound_walls(self, world: World, friction: float) -> None:
+        b, t = world.bounds, self.wall_thickness
+        w, h = b.x_max - b.x_min, b.y_max - b.y_min
+        walls = [
+            ((b.x_min - t / 2, (b.y_min + b.y_max) / 2), (t, h + 2 * t)),
+            ((b.x_max + t / 2, (b.y_min + b.y_max) / 2), (t, h + 2 * t)),
+            (((b.x_min + b.x_max) / 2, b.y_min - t / 2), (w + 2 * t, t)),
+            (((b.x_min + b.x_max) / 2, b.y_max + t / 2), (w + 2 * t, t)),
+        ]
+        height = 10.0
+        for (x, y), (sx, sy) in walls:
+            for body in self._static_bodies(Box(size_x=sx, size_y=sy, size_z=height), (x, y, 0.0), "bound", friction):
+                self._labels[body] = "a world bound"
+
+    def _check_placement(self, world: World) -> None:
+        bounds = world.bounds
+        c = self._client
+        dynamic = [self._robot, *self._ids]
+        for body in dynamic:
+            lo, hi = pybullet.getAABB(body, pybullet.getNumJoints(body, physicsClientId=c) - 1, physicsClientId=c)
+            # Bullet pads AABBs by its collision margin; shrink by it before comparing.
+            pad = 0.0401
+            if (
+                lo[0] + pad < bounds.x_min - _OVERLAP_TOLERANCE
+                or hi[0] - pad > bounds.x_max + _OVERLAP_TOLERANCE
+                or lo[1] + pad < bounds.y_min - _OVERLAP_TOLERANCE
+                or hi[1] - pad > bounds.y_max + _OVERLAP_TOLERANCE
+            ):
+                raise PhysicsError(f"{self._labels[body]} lies outside the world bounds")
+        pybullet.performCollisionDetection(physicsClientId=c)
+        for point in pybullet.getContactPoints(physicsClientId=c):
+            a, b, depth = point[1], point[2], -point[8]
+            if depth > _OVERLAP_TOLERANCE:
+                first, second = (a, b) if a in dynamic else (b, a)
+                raise PhysicsError(
+                    f"{self._labels[first]} overlaps {self._labels.get(second, 'a body')} by {depth:.4g} m "
+                    "at its start pose"
+                )
+
+    def _require_world(self) -> World:
+        if self._world is None:
+            raise PhysicsError("the propagator has no world yet: call reset(world) first")
+        return self._world
+
+    # -- state --------------------------------------------------------------
+
+    @property
+    def state_size(self) -> int:
+        """Length of the state vector: 4 + 6 per movable object."""
+        return self._require_world().state_size
+
+    def get_state(self) -> npt.NDArray[np.float64]:
+        """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
+        self._require_world()
+        c = self._client
+        get = pybullet.getJointStates
+        (x, vx, *_), (y, vy, *_) = get(self._robot, (0, 1), physicsClientId=c)
+        out = [x, y, vx, vy]
+        frozen = self._frozen_state
+        for i, body in enumerate(self._ids):
+            if i in frozen:
+                out.extend(frozen[i].tolist())
+                continue
+            (x, vx, *_), (y, vy, *_), (a, w, *_) = get(body, (0, 1, 2), physicsClientId=c)
+            out.extend((x, y, a, vx, vy, w))
+        return np.array(out, dtype=np.float64)
+
+    def set_state(self, state: Sequence[float] | npt.NDArray[np.float64]) -> None:
+        """Write a state vector (layout of :meth:`get_state`).
+
+        A frozen object takes the pose given and keeps its slice of the vector
+        verbatim (it does not move, whatever velocity it is given).
+
+        :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
+        """
+        world = self._require_world()
+        s = np.asarray(state, dtype=np.float64)
+        if s.ndim != 1 or s.shape[0] != world.state_size:
+            raise PhysicsError(
+                f"state vector must have {world.state_size} entries (4 + 6 per movable object), got shape {s.shape}"
+            )
+        if not np.isfinite(s).all():
+            bad = int(np.flatnonzero(~np.isfinite(s))[0])
+            who = f"robot {self._robot_name!r}" if bad < 4 else f"movable object {self._names[(bad - 4) // 6]!r}"
+            raise PhysicsError(f"state vector entry {bad} ({who}) is not finite: {float(s[bad])!r}")
+        values: list[float] = s.tolist()
+        moved = False
+        for i, old in self._frozen_state.items():
+            k = 4 + 6 * i
+            if values[k : k + 3] != old.tolist()[:3]:
+                moved = True
+            self._frozen_state[i] = s[k : k + 6].copy()
+        if moved:
+            self._build(s)
+        else:
+            self._write_state(values)
+
+    def _write_state(self, values: list[float]) -> None:
+        c = self._client
+        reset = pybullet.resetJointState
+        robot = self._robot
+        reset(robot, 0, values[0], values[2], physicsClientId=c)
+        reset(robot, 1, values[1], values[3], physicsClientId=c)
+        ids = self._ids
+        split = self._friction_split
+        for i in self._moving:
+            k = 4 + 6 * i
+            body = ids[i]
+            reset(body, 0, values[k], values[k + 3], physicsClientId=c)
+            reset(body, 1, values[k + 1], values[k + 4], physicsClientId=c)
+            reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
+            self._update_friction(i, values[k + 3], values[k + 4], split)
+
+    def _update_friction(self, i: int, vx: float, vy: float, split: dict[int, tuple[float, float]]) -> None:
+        """Split the floor friction between the x and y motors along the velocity (vx, vy)."""
+        speed = math.hypot(vx, vy)
+        new = (abs(vx) / speed, abs(vy) / speed) if speed > 1e-6 else (1.0, 1.0)
+        if new != split[i]:
+            split[i] = new
+            force = self._push_force[i]
+            self._set_joint_friction(self._ids[i], force * new[0], force * new[1], self._push_torque[i])
+
+    # -- freezing -----------------------------------------------------------
+
+    def freeze(self, names: Iterable[str]) -> None:
+        """Hold exactly the named movable objects still; every other object moves.
+
+        A frozen object is rebuilt as a static body: it costs nothing to
+        simulate and stays an obstacle. Its slice of the state vector is kept as
+        it was. ``freeze([])`` thaws everything. It rebuilds the simulation
+        (about as costly as :meth:`reset`), so call it once per action.
+
+        :raises PhysicsError: for a name that is not a movable object.
+        """
+        self._require_world()
+        wanted: set[int] = set()
+        for name in names:
+            try:
+                wanted.add(self._index[name])
+            except KeyError:
+                raise PhysicsError(
+                    f"cannot freeze {name!r}: not a movable object (movable: {', '.join(self._names) or 'none'})"
+                ) from None
+        if wanted == self._frozen:
+            return
+        state = self.get_state()
+        for i in self._frozen - wanted:
+            del self._frozen_state[i]
+        for i in wanted - self._frozen:
+            self._frozen_state[i] = state[4 + 6 * i : 10 + 6 * i].copy()
+        self._frozen = wanted
+        self._build(state)
+
+    @property
+    def frozen(self) -> frozenset[str]:
+        """Names of the frozen objects."""
+        return frozenset(self._names[i] for i in self._frozen)
+
+    # -- stepping -----------------------------------------------------------
+
+    def _clear_caches(self) -> None:
+        """Drop Bullet's contact manifolds of the moving bodies (they persist contact points).
+
+        Re-setting a collider's filter makes Bullet rebuild its broad-phase proxy,
+        which releases every contact manifold it is part of.
+        """
+        c = self._client
+        mask = pybullet.setCollisionFilterGroupMask
+        mask(self._robot, 1, 1, -1, physicsClientId=c)
+        for body in self._moving_ids:
+            mask(body, 2, 1, -1, physicsClientId=c)
+
+    def step(self, control: Sequence[float], duration: float) -> StepLog:
+        """Push the robot with ``control`` = (fx, fy) [N] for ``duration`` [s].
+
+        The force is clipped to the robot's ``max_force`` (keeping its direction)
+        and the floor drag ``-drag·v`` is added at every sub-step.
+
+        :returns: the robot's path length [m], each object's straight-line
+            displacement [m], the contact impulse the robot gave each object
+            [N·s] and whether any body touched a fixed obstacle.
+        :raises PhysicsError: for a non-finite control or a duration that is not
+            a positive finite number.
+        """
+        if self._world is None:
+            self._require_world()
+        try:
+            fx, fy = control
+            fx = float(fx)
+            fy = float(fy)
+            duration = float(duration)
+        except (TypeError, ValueError):
+            raise PhysicsError(
+                f"control must be two numbers (fx, fy) [N] and duration a number, got {control!r}, {duration!r}"
+            ) from None
+        if not (math.isfinite(fx) and math.isfinite(fy)):
+            raise PhysicsError(f"control force must be finite, got ({fx!r}, {fy!r}) N")
+        if not (duration > 0.0 and math.isfinite(duration)):
+            raise PhysicsError(f"duration must be a positive finite number of seconds, got {duration!r}")
+        norm = math.hypot(fx, fy)
+        if norm > self._max_force:
+            scale = self._max_force / norm
+            fx *= scale
+            fy *= scale
+        n = max(1, math.ceil(duration / self.substep - 1e-9))
+        dt = duration / n
+        c = self._client
+        if dt != self._dt_set:
+            pybullet.setPhysicsEngineParameter(fixedTimeStep=dt, physicsClientId=c)
+            self._dt_set = dt
+
+        get_states = pybullet.getJointStates
+        control_array = pybullet.setJointMotorControlArray
+        torque = pybullet.TORQUE_CONTROL
+        step_simulation = pybullet.stepSimulation
+        contact_points = pybullet.getContactPoints
+        hypot = math.hypot
+        robot = self._robot
+        ids = self._ids
+        moving = self._moving
+        split = self._friction_split
+        id_index = self._id_index
+        fixed = self._fixed_ids
+        drag = self._drag
+        if self.exact:
+            self._clear_caches()
+        impulses = [0.0] * len(ids)
+        touched_fixed = False
+        starts = [get_states(ids[i], (0, 1), physicsClientId=c) for i in moving]
+        (px, vx, *_), (py, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
+        distance = 0.0
+        for _ in range(n):
+            control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
+            step_simulation(physicsClientId=c)
+            (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
+            distance += hypot(x - px, y - py)
+            px, py = x, y
+            for point in contact_points(physicsClientId=c):
+                if point[8] > _TOUCH_DISTANCE:
+                    continue
+                a, b = point[1], point[2]
+                if a in fixed or b in fixed:
+                    touched_fixed = True
+                elif a == robot and b in id_index:
+                    impulses[id_index[b]] += hypot(point[9], point[10], point[12]) * dt
+                elif b == robot and a in id_index:
+                    impulses[id_index[a]] += hypot(point[9], point[10], point[12]) * dt
+            for i in moving:
+                (_, wx, *_), (_, wy, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
+                self._update_friction(i, wx, wy, split)
+        displacements = [0.0] * len(ids)
+        for i, (start_x, start_y) in zip(moving, starts, strict=True):
+            (x, *_), (y, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
+            displacements[i] = hypot(x - start_x[0], y - start_y[0])
+        if not math.isfinite(px + py + distance):
+            raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
+        return StepLog.model_construct(
+            robot_distance=distance,
+            displacements=tuple(displacements),
+            impulses=tuple(impulses),
+            touched_fixed=touched_fixed,
+        )
+
+    # -- queries ------------------------------------------------------------
+
+    def required_push_force(self, name: str) -> float:
+        """Force [N] needed to slide movable object ``name``: ``min_push_force`` or μ·m·g.
+
+        :raises PhysicsError: if ``name`` is not a movable object.
+        """
+        self._require_world()
+        try:
+            return self._push_force[self._index[name]]
+        except KeyError:
+            raise PhysicsError(f"{name!r} is not a movable object") from None
+
+    @property
+    def world(self) -> World:
+        """The world the simulation was built from."""
+        return self._require_world()
+
+
+def _is_convex(points: Sequence[tuple[float, float]]) -> bool:
+    sign = 0.0
+    n = len(points)
+    for k in range(n):
+        (x0, y0), (x1, y1), (x2, y2) = points[k], points[(k + 1) % n], points[(k + 2) % n]
+        cross = (x1 - x0) * (y2 - y1) - (y1 - y0) * (x2 - x1)
+        if abs(cross) < 1e-15:
+            continue
+        if sign == 0.0:
+            sign = cross
+        elif sign * cross < 0:
+            return False
+    return True
+
+
+def _triangulate(points: Sequence[tuple[float, float]], name: str) -> list[list[tuple[float, float]]]:
+    """Ear-clipping triangulation of a simple polygon (concave fixed obstacles)."""
+    pts = [tuple(map(float, p)) for p in points]
+    signed = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, [*pts[1:], pts[0]], strict=True))
+    if signed < 0:
+        pts.reverse()
+    idx = list(range(len(pts)))
+    triangles: list[list[tuple[float, float]]] = []
+
+    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    while len(idx) > 3:
+        for k in range(len(idx)):
+            i0, i1, i2 = idx[k - 1], idx[k], idx[(k + 1) % len(idx)]
+            a, b, c = pts[i0], pts[i1], pts[i2]
+            if cross(a, b, c) <= 1e-15:
+                continue
+            if any(
+                cross(a, b, pts[j]) >= 0 and cross(b, c, pts[j]) >= 0 and cross(c, a, pts[j]) >= 0
+                for j in idx
+                if j not in (i0, i1, i2)
+            ):
+                continue
+            triangles.append([a, b, c])
+            del idx[k]
+            break
+        else:
+            raise PhysicsError(f"fixed obstacle {name!r}: polygon is not simple, cannot split it into convex pieces")
+    triangles.append([pts[i] for i in idx])
+    return triangles
