@@ -74,3 +74,20 @@ def test_local_import_of_a_domain_file(tmp_path: Path) -> None:
     path.write_text(text)
     scenario = physplan.load_scenario(path)
     assert scenario.domain == physplan.load_scenario("two-rooms").domain
+
+
+@pytest.mark.parametrize("name", ["physplan.ttl", "paper-domain.ttl", "two-rooms", "too-heavy", "three-routes"])
+def test_only_declared_terms_are_used(name: str) -> None:
+    """The misspelling check passes on physplan's own files (every class and property is declared)."""
+    from physplan_owl.reader import GraphReader
+    from physplan_owl.vocabulary import load_with_imports
+
+    if name.endswith(".ttl"):
+        user = _bundled(name)
+        merged = _bundled("physplan.ttl") + user
+    else:
+        loaded = load_with_imports(bundled_scenarios()[name])
+        user, merged = loaded.user, loaded.merged
+    reader = GraphReader(merged, user)
+    reader.check_terms()
+    assert reader.issues == []
