@@ -249,10 +249,10 @@ class PymunkPropagator:
             return [pymunk.Poly.create_box(body, (shape.size_x, shape.size_y))]
         if isinstance(shape, Disc):
             return [pymunk.Circle(body, shape.radius)]
-        points = [tuple(p) for p in shape.points]
-        hull = pymunk.autogeometry.to_convex_hull([*points, points[0]], 1e-9)
-        if _polygon_area(points) >= _polygon_area([tuple(p) for p in hull]) * (1 - 1e-9):
+        points = [(float(x), float(y)) for x, y in shape.points]
+        if _is_convex(points):
             return [pymunk.Poly(body, points)]
+        # pymunk would take the convex hull of a concave polygon: split it instead.
         pieces = _triangulate(points, name)
         return [pymunk.Poly(body, piece) for piece in pieces]
 
@@ -619,11 +619,19 @@ def _set_shape_id_counter(space: pymunk.Space, value: int) -> None:
     lib.cpSpaceSetShapeIDCounter(space._space, value)
 
 
-def _polygon_area(points: Sequence[tuple[float, float]]) -> float:
-    area = 0.0
-    for (x0, y0), (x1, y1) in zip(points, [*points[1:], points[0]], strict=True):
-        area += x0 * y1 - x1 * y0
-    return abs(area) / 2.0
+def _is_convex(points: Sequence[tuple[float, float]]) -> bool:
+    sign = 0.0
+    n = len(points)
+    for k in range(n):
+        (x0, y0), (x1, y1), (x2, y2) = points[k], points[(k + 1) % n], points[(k + 2) % n]
+        cross = (x1 - x0) * (y2 - y1) - (y1 - y0) * (x2 - x1)
+        if abs(cross) < 1e-15:
+            continue
+        if sign == 0.0:
+            sign = cross
+        elif sign * cross < 0:
+            return False
+    return True
 
 
 def _triangulate(points: Sequence[tuple[float, float]], name: str) -> list[list[tuple[float, float]]]:
