@@ -1,0 +1,180 @@
+"""``physplan run`` end to end with the bundled components, and its errors.
+
+Physics runs are budget-bounded and few: one full two-rooms run per engine,
+the too-heavy scenario (whose heavy push is decided without planning) with 1
+and 2 workers. The error cases stop before any physics.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import physplan
+import pytest
+from physplan.plot import plot_report
+
+PLAN_A = (
+    "(move robot m_a p1) (push robot box_a m_a m_b1 p2 p1) (move robot m_b1 p2) "
+    "(push robot box_b m_b1 corridor1 p4 p2) (move robot goal p4)"
+)
+PLAN_B = "(move robot m_c p3) (push robot box_c m_c corridor2 p5 p3) (move robot goal p5)"
+
+
+def _one_error_line(result: Any) -> str:
+    assert result.exit_code == 2, (result.stdout, result.stderr)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("physplan: error: ")
+    assert "Traceback" not in result.stderr
+    return lines[0]
+
+
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        (("--physics", "ode"), "unknown propagator 'ode'; installed:"),
+        (("--motion", "prm"), "unknown motion 'prm'; installed:"),
+        (("--cost", "cheap"), "unknown cost 'cheap'; installed: "),
+        (("--planner", "ff"), "unknown planner 'ff'; installed:"),
+        (("--mu", "1.5"), "mu must be between 0 and 1"),
+        (("--mu", "-0.1"), "mu must be between 0 and 1"),
+        (("--seed", "0"), "seed must be a positive integer"),
+        (("--workers", "0"), "workers must be at least 1"),
+        (("--plot", "runs.gif"), "runs.gif: cannot draw a .gif file; use .png or .svg"),
+    ],
+)
+def test_bad_options_are_one_line_exit_2(physplan_cli: Any, tmp_path: Path, args: tuple[str, ...], expected: str) -> None:
+    result = physplan_cli("run", "two-rooms", *args)
+    assert expected in _one_error_line(result)
+
+
+def test_unknown_scenario(physplan_cli: Any) -> None:
+    line = _one_error_line(physplan_cli("run", "four-rooms"))
+    assert "four-rooms" in line
+    assert "bundled: " in line
+
+
+def test_scenario_without_a_plan(physplan_cli: Any) -> None:
+    # No goal alternative is reachable in one level.
+    line = _one_error_line(physplan_cli("run", "two-rooms", "--horizon", "1"))
+    assert "no task plan reaches the goal within 1 levels" in line
+
+
+@pytest.fixture(scope="module")
+def two_rooms_pymunk(tmp_path_factory: pytest.TempPathFactory) -> tuple[Any, dict[str, Any], Path]:
+    """One full CLI run of two-rooms on pymunk with 2 workers, JSON and a PNG plot."""
+    from click.testing import CliRunner
+    from physplan.cli import cli
+
+    out = tmp_path_factory.mktemp("two-rooms")
+    report_file, plot_file = out / "report.json", out / "runs.png"
+    result = CliRunner().invoke(
+        cli,
+        ["run", "two-rooms", "--physics", "pymunk", "--seed", "1", "--workers", "2",
+         "--json", str(report_file), "--plot", str(plot_file)],
+    )
+    assert result.exit_code == 0, result.stderr
+    return result, json.loads(report_file.read_text()), plot_file
+
+
+@pytest.fixture(scope="module")
+def two_rooms_pybullet() -> physplan.Report:
+    """One full two-rooms run on pybullet through the Python API."""
+    return physplan.run("two-rooms", physics="pybullet", seed=1)
+
+
+def _check_two_rooms(plans: dict[int, dict[str, Any]], best: int | None) -> None:
+    assert " ".join(a["action"] for a in plans[2]["actions"]) == PLAN_A
+    assert " ".join(a["action"] for a in plans[1]["actions"]) == PLAN_B
+    feasible = {pid: p for pid, p in plans.items() if p["feasible"]}
+    assert feasible, "no plan of two-rooms solved"
+    assert best == min(feasible, key=lambda pid: feasible[pid]["alpha"])
+    for plan in feasible.values():
+        assert 0.0 <= plan["alpha"] <= 1.0
+        for action in plan["actions"]:
+            assert action["status"] == "solved"
+            assert action["cost"] >= 0.0
+            assert action["applications"] >= 0
+
+
+@pytest.mark.slow
+def test_two_rooms_pymunk_run(two_rooms_pymunk: Any) -> None:
+    result, data, plot_file = two_rooms_pymunk
+    out = result.stdout
+    # The Table I layout: per-action move and push costs, totals, α, the verdict and why the other lost.
+    for text in ("move (N·m·s)", "push (J/s)", "total", "task-feasibility α", f"chosen: plan {data['best']}"):
+        assert text in out, out
+    other = 3 - data["best"]
+    assert f"plan {other}: " in out
+    _check_two_rooms({p["id"]: p for p in data["plans"]}, data["best"])
+    assert data["components"]["physics"]["name"] == "pymunk"
+    assert plot_file.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.slow
+def test_two_rooms_pybullet_run(two_rooms_pybullet: physplan.Report) -> None:
+    data = json.loads(two_rooms_pybullet.to_json())
+    _check_two_rooms({p["id"]: p for p in data["plans"]}, data["best"])
+    assert data["components"]["physics"]["name"] == "pybullet"
+
+
+_PREFERS_B = (
+    "the paper's result (plan A) is not reproduced by this world's physics: c_p sums |f|·v per "
+    "application, so each push costs about the same whatever the box, and plan A's two pushes "
+    "outweigh its shorter moves at mu = 0.5 (see the issue 7 report)"
+)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason=_PREFERS_B)
+def test_two_rooms_pymunk_chooses_plan_a(two_rooms_pymunk: Any) -> None:
+    assert two_rooms_pymunk[1]["best"] == 2
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason=_PREFERS_B)
+def test_two_rooms_pybullet_chooses_plan_a(two_rooms_pybullet: physplan.Report) -> None:
+    assert two_rooms_pybullet.ranking.best == 2
+
+
+@pytest.fixture(scope="module")
+def too_heavy() -> tuple[physplan.Scenario, physplan.Report, physplan.Report]:
+    scenario = physplan.load_scenario("too-heavy")
+    one = physplan.run(scenario, physics="pymunk", seed=2, workers=1)
+    two = physplan.run(scenario, physics="pymunk", seed=2, workers=2)
+    return scenario, one, two
+
+
+def _without_timings(report: physplan.Report) -> str:
+    data = json.loads(report.to_json())
+    assert set(data["timings"]) == {"knowledge", "task planning", "motion planning", "costs", "total"}
+    data.pop("timings")
+    return json.dumps(data, indent=2, sort_keys=True)
+
+
+def test_too_heavy_plan_is_infeasible_and_another_is_chosen(too_heavy: Any) -> None:
+    _, report, _ = too_heavy
+    by_text = {str(ev.plan): ev for ev in report.evaluations}
+    heavy = by_text[PLAN_B]
+    assert not heavy.feasible
+    assert [o.status.value for o in heavy.outcomes] == ["solved", "too-heavy", "skipped"]
+    assert heavy.alpha is None
+    assert report.ranking.best == by_text[PLAN_A].plan_id
+    why = dict(report.ranking.reasons)[heavy.plan_id]
+    assert "too-heavy" in why
+    assert "box_c" in why
+
+
+def test_workers_give_byte_identical_reports(too_heavy: Any) -> None:
+    _, one, two = too_heavy
+    assert _without_timings(one) == _without_timings(two)
+
+
+def test_plot_svg(too_heavy: Any, tmp_path: Path) -> None:
+    scenario, report, _ = too_heavy
+    path = plot_report(scenario.world, report, tmp_path / "runs.svg")
+    text = path.read_text()
+    assert text.lstrip().startswith("<?xml")
+    assert "<svg" in text
