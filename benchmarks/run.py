@@ -24,7 +24,7 @@ import sys
 
 import physplan
 
-PHASES = ("knowledge", "task planning", "motion planning", "costs")
+PHASES = ("setup", "knowledge", "task planning", "motion planning", "costs")
 
 
 def _without_timings(report: physplan.Report) -> str:

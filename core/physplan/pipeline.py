@@ -122,6 +122,15 @@ def run_with_scenario(
 ) -> tuple[Scenario, Report]:
     """:func:`run`, also handing back the loaded scenario (the CLI draws its world)."""
     _check_options(mu, seed, budget, workers)
+    timings: dict[str, float] = {}
+    began = clock = time.perf_counter()
+
+    def lap(phase: str) -> None:
+        nonlocal clock
+        now = time.perf_counter()
+        timings[phase] = now - clock
+        clock = now
+
     manager = get_plugin_manager()
     # Look every component up first: a misspelt name fails before any work.
     planner_c = manager.component("planner", planner or default_component("planner"))
@@ -133,15 +142,7 @@ def run_with_scenario(
     # before any work and forked workers inherit their (already imported) modules.
     physics_c.create()
     motion_c.create()
-
-    timings: dict[str, float] = {}
-    began = clock = time.perf_counter()
-
-    def lap(phase: str) -> None:
-        nonlocal clock
-        now = time.perf_counter()
-        timings[phase] = now - clock
-        clock = now
+    lap("setup")
 
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)

@@ -302,7 +302,7 @@ def test_report_layout(toy: Any) -> None:
     assert blocked["alpha"] is None
     assert blocked["move_cost"] is None
     assert [a["status"] for a in blocked["actions"]] == ["no-path", "skipped"]
-    assert set(data["timings"]) == {"knowledge", "task planning", "motion planning", "costs", "total"}
+    assert set(data["timings"]) == {"setup", "knowledge", "task planning", "motion planning", "costs", "total"}
 
 
 def test_seed_changes_the_outcome_and_is_reproducible(toy: Any) -> None:

@@ -149,7 +149,7 @@ def too_heavy() -> tuple[physplan.Scenario, physplan.Report, physplan.Report]:
 
 def _without_timings(report: physplan.Report) -> str:
     data = json.loads(report.to_json())
-    assert set(data["timings"]) == {"knowledge", "task planning", "motion planning", "costs", "total"}
+    assert set(data["timings"]) == {"setup", "knowledge", "task planning", "motion planning", "costs", "total"}
     data.pop("timings")
     return json.dumps(data, indent=2, sort_keys=True)
 

@@ -78,7 +78,7 @@ def _progress_bar(console: Console) -> Iterator[Progress | None]:
         console=console,
         transient=True,
     ) as bar:
-        task = bar.add_task("planning", total=None)
+        task = bar.add_task("reading the scenario, task planning", total=None)
 
         def update(done: int, total: int, what: str) -> None:
             bar.update(task, completed=done, total=total, description=what)
