@@ -24,6 +24,8 @@ Generators (``<!-- begin: generated NAME ARGS -->``):
                         annotation-properties), with domain, range and QUDT unit.
 ``cli``                 ``--help`` of every ``physplan`` command.
 ``hooks``               the list of hooks (names and signatures) in ``physplan.hookspecs``.
+``docstring MODULE HEADING``  the part of MODULE's docstring after the paragraph that starts
+                        with HEADING (reST definition lists become Markdown ones).
 """
 
 from __future__ import annotations
@@ -338,6 +340,46 @@ def render_hooks() -> str:
     return "\n".join(out) + "\n"
 
 
+# --- docstrings ----------------------------------------------------------------------------
+
+_LITERAL = re.compile(r"``([^`]+)``")
+
+
+def render_docstring(module_name: str, *heading: str) -> str:
+    """The part of a module's docstring after the paragraph starting with ``heading``, as Markdown.
+
+    reST definition lists (a ````term```` line, then indented text) become Markdown
+    definition lists; ````literal```` becomes a code span; Sphinx roles become code spans.
+    """
+    module = importlib.import_module(module_name)
+    doc = inspect.cleandoc(module.__doc__ or "")
+    start = doc.find(" ".join(heading))
+    if start < 0:
+        raise ValueError(f"{module_name}'s docstring has no paragraph starting {' '.join(heading)!r}")
+    lines = doc[start:].split("\n")[1:]
+    out: list[str] = []
+    definition: list[str] = []
+
+    def flush() -> None:
+        if definition:
+            out.append(": " + " ".join(definition))
+            out.append("")
+            definition.clear()
+
+    for line in lines:
+        if not line.strip():
+            continue
+        if line.startswith((" ", "\t")):
+            definition.append(line.strip())
+        else:
+            flush()
+            out.append(line.strip())
+    flush()
+    text = "\n".join(out)
+    text = _LITERAL.sub(lambda m: f"`{m[1]}`", text)
+    return _ROLE.sub(lambda m: f"`{m['target'].rsplit('.', 1)[-1] if m['tilde'] else m['target']}`", text) + "\n"
+
+
 # --- regions -------------------------------------------------------------------------------
 
 _GENERATORS: dict[str, Callable[..., str]] = {
@@ -345,6 +387,7 @@ _GENERATORS: dict[str, Callable[..., str]] = {
     "ontology": render_ontology,
     "cli": render_cli,
     "hooks": render_hooks,
+    "docstring": render_docstring,
 }
 
 

@@ -20,6 +20,7 @@ import re
 import shutil
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -156,23 +157,37 @@ def _mirror_repository(target: Path) -> None:
         shutil.copytree(EXAMPLES, target / "docs" / "examples", ignore=ignore)
 
 
-@pytest.mark.parametrize("block", BLOCKS, ids=[b.id for b in BLOCKS])
-def test_marked_example_runs(block: Block, tmp_path: Path) -> None:
-    missing = _missing(block.needs)
-    if missing:
-        pytest.skip(f"{block.id} needs {', '.join(missing)} (not installed yet)")
-    _mirror_repository(tmp_path)
+def _run_block(block: Block, directory: Path) -> subprocess.CompletedProcess[str]:
+    """Run one marked block in ``directory`` (made to look like the repository root)."""
+    _mirror_repository(directory)
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
     env.pop("PYTHONPATH", None)
     if block.mode == "run":
-        script = tmp_path / "example.py"
-        script.write_text(block.code, encoding="utf-8")
+        script = directory / "example.py"
         argv = [sys.executable, str(script)]
     else:
-        script = tmp_path / "example.sh"
-        script.write_text(block.code, encoding="utf-8")
+        script = directory / "example.sh"
         argv = ["bash", "-euo", "pipefail", str(script)]
-    proc = subprocess.run(argv, cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120, check=False)
+    script.write_text(block.code, encoding="utf-8")
+    return subprocess.run(argv, cwd=directory, env=env, capture_output=True, text=True, timeout=300, check=False)
+
+
+@pytest.fixture(scope="module")
+def block_runs(tmp_path_factory: pytest.TempPathFactory) -> dict[str, subprocess.CompletedProcess[str]]:
+    """Every runnable block's result. The blocks are independent subprocesses, so they run
+    concurrently, once, and each test below reports one of them."""
+    runnable = [block for block in BLOCKS if not _missing(block.needs)]
+    with ThreadPoolExecutor(max_workers=max(2, os.cpu_count() or 1)) as pool:
+        futures = {block.id: pool.submit(_run_block, block, tmp_path_factory.mktemp("example")) for block in runnable}
+        return {block_id: future.result() for block_id, future in futures.items()}
+
+
+@pytest.mark.parametrize("block", BLOCKS, ids=[b.id for b in BLOCKS])
+def test_marked_example_runs(block: Block, block_runs: dict[str, subprocess.CompletedProcess[str]]) -> None:
+    missing = _missing(block.needs)
+    if missing:
+        pytest.skip(f"{block.id} needs {', '.join(missing)} (not installed yet)")
+    proc = block_runs[block.id]
     assert proc.returncode == 0, (
         f"the example at {block.id} failed (exit {proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
     )
