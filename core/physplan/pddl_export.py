@@ -100,8 +100,11 @@ def problem_text(problem: Problem, domain: Domain | None = None) -> str:
         lines.append(f"  (:requirements {' '.join(requirements(domain, problem))})")
     elif len(problem.goal) > 1:
         lines.append("  (:requirements :strips :typing :disjunctive-preconditions)")
-    if problem.objects:
-        lines.append(f"  (:objects {_typed((o.name, o.type) for o in problem.objects)})")
+    # Objects the domain declares as constants are not declared again.
+    constants = {c.name for c in domain.constants} if domain is not None else set()
+    objects = [(o.name, o.type) for o in problem.objects if o.name not in constants]
+    if objects:
+        lines.append(f"  (:objects {_typed(objects)})")
     lines.append("  (:init")
     lines += [f"    {_atom(fact)}" for fact in problem.init]
     lines.append("  )")

@@ -70,6 +70,8 @@ class GraphReader:
         self._supers: dict[Node, set[Node]] = {}
         self._names: dict[Node, str] = {}
         self.partial_world: World | None = None
+        self.constants: dict[str, str] = {}
+        """World individuals that action schemas name directly (name → task type)."""
         """When the world has problems: the part that could be read (for geometry checks only)."""
 
     # -- small helpers -------------------------------------------------------
@@ -464,7 +466,8 @@ class GraphReader:
         if not ok:
             return None
         try:
-            return Domain(name=name, types=tuple(sorted(types, key=lambda t: t.name)),
+            constants = tuple(TypedObject(name=n, type=t) for n, t in sorted(self.constants.items()))
+            return Domain(name=name, types=tuple(sorted(types, key=lambda t: t.name)), constants=constants,
                           predicates=tuple(sorted(predicates.values(), key=lambda p: p.name)),
                           actions=tuple(actions), requirements=(":strips", ":typing"))
         except ValueError as exc:
@@ -605,6 +608,8 @@ class GraphReader:
                 return None
             else:
                 args[index] = self.name(value)  # a constant: a world individual
+                self.constants[args[index]] = self.object_types([value])[0].type if isinstance(
+                    value, URIRef) else "object"
         if sorted(args) != list(range(1, len(args) + 1)):
             self._issue(element, f"atom of action {action}: arguments must be pp:arg1..pp:argN without gaps, got "
                         f"positions {sorted(args)}", "pp:arg1")

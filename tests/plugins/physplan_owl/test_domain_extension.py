@@ -58,3 +58,32 @@ def test_new_action_and_predicates_appear_in_the_domain(tmp_path: Path) -> None:
 def test_extended_scenario_validates_clean(tmp_path: Path, physplan_cli) -> None:
     result = physplan_cli("validate", str(_extended(tmp_path)))
     assert result.exit_code == 0, result.output
+
+
+def test_constants_in_schemas_become_domain_constants(tmp_path: Path) -> None:
+    path = tmp_path / "constant.ttl"
+    path.write_text(bundled_scenarios()["two-rooms"].read_text() + """
+@prefix pd: <https://w3id.org/physplan/paper-domain#> .
+:wave a pp:ActionSchema ; pp:parameter :wave-r ; pp:precondition :wave-pre1 .
+:wave-r a pp:Parameter ; pp:paramIndex 1 ; pp:varName "?r" ; pp:paramType pp:Robot .
+:wave-pre1 a pp:Atom ; pp:predicate pd:has-access ; pp:arg1 :wave-r ; pp:arg2 :p1 .
+""")
+    scenario = physplan.load_scenario(path)
+    assert [str(a) for a in scenario.domain.action("wave").preconditions] == ["(has-access ?r p1)"]
+    assert [(c.name, c.type) for c in scenario.domain.constants] == [("p1", "path")]
+    text = domain_text(scenario.domain)
+    assert "(:constants p1 - path)" in text
+    from physplan.pddl_export import problem_text
+
+    assert " p1 " not in problem_text(scenario.problem, scenario.domain).split("(:init")[0]
+
+
+def test_user_subclasses_are_understood(tmp_path: Path) -> None:
+    """A class the user derives from a physplan class is read through rdfs:subClassOf."""
+    text = bundled_scenarios()["two-rooms"].read_text().replace(":box_c a pp:ManipulatableObject", ":box_c a :Crate")
+    path = tmp_path / "crate.ttl"
+    path.write_text(text + "\n:Crate a owl:Class ; rdfs:subClassOf pp:ManipulatableObject .\n")
+    scenario, original = physplan.load_scenario(path), physplan.load_scenario("two-rooms")
+    assert scenario.problem.objects == original.problem.objects
+    assert scenario.problem.init == original.problem.init
+    assert scenario.world == original.world
