@@ -560,7 +560,12 @@ class GraphReader:
                     ok = False
                     continue
                 negated = self._one(anode, PP.negated)
-                if isinstance(negated, Literal) and bool(negated.toPython()):
+                if negated is not None and not (isinstance(negated, Literal) and isinstance(negated.toPython(), bool)):
+                    self._issue(self.name(anode), f"pp:negated must be true or false (xsd:boolean), got {negated}",
+                                "pp:negated")
+                    ok = False
+                    continue
+                if negated is not None and negated.toPython() is True:
                     if group != "pre":
                         self._issue(self.name(anode), "only a precondition may be pp:negated", "pp:negated")
                         ok = False

@@ -119,14 +119,36 @@ def test_validate_lists_every_problem(tmp_path: Path) -> None:
 
 
 def test_shacl_reports_what_the_reader_does_not(tmp_path: Path) -> None:
-    """A property the loader ignores but the shapes constrain: SHACL's message names value and unit."""
+    """Shapes catch what loading tolerates; their messages name the property and the expected value."""
+    text = (FIXTURES / "wrong-arity.ttl").read_text().replace(
+        ":wait-pre1 a pp:Atom ; pp:predicate pd:at ; pp:arg1 :wait-r .",
+        ":wait-pre1 a pp:Atom ; pp:predicate pd:has-access ; pp:arg1 :wait-r ; pp:arg2 :p1 .").replace(
+        'pp:varName "?r"', 'pp:varName "?1r"')
+    path = tmp_path / "variable.ttl"
+    path.write_text(text)
+    assert OwlKnowledgeSource().load(path).domain.action("wait").parameters[0].name == "?1r"
+    lines = OwlKnowledgeSource().validate(path)
+    assert lines == [f"{path}: wait-r: pp:varName has invalid value '?1r'; expected exactly one variable name "
+                     "with its leading '?', e.g. \"?r\""]
+
+
+def test_negated_must_be_boolean(tmp_path: Path) -> None:
+    text = (FIXTURES / "wrong-arity.ttl").read_text().replace(
+        ":wait-pre1 a pp:Atom ; pp:predicate pd:at ; pp:arg1 :wait-r .",
+        ':wait-pre1 a pp:Atom ; pp:predicate pd:has-access ; pp:arg1 :wait-r ; pp:arg2 :p1 ; pp:negated "yes" .')
+    path = tmp_path / "negated.ttl"
+    path.write_text(text)
+    with pytest.raises(ScenarioError, match="wait-pre1: pp:negated must be true or false"):
+        OwlKnowledgeSource().load(path)
+
+
+def test_duplicate_values_of_a_functional_property(tmp_path: Path) -> None:
     text = (FIXTURES.parent.parent.parent / "scenarios" / "two-rooms.ttl").read_text()
     text = text.replace("pp:mass 2.0 ; pp:friction 0.4 .      # TUNE\n:box_b",
                         "pp:mass 2.0 ; pp:friction 0.4 ; pp:sizeZ 0.5, 0.6 .\n:box_b")
     path = tmp_path / "height.ttl"
     path.write_text(text)
-    lines = OwlKnowledgeSource().validate(path)
-    assert lines == [f"{path}: box_a: pp:sizeZ has 2 values (0.5, 0.6); expected one"]
+    assert OwlKnowledgeSource().validate(path) == [f"{path}: box_a: pp:sizeZ has 2 values (0.5, 0.6); expected one"]
 
 
 def test_ntriples_syntax_error_names_the_line(tmp_path: Path) -> None:
