@@ -24,6 +24,7 @@ Generators (``<!-- begin: generated NAME ARGS -->``):
                         annotation-properties), with domain, range and QUDT unit.
 ``cli``                 ``--help`` of every ``physplan`` command.
 ``hooks``               the list of hooks (names and signatures) in ``physplan.hookspecs``.
+``components``          every component of physplan's own plugins: kind, name, capabilities.
 ``docstring MODULE HEADING``  the part of MODULE's docstring after the paragraph that starts
                         with HEADING (reST definition lists become Markdown ones).
 """
@@ -340,6 +341,30 @@ def render_hooks() -> str:
     return "\n".join(out) + "\n"
 
 
+# --- bundled components ----------------------------------------------------------------------
+
+
+def render_components() -> str:
+    """Every component of the plugins physplan itself ships (its own entry points only, so
+    that third-party plugins installed alongside do not change the page)."""
+    import importlib.metadata
+
+    from physplan.hookspecs import PROJECT
+    from physplan.plugins import PluginManager
+    from physplan.registry import KINDS
+
+    manager = PluginManager(entry_points=False)
+    for ep in sorted(importlib.metadata.entry_points(group=PROJECT), key=lambda e: e.name):
+        if ep.dist is not None and ep.dist.name == "physplan":
+            manager.register(ep.load(), ep.name)
+    out = ["| kind | name | plugin | capabilities | description |", "|---|---|---|---|---|"]
+    for kind in KINDS:
+        for c in manager.registry(kind):
+            caps = ", ".join(f"`{cap}`" for cap in sorted(c.capabilities))
+            out.append(f"| {kind} | `{c.name}` | `{c.plugin}` | {caps} | {_cell(c.description)} |")
+    return "\n".join(out) + "\n"
+
+
 # --- docstrings ----------------------------------------------------------------------------
 
 _LITERAL = re.compile(r"``([^`]+)``")
@@ -388,6 +413,7 @@ _GENERATORS: dict[str, Callable[..., str]] = {
     "cli": render_cli,
     "hooks": render_hooks,
     "docstring": render_docstring,
+    "components": render_components,
 }
 
 
