@@ -140,7 +140,10 @@ def run_with_scenario(
     cost_model = cost_c.create()
     # Build the simulator and motion planner once here, so a broken one fails
     # before any work and forked workers inherit their (already imported) modules.
-    physics_c.create()
+    probe = physics_c.create()
+    close = getattr(probe, "close", None)
+    if callable(close):
+        close()
     motion_c.create()
     lap("setup")
 

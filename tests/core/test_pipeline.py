@@ -96,20 +96,35 @@ def _scenario(plans: tuple[str, ...] = PLANS) -> Scenario:
         world=world,
         domain=Domain(name="toy", predicates=(Predicate(name="at", types=("object", "object")),), actions=(move,)),
         problem=Problem(
-            name="toy",
+            name=_register_plans(plans),
             domain="toy",
             objects=tuple(TypedObject(name=n) for n in names),
             goal=((Atom(predicate="at", args=("robot", "goal")),),),
         ),
-        description=json.dumps(list(plans)),  # the fixed planner reads its plans from here
     )
+
+
+class ToySource:
+    """Reads ``*.toy`` files: a JSON list of plan texts for the toy world (test only)."""
+
+    def can_load(self, path: Any) -> bool:
+        return str(path).endswith(".toy")
+
+    def load(self, path: Any) -> Scenario:
+        from pathlib import Path
+
+        plans = tuple(json.loads(Path(path).read_text()))
+        return _scenario(plans).model_copy(update={"source": str(path), "id": Path(path).stem})
+
+    def validate(self, path: Any) -> list[str]:
+        return []
 
 
 class FixedPlanner:
     """Returns the plans written in the scenario's description (test only)."""
 
     def plans(self, domain: Domain, problem: Problem, limits: PlanLimits) -> Any:
-        texts = json.loads(_CURRENT["description"])
+        texts = _PLANS_BY_PROBLEM[problem.name]
         plans = sorted((_plan(t) for t in texts), key=TaskPlan.sort_key)
         if limits.max_plans is not None:
             plans = plans[: limits.max_plans]
@@ -127,7 +142,14 @@ class _Stream:
         return iter(self._plans)
 
 
-_CURRENT: dict[str, str] = {}
+_PLANS_BY_PROBLEM: dict[str, tuple[str, ...]] = {}
+"""The fixed planner's plans, keyed by the toy problem's name."""
+
+
+def _register_plans(plans: tuple[str, ...]) -> str:
+    name = f"toy-{len(_PLANS_BY_PROBLEM)}"
+    _PLANS_BY_PROBLEM[name] = plans
+    return name
 
 
 class PointPropagator:
@@ -198,12 +220,16 @@ class StraightPlanner:
 
 
 @pytest.fixture
-def toy(plugin_sandbox: Any) -> Iterator[Any]:
+def toy(plugin_sandbox: Any) -> Any:
     """A sandbox with the toy planner, propagator and motion planner plus the bundled cost model."""
     from physplan import hookimpl
     from physplan_papercost import physplan_register_cost_models
 
     class Toy:
+        @hookimpl
+        def physplan_register_knowledge_sources(self, registry: Any) -> None:
+            registry.add("toy", ToySource, capabilities={".toy"})
+
         @hookimpl
         def physplan_register_task_planners(self, registry: Any) -> None:
             registry.add("fixed", FixedPlanner, capabilities={"all-plans", "typing", "disjunctive-goals"})
@@ -220,14 +246,11 @@ def toy(plugin_sandbox: Any) -> Iterator[Any]:
     sandbox.register(Toy(), "toy")
     sandbox.register(SimpleNamespace(physplan_register_cost_models=physplan_register_cost_models), "papercost")
     SOLVES.clear()
-    _CURRENT["description"] = json.dumps(list(PLANS))
-    yield sandbox
-    _CURRENT.clear()
+    return sandbox
 
 
 def _run(scenario: Scenario | None = None, **options: Any) -> physplan.Report:
     scenario = scenario or _scenario()
-    _CURRENT["description"] = scenario.description
     options = {"planner": "fixed", "physics": "point", "motion": "straight", "cost": "paper", **options}
     return physplan.run(scenario, **options)
 
@@ -357,3 +380,62 @@ def test_no_plan_is_an_error(toy: Any) -> None:
 def test_task_level_scenario_is_an_error(toy: Any) -> None:
     with pytest.raises(ScenarioError, match="no physical world"):
         _run(_scenario().model_copy(update={"world": None}))
+
+
+# --- the CLI over the toy components ------------------------------------------------
+
+
+@pytest.fixture
+def toy_file(toy: Any, tmp_path: Any) -> Any:
+    path = tmp_path / "world.toy"
+    path.write_text(json.dumps(list(PLANS)))
+    return path
+
+
+def _cli_args(path: Any, *extra: str) -> list[str]:
+    return ["run", str(path), "--planner", "fixed", "--physics", "point", "--motion", "straight", *extra]
+
+
+def test_cli_prints_tables_verdict_and_reasons(physplan_cli: Any, toy_file: Any) -> None:
+    result = physplan_cli(*_cli_args(toy_file))
+    assert result.exit_code == 0, result.stderr
+    out = result.stdout
+    report = _run()
+    best = report.ranking.best
+    assert f"plan {best} (chosen)" in out
+    assert f"chosen: plan {best} (α = {report.ranking.alpha(best):.5f}, μ = 0.5, seed 1)" in out
+    for plan_id, why in report.ranking.reasons:
+        assert f"plan {plan_id}: {why}" in out
+    assert out.count("task-feasibility α") == 3
+    assert "∞" in out  # the blocked plan's costs
+    assert "infeasible" in out
+    assert result.stderr == ""  # no progress bar off a terminal
+
+
+def test_cli_json_to_file_and_stdout(physplan_cli: Any, toy_file: Any, tmp_path: Any) -> None:
+    target = tmp_path / "report.json"
+    assert physplan_cli(*_cli_args(toy_file, "--json", str(target), "--seed", "3")).exit_code == 0
+    to_stdout = physplan_cli(*_cli_args(toy_file, "--json", "-", "--seed", "3"))
+    assert to_stdout.exit_code == 0
+    from_file, printed = json.loads(target.read_text()), json.loads(to_stdout.stdout)
+    from_file.pop("timings")
+    printed.pop("timings")
+    assert from_file == printed
+    assert from_file["scenario"] == "world"
+    assert from_file["seed"] == 3
+
+
+def test_cli_plot_svg(physplan_cli: Any, toy_file: Any, tmp_path: Any) -> None:
+    target = tmp_path / "runs.svg"
+    result = physplan_cli(*_cli_args(toy_file, "--plot", str(target)))
+    assert result.exit_code == 0, result.stderr
+    assert "<svg" in target.read_text()
+    assert f"plot written to {target}" in result.stdout
+
+
+def test_cli_no_plan_is_one_line(physplan_cli: Any, toy: Any, tmp_path: Any) -> None:
+    path = tmp_path / "empty.toy"
+    path.write_text("[]")
+    result = physplan_cli(*_cli_args(path))
+    assert result.exit_code == 2
+    assert result.stderr.strip().splitlines() == [f"physplan: error: {path}: no task plan reaches the goal within 3 levels"]
