@@ -174,8 +174,11 @@ def run_with_scenario(
             executor=executor,
             progress=progress,
         )
-    finally:
-        executor.shutdown(wait=True)
+    except BaseException:
+        # An error or Ctrl-C: drop the queued actions instead of finishing them.
+        executor.shutdown(wait=False, cancel_futures=True)
+        raise
+    executor.shutdown(wait=True)
     lap("motion planning")
 
     evaluations = []

@@ -67,7 +67,8 @@ def _plan(text: str) -> TaskPlan:
 
 
 def _scenario(plans: tuple[str, ...] = PLANS) -> Scenario:
-    regions = {"start": (0.0, 0.0), "a": (1.0, 0.0), "b": (1.0, 1.0), "blocked": (0.0, 2.0), "goal": (2.0, 2.0)}
+    regions = {"start": (0.0, 0.0), "a": (1.0, 0.0), "b": (1.0, 1.0), "blocked": (0.0, 2.0), "goal": (2.0, 2.0),
+               "broken": (2.0, 0.0)}
     world = World(
         bounds=Bounds(x_min=-1, x_max=3, y_min=-1, y_max=3),
         robot=Robot(name="robot", shape=Disc(radius=0.1), pose=Pose2D(x=0, y=0), mass=1.0, max_force=10.0),
@@ -190,6 +191,8 @@ class StraightPlanner:
     def solve(self, request: MotionRequest, propagator: PointPropagator) -> ActionOutcome:
         SOLVES.append((str(request.action), request.seed))
         target = request.world.region(request.role("target") or "")
+        if target.name == "broken":
+            raise PlanningError(f"{request.action}: the toy planner cannot take this request")
         if target.name == "blocked":
             return ActionOutcome(
                 action=request.action,
@@ -439,3 +442,10 @@ def test_cli_no_plan_is_one_line(physplan_cli: Any, toy: Any, tmp_path: Any) -> 
     result = physplan_cli(*_cli_args(path))
     assert result.exit_code == 2
     assert result.stderr.strip().splitlines() == [f"physplan: error: {path}: no task plan reaches the goal within 3 levels"]
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_a_component_error_in_a_worker_reaches_the_caller(toy: Any, workers: int) -> None:
+    plans = ("(move robot a p1) (move robot goal p2)", "(move robot broken p1) (move robot goal p2)")
+    with pytest.raises(PlanningError, match=r"\(move robot broken p1\): the toy planner cannot take this request"):
+        _run(_scenario(plans), workers=workers)
