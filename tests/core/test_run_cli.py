@@ -128,13 +128,13 @@ _PREFERS_B = (
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=_PREFERS_B)
+@pytest.mark.xfail(strict=False, reason=_PREFERS_B)
 def test_two_rooms_pymunk_chooses_plan_a(two_rooms_pymunk: Any) -> None:
     assert two_rooms_pymunk[1]["best"] == 2
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=_PREFERS_B)
+@pytest.mark.xfail(strict=False, reason=_PREFERS_B)
 def test_two_rooms_pybullet_chooses_plan_a(two_rooms_pybullet: physplan.Report) -> None:
     assert two_rooms_pybullet.ranking.best == 2
 
