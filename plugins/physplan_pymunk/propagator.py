@@ -41,7 +41,8 @@ from physplan.models import Box, Disc, Polygon, StepLog, World
 
 __all__ = ["PymunkPropagator", "mean_radius"]
 
-_ROBOT, _MOVABLE, _FIXED, _BOUND = 1, 2, 3, 4
+_ROBOT, _FIXED, _BOUND, _MOVABLE = 1, 2, 3, 100
+"""Collision types; movable object i has type ``_MOVABLE + i``."""
 _OVERLAP_TOLERANCE = 1e-4
 """Penetration [m] tolerated between bodies at reset (touching is fine)."""
 
@@ -148,6 +149,9 @@ class PymunkPropagator:
         # Drop contact caches one step after a contact ends, so that only current
         # contacts carry impulses (and ``exact`` can clear them).
         space.collision_persistence = 1
+        # A spatial hash, not Chipmunk's default tree: it finds contacts in an order
+        # that depends on the shapes' ids and positions only, not on their past.
+        space.use_spatial_hash(self._hash_cell(world), 4096)
         self._space = space
         # Friction of a contact is the product of both shapes' values.
         friction = math.sqrt(self.contact_friction)
@@ -182,7 +186,8 @@ class PymunkPropagator:
                 shape.mass = obj.mass
                 body.velocity = (values[k + 3], values[k + 4])
                 body.angular_velocity = values[k + 5]
-            shape.collision_type = _MOVABLE
+            # One collision type per object, so contact handlers know the object cheaply.
+            shape.collision_type = _MOVABLE + i
             shape.friction = friction
             shape.elasticity = 0.0
             self._bodies.append(body)
@@ -198,9 +203,6 @@ class PymunkPropagator:
         rshape.collision_type = _ROBOT
         rshape.friction = friction
         rshape.elasticity = 0.0
-        # Moving shapes get consecutive ids from here; _clear_caches re-adds them
-        # with the same ids, so the broad phase orders contacts as in a fresh space.
-        self._first_dynamic_id = _shape_id_counter(space)
         space.add(rbody, rshape)
         self._robot = rbody
         self._robot_shape = rshape
@@ -208,15 +210,16 @@ class PymunkPropagator:
         for i in self._moving:
             space.add(self._bodies[i], self._shapes[i])
         self._dynamic_shapes = [rshape] + [self._shapes[i] for i in self._moving]
-        self._shape_index = {shape: i for i, shape in enumerate(self._shapes)}
+        self._moving_bodies = [self._bodies[i]._body for i in self._moving]
+        # _clear_caches re-adds moving shapes with these ids, so the broad phase
+        # keeps finding contacts in the same order.
+        self._shape_ids = [shape._hashid for shape in self._dynamic_shapes]
+        self._next_shape_id = _shape_id_counter(space)
         self._pivots: list[pymunk.Constraint | None] = [None] * len(self._bodies)
         self._gears: list[pymunk.Constraint | None] = [None] * len(self._bodies)
         for i in self._moving:
             self._add_joints(i)
 
-        self._contacts: dict[pymunk.Shape, int] = {}
-        self._live = 0
-        self._crowded = False
         self._fixed_contacts = 0
         self._touched_fixed = False
         self._impulses = [0.0] * len(self._bodies)
@@ -277,39 +280,38 @@ class PymunkPropagator:
     def _install_handlers(self) -> None:
         space = self._space
 
-        # ``_live`` counts the contacts (arbiters) that exist now; ``_crowded``
-        # records that two existed at once during a step, when their solving
-        # order (which depends on the space's history) can matter.
-        def begin(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
-            self._live += 1
-            if self._live > 1:
-                self._crowded = True
-
-        def separate(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
-            self._live -= 1
-
-        def begin_fixed(arbiter: pymunk.Arbiter, space_: Any, data: Any) -> None:
-            begin(arbiter, space_, data)
+        # Fixed-obstacle contacts that exist now: a contact that persists from an
+        # earlier step gets no new ``begin`` (in inexact mode).
+        def begin_fixed(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
             self._fixed_contacts += 1
             self._touched_fixed = True
 
-        def separate_fixed(arbiter: pymunk.Arbiter, space_: Any, data: Any) -> None:
-            separate(arbiter, space_, data)
+        def separate_fixed(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
             self._fixed_contacts -= 1
 
-        shape_index = self._shape_index
         impulses = self._impulses
+        hypot = math.hypot
 
-        def post_solve_push(arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
-            j = arbiter.total_impulse
-            impulses[shape_index[arbiter.shapes[1]]] += math.hypot(j.x, j.y)
+        def pusher(i: int) -> Any:
+            def post_solve(arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
+                j = arbiter.total_impulse
+                impulses[i] += hypot(j.x, j.y)
 
-        space.on_collision(_ROBOT, _MOVABLE, begin=begin, separate=separate, post_solve=post_solve_push)
-        space.on_collision(_MOVABLE, _MOVABLE, begin=begin, separate=separate)
-        space.on_collision(_ROBOT, _BOUND, begin=begin, separate=separate)
-        space.on_collision(_MOVABLE, _BOUND, begin=begin, separate=separate)
+            return post_solve
+
         space.on_collision(_ROBOT, _FIXED, begin=begin_fixed, separate=separate_fixed)
-        space.on_collision(_MOVABLE, _FIXED, begin=begin_fixed, separate=separate_fixed)
+        for i in range(len(self._bodies)):
+            space.on_collision(_MOVABLE + i, _ROBOT, post_solve=pusher(i))
+            space.on_collision(_MOVABLE + i, _FIXED, begin=begin_fixed, separate=separate_fixed)
+
+    @staticmethod
+    def _hash_cell(world: World) -> float:
+        """Spatial-hash cell size [m]: about the size of a moving body."""
+        sizes = [2 * world.robot.shape.radius]  # type: ignore[union-attr]
+        for obj in world.movable:
+            shape = obj.shape
+            sizes.append(max(shape.size_x, shape.size_y) if isinstance(shape, Box) else 2 * shape.radius)  # type: ignore[union-attr]
+        return max(0.05, float(np.median(sizes)))
 
     def _check_placement(self, world: World) -> None:
         bounds = world.bounds
@@ -355,16 +357,20 @@ class PymunkPropagator:
     def get_state(self) -> npt.NDArray[np.float64]:
         """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
         self._require_world()
-        r = self._robot
-        p, v = r.position, r.velocity
+        cp = _LIB
+        get_position, get_velocity = cp.cpBodyGetPosition, cp.cpBodyGetVelocity
+        get_angle, get_spin = cp.cpBodyGetAngle, cp.cpBodyGetAngularVelocity
+        r = self._robot._body
+        p, v = get_position(r), get_velocity(r)
         out = [p.x, p.y, v.x, v.y]
         frozen = self._frozen_state
         for i, body in enumerate(self._bodies):
             if i in frozen:
-                out.extend(frozen[i])
+                out.extend(frozen[i].tolist())
                 continue
-            p, v = body.position, body.velocity
-            out.extend((p.x, p.y, body.angle, v.x, v.y, body.angular_velocity))
+            b = body._body
+            p, v = get_position(b), get_velocity(b)
+            out.extend((p.x, p.y, get_angle(b), v.x, v.y, get_spin(b)))
         return np.array(out, dtype=np.float64)
 
     def set_state(self, state: Sequence[float] | npt.NDArray[np.float64]) -> None:
@@ -376,32 +382,45 @@ class PymunkPropagator:
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
         values = self._checked_state(state)
-        r = self._robot
-        r.position = (values[0], values[1])
-        r.velocity = (values[2], values[3])
-        bodies = self._bodies
-        for i in self._moving:
-            body = bodies[i]
+        cp = _LIB
+        set_position, set_velocity = cp.cpBodySetPosition, cp.cpBodySetVelocity
+        set_angle, set_spin = cp.cpBodySetAngle, cp.cpBodySetAngularVelocity
+        r = self._robot._body
+        set_position(r, (values[0], values[1]))
+        set_velocity(r, (values[2], values[3]))
+        for i, b in zip(self._moving, self._moving_bodies, strict=True):
             k = 4 + 6 * i
-            body.position = (values[k], values[k + 1])
-            body.angle = values[k + 2]
-            body.velocity = (values[k + 3], values[k + 4])
-            body.angular_velocity = values[k + 5]
+            set_position(b, (values[k], values[k + 1]))
+            set_angle(b, values[k + 2])
+            set_velocity(b, (values[k + 3], values[k + 4]))
+            set_spin(b, values[k + 5])
         if self._frozen:
             self._set_frozen(values)
 
     def _checked_state(self, state: Sequence[float] | npt.NDArray[np.float64]) -> list[float]:
         world = self._require_world()
-        s = np.asarray(state, dtype=np.float64)
-        if s.ndim != 1 or s.shape[0] != world.state_size:
+        values: list[float]
+        if isinstance(state, np.ndarray) and state.ndim == 1:
+            values = state.tolist()
+        elif isinstance(state, list | tuple):
+            values = [float(v) for v in state]
+        else:
+            s = np.asarray(state, dtype=np.float64)
+            if s.ndim != 1:
+                raise PhysicsError(f"state vector must be one-dimensional, got shape {s.shape}")
+            values = s.tolist()
+        if len(values) != world.state_size:
             raise PhysicsError(
-                f"state vector must have {world.state_size} entries (4 + 6 per movable object), got shape {s.shape}"
+                f"state vector must have {world.state_size} entries (4 + 6 per movable object), got {len(values)}"
             )
-        if not np.isfinite(s).all():
-            bad = int(np.flatnonzero(~np.isfinite(s))[0])
-            who = f"robot {self._robot_name!r}" if bad < 4 else f"movable object {self._names[(bad - 4) // 6]!r}"
-            raise PhysicsError(f"state vector entry {bad} ({who}) is not finite: {float(s[bad])!r}")
-        values: list[float] = s.tolist()
+        # One sum finds any NaN or infinity (or an overflow, checked entry by entry).
+        if not math.isfinite(sum(values)):
+            for bad, value in enumerate(values):
+                if not math.isfinite(value):
+                    who = (
+                        f"robot {self._robot_name!r}" if bad < 4 else f"movable object {self._names[(bad - 4) // 6]!r}"
+                    )
+                    raise PhysicsError(f"state vector entry {bad} ({who}) is not finite: {value!r}")
         return values
 
     def _set_frozen(self, values: list[float]) -> None:
@@ -459,33 +478,40 @@ class PymunkPropagator:
     # -- stepping -----------------------------------------------------------
 
     def _clear_caches(self) -> None:
-        """Put the moving part of the space in its canonical form (see the module docs).
+        """Drop every solver cache of the moving bodies (see the module docs).
 
-        All moving shapes are taken out and put back in a fixed order (dropping
-        every cached contact), each body's pending position correction is cleared,
-        and every floor joint is replaced by a fresh one.
+        Each moving shape is taken out of the space (which drops its contacts and
+        their cached impulses) and put back under its old id; each body's pending
+        position correction is cleared; a floor joint that carries an impulse is
+        re-initialised. Done with Chipmunk's C API (through pymunk's cffi module)
+        because pymunk's wrappers cost several microseconds each.
         """
-        space = self._space
-        shapes = self._dynamic_shapes
-        if self._first_dynamic_id is None:  # pymunk without the id counter API: rebuild
-            self._build(self.get_state())
+        cp = _CHIPMUNK
+        if cp is None:
+            self._clear_caches_slowly()
             return
-        space.remove(*shapes)
-        update_position = pymunk.Body.update_position
+        space = self._space._space
+        shapes = self._dynamic_shapes
         for shape in shapes:
+            cp.cpSpaceRemoveShape(space, shape._shape)
             # Contacts leave a position-correction velocity that Chipmunk applies
             # at the start of the next step; integrating over dt = 0 clears it.
-            update_position(shape.body, 0.0)
-        _set_shape_id_counter(space, self._first_dynamic_id)
-        space.add(*shapes)
+            cp.cpBodyUpdatePosition(shape.body._body, 0.0)
+        for shape, shape_id in zip(shapes, self._shape_ids, strict=True):
+            cp.cpSpaceSetShapeIDCounter(space, shape_id)
+            cp.cpSpaceAddShape(space, shape._shape)
+        cp.cpSpaceSetShapeIDCounter(space, self._next_shape_id)
         pivots, gears = self._pivots, self._gears
         for i in self._moving:
             pivot, gear = pivots[i], gears[i]
-            if pivot is not None and gear is not None and (pivot.impulse != 0.0 or gear.impulse != 0.0):
-                space.remove(pivot, gear)
-                self._add_joints(i)
-        self._live = 0
-        self._fixed_contacts = 0
+            if pivot.impulse != 0.0:  # type: ignore[union-attr]
+                _reinit_pivot(space, pivot, self._push_force[i])
+            if gear.impulse != 0.0:  # type: ignore[union-attr]
+                _reinit_gear(space, gear, self._push_torque[i])
+
+    def _clear_caches_slowly(self) -> None:
+        """The same as :meth:`_clear_caches` through pymunk's public API only (a rebuild)."""
+        self._build(self.get_state())
 
     def step(self, control: Sequence[float], duration: float) -> StepLog:
         """Push the robot with ``control`` = (fx, fy) [N] for ``duration`` [s].
@@ -520,59 +546,42 @@ class PymunkPropagator:
             fx *= scale
             fy *= scale
         n = max(1, math.ceil(duration / self.substep - 1e-9))
-        dt = duration / n
-
-        if not self.exact:
-            return self._run(fx, fy, n, dt)
-        # Exact mode: a step that starts with contacts or with loaded floor joints
-        # starts from the canonical space. One that starts clean needs it only if
-        # two contacts coexist during the step (their order then matters): it is
-        # rerun from the canonical space.
-        if self._live > 0 or self._joints_loaded():
+        if self.exact:
             self._clear_caches()
-            return self._run(fx, fy, n, dt)
-        start = self.get_state()
-        self._crowded = False
-        log = self._run(fx, fy, n, dt)
-        if self._crowded:
-            self.set_state(start)
-            self._clear_caches()
-            log = self._run(fx, fy, n, dt)
-            self._crowded = False
-        return log
-
-    def _joints_loaded(self) -> bool:
-        pivots, gears = self._pivots, self._gears
-        return any(pivots[i].impulse != 0.0 or gears[i].impulse != 0.0 for i in self._moving)  # type: ignore[union-attr]
+        return self._run(fx, fy, n, duration / n)
 
     def _run(self, fx: float, fy: float, n: int, dt: float) -> StepLog:
+        # The hot loop calls Chipmunk's C functions directly (through pymunk's cffi
+        # module): pymunk's property wrappers cost about as much as the physics.
+        cp = _LIB
         impulses = self._impulses
         for i in range(len(impulses)):
             impulses[i] = 0.0
         self._touched_fixed = self._fixed_contacts > 0
-        bodies = self._bodies
-        moving = self._moving
-        starts = [bodies[i].position for i in moving]
-        robot = self._robot
-        space = self._space
+        get_position, get_velocity = cp.cpBodyGetPosition, cp.cpBodyGetVelocity
+        set_force, space_step = cp.cpBodySetForce, cp.cpSpaceStep
+        moving_bodies = self._moving_bodies
+        starts = [get_position(b) for b in moving_bodies]
+        robot = self._robot._body
+        space = self._space._space
         drag = self._drag
-        p = robot.position
+        p = get_position(robot)
         px, py = p.x, p.y
         distance = 0.0
         hypot = math.hypot
         for _ in range(n):
             if drag:
-                v = robot.velocity
-                robot.force = (fx - drag * v.x, fy - drag * v.y)
+                v = get_velocity(robot)
+                set_force(robot, (fx - drag * v.x, fy - drag * v.y))
             else:
-                robot.force = (fx, fy)
-            space.step(dt)
-            p = robot.position
+                set_force(robot, (fx, fy))
+            space_step(space, dt)
+            p = get_position(robot)
             distance += hypot(p.x - px, p.y - py)
             px, py = p.x, p.y
-        displacements = [0.0] * len(bodies)
-        for i, start in zip(moving, starts, strict=True):
-            q = bodies[i].position
+        displacements = [0.0] * len(impulses)
+        for i, body, start in zip(self._moving, moving_bodies, starts, strict=True):
+            q = get_position(body)
             displacements[i] = hypot(q.x - start.x, q.y - start.y)
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
@@ -603,20 +612,70 @@ class PymunkPropagator:
         return self._require_world()
 
 
-def _shape_id_counter(space: pymunk.Space) -> int | None:
-    """Chipmunk's next shape id (pymunk exposes it for pickling), or None if unavailable."""
+def _chipmunk() -> Any:
+    """pymunk's cffi binding of Chipmunk, if it has every function _clear_caches needs."""
     try:
-        from pymunk._chipmunk import lib
-
-        return int(lib.cpSpaceGetShapeIDCounter(space._space))
-    except (ImportError, AttributeError):
+        from pymunk._chipmunk import ffi, lib
+    except ImportError:  # pragma: no cover - a pymunk without its cffi module
         return None
+    needed = (
+        "cpSpaceRemoveShape", "cpSpaceAddShape", "cpSpaceGetShapeIDCounter", "cpSpaceSetShapeIDCounter",
+        "cpBodyUpdatePosition", "cpSpaceRemoveConstraint", "cpSpaceAddConstraint", "cpPivotJointInit",
+        "cpGearJointInit", "cpConstraintGetUserData", "cpConstraintSetUserData", "cpConstraintSetMaxForce",
+        "cpConstraintSetMaxBias", "cpConstraintGetBodyA", "cpConstraintGetBodyB",
+    )
+    if not all(hasattr(lib, name) for name in needed):  # pragma: no cover - other pymunk versions
+        return None
+    return _Chipmunk(lib, ffi)
 
 
-def _set_shape_id_counter(space: pymunk.Space, value: int) -> None:
-    from pymunk._chipmunk import lib
+class _Chipmunk:
+    """The C functions used on the hot path, and the cffi module to cast pointers."""
 
-    lib.cpSpaceSetShapeIDCounter(space._space, value)
+    def __init__(self, lib: Any, ffi: Any) -> None:
+        self.__dict__.update({name: getattr(lib, name) for name in dir(lib) if name.startswith("cp")})
+        self.ffi = ffi
+
+    def __getattr__(self, name: str) -> Any:  # pragma: no cover - only the names above are used
+        raise AttributeError(name)
+
+
+_CHIPMUNK = _chipmunk()
+_LIB: Any = __import__("pymunk._chipmunk", fromlist=["lib"]).lib
+"""Chipmunk's C functions as pymunk's cffi module exposes them (the hot path uses them directly)."""
+
+
+def _shape_id_counter(space: pymunk.Space) -> int:
+    """Chipmunk's next shape id (-1 when unavailable)."""
+    return -1 if _CHIPMUNK is None else int(_CHIPMUNK.cpSpaceGetShapeIDCounter(space._space))
+
+
+def _reinit_pivot(space: Any, joint: pymunk.Constraint, max_force: float) -> None:
+    """Reset a floor pivot joint's accumulated impulse, in place (same object, same settings)."""
+    cp = _CHIPMUNK
+    c = joint._constraint
+    data = cp.cpConstraintGetUserData(c)
+    a, b = cp.cpConstraintGetBodyA(c), cp.cpConstraintGetBodyB(c)
+    cp.cpSpaceRemoveConstraint(space, c)
+    cp.cpPivotJointInit(cp.ffi.cast("cpPivotJoint *", c), a, b, (0.0, 0.0), (0.0, 0.0))
+    cp.cpConstraintSetMaxForce(c, max_force)
+    cp.cpConstraintSetMaxBias(c, 0.0)
+    cp.cpConstraintSetUserData(c, data)
+    cp.cpSpaceAddConstraint(space, c)
+
+
+def _reinit_gear(space: Any, joint: pymunk.Constraint, max_torque: float) -> None:
+    """Reset a floor gear joint's accumulated impulse, in place (same object, same settings)."""
+    cp = _CHIPMUNK
+    c = joint._constraint
+    data = cp.cpConstraintGetUserData(c)
+    a, b = cp.cpConstraintGetBodyA(c), cp.cpConstraintGetBodyB(c)
+    cp.cpSpaceRemoveConstraint(space, c)
+    cp.cpGearJointInit(cp.ffi.cast("cpGearJoint *", c), a, b, 0.0, 1.0)
+    cp.cpConstraintSetMaxForce(c, max_torque)
+    cp.cpConstraintSetMaxBias(c, 0.0)
+    cp.cpConstraintSetUserData(c, data)
+    cp.cpSpaceAddConstraint(space, c)
 
 
 def _is_convex(points: Sequence[tuple[float, float]]) -> bool:

@@ -1,0 +1,155 @@
+"""Propagates per second of the bundled propagators against a raw loop of the same engine.
+
+One *propagate* is what the motion planner asks for, hundreds of thousands of
+times per plan: write a state, then apply one control for 0.1 s (6 physics
+sub-steps of 1/60 s). The world has N boxes (1, 3, 10, 30) on a grid, all
+dynamic, and the robot touching the first one and pushing it, so every
+propagate has a contact.
+
+The raw loop drives the *same bodies* (the propagator's own pymunk space or
+pybullet client, built by ``reset``) with engine calls only: write every body's
+position and velocity, then for each sub-step set the robot's force (control
+minus drag, as the model requires) and step the engine. It has none of
+physplan's work: input checks, force clipping, the robot's path length,
+displacements, contact impulses, fixed-contact detection, and (pymunk) the
+solver-cache reset that makes a step independent of history.
+
+Run: ``/work/venv/bin/python benchmarks/propagators.py [--quick]``. Each figure is the best
+of 3 interleaved rounds (the machine is shared and noisy).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from physplan.models import Bounds, Box, Disc, MovableObject, Pose2D, Robot, World
+from physplan.plugins import get_plugin_manager
+
+STEP = 0.1
+SUBSTEP = 1.0 / 60.0
+FORCE = (40.0, 5.0)
+
+
+def world_with_boxes(n: int) -> World:
+    """The robot at the origin touching box 0; the other boxes on a grid away from it."""
+    boxes = [MovableObject(name="box0", shape=Box(size_x=0.5, size_y=0.5), pose=Pose2D(x=0.45, y=0.0), mass=2.0,
+                           friction=0.4)]
+    for k in range(1, n):
+        row, col = divmod(k - 1, 6)
+        boxes.append(
+            MovableObject(name=f"box{k}", shape=Box(size_x=0.5, size_y=0.5),
+                          pose=Pose2D(x=-6.0 + 1.5 * col, y=3.0 + 1.5 * row), mass=2.0, friction=0.4)
+        )
+    robot = Robot(name="robot", shape=Disc(radius=0.2), pose=Pose2D(x=0.0, y=0.0), mass=10.0, max_force=40.0,
+                  drag=5.0)
+    return World(bounds=Bounds(x_min=-10, x_max=10, y_min=-10, y_max=10), robot=robot, movable=tuple(boxes))
+
+
+def physplan_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
+    def run(count: int) -> None:
+        for _ in range(count):
+            p.set_state(state)
+            p.step(FORCE, STEP)
+
+    return run
+
+
+def raw_pymunk_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
+    space = p._space
+    robot = p._robot
+    bodies = [p._bodies[i] for i in p._moving]
+    values = state.tolist()
+    rows = [values[4 + 6 * i : 10 + 6 * i] for i in p._moving]
+    drag = p.world.robot.drag
+    fx, fy = FORCE
+    n = round(STEP / SUBSTEP)
+
+    def run(count: int) -> None:
+        for _ in range(count):
+            robot.position = (values[0], values[1])
+            robot.velocity = (values[2], values[3])
+            for body, (x, y, a, vx, vy, w) in zip(bodies, rows, strict=True):
+                body.position = (x, y)
+                body.angle = a
+                body.velocity = (vx, vy)
+                body.angular_velocity = w
+            for _ in range(n):
+                v = robot.velocity
+                robot.force = (fx - drag * v.x, fy - drag * v.y)
+                space.step(SUBSTEP)
+
+    return run
+
+
+def raw_pybullet_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
+    import pybullet
+
+    c = p._client
+    robot = p._robot
+    ids = p._ids
+    values = state.tolist()
+    rows = [(ids[i], values[4 + 6 * i : 10 + 6 * i]) for i in p._moving]
+    drag = p.world.robot.drag
+    fx, fy = FORCE
+    n = round(STEP / SUBSTEP)
+    reset, get, control = pybullet.resetJointState, pybullet.getJointStates, pybullet.setJointMotorControlArray
+    torque, step = pybullet.TORQUE_CONTROL, pybullet.stepSimulation
+
+    def run(count: int) -> None:
+        for _ in range(count):
+            reset(robot, 0, values[0], values[2], physicsClientId=c)
+            reset(robot, 1, values[1], values[3], physicsClientId=c)
+            for body, (x, y, a, vx, vy, w) in rows:
+                reset(body, 0, x, vx, physicsClientId=c)
+                reset(body, 1, y, vy, physicsClientId=c)
+                reset(body, 2, a, w, physicsClientId=c)
+            for _ in range(n):
+                (_, vx, *_), (_, vy, *_) = get(robot, (0, 1), physicsClientId=c)
+                control(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
+                step(physicsClientId=c)
+
+    return run
+
+
+def rate(run: Callable[[int], None], count: int) -> float:
+    start = time.process_time()
+    run(count)
+    return count / (time.process_time() - start)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer propagates (a smoke run)")
+    parser.add_argument("--engines", default="pymunk,pybullet")
+    parser.add_argument("--boxes", default="1,3,10,30")
+    args = parser.parse_args()
+    manager = get_plugin_manager()
+    raw = {"pymunk": raw_pymunk_loop, "pybullet": raw_pybullet_loop}
+    print(f"{'engine':9} {'boxes':>5} {'physplan/s':>11} {'raw/s':>9} {'overhead':>9}  (0.1 s propagates, 1/60 s physics)")
+    for engine in args.engines.split(","):
+        for n in (int(b) for b in args.boxes.split(",")):
+            world = world_with_boxes(n)
+            p = manager.component("propagator", engine).create(substep=SUBSTEP)
+            p.reset(world)
+            p.step(FORCE, STEP)  # into contact
+            state = p.get_state()
+            count = max(30, int((60 if args.quick else 600) / math.sqrt(n) * (4 if engine == "pymunk" else 1)))
+            ours, theirs = physplan_loop(p, state), raw[engine](p, state)
+            ours(5)
+            theirs(5)
+            best_ours = best_raw = 0.0
+            for _ in range(3):
+                best_ours = max(best_ours, rate(ours, count))
+                best_raw = max(best_raw, rate(theirs, count))
+            overhead = best_raw / best_ours - 1.0
+            print(f"{engine:9} {n:5d} {best_ours:11.0f} {best_raw:9.0f} {overhead:9.1%}")
+
+
+if __name__ == "__main__":
+    main()
