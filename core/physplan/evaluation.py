@@ -18,6 +18,7 @@ the results do not depend on which worker ran what, nor in which order.
 from __future__ import annotations
 
 import hashlib
+import heapq
 import math
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
@@ -194,20 +195,25 @@ def execute_tree(
     seed: int,
     budget: int | None,
     executor: Executor,
+    slots: int = 1,
     progress: ProgressCallback | None = None,
 ) -> None:
     """Simulate every node of ``tree`` once, filling in each node's outcome.
 
-    Ready nodes (parent solved) are submitted deepest branch first, so the
-    longest chains start early when several workers share the work.
+    At most ``slots`` actions are in the executor at a time (its number of
+    workers); when a slot frees, the ready node (parent solved) with the
+    longest chain of actions below it goes next, so the critical path of the
+    tree starts first and no worker idles while another holds a long branch
+    back. Which worker runs what does not change any outcome.
     """
     assert scenario.world is not None
-    start = scenario.world.initial_state()
     total = len(tree)
     done = 0
     pending: dict[Future[ActionOutcome], int] = {}
+    ready: list[tuple[int, int]] = []  # heap of (-height, node index)
+    starts: dict[int, tuple[float, ...]] = {}
 
-    def settle(index: int, what: str) -> None:
+    def settle(what: str) -> None:
         nonlocal done
         done += 1
         if progress is not None:
@@ -218,29 +224,37 @@ def execute_tree(
             node = tree.nodes[child]
             kind = scenario.domain.action(node.action.name).motion
             node.outcome = _skipped(node.action, kind, state, failed)
-            settle(child, str(node.action))
+            settle(str(node.action))
             skip_below(child, failed, state)
 
-    def submit(indices: Sequence[int], state: tuple[float, ...]) -> None:
-        for index in sorted(indices, key=lambda i: (-tree.nodes[i].height, i)):
+    def make_ready(indices: Sequence[int], state: tuple[float, ...]) -> None:
+        for index in indices:
+            starts[index] = state
+            heapq.heappush(ready, (-tree.nodes[index].height, index))
+
+    def fill_slots() -> None:
+        while ready and len(pending) < max(1, slots):
+            _, index = heapq.heappop(ready)
             node = tree.nodes[index]
             request = motion_request(
-                scenario, node.action, state, seed=action_seed(seed, node.position), budget=budget
+                scenario, node.action, starts.pop(index), seed=action_seed(seed, node.position), budget=budget
             )
             pending[executor.submit(evaluate_action, physics, motion, request)] = index
 
-    submit(tree.roots, start)
+    make_ready(tree.roots, scenario.world.initial_state())
+    fill_slots()
     while pending:
         finished, _ = wait(list(pending), return_when=FIRST_COMPLETED)
         for future in sorted(finished, key=lambda f: pending[f]):
             index = pending.pop(future)
             node = tree.nodes[index]
             node.outcome = future.result()
-            settle(index, str(node.action))
+            settle(str(node.action))
             if node.outcome.status is ActionStatus.SOLVED:
-                submit(node.children, node.outcome.end_state)
+                make_ready(node.children, node.outcome.end_state)
             else:
                 skip_below(index, node.action, node.outcome.end_state)
+        fill_slots()
 
 
 def price_plan(plan_id: int, plan: TaskPlan, outcomes: Sequence[ActionOutcome], cost: CostModel) -> PlanEvaluation:

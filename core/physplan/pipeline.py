@@ -162,7 +162,8 @@ def run_with_scenario(
         raise PlanningError(f"{scenario.source}: no task plan reaches the goal{searched}")
 
     tree = PrefixTree(plans.plans)
-    executor = make_executor(min(workers, len(tree)) if workers > 1 else 1)
+    slots = min(workers, len(tree))
+    executor = make_executor(slots)
     try:
         execute_tree(
             scenario,
@@ -172,6 +173,7 @@ def run_with_scenario(
             seed=seed,
             budget=budget,
             executor=executor,
+            slots=slots,
             progress=progress,
         )
     except BaseException:
