@@ -12,8 +12,9 @@ Model (the same as the pymunk propagator's, so a World behaves alike in both):
 - Floor friction is a ``VELOCITY_CONTROL`` motor with target velocity 0 on each
   object joint: the x and y motors together may use at most ``F`` [N] (``F`` =
   the required push force, μ·m·g unless ``min_push_force`` is given), split
-  between the axes along the object's current velocity (at rest each axis may
-  use all of ``F``); the yaw motor at most ``F·r̄`` [N·m] (``r̄`` the mean
+  between the axes along the object's velocity at the start of each step (at
+  rest each axis may use all of ``F``; see ``friction_updates``); the yaw motor
+  at most ``F·r̄`` [N·m] (``r̄`` the mean
   distance of the footprint from its centre).
 - Body-body contacts are inelastic, with friction ``contact_friction``.
 - Fixed obstacles (boxes, discs, convex or concave polygons) and the four walls
@@ -62,6 +63,9 @@ class PybulletPropagator:
     :param exact: start every step without Bullet's contact manifolds, so that a
         step depends on the state vector only (history independence).
     :param engine_parameters: extra ``pybullet.setPhysicsEngineParameter`` keywords.
+    :param friction_updates: how often the floor friction is re-split between the
+        x and y motors along each object's velocity: ``"step"`` (at the start of
+        every :meth:`step`, cheaper) or ``"substep"`` (after every physics sub-step).
     :param seed: accepted for interface compatibility; the simulation is deterministic.
     """
 
@@ -74,6 +78,7 @@ class PybulletPropagator:
         wall_thickness: float = 1.0,
         exact: bool = True,
         engine_parameters: dict[str, float] | None = None,
+        friction_updates: str = "step",
         seed: int | None = None,
     ) -> None:
         if not (math.isfinite(substep) and substep > 0):
@@ -88,6 +93,9 @@ class PybulletPropagator:
         self.wall_thickness = float(wall_thickness)
         self.exact = bool(exact)
         self.engine_parameters = dict(engine_parameters or {})
+        if friction_updates not in ("step", "substep"):
+            raise PhysicsError(f"friction_updates must be 'step' or 'substep', got {friction_updates!r}")
+        self.friction_updates = friction_updates
         self.seed = seed
         self._world: World | None = None
         self._client = pybullet.connect(pybullet.DIRECT)
@@ -349,24 +357,36 @@ class PybulletPropagator:
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
         world = self._require_world()
-        s = np.asarray(state, dtype=np.float64)
-        if s.ndim != 1 or s.shape[0] != world.state_size:
+        values: list[float]
+        if isinstance(state, np.ndarray) and state.ndim == 1:
+            values = state.tolist()
+        elif isinstance(state, list | tuple):
+            values = [float(v) for v in state]
+        else:
+            array = np.asarray(state, dtype=np.float64)
+            if array.ndim != 1:
+                raise PhysicsError(f"state vector must be one-dimensional, got shape {array.shape}")
+            values = array.tolist()
+        if len(values) != world.state_size:
             raise PhysicsError(
-                f"state vector must have {world.state_size} entries (4 + 6 per movable object), got shape {s.shape}"
+                f"state vector must have {world.state_size} entries (4 + 6 per movable object), got {len(values)}"
             )
-        if not np.isfinite(s).all():
-            bad = int(np.flatnonzero(~np.isfinite(s))[0])
-            who = f"robot {self._robot_name!r}" if bad < 4 else f"movable object {self._names[(bad - 4) // 6]!r}"
-            raise PhysicsError(f"state vector entry {bad} ({who}) is not finite: {float(s[bad])!r}")
-        values: list[float] = s.tolist()
+        # One sum finds any NaN or infinity (or an overflow, checked entry by entry).
+        if not math.isfinite(sum(values)):
+            for bad, value in enumerate(values):
+                if not math.isfinite(value):
+                    who = (
+                        f"robot {self._robot_name!r}" if bad < 4 else f"movable object {self._names[(bad - 4) // 6]!r}"
+                    )
+                    raise PhysicsError(f"state vector entry {bad} ({who}) is not finite: {value!r}")
         moved = False
         for i, old in self._frozen_state.items():
             k = 4 + 6 * i
             if values[k : k + 3] != old.tolist()[:3]:
                 moved = True
-            self._frozen_state[i] = s[k : k + 6].copy()
+            self._frozen_state[i] = np.array(values[k : k + 6], dtype=np.float64)
         if moved:
-            self._build(s)
+            self._build(np.array(values, dtype=np.float64))
         else:
             self._write_state(values)
 
@@ -377,14 +397,12 @@ class PybulletPropagator:
         reset(robot, 0, values[0], values[2], physicsClientId=c)
         reset(robot, 1, values[1], values[3], physicsClientId=c)
         ids = self._ids
-        split = self._friction_split
         for i in self._moving:
             k = 4 + 6 * i
             body = ids[i]
             reset(body, 0, values[k], values[k + 3], physicsClientId=c)
             reset(body, 1, values[k + 1], values[k + 4], physicsClientId=c)
             reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
-            self._update_friction(i, values[k + 3], values[k + 4], split)
 
     def _update_friction(self, i: int, vx: float, vy: float, split: dict[int, tuple[float, float]]) -> None:
         """Split the floor friction between the x and y motors along the velocity (vx, vy)."""
@@ -502,6 +520,9 @@ class PybulletPropagator:
         impulses = [0.0] * len(ids)
         touched_fixed = False
         starts = [get_states(ids[i], (0, 1), physicsClientId=c) for i in moving]
+        for i, ((_, wx, *_), (_, wy, *_)) in zip(moving, starts, strict=True):
+            self._update_friction(i, wx, wy, split)
+        every_substep = self.friction_updates == "substep"
         (px, vx, *_), (py, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
         distance = 0.0
         for _ in range(n):
@@ -520,9 +541,10 @@ class PybulletPropagator:
                     impulses[id_index[b]] += hypot(point[9], point[10], point[12]) * dt
                 elif b == robot and a in id_index:
                     impulses[id_index[a]] += hypot(point[9], point[10], point[12]) * dt
-            for i in moving:
-                (_, wx, *_), (_, wy, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
-                self._update_friction(i, wx, wy, split)
+            if every_substep:
+                for i in moving:
+                    (_, wx, *_), (_, wy, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
+                    self._update_friction(i, wx, wy, split)
         displacements = [0.0] * len(ids)
         for i, (start_x, start_y) in zip(moving, starts, strict=True):
             (x, *_), (y, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
