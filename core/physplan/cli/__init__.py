@@ -70,3 +70,4 @@ from physplan.cli import _execute  # noqa: E402,F401
 from physplan.cli import _run  # noqa: E402,F401
 from physplan.cli import _knowledge  # noqa: E402,F401
 from physplan.cli import _plans  # noqa: E402,F401
+from physplan.cli import _sim  # noqa: E402,F401
