@@ -24,6 +24,7 @@ Generators (``<!-- begin: generated NAME ARGS -->``):
                         annotation-properties), with domain, range and QUDT unit.
 ``cli``                 ``--help`` of every ``physplan`` command.
 ``hooks``               the list of hooks (names and signatures) in ``physplan.hookspecs``.
+``modules DIRECTORY``    every Python module under DIRECTORY with the summary of its docstring.
 ``components``          every component of physplan's own plugins: kind, name, capabilities.
 ``docstring MODULE HEADING``  the part of MODULE's docstring after the paragraph that starts
                         with HEADING (reST definition lists become Markdown ones).
@@ -126,6 +127,7 @@ def _cell(text: str) -> str:
 
 
 _ROLE = re.compile(r":\w+:`(?P<tilde>~?)(?P<target>[\w.]+)`")
+_LITERAL = re.compile(r"``([^`]+)``")
 
 
 def _first_paragraph(doc: str | None) -> str:
@@ -133,6 +135,7 @@ def _first_paragraph(doc: str | None) -> str:
     if not doc:
         return ""
     text = " ".join(inspect.cleandoc(doc).split("\n\n")[0].split())
+    text = _LITERAL.sub(lambda m: f"`{m[1]}`", text)
     return _ROLE.sub(lambda m: f"`{m['target'].rsplit('.', 1)[-1] if m['tilde'] else m['target']}`", text)
 
 
@@ -365,9 +368,31 @@ def render_components() -> str:
     return "\n".join(out) + "\n"
 
 
+# --- the module map ----------------------------------------------------------------------
+
+
+def _module_summary(path: Path) -> str:
+    """The first sentence-paragraph of a module's docstring, read without importing it."""
+    import ast
+
+    doc = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8"))) or ""
+    return _cell(_first_paragraph(doc))
+
+
+def render_modules(directory: str) -> str:
+    """A table of every Python module under ``directory`` (a repository path) and its docstring's summary."""
+    root = ROOT / directory
+    out = ["| module | what it is |", "|---|---|"]
+    for path in sorted(root.rglob("*.py")):
+        if "__pycache__" in path.parts:
+            continue
+        relative = path.relative_to(ROOT).as_posix()
+        out.append(f"| `{relative}` | {_module_summary(path)} |")
+    return "\n".join(out) + "\n"
+
+
 # --- docstrings ----------------------------------------------------------------------------
 
-_LITERAL = re.compile(r"``([^`]+)``")
 
 
 def render_docstring(module_name: str, *heading: str) -> str:
@@ -414,6 +439,7 @@ _GENERATORS: dict[str, Callable[..., str]] = {
     "hooks": render_hooks,
     "docstring": render_docstring,
     "components": render_components,
+    "modules": render_modules,
 }
 
 
