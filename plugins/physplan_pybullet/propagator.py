@@ -397,12 +397,17 @@ class PybulletPropagator:
         reset(robot, 0, values[0], values[2], physicsClientId=c)
         reset(robot, 1, values[1], values[3], physicsClientId=c)
         ids = self._ids
+        # What Bullet now holds (it gives back exactly what was written): step()
+        # starts from these instead of asking again.
+        self._robot_now = (values[0], values[2], values[1], values[3])
+        now = self._moving_now = {}
         for i in self._moving:
             k = 4 + 6 * i
             body = ids[i]
             reset(body, 0, values[k], values[k + 3], physicsClientId=c)
             reset(body, 1, values[k + 1], values[k + 4], physicsClientId=c)
             reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
+            now[i] = (values[k], values[k + 3], values[k + 1], values[k + 4])
 
     def _update_friction(self, i: int, vx: float, vy: float, split: dict[int, tuple[float, float]]) -> None:
         """Split the floor friction between the x and y motors along the velocity (vx, vy)."""
@@ -519,11 +524,11 @@ class PybulletPropagator:
             self._clear_caches()
         impulses = [0.0] * len(ids)
         touched_fixed = False
-        starts = [get_states(ids[i], (0, 1), physicsClientId=c) for i in moving]
-        for i, ((_, wx, *_), (_, wy, *_)) in zip(moving, starts, strict=True):
+        starts = self._moving_now
+        for i, (_, wx, _, wy) in starts.items():
             self._update_friction(i, wx, wy, split)
         every_substep = self.friction_updates == "substep"
-        (px, vx, *_), (py, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
+        px, vx, py, vy = self._robot_now
         distance = 0.0
         for _ in range(n):
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
@@ -546,9 +551,14 @@ class PybulletPropagator:
                     (_, wx, *_), (_, wy, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
                     self._update_friction(i, wx, wy, split)
         displacements = [0.0] * len(ids)
-        for i, (start_x, start_y) in zip(moving, starts, strict=True):
-            (x, *_), (y, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
-            displacements[i] = hypot(x - start_x[0], y - start_y[0])
+        now = {}
+        for i in moving:
+            (x, wx, *_), (y, wy, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
+            x0, _, y0, _ = starts[i]
+            displacements[i] = hypot(x - x0, y - y0)
+            now[i] = (x, wx, y, wy)
+        self._moving_now = now
+        self._robot_now = (px, vx, py, vy)
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
         return StepLog.model_construct(
