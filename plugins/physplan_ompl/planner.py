@@ -54,7 +54,7 @@ from physplan.protocols import Propagator
 from physplan_ompl.goals import MoveGoal, PushGoal
 from physplan_ompl.planar import ConvexShape, disc_polygon_clearance, penetration_depth, shape_at
 
-__all__ = ["ALGORITHMS", "OmplMotionPlanner"]
+__all__ = ["ALGORITHMS", "COORDINATES", "OmplMotionPlanner"]
 
 ALGORITHMS: dict[str, str] = {
     "kpiece1": "KPIECE1",
@@ -64,6 +64,17 @@ ALGORITHMS: dict[str, str] = {
     "pdst": "PDST",
 }
 """physplan name → OMPL control planner class."""
+
+COORDINATES: dict[str, int] = {
+    "robot_x": 0,
+    "robot_y": 1,
+    "robot_vx": 2,
+    "robot_vy": 3,
+    "object_x": 4,
+    "object_y": 5,
+    "object_yaw": 6,
+}
+"""Coordinates of the planner's state a projection may keep → their index in it."""
 
 _ROBOT_SLOTS = (0, 1, 2, 3)
 _FLAG_INVALID = 1.0
@@ -167,6 +178,8 @@ class OmplMotionPlanner:
     :param algorithm: one of :data:`ALGORITHMS` (``kpiece1``, ``rrt``, ``sst``, ``est``, ``pdst``).
     :param goal_tolerance: goal threshold [m] on the goal distance (must be > 0).
     :param cell_size: KPIECE/EST/PDST projection cell size [m].
+    :param move_projection: coordinates a move's projection keeps (names of :data:`COORDINATES`).
+    :param push_projection: coordinates a push's projection keeps.
     :param quiet: silence OMPL's informational log lines.
 
     The instance holds plain settings only, so it pickles; OMPL objects live
@@ -178,7 +191,9 @@ class OmplMotionPlanner:
         algorithm: str = "kpiece1",
         *,
         goal_tolerance: float = 1e-3,
-        cell_size: float = 0.1,
+        cell_size: float = 0.05,
+        move_projection: Sequence[str] = ("robot_x", "robot_y"),
+        push_projection: Sequence[str] = ("object_x", "object_y", "robot_x"),
         max_speed: float | None = 1.0,
         quiet: bool = True,
     ) -> None:
@@ -194,6 +209,13 @@ class OmplMotionPlanner:
         self.algorithm = algorithm
         self.goal_tolerance = goal_tolerance
         self.cell_size = cell_size
+        for name in (*move_projection, *push_projection):
+            if name not in COORDINATES:
+                raise PlanningError(f"unknown projection coordinate {name!r}; known: {', '.join(COORDINATES)}")
+        if any(name.startswith("object") for name in move_projection):
+            raise PlanningError("a move's projection cannot use object coordinates (objects are frozen)")
+        self.move_projection = tuple(move_projection)
+        self.push_projection = tuple(push_projection)
         self.max_speed = max_speed
         self.quiet = quiet
 
@@ -300,7 +322,8 @@ class OmplMotionPlanner:
         force_bounds.setLow(-world.robot.max_force)
         force_bounds.setHigh(world.robot.max_force)
         controls.setBounds(force_bounds)
-        projected = [0, 1] if layout.object_offset is None else [4, 5, 0]
+        names = self.move_projection if layout.object_offset is None else self.push_projection
+        projected = [COORDINATES[name] for name in names]
         space.registerDefaultProjection(
             ob.RealVectorOrthogonalProjectionEvaluator(space, [self.cell_size] * len(projected), projected)
         )

@@ -74,7 +74,7 @@ class MotionRequest(FrozenModel):
     kind: MotionKind = Field(description="move or push")
     roles: tuple[tuple[str, str], ...] = Field((), description="(role, object) pairs resolved from the schema")
     seed: int = Field(1, ge=1, description="random seed of the planner and simulator")
-    budget: int = Field(20000, ge=1, description="propagation budget (number of propagator calls)")
+    budget: int = Field(50000, ge=1, description="propagation budget (number of propagator calls)")
     time_limit: Finite | None = Field(None, gt=0, description="optional wall-clock cap [s]; breaks reproducibility")
     step_size: Finite = Field(0.1, gt=0, description="propagation step size [s]")
     min_control_steps: int = Field(1, ge=1, description="shortest control duration, in steps")
