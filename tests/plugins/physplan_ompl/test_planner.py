@@ -319,7 +319,7 @@ def test_goal_already_reached_costs_nothing(two_rooms: Scenario, make_propagator
 
 @pytest.mark.parametrize("name", ["rrt", "est"])
 def test_other_planners_solve_a_short_move(two_rooms: Scenario, name: str) -> None:
-    request = _request(two_rooms, "(move robot m_a p1)", seed=1, budget=20000)
+    request = _request(two_rooms, "(move robot m_a p1)", seed=1)  # default budget: EST needs ~20k here
     outcome = _planner(name).solve(request, physplan.component("propagator", "pymunk").create())
     assert outcome.status is ActionStatus.SOLVED, outcome.message
     assert_consistent(outcome, request)
