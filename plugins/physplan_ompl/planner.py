@@ -18,11 +18,13 @@ The problem (DESIGN.md "Motion planning per action"):
   clipped force is what the trajectory records.
 * **Goal**: a :class:`~physplan_ompl.goals.MoveGoal` or
   :class:`~physplan_ompl.goals.PushGoal` distance with threshold ``goal_tolerance``.
-* **Validity**: contact flag clear, robot disc and pushed footprint inside the
-  world bounds and clear of every fixed obstacle (the propagator's
-  ``touched_fixed`` covers the sub-steps, the geometric test the sampled state).
+* **Validity**: contact flag clear, robot speed at most ``max_speed``, robot
+  disc and pushed footprint inside the world bounds and clear of every fixed
+  obstacle (the propagator's ``touched_fixed`` covers the sub-steps, the
+  geometric test the state itself).
 * **Projection** (KPIECE1, EST, PDST): C++ orthogonal projection on robot
-  (x, y) for a move and (object x, object y, robot x) for a push.
+  (x, y) for a move and (object x, object y, robot x) for a push, with cells
+  of ``cell_size`` (a Python projection would silently be replaced).
 * **Termination**: after ``request.budget`` propagator calls (reproducible), or
   at ``request.time_limit`` seconds of wall time when one is given.
 
@@ -180,7 +182,14 @@ class OmplMotionPlanner:
     :param cell_size: KPIECE/EST/PDST projection cell size [m].
     :param move_projection: coordinates a move's projection keeps (names of :data:`COORDINATES`).
     :param push_projection: coordinates a push's projection keeps.
+    :param max_speed: robot speed limit [m/s] of a valid state, None for none.
+        Without it the robot ends a move at up to its terminal speed (8 m/s in
+        two-rooms) and the next action often starts too fast to avoid a wall.
     :param quiet: silence OMPL's informational log lines.
+
+    The defaults (0.05 m cells, 1 m/s) were tuned on two-rooms plans A and B
+    with both bundled propagators (``benchmarks/motion.py``): coarser cells
+    left some pushes unsolved within 20k propagations.
 
     The instance holds plain settings only, so it pickles; OMPL objects live
     inside one :meth:`solve` call.
