@@ -28,8 +28,13 @@ The problem (DESIGN.md "Motion planning per action"):
 * **Termination**: after ``request.budget`` propagator calls (reproducible), or
   at ``request.time_limit`` seconds of wall time when one is given.
 
-Frozen objects keep their positions with zero velocity in every state of the
-outcome. ``propagations`` counts the search's propagator calls only, not the
+The outcome's trajectory has one entry per propagation step (``step_size``
+seconds): each piece of the solution path restarts from the planner's stored
+state (the truth; an open-loop replay of pushes drifts), the steps inside it
+come from re-running the piece's control, and each piece ends on the
+planner's next stored state. Its applications merge maximal runs of equal
+consecutive controls (DESIGN.md "Costs"). Frozen objects keep their positions
+with zero velocity in every state of the outcome. ``propagations`` counts the search's propagator calls only, not the
 play-back.
 """
 
