@@ -158,7 +158,7 @@ def validate(ctx: click.Context, scenario: str, knowledge: str | None) -> None:
     path = resolve_scenario(scenario)
     _, source = knowledge_source_for(path, knowledge)
     if hasattr(source, "validate"):
-        problems: list[str] = list(source.validate(path))  # type: ignore[attr-defined]
+        problems: list[str] = list(source.validate(path))
     else:  # a source that only loads: a load failure is its one problem
         try:
             source.load(path)  # type: ignore[attr-defined]
