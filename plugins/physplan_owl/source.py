@@ -70,6 +70,12 @@ def read_scenario(path: Path, *, source: str | None = None) -> Reading:
                                                *(r.name for r in world.regions),
                                                *(p.name for p in sorted(world.paths, key=lambda p: p.name))])}
     objects.sort(key=lambda o: order.get(o.name, len(order)))
+    known = {o.name for o in objects} | {c.name for c in domain.constants}
+    unknown = [Issue(str(fact), f"static fact names {arg!r}, which is not an object of the scenario (robot, box, "
+                     "region or path)", "pp:statement")
+               for fact in static for arg in fact.args if arg not in known]
+    if unknown:
+        return Reading(None, unknown, loaded)
     scenario_id = _scenario_id(path)
     description = ""
     for onto in loaded.user.subjects(RDF.type, OWL.Ontology):

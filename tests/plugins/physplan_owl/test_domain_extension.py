@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import physplan
+import pytest
 from physplan.catalog import bundled_scenarios
 from physplan.models import MotionKind
 from physplan.pddl_export import domain_text
@@ -87,3 +88,14 @@ def test_user_subclasses_are_understood(tmp_path: Path) -> None:
     assert scenario.problem.objects == original.problem.objects
     assert scenario.problem.init == original.problem.init
     assert scenario.world == original.world
+
+
+def test_static_fact_about_an_unknown_object(tmp_path: Path) -> None:
+    from physplan.errors import ScenarioError
+
+    text = _extended(tmp_path).read_text().replace(":goal-is-worth-atom a pp:Atom ; pp:predicate :worth ; pp:arg1 :goal .",
+                                                   ":goal-is-worth-atom a pp:Atom ; pp:predicate :worth ; pp:arg1 :gaol .")
+    path = tmp_path / "typo.ttl"
+    path.write_text(text)
+    with pytest.raises(ScenarioError, match=r"\(worth gaol\): static fact names 'gaol', which is not an object"):
+        physplan.load_scenario(path)
