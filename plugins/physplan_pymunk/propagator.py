@@ -19,12 +19,28 @@ Model (shared with the pybullet propagator, so a World behaves alike in both):
   rectangle: bodies cannot leave, and touching them is *not* reported as a
   fixed-obstacle contact (the motion planner checks bounds on the state).
 
-History independence: Chipmunk warm-starts its solver with the impulses of the
-previous step (joint and contact caches). With ``exact=True`` (the default) every
-:meth:`PymunkPropagator.step` starts from empty caches: joints that carry an
-impulse are replaced by fresh ones, and shapes that are in contact are removed
-and added again (which drops their contact cache). Then a step's result is a
-function of the state vector and the frozen set only.
+- A frozen object is rebuilt as a static body: no joints, no integration, still
+  an obstacle. :meth:`PymunkPropagator.freeze` rebuilds the space.
+
+History independence (``exact=True``, the default): a step's result is a
+function of the state vector and the frozen set only, bit for bit. Chipmunk
+carries four kinds of state besides positions and velocities, and each is
+neutralised:
+
+- warm-started joint impulses: a floor joint that carries an impulse is
+  re-initialised in place before the step;
+- cached contacts and their impulses: every moving shape is taken out of the
+  space and put back (contacts are dropped with the shape);
+- pending position corrections (``v_bias``, applied at the start of the next
+  sub-step): integrated away over a zero time step;
+- the order in which the broad phase reports contacts (which decides the
+  solver's order, and so its rounding): a spatial hash instead of Chipmunk's
+  default tree, with every shape re-added under its original id, reports
+  contacts in an order that depends on ids and positions only.
+
+Those resets go through Chipmunk's C functions as pymunk's cffi module exposes
+them (``pymunk._chipmunk``), as does the per-sub-step loop: pymunk's Python
+wrappers cost about as much as the physics itself.
 """
 
 from __future__ import annotations
@@ -239,13 +255,6 @@ class PymunkPropagator:
         self._pivots[i] = pivot
         self._gears[i] = gear
 
-    def _remove_joints(self, i: int) -> None:
-        pivot, gear = self._pivots[i], self._gears[i]
-        if pivot is not None and gear is not None:
-            self._space.remove(pivot, gear)
-        # Drop every reference: a body can only turn static once no constraint refers to it.
-        self._pivots[i] = self._gears[i] = None
-
     @staticmethod
     def _static_shapes(body: pymunk.Body, shape: Box | Disc | Polygon, name: str) -> list[pymunk.Shape]:
         if isinstance(shape, Box):
@@ -434,10 +443,7 @@ class PymunkPropagator:
         if moved:
             # A frozen object is part of the static scenery: rebuild, so the space's
             # structure stays a function of the state (see _build).
-            self._build(self._full_state(values))
-
-    def _full_state(self, values: list[float]) -> npt.NDArray[np.float64]:
-        return np.array(values, dtype=np.float64)
+            self._build(np.array(values, dtype=np.float64))
 
     # -- freezing -----------------------------------------------------------
 
