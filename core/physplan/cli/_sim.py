@@ -17,7 +17,7 @@ import click
 from physplan.catalog import load_scenario
 from physplan.cli import cli
 from physplan.config import default_component
-from physplan.errors import PhysicsError
+from physplan.errors import PhysicsError, ScenarioError
 from physplan.models import StepLog, World
 from physplan.plugins import get_plugin_manager
 
@@ -131,7 +131,11 @@ def sim(
     as_json: bool,
 ) -> None:
     """Push the robot of SCENARIO with a constant force and print the resulting state."""
-    world = load_scenario(scenario).world
+    loaded = load_scenario(scenario)
+    world = loaded.world
+    if world is None:
+        raise ScenarioError("has no physical world (task level only); physplan sim needs geometry and masses",
+                            source=str(loaded.source or scenario))
     name = physics or default_component("propagator")
     options = {} if substep is None else {"substep": substep}
     result = simulate(world, name, force, seconds, options=options)

@@ -59,3 +59,12 @@ def test_sim_rejects_a_malformed_force(physplan_cli):
     result = physplan_cli("sim", "two-rooms", "--force", "12", "--seconds", "1")
     assert result.exit_code == 2
     assert "FX,FY" in result.stderr
+
+
+def test_sim_needs_a_physical_world(physplan_cli):
+    from pathlib import Path
+
+    problem = Path(__file__).parents[2] / "fixtures" / "pddl" / "two-rooms" / "problem.pddl"
+    result = physplan_cli("sim", str(problem), "--force", "1,1", "--seconds", "1")
+    assert result.exit_code == 2
+    assert "has no physical world" in result.stderr
