@@ -98,8 +98,13 @@ def _print_summary(summary: dict[str, Any], console: Console) -> None:
     if world is not None:
         robot = world["robot"]
         console.print(f"\n[bold]robot[/bold] {robot['name']}: disc r={robot['shape']['radius']} m at "
-                      f"({robot['pose']['x']}, {robot['pose']['y']}) m, {robot['mass']} kg, "
-                      f"max force {robot['max_force']} N, drag {robot['drag']} N·s/m")
+                      f"({robot['pose']['x']}, {robot['pose']['y']}) m, {robot['mass']} kg,\n"
+                      f"      max force {robot['max_force']} N, drag {robot['drag']} N·s/m")
+        for wall in world["fixed"]:
+            shape = wall["shape"]
+            box = shape["kind"] == "box"
+            size = f"{shape['size_x']} × {shape['size_y']} m" if box else f"r {shape.get('radius')} m"
+            console.print(f"[bold]fixed[/bold] {wall['name']}: {size} at ({wall['pose']['x']}, {wall['pose']['y']}) m")
         table = Table(title="movable objects", title_justify="left")
         for column in ("name", "x, y [m]", "size [m]", "mass [kg]", "μ", "μ·m·g [N]"):
             table.add_column(column)
