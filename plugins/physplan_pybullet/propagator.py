@@ -168,7 +168,11 @@ class PybulletPropagator:
             for body in self._static_bodies(obstacle.shape, pose, obstacle.name, friction):
                 self._fixed_ids.add(body)
                 self._labels[body] = f"fixed obstacle {obstacle.name!r}"
+        self._bound_ids: set[int] = set()
         self._add_bound_walls(world, friction)
+        self._reach = [math.hypot(o.shape.size_x, o.shape.size_y) / 2 if isinstance(o.shape, Box)
+                       else o.shape.radius for o in world.movable]  # type: ignore[union-attr]
+        self._touching = True
 
         values = state.tolist()
         self._ids: list[int] = []
@@ -294,6 +298,7 @@ class PybulletPropagator:
         for (x, y), (sx, sy) in walls:
             for body in self._static_bodies(Box(size_x=sx, size_y=sy, size_z=height), (x, y, 0.0), "bound", friction):
                 self._labels[body] = "a world bound"
+                self._bound_ids.add(body)
 
     def _check_placement(self, world: World) -> None:
         bounds = world.bounds
@@ -456,6 +461,30 @@ class PybulletPropagator:
 
     # -- stepping -----------------------------------------------------------
 
+    def _anything_within_reach(self, duration: float, force: float) -> bool:
+        """Whether a moving body could touch another body (bound walls aside) within ``duration``.
+
+        Bounds the robot's travel by ``|v|·T + |F|·T²/(2m)`` and an object's by
+        ``|v|·T`` (it only speeds up when something touches it, and that something
+        is then within reach too), and asks Bullet's broad phase.
+        """
+        c = self._client
+        overlapping = pybullet.getOverlappingObjects
+        pad = 0.05  # more than Bullet's collision margin and our touch distance
+        world = self._require_world()
+        x, vx, y, vy = self._robot_now
+        reach = world.robot.shape.radius + math.hypot(vx, vy) * duration  # type: ignore[union-attr]
+        reach += force * duration * duration / (2 * world.robot.mass) + pad
+        bodies = [(self._robot, x, y, reach)]
+        for i, (bx, bvx, by, bvy) in self._moving_now.items():
+            bodies.append((self._ids[i], bx, by, self._reach[i] + math.hypot(bvx, bvy) * duration + pad))
+        ignore = self._bound_ids
+        for body, bx, by, r in bodies:
+            found = overlapping([bx - r, by - r, -1.0], [bx + r, by + r, 100.0], physicsClientId=c) or ()
+            if any(uid != body and uid not in ignore for uid, _link in found):
+                return True
+        return False
+
     def _clear_caches(self) -> None:
         """Drop Bullet's contact manifolds of the moving bodies (they persist contact points).
 
@@ -529,6 +558,10 @@ class PybulletPropagator:
             self._update_friction(i, wx, wy, split)
         every_substep = self.friction_updates == "substep"
         px, vx, py, vy = self._robot_now
+        # Asking Bullet for contacts after every sub-step costs more than the rest
+        # of our work: skip it when no moving body can reach anything this step.
+        query = self._touching or self._anything_within_reach(duration, hypot(fx, fy))
+        touching = False
         distance = 0.0
         for _ in range(n):
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
@@ -536,7 +569,8 @@ class PybulletPropagator:
             (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
             distance += hypot(x - px, y - py)
             px, py = x, y
-            for point in contact_points(physicsClientId=c):
+            for point in contact_points(physicsClientId=c) if query else ():
+                touching = True
                 if point[8] > _TOUCH_DISTANCE:
                     continue
                 a, b = point[1], point[2]
@@ -559,6 +593,7 @@ class PybulletPropagator:
             now[i] = (x, wx, y, wy)
         self._moving_now = now
         self._robot_now = (px, vx, py, vy)
+        self._touching = touching
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
         return StepLog.model_construct(
