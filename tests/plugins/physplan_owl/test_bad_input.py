@@ -144,8 +144,7 @@ def test_negated_must_be_boolean(tmp_path: Path) -> None:
 
 def test_duplicate_values_of_a_functional_property(tmp_path: Path) -> None:
     text = (FIXTURES.parent.parent.parent / "scenarios" / "two-rooms.ttl").read_text()
-    text = text.replace("pp:mass 2.0 ; pp:friction 0.4 .      # TUNE\n:box_b",
-                        "pp:mass 2.0 ; pp:friction 0.4 ; pp:sizeZ 0.5, 0.6 .\n:box_b")
+    text = text.replace(":box_a a pp:ManipulatableObject ;", ":box_a a pp:ManipulatableObject ; pp:sizeZ 0.5, 0.6 ;")
     path = tmp_path / "height.ttl"
     path.write_text(text)
     assert OwlKnowledgeSource().validate(path) == [f"{path}: box_a: pp:sizeZ has 2 values (0.5, 0.6); expected one"]

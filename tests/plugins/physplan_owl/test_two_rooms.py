@@ -102,14 +102,13 @@ def test_world_geometry(scenario: physplan.Scenario) -> None:
     assert world.region("m_c").pose.x < world.movable[2].pose.x  # west of box_c: push east
 
 
-def test_physics_prefers_plan_a(scenario: physplan.Scenario) -> None:
+def test_every_box_is_pushable(scenario: physplan.Scenario) -> None:
+    """Masses and friction are tuned elsewhere (end-to-end runs); here only what must hold for any tuning."""
     world = scenario.world
     assert world is not None
-    box_a, box_b, box_c = world.movable
-    assert box_a.required_push_force == pytest.approx(0.4 * 2 * 9.81)
-    assert box_c.required_push_force == pytest.approx(0.5 * 6 * 9.81)
-    # Plan B's single push needs far more force than either of plan A's, yet stays possible.
-    assert box_a.required_push_force + box_b.required_push_force < box_c.required_push_force < world.robot.max_force
+    for box in world.movable:
+        assert box.required_push_force == pytest.approx(box.friction * box.mass * 9.81)
+        assert box.required_push_force < world.robot.max_force, box.name
 
 
 def test_plan_b_route_is_longer(scenario: physplan.Scenario) -> None:
