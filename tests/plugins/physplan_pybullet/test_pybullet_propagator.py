@@ -115,3 +115,24 @@ def test_two_rooms_scenario_builds() -> None:
     p.reset(scenario.world)
     assert np.array_equal(p.get_state(), np.array(scenario.world.initial_state()))
     assert p.step((10.0, 0.0), 0.5).robot_distance > 0
+
+
+def test_skipping_contact_queries_never_changes_a_log() -> None:
+    # The broad-phase shortcut must give the very logs of asking Bullet every sub-step.
+    from physplan.testing.propagators import wall_world
+
+    rng = np.random.default_rng(3)
+    skipped = 0
+    for world in (jam_world(), wall_world()):
+        fast, slow = make(), make()
+        fast.reset(world)
+        slow.reset(world)
+        slow._anything_within_reach = lambda *_args: True
+        for _ in range(120):
+            control = tuple(rng.uniform(-100, 100, 2))
+            duration = float(rng.choice([0.05, 0.1, 0.3]))
+            if not fast._touching and not fast._anything_within_reach(duration, float(np.hypot(*control))):
+                skipped += 1
+            assert fast.step(control, duration) == slow.step(control, duration)
+            assert np.array_equal(fast.get_state(), slow.get_state())
+    assert skipped > 20
