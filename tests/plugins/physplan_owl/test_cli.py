@@ -101,3 +101,20 @@ def test_export_to_a_file_path_is_refused(physplan_cli, tmp_path: Path) -> None:
     result = physplan_cli("export-pddl", "two-rooms", str(target))
     assert result.exit_code == 2
     assert target.read_text() == "x"
+
+
+def test_exported_pddl_reads_back_as_the_same_task(physplan_cli, tmp_path: Path) -> None:
+    """The PDDL knowledge source reads the export into the same problem and schemas."""
+    result = physplan_cli("export-pddl", "two-rooms", str(tmp_path))
+    assert result.exit_code == 0, result.output
+    original = physplan.load_scenario("two-rooms")
+    again = physplan.load_scenario(tmp_path / "problem.pddl")
+    assert again.knowledge != "owl"
+    assert [str(a) for a in again.problem.init] == [str(a) for a in original.problem.init]
+    assert [[str(a) for a in alt] for alt in again.problem.goal] == [["(at robot goal p4)"], ["(at robot goal p5)"]]
+    for name in ("move", "push"):
+        mine, theirs = original.domain.action(name), again.domain.action(name)
+        assert [str(a) for a in theirs.preconditions] == [str(a) for a in mine.preconditions]
+        assert [str(a) for a in theirs.add] == [str(a) for a in mine.add]
+        assert [str(a) for a in theirs.delete] == [str(a) for a in mine.delete]
+        assert [(p.name, p.type) for p in theirs.parameters] == [(p.name, p.type) for p in mine.parameters]
