@@ -33,7 +33,7 @@ import numpy as np
 import numpy.typing as npt
 import pybullet
 from physplan.errors import PhysicsError
-from physplan.models import Box, Disc, Polygon, StepLog, World
+from physplan.models import Box, Disc, Polygon, StepLog, World, footprint
 
 __all__ = ["PybulletPropagator", "mean_radius"]
 
@@ -304,15 +304,16 @@ class PybulletPropagator:
         bounds = world.bounds
         c = self._client
         dynamic = [self._robot, *self._ids]
-        for body in dynamic:
-            lo, hi = pybullet.getAABB(body, pybullet.getNumJoints(body, physicsClientId=c) - 1, physicsClientId=c)
-            # Bullet pads AABBs by its collision margin; shrink by it before comparing.
-            pad = 0.0401
+        robot = world.robot
+        outlines = [footprint(robot.shape, robot.pose, segments=64)]
+        outlines += [footprint(obj.shape, obj.pose, segments=64) for obj in world.movable]
+        for body, outline in zip(dynamic, outlines, strict=True):
+            xs, ys = [p[0] for p in outline], [p[1] for p in outline]
             if (
-                lo[0] + pad < bounds.x_min - _OVERLAP_TOLERANCE
-                or hi[0] - pad > bounds.x_max + _OVERLAP_TOLERANCE
-                or lo[1] + pad < bounds.y_min - _OVERLAP_TOLERANCE
-                or hi[1] - pad > bounds.y_max + _OVERLAP_TOLERANCE
+                min(xs) < bounds.x_min - _OVERLAP_TOLERANCE
+                or max(xs) > bounds.x_max + _OVERLAP_TOLERANCE
+                or min(ys) < bounds.y_min - _OVERLAP_TOLERANCE
+                or max(ys) > bounds.y_max + _OVERLAP_TOLERANCE
             ):
                 raise PhysicsError(f"{self._labels[body]} lies outside the world bounds")
         pybullet.performCollisionDetection(physicsClientId=c)
