@@ -122,12 +122,15 @@ class Solver:
         low = min(search.min_actions(levels, g) for g in roots)
         high = max(search.max_actions(levels, g) for g in roots)
         verdict: dict[tuple[tuple[int, ...], ...], bool] = {}
+        # every class of ALL(T) is found laid out as its own Foata form (DESIGN.md), so
+        # only Foata-shaped layouts are enumerated
+        dependents = [self.traces.dependents(i) for i in range(len(task.ops))]
         for length in range(low, high + 1):
             batch: list[tuple[tuple[str, ...], tuple[tuple[int, ...], ...]]] = []
             for goals in roots:
                 if not search.min_actions(levels, goals) <= length <= search.max_actions(levels, goals):
                     continue
-                for layout in search.layouts(levels, goals, length):
+                for layout in search.layouts(levels, goals, length, 0, dependents):
                     sequence = self._op_sequence(layout)
                     steps = self.traces.foata(sequence)
                     if steps in verdict:

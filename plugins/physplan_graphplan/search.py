@@ -10,10 +10,11 @@ depend on the horizon, so searches at growing horizons share it.
 
 Choice of actions at one level: each goal is covered by an action that adds it
 or, if no chosen action adds it, by its no-op; the chosen nodes are pairwise
-non-mutex; and each action adds a goal no other chosen action adds. That last
-rule only drops action sets that no perfectly justified plan uses (the other
-adder of that goal would make the action removable) and keeps every solvable
-goal set solvable, so nogoods and level-off stay exact.
+non-mutex; and each action adds a goal that no other chosen action adds and
+that no chosen action needs. That last rule only drops action sets that no
+perfectly justified plan uses (the action could be removed: the goal is added
+by another or already holds) and keeps every solvable goal set solvable
+(replace the action by no-ops of those goals), so nogoods and level-off stay exact.
 """
 
 from __future__ import annotations
@@ -85,19 +86,18 @@ class BackwardSearch:
                 if chosen in seen:
                     return
                 ops = list(bits(chosen))
-                if len(ops) > 1:
-                    for u in ops:
-                        others = 0
-                        for v in ops:
-                            if v != u:
-                                others |= add[v]
-                        if not add[u] & goals & ~others:
-                            return
-                seen.add(chosen)
-                sub = nooped
+                needed = 0
                 for u in ops:
-                    sub |= pre[u]
-                yield chosen, sub
+                    needed |= pre[u]
+                for u in ops:
+                    others = 0
+                    for v in ops:
+                        if v != u:
+                            others |= add[v]
+                    if not add[u] & goals & ~others & ~needed:
+                        return
+                seen.add(chosen)
+                yield chosen, needed | nooped
                 return
             g = order[i]
             bit = 1 << g
@@ -158,10 +158,17 @@ class BackwardSearch:
                 self._max[key] = max(c.bit_count() + self.max_actions(k - 1, s) for c, s in children)
         return self._max[key]
 
-    def layouts(self, k: int, goals: int, length: int) -> Iterator[list[int]]:
+    def layouts(
+        self, k: int, goals: int, length: int, above: int = 0, dependents: list[int] | None = None
+    ) -> Iterator[list[int]]:
         """Every solution of (``k``, ``goals``) with exactly ``length`` ground actions.
 
-        A solution is the list of chosen action-node sets for levels 1..k.
+        A solution is the list of chosen action-node sets for levels 1..k. With
+        ``dependents`` (op index → bitset of the op indices it depends on, the
+        trace relation) only Foata-shaped solutions are produced: the actions of
+        a level are pairwise independent and each depends on some action of the
+        level just below (``above`` is the op set of the level above, 0 at the top
+        or while every level above is empty).
         """
         if k == 0:
             if length == 0:
@@ -169,11 +176,18 @@ class BackwardSearch:
             return
         children = self.memo[k][goals]
         assert children is not None
+        nf = self.graph.num_facts
         for chosen, sub in children:
             rest = length - chosen.bit_count()
             if rest < 0 or not self.min_actions(k - 1, sub) <= rest <= self.max_actions(k - 1, sub):
                 continue
-            for lower in self.layouts(k - 1, sub, rest):
+            ops = chosen >> nf
+            if dependents is not None:
+                if above and (not ops or any(not dependents[u] & ops for u in bits(above))):
+                    continue
+                if any(dependents[u] & ops & ~(1 << u) for u in bits(ops)):
+                    continue
+            for lower in self.layouts(k - 1, sub, rest, ops, dependents):
                 lower.append(chosen)
                 yield lower
 

@@ -81,6 +81,14 @@ class Traces:
         def reaches(state: int) -> bool:
             return any(g & ~state == 0 for g in goals)
 
+        def hopeless(pos: int, state: int) -> bool:
+            # delete relaxation of the remaining actions, in order: a cheap upper bound
+            relaxed = state
+            for op in ops[pos:]:
+                if op.pre & ~relaxed == 0:
+                    relaxed |= op.add
+            return not reaches(relaxed)
+
         def shorter_plan(pos: int, state: int, dropped: bool) -> bool:
             if dropped and reaches(state):
                 return True  # drop everything that is left
@@ -88,6 +96,9 @@ class Traces:
                 return False
             key = (pos, state, dropped)
             if key in dead:
+                return False
+            if dropped and hopeless(pos, state):
+                dead.add(key)
                 return False
             op = ops[pos]
             if shorter_plan(pos + 1, state, True):
