@@ -7,15 +7,22 @@ dynamic, and the robot touching the first one and pushing it, so every
 propagate has a contact.
 
 The raw loop drives the *same bodies* (the propagator's own pymunk space or
-pybullet client, built by ``reset``) with engine calls only: write every body's
-position and velocity, then for each sub-step set the robot's force (control
-minus drag, as the model requires) and step the engine. It has none of
-physplan's work: input checks, force clipping, the robot's path length,
-displacements, contact impulses, fixed-contact detection, and (pymunk) the
-solver-cache reset that makes a step independent of history.
+pybullet client, built by ``reset``) with each engine's documented Python API
+only: write every body's position and velocity, then for each sub-step set the
+robot's force (control minus drag, as the model requires) and step the engine.
+It has none of physplan's work: input checks, force clipping, the robot's path
+length, displacements, contact impulses, fixed-contact detection, and the
+resets that make a step independent of history (pymunk: joint and contact
+caches, position corrections; pybullet: contact manifolds). physplan's pymunk
+propagator calls Chipmunk's C functions through pymunk's cffi module on its hot
+path, which the raw loop does not: that saving pays for part of the extra work.
 
-Run: ``/work/venv/bin/python benchmarks/propagators.py [--quick]``. Each figure is the best
-of 3 interleaved rounds (the machine is shared and noisy).
+For pymunk a second raw loop (``raw-C``) makes the same C calls as physplan's
+hot path, so its ratio is the cost of physplan's extra work alone.
+
+Run: ``/work/venv/bin/python benchmarks/propagators.py [--quick]``. Rates are
+propagates per second of process CPU time (the machine is shared, wall time is
+noisy), the best of 3 interleaved rounds.
 """
 
 from __future__ import annotations
@@ -27,7 +34,6 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-
 from physplan.models import Bounds, Box, Disc, MovableObject, Pose2D, Robot, World
 from physplan.plugins import get_plugin_manager
 
@@ -87,6 +93,39 @@ def raw_pymunk_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
     return run
 
 
+def raw_pymunk_c_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
+    """The raw pymunk loop on Chipmunk's C functions (pymunk's cffi module), as physplan's hot path."""
+    from pymunk._chipmunk import lib
+
+    space = p._space._space
+    robot = p._robot._body
+    bodies = [p._bodies[i]._body for i in p._moving]
+    values = state.tolist()
+    rows = [values[4 + 6 * i : 10 + 6 * i] for i in p._moving]
+    drag = p.world.robot.drag
+    fx, fy = FORCE
+    n = round(STEP / SUBSTEP)
+    set_position, set_velocity = lib.cpBodySetPosition, lib.cpBodySetVelocity
+    set_angle, set_spin = lib.cpBodySetAngle, lib.cpBodySetAngularVelocity
+    get_velocity, set_force, step = lib.cpBodyGetVelocity, lib.cpBodySetForce, lib.cpSpaceStep
+
+    def run(count: int) -> None:
+        for _ in range(count):
+            set_position(robot, (values[0], values[1]))
+            set_velocity(robot, (values[2], values[3]))
+            for body, (x, y, a, vx, vy, w) in zip(bodies, rows, strict=True):
+                set_position(body, (x, y))
+                set_angle(body, a)
+                set_velocity(body, (vx, vy))
+                set_spin(body, w)
+            for _ in range(n):
+                v = get_velocity(robot)
+                set_force(robot, (fx - drag * v.x, fy - drag * v.y))
+                step(space, SUBSTEP)
+
+    return run
+
+
 def raw_pybullet_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
     import pybullet
 
@@ -131,7 +170,8 @@ def main() -> None:
     args = parser.parse_args()
     manager = get_plugin_manager()
     raw = {"pymunk": raw_pymunk_loop, "pybullet": raw_pybullet_loop}
-    print(f"{'engine':9} {'boxes':>5} {'physplan/s':>11} {'raw/s':>9} {'overhead':>9}  (0.1 s propagates, 1/60 s physics)")
+    print(f"{'engine':9} {'boxes':>5} {'physplan/s':>11} {'raw/s':>9} {'overhead':>9} {'raw-C/s':>9} {'overhead':>9}"
+          "  (0.1 s propagates, 1/60 s physics, CPU time)")
     for engine in args.engines.split(","):
         for n in (int(b) for b in args.boxes.split(",")):
             world = world_with_boxes(n)
@@ -140,15 +180,19 @@ def main() -> None:
             p.step(FORCE, STEP)  # into contact
             state = p.get_state()
             count = max(30, int((60 if args.quick else 600) / math.sqrt(n) * (4 if engine == "pymunk" else 1)))
-            ours, theirs = physplan_loop(p, state), raw[engine](p, state)
-            ours(5)
-            theirs(5)
-            best_ours = best_raw = 0.0
+            loops = {"physplan": physplan_loop(p, state), "raw": raw[engine](p, state)}
+            if engine == "pymunk":
+                loops["raw-C"] = raw_pymunk_c_loop(p, state)
+            best = dict.fromkeys(loops, 0.0)
+            for loop in loops.values():
+                loop(5)
             for _ in range(3):
-                best_ours = max(best_ours, rate(ours, count))
-                best_raw = max(best_raw, rate(theirs, count))
-            overhead = best_raw / best_ours - 1.0
-            print(f"{engine:9} {n:5d} {best_ours:11.0f} {best_raw:9.0f} {overhead:9.1%}")
+                for name, loop in loops.items():
+                    best[name] = max(best[name], rate(loop, count))
+            line = f"{engine:9} {n:5d} {best['physplan']:11.0f} {best['raw']:9.0f} {best['raw'] / best['physplan'] - 1:9.1%}"
+            if "raw-C" in best:
+                line += f" {best['raw-C']:9.0f} {best['raw-C'] / best['physplan'] - 1:9.1%}"
+            print(line)
 
 
 if __name__ == "__main__":
