@@ -367,9 +367,15 @@ class PybulletPropagator:
         if isinstance(state, np.ndarray) and state.ndim == 1:
             values = state.tolist()
         elif isinstance(state, list | tuple):
-            values = [float(v) for v in state]
+            try:
+                values = [float(v) for v in state]
+            except (TypeError, ValueError):
+                raise PhysicsError(f"state vector entries must be numbers, got {list(state)!r}"[:200]) from None
         else:
-            array = np.asarray(state, dtype=np.float64)
+            try:
+                array = np.asarray(state, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise PhysicsError(f"state vector must be numbers, got {state!r}"[:200]) from None
             if array.ndim != 1:
                 raise PhysicsError(f"state vector must be one-dimensional, got shape {array.shape}")
             values = array.tolist()

@@ -412,9 +412,15 @@ class PymunkPropagator:
         if isinstance(state, np.ndarray) and state.ndim == 1:
             values = state.tolist()
         elif isinstance(state, list | tuple):
-            values = [float(v) for v in state]
+            try:
+                values = [float(v) for v in state]
+            except (TypeError, ValueError):
+                raise PhysicsError(f"state vector entries must be numbers, got {list(state)!r}"[:200]) from None
         else:
-            s = np.asarray(state, dtype=np.float64)
+            try:
+                s = np.asarray(state, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise PhysicsError(f"state vector must be numbers, got {state!r}"[:200]) from None
             if s.ndim != 1:
                 raise PhysicsError(f"state vector must be one-dimensional, got shape {s.shape}")
             values = s.tolist()

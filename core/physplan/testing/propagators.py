@@ -428,6 +428,7 @@ class PropagatorConformance:
             ("a state one entry short", lambda: p.set_state(good[:-1]), None),
             ("a state one entry long", lambda: p.set_state([*good, 0.0]), None),
             ("a 2-D state array", lambda: p.set_state(np.zeros((2, n))), None),
+            ("a state of text", lambda: p.set_state(["x"] * n), None),
             ("a NaN robot x", lambda: p.set_state([math.nan, *good[1:]]), "robot"),
             ("an infinite box velocity", lambda: p.set_state([*good[:7], math.inf, *good[8:]]), "box"),
             ("a NaN control", lambda: p.step((math.nan, 0.0), _STEP), None),
