@@ -93,7 +93,8 @@ class NonDeterministic(Wrapper):
 
 class AcceptsNaN(Wrapper):
     def set_state(self, state: Any) -> None:
-        if not np.isfinite(np.asarray(state, dtype=float)).all():
+        values = [v for v in np.ravel(np.asarray(state, dtype=object)) if isinstance(v, float)]
+        if not all(math.isfinite(v) for v in values):
             return
         self.inner.set_state(state)
 
