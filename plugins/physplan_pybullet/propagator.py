@@ -139,8 +139,12 @@ class PybulletPropagator:
         ]
         self._frozen: set[int] = set()
         self._frozen_state: dict[int, npt.NDArray[np.float64]] = {}
-        self._build(np.array(world.initial_state(), dtype=np.float64))
-        self._check_placement(world)
+        try:
+            self._build(np.array(world.initial_state(), dtype=np.float64))
+            self._check_placement(world)
+        except PhysicsError:
+            self._world = None  # unusable until a good reset
+            raise
 
     def _build(self, state: npt.NDArray[np.float64]) -> None:
         """A fresh simulation of the world with the current frozen set, at ``state``."""

@@ -136,3 +136,15 @@ def test_skipping_contact_queries_never_changes_a_log() -> None:
             assert fast.step(control, duration) == slow.step(control, duration)
             assert np.array_equal(fast.get_state(), slow.get_state())
     assert skipped > 20
+
+
+def test_a_failed_reset_leaves_no_world_behind() -> None:
+    from physplan.testing.propagators import push_world
+
+    p = make()
+    p.reset(push_world())
+    bad = push_world().model_copy(update={"robot": push_world().robot.model_copy(update={"pose": Pose2D(x=0.4, y=0)})})
+    with pytest.raises(PhysicsError, match="overlaps"):
+        p.reset(bad)
+    with pytest.raises(PhysicsError, match="reset"):
+        p.step((1.0, 0.0), 0.1)

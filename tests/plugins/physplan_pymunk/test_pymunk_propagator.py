@@ -178,3 +178,15 @@ def test_two_rooms_scenario_builds() -> None:
         assert p.required_push_force(body.name) == pytest.approx(body.required_push_force)
     log = p.step((10.0, 0.0), 0.5)
     assert log.robot_distance > 0
+
+
+def test_a_failed_reset_leaves_no_world_behind() -> None:
+    from physplan.testing.propagators import push_world
+
+    p = make()
+    p.reset(push_world())
+    bad = push_world().model_copy(update={"robot": push_world().robot.model_copy(update={"pose": Pose2D(x=0.4, y=0)})})
+    with pytest.raises(PhysicsError, match="overlaps"):
+        p.reset(bad)
+    with pytest.raises(PhysicsError, match="reset"):
+        p.step((1.0, 0.0), 0.1)
