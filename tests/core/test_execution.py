@@ -133,6 +133,15 @@ def test_execute_task_plan_by_id(two_rooms: Scenario) -> None:
         execute_task_plan(two_rooms, 9)
 
 
+def test_execute_reproduces_the_outcomes_of_run(two_rooms: Scenario) -> None:
+    report = physplan.run(two_rooms, physics="pymunk", seed=2)
+    for evaluation in report.evaluations:
+        alone = execute_task_plan(two_rooms, evaluation.plan_id, physics="pymunk", seed=2)
+        assert alone.plan == evaluation.plan
+        expected = [o.model_dump(exclude={"planning_time"}) for o in evaluation.outcomes]
+        assert [o.model_dump(exclude={"planning_time"}) for o in alone.outcomes] == expected
+
+
 def test_cli_execute_prints_each_outcome(physplan_cli) -> None:  # type: ignore[no-untyped-def]
     result = physplan_cli("execute", "two-rooms", "--plan", "1", "--budget", "20000", "--json")
     assert result.exit_code == 0, result.stderr

@@ -244,7 +244,7 @@ def test_same_seed_same_result_in_process(two_rooms: Scenario, make_propagator: 
     dump = first.model_dump(exclude={"planning_time"})
     assert again.model_dump(exclude={"planning_time"}) == dump
     assert fresh.model_dump(exclude={"planning_time"}) == dump
-    other = planner.solve(request.model_copy(update={"seed": 2}), shared)
+    other = planner.solve(request.model_copy(update={"seed": 4}), shared)
     assert other.trajectory != first.trajectory
 
 
