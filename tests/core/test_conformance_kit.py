@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from physplan.models import StepLog, World
 from physplan.protocols import Propagator
-from physplan.testing.propagators import CHECKS, PropagatorConformance
+from physplan.testing.propagators import CHECKS, PropagatorConformance, conformance_tests
 
 pytest.importorskip("pymunk")
 
@@ -169,3 +169,7 @@ def test_unknown_check_is_refused() -> None:
     with pytest.raises(ValueError, match="unknown conformance check"):
         PropagatorConformance(Wrapper).run("teleport")
     assert "agreement" in CHECKS
+
+
+test_conformance_tests_helper = conformance_tests(Wrapper)
+"""The one-line form a third party uses: every check, against a sound wrapper of pymunk."""

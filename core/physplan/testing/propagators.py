@@ -15,6 +15,10 @@ Use from pytest (one test per check, so failures are reported one by one)::
     def test_my_propagator_conforms(check):
         PropagatorConformance(MyPropagator).run(check)
 
+or, the same in one line of a test module::
+
+    test_my_propagator = conformance_tests(MyPropagator, name="my-engine")
+
 or everything at once: ``PropagatorConformance(MyPropagator).run_all()``.
 A failed check raises :class:`AssertionError` with the measured and the
 expected values; a check that cannot run here (the reference engine is not
@@ -87,6 +91,7 @@ __all__ = [
     "REFERENCE_ENGINE",
     "PropagatorConformance",
     "agreement_world",
+    "conformance_tests",
     "free_world",
     "jam_world",
     "push_world",
@@ -493,6 +498,24 @@ class PropagatorConformance:
                 (6, "box yaw [rad]", 0.05), (7, "box vx [m/s]", 0.1), (8, "box vy [m/s]", 0.1),
             ):
                 _close(s[index], r[index], tol, f"{what} {t} vs reference {self.reference!r}")
+
+
+def conformance_tests(
+    factory: Callable[[], Propagator], *, name: str | None = None, reference: str = REFERENCE_ENGINE
+) -> Callable[[str], None]:
+    """A pytest test function running every check of :data:`CHECKS` against ``factory``, one test each.
+
+    Assign it to a ``test_*`` name in a test module (pytest needed)::
+
+        test_my_propagator = conformance_tests(MyPropagator, name="my-engine")
+    """
+    import pytest
+
+    @pytest.mark.parametrize("check", CHECKS)
+    def test_propagator_conformance(check: str) -> None:
+        PropagatorConformance(factory, name=name, reference=reference).run(check)
+
+    return test_propagator_conformance
 
 
 # -- assertions ------------------------------------------------------------------
