@@ -2,7 +2,9 @@
 
 Registers the motion planners ``kpiece1`` (the default, as in the paper),
 ``rrt``, ``sst``, ``est`` and ``pdst``. Each plays out ``move`` and ``push``
-actions over any registered propagator. OMPL itself is imported only when a
+actions over any registered propagator. ``sst`` and ``pdst`` need OMPL
+bindings that can construct them: 2.0.1's cannot, and creating them then
+raises :class:`~physplan.NotAvailableError` naming the planners that work. OMPL itself is imported only when a
 planner is created, so ``physplan plugins`` stays fast.
 """
 
@@ -18,9 +20,9 @@ __all__ = ["physplan_register_motion_planners"]
 _PLANNERS = {
     "kpiece1": "OMPL KPIECE1 (kinodynamic, projection cells; the paper's planner)",
     "rrt": "OMPL control RRT",
-    "sst": "OMPL SST (stable sparse RRT)",
+    "sst": "OMPL SST (stable sparse RRT); OMPL 2.0.1's Python bindings cannot construct it",
     "est": "OMPL control EST",
-    "pdst": "OMPL PDST (path-directed subdivision tree)",
+    "pdst": "OMPL PDST (path-directed subdivision tree); OMPL 2.0.1's Python bindings cannot construct it",
 }
 
 

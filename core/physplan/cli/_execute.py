@@ -78,6 +78,7 @@ def execute(
         if position == 0:
             click.echo(f"{loaded.id}: plan {plan_id}, seed {seed}")
         click.echo(_outcome_line(position, outcome))
+
     result: PlanExecution = execute_task_plan(
         loaded, plan_id, physics=physics, motion=motion, planner=planner, seed=seed, budget=budget, progress=show
     )
