@@ -20,9 +20,9 @@ __all__ = ["physplan_register_motion_planners"]
 _PLANNERS = {
     "kpiece1": "OMPL KPIECE1 (kinodynamic, projection cells; the paper's planner)",
     "rrt": "OMPL control RRT",
-    "sst": "OMPL SST (stable sparse RRT); OMPL 2.0.1's Python bindings cannot construct it",
+    "sst": "OMPL SST (stable sparse RRT)",
     "est": "OMPL control EST",
-    "pdst": "OMPL PDST (path-directed subdivision tree); OMPL 2.0.1's Python bindings cannot construct it",
+    "pdst": "OMPL PDST (path-directed subdivision tree)",
 }
 
 
