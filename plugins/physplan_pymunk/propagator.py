@@ -518,11 +518,12 @@ class PymunkPropagator:
             cp.cpSpaceAddShape(space, shape._shape)
         cp.cpSpaceSetShapeIDCounter(space, self._next_shape_id)
         pivots, gears = self._pivots, self._gears
+        impulse = cp.cpConstraintGetImpulse
         for i in self._moving:
             pivot, gear = pivots[i], gears[i]
-            if pivot.impulse != 0.0:  # type: ignore[union-attr]
+            if impulse(pivot._constraint) != 0.0:  # type: ignore[union-attr]
                 _reinit_pivot(space, pivot, self._push_force[i])
-            if gear.impulse != 0.0:  # type: ignore[union-attr]
+            if impulse(gear._constraint) != 0.0:  # type: ignore[union-attr]
                 _reinit_gear(space, gear, self._push_torque[i])
 
     def _clear_caches_slowly(self) -> None:
@@ -638,7 +639,7 @@ def _chipmunk() -> Any:
         "cpSpaceRemoveShape", "cpSpaceAddShape", "cpSpaceGetShapeIDCounter", "cpSpaceSetShapeIDCounter",
         "cpBodyUpdatePosition", "cpSpaceRemoveConstraint", "cpSpaceAddConstraint", "cpPivotJointInit",
         "cpGearJointInit", "cpConstraintGetUserData", "cpConstraintSetUserData", "cpConstraintSetMaxForce",
-        "cpConstraintSetMaxBias", "cpConstraintGetBodyA", "cpConstraintGetBodyB",
+        "cpConstraintSetMaxBias", "cpConstraintGetBodyA", "cpConstraintGetBodyB", "cpConstraintGetImpulse",
     )
     if not all(hasattr(lib, name) for name in needed):  # pragma: no cover - other pymunk versions
         return None
