@@ -120,23 +120,19 @@ def test_two_rooms_pybullet_run(two_rooms_pybullet: physplan.Report) -> None:
     assert data["components"]["physics"]["name"] == "pybullet"
 
 
-_PREFERS_B = (
-    "the paper's result (plan A) is not reproduced by this world's physics: c_p sums |f|·v per "
-    "application, so each push costs about the same whatever the box, and plan A's two pushes "
-    "outweigh its shorter moves at mu = 0.5 (see the issue 7 report)"
-)
-
-
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason=_PREFERS_B)
 def test_two_rooms_pymunk_chooses_plan_a(two_rooms_pymunk: Any) -> None:
-    assert two_rooms_pymunk[1]["best"] == 2
+    """The paper's result: plan A (two pushes) beats plan B at mu = 0.5 (seeds 1-10 in benchmarks/two_rooms_seeds.py)."""
+    data = two_rooms_pymunk[1]
+    assert data["best"] == 2
+    assert "chosen: plan 2" in two_rooms_pymunk[0].stdout
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason=_PREFERS_B)
 def test_two_rooms_pybullet_chooses_plan_a(two_rooms_pybullet: physplan.Report) -> None:
     assert two_rooms_pybullet.ranking.best == 2
+    assert two_rooms_pybullet.best is not None
+    assert str(two_rooms_pybullet.best.plan) == PLAN_A
 
 
 @pytest.fixture(scope="module")
