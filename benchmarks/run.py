@@ -9,7 +9,8 @@ For each scenario it runs the whole pipeline (knowledge, task planning, motion
 planning, costs) once with ``--workers 1`` and once with ``--workers 2`` in this
 process, prints every phase, the framework overhead (everything but motion
 planning, as a share of the total) and the speed-up of 2 workers, and checks
-that both reports are identical apart from their timings.
+that both reports are identical apart from their timings. The simulator and motion
+planner are created once before timing, so module imports are not counted.
 
 Targets (issue 7): overhead < 10 % of the total; speed-up >= 1.6 with 2
 workers on a scenario with at least four plans (three-routes).
@@ -47,6 +48,9 @@ def main() -> int:
     scenarios = args.scenario or ["two-rooms", "three-routes"]
     print(f"physplan {physplan.__version__}, python {sys.version.split()[0]}, {os.cpu_count()} cpus, "
           f"physics {args.physics}, seed {args.seed}, budget {args.budget or 'default'}")
+    # Import the backends once (OMPL, the simulator) so the first timed run does not pay for it.
+    physplan.component("propagator", args.physics).create()
+    physplan.component("motion", "kpiece1").create()
     status = 0
     for scenario in scenarios:
         reports = {workers: _one(scenario, workers, args) for workers in (1, 2)}
