@@ -159,16 +159,28 @@ class BackwardSearch:
         return self._max[key]
 
     def layouts(
-        self, k: int, goals: int, length: int, above: int = 0, dependents: list[int] | None = None
+        self,
+        k: int,
+        goals: int,
+        length: int,
+        above: int = 0,
+        dependents: list[int] | None = None,
+        trail: tuple[int, ...] = (),
     ) -> Iterator[list[int]]:
         """Every solution of (``k``, ``goals``) with exactly ``length`` ground actions.
 
         A solution is the list of chosen action-node sets for levels 1..k. With
         ``dependents`` (op index → bitset of the op indices it depends on, the
-        trace relation) only Foata-shaped solutions are produced: the actions of
-        a level are pairwise independent and each depends on some action of the
-        level just below (``above`` is the op set of the level above, 0 at the top
-        or while every level above is empty).
+        trace relation) only the layouts a perfectly justified plan can have in
+        Foata form are produced:
+
+        - the actions of a level are pairwise independent and each depends on
+          some action of the level just below (``above`` is the op set of the
+          level above; 0 at the top or while every level above is empty);
+        - no subgoal set contains the goal set of a level above it with actions
+          in between (``trail``): those actions could all be removed, since
+          regression guarantees the upper levels work from any state with that
+          goal set.
         """
         if k == 0:
             if length == 0:
@@ -182,12 +194,17 @@ class BackwardSearch:
             if rest < 0 or not self.min_actions(k - 1, sub) <= rest <= self.max_actions(k - 1, sub):
                 continue
             ops = chosen >> nf
+            below_trail = trail
             if dependents is not None:
                 if above and (not ops or any(not dependents[u] & ops for u in bits(above))):
                     continue
                 if any(dependents[u] & ops & ~(1 << u) for u in bits(ops)):
                     continue
-            for lower in self.layouts(k - 1, sub, rest, ops, dependents):
+                if ops:
+                    below_trail = (*trail, goals)
+                    if any(not t & ~sub for t in below_trail):
+                        continue
+            for lower in self.layouts(k - 1, sub, rest, ops, dependents, below_trail):
                 lower.append(chosen)
                 yield lower
 
