@@ -12,7 +12,7 @@ from rich.console import Console
 from rich.table import Table
 
 from physplan.cli import cli
-from physplan.models import MotionKind, PlanEvaluation, Report
+from physplan.models import MotionKind, MotionRequest, PlanEvaluation, Report
 from physplan.pipeline import Progress, run_with_scenario
 from physplan.plot import check_plot_path, plot_report
 
@@ -94,7 +94,13 @@ def _progress_bar(console: Console) -> Iterator[Progress | None]:
 @click.option("--cost", default=None, help="Cost model (default: paper).")
 @click.option("--mu", type=float, default=0.5, show_default=True, help="Weight μ of the push cost in α, in [0, 1].")
 @click.option("--seed", type=int, default=1, show_default=True, help="The one seed (≥ 1) of planners and simulators.")
-@click.option("--budget", type=int, default=None, metavar="N", help="Propagation budget per action (default: 20000).")
+@click.option(
+    "--budget",
+    type=int,
+    default=None,
+    metavar="N",
+    help=f"Propagation budget per action (default: {MotionRequest.model_fields['budget'].default}).",
+)
 @click.option("--workers", type=int, default=1, show_default=True, metavar="N", help="Worker processes.")
 @click.option("--json", "json_file", default=None, metavar="FILE", help="Write the report as JSON ('-': stdout).")
 @click.option("--plot", "plot_file", default=None, metavar="FILE", help="Draw each plan's trajectories (.png/.svg).")
