@@ -128,7 +128,7 @@ class Solver:
         for length in range(low, high + 1):
             batch: list[tuple[tuple[str, ...], tuple[tuple[int, ...], ...]]] = []
             for goals in roots:
-                if not search.min_actions(levels, goals) <= length <= search.max_actions(levels, goals):
+                if not search.lengths(levels, goals) >> length & 1:
                     continue
                 for layout in search.layouts(levels, goals, length, 0, dependents):
                     sequence = self._op_sequence(layout)

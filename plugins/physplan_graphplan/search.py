@@ -22,7 +22,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from physplan_graphplan.graph import PlanningGraph
-from physplan_graphplan.grounding import bits
+from physplan_graphplan.grounding import GroundOp, bits
 
 __all__ = ["LEAF", "BackwardSearch"]
 
@@ -42,8 +42,10 @@ class BackwardSearch:
     def __init__(self, graph: PlanningGraph) -> None:
         self.graph = graph
         self.memo: list[dict[int, tuple[Child, ...] | None]] = []
-        self._min: dict[tuple[int, int], int] = {}
-        self._max: dict[tuple[int, int], int] = {}
+        self._lengths: dict[tuple[int, int], int] = {}
+        self._dead: set[tuple[int, int, int, int]] = set()
+        self._undoers: dict[int, int] = {}
+        self._trail_prunes = 0
         self._first_fail: list[set[int]] = []
 
     def _table(self, k: int) -> dict[int, tuple[Child, ...] | None]:
@@ -134,31 +136,46 @@ class BackwardSearch:
         table[goals] = result
         return result
 
+    def lengths(self, k: int, goals: int) -> int:
+        """The numbers of ground actions of the solutions of a solvable (``k``, ``goals``), as a bitset."""
+        key = (k, goals)
+        found = self._lengths.get(key)
+        if found is None:
+            if k == 0:
+                found = 1
+            else:
+                children = self.memo[k][goals]
+                assert children is not None
+                found = 0
+                for chosen, sub in children:
+                    found |= self.lengths(k - 1, sub) << chosen.bit_count()
+            self._lengths[key] = found
+        return found
+
     def min_actions(self, k: int, goals: int) -> int:
         """The fewest ground actions of a solution of a solvable (``k``, ``goals``)."""
-        key = (k, goals)
-        if key not in self._min:
-            children = self.memo[k][goals]
-            assert children is not None
-            if k == 0:
-                self._min[key] = 0
-            else:
-                self._min[key] = min(c.bit_count() + self.min_actions(k - 1, s) for c, s in children)
-        return self._min[key]
+        lengths = self.lengths(k, goals)
+        return (lengths & -lengths).bit_length() - 1
 
     def max_actions(self, k: int, goals: int) -> int:
         """The most ground actions of a solution of a solvable (``k``, ``goals``)."""
-        key = (k, goals)
-        if key not in self._max:
-            children = self.memo[k][goals]
-            assert children is not None
-            if k == 0:
-                self._max[key] = 0
-            else:
-                self._max[key] = max(c.bit_count() + self.max_actions(k - 1, s) for c, s in children)
-        return self._max[key]
+        return self.lengths(k, goals).bit_length() - 1
 
-    def layouts(
+    def undoers(self, op: int) -> int:
+        """Ops ``b`` (indices) that ``op`` undoes: ``op`` restores only what ``b`` needed, ``b`` adds only what
+        ``op`` deletes or what held already (compiled sets)."""
+        found = self._undoers.get(op)
+        if found is None:
+            ops = self.graph.task.ops
+            a = ops[op]
+            found = 0
+            for j, b in enumerate(ops):
+                if not a.add & ~b.pre and not b.add & ~a.delete & ~b.pre:
+                    found |= 1 << j
+            self._undoers[op] = found
+        return found
+
+    def layouts(  # noqa: PLR0917  (recursion state)
         self,
         k: int,
         goals: int,
@@ -166,6 +183,7 @@ class BackwardSearch:
         above: int = 0,
         dependents: list[int] | None = None,
         trail: tuple[int, ...] = (),
+        above_goals: int = 0,
     ) -> Iterator[list[int]]:
         """Every solution of (``k``, ``goals``) with exactly ``length`` ground actions.
 
@@ -176,11 +194,14 @@ class BackwardSearch:
 
         - the actions of a level are pairwise independent and each depends on
           some action of the level just below (``above`` is the op set of the
-          level above; 0 at the top or while every level above is empty);
+          level above, whose goal set is ``above_goals``; 0 at the top or while
+          every level above is empty);
         - no subgoal set contains the goal set of a level above it with actions
           in between (``trail``): those actions could all be removed, since
           regression guarantees the upper levels work from any state with that
-          goal set.
+          goal set;
+        - no action is undone by an action of the level above that alone uses
+          its effects (the pair could be removed: the state after it only gains facts).
         """
         if k == 0:
             if length == 0:
@@ -188,10 +209,12 @@ class BackwardSearch:
             return
         children = self.memo[k][goals]
         assert children is not None
-        nf = self.graph.num_facts
+        graph = self.graph
+        nf = graph.num_facts
+        ops_list = graph.task.ops
         for chosen, sub in children:
             rest = length - chosen.bit_count()
-            if rest < 0 or not self.min_actions(k - 1, sub) <= rest <= self.max_actions(k - 1, sub):
+            if rest < 0 or not self.lengths(k - 1, sub) >> rest & 1:
                 continue
             ops = chosen >> nf
             below_trail = trail
@@ -203,10 +226,41 @@ class BackwardSearch:
                 if ops:
                     below_trail = (*trail, goals)
                     if any(not t & ~sub for t in below_trail):
+                        self._trail_prunes += 1
                         continue
-            for lower in self.layouts(k - 1, sub, rest, ops, dependents, below_trail):
+                if above and self._undone(above, above_goals, ops, ops_list):
+                    self._trail_prunes += 1  # depends on the level above: not a memoisable dead end
+                    continue
+            key = (k - 1, sub, rest, ops)
+            if key in self._dead:
+                continue
+            prunes = self._trail_prunes
+            produced = False
+            for lower in self.layouts(k - 1, sub, rest, ops, dependents, below_trail, goals):
+                produced = True
                 lower.append(chosen)
                 yield lower
+            if not produced and prunes == self._trail_prunes:
+                # nothing below, whatever the trail: remember the dead end
+                self._dead.add(key)
+
+    def _undone(self, above: int, above_goals: int, ops: int, ops_list: list[GroundOp]) -> bool:
+        """Whether some op of ``ops`` is undone by an op of the level above that alone uses its effects."""
+        for a in bits(above):
+            candidates = self.undoers(a) & ops
+            if not candidates:
+                continue
+            added = 0
+            other_pre = 0
+            for c in bits(above):
+                added |= ops_list[c].add
+                if c != a:
+                    other_pre |= ops_list[c].pre
+            demand = other_pre | (above_goals & ~added)
+            for b in bits(candidates):
+                if not ops_list[b].add & demand:
+                    return True
+        return False
 
     # -- one solution (classic GraphPlan) -------------------------------------------
 
