@@ -24,6 +24,7 @@ Generators (``<!-- begin: generated NAME ARGS -->``):
                         annotation-properties), with domain, range and QUDT unit.
 ``cli``                 ``--help`` of every ``physplan`` command.
 ``hooks``               the list of hooks (names and signatures) in ``physplan.hookspecs``.
+``hookdoc NAME``        the docstring of hook NAME, as a quote block.
 ``modules DIRECTORY``    every Python module under DIRECTORY with the summary of its docstring.
 ``components``          every component of physplan's own plugins: kind, name, capabilities.
 ``docstring MODULE HEADING``  the part of MODULE's docstring after the paragraph that starts
@@ -336,6 +337,20 @@ def hookspecs() -> dict[str, Callable[..., Any]]:
     }
 
 
+def render_hookdoc(name: str) -> str:
+    """The full docstring of hook ``name`` as Markdown (a quote block), so its section says what the code says."""
+    doc = inspect.cleandoc(hookspecs()[name].__doc__ or "")
+    paragraphs = []
+    for paragraph in doc.split("\n\n"):
+        text = " ".join(paragraph.split())
+        text = re.sub(r"^:param (\w+): ", r"**\1**: ", text)
+        text = re.sub(r"^\.\. versionadded:: (\S+)$", r"*Added in version \1.*", text)
+        text = _LITERAL.sub(lambda m: f"`{m[1]}`", text)
+        text = _ROLE.sub(lambda m: f"`{m['target'].rsplit('.', 1)[-1] if m['tilde'] else m['target']}`", text)
+        paragraphs.append("> " + text)
+    return "\n>\n".join(paragraphs) + "\n"
+
+
 def render_hooks() -> str:
     """A table of the hooks, their signatures and the first line of their docs."""
     out = ["| hook | registers |", "|---|---|"]
@@ -437,6 +452,7 @@ _GENERATORS: dict[str, Callable[..., str]] = {
     "ontology": render_ontology,
     "cli": render_cli,
     "hooks": render_hooks,
+    "hookdoc": render_hookdoc,
     "docstring": render_docstring,
     "components": render_components,
     "modules": render_modules,

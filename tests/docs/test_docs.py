@@ -125,6 +125,9 @@ def test_every_hook_has_a_section_headed_by_its_exact_signature(hook: str) -> No
         f"headings found: {sorted(headings)}"
     )
     assert headings[signature] == hook
+    assert f"<!-- begin: generated hookdoc {hook} -->" in HOOK_REFERENCE.read_text(encoding="utf-8"), (
+        f"the section of {hook} should quote its docstring: <!-- begin: generated hookdoc {hook} -->"
+    )
 
 
 def test_the_hook_reference_documents_no_hook_that_does_not_exist() -> None:
