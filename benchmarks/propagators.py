@@ -6,9 +6,9 @@ sub-steps of 1/60 s). The world has N boxes (1, 3, 10, 30) on a grid, all
 dynamic, and the robot touching the first one and pushing it, so every
 propagate has a contact.
 
-The raw loop drives the *same bodies* (the propagator's own pymunk space or
-pybullet client, built by ``reset``) with each engine's documented Python API
-only: write every body's position and velocity, then for each sub-step set the
+The raw loop drives the *same bodies* (a second propagator's pymunk space or
+pybullet client, built by ``reset``, with physplan's contact callbacks removed)
+with each engine's documented Python API only: write every body's position and velocity, then for each sub-step set the
 robot's force (control minus drag, as the model requires) and step the engine.
 It has none of physplan's work: input checks, force clipping, the robot's path
 length, displacements, contact impulses, fixed-contact detection, and the
@@ -64,6 +64,12 @@ def physplan_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
             p.step(FORCE, STEP)
 
     return run
+
+
+def strip_callbacks(p: Any) -> None:
+    """Remove every Python collision callback from a pymunk propagator's space."""
+    for handler in p._space._handlers.values():
+        handler.begin = handler.pre_solve = handler.post_solve = handler.separate = None
 
 
 def raw_pymunk_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
@@ -180,9 +186,15 @@ def main() -> None:
             p.step(FORCE, STEP)  # into contact
             state = p.get_state()
             count = max(30, int((60 if args.quick else 600) / math.sqrt(n) * (4 if engine == "pymunk" else 1)))
-            loops = {"physplan": physplan_loop(p, state), "raw": raw[engine](p, state)}
+            # The raw loops get their own copy of the bodies, without physplan's
+            # contact callbacks (pymunk would run them inside its step).
+            q = manager.component("propagator", engine).create(substep=SUBSTEP)
+            q.reset(world)
             if engine == "pymunk":
-                loops["raw-C"] = raw_pymunk_c_loop(p, state)
+                strip_callbacks(q)
+            loops = {"physplan": physplan_loop(p, state), "raw": raw[engine](q, state)}
+            if engine == "pymunk":
+                loops["raw-C"] = raw_pymunk_c_loop(q, state)
             best = dict.fromkeys(loops, 0.0)
             for loop in loops.values():
                 loop(5)

@@ -28,6 +28,7 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Iterable, Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -607,7 +608,7 @@ class PybulletPropagator:
         self._touching = touching
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
-        return StepLog.model_construct(
+        return _step_log(
             robot_distance=distance,
             displacements=tuple(displacements),
             impulses=tuple(impulses),
@@ -631,6 +632,37 @@ class PybulletPropagator:
     def world(self) -> World:
         """The world the simulation was built from."""
         return self._require_world()
+
+
+def _checked_fast_log() -> Any:
+    """A StepLog builder that skips pydantic's machinery, if it builds what ``model_construct`` builds."""
+    fields = frozenset(StepLog.model_fields)
+    setattr_ = object.__setattr__
+
+    def build(robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...],
+              touched_fixed: bool) -> StepLog:
+        log = object.__new__(StepLog)
+        setattr_(log, "__dict__", {"robot_distance": robot_distance, "displacements": displacements,
+                                   "impulses": impulses, "touched_fixed": touched_fixed})
+        setattr_(log, "__pydantic_fields_set__", fields)
+        setattr_(log, "__pydantic_extra__", None)
+        setattr_(log, "__pydantic_private__", None)
+        return log
+
+    try:
+        probe = build(1.5, (0.25,), (0.5,), True)
+        reference = StepLog(robot_distance=1.5, displacements=(0.25,), impulses=(0.5,), touched_fixed=True)
+        if probe == reference and repr(probe) == repr(reference) and probe.model_dump() == reference.model_dump():
+            return build
+    except Exception:
+        pass
+    return lambda robot_distance, displacements, impulses, touched_fixed: StepLog.model_construct(
+        robot_distance=robot_distance, displacements=displacements, impulses=impulses, touched_fixed=touched_fixed
+    )
+
+
+_step_log = _checked_fast_log()
+"""Build a :class:`StepLog` from values known to be valid (the hot path skips validation)."""
 
 
 def _is_convex(points: Sequence[tuple[float, float]]) -> bool:

@@ -59,6 +59,8 @@ __all__ = ["PymunkPropagator", "mean_radius"]
 
 _ROBOT, _FIXED, _BOUND, _MOVABLE = 1, 2, 3, 100
 """Collision types; movable object i has type ``_MOVABLE + i``."""
+_IMPULSE_FLOOR = 1e-9
+"""Robot momentum changes below this [N·s] are rounding, not contact."""
 _OVERLAP_TOLERANCE = 1e-4
 """Penetration [m] tolerated between bodies at reset (touching is fine)."""
 
@@ -195,7 +197,17 @@ class PymunkPropagator:
         for i, obj in enumerate(world.movable):
             k = 4 + 6 * i
             frozen = i in self._frozen
-            body = pymunk.Body(body_type=pymunk.Body.STATIC) if frozen else pymunk.Body()
+            if frozen:
+                body = pymunk.Body(body_type=pymunk.Body.STATIC)
+            else:
+                # Mass and moment on the body, not the shape: Chipmunk would recompute a
+                # shape-derived centre of gravity (off zero by rounding) at every re-add,
+                # and an off-centre floor joint would couple its pivot and gear.
+                if isinstance(obj.shape, Box):
+                    moment = pymunk.moment_for_box(obj.mass, (obj.shape.size_x, obj.shape.size_y))
+                else:
+                    moment = pymunk.moment_for_circle(obj.mass, 0.0, obj.shape.radius)  # type: ignore[union-attr]
+                body = pymunk.Body(obj.mass, moment)
             body.position = (values[k], values[k + 1])
             body.angle = values[k + 2]
             if isinstance(obj.shape, Box):
@@ -203,7 +215,6 @@ class PymunkPropagator:
             else:
                 shape = pymunk.Circle(body, obj.shape.radius)  # type: ignore[union-attr]
             if not frozen:
-                shape.mass = obj.mass
                 body.velocity = (values[k + 3], values[k + 4])
                 body.angular_velocity = values[k + 5]
             # One collision type per object, so contact handlers know the object cheaply.
@@ -231,10 +242,15 @@ class PymunkPropagator:
             space.add(self._bodies[i], self._shapes[i])
         self._dynamic_shapes = [rshape] + [self._shapes[i] for i in self._moving]
         self._moving_bodies = [self._bodies[i]._body for i in self._moving]
+        # Each moving object's (x, y, yaw, vx, vy, wz) at the start of the next step,
+        # and whether its last step may have left an impulse in its floor joints.
+        self._motion = {i: tuple(values[4 + 6 * i : 10 + 6 * i]) for i in self._moving}
+        self._stirred = dict.fromkeys(self._moving, False)
         # _clear_caches re-adds moving shapes with these ids, so the broad phase
         # keeps finding contacts in the same order.
         self._shape_ids = [shape._hashid for shape in self._dynamic_shapes]
         self._next_shape_id = _shape_id_counter(space)
+        self._joint_resets: dict[int, tuple[_JointReset, _JointReset]] = {}
         self._pivots: list[pymunk.Constraint | None] = [None] * len(self._bodies)
         self._gears: list[pymunk.Constraint | None] = [None] * len(self._bodies)
         for i in self._moving:
@@ -243,6 +259,11 @@ class PymunkPropagator:
         self._fixed_contacts = 0
         self._touched_fixed = False
         self._impulses = [0.0] * len(self._bodies)
+        self._robot_hits: set[int] = set()
+        # The momentum shortcut needs every contact to begin anew in each step, as
+        # it does when exact mode clears the caches (and pymunk's handler objects).
+        self._momentum = self.exact and hasattr(space, "_handlers")
+        self._pending: list[float] | None = None
         self._install_handlers()
 
     def _add_joints(self, i: int) -> None:
@@ -258,6 +279,8 @@ class PymunkPropagator:
         self._space.add(pivot, gear)
         self._pivots[i] = pivot
         self._gears[i] = gear
+        if _CHIPMUNK is not None:
+            self._joint_resets[i] = (_JointReset(pivot, self._push_force[i]), _JointReset(gear, self._push_torque[i]))
 
     @staticmethod
     def _static_shapes(body: pymunk.Body, shape: Box | Disc | Polygon, name: str) -> list[pymunk.Shape]:
@@ -304,18 +327,52 @@ class PymunkPropagator:
 
         impulses = self._impulses
         hypot = math.hypot
+        total_impulse = _LIB.cpArbiterTotalImpulse
 
         def pusher(i: int) -> Any:
             def post_solve(arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
-                j = arbiter.total_impulse
+                j = total_impulse(arbiter._arbiter)
                 impulses[i] += hypot(j.x, j.y)
 
             return post_solve
 
-        space.on_collision(_ROBOT, _FIXED, begin=begin_fixed, separate=separate_fixed)
+        # Which bodies the robot touched this step. When it touched one object and
+        # nothing else, that object's impulse is the robot's momentum balance, and
+        # the per-contact callbacks (six per step) are not needed (see step()).
+        hits = self._robot_hits
+
+        def toucher(i: int) -> Any:
+            def begin(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
+                hits.add(i)
+
+            return begin
+
+        def begin_robot_fixed(arbiter: pymunk.Arbiter, space_: Any, data: Any) -> None:
+            begin_fixed(arbiter, space_, data)
+            hits.add(-1)
+
+        def begin_robot_bound(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
+            hits.add(-1)
+
+        space.on_collision(_ROBOT, _FIXED, begin=begin_robot_fixed, separate=separate_fixed)
+        space.on_collision(_ROBOT, _BOUND, begin=begin_robot_bound)
+        self._pushers = [pusher(i) for i in range(len(self._bodies))]
+        self._push_handlers = []
         for i in range(len(self._bodies)):
-            space.on_collision(_MOVABLE + i, _ROBOT, post_solve=pusher(i))
+            if self._momentum:
+                space.on_collision(_MOVABLE + i, _ROBOT, begin=toucher(i))
+            else:
+                space.on_collision(_MOVABLE + i, _ROBOT, post_solve=self._pushers[i])
             space.on_collision(_MOVABLE + i, _FIXED, begin=begin_fixed, separate=separate_fixed)
+            if self._momentum:
+                handler = space._handlers[(_MOVABLE + i, _ROBOT)]
+                handler.data.setdefault("post_solve", None)  # pymunk passes it to the callback
+                self._push_handlers.append(handler)
+
+    def _use_callbacks(self, on: bool) -> None:
+        """Switch the per-contact impulse callbacks of the robot-object pairs on or off."""
+        for handler, pusher in zip(self._push_handlers, self._pushers, strict=True):
+            handler.post_solve = pusher if on else None
 
     @staticmethod
     def _hash_cell(world: World) -> float:
@@ -395,14 +452,17 @@ class PymunkPropagator:
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
         values = self._checked_state(state)
+        self._pending = values
         cp = _LIB
         set_position, set_velocity = cp.cpBodySetPosition, cp.cpBodySetVelocity
         set_angle, set_spin = cp.cpBodySetAngle, cp.cpBodySetAngularVelocity
         r = self._robot._body
         set_position(r, (values[0], values[1]))
         set_velocity(r, (values[2], values[3]))
+        motion = self._motion
         for i, b in zip(self._moving, self._moving_bodies, strict=True):
             k = 4 + 6 * i
+            motion[i] = tuple(values[k : k + 6])
             set_position(b, (values[k], values[k + 1]))
             set_angle(b, values[k + 2])
             set_velocity(b, (values[k + 3], values[k + 4]))
@@ -517,14 +577,19 @@ class PymunkPropagator:
             cp.cpSpaceSetShapeIDCounter(space, shape_id)
             cp.cpSpaceAddShape(space, shape._shape)
         cp.cpSpaceSetShapeIDCounter(space, self._next_shape_id)
-        pivots, gears = self._pivots, self._gears
+        # A joint's impulse is reset when it may be non-zero: when Chipmunk reports
+        # one, or when the object moved at all in its last step (an impulse below
+        # ~1e-154 N·s reads as 0: Chipmunk squares it to get its length).
         impulse = cp.cpConstraintGetImpulse
+        stirred = self._stirred
+        resets = self._joint_resets
         for i in self._moving:
-            pivot, gear = pivots[i], gears[i]
-            if impulse(pivot._constraint) != 0.0:  # type: ignore[union-attr]
-                _reinit_pivot(space, pivot, self._push_force[i])
-            if impulse(gear._constraint) != 0.0:  # type: ignore[union-attr]
-                _reinit_gear(space, gear, self._push_torque[i])
+            pivot, gear = resets[i]
+            if stirred[i] or impulse(pivot.constraint) != 0.0:
+                pivot.pivot(space)
+            if stirred[i] or impulse(gear.constraint) != 0.0:
+                gear.gear(space)
+            stirred[i] = False
 
     def _clear_caches_slowly(self) -> None:
         """The same as :meth:`_clear_caches` through pymunk's public API only (a rebuild)."""
@@ -563,47 +628,97 @@ class PymunkPropagator:
             fx *= scale
             fy *= scale
         n = max(1, math.ceil(duration / self.substep - 1e-9))
-        if self.exact:
+        dt = duration / n
+        if not self.exact:
+            return self._run(fx, fy, n, dt, momentum=False)
+        start = self._pending if self._pending is not None else None
+        self._pending = None
+        self._clear_caches()
+        if not self._momentum:
+            return self._run(fx, fy, n, dt, momentum=False)
+        if start is None:
+            start = self.get_state().tolist()
+        log = self._run(fx, fy, n, dt, momentum=True)
+        hits = self._robot_hits
+        if len(hits) > 1 and any(h >= 0 for h in hits):
+            # The robot touched an object and something else: split its impulse
+            # contact by contact.
+            # Rerun the very same step (from the same canonical start) with the callbacks.
+            self.set_state(start)
+            self._pending = None
             self._clear_caches()
-        return self._run(fx, fy, n, duration / n)
+            self._use_callbacks(True)
+            try:
+                log = self._run(fx, fy, n, dt, momentum=False)
+            finally:
+                self._use_callbacks(False)
+        return log
 
-    def _run(self, fx: float, fy: float, n: int, dt: float) -> StepLog:
+    def _run(self, fx: float, fy: float, n: int, dt: float, *, momentum: bool) -> StepLog:
+        """Run ``n`` sub-steps of ``dt`` [s] with the robot force (fx, fy) [N].
+
+        With ``momentum``, the robot's contact impulse in each sub-step is read off
+        its momentum balance, ``m·Δv − f·dt`` (the robot feels only the control,
+        the drag and its contacts), and summed for the one object it touched;
+        otherwise the contact callbacks add it up contact by contact.
+        """
         # The hot loop calls Chipmunk's C functions directly (through pymunk's cffi
         # module): pymunk's property wrappers cost about as much as the physics.
         cp = _LIB
         impulses = self._impulses
         for i in range(len(impulses)):
             impulses[i] = 0.0
+        self._robot_hits.clear()
         self._touched_fixed = self._fixed_contacts > 0
         get_position, get_velocity = cp.cpBodyGetPosition, cp.cpBodyGetVelocity
         set_force, space_step = cp.cpBodySetForce, cp.cpSpaceStep
         moving_bodies = self._moving_bodies
-        starts = [get_position(b) for b in moving_bodies]
         robot = self._robot._body
         space = self._space._space
         drag = self._drag
+        mass = self._robot.mass
         p = get_position(robot)
         px, py = p.x, p.y
+        v = get_velocity(robot)
+        vx, vy = v.x, v.y
         distance = 0.0
+        pushed = 0.0
         hypot = math.hypot
         for _ in range(n):
-            if drag:
-                v = get_velocity(robot)
-                set_force(robot, (fx - drag * v.x, fy - drag * v.y))
-            else:
-                set_force(robot, (fx, fy))
+            ax, ay = fx - drag * vx, fy - drag * vy
+            set_force(robot, (ax, ay))
             space_step(space, dt)
             p = get_position(robot)
             distance += hypot(p.x - px, p.y - py)
             px, py = p.x, p.y
+            v = get_velocity(robot)
+            if momentum:
+                # Chipmunk adds f/m·dt to the velocity, then the contact impulses over m.
+                jx = mass * (v.x - vx - ax / mass * dt)
+                jy = mass * (v.y - vy - ay / mass * dt)
+                j = hypot(jx, jy)
+                if j > _IMPULSE_FLOOR:
+                    pushed += j
+            vx, vy = v.x, v.y
+        if momentum and len(self._robot_hits) == 1:
+            (touched,) = self._robot_hits
+            if touched >= 0:
+                impulses[touched] = pushed
         displacements = [0.0] * len(impulses)
-        for i, body, start in zip(self._moving, moving_bodies, starts, strict=True):
-            q = get_position(body)
-            displacements[i] = hypot(q.x - start.x, q.y - start.y)
+        motion, stirred = self._motion, self._stirred
+        get_angle, get_spin = cp.cpBodyGetAngle, cp.cpBodyGetAngularVelocity
+        for i, body in zip(self._moving, moving_bodies, strict=True):
+            q, u = get_position(body), get_velocity(body)
+            end = (q.x, q.y, get_angle(body), u.x, u.y, get_spin(body))
+            start = motion[i]
+            displacements[i] = hypot(end[0] - start[0], end[1] - start[1])
+            if end != start or start[3] or start[4] or start[5]:
+                stirred[i] = True
+            motion[i] = end
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
         # Values are finite floats computed here: skip pydantic validation on the hot path.
-        return StepLog.model_construct(
+        return _step_log(
             robot_distance=distance,
             displacements=tuple(displacements),
             impulses=tuple(impulses),
@@ -667,32 +782,75 @@ def _shape_id_counter(space: pymunk.Space) -> int:
     return -1 if _CHIPMUNK is None else int(_CHIPMUNK.cpSpaceGetShapeIDCounter(space._space))
 
 
-def _reinit_pivot(space: Any, joint: pymunk.Constraint, max_force: float) -> None:
-    """Reset a floor pivot joint's accumulated impulse, in place (same object, same settings)."""
-    cp = _CHIPMUNK
-    c = joint._constraint
-    data = cp.cpConstraintGetUserData(c)
-    a, b = cp.cpConstraintGetBodyA(c), cp.cpConstraintGetBodyB(c)
-    cp.cpSpaceRemoveConstraint(space, c)
-    cp.cpPivotJointInit(cp.ffi.cast("cpPivotJoint *", c), a, b, (0.0, 0.0), (0.0, 0.0))
-    cp.cpConstraintSetMaxForce(c, max_force)
-    cp.cpConstraintSetMaxBias(c, 0.0)
-    cp.cpConstraintSetUserData(c, data)
-    cp.cpSpaceAddConstraint(space, c)
+class _JointReset:
+    """Puts one floor joint back to a zero accumulated impulse, in place (same object, settings)."""
+
+    __slots__ = ("a", "b", "constraint", "data", "limit", "typed")
+
+    def __init__(self, joint: pymunk.Constraint, limit: float) -> None:
+        cp = _CHIPMUNK
+        self.constraint = joint._constraint
+        kind = "cpPivotJoint *" if isinstance(joint, pymunk.PivotJoint) else "cpGearJoint *"
+        self.typed = cp.ffi.cast(kind, self.constraint)
+        self.a = cp.cpConstraintGetBodyA(self.constraint)
+        self.b = cp.cpConstraintGetBodyB(self.constraint)
+        self.data = cp.cpConstraintGetUserData(self.constraint)
+        self.limit = limit
+
+    def pivot(self, space: Any) -> None:
+        """Re-initialise a pivot joint at the bodies' centres."""
+        cp, c = _CHIPMUNK, self.constraint
+        cp.cpSpaceRemoveConstraint(space, c)
+        cp.cpPivotJointInit(self.typed, self.a, self.b, _ORIGIN, _ORIGIN)
+        self._restore(space)
+
+    def gear(self, space: Any) -> None:
+        """Re-initialise a gear joint with phase 0 and ratio 1."""
+        cp = _CHIPMUNK
+        cp.cpSpaceRemoveConstraint(space, self.constraint)
+        cp.cpGearJointInit(self.typed, self.a, self.b, 0.0, 1.0)
+        self._restore(space)
+
+    def _restore(self, space: Any) -> None:
+        cp, c = _CHIPMUNK, self.constraint
+        cp.cpConstraintSetMaxForce(c, self.limit)
+        cp.cpConstraintSetMaxBias(c, 0.0)
+        cp.cpConstraintSetUserData(c, self.data)
+        cp.cpSpaceAddConstraint(space, c)
 
 
-def _reinit_gear(space: Any, joint: pymunk.Constraint, max_torque: float) -> None:
-    """Reset a floor gear joint's accumulated impulse, in place (same object, same settings)."""
-    cp = _CHIPMUNK
-    c = joint._constraint
-    data = cp.cpConstraintGetUserData(c)
-    a, b = cp.cpConstraintGetBodyA(c), cp.cpConstraintGetBodyB(c)
-    cp.cpSpaceRemoveConstraint(space, c)
-    cp.cpGearJointInit(cp.ffi.cast("cpGearJoint *", c), a, b, 0.0, 1.0)
-    cp.cpConstraintSetMaxForce(c, max_torque)
-    cp.cpConstraintSetMaxBias(c, 0.0)
-    cp.cpConstraintSetUserData(c, data)
-    cp.cpSpaceAddConstraint(space, c)
+_ORIGIN = (0.0, 0.0)
+
+
+def _checked_fast_log() -> Any:
+    """A StepLog builder that skips pydantic's machinery, if it builds what ``model_construct`` builds."""
+    fields = frozenset(StepLog.model_fields)
+    setattr_ = object.__setattr__
+
+    def build(robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...],
+              touched_fixed: bool) -> StepLog:
+        log = object.__new__(StepLog)
+        setattr_(log, "__dict__", {"robot_distance": robot_distance, "displacements": displacements,
+                                   "impulses": impulses, "touched_fixed": touched_fixed})
+        setattr_(log, "__pydantic_fields_set__", fields)
+        setattr_(log, "__pydantic_extra__", None)
+        setattr_(log, "__pydantic_private__", None)
+        return log
+
+    try:
+        probe = build(1.5, (0.25,), (0.5,), True)
+        reference = StepLog(robot_distance=1.5, displacements=(0.25,), impulses=(0.5,), touched_fixed=True)
+        if probe == reference and repr(probe) == repr(reference) and probe.model_dump() == reference.model_dump():
+            return build
+    except Exception:
+        pass
+    return lambda robot_distance, displacements, impulses, touched_fixed: StepLog.model_construct(
+        robot_distance=robot_distance, displacements=displacements, impulses=impulses, touched_fixed=touched_fixed
+    )
+
+
+_step_log = _checked_fast_log()
+"""Build a :class:`StepLog` from values known to be valid (the hot path skips validation)."""
 
 
 def _is_convex(points: Sequence[tuple[float, float]]) -> bool:
