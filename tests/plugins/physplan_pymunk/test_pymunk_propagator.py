@@ -190,3 +190,33 @@ def test_a_failed_reset_leaves_no_world_behind() -> None:
         p.reset(bad)
     with pytest.raises(PhysicsError, match="reset"):
         p.step((1.0, 0.0), 0.1)
+
+
+def test_contact_impulse_is_the_momentum_the_robot_hands_over() -> None:
+    # A box pushed straight from rest: what the robot gave it is its momentum plus what friction took.
+    from physplan.testing.propagators import push_world
+
+    p = make()
+    p.reset(push_world(mass=5.0, friction=0.5))
+    given = sum(p.step((60.0, 0.0), 0.1).impulses[0] for _ in range(10))
+    box_vx = p.get_state()[7]
+    assert box_vx > 1.0
+    assert given == pytest.approx(5.0 * box_vx + 0.5 * 5.0 * 9.81 * 1.0, rel=1e-6)
+
+
+def test_impulses_are_split_when_the_robot_touches_two_objects() -> None:
+    from physplan.models import Bounds, Box, Disc, MovableObject, Pose2D, Robot, World
+
+    boxes = tuple(
+        MovableObject(name=name, shape=Box(size_x=0.4, size_y=0.4), pose=Pose2D(x=0.4, y=y), mass=3, friction=0.3)
+        for name, y in (("upper", 0.201), ("lower", -0.201))
+    )
+    robot = Robot(name="robot", shape=Disc(radius=0.2), pose=Pose2D(x=0.0, y=0.0), mass=10, max_force=100)
+    world = World(bounds=Bounds(x_min=-5, x_max=5, y_min=-5, y_max=5), robot=robot, movable=boxes)
+    p = make()
+    p.reset(world)
+    logs = [p.step((80.0, 0.0), 0.1) for _ in range(5)]
+    upper = sum(log.impulses[0] for log in logs)
+    lower = sum(log.impulses[1] for log in logs)
+    assert upper > 0.5
+    assert upper == pytest.approx(lower, rel=0.15)  # symmetric set-up; solvers are not exactly
