@@ -21,14 +21,20 @@ Model (shared with the pybullet propagator, so a World behaves alike in both):
 
 - A frozen object is rebuilt as a static body: no joints, no integration, still
   an obstacle. :meth:`PymunkPropagator.freeze` rebuilds the space.
+- The contact impulse the robot gives an object is, sub-step by sub-step, the
+  robot's own momentum balance ``|m·Δv − f·dt|`` when the robot touched that one
+  object and nothing else during the step; when it touched an object and any
+  other body, the step is rerun from the same start with per-contact callbacks
+  that split it (same physics, bit for bit).
 
 History independence (``exact=True``, the default): a step's result is a
 function of the state vector and the frozen set only, bit for bit. Chipmunk
 carries four kinds of state besides positions and velocities, and each is
 neutralised:
 
-- warm-started joint impulses: a floor joint that carries an impulse is
-  re-initialised in place before the step;
+- warm-started joint impulses: a floor joint that carries an impulse, or whose
+  object moved at all in its last step (Chipmunk reports an impulse below
+  ~1e-154 N·s as 0), is re-initialised in place before the step;
 - cached contacts and their impulses: every moving shape is taken out of the
   space and put back (contacts are dropped with the shape);
 - pending position corrections (``v_bias``, applied at the start of the next
