@@ -50,6 +50,12 @@ class _Where:
         return ScenarioError(message, source=self.source, element=f"line {line}")
 
 
+_SECTIONS = {
+    ":requirements", ":types", ":constants", ":predicates", ":action", ":functions",
+    ":domain", ":objects", ":init", ":goal", ":metric",
+}
+
+
 def _tokens(text: str) -> Iterator[tuple[str, int]]:
     line = 1
     i = 0
@@ -83,9 +89,11 @@ def read_sexpr(text: str, source: str) -> SExpr:
     where = _Where(source)
     stack: list[SExpr] = []
     top: SExpr | None = None
+    # a section keyword inside another section usually means a ')' is missing there
+    misplaced: int | None = None
     for token, line in _tokens(text):
         if top is not None:
-            raise where.error(line, f"unexpected {token!r} after the end of the definition")
+            raise where.error(line, f"unexpected {token!r} after the end of the definition (one ')' too many before?)")
         if token == "(":
             stack.append(SExpr(line))
         elif token == ")":
@@ -99,9 +107,13 @@ def read_sexpr(text: str, source: str) -> SExpr:
         else:
             if not stack:
                 raise where.error(line, f"unexpected {token!r} outside of '(define ...)'")
-            stack[-1].append(Symbol(token.lower(), line))
+            word = token.lower()
+            if misplaced is None and len(stack) >= 3 and not stack[-1] and word in _SECTIONS:
+                misplaced = stack[1].line
+            stack[-1].append(Symbol(word, line))
     if stack:
-        raise where.error(stack[-1].line, "'(' is never closed")
+        line = misplaced if misplaced is not None else stack[-1].line
+        raise where.error(line, "'(' is never closed")
     if top is None:
         raise ScenarioError("empty file, expected '(define ...)'", source=source)
     return top

@@ -15,7 +15,6 @@ from dataclasses import dataclass
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
 from physplan.models import ActionSchema, Atom, Domain, PlanLimits, PlanStatus, Predicate, Problem
 from physplan_graphplan.planner import GraphplanPlanner
 
