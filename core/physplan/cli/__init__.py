@@ -65,9 +65,5 @@ def main() -> None:
     sys.exit(code)
 
 
-from physplan.cli import _info  # noqa: E402,F401  (commands attach themselves to cli)
-from physplan.cli import _execute  # noqa: E402,F401
-from physplan.cli import _run  # noqa: E402,F401
-from physplan.cli import _knowledge  # noqa: E402,F401
-from physplan.cli import _plans  # noqa: E402,F401
-from physplan.cli import _sim  # noqa: E402,F401
+# Each command module attaches its commands to ``cli`` when imported.
+from physplan.cli import _execute, _info, _knowledge, _plans, _run, _sim  # noqa: E402, F401
