@@ -25,6 +25,7 @@ Generators (``<!-- begin: generated NAME ARGS -->``):
 ``cli``                 ``--help`` of every ``physplan`` command.
 ``hooks``               the list of hooks (names and signatures) in ``physplan.hookspecs``.
 ``hookdoc NAME``        the docstring of hook NAME, as a quote block.
+``environment``         the environment variables physplan reads.
 ``modules DIRECTORY``    every Python module under DIRECTORY with the summary of its docstring.
 ``components``          every component of physplan's own plugins: kind, name, capabilities.
 ``docstring MODULE HEADING``  the part of MODULE's docstring after the paragraph that starts
@@ -383,6 +384,22 @@ def render_components() -> str:
     return "\n".join(out) + "\n"
 
 
+# --- the environment ---------------------------------------------------------------------
+
+
+def render_environment() -> str:
+    """Every environment variable physplan reads: the plugin allow/block lists and the default components."""
+    from physplan.config import DEFAULTS
+    from physplan.plugins import ALLOW_ENV, BLOCK_ENV
+
+    out = ["| variable | effect | default |", "|---|---|---|"]
+    out.append(f"| `{ALLOW_ENV}` | comma-separated entry-point names: load only these plugins (set but empty: none) | unset: all |")
+    out.append(f"| `{BLOCK_ENV}` | comma-separated entry-point names: never load these plugins | unset: none |")
+    for kind, name in DEFAULTS.items():
+        out.append(f"| `PHYSPLAN_DEFAULT_{kind.upper()}` | the {kind} component used when none is named | `{name}` |")
+    return "\n".join(out) + "\n"
+
+
 # --- the module map ----------------------------------------------------------------------
 
 
@@ -456,6 +473,7 @@ _GENERATORS: dict[str, Callable[..., str]] = {
     "docstring": render_docstring,
     "components": render_components,
     "modules": render_modules,
+    "environment": render_environment,
 }
 
 
