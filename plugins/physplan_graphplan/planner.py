@@ -71,12 +71,11 @@ class Solver:
                 goals = task.goals[i]
                 assert goals is not None
                 possible = graph.goals_possible(k, goals)
-                if possible:
-                    found = search.first(k, goals) is not None if shortest else search.solve(k, goals) is not None
-                    if found:
-                        first[i] = k
-                        pending.discard(i)
-                        continue
+                # one solution decides extractability (classic GraphPlan search, nogoods memoised)
+                if possible and search.first(k, goals) is not None:
+                    first[i] = k
+                    pending.discard(i)
+                    continue
                 if n is not None and k >= n:
                     if not possible:
                         pending.discard(i)  # absent or mutex in the levelled-off graph: never

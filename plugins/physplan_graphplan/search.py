@@ -65,7 +65,7 @@ class BackwardSearch:
 
     # -- choices at one level ---------------------------------------------------
 
-    def choices(self, k: int, goals: int) -> Iterator[tuple[int, int]]:
+    def choices(self, k: int, goals: int) -> list[tuple[int, int]]:
         """Every (action nodes, subgoals) for ``goals`` at level ``k`` ≥ 1, each action set once."""
         graph = self.graph
         level = graph.level(k)
@@ -79,38 +79,43 @@ class BackwardSearch:
         order = sorted(bits(goals), key=lambda g: ((graph.adders[g] & nodes).bit_count(), g))
         achievers = {g: list(bits(graph.adders[g] & nodes & graph.op_nodes)) for g in order}
         seen: set[int] = set()
+        found: list[tuple[int, int]] = []
         m = len(order)
 
-        def choose(i: int, chosen: int, covered: int, nooped: int, blocked: int) -> Iterator[tuple[int, int]]:
+        def finish(chosen: int, nooped: int) -> None:
+            if chosen in seen:
+                return
+            seen.add(chosen)
+            ops = list(bits(chosen))
+            needed = 0
+            for u in ops:
+                needed |= pre[u]
+            for u in ops:
+                others = 0
+                for v in ops:
+                    if v != u:
+                        others |= add[v]
+                if not add[u] & goals & ~others & ~needed:
+                    return
+            found.append((chosen, needed | nooped))
+
+        def choose(i: int, chosen: int, covered: int, nooped: int, blocked: int) -> None:
             while i < m and covered >> order[i] & 1:
                 i += 1
             if i == m:
-                if chosen in seen:
-                    return
-                ops = list(bits(chosen))
-                needed = 0
-                for u in ops:
-                    needed |= pre[u]
-                for u in ops:
-                    others = 0
-                    for v in ops:
-                        if v != u:
-                            others |= add[v]
-                    if not add[u] & goals & ~others & ~needed:
-                        return
-                seen.add(chosen)
-                yield chosen, needed | nooped
+                finish(chosen, nooped)
                 return
             g = order[i]
             bit = 1 << g
             if below & bit and not blocked & bit:
-                yield from choose(i + 1, chosen, covered, nooped | bit, blocked | mutex[g])
+                choose(i + 1, chosen, covered, nooped | bit, blocked | mutex[g])
             for u in achievers[g]:
                 if blocked >> u & 1 or add[u] & nooped:
                     continue
-                yield from choose(i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u])
+                choose(i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u])
 
-        yield from choose(0, 0, 0, 0, 0)
+        choose(0, 0, 0, 0, 0)
+        return found
 
     # -- all solutions ------------------------------------------------------------
 
