@@ -44,6 +44,11 @@ neutralised:
   default tree, with every shape re-added under its original id, reports
   contacts in an order that depends on ids and positions only.
 
+An object that is exactly at rest, with idle joints and no contacts, and that
+nothing touches during a step, cannot change in it: it is neither reset nor
+read (contact ``begin`` handlers tell which objects were touched), so idle
+objects cost next to nothing even when they are not frozen.
+
 Those resets go through Chipmunk's C functions as pymunk's cffi module exposes
 them (``pymunk._chipmunk``), as does the per-sub-step loop: pymunk's Python
 wrappers cost about as much as the physics itself.
@@ -51,6 +56,7 @@ wrappers cost about as much as the physics itself.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Iterable, Sequence
 from typing import Any
@@ -252,9 +258,16 @@ class PymunkPropagator:
         # and whether its last step may have left an impulse in its floor joints.
         self._motion = {i: tuple(values[4 + 6 * i : 10 + 6 * i]) for i in self._moving}
         self._stirred = dict.fromkeys(self._moving, False)
+        # A *quiet* object is exactly at rest, untouched, with idle floor joints and
+        # no contacts: a step cannot change it unless something touches it, so
+        # step() neither resets nor reads it (a large saving with many objects).
+        self._quiet = {i: self.exact and not any(values[7 + 6 * i : 10 + 6 * i]) for i in self._moving}
+        self._touched_now: set[int] = set()
         # _clear_caches re-adds moving shapes with these ids, so the broad phase
         # keeps finding contacts in the same order.
         self._shape_ids = [shape._hashid for shape in self._dynamic_shapes]
+        self._robot_shape_id = rshape._hashid
+        self._object_shape_ids = {i: self._shapes[i]._hashid for i in self._moving}
         self._next_shape_id = _shape_id_counter(space)
         self._joint_resets: dict[int, tuple[_JointReset, _JointReset]] = {}
         self._pivots: list[pymunk.Constraint | None] = [None] * len(self._bodies)
@@ -347,9 +360,13 @@ class PymunkPropagator:
         # the per-contact callbacks (six per step) are not needed (see step()).
         hits = self._robot_hits
 
+        # Which objects anything touched this step (see _quiet); robot contacts count too.
+        touched_now = self._touched_now
+
         def toucher(i: int) -> Any:
             def begin(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
                 hits.add(i)
+                touched_now.add(i)
 
             return begin
 
@@ -360,20 +377,41 @@ class PymunkPropagator:
         def begin_robot_bound(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
             hits.add(-1)
 
+        def wall_toucher(i: int) -> Any:
+            def begin(arbiter: pymunk.Arbiter, space_: Any, data: Any) -> None:
+                begin_fixed(arbiter, space_, data)
+                touched_now.add(i)
+
+            return begin
+
+        def pair_toucher(*objects: int) -> Any:
+            def begin(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
+                touched_now.update(objects)
+
+            return begin
+
         space.on_collision(_ROBOT, _FIXED, begin=begin_robot_fixed, separate=separate_fixed)
         space.on_collision(_ROBOT, _BOUND, begin=begin_robot_bound)
-        self._pushers = [pusher(i) for i in range(len(self._bodies))]
+        n = len(self._bodies)
+        self._pushers = [pusher(i) for i in range(n)]
         self._push_handlers = []
-        for i in range(len(self._bodies)):
+        for i in range(n):
             if self._momentum:
                 space.on_collision(_MOVABLE + i, _ROBOT, begin=toucher(i))
             else:
-                space.on_collision(_MOVABLE + i, _ROBOT, post_solve=self._pushers[i])
-            space.on_collision(_MOVABLE + i, _FIXED, begin=begin_fixed, separate=separate_fixed)
+                space.on_collision(_MOVABLE + i, _ROBOT, begin=toucher(i), post_solve=self._pushers[i])
+            space.on_collision(_MOVABLE + i, _FIXED, begin=wall_toucher(i), separate=separate_fixed)
+            space.on_collision(_MOVABLE + i, _BOUND, begin=pair_toucher(i))
             if self._momentum:
                 handler = space._handlers[(_MOVABLE + i, _ROBOT)]
                 handler.data.setdefault("post_solve", None)  # pymunk passes it to the callback
                 self._push_handlers.append(handler)
+        # Object-object pairs (frozen-frozen ones never touch).
+        moving = set(self._moving)
+        for i in range(n):
+            for j in range(i + 1, n):
+                if i in moving or j in moving:
+                    space.on_collision(_MOVABLE + i, _MOVABLE + j, begin=pair_toucher(i, j))
 
     def _use_callbacks(self, on: bool) -> None:
         """Switch the per-contact impulse callbacks of the robot-object pairs on or off."""
@@ -465,10 +503,12 @@ class PymunkPropagator:
         r = self._robot._body
         set_position(r, (values[0], values[1]))
         set_velocity(r, (values[2], values[3]))
-        motion = self._motion
+        motion, quiet = self._motion, self._quiet
         for i, b in zip(self._moving, self._moving_bodies, strict=True):
             k = 4 + 6 * i
             motion[i] = tuple(values[k : k + 6])
+            if quiet[i] and (values[k + 3] or values[k + 4] or values[k + 5]):
+                quiet[i] = False
             set_position(b, (values[k], values[k + 1]))
             set_angle(b, values[k + 2])
             set_velocity(b, (values[k + 3], values[k + 4]))
@@ -573,13 +613,16 @@ class PymunkPropagator:
             self._clear_caches_slowly()
             return
         space = self._space._space
-        shapes = self._dynamic_shapes
+        quiet = self._quiet
+        moving = [i for i in self._moving if not quiet[i]]
+        shapes = [self._robot_shape] + [self._shapes[i] for i in moving]
+        ids = [self._robot_shape_id] + [self._object_shape_ids[i] for i in moving]
         for shape in shapes:
             cp.cpSpaceRemoveShape(space, shape._shape)
             # Contacts leave a position-correction velocity that Chipmunk applies
             # at the start of the next step; integrating over dt = 0 clears it.
             cp.cpBodyUpdatePosition(shape.body._body, 0.0)
-        for shape, shape_id in zip(shapes, self._shape_ids, strict=True):
+        for shape, shape_id in zip(shapes, ids, strict=True):
             cp.cpSpaceSetShapeIDCounter(space, shape_id)
             cp.cpSpaceAddShape(space, shape._shape)
         cp.cpSpaceSetShapeIDCounter(space, self._next_shape_id)
@@ -589,7 +632,7 @@ class PymunkPropagator:
         impulse = cp.cpConstraintGetImpulse
         stirred = self._stirred
         resets = self._joint_resets
-        for i in self._moving:
+        for i in moving:
             pivot, gear = resets[i]
             if stirred[i] or impulse(pivot.constraint) != 0.0:
                 pivot.pivot(space)
@@ -675,6 +718,8 @@ class PymunkPropagator:
         for i in range(len(impulses)):
             impulses[i] = 0.0
         self._robot_hits.clear()
+        touched_now = self._touched_now
+        touched_now.clear()
         self._touched_fixed = self._fixed_contacts > 0
         get_position, get_velocity = cp.cpBodyGetPosition, cp.cpBodyGetVelocity
         set_force, space_step = cp.cpBodySetForce, cp.cpSpaceStep
@@ -688,8 +733,8 @@ class PymunkPropagator:
         v = get_velocity(robot)
         vx, vy = v.x, v.y
         distance = 0.0
-        pushed = 0.0
         hypot = math.hypot
+        trace = [(vx, vy, 0.0, 0.0)]  # robot velocity after each sub-step, and the force that led there
         for _ in range(n):
             ax, ay = fx - drag * vx, fy - drag * vy
             set_force(robot, (ax, ay))
@@ -698,28 +743,34 @@ class PymunkPropagator:
             distance += hypot(p.x - px, p.y - py)
             px, py = p.x, p.y
             v = get_velocity(robot)
-            if momentum:
-                # Chipmunk adds f/m·dt to the velocity, then the contact impulses over m.
-                jx = mass * (v.x - vx - ax / mass * dt)
-                jy = mass * (v.y - vy - ay / mass * dt)
-                j = hypot(jx, jy)
-                if j > _IMPULSE_FLOOR:
-                    pushed += j
             vx, vy = v.x, v.y
-        if momentum and len(self._robot_hits) == 1:
-            (touched,) = self._robot_hits
+            trace.append((vx, vy, ax, ay))
+        hits = self._robot_hits
+        if momentum and len(hits) == 1:
+            (touched,) = hits
             if touched >= 0:
+                # Chipmunk adds f/m·dt to the velocity, then the contact impulses over m.
+                pushed = 0.0
+                for (ux, uy, _, _), (wx, wy, ax, ay) in itertools.pairwise(trace):
+                    j = hypot(mass * (wx - ux - ax / mass * dt), mass * (wy - uy - ay / mass * dt))
+                    if j > _IMPULSE_FLOOR:
+                        pushed += j
                 impulses[touched] = pushed
         displacements = [0.0] * len(impulses)
-        motion, stirred = self._motion, self._stirred
+        motion, stirred, quiet = self._motion, self._stirred, self._quiet
         get_angle, get_spin = cp.cpBodyGetAngle, cp.cpBodyGetAngularVelocity
         for i, body in zip(self._moving, moving_bodies, strict=True):
+            touched = i in touched_now
+            if quiet[i] and not touched:
+                continue  # nothing acted on it: it is where it was, at rest
             q, u = get_position(body), get_velocity(body)
             end = (q.x, q.y, get_angle(body), u.x, u.y, get_spin(body))
             start = motion[i]
             displacements[i] = hypot(end[0] - start[0], end[1] - start[1])
             if end != start or start[3] or start[4] or start[5]:
                 stirred[i] = True
+            # (Without the exact mode's cache resets a lasting contact begins only once.)
+            quiet[i] = self.exact and not (stirred[i] or touched)
             motion[i] = end
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
