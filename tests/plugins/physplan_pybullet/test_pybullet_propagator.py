@@ -178,3 +178,32 @@ def test_impulses_are_split_when_the_robot_touches_two_objects() -> None:
     lower = sum(log.impulses[1] for log in logs)
     assert upper > 0.5
     assert upper == pytest.approx(lower, rel=0.15)  # symmetric set-up; solvers are not exactly
+
+
+@pytest.mark.parametrize("scenario", ["jam", "two-rooms"])
+def test_random_histories_never_change_a_step(scenario: str) -> None:
+    # From states met along a random walk (with objects frozen and thawed on the way), one
+    # step in the long-lived propagator equals the same step in a fresh one, bit for bit.
+    world = jam_world() if scenario == "jam" else physplan.load_scenario("two-rooms").world
+    rng = np.random.default_rng(7)
+    names = [body.name for body in world.movable]
+    p = make()
+    p.reset(world)
+    seen = [p.get_state()]
+    frozen: list[str] = []
+    for _ in range(60):
+        if rng.random() < 0.1:
+            frozen = [name for name in names if rng.random() < 0.4]
+            p.freeze(frozen)
+        if rng.random() < 0.3:
+            p.set_state(seen[int(rng.integers(len(seen)))])
+        control, duration = tuple(rng.uniform(-100, 100, 2)), float(rng.choice([0.05, 0.1, 0.3]))
+        start = p.get_state()
+        log = p.step(control, duration)
+        seen.append(p.get_state())
+        fresh = make()
+        fresh.reset(world)
+        fresh.freeze(frozen)
+        fresh.set_state(start)
+        assert fresh.step(control, duration) == log
+        assert np.array_equal(fresh.get_state(), seen[-1])
