@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import physplan
 import pytest
 
 FIXTURES = Path(__file__).parents[2] / "fixtures" / "pddl"
@@ -38,8 +37,6 @@ def test_two_file_form_json(physplan_cli) -> None:  # type: ignore[no-untyped-de
 
 
 def test_bundled_two_rooms(physplan_cli) -> None:  # type: ignore[no-untyped-def]
-    if "two-rooms" not in physplan.bundled_scenarios():
-        pytest.skip("the bundled OWL scenario is not there")
     data = plans_json(physplan_cli, "two-rooms")
     assert data["horizon"] == 5
     assert [p["actions"] for p in data["plans"]] == [PLAN_B, PLAN_A]

@@ -297,9 +297,7 @@ def test_shortest_mode_on_ipc() -> None:
     assert_valid(domain, problem, plans[0])
 
 
-def test_owl_two_rooms_when_installed() -> None:
-    if "two-rooms" not in physplan.bundled_scenarios():
-        pytest.skip("the bundled OWL scenario is not there")
+def test_owl_two_rooms_bundled_scenario() -> None:
     scenario = physplan.load_scenario("two-rooms")
     found = physplan.plan_all(scenario)
     assert [tuple(str(a) for a in p.actions) for p in found.plans] == [PLAN_B, PLAN_A]
