@@ -230,3 +230,20 @@ def test_every_repository_path_the_docs_name_exists() -> None:
             if not (ROOT / match[1]).exists():
                 missing.append(f"{page.relative_to(DOCS)}: {match[1]}")
     assert not missing, f"the docs name files that do not exist: {missing}"
+
+
+def test_measured_regions_are_known_to_the_measuring_script() -> None:
+    spec = importlib.util.spec_from_file_location("physplan_docs_measure", Path(__file__).with_name("measure.py"))
+    assert spec is not None
+    assert spec.loader is not None
+    measure = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(measure)
+    found = []
+    for page in docgen.pages():
+        text = page.read_text(encoding="utf-8")
+        names = re.findall(r"<!-- begin: measured ([\w\-]+) -->", text)
+        assert len(names) == len(measure._REGION.findall(text)), f"{page}: an unclosed measured region"
+        found += names
+    assert found, "no measured region found"
+    unknown = sorted(set(found) - set(measure.MEASUREMENTS))
+    assert not unknown, f"measured regions without a measurement in tests/docs/measure.py: {unknown}"
