@@ -241,7 +241,7 @@ def test_measured_regions_are_known_to_the_measuring_script() -> None:
     found = []
     for page in docgen.pages():
         text = page.read_text(encoding="utf-8")
-        names = re.findall(r"<!-- begin: measured ([\w\-]+) -->", text)
+        names = re.findall(r"^<!-- begin: measured ([\w\-]+) -->$", text, flags=re.MULTILINE)
         assert len(names) == len(measure._REGION.findall(text)), f"{page}: an unclosed measured region"
         found += names
     assert found, "no measured region found"
