@@ -15,6 +15,7 @@ Measurements:
 
 ``two-rooms``   ``physplan run two-rooms`` (pymunk, KPIECE1, seed 1, μ = 0.5) in the layout of
                 the paper's Table I, and which plan won.
+``two-rooms-cli``  what ``physplan run two-rooms`` prints.
 ``detour``      the terminal table of plan 2 of ``physplan run docs/examples/detour.ttl``.
 """
 
@@ -96,7 +97,17 @@ def measure_detour() -> str:
     return f"```text\n{table}\n```\n"
 
 
-MEASUREMENTS: dict[str, Callable[[], str]] = {"two-rooms": measure_two_rooms, "detour": measure_detour}
+def measure_two_rooms_cli() -> str:
+    """What ``physplan run two-rooms`` prints."""
+    text = "\n".join(line.rstrip() for line in _cli("run", "two-rooms").splitlines()).strip("\n")
+    return f"```text\n$ physplan run two-rooms\n{text}\n```\n"
+
+
+MEASUREMENTS: dict[str, Callable[[], str]] = {
+    "two-rooms": measure_two_rooms,
+    "two-rooms-cli": measure_two_rooms_cli,
+    "detour": measure_detour,
+}
 
 
 def main() -> int:
