@@ -247,3 +247,10 @@ def test_measured_regions_are_known_to_the_measuring_script() -> None:
     assert found, "no measured region found"
     unknown = sorted(set(found) - set(measure.MEASUREMENTS))
     assert not unknown, f"measured regions without a measurement in tests/docs/measure.py: {unknown}"
+
+
+def test_no_marked_example_is_skipped_in_a_full_install() -> None:
+    # `needs=` lets a page be written before a component lands; once physplan ships
+    # everything a block names, a missing one is a breakage, not a reason to skip.
+    skipped = {block.id: _missing(block.needs) for block in BLOCKS if _missing(block.needs)}
+    assert not skipped, f"examples that cannot run here: {skipped}"
