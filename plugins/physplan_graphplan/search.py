@@ -45,7 +45,7 @@ class BackwardSearch:
         self._lengths: dict[tuple[int, int], int] = {}
         self._dead: set[tuple[int, int, int, int]] = set()
         self._undoers: dict[int, int] = {}
-        self._trail_prunes = 0
+        self._context_prunes = 0
         self._first_fail: list[set[int]] = []
 
     def _table(self, k: int) -> dict[int, tuple[Child, ...] | None]:
@@ -231,21 +231,21 @@ class BackwardSearch:
                 if ops:
                     below_trail = (*trail, goals)
                     if any(not t & ~sub for t in below_trail):
-                        self._trail_prunes += 1
+                        self._context_prunes += 1
                         continue
                 if above and self._undone(above, above_goals, ops, ops_list):
-                    self._trail_prunes += 1  # depends on the level above: not a memoisable dead end
+                    self._context_prunes += 1  # depends on the level above: not a memoisable dead end
                     continue
             key = (k - 1, sub, rest, ops)
             if key in self._dead:
                 continue
-            prunes = self._trail_prunes
+            prunes = self._context_prunes
             produced = False
             for lower in self.layouts(k - 1, sub, rest, ops, dependents, below_trail, goals):
                 produced = True
                 lower.append(chosen)
                 yield lower
-            if not produced and prunes == self._trail_prunes:
+            if not produced and prunes == self._context_prunes:
                 # nothing below, whatever the trail: remember the dead end
                 self._dead.add(key)
 
