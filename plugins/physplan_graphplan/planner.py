@@ -189,7 +189,7 @@ class GraphplanStream:
                     and solver.search.first(k, goals) is not None
                 ):
                     return k
-        return limits.horizon
+        return int(limits.horizon)
 
     def _all(self, solver: Solver) -> Iterator[TaskPlan]:
         limits = self.limits

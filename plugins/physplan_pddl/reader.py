@@ -254,9 +254,9 @@ class _DomainReader:
             self.types[str(tname)] = parent
             self.type_lines[str(tname)] = tname.line
         # a parent type that is never listed itself is implicitly a subtype of object
-        for parent in list(self.types.values()):
-            if parent is not None and parent not in self.types:
-                self.types[parent] = "object"
+        for declared in list(self.types.values()):
+            if declared is not None and declared not in self.types:
+                self.types[declared] = "object"
 
     def _predicates(self, section: SExpr) -> None:
         for node in section[1:]:
