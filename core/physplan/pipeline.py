@@ -158,7 +158,8 @@ def run_with_scenario(
     plans = plan_all(scenario, planner_c.name, horizon=horizon, extra_levels=extra_levels, max_plans=max_plans)
     lap("task planning")
     if plans.status is not PlanStatus.SOLVED or not plans.plans:
-        searched = f" within {plans.horizon} levels" if plans.horizon is not None else ""
+        levels = plans.horizon
+        searched = f" within {levels} level{'' if levels == 1 else 's'}" if levels is not None else ""
         raise PlanningError(f"{scenario.source}: no task plan reaches the goal{searched}")
 
     tree = PrefixTree(plans.plans)

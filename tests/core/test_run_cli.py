@@ -59,7 +59,7 @@ def test_unknown_scenario(physplan_cli: Any) -> None:
 def test_scenario_without_a_plan(physplan_cli: Any) -> None:
     # No goal alternative is reachable in one level.
     line = _one_error_line(physplan_cli("run", "two-rooms", "--horizon", "1"))
-    assert "no task plan reaches the goal within 1 levels" in line
+    assert "no task plan reaches the goal within 1 level" in line
 
 
 @pytest.fixture(scope="module")
