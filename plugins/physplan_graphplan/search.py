@@ -65,8 +65,8 @@ class BackwardSearch:
 
     # -- choices at one level ---------------------------------------------------
 
-    def choices(self, k: int, goals: int) -> list[tuple[int, int]]:
-        """Every (action nodes, subgoals) for ``goals`` at level ``k`` ≥ 1, each action set once."""
+    def choices(self, k: int, goals: int) -> Iterator[tuple[int, int]]:
+        """Every (action nodes, subgoals) for ``goals`` at level ``k`` ≥ 1, each action set once, lazily."""
         graph = self.graph
         level = graph.level(k)
         below = graph.level(k - 1).facts
@@ -79,43 +79,44 @@ class BackwardSearch:
         order = sorted(bits(goals), key=lambda g: ((graph.adders[g] & nodes).bit_count(), g))
         achievers = {g: list(bits(graph.adders[g] & nodes & graph.op_nodes)) for g in order}
         seen: set[int] = set()
-        found: list[tuple[int, int]] = []
         m = len(order)
-
-        def finish(chosen: int, nooped: int) -> None:
-            if chosen in seen:
-                return
-            seen.add(chosen)
-            ops = list(bits(chosen))
-            needed = 0
-            for u in ops:
-                needed |= pre[u]
-            for u in ops:
-                others = 0
-                for v in ops:
-                    if v != u:
-                        others |= add[v]
-                if not add[u] & goals & ~others & ~needed:
-                    return
-            found.append((chosen, needed | nooped))
-
-        def choose(i: int, chosen: int, covered: int, nooped: int, blocked: int) -> None:
+        # an explicit stack of (goal index, chosen, covered, no-oped, blocked): a generator
+        # that can stop at the first choice (classic search) without deep ``yield from`` chains
+        stack = [(0, 0, 0, 0, 0)]
+        while stack:
+            i, chosen, covered, nooped, blocked = stack.pop()
             while i < m and covered >> order[i] & 1:
                 i += 1
             if i == m:
-                finish(chosen, nooped)
-                return
+                if chosen in seen:
+                    continue
+                seen.add(chosen)
+                ops = list(bits(chosen))
+                needed = 0
+                for u in ops:
+                    needed |= pre[u]
+                justified = True
+                for u in ops:
+                    others = 0
+                    for v in ops:
+                        if v != u:
+                            others |= add[v]
+                    if not add[u] & goals & ~others & ~needed:
+                        justified = False
+                        break
+                if justified:
+                    yield chosen, needed | nooped
+                continue
             g = order[i]
             bit = 1 << g
+            pending = []
             if below & bit and not blocked & bit:
-                choose(i + 1, chosen, covered, nooped | bit, blocked | mutex[g])
+                pending.append((i + 1, chosen, covered, nooped | bit, blocked | mutex[g]))
             for u in achievers[g]:
                 if blocked >> u & 1 or add[u] & nooped:
                     continue
-                choose(i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u])
-
-        choose(0, 0, 0, 0, 0)
-        return found
+                pending.append((i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u]))
+            stack.extend(reversed(pending))  # no-op first, then the achievers in order
 
     # -- all solutions ------------------------------------------------------------
 
