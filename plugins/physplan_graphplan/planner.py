@@ -109,8 +109,8 @@ class Solver:
         assert reached is not None
         return reached
 
-    def all_plans(self, levels: int) -> Iterator[TaskPlan]:
-        """``ALL(levels)``: every class once, by (length, actions)."""
+    def _classes(self, levels: int) -> Iterator[tuple[int, tuple[tuple[int, ...], ...]]]:
+        """(length, Foata steps) of each class of ``ALL(levels)`` once, by non-decreasing length."""
         task, graph, search = self.task, self.graph, self.search
         roots = []
         for goals in dict.fromkeys(g for g in task.goals if g is not None):
@@ -125,13 +125,11 @@ class Solver:
         # only Foata-shaped layouts are enumerated
         dependents = [self.traces.dependents(i) for i in range(len(task.ops))]
         for length in range(low, high + 1):
-            batch: list[tuple[tuple[str, ...], tuple[tuple[int, ...], ...]]] = []
             for goals in roots:
                 if not search.lengths(levels, goals) >> length & 1:
                     continue
                 for layout in search.layouts(levels, goals, length, 0, dependents):
-                    sequence = self._op_sequence(layout)
-                    steps = self.traces.foata(sequence)
+                    steps = self.traces.foata(self._op_sequence(layout))
                     if steps in verdict:
                         continue
                     keep = len(steps) <= levels and self.traces.perfectly_justified(
@@ -139,11 +137,30 @@ class Solver:
                     )
                     verdict[steps] = keep
                     if keep:
-                        batch.append((tuple(task.ops[i].text for step in steps for i in step), steps))
+                        yield length, steps
+
+    def has_plan(self, levels: int) -> bool:
+        """Whether ``ALL(levels)`` is not empty (stops at the first class)."""
+        return next(self._classes(levels), None) is not None
+
+    def all_plans(self, levels: int) -> Iterator[TaskPlan]:
+        """``ALL(levels)``: every class once, by (length, actions); lazy per length."""
+        ops = self.task.ops
+        batch: list[tuple[tuple[str, ...], tuple[tuple[int, ...], ...]]] = []
+        current = -1
+
+        def flush() -> Iterator[TaskPlan]:
             batch.sort()
             for _, steps in batch:
-                sequence = [i for step in steps for i in step]
-                yield self._plan(steps, self._goal_reached(sequence))
+                yield self._plan(steps, self._goal_reached([i for step in steps for i in step]))
+            batch.clear()
+
+        for length, steps in self._classes(levels):
+            if length != current:
+                yield from flush()
+                current = length
+            batch.append((tuple(ops[i].text for step in steps for i in step), steps))
+        yield from flush()
 
     def shortest_plan(self, levels: int) -> Iterator[TaskPlan]:
         """Classic GraphPlan: the first plan found at ``levels`` (no-ops dropped, Foata form)."""
@@ -206,20 +223,11 @@ class GraphplanStream:
         # precondition already held; such a plan's Foata form is one step higher,
         # so ALL(T) can be empty at the paper's T. Then T is the first level with
         # a plan (at most the length of a shortest plan, so this ends).
-        while True:
-            plans = solver.all_plans(levels)
-            head = next(plans, None)
-            if head is not None:
-                break
+        while not solver.has_plan(levels):
             levels += 1
-        if limits.extra_levels:
-            levels += limits.extra_levels
-            self.horizon = levels
-            yield from solver.all_plans(levels)
-            return
+        levels += limits.extra_levels
         self.horizon = levels
-        yield head
-        yield from plans
+        yield from solver.all_plans(levels)
 
     def __iter__(self) -> Iterator[TaskPlan]:
         solver = self.solver = Solver(self.domain, self.problem)
