@@ -220,7 +220,8 @@ def test_push_box_b_out_of_corridor1(two_rooms: Scenario, make_propagator: Facto
 def test_too_heavy_is_decided_without_planning(too_heavy: Scenario, make_propagator: Factory) -> None:
     world = too_heavy.world
     assert world is not None
-    state = _placed(world, world.initial_state(), robot=(4.1, 1.5))
+    m_c = world.region("m_c").pose
+    state = _placed(world, world.initial_state(), robot=(m_c.x, m_c.y))
     request = _request(too_heavy, PUSH_C, state)
     outcome = _planner().solve(request, make_propagator())
     assert outcome.status is ActionStatus.TOO_HEAVY
@@ -309,7 +310,8 @@ def test_start_inside_a_wall_is_invalid(two_rooms: Scenario, make_propagator: Fa
 def test_goal_already_reached_costs_nothing(two_rooms: Scenario, make_propagator: Factory) -> None:
     world = two_rooms.world
     assert world is not None
-    state = _placed(world, world.initial_state(), robot=(4.1, 1.4))  # inside m_c
+    m_c = world.region("m_c").pose
+    state = _placed(world, world.initial_state(), robot=(m_c.x, m_c.y - 0.1))  # inside m_c
     outcome = _planner().solve(_request(two_rooms, MOVE_ACROSS, state), make_propagator())
     assert outcome.status is ActionStatus.SOLVED
     assert outcome.propagations == 0
