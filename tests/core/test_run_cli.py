@@ -122,7 +122,7 @@ def test_two_rooms_pybullet_run(two_rooms_pybullet: physplan.Report) -> None:
 
 @pytest.mark.slow
 def test_two_rooms_pymunk_chooses_plan_a(two_rooms_pymunk: Any) -> None:
-    """The paper's result: plan A (two pushes) beats plan B at mu = 0.5 (seeds 1-10 in benchmarks/two_rooms_seeds.py)."""
+    """The paper's result: plan A (two pushes) beats plan B at mu = 0.5 (seeds 1-5: benchmarks/two_rooms_seeds.py)."""
     data = two_rooms_pymunk[1]
     assert data["best"] == 2
     assert "chosen: plan 2" in two_rooms_pymunk[0].stdout
