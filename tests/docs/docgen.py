@@ -25,6 +25,7 @@ Generators (``<!-- begin: generated NAME ARGS -->``):
 ``cli``                 ``--help`` of every ``physplan`` command.
 ``hooks``               the list of hooks (names and signatures) in ``physplan.hookspecs``.
 ``hookdoc NAME``        the docstring of hook NAME, as a quote block.
+``world SCENARIO``      a bundled scenario's floor, robot and boxes with their physical numbers.
 ``environment``         the environment variables physplan reads.
 ``modules DIRECTORY``    every Python module under DIRECTORY with the summary of its docstring.
 ``components``          every component of physplan's own plugins: kind, name, capabilities.
@@ -400,6 +401,28 @@ def render_environment() -> str:
     return "\n".join(out) + "\n"
 
 
+# --- a scenario's world, summarised ---------------------------------------------------------
+
+
+def render_world(scenario: str) -> str:
+    """One table of a bundled scenario's physical numbers, read through its knowledge source."""
+    import physplan
+
+    world = physplan.load_scenario(scenario).world
+    assert world is not None
+    b, robot = world.bounds, world.robot
+    out = ["| body | numbers |", "|---|---|"]
+    out.append(f"| floor | {b.x_max - b.x_min:g} m × {b.y_max - b.y_min:g} m "
+               f"(x {b.x_min:g}..{b.x_max:g}, y {b.y_min:g}..{b.y_max:g}) |")
+    out.append(f"| `{robot.name}` | disc r = {robot.shape.radius:g} m, {robot.mass:g} kg, "
+               f"max force {robot.max_force:g} N, drag {robot.drag:g} N·s/m |")
+    for body in world.movable:
+        out.append(f"| `{body.name}` | {body.mass:g} kg, μ = {body.friction:g}: slides under "
+                   f"μ·m·g = {body.required_push_force:.1f} N |")
+    out.append(f"| fixed obstacles | {', '.join(f'`{f.name}`' for f in world.fixed)} |")
+    return "\n".join(out) + "\n"
+
+
 # --- the module map ----------------------------------------------------------------------
 
 
@@ -474,6 +497,7 @@ _GENERATORS: dict[str, Callable[..., str]] = {
     "components": render_components,
     "modules": render_modules,
     "environment": render_environment,
+    "world": render_world,
 }
 
 
