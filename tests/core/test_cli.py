@@ -73,3 +73,25 @@ def test_unknown_scenario_is_a_scenario_error() -> None:
 def test_click_group_is_extensible() -> None:
     assert isinstance(cli, click.Group)
     assert {"plugins", "scenarios"} <= set(cli.commands)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("plugins", "--bogus"), "physplan plugins: No such option '--bogus'."),
+        (("--bogus",), "physplan: No such option '--bogus'."),
+        (("nosuch",), "physplan: No such command 'nosuch'."),
+    ],
+)
+def test_usage_errors_are_one_line(physplan_cli, args: tuple[str, ...], message: str) -> None:
+    result = physplan_cli(*args)
+    assert result.exit_code == 2
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith(f"physplan: error: {message}")
+    assert "--help" in lines[0]
+
+
+def test_help_still_shows_help(physplan_cli) -> None:
+    result = physplan_cli()
+    assert "Usage:" in result.output

@@ -27,14 +27,36 @@ class HandledError(click.ClickException):
         click.echo(f"physplan: error: {self.format_message()}", err=True)
 
 
+def _one_line(exc: click.UsageError) -> HandledError:
+    where = exc.ctx.command_path if exc.ctx is not None else "physplan"
+    return HandledError(f"{where}: {exc.format_message()} (see '{where} --help')")
+
+
+_HELP_ERRORS = tuple(
+    getattr(click.exceptions, name) for name in ("NoArgsIsHelpError",) if hasattr(click.exceptions, name)
+)
+
+
 class PhysplanGroup(click.Group):
-    """A click group that reports physplan errors without a traceback."""
+    """A click group that reports physplan errors and usage errors as one line, exit 2."""
+
+    def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        try:
+            return super().parse_args(ctx, args)
+        except _HELP_ERRORS:
+            raise
+        except click.UsageError as exc:
+            raise _one_line(exc) from exc
 
     def invoke(self, ctx: click.Context) -> Any:
         try:
             return super().invoke(ctx)
         except PhysplanError as exc:
             raise HandledError(" ".join(str(exc).split("\n"))) from exc
+        except _HELP_ERRORS:
+            raise
+        except click.UsageError as exc:
+            raise _one_line(exc) from exc
 
 
 def _version() -> str:

@@ -58,6 +58,6 @@ def physplan_cli() -> Callable[..., Result]:
     def invoke(*args: str, input: str | None = None, env: dict[str, str] | None = None) -> Result:
         runner = CliRunner()
         argv: Sequence[str] = [str(a) for a in args]
-        return runner.invoke(cli, argv, input=input, env=env, catch_exceptions=True)
+        return runner.invoke(cli, argv, input=input, env=env, catch_exceptions=True, prog_name="physplan")
 
     return invoke
