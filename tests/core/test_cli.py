@@ -46,7 +46,10 @@ def test_scenarios_json(physplan_cli) -> None:
     result = physplan_cli("scenarios", "--json")
     assert result.exit_code == 0
     listing = json.loads(result.stdout)
-    assert listing == {name: str(path) for name, path in physplan.bundled_scenarios().items()}
+    bundled = physplan.bundled_scenarios()
+    assert {name: entry["file"] for name, entry in listing.items()} == {n: str(p) for n, p in bundled.items()}
+    assert {"two-rooms", "too-heavy", "three-routes"} <= set(listing)
+    assert "Fig. 1" in listing["two-rooms"]["description"]
 
 
 def test_plugins_table(physplan_cli) -> None:

@@ -8,8 +8,9 @@ import click
 from rich.console import Console
 from rich.table import Table
 
-from physplan.catalog import bundled_scenarios
+from physplan.catalog import bundled_scenarios, load_scenario
 from physplan.cli import cli
+from physplan.errors import PhysplanError
 from physplan.plugins import get_plugin_manager
 
 
@@ -32,20 +33,29 @@ def plugins(as_json: bool) -> None:
     Console().print(table)
 
 
+def _description(name: str) -> str:
+    """The scenario's own one-line description, or why it cannot be read."""
+    try:
+        return load_scenario(name).description
+    except PhysplanError as exc:
+        return f"(unreadable: {exc})"
+
+
 @cli.command()
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
 def scenarios(as_json: bool) -> None:
-    """List the bundled scenarios."""
+    """List the bundled scenarios with their descriptions."""
     found = bundled_scenarios()
     if as_json:
-        click.echo(json.dumps({name: str(path) for name, path in found.items()}, indent=2, sort_keys=True))
+        listing = {name: {"file": str(path), "description": _description(name)} for name, path in found.items()}
+        click.echo(json.dumps(listing, indent=2, sort_keys=True))
         return
     if not found:
         click.echo("no bundled scenarios")
         return
     table = Table(title="bundled scenarios")
     table.add_column("name")
-    table.add_column("file")
-    for name, path in found.items():
-        table.add_row(name, path.name)
+    table.add_column("description")
+    for name in found:
+        table.add_row(name, _description(name))
     Console().print(table)
