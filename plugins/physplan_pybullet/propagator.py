@@ -28,13 +28,12 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Iterable, Sequence
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 import pybullet
 from physplan.errors import PhysicsError
-from physplan.models import Box, Disc, Polygon, StepLog, World, footprint
+from physplan.models import Box, Disc, Polygon, StepLog, World, convex_pieces, footprint, mean_radius
 
 __all__ = ["PybulletPropagator", "mean_radius"]
 
@@ -42,15 +41,6 @@ _OVERLAP_TOLERANCE = 1e-4
 """Penetration [m] tolerated between bodies at reset (touching is fine)."""
 _TOUCH_DISTANCE = 1e-3
 """Contact points farther apart than this [m] are Bullet's look-ahead, not touching."""
-
-
-def mean_radius(shape: Box | Disc) -> float:
-    """Mean distance [m] of a footprint's points from its centre (uniform pressure)."""
-    if isinstance(shape, Disc):
-        return 2.0 * shape.radius / 3.0
-    p, q = shape.size_x / 2.0, shape.size_y / 2.0
-    d = math.hypot(p, q)
-    return (d + p * p / (2 * q) * math.log((q + d) / p) + q * q / (2 * p) * math.log((p + d) / q)) / 3.0
 
 
 class PybulletPropagator:
@@ -265,7 +255,10 @@ class PybulletPropagator:
         c = self._client
         if isinstance(shape, Polygon):
             points = [tuple(map(float, p)) for p in shape.points]
-            pieces = [points] if _is_convex(points) else _triangulate(points, name)
+            try:
+                pieces = convex_pieces(points)
+            except ValueError as exc:
+                raise PhysicsError(f"fixed obstacle {name!r}: {exc}") from None
             height = shape.height
             cols = [
                 pybullet.createCollisionShape(
@@ -608,7 +601,7 @@ class PybulletPropagator:
         self._touching = touching
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
-        return _step_log(
+        return StepLog.unchecked(
             robot_distance=distance,
             displacements=tuple(displacements),
             impulses=tuple(impulses),
@@ -634,80 +627,3 @@ class PybulletPropagator:
         return self._require_world()
 
 
-def _checked_fast_log() -> Any:
-    """A StepLog builder that skips pydantic's machinery, if it builds what ``model_construct`` builds."""
-    fields = frozenset(StepLog.model_fields)
-    setattr_ = object.__setattr__
-
-    def build(robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...],
-              touched_fixed: bool) -> StepLog:
-        log = object.__new__(StepLog)
-        setattr_(log, "__dict__", {"robot_distance": robot_distance, "displacements": displacements,
-                                   "impulses": impulses, "touched_fixed": touched_fixed})
-        setattr_(log, "__pydantic_fields_set__", fields)
-        setattr_(log, "__pydantic_extra__", None)
-        setattr_(log, "__pydantic_private__", None)
-        return log
-
-    try:
-        probe = build(1.5, (0.25,), (0.5,), True)
-        reference = StepLog(robot_distance=1.5, displacements=(0.25,), impulses=(0.5,), touched_fixed=True)
-        if probe == reference and repr(probe) == repr(reference) and probe.model_dump() == reference.model_dump():
-            return build
-    except Exception:
-        pass
-    return lambda robot_distance, displacements, impulses, touched_fixed: StepLog.model_construct(
-        robot_distance=robot_distance, displacements=displacements, impulses=impulses, touched_fixed=touched_fixed
-    )
-
-
-_step_log = _checked_fast_log()
-"""Build a :class:`StepLog` from values known to be valid (the hot path skips validation)."""
-
-
-def _is_convex(points: Sequence[tuple[float, float]]) -> bool:
-    sign = 0.0
-    n = len(points)
-    for k in range(n):
-        (x0, y0), (x1, y1), (x2, y2) = points[k], points[(k + 1) % n], points[(k + 2) % n]
-        cross = (x1 - x0) * (y2 - y1) - (y1 - y0) * (x2 - x1)
-        if abs(cross) < 1e-15:
-            continue
-        if sign == 0.0:
-            sign = cross
-        elif sign * cross < 0:
-            return False
-    return True
-
-
-def _triangulate(points: Sequence[tuple[float, float]], name: str) -> list[list[tuple[float, float]]]:
-    """Ear-clipping triangulation of a simple polygon (concave fixed obstacles)."""
-    pts = [tuple(map(float, p)) for p in points]
-    signed = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, [*pts[1:], pts[0]], strict=True))
-    if signed < 0:
-        pts.reverse()
-    idx = list(range(len(pts)))
-    triangles: list[list[tuple[float, float]]] = []
-
-    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    while len(idx) > 3:
-        for k in range(len(idx)):
-            i0, i1, i2 = idx[k - 1], idx[k], idx[(k + 1) % len(idx)]
-            a, b, c = pts[i0], pts[i1], pts[i2]
-            if cross(a, b, c) <= 1e-15:
-                continue
-            if any(
-                cross(a, b, pts[j]) >= 0 and cross(b, c, pts[j]) >= 0 and cross(c, a, pts[j]) >= 0
-                for j in idx
-                if j not in (i0, i1, i2)
-            ):
-                continue
-            triangles.append([a, b, c])
-            del idx[k]
-            break
-        else:
-            raise PhysicsError(f"fixed obstacle {name!r}: polygon is not simple, cannot split it into convex pieces")
-    triangles.append([pts[i] for i in idx])
-    return triangles

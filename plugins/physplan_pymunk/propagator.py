@@ -65,7 +65,7 @@ import numpy as np
 import numpy.typing as npt
 import pymunk
 from physplan.errors import PhysicsError
-from physplan.models import Box, Disc, Polygon, StepLog, World
+from physplan.models import Box, Disc, Polygon, StepLog, World, convex_pieces, mean_radius
 
 __all__ = ["PymunkPropagator", "mean_radius"]
 
@@ -75,20 +75,6 @@ _IMPULSE_FLOOR = 1e-9
 """Robot momentum changes below this [N·s] are rounding, not contact."""
 _OVERLAP_TOLERANCE = 1e-4
 """Penetration [m] tolerated between bodies at reset (touching is fine)."""
-
-
-def mean_radius(shape: Box | Disc) -> float:
-    """Mean distance [m] of a footprint's points from its centre (uniform pressure).
-
-    The floor's friction torque on a sliding-in-place object is μ·m·g times this.
-    """
-    if isinstance(shape, Disc):
-        return 2.0 * shape.radius / 3.0
-    p, q = shape.size_x / 2.0, shape.size_y / 2.0
-    d = math.hypot(p, q)
-    return (d + p * p / (2 * q) * math.log((q + d) / p) + q * q / (2 * p) * math.log((p + d) / q)) / 3.0
-
-
 
 
 class PymunkPropagator:
@@ -307,11 +293,11 @@ class PymunkPropagator:
             return [pymunk.Poly.create_box(body, (shape.size_x, shape.size_y))]
         if isinstance(shape, Disc):
             return [pymunk.Circle(body, shape.radius)]
-        points = [(float(x), float(y)) for x, y in shape.points]
-        if _is_convex(points):
-            return [pymunk.Poly(body, points)]
         # pymunk would take the convex hull of a concave polygon: split it instead.
-        pieces = _triangulate(points, name)
+        try:
+            pieces = convex_pieces(shape.points)
+        except ValueError as exc:
+            raise PhysicsError(f"fixed obstacle {name!r}: {exc}") from None
         return [pymunk.Poly(body, piece) for piece in pieces]
 
     def _add_bound_walls(self, world: World, friction: float) -> None:
@@ -775,7 +761,7 @@ class PymunkPropagator:
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
         # Values are finite floats computed here: skip pydantic validation on the hot path.
-        return _step_log(
+        return StepLog.unchecked(
             robot_distance=distance,
             displacements=tuple(displacements),
             impulses=tuple(impulses),
@@ -879,84 +865,3 @@ class _JointReset:
 _ORIGIN = (0.0, 0.0)
 
 
-def _checked_fast_log() -> Any:
-    """A StepLog builder that skips pydantic's machinery, if it builds what ``model_construct`` builds."""
-    fields = frozenset(StepLog.model_fields)
-    setattr_ = object.__setattr__
-
-    def build(robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...],
-              touched_fixed: bool) -> StepLog:
-        log = object.__new__(StepLog)
-        setattr_(log, "__dict__", {"robot_distance": robot_distance, "displacements": displacements,
-                                   "impulses": impulses, "touched_fixed": touched_fixed})
-        setattr_(log, "__pydantic_fields_set__", fields)
-        setattr_(log, "__pydantic_extra__", None)
-        setattr_(log, "__pydantic_private__", None)
-        return log
-
-    try:
-        probe = build(1.5, (0.25,), (0.5,), True)
-        reference = StepLog(robot_distance=1.5, displacements=(0.25,), impulses=(0.5,), touched_fixed=True)
-        if probe == reference and repr(probe) == repr(reference) and probe.model_dump() == reference.model_dump():
-            return build
-    except Exception:
-        pass
-    return lambda robot_distance, displacements, impulses, touched_fixed: StepLog.model_construct(
-        robot_distance=robot_distance, displacements=displacements, impulses=impulses, touched_fixed=touched_fixed
-    )
-
-
-_step_log = _checked_fast_log()
-"""Build a :class:`StepLog` from values known to be valid (the hot path skips validation)."""
-
-
-def _is_convex(points: Sequence[tuple[float, float]]) -> bool:
-    sign = 0.0
-    n = len(points)
-    for k in range(n):
-        (x0, y0), (x1, y1), (x2, y2) = points[k], points[(k + 1) % n], points[(k + 2) % n]
-        cross = (x1 - x0) * (y2 - y1) - (y1 - y0) * (x2 - x1)
-        if abs(cross) < 1e-15:
-            continue
-        if sign == 0.0:
-            sign = cross
-        elif sign * cross < 0:
-            return False
-    return True
-
-
-def _triangulate(points: Sequence[tuple[float, float]], name: str) -> list[list[tuple[float, float]]]:
-    """Ear-clipping triangulation of a simple polygon (concave fixed obstacles)."""
-    pts = [tuple(map(float, p)) for p in points]
-    signed = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, [*pts[1:], pts[0]], strict=True))
-    if signed < 0:
-        pts.reverse()
-    idx = list(range(len(pts)))
-    triangles: list[list[tuple[float, float]]] = []
-
-    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
-        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
-
-    guard = 0
-    while len(idx) > 3:
-        guard += 1
-        if guard > 10 * len(pts) ** 2:
-            raise PhysicsError(f"fixed obstacle {name!r}: polygon is not simple, cannot split it into convex pieces")
-        for k in range(len(idx)):
-            i0, i1, i2 = idx[k - 1], idx[k], idx[(k + 1) % len(idx)]
-            a, b, c = pts[i0], pts[i1], pts[i2]
-            if cross(a, b, c) <= 1e-15:
-                continue
-            if any(
-                cross(a, b, pts[j]) >= 0 and cross(b, c, pts[j]) >= 0 and cross(c, a, pts[j]) >= 0
-                for j in idx
-                if j not in (i0, i1, i2)
-            ):
-                continue
-            triangles.append([a, b, c])
-            del idx[k]
-            break
-        else:
-            raise PhysicsError(f"fixed obstacle {name!r}: polygon is not simple, cannot split it into convex pieces")
-    triangles.append([pts[i] for i in idx])
-    return triangles

@@ -200,3 +200,26 @@ def test_report_json_is_stable_and_documented() -> None:
     assert data["plans"][0]["alpha"] == 0.5
     assert report.to_json() == report.to_json()
     assert report.best is evaluation
+
+
+def test_convex_pieces_split_concave_polygons_only() -> None:
+    from physplan.models import convex_pieces, is_convex
+
+    square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+    assert is_convex(square)
+    assert convex_pieces(square) == [square]
+    notch = [(0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (1.0, 1.0), (0.0, 2.0)]
+    pieces = convex_pieces(notch)
+    assert len(pieces) == 3
+    assert all(is_convex(p) for p in pieces)
+    area = sum(abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(p, p[1:] + p[:1], strict=True))) / 2 for p in pieces)
+    assert area == pytest.approx(3.0)
+
+
+def test_unchecked_step_log_equals_the_validated_one() -> None:
+    from physplan.models import StepLog
+
+    fast = StepLog.unchecked(0.5, (0.1, 0.0), (0.2, 0.0), False)
+    slow = StepLog(robot_distance=0.5, displacements=(0.1, 0.0), impulses=(0.2, 0.0), touched_fixed=False)
+    assert fast == slow
+    assert fast.model_dump() == slow.model_dump()

@@ -1,7 +1,7 @@
 """The core data models: frozen pydantic models with units in every field's description."""
 
 from physplan.models._base import Finite, FrozenModel
-from physplan.models.geometry import Box, Disc, Polygon, Pose2D, Shape, footprint
+from physplan.models.geometry import Box, Disc, Polygon, Pose2D, Shape, convex_pieces, footprint, is_convex, mean_radius
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, StepLog, Trajectory
 from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
 from physplan.models.report import ComponentInfo, PlanEvaluation, Ranking, Report
@@ -64,5 +64,8 @@ __all__ = [
     "TypeDeclaration",
     "TypedObject",
     "World",
+    "convex_pieces",
     "footprint",
+    "is_convex",
+    "mean_radius",
 ]

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
 from physplan.models._base import Finite, FrozenModel
 
-__all__ = ["Box", "Disc", "Polygon", "Pose2D", "Shape", "footprint"]
+__all__ = ["Box", "Disc", "Polygon", "Pose2D", "Shape", "convex_pieces", "footprint", "is_convex", "mean_radius"]
 
 
 class Pose2D(FrozenModel):
@@ -76,3 +77,76 @@ def footprint(shape: Box | Disc | Polygon, pose: Pose2D, *, segments: int = 16) 
         local = list(shape.points)
     c, s = math.cos(pose.yaw), math.sin(pose.yaw)
     return tuple((pose.x + c * px - s * py, pose.y + s * px + c * py) for px, py in local)
+
+
+def mean_radius(shape: Box | Disc) -> float:
+    """Mean distance [m] of a footprint's points from its centre (uniform floor pressure).
+
+    The floor's friction torque on an object turning in place is μ·m·g times this.
+    """
+    if isinstance(shape, Disc):
+        return 2.0 * shape.radius / 3.0
+    p, q = shape.size_x / 2.0, shape.size_y / 2.0
+    d = math.hypot(p, q)
+    return (d + p * p / (2 * q) * math.log((q + d) / p) + q * q / (2 * p) * math.log((p + d) / q)) / 3.0
+
+
+def is_convex(points: Sequence[tuple[float, float]]) -> bool:
+    """Whether the polygon through ``points`` (either orientation) is convex; collinear corners allowed."""
+    sign = 0.0
+    n = len(points)
+    for k in range(n):
+        (x0, y0), (x1, y1), (x2, y2) = points[k], points[(k + 1) % n], points[(k + 2) % n]
+        cross = (x1 - x0) * (y2 - y1) - (y1 - y0) * (x2 - x1)
+        if abs(cross) < 1e-15:
+            continue
+        if sign == 0.0:
+            sign = cross
+        elif sign * cross < 0:
+            return False
+    return True
+
+
+def convex_pieces(points: Sequence[tuple[float, float]]) -> list[list[tuple[float, float]]]:
+    """Split a simple polygon into convex pieces: itself if convex, else ear-clipped triangles.
+
+    Physics engines take convex shapes only; concave fixed obstacles go through this.
+
+    :raises ValueError: if the polygon is not simple (its edges cross).
+    """
+    pts: list[tuple[float, float]] = [(float(x), float(y)) for x, y in points]
+    if is_convex(pts):
+        return [pts]
+    signed = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, [*pts[1:], pts[0]], strict=True))
+    if signed < 0:
+        pts.reverse()
+    idx = list(range(len(pts)))
+    triangles: list[list[tuple[float, float]]] = []
+
+    def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    not_simple = "polygon is not simple, cannot split it into convex pieces"
+    guard = 0
+    while len(idx) > 3:
+        guard += 1
+        if guard > 10 * len(pts) ** 2:
+            raise ValueError(not_simple)
+        for k in range(len(idx)):
+            i0, i1, i2 = idx[k - 1], idx[k], idx[(k + 1) % len(idx)]
+            a, b, c = pts[i0], pts[i1], pts[i2]
+            if cross(a, b, c) <= 1e-15:
+                continue
+            if any(
+                cross(a, b, pts[j]) >= 0 and cross(b, c, pts[j]) >= 0 and cross(c, a, pts[j]) >= 0
+                for j in idx
+                if j not in (i0, i1, i2)
+            ):
+                continue
+            triangles.append([a, b, c])
+            del idx[k]
+            break
+        else:
+            raise ValueError(not_simple)
+    triangles.append([pts[i] for i in idx])
+    return triangles

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from enum import StrEnum
 
 from pydantic import Field
@@ -27,6 +28,54 @@ class StepLog(FrozenModel):
     displacements: tuple[Finite, ...] = Field(description="straight-line displacement of each movable object [m]")
     impulses: tuple[Finite, ...] = Field(description="contact impulse the robot gave each movable object [N·s]")
     touched_fixed: bool = Field(False, description="whether any body touched a fixed obstacle")
+
+
+    @classmethod
+    def unchecked(
+        cls, robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...], touched_fixed: bool
+    ) -> StepLog:
+        """Build a log from values the caller guarantees valid, skipping validation.
+
+        For a propagator's hot loop (a step is called hundreds of thousands of
+        times per plan). The result equals what the validating constructor builds.
+        """
+        return _build_step_log(robot_distance, displacements, impulses, touched_fixed)
+
+
+def _fast_step_log_builder() -> Callable[[float, tuple[float, ...], tuple[float, ...], bool], StepLog]:
+    """The quickest way to build a valid StepLog that this pydantic version accepts.
+
+    Writing the instance dict directly is several times cheaper than
+    ``model_construct``; it is used only if it builds exactly what the
+    validating constructor builds, checked once here.
+    """
+    fields = frozenset(StepLog.model_fields)
+    setattr_ = object.__setattr__
+
+    def direct(robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...],
+               touched_fixed: bool) -> StepLog:
+        log = object.__new__(StepLog)
+        setattr_(log, "__dict__", {"robot_distance": robot_distance, "displacements": displacements,
+                                   "impulses": impulses, "touched_fixed": touched_fixed})
+        setattr_(log, "__pydantic_fields_set__", fields)
+        setattr_(log, "__pydantic_extra__", None)
+        setattr_(log, "__pydantic_private__", None)
+        return log
+
+    def constructed(robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...],
+                    touched_fixed: bool) -> StepLog:
+        return StepLog.model_construct(
+            robot_distance=robot_distance, displacements=displacements, impulses=impulses, touched_fixed=touched_fixed
+        )
+
+    reference = StepLog(robot_distance=1.5, displacements=(0.25,), impulses=(0.5,), touched_fixed=True)
+    try:
+        probe = direct(1.5, (0.25,), (0.5,), True)
+        if probe == reference and repr(probe) == repr(reference) and probe.model_dump() == reference.model_dump():
+            return direct
+    except Exception:  # a pydantic whose internals differ: fall back to its public fast path
+        pass
+    return constructed
 
 
 class Application(FrozenModel):
@@ -111,3 +160,6 @@ class ActionOutcome(FrozenModel):
         "application's displacements (the pipeline fills it in from ``object`` when a planner leaves it out)",
     )
     message: str = Field("", description="why it failed, for people")
+
+
+_build_step_log = _fast_step_log_builder()

@@ -41,7 +41,7 @@ def test_plugin_import_does_not_import_pymunk() -> None:
 
 
 def test_mean_radius_matches_numeric_average() -> None:
-    from physplan_pymunk.propagator import mean_radius
+    from physplan.models import mean_radius
 
     sx, sy = 0.5, 0.3
     n = 400
