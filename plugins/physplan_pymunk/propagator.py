@@ -66,6 +66,7 @@ import numpy.typing as npt
 import pymunk
 from physplan.errors import PhysicsError
 from physplan.models import Box, Disc, Polygon, StepLog, World, convex_pieces, mean_radius
+from physplan.propagation import checked_state, checked_step
 
 __all__ = ["PymunkPropagator", "mean_radius"]
 
@@ -481,7 +482,7 @@ class PymunkPropagator:
 
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
-        values = self._checked_state(state)
+        values = checked_state(self._require_world(), state)
         self._pending = values
         cp = _LIB
         set_position, set_velocity = cp.cpBodySetPosition, cp.cpBodySetVelocity
@@ -501,38 +502,6 @@ class PymunkPropagator:
             set_spin(b, values[k + 5])
         if self._frozen:
             self._set_frozen(values)
-
-    def _checked_state(self, state: Sequence[float] | npt.NDArray[np.float64]) -> list[float]:
-        world = self._require_world()
-        values: list[float]
-        if isinstance(state, np.ndarray) and state.ndim == 1:
-            values = state.tolist()
-        elif isinstance(state, list | tuple):
-            try:
-                values = [float(v) for v in state]
-            except (TypeError, ValueError):
-                raise PhysicsError(f"state vector entries must be numbers, got {list(state)!r}"[:200]) from None
-        else:
-            try:
-                s = np.asarray(state, dtype=np.float64)
-            except (TypeError, ValueError):
-                raise PhysicsError(f"state vector must be numbers, got {state!r}"[:200]) from None
-            if s.ndim != 1:
-                raise PhysicsError(f"state vector must be one-dimensional, got shape {s.shape}")
-            values = s.tolist()
-        if len(values) != world.state_size:
-            raise PhysicsError(
-                f"state vector must have {world.state_size} entries (4 + 6 per movable object), got {len(values)}"
-            )
-        # One sum finds any NaN or infinity (or an overflow, checked entry by entry).
-        if not math.isfinite(sum(values)):
-            for bad, value in enumerate(values):
-                if not math.isfinite(value):
-                    who = (
-                        f"robot {self._robot_name!r}" if bad < 4 else f"movable object {self._names[(bad - 4) // 6]!r}"
-                    )
-                    raise PhysicsError(f"state vector entry {bad} ({who}) is not finite: {value!r}")
-        return values
 
     def _set_frozen(self, values: list[float]) -> None:
         moved = False
@@ -644,26 +613,7 @@ class PymunkPropagator:
         """
         if self._world is None:
             self._require_world()
-        try:
-            fx, fy = control
-            fx = float(fx)
-            fy = float(fy)
-            duration = float(duration)
-        except (TypeError, ValueError):
-            raise PhysicsError(
-                f"control must be two numbers (fx, fy) [N] and duration a number, got {control!r}, {duration!r}"
-            ) from None
-        if not (math.isfinite(fx) and math.isfinite(fy)):
-            raise PhysicsError(f"control force must be finite, got ({fx!r}, {fy!r}) N")
-        if not (duration > 0.0 and math.isfinite(duration)):
-            raise PhysicsError(f"duration must be a positive finite number of seconds, got {duration!r}")
-        norm = math.hypot(fx, fy)
-        if norm > self._max_force:
-            scale = self._max_force / norm
-            fx *= scale
-            fy *= scale
-        n = max(1, math.ceil(duration / self.substep - 1e-9))
-        dt = duration / n
+        fx, fy, n, dt = checked_step(control, duration, self._max_force, self.substep)
         if not self.exact:
             return self._run(fx, fy, n, dt, momentum=False)
         start = self._pending if self._pending is not None else None
