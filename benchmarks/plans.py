@@ -149,7 +149,12 @@ def main() -> None:
                 sys.stdout.flush()
                 continue
             other = kstar(
-                domain_file, problem_file, int(mine["longest"]), optimum, args.kstar_timeout, args.kstar_cap  # type: ignore[call-overload]
+                domain_file,
+                problem_file,
+                int(mine["longest"]),
+                optimum,
+                args.kstar_timeout,
+                args.kstar_cap,  # type: ignore[call-overload]
             )
             if "error" in other:
                 print(line + f" {other['error']}")

@@ -44,16 +44,23 @@ FORCE = (40.0, 5.0)
 
 def world_with_boxes(n: int) -> World:
     """The robot at the origin touching box 0; the other boxes on a grid away from it."""
-    boxes = [MovableObject(name="box0", shape=Box(size_x=0.5, size_y=0.5), pose=Pose2D(x=0.45, y=0.0), mass=2.0,
-                           friction=0.4)]
+    boxes = [
+        MovableObject(
+            name="box0", shape=Box(size_x=0.5, size_y=0.5), pose=Pose2D(x=0.45, y=0.0), mass=2.0, friction=0.4
+        )
+    ]
     for k in range(1, n):
         row, col = divmod(k - 1, 6)
         boxes.append(
-            MovableObject(name=f"box{k}", shape=Box(size_x=0.5, size_y=0.5),
-                          pose=Pose2D(x=-6.0 + 1.5 * col, y=3.0 + 1.5 * row), mass=2.0, friction=0.4)
+            MovableObject(
+                name=f"box{k}",
+                shape=Box(size_x=0.5, size_y=0.5),
+                pose=Pose2D(x=-6.0 + 1.5 * col, y=3.0 + 1.5 * row),
+                mass=2.0,
+                friction=0.4,
+            )
         )
-    robot = Robot(name="robot", shape=Disc(radius=0.2), pose=Pose2D(x=0.0, y=0.0), mass=10.0, max_force=40.0,
-                  drag=5.0)
+    robot = Robot(name="robot", shape=Disc(radius=0.2), pose=Pose2D(x=0.0, y=0.0), mass=10.0, max_force=40.0, drag=5.0)
     return World(bounds=Bounds(x_min=-10, x_max=10, y_min=-10, y_max=10), robot=robot, movable=tuple(boxes))
 
 
@@ -176,8 +183,10 @@ def main() -> None:
     args = parser.parse_args()
     manager = get_plugin_manager()
     raw = {"pymunk": raw_pymunk_loop, "pybullet": raw_pybullet_loop}
-    print(f"{'engine':9} {'boxes':>5} {'physplan/s':>11} {'raw/s':>9} {'overhead':>9} {'raw-C/s':>9} {'overhead':>9}"
-          "  (0.1 s propagates, 1/60 s physics, CPU time)")
+    print(
+        f"{'engine':9} {'boxes':>5} {'physplan/s':>11} {'raw/s':>9} {'overhead':>9} {'raw-C/s':>9} {'overhead':>9}"
+        "  (0.1 s propagates, 1/60 s physics, CPU time)"
+    )
     for engine in args.engines.split(","):
         for n in (int(b) for b in args.boxes.split(",")):
             world = world_with_boxes(n)

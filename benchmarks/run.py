@@ -76,8 +76,10 @@ def main() -> int:
     args = parser.parse_args()
     scenarios = args.scenario or ["two-rooms", "three-routes"]
     seeds = _seeds(args.seeds)
-    print(f"physplan {physplan.__version__}, python {sys.version.split()[0]}, {os.cpu_count()} cpus, "
-          f"physics {args.physics}, seeds {args.seeds}, budget {args.budget or 'default'}")
+    print(
+        f"physplan {physplan.__version__}, python {sys.version.split()[0]}, {os.cpu_count()} cpus, "
+        f"physics {args.physics}, seeds {args.seeds}, budget {args.budget or 'default'}"
+    )
     # Import the backends once (OMPL, the simulator) so the first timed run does not pay for it.
     physplan.component("propagator", args.physics).create()
     physplan.component("motion", "kpiece1").create()
@@ -115,8 +117,10 @@ def main() -> int:
         for workers in (1, 2):
             total = timings[workers]["total"]
             overhead = total - timings[workers]["motion planning"]
-            print(f"  framework overhead, {workers} worker{'s' if workers > 1 else ''}: "
-                  f"{overhead:.3f} s = {100 * overhead / total:.1f} % of the total")
+            print(
+                f"  framework overhead, {workers} worker{'s' if workers > 1 else ''}: "
+                f"{overhead:.3f} s = {100 * overhead / total:.1f} % of the total"
+            )
         speedup = timings[1]["total"] / timings[2]["total"]
         motion = timings[1]["motion planning"] / timings[2]["motion planning"]
         print(f"  speed-up with 2 workers: {speedup:.2f}x overall, {motion:.2f}x in motion planning")

@@ -46,8 +46,11 @@ def main() -> None:
                 f"{ev.plan_id}: " + " ".join("x" if c is None else f"{c:.0f}" for c in ev.costs)
                 for ev in report.evaluations
             )
-            print(f"{physics:9} seed {seed}: best {report.ranking.best}  α {{{alphas}}}  costs [{costs}]"
-                  f"  {time.perf_counter() - began:.1f} s", flush=True)
+            print(
+                f"{physics:9} seed {seed}: best {report.ranking.best}  α {{{alphas}}}  costs [{costs}]"
+                f"  {time.perf_counter() - began:.1f} s",
+                flush=True,
+            )
             wins[(physics, report.ranking.best)] += 1
     for (physics, best), count in sorted(wins.items(), key=lambda item: (item[0][0], item[0][1] or 0)):
         print(f"{physics}: plan {best} chosen {count} times")

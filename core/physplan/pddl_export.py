@@ -112,8 +112,11 @@ def problem_text(problem: Problem, domain: Domain | None = None) -> str:
     if len(alternatives) == 1:
         goal = _conjunction(alternatives[0]) if alternatives[0] else "(and)"
     else:
-        goal = "(or" + "".join(f"\n          (and {' '.join(a)})" if a else "\n          (and)"
-                               for a in alternatives) + ")"
+        goal = (
+            "(or"
+            + "".join(f"\n          (and {' '.join(a)})" if a else "\n          (and)" for a in alternatives)
+            + ")"
+        )
     lines.append(f"  (:goal {goal})")
     lines.append(")")
     return "\n".join(lines) + "\n"

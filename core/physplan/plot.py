@@ -50,15 +50,14 @@ def _draw_world(ax: Any, plt: Any, world: World) -> None:
     for region in world.regions:
         colour = _REGION_COLOURS.get(region.kinds[0].value, "#eeeeee")
         ax.add_patch(_patch(plt, footprint(region.shape, region.pose), fc=colour, ec="none", alpha=0.7, zorder=0))
-        ax.annotate(region.name, (region.pose.x, region.pose.y), fontsize=6, ha="center", va="center",
-                    color="#555555", zorder=1)
+        ax.annotate(
+            region.name, (region.pose.x, region.pose.y), fontsize=6, ha="center", va="center", color="#555555", zorder=1
+        )
     for body in world.fixed:
         ax.add_patch(_patch(plt, footprint(body.shape, body.pose), fc="#999999", ec="#555555", zorder=2))
 
 
-def _draw_plan(
-    ax: Any, plt: Any, world: World, evaluation: PlanEvaluation, *, alpha: float | None, best: bool
-) -> None:
+def _draw_plan(ax: Any, plt: Any, world: World, evaluation: PlanEvaluation, *, alpha: float | None, best: bool) -> None:
     _draw_world(ax, plt, world)
     moved: set[int] = set()
     for position, outcome in enumerate(evaluation.outcomes):
@@ -66,8 +65,14 @@ def _draw_plan(
         if outcome.status is not ActionStatus.SOLVED or len(states) < 2:
             continue
         colour = _ROBOT_COLOURS[position % len(_ROBOT_COLOURS)]
-        ax.plot([s[0] for s in states], [s[1] for s in states], color=colour, lw=1.2, zorder=4,
-                label=f"{position + 1} {outcome.action}")
+        ax.plot(
+            [s[0] for s in states],
+            [s[1] for s in states],
+            color=colour,
+            lw=1.2,
+            zorder=4,
+            label=f"{position + 1} {outcome.action}",
+        )
         if outcome.kind is MotionKind.PUSH and outcome.object_index is not None:
             o = 4 + 6 * outcome.object_index
             ax.plot([s[o] for s in states], [s[o + 1] for s in states], color="tab:red", lw=1.0, ls="--", zorder=4)

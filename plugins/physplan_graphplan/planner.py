@@ -132,9 +132,7 @@ class Solver:
                     steps = self.traces.foata(self._op_sequence(layout))
                     if steps in verdict:
                         continue
-                    keep = len(steps) <= levels and self.traces.perfectly_justified(
-                        [i for step in steps for i in step]
-                    )
+                    keep = len(steps) <= levels and self.traces.perfectly_justified([i for step in steps for i in step])
                     verdict[steps] = keep
                     if keep:
                         yield length, steps

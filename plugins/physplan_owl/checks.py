@@ -43,43 +43,71 @@ def check_world(world: World, *, geometry_only: bool = False) -> list[Issue]:
         for name_b, _, poly_b in bodies[i + 1 :]:
             depth = penetration(poly_a, poly_b)
             if depth > OVERLAP_TOLERANCE:
-                issues.append(Issue(name_a, f"overlaps {name_b} by {depth:.3f} m at the start (bodies must not "
-                                    "touch; leave a few cm of clearance)", "pp:x"))
+                issues.append(
+                    Issue(
+                        name_a,
+                        f"overlaps {name_b} by {depth:.3f} m at the start (bodies must not "
+                        "touch; leave a few cm of clearance)",
+                        "pp:x",
+                    )
+                )
         for wall, poly_w in walls:
             depth = penetration(poly_a, poly_w)
             if depth > OVERLAP_TOLERANCE:
-                issues.append(Issue(name_a, f"overlaps fixed obstacle {wall} by {depth:.3f} m at the start",
-                                    "pp:x"))
+                issues.append(Issue(name_a, f"overlaps fixed obstacle {wall} by {depth:.3f} m at the start", "pp:x"))
 
     if geometry_only:
         return issues
     initial = [r for r in world.regions if r.has(RegionKind.INITIAL)]
     goals = [r for r in world.regions if r.has(RegionKind.GOAL)]
     if not initial:
-        issues.append(Issue("pp:InitialRegion", "the scenario has no initial region (type one region "
-                            "pp:InitialRegion)"))
+        issues.append(
+            Issue("pp:InitialRegion", "the scenario has no initial region (type one region pp:InitialRegion)")
+        )
     if not goals:
         issues.append(Issue("pp:GoalRegion", "the scenario has no goal region (type one region pp:GoalRegion)"))
     if initial:
         robot = world.robot
         if not any(r.shape.kind == "box" and _centre_inside(r, robot.pose.x, robot.pose.y) for r in initial):
-            issues.append(Issue(robot.name, f"starts at ({robot.pose.x}, {robot.pose.y}) m, outside every initial "
-                                "region (" + ", ".join(r.name for r in initial) + ")", "pp:x"))
+            issues.append(
+                Issue(
+                    robot.name,
+                    f"starts at ({robot.pose.x}, {robot.pose.y}) m, outside every initial "
+                    "region (" + ", ".join(r.name for r in initial) + ")",
+                    "pp:x",
+                )
+            )
         names = {r.name for r in initial}
         if not any(p.source in names for p in world.paths):
-            issues.append(Issue(initial[0].name, "no path leaves the initial region (add a pp:Path with "
-                                f"pp:fromRegion :{initial[0].name})", "pp:fromRegion"))
+            issues.append(
+                Issue(
+                    initial[0].name,
+                    f"no path leaves the initial region (add a pp:Path with pp:fromRegion :{initial[0].name})",
+                    "pp:fromRegion",
+                )
+            )
     for goal in goals:
         if not any(p.target == goal.name for p in world.paths):
-            issues.append(Issue(goal.name, "no path reaches the goal region (add a pp:Path with "
-                                f"pp:toRegion :{goal.name})", "pp:toRegion"))
+            issues.append(
+                Issue(
+                    goal.name,
+                    f"no path reaches the goal region (add a pp:Path with pp:toRegion :{goal.name})",
+                    "pp:toRegion",
+                )
+            )
     diameter = 2 * world.robot.shape.radius
     entered = {p.target for p in world.paths} | {v for p in world.paths for v in p.via}
     for region in world.regions:
         shape = region.shape
         if region.name in entered and shape.kind == "box" and min(shape.size_x, shape.size_y) < diameter:
-            issues.append(Issue(region.name, f"is {min(shape.size_x, shape.size_y)} m across, narrower than the "
-                                f"robot ({diameter} m): the robot cannot enter it", "pp:sizeX"))
+            issues.append(
+                Issue(
+                    region.name,
+                    f"is {min(shape.size_x, shape.size_y)} m across, narrower than the "
+                    f"robot ({diameter} m): the robot cannot enter it",
+                    "pp:sizeX",
+                )
+            )
     for path in world.paths:
         if path.source == path.target:
             issues.append(Issue(path.name, f"path leaves and reaches the same region {path.source}", "pp:toRegion"))

@@ -47,12 +47,24 @@ MAX_ARGS = 6
 """Atoms and predicates take at most this many arguments (pp:arg1..pp:arg6)."""
 
 _STANDARD = (str(RDF), str(RDFS), str(OWL), str(XSD), "http://www.w3.org/ns/shacl#", "http://purl.org/dc/")
-_KIND_RANK = {RegionKind.INITIAL: 0, RegionKind.GOAL: 1, RegionKind.MANIPULATABLE: 2, RegionKind.CRITICAL: 3,
-              RegionKind.CORRIDOR: 4}
+_KIND_RANK = {
+    RegionKind.INITIAL: 0,
+    RegionKind.GOAL: 1,
+    RegionKind.MANIPULATABLE: 2,
+    RegionKind.CRITICAL: 3,
+    RegionKind.CORRIDOR: 4,
+}
 _ROLES = ("robot", "target", "path", "object", "from", "critical", "opens")
 _DECLARATIONS = (OWL.Class, RDFS.Class)
-_PROPERTY_TYPES = (OWL.ObjectProperty, OWL.DatatypeProperty, OWL.AnnotationProperty, RDF.Property,
-                   OWL.FunctionalProperty, OWL.TransitiveProperty, OWL.SymmetricProperty)
+_PROPERTY_TYPES = (
+    OWL.ObjectProperty,
+    OWL.DatatypeProperty,
+    OWL.AnnotationProperty,
+    RDF.Property,
+    OWL.FunctionalProperty,
+    OWL.TransitiveProperty,
+    OWL.SymmetricProperty,
+)
 _NAME_CHARS = set("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-")
 
 
@@ -109,8 +121,11 @@ class GraphReader:
         if node not in self._names:
             text = local_name(node)
             if not text or not text[0].isalpha() or not set(text) <= _NAME_CHARS:
-                self._issue(text or str(node), "name must start with a letter and use only letters, digits, "
-                            "'_' and '-' (it is the IRI's local name)")
+                self._issue(
+                    text or str(node),
+                    "name must start with a letter and use only letters, digits, "
+                    "'_' and '-' (it is the IRI's local name)",
+                )
             self._names[node] = text
         return self._names[node]
 
@@ -118,12 +133,22 @@ class GraphReader:
         values = sorted(self.graph.objects(subject, prop), key=str)
         if len(values) > 1:
             shown = ", ".join(str(v) for v in values)
-            self._issue(self.name(subject), f"{qname(prop)} has {len(values)} values ({shown}); expected one",
-                        qname(prop))
+            self._issue(
+                self.name(subject), f"{qname(prop)} has {len(values)} values ({shown}); expected one", qname(prop)
+            )
         return values[0] if values else None
 
-    def number(self, subject: Node, prop: URIRef, what: str, *, required: bool = True,
-               positive: bool = False, non_negative: bool = False, default: float | None = None) -> float | None:
+    def number(
+        self,
+        subject: Node,
+        prop: URIRef,
+        what: str,
+        *,
+        required: bool = True,
+        positive: bool = False,
+        non_negative: bool = False,
+        default: float | None = None,
+    ) -> float | None:
         """A numeric property value as float, checked; None (with an issue when required) if unusable.
 
         :param what: "mass [kg]" — how the message names the quantity and its unit.
@@ -159,8 +184,7 @@ class GraphReader:
         if value is None:
             return None
         if value != int(value):
-            self._issue(self.name(subject), f"{qname(prop)} must be a whole number ({what}), got {value}",
-                        qname(prop))
+            self._issue(self.name(subject), f"{qname(prop)} must be a whole number ({what}), got {value}", qname(prop))
             return None
         return int(value)
 
@@ -198,13 +222,13 @@ class GraphReader:
                 unknown = isinstance(obj, URIRef) and obj not in classes and not str(obj).startswith(_STANDARD)
                 if unknown and obj not in reported:
                     reported.add(obj)
-                    self._issue(self._label(subject), f"unknown class {qname(obj)}{_suggest(obj, classes)}",
-                                "rdf:type")
+                    self._issue(self._label(subject), f"unknown class {qname(obj)}{_suggest(obj, classes)}", "rdf:type")
                 continue
             if prop not in properties and not str(prop).startswith(_STANDARD) and prop not in reported:
                 reported.add(prop)
-                self._issue(self._label(subject), f"unknown property {qname(prop)}{_suggest(prop, properties)}",
-                            qname(prop))
+                self._issue(
+                    self._label(subject), f"unknown property {qname(prop)}{_suggest(prop, properties)}", qname(prop)
+                )
 
     def _label(self, node: Node) -> str:
         return local_name(node) if isinstance(node, URIRef) else "(blank node)"
@@ -227,19 +251,20 @@ class GraphReader:
         height = self.number(node, PP.sizeZ, "height [m]", required=False, positive=True, default=0.5) or 0.5
         element = self.name(node)
         if has_radius and has_size:
-            self._issue(element, "has both pp:radius and pp:sizeX/pp:sizeY; give a disc or a box, not both",
-                        "pp:radius")
+            self._issue(
+                element, "has both pp:radius and pp:sizeX/pp:sizeY; give a disc or a box, not both", "pp:radius"
+            )
             return None
         if has_radius and allow_disc:
             radius = self.number(node, PP.radius, "disc radius [m], positive", positive=True)
             return None if radius is None else Disc(radius=radius, height=height)
         if not has_size and not allow_disc:
-            self._issue(element, "pp:sizeX and pp:sizeY are missing: extent of the rectangle [m], positive",
-                        "pp:sizeX")
+            self._issue(element, "pp:sizeX and pp:sizeY are missing: extent of the rectangle [m], positive", "pp:sizeX")
             return None
         if not has_size:
-            self._issue(element, "has no shape: give pp:radius [m] (a disc) or pp:sizeX and pp:sizeY [m] (a box)",
-                        "pp:sizeX")
+            self._issue(
+                element, "has no shape: give pp:radius [m] (a disc) or pp:sizeX and pp:sizeY [m] (a box)", "pp:sizeX"
+            )
             return None
         sx = self.number(node, PP.sizeX, "extent along x [m], positive", positive=True)
         sy = self.number(node, PP.sizeY, "extent along y [m], positive", positive=True)
@@ -259,18 +284,30 @@ class GraphReader:
             ok = False
         else:
             ws = workspaces[0]
-            values = [self.number(ws, prop, f"{what} of the floor [m]")
-                      for prop, what in ((PP.minX, "lower x bound"), (PP.maxX, "upper x bound"),
-                                         (PP.minY, "lower y bound"), (PP.maxY, "upper y bound"))]
-            gravity = self.number(ws, PP.gravity, "gravity [m/s²], positive", required=False, positive=True,
-                                  default=GRAVITY) or GRAVITY
+            values = [
+                self.number(ws, prop, f"{what} of the floor [m]")
+                for prop, what in (
+                    (PP.minX, "lower x bound"),
+                    (PP.maxX, "upper x bound"),
+                    (PP.minY, "lower y bound"),
+                    (PP.maxY, "upper y bound"),
+                )
+            ]
+            gravity = (
+                self.number(ws, PP.gravity, "gravity [m/s²], positive", required=False, positive=True, default=GRAVITY)
+                or GRAVITY
+            )
             if None in values:
                 ok = False
             else:
                 x_min, x_max, y_min, y_max = (float(v) for v in values if v is not None)
                 if x_min >= x_max or y_min >= y_max:
-                    self._issue(self.name(ws), f"empty workspace: x {x_min}..{x_max} m, y {y_min}..{y_max} m "
-                                "(pp:minX must be below pp:maxX, pp:minY below pp:maxY)", "pp:minX")
+                    self._issue(
+                        self.name(ws),
+                        f"empty workspace: x {x_min}..{x_max} m, y {y_min}..{y_max} m "
+                        "(pp:minX must be below pp:maxX, pp:minY below pp:maxY)",
+                        "pp:minX",
+                    )
                     ok = False
                 else:
                     bounds = Bounds(x_min=x_min, x_max=x_max, y_min=y_min, y_max=y_max)
@@ -325,19 +362,34 @@ class GraphReader:
         if not ok:
             # Keep what could be read, so geometry checks still report their problems too.
             names = {b.name for b in movable}
-            regions = [r if r.owner is None or r.owner in names else r.model_copy(update={"owner": None})
-                       for r in regions]
+            regions = [
+                r if r.owner is None or r.owner in names else r.model_copy(update={"owner": None}) for r in regions
+            ]
             known = {r.name for r in regions}
             paths = [p for p in paths if {p.source, p.target, *p.via} <= known]
             try:
-                self.partial_world = World(bounds=bounds, robot=robot, fixed=tuple(fixed), movable=tuple(movable),
-                                           regions=tuple(regions), paths=tuple(paths), gravity=gravity)
+                self.partial_world = World(
+                    bounds=bounds,
+                    robot=robot,
+                    fixed=tuple(fixed),
+                    movable=tuple(movable),
+                    regions=tuple(regions),
+                    paths=tuple(paths),
+                    gravity=gravity,
+                )
             except ValueError:
                 self.partial_world = None
             return None
         try:
-            return World(bounds=bounds, robot=robot, fixed=tuple(fixed), movable=tuple(movable),
-                         regions=tuple(regions), paths=tuple(paths), gravity=gravity)
+            return World(
+                bounds=bounds,
+                robot=robot,
+                fixed=tuple(fixed),
+                movable=tuple(movable),
+                regions=tuple(regions),
+                paths=tuple(paths),
+                gravity=gravity,
+            )
         except ValueError as exc:  # pydantic: duplicate names and the like
             self._issue("world", _first_error(exc))
             return None
@@ -346,11 +398,15 @@ class GraphReader:
         pose, shape = self.pose(node), self.shape(node)
         mass = self.number(node, PP.mass, "mass of the robot [kg], positive", positive=True)
         force = self.number(node, PP.maxForce, "largest force the robot applies [N], positive", positive=True)
-        drag = self.number(node, PP.drag, "floor drag [N·s/m], 0 or more", required=False, non_negative=True,
-                           default=0.0)
+        drag = self.number(
+            node, PP.drag, "floor drag [N·s/m], 0 or more", required=False, non_negative=True, default=0.0
+        )
         if shape is not None and not isinstance(shape, Disc):
-            self._issue(self.name(node), "the robot must be a disc: give pp:radius [m] instead of pp:sizeX/pp:sizeY",
-                        "pp:radius")
+            self._issue(
+                self.name(node),
+                "the robot must be a disc: give pp:radius [m] instead of pp:sizeX/pp:sizeY",
+                "pp:radius",
+            )
             return None
         if pose is None or shape is None or mass is None or force is None:
             return None
@@ -363,12 +419,12 @@ class GraphReader:
         if mu is not None and mu > 10:
             self._issue(self.name(node), f"pp:friction must be at most 10 (μ, unitless), got {mu}", "pp:friction")
             mu = None
-        push = self.number(node, PP.minPushForce, "force to start it sliding [N], 0 or more", required=False,
-                           non_negative=True)
+        push = self.number(
+            node, PP.minPushForce, "force to start it sliding [N], 0 or more", required=False, non_negative=True
+        )
         if pose is None or shape is None or mass is None or mu is None:
             return None
-        return MovableObject(name=self.name(node), shape=shape, pose=pose, mass=mass, friction=mu,
-                             min_push_force=push)
+        return MovableObject(name=self.name(node), shape=shape, pose=pose, mass=mass, friction=mu, min_push_force=push)
 
     def _region(self, node: URIRef, movables: set[URIRef]) -> Region | None:
         kinds: set[RegionKind] = set()
@@ -381,24 +437,35 @@ class GraphReader:
         owner = None
         if owner_node is not None:
             if owner_node not in movables:
-                self._issue(element, f"pp:manipulatableRegionOf {qname(owner_node)} is not a "
-                            "pp:ManipulatableObject of this scenario", "pp:manipulatableRegionOf")
+                self._issue(
+                    element,
+                    f"pp:manipulatableRegionOf {qname(owner_node)} is not a pp:ManipulatableObject of this scenario",
+                    "pp:manipulatableRegionOf",
+                )
                 return None
             owner = self.name(owner_node)
             kinds.add(RegionKind.MANIPULATABLE)
         elif RegionKind.MANIPULATABLE in kinds:
-            self._issue(element, "a pp:ManipulatableRegion needs pp:manipulatableRegionOf: the object pushed "
-                        "from it", "pp:manipulatableRegionOf")
+            self._issue(
+                element,
+                "a pp:ManipulatableRegion needs pp:manipulatableRegionOf: the object pushed from it",
+                "pp:manipulatableRegionOf",
+            )
             return None
         if not kinds:
-            self._issue(element, "a region must have a kind: type it pp:InitialRegion, pp:GoalRegion, "
-                        "pp:ManipulatableRegion, pp:CriticalRegion or pp:Corridor", "rdf:type")
+            self._issue(
+                element,
+                "a region must have a kind: type it pp:InitialRegion, pp:GoalRegion, "
+                "pp:ManipulatableRegion, pp:CriticalRegion or pp:Corridor",
+                "rdf:type",
+            )
             return None
         pose, shape = self.pose(node), self.shape(node, allow_disc=False)
         if pose is None or shape is None:
             return None
-        return Region(name=element, kinds=tuple(sorted(kinds, key=_KIND_RANK.__getitem__)), shape=shape,
-                      pose=pose, owner=owner)
+        return Region(
+            name=element, kinds=tuple(sorted(kinds, key=_KIND_RANK.__getitem__)), shape=shape, pose=pose, owner=owner
+        )
 
     def _path(self, node: URIRef, regions: set[URIRef]) -> Path | None:
         element = self.name(node)
@@ -406,18 +473,27 @@ class GraphReader:
         for prop in (PP.fromRegion, PP.toRegion):
             value = self._one(node, prop)
             if value is None:
-                self._issue(element, f"{qname(prop)} is missing: the region the path "
-                            f"{'leaves' if prop == PP.fromRegion else 'reaches'}", qname(prop))
+                self._issue(
+                    element,
+                    f"{qname(prop)} is missing: the region the path {'leaves' if prop == PP.fromRegion else 'reaches'}",
+                    qname(prop),
+                )
             elif value not in regions:
-                self._issue(element, f"{qname(prop)} refers to unknown region {qname(value)} (not a pp:Region "
-                            "of this scenario)", qname(prop))
+                self._issue(
+                    element,
+                    f"{qname(prop)} refers to unknown region {qname(value)} (not a pp:Region of this scenario)",
+                    qname(prop),
+                )
             else:
                 ends.append(self.name(value))
         via = []
         for value in sorted(self.graph.objects(node, PP.via), key=str):
             if value not in regions:
-                self._issue(element, f"pp:via refers to unknown region {qname(value)} (not a pp:Region of this "
-                            "scenario)", "pp:via")
+                self._issue(
+                    element,
+                    f"pp:via refers to unknown region {qname(value)} (not a pp:Region of this scenario)",
+                    "pp:via",
+                )
             else:
                 via.append(self.name(value))
         if len(ends) != 2 or len(via) != len(set(self.graph.objects(node, PP.via))):
@@ -444,9 +520,12 @@ class GraphReader:
             else:
                 actions.append(action)
         if not actions and ok:
-            self._issue("pp:ActionSchema", "the scenario has no action schemas: add owl:imports "
-                        "<https://w3id.org/physplan/paper-domain> to its owl:Ontology, or define pp:ActionSchema "
-                        "individuals")
+            self._issue(
+                "pp:ActionSchema",
+                "the scenario has no action schemas: add owl:imports "
+                "<https://w3id.org/physplan/paper-domain> to its owl:Ontology, or define pp:ActionSchema "
+                "individuals",
+            )
             ok = False
         domains = self.instances(PP.Domain)
         if len(domains) > 1:
@@ -467,9 +546,14 @@ class GraphReader:
             return None
         try:
             constants = tuple(TypedObject(name=n, type=t) for n, t in sorted(self.constants.items()))
-            return Domain(name=name, types=tuple(sorted(types, key=lambda t: t.name)), constants=constants,
-                          predicates=tuple(sorted(predicates.values(), key=lambda p: p.name)),
-                          actions=tuple(actions), requirements=(":strips", ":typing"))
+            return Domain(
+                name=name,
+                types=tuple(sorted(types, key=lambda t: t.name)),
+                constants=constants,
+                predicates=tuple(sorted(predicates.values(), key=lambda p: p.name)),
+                actions=tuple(actions),
+                requirements=(":strips", ":typing"),
+            )
         except ValueError as exc:
             self._issue("domain", _first_error(exc))
             return None
@@ -484,8 +568,12 @@ class GraphReader:
                 continue
             found = self.task_type(cls)
             if found is None:
-                self._issue(element, f"pp:argType{index} {qname(cls)} is not a class with a pp:taskType "
-                            "(e.g. pp:Robot, pp:ManipulatableObject, pp:Region, pp:Path)", f"pp:argType{index}")
+                self._issue(
+                    element,
+                    f"pp:argType{index} {qname(cls)} is not a class with a pp:taskType "
+                    "(e.g. pp:Robot, pp:ManipulatableObject, pp:Region, pp:Path)",
+                    f"pp:argType{index}",
+                )
                 return None
             types[index] = found
         if arity is None:
@@ -494,8 +582,12 @@ class GraphReader:
             self._issue(element, f"pp:arity {arity} is above the supported {MAX_ARGS} arguments", "pp:arity")
             return None
         if types and sorted(types) != list(range(1, arity + 1)):
-            self._issue(element, f"pp:arity is {arity} but argument types are given for positions "
-                        f"{sorted(types)} (expected pp:argType1..pp:argType{arity})", "pp:arity")
+            self._issue(
+                element,
+                f"pp:arity is {arity} but argument types are given for positions "
+                f"{sorted(types)} (expected pp:argType1..pp:argType{arity})",
+                "pp:arity",
+            )
             return None
         return Predicate(name=element, types=tuple(types.get(i, "object") for i in range(1, arity + 1)))
 
@@ -511,16 +603,18 @@ class GraphReader:
             var = self.text(pnode, PP.varName)
             cls = self._one(pnode, PP.paramType)
             if var is None or not var.startswith("?") or len(var) < 2:
-                self._issue(pname, f"pp:varName must be the variable with its leading '?', e.g. \"?r\"; got "
-                            f"{var!r}", "pp:varName")
+                self._issue(
+                    pname,
+                    f"pp:varName must be the variable with its leading '?', e.g. \"?r\"; got {var!r}",
+                    "pp:varName",
+                )
                 ok = False
                 continue
             ptype = "object"
             if cls is not None:
                 found = self.task_type(cls)
                 if found is None:
-                    self._issue(pname, f"pp:paramType {qname(cls)} is not a class with a pp:taskType",
-                                "pp:paramType")
+                    self._issue(pname, f"pp:paramType {qname(cls)} is not a class with a pp:taskType", "pp:paramType")
                     ok = False
                     continue
                 ptype = found
@@ -528,8 +622,11 @@ class GraphReader:
                 ok = False
                 continue
             if index in indexed:
-                self._issue(element, f"two parameters have pp:paramIndex {index}: {self.name(indexed[index])} and "
-                            f"{pname}", "pp:paramIndex")
+                self._issue(
+                    element,
+                    f"two parameters have pp:paramIndex {index}: {self.name(indexed[index])} and {pname}",
+                    "pp:paramIndex",
+                )
                 ok = False
                 continue
             indexed[index] = pnode
@@ -548,8 +645,11 @@ class GraphReader:
         try:
             motion = MotionKind(motion_text)
         except ValueError:
-            self._issue(element, f"pp:motionKind {motion_text!r} is not one of "
-                        f"{', '.join(repr(k.value) for k in MotionKind)}", "pp:motionKind")
+            self._issue(
+                element,
+                f"pp:motionKind {motion_text!r} is not one of {', '.join(repr(k.value) for k in MotionKind)}",
+                "pp:motionKind",
+            )
             ok = False
             motion = MotionKind.NONE
         groups: dict[str, list[Atom]] = {"pre": [], "neg": [], "add": [], "del": []}
@@ -561,8 +661,9 @@ class GraphReader:
                     continue
                 negated = self._one(anode, PP.negated)
                 if negated is not None and not (isinstance(negated, Literal) and isinstance(negated.toPython(), bool)):
-                    self._issue(self.name(anode), f"pp:negated must be true or false (xsd:boolean), got {negated}",
-                                "pp:negated")
+                    self._issue(
+                        self.name(anode), f"pp:negated must be true or false (xsd:boolean), got {negated}", "pp:negated"
+                    )
                     ok = False
                     continue
                 if negated is not None and negated.toPython() is True:
@@ -579,15 +680,23 @@ class GraphReader:
         rank = {p.name: i for i, p in enumerate(ordered)}
         roles.sort(key=lambda b: rank.get(b.parameter, len(rank)))
         try:
-            return ActionSchema(name=element, parameters=ordered, preconditions=tuple(groups["pre"]),
-                                negative_preconditions=tuple(groups["neg"]), add=tuple(groups["add"]),
-                                delete=tuple(groups["del"]), motion=motion, roles=tuple(roles))
+            return ActionSchema(
+                name=element,
+                parameters=ordered,
+                preconditions=tuple(groups["pre"]),
+                negative_preconditions=tuple(groups["neg"]),
+                add=tuple(groups["add"]),
+                delete=tuple(groups["del"]),
+                motion=motion,
+                roles=tuple(roles),
+            )
         except ValueError as exc:
             self._issue(element, _first_error(exc))
             return None
 
-    def _atom(self, node: Node, action: str, params: dict[Node, Parameter],
-              predicates: dict[Node, Predicate]) -> Atom | None:
+    def _atom(
+        self, node: Node, action: str, params: dict[Node, Parameter], predicates: dict[Node, Predicate]
+    ) -> Atom | None:
         element = self.name(node) if isinstance(node, URIRef) else f"an atom of action {action}"
         pnode = self._one(node, PP.predicate)
         if pnode is None:
@@ -596,8 +705,12 @@ class GraphReader:
         if pnode not in predicates:
             if PP.Predicate in self.types(pnode):
                 return None  # the predicate itself is broken and already reported
-            self._issue(element, f"atom of action {action}: pp:predicate {qname(pnode)} is not a pp:Predicate"
-                        f"{_suggest(pnode, set(predicates))}", "pp:predicate")
+            self._issue(
+                element,
+                f"atom of action {action}: pp:predicate {qname(pnode)} is not a pp:Predicate"
+                f"{_suggest(pnode, set(predicates))}",
+                "pp:predicate",
+            )
             return None
         predicate = predicates[pnode]
         args: dict[int, str] = {}
@@ -608,20 +721,32 @@ class GraphReader:
             if value in params:
                 args[index] = params[value].name
             elif PP.Parameter in self.types(value):
-                self._issue(element, f"atom of action {action}: pp:arg{index} {qname(value)} is a parameter of "
-                            "another action", f"pp:arg{index}")
+                self._issue(
+                    element,
+                    f"atom of action {action}: pp:arg{index} {qname(value)} is a parameter of another action",
+                    f"pp:arg{index}",
+                )
                 return None
             else:
                 args[index] = self.name(value)  # a constant: a world individual
-                self.constants[args[index]] = self.object_types([value])[0].type if isinstance(
-                    value, URIRef) else "object"
+                self.constants[args[index]] = (
+                    self.object_types([value])[0].type if isinstance(value, URIRef) else "object"
+                )
         if sorted(args) != list(range(1, len(args) + 1)):
-            self._issue(element, f"atom of action {action}: arguments must be pp:arg1..pp:argN without gaps, got "
-                        f"positions {sorted(args)}", "pp:arg1")
+            self._issue(
+                element,
+                f"atom of action {action}: arguments must be pp:arg1..pp:argN without gaps, got "
+                f"positions {sorted(args)}",
+                "pp:arg1",
+            )
             return None
         if len(args) != predicate.arity:
-            self._issue(element, f"atom of action {action}: predicate {predicate.name} takes {predicate.arity} "
-                        f"argument{'s' if predicate.arity != 1 else ''}, got {len(args)}", "pp:arity")
+            self._issue(
+                element,
+                f"atom of action {action}: predicate {predicate.name} takes {predicate.arity} "
+                f"argument{'s' if predicate.arity != 1 else ''}, got {len(args)}",
+                "pp:arity",
+            )
             return None
         return Atom(predicate=predicate.name, args=tuple(args[i] for i in sorted(args)))
 
@@ -638,8 +763,12 @@ class GraphReader:
                 args = [self._one(anode, PP[f"arg{i}"]) for i in range(1, MAX_ARGS + 1)]
                 names = [self.name(a) for a in args if a is not None]
                 if len(names) != predicates[self.name(pnode)]:
-                    self._issue(element, f"predicate {self.name(pnode)} takes {predicates[self.name(pnode)]} "
-                                f"arguments, got {len(names)}", "pp:arity")
+                    self._issue(
+                        element,
+                        f"predicate {self.name(pnode)} takes {predicates[self.name(pnode)]} "
+                        f"arguments, got {len(names)}",
+                        "pp:arity",
+                    )
                     continue
                 facts.append(Atom(predicate=self.name(pnode), args=tuple(names)))
         return facts

@@ -29,8 +29,7 @@ def objects_in_region(world: World, region_name: str) -> list[str]:
     """The movable objects overlapping region ``region_name``, in state-vector order."""
     region = world.region(region_name)
     area = outline(region.shape, region.pose)
-    return [body.name for body in world.movable
-            if penetration(outline(body.shape, body.pose), area) > IN_TOLERANCE]
+    return [body.name for body in world.movable if penetration(outline(body.shape, body.pose), area) > IN_TOLERANCE]
 
 
 def initial_facts(world: World, declared: set[str]) -> list[Atom]:
@@ -45,8 +44,9 @@ def initial_facts(world: World, declared: set[str]) -> list[Atom]:
     inside = [(obj, r.name) for r in critical for obj in objects_in_region(world, r.name)]
     inside.sort(key=lambda pair: (order[pair[0]], pair[1]))
     facts += [Atom(predicate="in", args=pair) for pair in inside]
-    owned = sorted(((r.owner, r.name) for r in world.regions if r.owner is not None),
-                   key=lambda pair: (order[pair[0]], pair[1]))
+    owned = sorted(
+        ((r.owner, r.name) for r in world.regions if r.owner is not None), key=lambda pair: (order[pair[0]], pair[1])
+    )
     facts += [Atom(predicate="manip-region", args=pair) for pair in owned]
     critical_names = {r.name for r in critical}
     for path in paths:
@@ -60,5 +60,8 @@ def initial_facts(world: World, declared: set[str]) -> list[Atom]:
 def goal_alternatives(world: World) -> list[tuple[Atom, ...]]:
     """One alternative ``((at robot g p),)`` per path ``p`` into a goal region ``g``, sorted by path."""
     goals = {r.name for r in world.regions if r.has(RegionKind.GOAL)}
-    return [(Atom(predicate="at", args=(world.robot.name, p.target, p.name)),)
-            for p in sorted(world.paths, key=lambda p: p.name) if p.target in goals]
+    return [
+        (Atom(predicate="at", args=(world.robot.name, p.target, p.name)),)
+        for p in sorted(world.paths, key=lambda p: p.name)
+        if p.target in goals
+    ]

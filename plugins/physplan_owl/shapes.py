@@ -42,7 +42,11 @@ def shacl_issues(loaded: LoadedGraph) -> list[Issue]:
 
     shapes: Graph = bundled_graph("shapes.ttl")
     _, report, _ = pyshacl.validate(
-        loaded.merged, shacl_graph=shapes, inference="none", abort_on_first=False, allow_warnings=True,
+        loaded.merged,
+        shacl_graph=shapes,
+        inference="none",
+        abort_on_first=False,
+        allow_warnings=True,
         advanced=False,
     )
     user_subjects = set(loaded.user.subjects())

@@ -58,22 +58,45 @@ def read_scenario(path: Path, *, source: str | None = None) -> Reading:
         return Reading(None, list(reader.issues), loaded)
     init += [fact for fact in static if fact not in init]
     if "at" not in declared:
-        return Reading(None, [Issue("domain", "the domain declares no predicate 'at': goal alternatives "
-                                    "(at robot goal path) cannot be stated")], loaded)
+        return Reading(
+            None,
+            [
+                Issue(
+                    "domain",
+                    "the domain declares no predicate 'at': goal alternatives (at robot goal path) cannot be stated",
+                )
+            ],
+            loaded,
+        )
     goal = goal_alternatives(world)
     nodes = reader.instances(PP.Robot) + reader.instances(PP.ManipulatableObject)
     nodes += reader.instances(PP.Region)
     objects = reader.object_types(nodes)
     objects += reader.object_types(reader.instances(PP.Path))
     # Regions in the World's order (initial, goal, manipulatable, critical), not alphabetical.
-    order = {name: i for i, name in enumerate([world.robot.name, *(b.name for b in world.movable),
-                                               *(r.name for r in world.regions),
-                                               *(p.name for p in sorted(world.paths, key=lambda p: p.name))])}
+    order = {
+        name: i
+        for i, name in enumerate(
+            [
+                world.robot.name,
+                *(b.name for b in world.movable),
+                *(r.name for r in world.regions),
+                *(p.name for p in sorted(world.paths, key=lambda p: p.name)),
+            ]
+        )
+    }
     objects.sort(key=lambda o: order.get(o.name, len(order)))
     known = {o.name for o in objects} | {c.name for c in domain.constants}
-    unknown = [Issue(str(fact), f"static fact names {arg!r}, which is not an object of the scenario (robot, box, "
-                     "region or path)", "pp:statement")
-               for fact in static for arg in fact.args if arg not in known]
+    unknown = [
+        Issue(
+            str(fact),
+            f"static fact names {arg!r}, which is not an object of the scenario (robot, box, region or path)",
+            "pp:statement",
+        )
+        for fact in static
+        for arg in fact.args
+        if arg not in known
+    ]
     if unknown:
         return Reading(None, unknown, loaded)
     scenario_id = _scenario_id(path)
@@ -84,10 +107,18 @@ def read_scenario(path: Path, *, source: str | None = None) -> Reading:
             description = " ".join(str(comment).split())
             break
     try:
-        problem = Problem(name=scenario_id, domain=domain.name, objects=tuple(objects), init=tuple(init),
-                          goal=tuple(goal) or ((),))
-        scenario = Scenario(id=scenario_id, source=source or str(path), knowledge="owl", world=world,
-                            domain=domain, problem=problem, description=description)
+        problem = Problem(
+            name=scenario_id, domain=domain.name, objects=tuple(objects), init=tuple(init), goal=tuple(goal) or ((),)
+        )
+        scenario = Scenario(
+            id=scenario_id,
+            source=source or str(path),
+            knowledge="owl",
+            world=world,
+            domain=domain,
+            problem=problem,
+            description=description,
+        )
     except ValueError as exc:
         return Reading(None, [Issue("problem", str(exc).splitlines()[0])], loaded)
     return Reading(scenario, [], loaded)

@@ -77,8 +77,9 @@ def format_for(path: Path) -> str:
     suffix = path.suffix.lower()
     fmt = _FORMATS.get(suffix)
     if fmt is None:
-        raise ScenarioError(f"not an RDF file (suffix {suffix or 'none'}; expected .ttl .owl .rdf .xml .nt)",
-                            source=str(path))
+        raise ScenarioError(
+            f"not an RDF file (suffix {suffix or 'none'}; expected .ttl .owl .rdf .xml .nt)", source=str(path)
+        )
     if suffix == ".owl":
         # Protégé writes RDF/XML by default, but an .owl file may hold Turtle too.
         with path.open("rb") as handle:
@@ -183,7 +184,10 @@ def _resolve(iri: str, base: Path) -> tuple[str, Graph]:
         known = ", ".join(sorted(BUNDLED_IMPORTS))
         raise ScenarioError(
             f"cannot resolve owl:imports <{iri}>: physplan never downloads; import a bundled ontology ({known}) "
-            "or a local file", source=str(base), element=iri)
+            "or a local file",
+            source=str(base),
+            element=iri,
+        )
     return str(target.resolve()), parse_file(target)
 
 

@@ -51,8 +51,17 @@ class _Where:
 
 
 _SECTIONS = {
-    ":requirements", ":types", ":constants", ":predicates", ":action", ":functions",
-    ":domain", ":objects", ":init", ":goal", ":metric",
+    ":requirements",
+    ":types",
+    ":constants",
+    ":predicates",
+    ":action",
+    ":functions",
+    ":domain",
+    ":objects",
+    ":init",
+    ":goal",
+    ":metric",
 }
 
 
@@ -236,9 +245,7 @@ class _DomainReader:
         try:
             return Domain(
                 name=str(name),
-                types=tuple(
-                    TypeDeclaration(name=t, parent=p) for t, p in self.types.items() if t != "object"
-                ),
+                types=tuple(TypeDeclaration(name=t, parent=p) for t, p in self.types.items() if t != "object"),
                 constants=tuple(TypedObject(name=c, type=t) for c, t in self.constants.items()),
                 predicates=tuple(Predicate(name=p, types=ts) for p, ts in self.predicates.items()),
                 actions=tuple(actions),

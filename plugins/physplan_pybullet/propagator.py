@@ -166,8 +166,10 @@ class PybulletPropagator:
                 self._labels[body] = f"fixed obstacle {obstacle.name!r}"
         self._bound_ids: set[int] = set()
         self._add_bound_walls(world, friction)
-        self._reach = [math.hypot(o.shape.size_x, o.shape.size_y) / 2 if isinstance(o.shape, Box)
-                       else o.shape.radius for o in world.movable]  # type: ignore[union-attr]
+        self._reach = [
+            math.hypot(o.shape.size_x, o.shape.size_y) / 2 if isinstance(o.shape, Box) else o.shape.radius
+            for o in world.movable
+        ]  # type: ignore[union-attr]
         self._touching = True
 
         values = state.tolist()
@@ -199,7 +201,8 @@ class PybulletPropagator:
         if isinstance(shape, Box):
             return int(
                 pybullet.createCollisionShape(
-                    pybullet.GEOM_BOX, halfExtents=[shape.size_x / 2, shape.size_y / 2, shape.size_z / 2],
+                    pybullet.GEOM_BOX,
+                    halfExtents=[shape.size_x / 2, shape.size_y / 2, shape.size_z / 2],
                     physicsClientId=c,
                 )
             )
@@ -238,16 +241,28 @@ class PybulletPropagator:
         )
         for link in range(-1, n):
             pybullet.changeDynamics(
-                body, link, lateralFriction=friction, restitution=0.0, spinningFriction=0.0, rollingFriction=0.0,
-                linearDamping=0.0, angularDamping=0.0, jointDamping=0.0, maxJointVelocity=1e4,
+                body,
+                link,
+                lateralFriction=friction,
+                restitution=0.0,
+                spinningFriction=0.0,
+                rollingFriction=0.0,
+                linearDamping=0.0,
+                angularDamping=0.0,
+                jointDamping=0.0,
+                maxJointVelocity=1e4,
                 physicsClientId=c,
             )
         return int(body)
 
     def _set_joint_friction(self, body: int, fx: float, fy: float, torque: float) -> None:
         pybullet.setJointMotorControlArray(
-            body, [0, 1, 2], pybullet.VELOCITY_CONTROL, targetVelocities=[0.0, 0.0, 0.0],
-            forces=[fx, fy, torque], physicsClientId=self._client,
+            body,
+            [0, 1, 2],
+            pybullet.VELOCITY_CONTROL,
+            targetVelocities=[0.0, 0.0, 0.0],
+            forces=[fx, fy, torque],
+            physicsClientId=self._client,
         )
 
     def _static_bodies(
@@ -277,8 +292,11 @@ class PybulletPropagator:
         bodies = []
         for col in cols:
             body = pybullet.createMultiBody(
-                baseMass=0.0, baseCollisionShapeIndex=col, basePosition=[x, y, height / 2],
-                baseOrientation=orientation, physicsClientId=c,
+                baseMass=0.0,
+                baseCollisionShapeIndex=col,
+                basePosition=[x, y, height / 2],
+                baseOrientation=orientation,
+                physicsClientId=c,
             )
             pybullet.changeDynamics(body, -1, lateralFriction=friction, restitution=0.0, physicsClientId=c)
             bodies.append(int(body))
@@ -579,5 +597,3 @@ class PybulletPropagator:
     def world(self) -> World:
         """The world the simulation was built from."""
         return self._require_world()
-
-

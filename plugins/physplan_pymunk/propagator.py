@@ -744,10 +744,22 @@ def _chipmunk() -> Any:
     except ImportError:  # pragma: no cover - a pymunk without its cffi module
         return None
     needed = (
-        "cpSpaceRemoveShape", "cpSpaceAddShape", "cpSpaceGetShapeIDCounter", "cpSpaceSetShapeIDCounter",
-        "cpBodyUpdatePosition", "cpSpaceRemoveConstraint", "cpSpaceAddConstraint", "cpPivotJointInit",
-        "cpGearJointInit", "cpConstraintGetUserData", "cpConstraintSetUserData", "cpConstraintSetMaxForce",
-        "cpConstraintSetMaxBias", "cpConstraintGetBodyA", "cpConstraintGetBodyB", "cpConstraintGetImpulse",
+        "cpSpaceRemoveShape",
+        "cpSpaceAddShape",
+        "cpSpaceGetShapeIDCounter",
+        "cpSpaceSetShapeIDCounter",
+        "cpBodyUpdatePosition",
+        "cpSpaceRemoveConstraint",
+        "cpSpaceAddConstraint",
+        "cpPivotJointInit",
+        "cpGearJointInit",
+        "cpConstraintGetUserData",
+        "cpConstraintSetUserData",
+        "cpConstraintSetMaxForce",
+        "cpConstraintSetMaxBias",
+        "cpConstraintGetBodyA",
+        "cpConstraintGetBodyB",
+        "cpConstraintGetImpulse",
     )
     if not all(hasattr(lib, name) for name in needed):  # pragma: no cover - other pymunk versions
         return None
@@ -813,5 +825,3 @@ class _JointReset:
 
 
 _ORIGIN = (0.0, 0.0)
-
-

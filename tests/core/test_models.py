@@ -212,7 +212,9 @@ def test_convex_pieces_split_concave_polygons_only() -> None:
     pieces = convex_pieces(notch)
     assert len(pieces) == 3
     assert all(is_convex(p) for p in pieces)
-    area = sum(abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(p, p[1:] + p[:1], strict=True))) / 2 for p in pieces)
+    area = sum(
+        abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(p, p[1:] + p[:1], strict=True))) / 2 for p in pieces
+    )
     assert area == pytest.approx(3.0)
 
 

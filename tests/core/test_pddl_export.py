@@ -32,9 +32,16 @@ def _atom(text: str) -> Atom:
 
 DOMAIN = Domain(
     name="lights",
-    types=(TypeDeclaration(name="room"), TypeDeclaration(name="lamp"), TypeDeclaration(name="desk-lamp", parent="lamp")),
-    predicates=(Predicate(name="on", types=("lamp",)), Predicate(name="in", types=("lamp", "room")),
-                Predicate(name="ready")),
+    types=(
+        TypeDeclaration(name="room"),
+        TypeDeclaration(name="lamp"),
+        TypeDeclaration(name="desk-lamp", parent="lamp"),
+    ),
+    predicates=(
+        Predicate(name="on", types=("lamp",)),
+        Predicate(name="in", types=("lamp", "room")),
+        Predicate(name="ready"),
+    ),
     actions=(
         ActionSchema(
             name="switch",
@@ -54,9 +61,13 @@ DOMAIN = Domain(
 
 def _problem(goal: tuple[tuple[Atom, ...], ...]) -> Problem:
     return Problem(
-        name="two-lamps", domain="lights",
-        objects=(TypedObject(name="l1", type="lamp"), TypedObject(name="l2", type="desk-lamp"),
-                 TypedObject(name="kitchen", type="room")),
+        name="two-lamps",
+        domain="lights",
+        objects=(
+            TypedObject(name="l1", type="lamp"),
+            TypedObject(name="l2", type="desk-lamp"),
+            TypedObject(name="kitchen", type="room"),
+        ),
         init=(_atom("(in l1 kitchen)"), _atom("(in l2 kitchen)"), _atom("(ready)")),
         goal=goal,
     )

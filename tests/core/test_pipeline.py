@@ -67,8 +67,14 @@ def _plan(text: str) -> TaskPlan:
 
 
 def _scenario(plans: tuple[str, ...] = PLANS) -> Scenario:
-    regions = {"start": (0.0, 0.0), "a": (1.0, 0.0), "b": (1.0, 1.0), "blocked": (0.0, 2.0), "goal": (2.0, 2.0),
-               "broken": (2.0, 0.0)}
+    regions = {
+        "start": (0.0, 0.0),
+        "a": (1.0, 0.0),
+        "b": (1.0, 1.0),
+        "blocked": (0.0, 2.0),
+        "goal": (2.0, 2.0),
+        "broken": (2.0, 0.0),
+    }
     world = World(
         bounds=Bounds(x_min=-1, x_max=3, y_min=-1, y_max=3),
         robot=Robot(name="robot", shape=Disc(radius=0.1), pose=Pose2D(x=0, y=0), mass=1.0, max_force=10.0),
@@ -214,9 +220,7 @@ class StraightPlanner:
             action=request.action,
             kind=request.kind,
             status=ActionStatus.SOLVED,
-            applications=(
-                Application(force=force, duration=1.0, robot_distance=log.robot_distance, displacements=()),
-            ),
+            applications=(Application(force=force, duration=1.0, robot_distance=log.robot_distance, displacements=()),),
             end_state=tuple(end),
             propagations=1,
         )
@@ -441,7 +445,9 @@ def test_cli_no_plan_is_one_line(physplan_cli: Any, toy: Any, tmp_path: Any) -> 
     path.write_text("[]")
     result = physplan_cli(*_cli_args(path))
     assert result.exit_code == 2
-    assert result.stderr.strip().splitlines() == [f"physplan: error: {path}: no task plan reaches the goal within 3 levels"]
+    assert result.stderr.strip().splitlines() == [
+        f"physplan: error: {path}: no task plan reaches the goal within 3 levels"
+    ]
 
 
 @pytest.mark.parametrize("workers", [1, 2])

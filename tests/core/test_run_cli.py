@@ -45,7 +45,9 @@ def _one_error_line(result: Any) -> str:
         (("--plot", "runs.gif"), "runs.gif: cannot draw a .gif file; use .png or .svg"),
     ],
 )
-def test_bad_options_are_one_line_exit_2(physplan_cli: Any, tmp_path: Path, args: tuple[str, ...], expected: str) -> None:
+def test_bad_options_are_one_line_exit_2(
+    physplan_cli: Any, tmp_path: Path, args: tuple[str, ...], expected: str
+) -> None:
     result = physplan_cli("run", "two-rooms", *args)
     assert expected in _one_error_line(result)
 
@@ -72,8 +74,20 @@ def two_rooms_pymunk(tmp_path_factory: pytest.TempPathFactory) -> tuple[Any, dic
     report_file, plot_file = out / "report.json", out / "runs.png"
     result = CliRunner().invoke(
         cli,
-        ["run", "two-rooms", "--physics", "pymunk", "--seed", "1", "--workers", "2",
-         "--json", str(report_file), "--plot", str(plot_file)],
+        [
+            "run",
+            "two-rooms",
+            "--physics",
+            "pymunk",
+            "--seed",
+            "1",
+            "--workers",
+            "2",
+            "--json",
+            str(report_file),
+            "--plot",
+            str(plot_file),
+        ],
     )
     assert result.exit_code == 0, result.stderr
     return result, json.loads(report_file.read_text()), plot_file

@@ -28,7 +28,10 @@ def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def test_wheel_contains_every_package_and_data_file(wheel: Path) -> None:
     names = set(zipfile.ZipFile(wheel).namelist())
-    for pattern, prefix in (("scenarios/*.ttl", "physplan/scenarios/"), ("ontologies/*.ttl", "physplan_owl/ontologies/")):
+    for pattern, prefix in (
+        ("scenarios/*.ttl", "physplan/scenarios/"),
+        ("ontologies/*.ttl", "physplan_owl/ontologies/"),
+    ):
         for data in ROOT.glob(pattern):
             assert prefix + data.name in names
     for package in (ROOT / "plugins").iterdir():

@@ -157,8 +157,9 @@ def render_models(module_name: str) -> str:
             out.append("|---|---|---|---|---|")
             for field, info in obj.model_fields.items():
                 type_name = _type_name(info.annotation)
-                if type_name == "float" and any(getattr(getattr(m, "func", None), "__name__", "") == "_finite"
-                                                for m in info.metadata):
+                if type_name == "float" and any(
+                    getattr(getattr(m, "func", None), "__name__", "") == "_finite" for m in info.metadata
+                ):
                     type_name = "finite float"
                 out.append(
                     f"| `{field}` | {_cell(type_name)} | {_default(info)} | "
@@ -202,7 +203,7 @@ def _curie(term: Any) -> str:
         ("rdfs", "http://www.w3.org/2000/01/rdf-schema#"),
     ):
         if text.startswith(ns):
-            return f"{prefix}:{text[len(ns):]}"
+            return f"{prefix}:{text[len(ns) :]}"
     return f"<{text}>"
 
 
@@ -394,7 +395,9 @@ def render_environment() -> str:
     from physplan.plugins import ALLOW_ENV, BLOCK_ENV
 
     out = ["| variable | effect | default |", "|---|---|---|"]
-    out.append(f"| `{ALLOW_ENV}` | comma-separated entry-point names: load only these plugins (set but empty: none) | unset: all |")
+    out.append(
+        f"| `{ALLOW_ENV}` | comma-separated entry-point names: load only these plugins (set but empty: none) | unset: all |"
+    )
     out.append(f"| `{BLOCK_ENV}` | comma-separated entry-point names: never load these plugins | unset: none |")
     for kind, name in DEFAULTS.items():
         out.append(f"| `PHYSPLAN_DEFAULT_{kind.upper()}` | the {kind} component used when none is named | `{name}` |")
@@ -412,13 +415,19 @@ def render_world(scenario: str) -> str:
     assert world is not None
     b, robot = world.bounds, world.robot
     out = ["| body | numbers |", "|---|---|"]
-    out.append(f"| floor | {b.x_max - b.x_min:g} m × {b.y_max - b.y_min:g} m "
-               f"(x {b.x_min:g}..{b.x_max:g}, y {b.y_min:g}..{b.y_max:g}) |")
-    out.append(f"| `{robot.name}` | disc r = {robot.shape.radius:g} m, {robot.mass:g} kg, "
-               f"max force {robot.max_force:g} N, drag {robot.drag:g} N·s/m |")
+    out.append(
+        f"| floor | {b.x_max - b.x_min:g} m × {b.y_max - b.y_min:g} m "
+        f"(x {b.x_min:g}..{b.x_max:g}, y {b.y_min:g}..{b.y_max:g}) |"
+    )
+    out.append(
+        f"| `{robot.name}` | disc r = {robot.shape.radius:g} m, {robot.mass:g} kg, "
+        f"max force {robot.max_force:g} N, drag {robot.drag:g} N·s/m |"
+    )
     for body in world.movable:
-        out.append(f"| `{body.name}` | {body.mass:g} kg, μ = {body.friction:g}: slides under "
-                   f"μ·m·g = {body.required_push_force:.1f} N |")
+        out.append(
+            f"| `{body.name}` | {body.mass:g} kg, μ = {body.friction:g}: slides under "
+            f"μ·m·g = {body.required_push_force:.1f} N |"
+        )
     out.append(f"| fixed obstacles | {', '.join(f'`{f.name}`' for f in world.fixed)} |")
     return "\n".join(out) + "\n"
 
@@ -447,7 +456,6 @@ def render_modules(directory: str) -> str:
 
 
 # --- docstrings ----------------------------------------------------------------------------
-
 
 
 def render_docstring(module_name: str, *heading: str) -> str:

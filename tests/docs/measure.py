@@ -53,8 +53,7 @@ def measure_two_rooms() -> str:
     by_length = {len(ev.plan.actions): ev for ev in report.evaluations}
     named = [("A", by_length[5]), ("B", by_length[3])]
     width = max(len(ev.outcomes) for _, ev in named)
-    rows = ["| Cost | " + " | ".join(["Plan"] + [""] * (width - 1)) + " | Total |",
-            "|---|" + "---|" * width + "---|"]
+    rows = ["| Cost | " + " | ".join(["Plan"] + [""] * (width - 1)) + " | Total |", "|---|" + "---|" * width + "---|"]
 
     def number(value: float | None) -> str:
         return "∞" if value is None else f"{value:.5f}"

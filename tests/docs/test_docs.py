@@ -67,9 +67,7 @@ def marked_blocks() -> list[Block]:
     for page in docgen.pages():
         text = page.read_text(encoding="utf-8")
         for match in _MARKED.finditer(text):
-            needs = tuple(
-                tuple(item.split(":", 1)) for item in (match["needs"] or "").split(",") if item
-            )
+            needs = tuple(tuple(item.split(":", 1)) for item in (match["needs"] or "").split(",") if item)
             blocks.append(
                 Block(
                     page=page,
@@ -121,8 +119,7 @@ def test_every_hook_has_a_section_headed_by_its_exact_signature(hook: str) -> No
     signature = docgen.hook_signature(docgen.hookspecs()[hook])
     headings = _hook_headings()
     assert signature in headings, (
-        f"docs/reference/hooks.md has no section '## `{signature}` {{ #{hook} }}'; "
-        f"headings found: {sorted(headings)}"
+        f"docs/reference/hooks.md has no section '## `{signature}` {{ #{hook} }}'; headings found: {sorted(headings)}"
     )
     assert headings[signature] == hook
     assert f"<!-- begin: generated hookdoc {hook} -->" in HOOK_REFERENCE.read_text(encoding="utf-8"), (
@@ -206,8 +203,17 @@ def test_generated_regions_match_the_code() -> None:
 
 def test_mkdocs_builds_strictly_without_warnings(tmp_path: Path) -> None:
     proc = subprocess.run(
-        [sys.executable, "-m", "mkdocs", "build", "--strict",
-         "--config-file", str(ROOT / "mkdocs.yml"), "--site-dir", str(tmp_path / "site")],
+        [
+            sys.executable,
+            "-m",
+            "mkdocs",
+            "build",
+            "--strict",
+            "--config-file",
+            str(ROOT / "mkdocs.yml"),
+            "--site-dir",
+            str(tmp_path / "site"),
+        ],
         cwd=tmp_path,
         capture_output=True,
         text=True,

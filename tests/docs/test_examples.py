@@ -16,8 +16,9 @@ ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 DETOUR = DOCS / "examples" / "detour.ttl"
 
-_EXCERPT = re.compile(r"^<!-- excerpt: (?P<path>\S+) -->\n(?P<fence>`{3,})\w*\n(?P<code>.*?)^(?P=fence)$",
-                      re.DOTALL | re.MULTILINE)
+_EXCERPT = re.compile(
+    r"^<!-- excerpt: (?P<path>\S+) -->\n(?P<fence>`{3,})\w*\n(?P<code>.*?)^(?P=fence)$", re.DOTALL | re.MULTILINE
+)
 
 
 def _needs(kind: str, name: str) -> None:
@@ -63,8 +64,7 @@ def test_the_worked_scenario_has_the_two_plans_the_docs_list() -> None:
 
 
 def test_the_example_cost_plugin_runs_the_worked_scenario(plugin_sandbox: Callable[..., object]) -> None:
-    for kind, name in (("knowledge", "owl"), ("planner", "graphplan"), ("propagator", "pymunk"),
-                       ("motion", "kpiece1")):
+    for kind, name in (("knowledge", "owl"), ("planner", "graphplan"), ("propagator", "pymunk"), ("motion", "kpiece1")):
         _needs(kind, name)
     sys.path.insert(0, str(ROOT / "examples" / "physplan-example" / "src"))
     try:

@@ -27,9 +27,7 @@ def plugins(as_json: bool) -> None:
         table.add_column(column)
     for info in infos:
         components = "\n".join(f"{kind}: {', '.join(sorted(names))}" for kind, names in sorted(info.components.items()))
-        table.add_row(
-            info.name, info.distribution, info.version, components or "-", "\n".join(info.errors) or "-"
-        )
+        table.add_row(info.name, info.distribution, info.version, components or "-", "\n".join(info.errors) or "-")
     Console().print(table)
 
 

@@ -74,12 +74,16 @@ def scenario_summary(scenario: Scenario) -> dict[str, Any]:
     }
     if world is not None:
         summary["regions"] = [
-            {"name": r.name, "kinds": [k.value for k in r.kinds], "owner": r.owner,
-             "pose": r.pose.model_dump(mode="json"), "shape": r.shape.model_dump(mode="json")}
+            {
+                "name": r.name,
+                "kinds": [k.value for k in r.kinds],
+                "owner": r.owner,
+                "pose": r.pose.model_dump(mode="json"),
+                "shape": r.shape.model_dump(mode="json"),
+            }
             for r in world.regions
         ]
-        summary["paths"] = [{"name": p.name, "from": p.source, "to": p.target, "via": list(p.via)}
-                            for p in world.paths]
+        summary["paths"] = [{"name": p.name, "from": p.source, "to": p.target, "via": list(p.via)} for p in world.paths]
         summary["world"] = _world_summary(world)
     return summary
 
@@ -97,9 +101,11 @@ def _print_summary(summary: dict[str, Any], console: Console) -> None:
     world = summary["world"]
     if world is not None:
         robot = world["robot"]
-        console.print(f"\n[bold]robot[/bold] {robot['name']}: disc r={robot['shape']['radius']} m at "
-                      f"({robot['pose']['x']}, {robot['pose']['y']}) m, {robot['mass']} kg,\n"
-                      f"      max force {robot['max_force']} N, drag {robot['drag']} N·s/m")
+        console.print(
+            f"\n[bold]robot[/bold] {robot['name']}: disc r={robot['shape']['radius']} m at "
+            f"({robot['pose']['x']}, {robot['pose']['y']}) m, {robot['mass']} kg,\n"
+            f"      max force {robot['max_force']} N, drag {robot['drag']} N·s/m"
+        )
         for wall in world["fixed"]:
             shape = wall["shape"]
             box = shape["kind"] == "box"
@@ -111,15 +117,26 @@ def _print_summary(summary: dict[str, Any], console: Console) -> None:
         for b in world["movable"]:
             shape = b["shape"]
             size = f"{shape['size_x']} × {shape['size_y']}" if shape["kind"] == "box" else f"r {shape.get('radius')}"
-            table.add_row(b["name"], f"{b['pose']['x']}, {b['pose']['y']}", size, str(b["mass"]), str(b["friction"]),
-                          f"{b['required_push_force']:.1f}")
+            table.add_row(
+                b["name"],
+                f"{b['pose']['x']}, {b['pose']['y']}",
+                size,
+                str(b["mass"]),
+                str(b["friction"]),
+                f"{b['required_push_force']:.1f}",
+            )
         console.print(table)
         regions = Table(title="regions", title_justify="left")
         for column in ("name", "kinds", "centre [m]", "size [m]", "owner"):
             regions.add_column(column)
         for r in summary["regions"]:
-            regions.add_row(r["name"], ", ".join(r["kinds"]), f"{r['pose']['x']}, {r['pose']['y']}",
-                            f"{r['shape'].get('size_x')} × {r['shape'].get('size_y')}", r["owner"] or "")
+            regions.add_row(
+                r["name"],
+                ", ".join(r["kinds"]),
+                f"{r['pose']['x']}, {r['pose']['y']}",
+                f"{r['shape'].get('size_x')} × {r['shape'].get('size_y')}",
+                r["owner"] or "",
+            )
         console.print(regions)
         paths = Table(title="paths", title_justify="left")
         for column in ("name", "from", "to", "via"):
@@ -147,8 +164,9 @@ def _print_summary(summary: dict[str, Any], console: Console) -> None:
         console.print(f"      del: {' '.join(action['delete']) or '-'}", markup=False)
 
 
-_KNOWLEDGE = click.option("--knowledge", default=None, metavar="NAME",
-                          help="Knowledge source to read the file with (default: by file type).")
+_KNOWLEDGE = click.option(
+    "--knowledge", default=None, metavar="NAME", help="Knowledge source to read the file with (default: by file type)."
+)
 
 
 @cli.command()

@@ -121,21 +121,34 @@ def _force(_ctx: click.Context, _param: click.Parameter, value: str) -> tuple[fl
 @cli.command()
 @click.argument("scenario")
 @click.option("--physics", default=None, help="Propagator (default: pymunk, or $PHYSPLAN_DEFAULT_PROPAGATOR).")
-@click.option("--force", "force", required=True, callback=_force, metavar="FX,FY",
-              help="Planar force on the robot [N], e.g. --force=20,-5 (clipped to the robot's max force).")
+@click.option(
+    "--force",
+    "force",
+    required=True,
+    callback=_force,
+    metavar="FX,FY",
+    help="Planar force on the robot [N], e.g. --force=20,-5 (clipped to the robot's max force).",
+)
 @click.option("--seconds", type=float, required=True, help="How long to apply it [s].")
 @click.option("--substep", type=float, default=None, help="Physics sub-step [s] (default: the engine's, 1/60).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
 def sim(
-    *, scenario: str, physics: str | None, force: tuple[float, float], seconds: float, substep: float | None,
+    *,
+    scenario: str,
+    physics: str | None,
+    force: tuple[float, float],
+    seconds: float,
+    substep: float | None,
     as_json: bool,
 ) -> None:
     """Push the robot of SCENARIO with a constant force and print the resulting state."""
     loaded = load_scenario(scenario)
     world = loaded.world
     if world is None:
-        raise ScenarioError("has no physical world (task level only); physplan sim needs geometry and masses",
-                            source=str(loaded.source or scenario))
+        raise ScenarioError(
+            "has no physical world (task level only); physplan sim needs geometry and masses",
+            source=str(loaded.source or scenario),
+        )
     name = physics or default_component("propagator")
     options = {} if substep is None else {"substep": substep}
     result = simulate(world, name, force, seconds, options=options)
@@ -149,13 +162,24 @@ def sim(
     for column in ("body", "x (m)", "y (m)", "yaw (rad)", "vx (m/s)", "vy (m/s)", "wz (rad/s)", "moved (m)"):
         table.add_column(column, justify="left" if column == "body" else "right")
     s, s0 = result.state, result.start
-    table.add_row(world.robot.name, f"{s[0]:.4f}", f"{s[1]:.4f}", "-", f"{s[2]:.4f}", f"{s[3]:.4f}", "-",
-                  f"{result.robot_distance:.4f}")
+    table.add_row(
+        world.robot.name,
+        f"{s[0]:.4f}",
+        f"{s[1]:.4f}",
+        "-",
+        f"{s[2]:.4f}",
+        f"{s[3]:.4f}",
+        "-",
+        f"{result.robot_distance:.4f}",
+    )
     for i, body in enumerate(world.movable):
         x, y, yaw, vx, vy, wz = s[4 + 6 * i : 10 + 6 * i]
         moved = math.hypot(x - s0[4 + 6 * i], y - s0[5 + 6 * i])
-        table.add_row(body.name, f"{x:.4f}", f"{y:.4f}", f"{yaw:.4f}", f"{vx:.4f}", f"{vy:.4f}", f"{wz:.4f}",
-                      f"{moved:.4f}")
+        table.add_row(
+            body.name, f"{x:.4f}", f"{y:.4f}", f"{yaw:.4f}", f"{vx:.4f}", f"{vy:.4f}", f"{wz:.4f}", f"{moved:.4f}"
+        )
     Console().print(table)
-    click.echo(f"robot distance {result.robot_distance:.4f} m; touched a fixed obstacle: "
-               f"{'yes' if result.touched_fixed else 'no'}")
+    click.echo(
+        f"robot distance {result.robot_distance:.4f} m; touched a fixed obstacle: "
+        f"{'yes' if result.touched_fixed else 'no'}"
+    )

@@ -29,7 +29,6 @@ class StepLog(FrozenModel):
     impulses: tuple[Finite, ...] = Field(description="contact impulse the robot gave each movable object [N·s]")
     touched_fixed: bool = Field(False, description="whether any body touched a fixed obstacle")
 
-
     @classmethod
     def unchecked(
         cls, robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...], touched_fixed: bool
@@ -52,18 +51,28 @@ def _fast_step_log_builder() -> Callable[[float, tuple[float, ...], tuple[float,
     fields = frozenset(StepLog.model_fields)
     setattr_ = object.__setattr__
 
-    def direct(robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...],
-               touched_fixed: bool) -> StepLog:
+    def direct(
+        robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...], touched_fixed: bool
+    ) -> StepLog:
         log = object.__new__(StepLog)
-        setattr_(log, "__dict__", {"robot_distance": robot_distance, "displacements": displacements,
-                                   "impulses": impulses, "touched_fixed": touched_fixed})
+        setattr_(
+            log,
+            "__dict__",
+            {
+                "robot_distance": robot_distance,
+                "displacements": displacements,
+                "impulses": impulses,
+                "touched_fixed": touched_fixed,
+            },
+        )
         setattr_(log, "__pydantic_fields_set__", fields)
         setattr_(log, "__pydantic_extra__", None)
         setattr_(log, "__pydantic_private__", None)
         return log
 
-    def constructed(robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...],
-                    touched_fixed: bool) -> StepLog:
+    def constructed(
+        robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...], touched_fixed: bool
+    ) -> StepLog:
         return StepLog.model_construct(
             robot_distance=robot_distance, displacements=displacements, impulses=impulses, touched_fixed=touched_fixed
         )

@@ -43,10 +43,7 @@ class Bounds(FrozenModel):
 
     def contains(self, x: float, y: float, margin: float = 0.0) -> bool:
         """Whether (x, y) [m] lies inside, at least ``margin`` [m] from the edges."""
-        return (
-            self.x_min + margin <= x <= self.x_max - margin
-            and self.y_min + margin <= y <= self.y_max - margin
-        )
+        return self.x_min + margin <= x <= self.x_max - margin and self.y_min + margin <= y <= self.y_max - margin
 
 
 class Robot(FrozenModel):

@@ -156,8 +156,9 @@ def jam_world() -> World:
     wall = FixedObstacle(name="wall", shape=Box(size_x=0.2, size_y=4.0), pose=Pose2D(x=3.0, y=0.0))
     boxes = (
         MovableObject(name="a", shape=Box(size_x=0.5, size_y=0.5), pose=Pose2D(x=0.46, y=0.0), mass=5, friction=0.5),
-        MovableObject(name="b", shape=Box(size_x=0.5, size_y=0.4), pose=Pose2D(x=1.2, y=0.1, yaw=0.3), mass=4,
-                      friction=0.4),
+        MovableObject(
+            name="b", shape=Box(size_x=0.5, size_y=0.4), pose=Pose2D(x=1.2, y=0.1, yaw=0.3), mass=4, friction=0.4
+        ),
         MovableObject(name="c", shape=Disc(radius=0.25), pose=Pose2D(x=0.0, y=1.5), mass=3, friction=0.3),
     )
     return World(bounds=_bounds(), robot=_robot(), fixed=(wall,), movable=boxes)
@@ -165,8 +166,9 @@ def jam_world() -> World:
 
 def agreement_world() -> World:
     """A box 1.05 m ahead of the robot on the x axis (μ 0.3), and a wall beyond its reach."""
-    box = MovableObject(name="box", shape=Box(size_x=0.5, size_y=0.5), pose=Pose2D(x=1.5, y=0.0), mass=5.0,
-                        friction=0.3)
+    box = MovableObject(
+        name="box", shape=Box(size_x=0.5, size_y=0.5), pose=Pose2D(x=1.5, y=0.0), mass=5.0, friction=0.3
+    )
     wall = FixedObstacle(name="wall", shape=Box(size_x=0.2, size_y=6.0), pose=Pose2D(x=8.0, y=0.0))
     return World(bounds=_bounds(), robot=_robot(), fixed=(wall,), movable=(box,))
 
@@ -452,8 +454,9 @@ class PropagatorConformance:
             bounds=_bounds(),
             robot=_robot(),
             movable=(
-                MovableObject(name="crate", shape=Box(size_x=0.5, size_y=0.5), pose=Pose2D(x=0.3, y=0.0), mass=5,
-                              friction=0.5),
+                MovableObject(
+                    name="crate", shape=Box(size_x=0.5, size_y=0.5), pose=Pose2D(x=0.3, y=0.0), mass=5, friction=0.5
+                ),
             ),
         )
         _expect_physics_error(lambda: self.factory().reset(overlapping), "a box overlapping the robot", "crate")
@@ -462,8 +465,9 @@ class PropagatorConformance:
             robot=_robot(),
             fixed=(FixedObstacle(name="pillar", shape=Disc(radius=0.3), pose=Pose2D(x=3.0, y=0.0)),),
             movable=(
-                MovableObject(name="crate", shape=Box(size_x=0.5, size_y=0.5), pose=Pose2D(x=3.2, y=0.0), mass=5,
-                              friction=0.5),
+                MovableObject(
+                    name="crate", shape=Box(size_x=0.5, size_y=0.5), pose=Pose2D(x=3.2, y=0.0), mass=5, friction=0.5
+                ),
             ),
         )
         _expect_physics_error(lambda: self.factory().reset(into_wall), "a box overlapping a fixed obstacle", "crate")
@@ -492,10 +496,15 @@ class PropagatorConformance:
             # Engines may integrate positions before or after velocities: allow one sub-step of travel.
             lag = max(self._substep(e) for e in engines)
             for index, what, tol in (
-                (0, "robot x [m]", 0.05 + abs(r[2]) * lag), (1, "robot y [m]", 0.05 + abs(r[3]) * lag),
-                (2, "robot vx [m/s]", 0.1), (3, "robot vy [m/s]", 0.1),
-                (4, "box x [m]", 0.05 + abs(r[7]) * lag), (5, "box y [m]", 0.05 + abs(r[8]) * lag),
-                (6, "box yaw [rad]", 0.05), (7, "box vx [m/s]", 0.1), (8, "box vy [m/s]", 0.1),
+                (0, "robot x [m]", 0.05 + abs(r[2]) * lag),
+                (1, "robot y [m]", 0.05 + abs(r[3]) * lag),
+                (2, "robot vx [m/s]", 0.1),
+                (3, "robot vy [m/s]", 0.1),
+                (4, "box x [m]", 0.05 + abs(r[7]) * lag),
+                (5, "box y [m]", 0.05 + abs(r[8]) * lag),
+                (6, "box yaw [rad]", 0.05),
+                (7, "box vx [m/s]", 0.1),
+                (8, "box vy [m/s]", 0.1),
             ):
                 _close(s[index], r[index], tol, f"{what} {t} vs reference {self.reference!r}")
 

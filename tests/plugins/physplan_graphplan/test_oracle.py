@@ -62,9 +62,7 @@ class Task:
                 for op in self.ops
             ),
         )
-        problem = Problem(
-            name="p", domain="random", init=atoms(self.init), goal=tuple(atoms(g) for g in self.goals)
-        )
+        problem = Problem(name="p", domain="random", init=atoms(self.init), goal=tuple(atoms(g) for g in self.goals))
         return domain, problem
 
 
@@ -81,7 +79,9 @@ def foata(plan: tuple[Op, ...]) -> tuple[tuple[str, ...], ...]:
     for i, op in enumerate(plan):
         level.append(1 + max((level[j] for j in range(i) if dependent(plan[j], op)), default=0))
     height = max(level, default=0)
-    return tuple(tuple(sorted(f"({plan[i].name})" for i in range(len(plan)) if level[i] == k)) for k in range(1, height + 1))
+    return tuple(
+        tuple(sorted(f"({plan[i].name})" for i in range(len(plan)) if level[i] == k)) for k in range(1, height + 1)
+    )
 
 
 def is_plan(task: Task, plan: tuple[Op, ...]) -> bool:

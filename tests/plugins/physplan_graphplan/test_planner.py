@@ -122,7 +122,9 @@ def test_two_rooms_default_horizon_gives_plans_b_then_a() -> None:
     assert stream.status == PlanStatus.SOLVED  # type: ignore[attr-defined]
 
 
-@pytest.mark.parametrize(("horizon", "expected"), [(3, [PLAN_B]), (4, [PLAN_B]), (5, [PLAN_B, PLAN_A]), (8, [PLAN_B, PLAN_A])])
+@pytest.mark.parametrize(
+    ("horizon", "expected"), [(3, [PLAN_B]), (4, [PLAN_B]), (5, [PLAN_B, PLAN_A]), (8, [PLAN_B, PLAN_A])]
+)
 def test_two_rooms_explicit_horizon(horizon: int, expected: list[tuple[str, ...]]) -> None:
     plans, stream = run(*load("two-rooms"), horizon=horizon)
     assert [tuple(str(a) for a in p.actions) for p in plans] == expected

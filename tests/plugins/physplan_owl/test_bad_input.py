@@ -20,8 +20,10 @@ CASES: dict[str, tuple[str, str]] = {
     "missing-mass.ttl": ("box_c", "pp:mass is missing: mass [kg], positive"),
     "negative-mass.ttl": ("box_a", "pp:mass must be positive (mass [kg], positive), got -2.0"),
     "negative-size.ttl": ("box_c", "pp:sizeX must be positive (extent along x [m], positive), got -0.6"),
-    "friction-not-a-number.ttl": ("box_b", "pp:friction must be a number (floor friction coefficient μ, 0..10), "
-                                  "got 'high'"),
+    "friction-not-a-number.ttl": (
+        "box_b",
+        "pp:friction must be a number (floor friction coefficient μ, 0..10), got 'high'",
+    ),
     "wrong-arity.ttl": ("wait-pre1", "atom of action wait: predicate at takes 3 arguments, got 1"),
     "bad-motion-kind.ttl": ("hover", "pp:motionKind 'fly' is not one of 'move', 'push', 'none'"),
     "unreachable-goal.ttl": ("goal", "no path reaches the goal region"),
@@ -29,8 +31,10 @@ CASES: dict[str, tuple[str, str]] = {
     "box-in-wall.ttl": ("box_c", "overlaps fixed obstacle wall_middle by 0.100 m"),
     "unknown-region.ttl": ("p4", "pp:via refers to unknown region corridor9"),
     "out-of-bounds.ttl": ("goal", "region lies (partly) outside the workspace (x 0.0..10.0 m, y 0.0..8.0 m)"),
-    "unknown-import.ttl": ("http://example.org/some-other-domain",
-                           "cannot resolve owl:imports <http://example.org/some-other-domain>"),
+    "unknown-import.ttl": (
+        "http://example.org/some-other-domain",
+        "cannot resolve owl:imports <http://example.org/some-other-domain>",
+    ),
     "narrow-region.ttl": ("m_a", "is 0.3 m across, narrower than the robot (0.4 m): the robot cannot enter it"),
     "no-robot.ttl": ("robot", "unknown class pp:Robott (did you mean pp:Robot?)"),
 }
@@ -105,8 +109,9 @@ def test_missing_file(physplan_cli, tmp_path: Path) -> None:
 def test_validate_lists_every_problem(tmp_path: Path) -> None:
     """Several problems in one file: validate lists each, load names the first and counts the rest."""
     text = (FIXTURES / "missing-mass.ttl").read_text()
-    text = text.replace("pp:via :corridor1", "pp:via :corridor9").replace(":goal  a pp:GoalRegion    ; pp:x 8.5",
-                                                                          ":goal  a pp:GoalRegion    ; pp:x 9.8")
+    text = text.replace("pp:via :corridor1", "pp:via :corridor9").replace(
+        ":goal  a pp:GoalRegion    ; pp:x 8.5", ":goal  a pp:GoalRegion    ; pp:x 9.8"
+    )
     path = tmp_path / "many.ttl"
     path.write_text(text)
     lines = OwlKnowledgeSource().validate(path)
@@ -120,22 +125,34 @@ def test_validate_lists_every_problem(tmp_path: Path) -> None:
 
 def test_shacl_reports_what_the_reader_does_not(tmp_path: Path) -> None:
     """Shapes catch what loading tolerates; their messages name the property and the expected value."""
-    text = (FIXTURES / "wrong-arity.ttl").read_text().replace(
-        ":wait-pre1 a pp:Atom ; pp:predicate pd:at ; pp:arg1 :wait-r .",
-        ":wait-pre1 a pp:Atom ; pp:predicate pd:has-access ; pp:arg1 :wait-r ; pp:arg2 :p1 .").replace(
-        'pp:varName "?r"', 'pp:varName "?1r"')
+    text = (
+        (FIXTURES / "wrong-arity.ttl")
+        .read_text()
+        .replace(
+            ":wait-pre1 a pp:Atom ; pp:predicate pd:at ; pp:arg1 :wait-r .",
+            ":wait-pre1 a pp:Atom ; pp:predicate pd:has-access ; pp:arg1 :wait-r ; pp:arg2 :p1 .",
+        )
+        .replace('pp:varName "?r"', 'pp:varName "?1r"')
+    )
     path = tmp_path / "variable.ttl"
     path.write_text(text)
     assert OwlKnowledgeSource().load(path).domain.action("wait").parameters[0].name == "?1r"
     lines = OwlKnowledgeSource().validate(path)
-    assert lines == [f"{path}: wait-r: pp:varName has invalid value '?1r'; expected exactly one variable name "
-                     "with its leading '?', e.g. \"?r\""]
+    assert lines == [
+        f"{path}: wait-r: pp:varName has invalid value '?1r'; expected exactly one variable name "
+        "with its leading '?', e.g. \"?r\""
+    ]
 
 
 def test_negated_must_be_boolean(tmp_path: Path) -> None:
-    text = (FIXTURES / "wrong-arity.ttl").read_text().replace(
-        ":wait-pre1 a pp:Atom ; pp:predicate pd:at ; pp:arg1 :wait-r .",
-        ':wait-pre1 a pp:Atom ; pp:predicate pd:has-access ; pp:arg1 :wait-r ; pp:arg2 :p1 ; pp:negated "yes" .')
+    text = (
+        (FIXTURES / "wrong-arity.ttl")
+        .read_text()
+        .replace(
+            ":wait-pre1 a pp:Atom ; pp:predicate pd:at ; pp:arg1 :wait-r .",
+            ':wait-pre1 a pp:Atom ; pp:predicate pd:has-access ; pp:arg1 :wait-r ; pp:arg2 :p1 ; pp:negated "yes" .',
+        )
+    )
     path = tmp_path / "negated.ttl"
     path.write_text(text)
     with pytest.raises(ScenarioError, match="wait-pre1: pp:negated must be true or false"):

@@ -20,8 +20,13 @@ def test_show_json_lists_the_papers_conditions(physplan_cli) -> None:
     assert data["scenario"] == "two-rooms"
     assert data["knowledge"] == "owl"
     assert data["goal"] == [["(at robot goal p4)"], ["(at robot goal p5)"]]
-    assert data["init"][:5] == ["(has-access robot p1)", "(has-access robot p3)", "(in box_a m_b1)",
-                                "(in box_b corridor1)", "(in box_c corridor2)"]
+    assert data["init"][:5] == [
+        "(has-access robot p1)",
+        "(has-access robot p3)",
+        "(in box_a m_b1)",
+        "(in box_b corridor1)",
+        "(in box_c corridor2)",
+    ]
     assert len(data["init"]) == 21
     assert [o["name"] for o in data["objects"] if o["type"] == "box"] == ["box_a", "box_b", "box_c"]
     assert [r["name"] for r in data["regions"]] == ["start", "goal", "m_a", "m_b1", "m_c", "corridor1", "corridor2"]
@@ -29,8 +34,14 @@ def test_show_json_lists_the_papers_conditions(physplan_cli) -> None:
     assert data["paths"][3] == {"name": "p4", "from": "m_b1", "to": "goal", "via": ["corridor1"]}
     actions = {a["name"]: a for a in data["actions"]}
     assert set(actions) == {"move", "push"}
-    assert actions["push"]["roles"] == {"robot": "?r", "object": "?o", "from": "?m", "critical": "?c",
-                                        "opens": "?pa", "path": "?pt"}
+    assert actions["push"]["roles"] == {
+        "robot": "?r",
+        "object": "?o",
+        "from": "?m",
+        "critical": "?c",
+        "opens": "?pa",
+        "path": "?pt",
+    }
     assert actions["push"]["delete"] == ["(in ?o ?c)"]
     assert data["world"]["robot"]["max_force"] == 40.0
     box_c = physplan.load_scenario("two-rooms").world.movable[2]  # type: ignore[union-attr]
@@ -40,8 +51,16 @@ def test_show_json_lists_the_papers_conditions(physplan_cli) -> None:
 def test_show_text(physplan_cli) -> None:
     result = physplan_cli("show", "two-rooms")
     assert result.exit_code == 0, result.output
-    for expected in ("initial facts", "(has-access robot p1)", "goal alternatives", "(at robot goal p4)",
-                     "(at robot goal p5)", "action schemas", "(push ?r - robot ?o - box", "corridor1"):
+    for expected in (
+        "initial facts",
+        "(has-access robot p1)",
+        "goal alternatives",
+        "(at robot goal p4)",
+        "(at robot goal p5)",
+        "action schemas",
+        "(push ?r - robot ?o - box",
+        "corridor1",
+    ):
         assert expected in result.stdout
 
 
@@ -86,8 +105,9 @@ def test_export_refuses_to_overwrite(physplan_cli, tmp_path: Path) -> None:
     (tmp_path / "domain.pddl").write_text("mine")
     result = physplan_cli("export-pddl", "two-rooms", str(tmp_path))
     assert result.exit_code == 2
-    assert result.stderr.strip() == (f"physplan: error: {tmp_path / 'domain.pddl'}: already exists; "
-                                     "use --force to overwrite")
+    assert result.stderr.strip() == (
+        f"physplan: error: {tmp_path / 'domain.pddl'}: already exists; use --force to overwrite"
+    )
     assert (tmp_path / "domain.pddl").read_text() == "mine"
     assert not (tmp_path / "problem.pddl").exists()
     forced = physplan_cli("export-pddl", "two-rooms", str(tmp_path), "--force")

@@ -63,12 +63,15 @@ def test_extended_scenario_validates_clean(tmp_path: Path, physplan_cli) -> None
 
 def test_constants_in_schemas_become_domain_constants(tmp_path: Path) -> None:
     path = tmp_path / "constant.ttl"
-    path.write_text(bundled_scenarios()["two-rooms"].read_text() + """
+    path.write_text(
+        bundled_scenarios()["two-rooms"].read_text()
+        + """
 @prefix pd: <https://w3id.org/physplan/paper-domain#> .
 :wave a pp:ActionSchema ; pp:parameter :wave-r ; pp:precondition :wave-pre1 .
 :wave-r a pp:Parameter ; pp:paramIndex 1 ; pp:varName "?r" ; pp:paramType pp:Robot .
 :wave-pre1 a pp:Atom ; pp:predicate pd:has-access ; pp:arg1 :wave-r ; pp:arg2 :p1 .
-""")
+"""
+    )
     scenario = physplan.load_scenario(path)
     assert [str(a) for a in scenario.domain.action("wave").preconditions] == ["(has-access ?r p1)"]
     assert [(c.name, c.type) for c in scenario.domain.constants] == [("p1", "path")]
@@ -93,8 +96,14 @@ def test_user_subclasses_are_understood(tmp_path: Path) -> None:
 def test_static_fact_about_an_unknown_object(tmp_path: Path) -> None:
     from physplan.errors import ScenarioError
 
-    text = _extended(tmp_path).read_text().replace(":goal-is-worth-atom a pp:Atom ; pp:predicate :worth ; pp:arg1 :goal .",
-                                                   ":goal-is-worth-atom a pp:Atom ; pp:predicate :worth ; pp:arg1 :gaol .")
+    text = (
+        _extended(tmp_path)
+        .read_text()
+        .replace(
+            ":goal-is-worth-atom a pp:Atom ; pp:predicate :worth ; pp:arg1 :goal .",
+            ":goal-is-worth-atom a pp:Atom ; pp:predicate :worth ; pp:arg1 :gaol .",
+        )
+    )
     path = tmp_path / "typo.ttl"
     path.write_text(text)
     with pytest.raises(ScenarioError, match=r"\(worth gaol\): static fact names 'gaol', which is not an object"):

@@ -17,8 +17,7 @@ ONTOLOGIES = ["physplan.ttl", "paper-domain.ttl"]
 
 def _bundled(name: str) -> Graph:
     graph = Graph()
-    graph.parse(data=importlib.resources.files("physplan_owl.ontologies").joinpath(name).read_bytes(),
-                format="turtle")
+    graph.parse(data=importlib.resources.files("physplan_owl.ontologies").joinpath(name).read_bytes(), format="turtle")
     return graph
 
 
@@ -35,8 +34,11 @@ def test_ontology_round_trips_through_rdf_xml(name: str, fmt: str) -> None:
 @pytest.mark.parametrize("name", [*ONTOLOGIES, "scenarios"])
 def test_no_rdf_lists(name: str) -> None:
     """rdf:List breaks OWL DL tools; atoms and parameters are numbered properties instead."""
-    graphs = [_bundled(name)] if name != "scenarios" else [
-        Graph().parse(path, format="turtle") for path in bundled_scenarios().values() if path.suffix == ".ttl"]
+    graphs = (
+        [_bundled(name)]
+        if name != "scenarios"
+        else [Graph().parse(path, format="turtle") for path in bundled_scenarios().values() if path.suffix == ".ttl"]
+    )
     for graph in graphs:
         assert not list(graph.triples((None, RDF.first, None)))
 
@@ -48,8 +50,9 @@ def _copy(tmp_path: Path, name: str, fmt: str, suffix: str) -> Path:
     return target
 
 
-@pytest.mark.parametrize(("fmt", "suffix"), [("xml", ".rdf"), ("pretty-xml", ".owl"), ("nt", ".nt"),
-                                             ("xml", ".xml"), ("turtle", ".owl")])
+@pytest.mark.parametrize(
+    ("fmt", "suffix"), [("xml", ".rdf"), ("pretty-xml", ".owl"), ("nt", ".nt"), ("xml", ".xml"), ("turtle", ".owl")]
+)
 def test_other_syntaxes_load_the_same_scenario(tmp_path: Path, fmt: str, suffix: str) -> None:
     original = physplan.load_scenario("two-rooms")
     copy = physplan.load_scenario(_copy(tmp_path, "two-rooms", fmt, suffix))
@@ -68,8 +71,11 @@ def test_local_import_of_a_domain_file(tmp_path: Path) -> None:
     """A scenario may import a domain file next to it (relative IRI): no network, no bundled name."""
     domain = importlib.resources.files("physplan_owl.ontologies").joinpath("paper-domain.ttl").read_text()
     (tmp_path / "my-domain.ttl").write_text(domain)
-    text = bundled_scenarios()["two-rooms"].read_text().replace(
-        "owl:imports <https://w3id.org/physplan/paper-domain>", "owl:imports <my-domain.ttl>")
+    text = (
+        bundled_scenarios()["two-rooms"]
+        .read_text()
+        .replace("owl:imports <https://w3id.org/physplan/paper-domain>", "owl:imports <my-domain.ttl>")
+    )
     path = tmp_path / "local.ttl"
     path.write_text(text)
     scenario = physplan.load_scenario(path)

@@ -33,8 +33,13 @@ def test_facts_follow_the_declared_predicates() -> None:
     world = physplan.load_scenario("two-rooms").world
     assert world is not None
     only = initial_facts(world, {"has-access", "in"})
-    assert [str(a) for a in only] == ["(has-access robot p1)", "(has-access robot p3)", "(in box_a m_b1)",
-                                      "(in box_b corridor1)", "(in box_c corridor2)"]
+    assert [str(a) for a in only] == [
+        "(has-access robot p1)",
+        "(has-access robot p3)",
+        "(in box_a m_b1)",
+        "(in box_b corridor1)",
+        "(in box_c corridor2)",
+    ]
     assert objects_in_region(world, "m_b1") == ["box_a"]
     assert objects_in_region(world, "m_a") == []
 
@@ -43,7 +48,10 @@ def test_moving_a_box_out_changes_in_facts() -> None:
     world = physplan.load_scenario("two-rooms").world
     assert world is not None
     box_b = world.movable[1]
-    moved = world.model_copy(update={"movable": (world.movable[0], box_b.model_copy(
-        update={"pose": Pose2D(x=6.3, y=6.0)}), world.movable[2])})
+    moved = world.model_copy(
+        update={
+            "movable": (world.movable[0], box_b.model_copy(update={"pose": Pose2D(x=6.3, y=6.0)}), world.movable[2])
+        }
+    )
     assert objects_in_region(moved, "corridor1") == []
     assert [str(a[0]) for a in goal_alternatives(moved)] == ["(at robot goal p4)", "(at robot goal p5)"]

@@ -68,7 +68,10 @@ def test_three_routes_has_three_corridors_and_goal_alternatives() -> None:
     corridors = [r for r in scenario.world.regions if r.has(RegionKind.CORRIDOR)]
     assert len(corridors) == 3
     assert [str(alt[0]) for alt in scenario.problem.goal] == [
-        "(at robot goal p5)", "(at robot goal p7)", "(at robot goal p9)"]
+        "(at robot goal p5)",
+        "(at robot goal p7)",
+        "(at robot goal p9)",
+    ]
 
 
 def _plans(name: str) -> list[str]:

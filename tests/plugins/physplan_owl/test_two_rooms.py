@@ -71,14 +71,31 @@ def test_move_schema(scenario: physplan.Scenario) -> None:
 def test_push_schema(scenario: physplan.Scenario) -> None:
     push = scenario.domain.action("push")
     assert [(p.name, p.type) for p in push.parameters] == [
-        ("?r", "robot"), ("?o", "box"), ("?m", "region"), ("?c", "region"), ("?pa", "path"), ("?pt", "path")]
+        ("?r", "robot"),
+        ("?o", "box"),
+        ("?m", "region"),
+        ("?c", "region"),
+        ("?pa", "path"),
+        ("?pt", "path"),
+    ]
     assert [str(a) for a in push.preconditions] == [
-        "(in ?o ?c)", "(at ?r ?m ?pt)", "(manip-region ?o ?m)", "(opens ?c ?pa)", "(starts-at ?pa ?m)"]
+        "(in ?o ?c)",
+        "(at ?r ?m ?pt)",
+        "(manip-region ?o ?m)",
+        "(opens ?c ?pa)",
+        "(starts-at ?pa ?m)",
+    ]
     assert [str(a) for a in push.add] == ["(has-access ?r ?pa)"]
     assert [str(a) for a in push.delete] == ["(in ?o ?c)"]
     assert push.motion is MotionKind.PUSH
     assert {b.role: b.parameter for b in push.roles} == {
-        "robot": "?r", "object": "?o", "from": "?m", "critical": "?c", "opens": "?pa", "path": "?pt"}
+        "robot": "?r",
+        "object": "?o",
+        "from": "?m",
+        "critical": "?c",
+        "opens": "?pa",
+        "path": "?pt",
+    }
 
 
 def test_world_geometry(scenario: physplan.Scenario) -> None:

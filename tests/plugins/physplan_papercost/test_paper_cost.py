@@ -99,7 +99,7 @@ def test_table_one_alpha(model: PaperCost) -> None:
     assert ranking.alpha(1) == pytest.approx(1.0)
     assert ranking.best == 2
     assert ranking.order == (2, 1)
-    (lost_id, why), = ranking.reasons
+    ((lost_id, why),) = ranking.reasons
     assert lost_id == 1
     assert "plan 2" in why
     assert "1.00000 > 0.91586" in why
@@ -123,8 +123,8 @@ def test_zero_maximum_contributes_nothing(model: PaperCost) -> None:
 
 
 @pytest.mark.parametrize(
-    "status", [ActionStatus.NO_PATH, ActionStatus.TOO_HEAVY, ActionStatus.TIMEOUT, ActionStatus.INVALID,
-               ActionStatus.SKIPPED]
+    "status",
+    [ActionStatus.NO_PATH, ActionStatus.TOO_HEAVY, ActionStatus.TIMEOUT, ActionStatus.INVALID, ActionStatus.SKIPPED],
 )
 def test_unsolved_actions_cost_infinity(status: ActionStatus) -> None:
     assert action_cost(_outcome("(push robot box_c m_c corridor2 p5 p3)", None, status)) == math.inf
@@ -190,8 +190,7 @@ def test_mu_outside_unit_interval_is_an_error(model: PaperCost, mu: float) -> No
 def test_cost_does_not_depend_on_how_the_path_is_cut() -> None:
     whole = Application(force=(3.0, 4.0), duration=0.6, robot_distance=0.9, displacements=(0.0, 0.3))
     pieces = [
-        Application(force=(3.0, 4.0), duration=0.2, robot_distance=0.3, displacements=(0.0, 0.1))
-        for _ in range(3)
+        Application(force=(3.0, 4.0), duration=0.2, robot_distance=0.3, displacements=(0.0, 0.1)) for _ in range(3)
     ]
     merged = merge_applications(pieces)
     assert len(merged) == 1
@@ -200,8 +199,7 @@ def test_cost_does_not_depend_on_how_the_path_is_cut() -> None:
     assert push_cost(pieces, 1) == pytest.approx(push_cost([whole], 1)) == pytest.approx(5.0 * 0.3 / 0.6)
     # Different forces stay separate applications: n·f·d/Δt for n equal ones, eq. (1).
     alternating = [
-        Application(force=(f, 0.0), duration=0.5, robot_distance=0.1, displacements=(0.2,))
-        for f in (2.0, 1.0, 2.0)
+        Application(force=(f, 0.0), duration=0.5, robot_distance=0.1, displacements=(0.2,)) for f in (2.0, 1.0, 2.0)
     ]
     assert len(merge_applications(alternating)) == 3
     assert push_cost(alternating, 0) == pytest.approx((2.0 + 1.0 + 2.0) * 0.2 / 0.5)

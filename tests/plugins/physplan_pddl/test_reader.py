@@ -50,7 +50,13 @@ def test_two_rooms_is_the_papers_domain() -> None:
     domain, problem = scenario.domain, scenario.problem
     assert {t.name for t in domain.types} == {"robot", "box", "region", "path"}
     assert {p.name for p in domain.predicates} == {
-        "has-access", "at", "in", "manip-region", "opens", "starts-at", "leads-to"
+        "has-access",
+        "at",
+        "in",
+        "manip-region",
+        "opens",
+        "starts-at",
+        "leads-to",
     }
     push = domain.action("push")
     assert [p.name for p in push.parameters] == ["?r", "?o", "?m", "?c", "?pa", "?pt"]
@@ -142,10 +148,20 @@ def test_can_load_and_validate(tmp_path: Path) -> None:
         ("domain", "(ready))\n  (:action", "(ready)\n  (:action", "line 4: '(' is never closed"),
         ("domain", "(and (at ?t ?to) (not", "(and (att ?t ?to) (not", "line 8: action go: unknown predicate att"),
         ("domain", "(not (at ?t ?from))", "(not (at ?t))", "line 8: action go: (at ...) has 1 arguments, at takes 2"),
-        ("domain", "(ready))\n    :effect", "(ready ?x))\n    :effect", "line 7: action go: (ready ...) has 1 arguments"),
+        (
+            "domain",
+            "(ready))\n    :effect",
+            "(ready ?x))\n    :effect",
+            "line 7: action go: (ready ...) has 1 arguments",
+        ),
         ("domain", "(at ?t ?from) (not", "(at ?u ?from) (not", "line 7: action go: undeclared parameter ?u"),
         ("domain", "?from ?to - place)", "?from ?to - spot)", "line 6: unknown type spot"),
-        ("domain", "?from ?to - place)", "?from ?to - (either place thing))", "line 6: 'either' types are not supported"),
+        (
+            "domain",
+            "?from ?to - place)",
+            "?from ?to - (either place thing))",
+            "line 6: 'either' types are not supported",
+        ),
         ("domain", ":negative-preconditions)", ":negative-preconditions :fluents)", "line 2: requirement :fluents"),
         (
             "domain",

@@ -19,8 +19,7 @@ class Duration:
 
     def rank(self, evaluations: Sequence[PlanEvaluation], mu: float) -> Ranking:
         """Fewest seconds first; infeasible plans (an infinite cost is ``None``) last."""
-        seconds = {ev.plan_id: sum(c for c in ev.costs if c is not None)
-                   for ev in evaluations if None not in ev.costs}
+        seconds = {ev.plan_id: sum(c for c in ev.costs if c is not None) for ev in evaluations if None not in ev.costs}
         order = sorted(seconds, key=lambda plan_id: (seconds[plan_id], plan_id))
         infeasible = [ev.plan_id for ev in evaluations if ev.plan_id not in seconds]
         return Ranking(
