@@ -6,6 +6,8 @@ The public API::
     scenario = physplan.load_scenario("two-rooms")
     plans = physplan.plan_all(scenario)
     report = physplan.run(scenario, physics="pymunk", seed=1)
+    report = physplan.run(scenario, physplan.RunOptions(seed=2, mu=0.8))
+    physplan.component("propagator", "pymunk").create()     # a Propagator
     physplan.components("propagator")
 """
 
@@ -13,11 +15,12 @@ from __future__ import annotations
 
 import importlib.metadata
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any, Literal, overload
 
 from physplan.catalog import bundled_scenarios, load_scenario
 from physplan.errors import (
     CapabilityError,
+    ComponentError,
     ComponentNotFound,
     DomainError,
     NotAvailableError,
@@ -29,6 +32,7 @@ from physplan.errors import (
     ScenarioError,
     ScenarioValidationError,
 )
+from physplan.execution import ProgressEvent, execute_plan
 from physplan.hookspecs import hookimpl
 from physplan.models import (
     ActionOutcome,
@@ -38,6 +42,9 @@ from physplan.models import (
     Atom,
     Bounds,
     Box,
+    CostBreakdown,
+    CostComponent,
+    CostSchema,
     Disc,
     Domain,
     FixedObstacle,
@@ -58,16 +65,22 @@ from physplan.models import (
     RegionKind,
     Report,
     Robot,
+    RunOptions,
     Scenario,
+    Score,
     StepLog,
     TaskPlan,
     Trajectory,
     World,
 )
-from physplan.pipeline import run
+from physplan.pipeline import reprice, run
 from physplan.planning import plan_all
 from physplan.plugins import get_plugin_manager
-from physplan.registry import KINDS, Component, ComponentKind, Registry
+from physplan.registry import KINDS, Capability, Component, ComponentKind, Registry
+from physplan.selection import select
+
+if TYPE_CHECKING:
+    from physplan.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
 
 try:
     __version__ = importlib.metadata.version("physplan")
@@ -78,7 +91,7 @@ except importlib.metadata.PackageNotFoundError:  # running from a source tree wi
 def components(kind: ComponentKind) -> dict[str, Callable[..., Any]]:
     """Name → factory of every installed component of ``kind``.
 
-    :param kind: one of ``knowledge``, ``planner``, ``propagator``, ``motion``, ``cost``.
+    :param kind: one of ``knowledge``, ``planner``, ``propagator``, ``motion``, ``cost``, ``executor``.
     :raises ValueError: for an unknown kind.
     """
     if kind not in KINDS:
@@ -86,8 +99,23 @@ def components(kind: ComponentKind) -> dict[str, Callable[..., Any]]:
     return {c.name: c.factory for c in get_plugin_manager().registry(kind)}
 
 
-def component(kind: ComponentKind, name: str) -> Component:
-    """The registered component of ``kind`` called ``name``.
+@overload
+def component(kind: Literal["knowledge"], name: str) -> Component[KnowledgeSource]: ...
+@overload
+def component(kind: Literal["planner"], name: str) -> Component[TaskPlanner]: ...
+@overload
+def component(kind: Literal["propagator"], name: str) -> Component[Propagator]: ...
+@overload
+def component(kind: Literal["motion"], name: str) -> Component[MotionPlanner]: ...
+@overload
+def component(kind: Literal["cost"], name: str) -> Component[CostModel]: ...
+@overload
+def component(kind: Literal["executor"], name: str) -> Component[Executor]: ...
+def component(kind: ComponentKind, name: str) -> Component[Any]:
+    """The registered component of ``kind`` called ``name``; ``create(**options)`` builds one.
+
+    ``component("propagator", "pymunk").create()`` is a
+    :class:`~physplan.protocols.Propagator` (checked when it is built).
 
     :raises ComponentNotFound: listing what is installed.
     """
@@ -103,10 +131,15 @@ __all__ = [
     "Atom",
     "Bounds",
     "Box",
+    "Capability",
     "CapabilityError",
     "Component",
+    "ComponentError",
     "ComponentKind",
     "ComponentNotFound",
+    "CostBreakdown",
+    "CostComponent",
+    "CostSchema",
     "Disc",
     "Domain",
     "DomainError",
@@ -129,15 +162,18 @@ __all__ = [
     "Polygon",
     "Pose2D",
     "Problem",
+    "ProgressEvent",
     "Ranking",
     "Region",
     "RegionKind",
     "Registry",
     "Report",
     "Robot",
+    "RunOptions",
     "Scenario",
     "ScenarioError",
     "ScenarioValidationError",
+    "Score",
     "StepLog",
     "TaskPlan",
     "Trajectory",
@@ -146,8 +182,11 @@ __all__ = [
     "bundled_scenarios",
     "component",
     "components",
+    "execute_plan",
     "hookimpl",
     "load_scenario",
     "plan_all",
+    "reprice",
     "run",
+    "select",
 ]

@@ -8,19 +8,24 @@ from pathlib import Path
 from physplan.errors import ScenarioError
 from physplan.models import Scenario
 from physplan.plugins import get_plugin_manager
+from physplan.protocols import KnowledgeSource
 
-__all__ = ["bundled_scenarios", "knowledge_source_for", "load_scenario", "resolve_scenario"]
+__all__ = ["bundled_scenarios", "knowledge_source_for", "load_scenario", "resolve_scenario", "scenario_suffixes"]
 
-_SUFFIXES = (".ttl", ".owl", ".rdf", ".nt", ".xml", ".pddl")
+
+def scenario_suffixes() -> frozenset[str]:
+    """Every file suffix an installed knowledge source reads (as the sources declare them)."""
+    return frozenset(s for c in get_plugin_manager().registry("knowledge") for s in c.suffixes)
 
 
 def bundled_scenarios() -> dict[str, Path]:
     """Name → file of every scenario shipped with physplan (the package data ``physplan.scenarios``)."""
     root = importlib.resources.files("physplan.scenarios")
+    suffixes = tuple(scenario_suffixes())
     found: dict[str, Path] = {}
     for entry in root.iterdir():
         name = entry.name
-        if entry.is_file() and name.endswith(_SUFFIXES) and not name.startswith("_"):
+        if entry.is_file() and name.lower().endswith(suffixes) and not name.startswith("_"):
             found[name.rsplit(".", 1)[0]] = Path(str(entry))
     return dict(sorted(found.items()))
 
@@ -45,7 +50,7 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
     raise ScenarioError(f"no such file or bundled scenario; bundled: {names}", source=text)
 
 
-def knowledge_source_for(path: Path, name: str | None = None) -> tuple[str, object]:
+def knowledge_source_for(path: Path, name: str | None = None) -> tuple[str, KnowledgeSource]:
     """The knowledge source (name, instance) that reads ``path``.
 
     :param name: force a knowledge source by name.
@@ -57,10 +62,12 @@ def knowledge_source_for(path: Path, name: str | None = None) -> tuple[str, obje
         component = registry.get(name)
         return component.name, component.create()
     for component in registry:
+        if component.unavailable or (component.suffixes and path.suffix.lower() not in component.suffixes):
+            continue
         source = component.create()
         if source.can_load(path):
             return component.name, source
-    readers = ", ".join(f"{c.name} ({' '.join(sorted(c.capabilities))})" for c in registry) or "none installed"
+    readers = ", ".join(f"{c.name} ({' '.join(sorted(c.suffixes))})" for c in registry) or "none installed"
     raise ScenarioError(f"no knowledge source reads this kind of file; installed: {readers}", source=str(path))
 
 
@@ -74,5 +81,4 @@ def load_scenario(name_or_path: str | Path, *, knowledge: str | None = None) -> 
     """
     path = resolve_scenario(name_or_path)
     _, source = knowledge_source_for(path, knowledge)
-    scenario: Scenario = source.load(path)  # type: ignore[attr-defined]
-    return scenario
+    return source.load(path)

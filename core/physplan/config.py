@@ -17,10 +17,11 @@ DEFAULTS: dict[ComponentKind, str] = {
     "propagator": "pymunk",
     "motion": "kpiece1",
     "cost": "paper",
+    "executor": "local",
 }
 
 
 def default_component(kind: ComponentKind) -> str:
     """The name used for ``kind`` when the user names none."""
     override = os.environ.get(f"PHYSPLAN_DEFAULT_{kind.upper()}")
-    return override or DEFAULTS[kind]
+    return override or DEFAULTS.get(kind, "")

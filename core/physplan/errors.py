@@ -13,7 +13,8 @@ The hierarchy::
     ├── DomainError                a task-level domain or problem is ill-formed
     ├── PluginError
     │   ├── PluginLoadError        a plugin failed to import or register
-    │   └── ComponentNotFound      (also a LookupError) no component of that kind and name
+    │   ├── ComponentNotFound      (also a LookupError) no component of that kind and name
+    │   └── ComponentError         a component raised, returned something invalid, or hung
     ├── CapabilityError            a component cannot do what was asked of it
     ├── PhysicsError               (also a ValueError) a state, control or world the engine cannot take
     ├── PlanningError              a planner was called with an impossible request
@@ -26,6 +27,7 @@ from collections.abc import Iterable, Sequence
 
 __all__ = [
     "CapabilityError",
+    "ComponentError",
     "ComponentNotFound",
     "DomainError",
     "NotAvailableError",
@@ -121,6 +123,13 @@ class ComponentNotFound(PluginError, LookupError):
 
     def __str__(self) -> str:  # LookupError would otherwise quote the message
         return str(self.args[0])
+
+
+class ComponentError(PluginError):
+    """A component misbehaved: it raised, returned something that breaks its protocol, or did not finish.
+
+    The message names the component (kind, name and plugin) and what it did.
+    """
 
 
 class CapabilityError(PhysplanError):

@@ -1,52 +1,102 @@
-"""Playing a task plan out in physics, action by action (planner-agnostic).
+"""Playing task plans out in physics: the one executor of plans.
 
-:func:`motion_request` turns one ground action and the current world state
-into a :class:`~physplan.MotionRequest` by resolving its schema's role
-bindings (robot, target, path, object, from, critical, opens) to objects.
-:func:`execute_plan` runs a whole plan through any motion planner and
-propagator, carrying each action's end state into the next action; after the
-first failure the remaining actions are :attr:`~physplan.ActionStatus.SKIPPED`.
+The plans' action sequences form a **prefix tree** (:class:`PrefixTree`):
+plans that begin with the same actions share the nodes of that prefix, and
+each node (one action, from the end state of its parent) is simulated once.
+The outcome of a node depends only on its start state, its action and its
+position in the plan (the action's seed is :func:`action_seed` of the run's
+seed and that position), so sharing a prefix gives exactly what executing each
+plan alone would. ``physplan execute`` is the same machinery on a tree of one
+plan.
 
-Seeds: action ``i`` (0-based) of a plan run with seed ``s`` is planned with
-:func:`~physplan.evaluation.action_seed` ``(s, i)`` -- the same derivation
-``physplan.run`` uses, so ``physplan execute`` reproduces a run's outcomes --
-which depends on nothing else: two plans that share a prefix of actions get
-identical outcomes for that prefix.
+For every action the core resolves the schema's role bindings into a
+:class:`~physplan.MotionRequest` (:func:`motion_request`), builds a fresh
+propagator and motion planner by name, **resets the propagator with the world
+and sets it to the request's state**, and only then calls the motion planner
+(:func:`evaluate_action`). A node whose action fails is the end of its branch:
+every action below it is :attr:`~physplan.ActionStatus.SKIPPED`.
+
+Nodes are independent tasks of plain data once their parent is done; they go
+to an executor (any :class:`concurrent.futures.Executor`-like object, see the
+``executor`` component kind), and the results do not depend on which worker
+ran what, nor in which order.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+import hashlib
+import heapq
+import signal
+import threading
+import time
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, wait
+from contextlib import contextmanager
+from dataclasses import dataclass, field
 from typing import Any
 
-from physplan.config import default_component
-from physplan.errors import DomainError, PlanningError
-from physplan.evaluation import action_seed
+from physplan.errors import ComponentError, DomainError, PlanningError
 from physplan.models import (
     ActionOutcome,
     ActionStatus,
     GroundAction,
     MotionKind,
     MotionRequest,
+    RunOptions,
     Scenario,
     TaskPlan,
     World,
 )
-from physplan.plugins import get_plugin_manager
-from physplan.protocols import MotionPlanner, Propagator
+from physplan.protocols import Closeable, Executor
 
 __all__ = [
+    "ActionTask",
     "PlanExecution",
+    "PrefixTree",
+    "Progress",
+    "ProgressEvent",
     "action_seed",
+    "evaluate_action",
     "execute_plan",
     "execute_task_plan",
+    "execute_tree",
     "motion_request",
     "resolve_roles",
 ]
 
-Progress = Callable[[int, ActionOutcome], None]
-"""Called as ``progress(position, outcome)`` after each action (0-based position)."""
+
+@dataclass(frozen=True)
+class ProgressEvent:
+    """What a run is doing, for a progress display.
+
+    ``stage`` is one of ``"setup"``, ``"knowledge"``, ``"task planning"``,
+    ``"motion planning"``, ``"costs"``. During motion planning ``done`` of
+    ``total`` actions (over all plans' distinct prefixes) are settled,
+    ``running`` names the actions being simulated now, and ``finished`` is the
+    action that settled with this event (``position`` its 0-based place in its plan).
+    """
+
+    stage: str
+    done: int = 0
+    total: int | None = None
+    running: tuple[str, ...] = ()
+    finished: ActionOutcome | None = None
+    position: int | None = None
+
+
+Progress = Callable[[ProgressEvent], None]
+"""A progress callback: called with a :class:`ProgressEvent` whenever the run moves on."""
+
+
+def action_seed(seed: int, position: int) -> int:
+    """The seed of the action at 0-based ``position`` in a plan run with ``seed``.
+
+    A pure function of the two, so a shared prefix is reproducible and any
+    worker computes the same; hashed so that neighbouring seeds do not give
+    shifted copies of each other's action seeds. Always in [1, 2³¹ − 1).
+    """
+    digest = hashlib.blake2b(f"physplan:{seed}:{position}".encode(), digest_size=8).digest()
+    return int.from_bytes(digest, "big") % (2**31 - 2) + 1
 
 
 def resolve_roles(scenario: Scenario, action: GroundAction) -> tuple[MotionKind, tuple[tuple[str, str], ...]]:
@@ -83,12 +133,10 @@ def motion_request(
         ``budget``, ``time_limit``, ``step_size``, ``min_control_steps``,
         ``max_control_steps``); ``None`` values keep the model's defaults.
     :raises DomainError: for an action the domain does not define.
-    :raises PlanningError: for a scenario without a world or an action without motion.
+    :raises PlanningError: for a scenario without a world or a state of the wrong length.
     """
     world = _world(scenario)
     kind, roles = resolve_roles(scenario, action)
-    if kind == MotionKind.NONE:
-        raise PlanningError(f"{scenario.source}: {action}: the action has no motion kind (move or push)")
     values = tuple(world.initial_state() if state is None else (float(v) for v in state))
     if len(values) != world.state_size:
         raise PlanningError(f"{action}: state has {len(values)} values, the world needs {world.state_size}")
@@ -96,78 +144,355 @@ def motion_request(
     return MotionRequest(world=world, state=values, action=action, kind=kind, roles=roles, **given)
 
 
-def execute_plan(
+@dataclass(frozen=True)
+class ActionTask:
+    """One action to play out, as plain data a worker process can rebuild everything from.
+
+    The propagator and the motion planner are named (with their options), never
+    sent: OMPL and physics objects cannot be pickled, and a fresh simulator per
+    action keeps the outcome independent of whatever the worker simulated before.
+    """
+
+    request: MotionRequest
+    physics: str
+    motion: str
+    physics_options: Mapping[str, Any] = field(default_factory=dict)
+    motion_options: Mapping[str, Any] = field(default_factory=dict)
+
+
+def evaluate_action(task: ActionTask) -> ActionOutcome:
+    """Play one action out with fresh components built by name (this runs in a worker).
+
+    The propagator is reset with the request's world and set to its state
+    before the motion planner sees it. An action without motion is solved
+    without simulation. The planner's outcome is checked: it must be an
+    :class:`~physplan.ActionOutcome` of the requested action with a state
+    vector of the world's size.
+
+    :raises ComponentError: naming the component that raised or returned something wrong.
+    """
+    request = task.request
+    if request.kind is MotionKind.NONE:
+        # A task-level action without motion changes nothing physical.
+        return ActionOutcome(
+            action=request.action, kind=request.kind, status=ActionStatus.SOLVED, end_state=request.state
+        )
+    from physplan.errors import PhysplanError
+    from physplan.plugins import get_plugin_manager
+
+    manager = get_plugin_manager()
+    physics = manager.component("propagator", task.physics)
+    motion = manager.component("motion", task.motion)
+    propagator = physics.create(**task.physics_options)
+    planner = motion.create(**task.motion_options)
+    try:
+        try:
+            propagator.reset(request.world)
+            propagator.set_state(request.state)
+        except PhysplanError:
+            raise
+        except Exception as exc:
+            raise ComponentError(f"{physics.label} failed to build the world: {type(exc).__name__}: {exc}") from exc
+        try:
+            outcome = planner.solve(request, propagator)
+        except PhysplanError:
+            raise
+        except Exception as exc:
+            raise ComponentError(
+                f"{motion.label} raised on {request.action}: {type(exc).__name__}: {exc} (physics {physics.name!r})"
+            ) from exc
+    finally:
+        if isinstance(propagator, Closeable):
+            propagator.close()
+    return _checked_outcome(outcome, request, motion.label)
+
+
+def _checked_outcome(outcome: object, request: MotionRequest, label: str) -> ActionOutcome:
+    if not isinstance(outcome, ActionOutcome):
+        raise ComponentError(f"{label} returned a {type(outcome).__name__} for {request.action}, not an ActionOutcome")
+    if outcome.action != request.action:
+        raise ComponentError(f"{label} returned the outcome of {outcome.action} for {request.action}")
+    if len(outcome.end_state) != request.world.state_size:
+        raise ComponentError(
+            f"{label} returned an end state of {len(outcome.end_state)} values for {request.action}; "
+            f"the world has {request.world.state_size}"
+        )
+    if outcome.kind is MotionKind.PUSH and outcome.object_index is None and outcome.object is not None:
+        try:
+            index = request.world.movable_index(outcome.object)
+        except KeyError:
+            raise ComponentError(f"{label} pushed {outcome.object!r}, which is not a movable object") from None
+        outcome = outcome.model_copy(update={"object_index": index})
+    return outcome
+
+
+@dataclass
+class _Node:
+    """One distinct prefix: its last action, its parent, and what happened."""
+
+    index: int
+    parent: int | None
+    position: int
+    action: GroundAction
+    children: list[int] = field(default_factory=list)
+    outcome: ActionOutcome | None = None
+    height: int = 1
+    """Longest chain of actions from this node down (itself included); run deep branches first."""
+
+
+class PrefixTree:
+    """The distinct action prefixes of a set of plans.
+
+    ``leaves[i]`` is the node of plan ``i``'s last action; ``path(leaf)`` the
+    nodes from the root down to it; :meth:`outcomes` plan ``i``'s outcomes once
+    the tree has been executed.
+    """
+
+    def __init__(self, plans: Sequence[TaskPlan] | Sequence[Sequence[GroundAction]]) -> None:
+        self.nodes: list[_Node] = []
+        self.roots: list[int] = []
+        self.leaves: list[int | None] = []
+        by_prefix: dict[tuple[str, ...], int] = {}
+        for plan in plans:
+            actions = plan.actions if isinstance(plan, TaskPlan) else tuple(plan)
+            parent: int | None = None
+            prefix: tuple[str, ...] = ()
+            for position, action in enumerate(actions):
+                prefix = (*prefix, str(action))
+                index = by_prefix.get(prefix)
+                if index is None:
+                    index = len(self.nodes)
+                    self.nodes.append(_Node(index=index, parent=parent, position=position, action=action))
+                    by_prefix[prefix] = index
+                    (self.roots if parent is None else self.nodes[parent].children).append(index)
+                parent = index
+            self.leaves.append(parent)
+        for node in reversed(self.nodes):  # children always come after their parent
+            if node.children:
+                node.height = 1 + max(self.nodes[c].height for c in node.children)
+
+    def __len__(self) -> int:
+        return len(self.nodes)
+
+    def path(self, leaf: int | None) -> list[int]:
+        """Node indices from the root to ``leaf`` (empty for an empty plan)."""
+        out: list[int] = []
+        while leaf is not None:
+            out.append(leaf)
+            leaf = self.nodes[leaf].parent
+        return out[::-1]
+
+    def outcomes(self, plan: int) -> tuple[ActionOutcome, ...]:
+        """The outcomes of plan ``plan`` (0-based, in the order the tree was built from).
+
+        :raises PlanningError: if the tree has not been executed.
+        """
+        found = [self.nodes[i].outcome for i in self.path(self.leaves[plan])]
+        if any(o is None for o in found):
+            raise PlanningError("the prefix tree has not been executed")
+        return tuple(o for o in found if o is not None)
+
+
+def _skipped(action: GroundAction, kind: MotionKind, state: tuple[float, ...], failed: ActionOutcome) -> ActionOutcome:
+    return ActionOutcome(
+        action=action,
+        kind=kind,
+        status=ActionStatus.SKIPPED,
+        end_state=state,
+        message=f"not attempted: {failed.action} ended {failed.status.value}",
+    )
+
+
+@dataclass(frozen=True)
+class _Components:
+    physics: str
+    motion: str
+    physics_options: Mapping[str, Any]
+    motion_options: Mapping[str, Any]
+
+
+def execute_tree(
     scenario: Scenario,
-    plan_actions: Sequence[GroundAction],
-    propagator: Propagator,
-    motion_planner: MotionPlanner,
+    tree: PrefixTree,
     *,
-    seed: int = 1,
+    physics: str,
+    motion: str,
+    seed: int,
     budget: int | None = None,
-    time_limit: float | None = None,
-    step_size: float | None = None,
-    min_control_steps: int | None = None,
-    max_control_steps: int | None = None,
-    start_state: Sequence[float] | None = None,
+    executor: Executor,
+    slots: int = 1,
+    physics_options: Mapping[str, Any] | None = None,
+    motion_options: Mapping[str, Any] | None = None,
+    guard: float | None = None,
     progress: Progress | None = None,
-) -> tuple[ActionOutcome, ...]:
-    """Play ``plan_actions`` out one after the other; one outcome per action.
+) -> None:
+    """Simulate every node of ``tree`` once, filling in each node's outcome.
 
-    Each action starts from the previous action's ``end_state`` (the first
-    from ``start_state``, default the world's initial state). After an action
-    that is not solved, every later action is returned as
-    :attr:`~physplan.ActionStatus.SKIPPED` (not attempted, no propagations,
-    ``end_state`` = the last state reached). An action whose schema has no
-    motion (kind ``none``) is solved without simulation and changes no state.
+    At most ``slots`` actions are in the executor at a time (its number of
+    workers); when a slot frees, the ready node (parent solved) with the
+    longest chain of actions below it goes next, so the critical path of the
+    tree starts first and no worker idles while another holds a long branch
+    back. Which worker runs what does not change any outcome.
 
-    :param seed: run seed; action ``i`` uses ``action_seed(seed, i)``.
-    :param budget: propagations per action (default: the MotionRequest default).
-    :param time_limit: optional wall-clock cap per action [s] (breaks reproducibility).
-    :param step_size: propagation step [s].
-    :param min_control_steps: shortest control, in steps.
-    :param max_control_steps: longest control, in steps.
-    :param progress: called after each action with its position and outcome.
-    :raises DomainError: for an action the domain does not define.
-    :raises PlanningError: for a scenario without a world.
+    :param guard: wall-clock limit [s] per action on top of the propagation
+        budget; an action that exceeds it raises :class:`ComponentError`.
+    :raises ComponentError: for a component that raised, returned nonsense or hung.
     """
     world = _world(scenario)
-    state: tuple[float, ...] = tuple(world.initial_state() if start_state is None else start_state)
-    outcomes: list[ActionOutcome] = []
-    failed: ActionOutcome | None = None
-    for position, action in enumerate(plan_actions):
-        kind, _ = resolve_roles(scenario, action)
-        if failed is None and kind == MotionKind.NONE:
-            # A task-level action without motion changes nothing physical.
-            outcome = ActionOutcome(action=action, kind=kind, status=ActionStatus.SOLVED, end_state=state)
-        elif failed is not None:
-            outcome = ActionOutcome(
-                action=action,
-                kind=kind,
-                status=ActionStatus.SKIPPED,
-                end_state=state,
-                message=f"not attempted: {failed.action} ended {failed.status.value}",
-            )
-        else:
-            request = motion_request(
-                scenario,
-                action,
-                state,
-                seed=action_seed(seed, position),
-                budget=budget,
-                time_limit=time_limit,
-                step_size=step_size,
-                min_control_steps=min_control_steps,
-                max_control_steps=max_control_steps,
-            )
-            outcome = motion_planner.solve(request, propagator)
-            if outcome.status == ActionStatus.SOLVED:
-                state = tuple(outcome.end_state)
-            else:
-                failed = outcome
-        outcomes.append(outcome)
+    components = _Components(physics, motion, dict(physics_options or {}), dict(motion_options or {}))
+    total = len(tree)
+    done = 0
+    pending: dict[Future[ActionOutcome], tuple[int, float]] = {}
+    ready: list[tuple[int, int]] = []  # heap of (-height, node index)
+    starts: dict[int, tuple[float, ...]] = {}
+
+    def running() -> tuple[str, ...]:
+        return tuple(str(tree.nodes[i].action) for i, _ in sorted(pending.values()))
+
+    def settle(node: _Node) -> None:
+        nonlocal done
+        done += 1
         if progress is not None:
-            progress(position, outcome)
-    return tuple(outcomes)
+            progress(
+                ProgressEvent("motion planning", done, total, running(), finished=node.outcome, position=node.position)
+            )
+
+    def skip_below(index: int, failed: ActionOutcome) -> None:
+        stack = list(reversed(tree.nodes[index].children))
+        while stack:
+            node = tree.nodes[stack.pop()]
+            kind, _ = resolve_roles(scenario, node.action)
+            node.outcome = _skipped(node.action, kind, failed.end_state, failed)
+            settle(node)
+            stack.extend(reversed(node.children))
+
+    def make_ready(indices: Sequence[int], state: tuple[float, ...]) -> None:
+        for index in indices:
+            starts[index] = state
+            heapq.heappush(ready, (-tree.nodes[index].height, index))
+
+    def fill_slots() -> None:
+        while ready and len(pending) < max(1, slots):
+            _, index = heapq.heappop(ready)
+            node = tree.nodes[index]
+            request = motion_request(
+                scenario, node.action, starts.pop(index), seed=action_seed(seed, node.position), budget=budget
+            )
+            task = ActionTask(
+                request, components.physics, components.motion, components.physics_options, components.motion_options
+            )
+            if progress is not None:  # before submit: an in-process executor runs the call inside it
+                progress(ProgressEvent("motion planning", done, total, (*running(), str(node.action))))
+            with _alarm(guard, f"{node.action}"):
+                future = executor.submit(evaluate_action, task)
+            pending[future] = (index, time.monotonic())
+
+    make_ready(tree.roots, world.initial_state())
+    fill_slots()
+    while pending:
+        finished, _ = wait(list(pending), timeout=_next_deadline(pending, guard), return_when=FIRST_COMPLETED)
+        if not finished:
+            index, began = min(pending.values(), key=lambda item: item[1])
+            action = tree.nodes[index].action
+            raise ComponentError(
+                f"{action}: motion planner {motion!r} with propagator {physics!r} did not finish within "
+                f"{guard:g} s (the per-action guard; --action-timeout); {time.monotonic() - began:.0f} s so far"
+            )
+        for future in sorted(finished, key=lambda f: pending[f][0]):
+            index, _ = pending.pop(future)
+            node = tree.nodes[index]
+            node.outcome = _result(future, node.action)
+            settle(node)
+            if node.outcome.status is ActionStatus.SOLVED:
+                make_ready(node.children, node.outcome.end_state)
+            else:
+                skip_below(index, node.outcome)
+        fill_slots()
+
+
+def _next_deadline(pending: Mapping[Future[ActionOutcome], tuple[int, float]], guard: float | None) -> float | None:
+    if guard is None or not pending:
+        return None
+    oldest = min(began for _, began in pending.values())
+    return max(0.0, oldest + guard - time.monotonic())
+
+
+def _result(future: Future[ActionOutcome], action: GroundAction) -> ActionOutcome:
+    """The future's outcome; a worker that died is one clear :class:`ComponentError`."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    try:
+        return future.result()
+    except BrokenProcessPool:
+        raise ComponentError(
+            f"{action}: the worker process simulating it died (killed, or crashed inside a physics engine)"
+        ) from None
+
+
+@contextmanager
+def _alarm(seconds: float | None, what: str) -> Iterator[None]:
+    """In the main thread, interrupt a call that runs longer than ``seconds`` (an in-process executor's guard).
+
+    A pool's worker is guarded by waiting on its future instead; this covers
+    executors that run the call inside ``submit``. Python-level stalls are
+    interrupted; code stuck inside a C extension is not (the physics bounds of
+    ``physplan validate`` keep the bundled engines out of those).
+    """
+    if seconds is None or threading.current_thread() is not threading.main_thread() or not hasattr(signal, "SIGALRM"):
+        yield
+        return
+
+    def expired(_signum: int, _frame: object) -> None:
+        raise ComponentError(f"{what}: the action did not finish within {seconds:g} s (--action-timeout)")
+
+    previous = signal.signal(signal.SIGALRM, expired)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def execute_plan(
+    scenario: Scenario,
+    actions: Sequence[GroundAction],
+    *,
+    physics: str,
+    motion: str,
+    seed: int = 1,
+    budget: int | None = None,
+    executor: Executor | None = None,
+    physics_options: Mapping[str, Any] | None = None,
+    motion_options: Mapping[str, Any] | None = None,
+    guard: float | None = None,
+    progress: Progress | None = None,
+) -> tuple[ActionOutcome, ...]:
+    """Play ``actions`` out one after the other: :func:`execute_tree` on a tree of one plan.
+
+    Each action starts from the previous action's end state; after an action
+    that is not solved every later action is
+    :attr:`~physplan.ActionStatus.SKIPPED`. Action ``i`` uses
+    ``action_seed(seed, i)``, as in ``physplan.run``, so the outcomes are those
+    of the same plan in a run with the same seed.
+    """
+    from physplan.executors import InProcessExecutor
+
+    tree = PrefixTree([tuple(actions)])
+    execute_tree(
+        scenario,
+        tree,
+        physics=physics,
+        motion=motion,
+        seed=seed,
+        budget=budget,
+        executor=executor or InProcessExecutor(),
+        physics_options=physics_options,
+        motion_options=motion_options,
+        guard=guard,
+        progress=progress,
+    )
+    return tree.outcomes(0) if actions else ()
 
 
 @dataclass(frozen=True)
@@ -185,61 +510,52 @@ class PlanExecution:
     @property
     def solved(self) -> bool:
         """Whether every action was solved."""
-        return all(o.status == ActionStatus.SOLVED for o in self.outcomes)
+        return all(o.status is ActionStatus.SOLVED for o in self.outcomes)
 
 
 def execute_task_plan(
     scenario: Scenario,
     plan_id: int,
+    options: RunOptions | None = None,
+    /,
     *,
-    physics: str | None = None,
-    motion: str | None = None,
-    planner: str | None = None,
-    seed: int = 1,
-    budget: int | None = None,
-    time_limit: float | None = None,
     progress: Progress | None = None,
+    **fields: Any,
 ) -> PlanExecution:
     """Plan ``scenario`` with the task planner and play out plan ``plan_id`` (1-based, planner order).
+
+    ``options`` and ``fields`` are :class:`~physplan.RunOptions` (planner,
+    physics, motion, seed, budget, horizon, component options...); the
+    outcomes equal those of the same plan in ``physplan.run`` with the same options.
 
     :raises PlanningError: if the scenario has no such plan or no world.
     :raises ComponentNotFound: for an unknown propagator, motion planner or task planner.
     :raises CapabilityError: if the motion planner cannot execute a motion kind of the plan.
     """
+    from physplan.pipeline import run_options
     from physplan.planning import plan_all
+    from physplan.selection import select
 
+    opts = run_options(options, **fields)
     _world(scenario)
-    plans = plan_all(scenario, planner).plans
+    plans = plan_all(scenario, opts.planner, horizon=opts.horizon, extra_levels=opts.extra_levels).plans
     if not 1 <= plan_id <= len(plans):
-        raise PlanningError(
-            f"{scenario.source}: there is no plan {plan_id}; the task planner found {len(plans)} (ids 1..{len(plans)})"
-            if plans
-            else f"{scenario.source}: the task planner found no plan"
-        )
+        found = f"{len(plans)} (ids 1..{len(plans)})" if plans else "none"
+        raise PlanningError(f"{scenario.source}: there is no plan {plan_id}; the task planner found {found}")
     plan = plans[plan_id - 1]
-    manager = get_plugin_manager()
-    physics_name = physics or default_component("propagator")
-    motion_name = motion or default_component("motion")
-    propagator_component = manager.component("propagator", physics_name)
-    motion_component = manager.component("motion", motion_name)
-    kinds = sorted({resolve_roles(scenario, action)[0].value for action in plan.actions} - {MotionKind.NONE.value})
-    motion_component.require(*kinds)
+    kinds = sorted({resolve_roles(scenario, a)[0].value for a in plan.actions} - {MotionKind.NONE.value})
+    physics = select("propagator", opts.physics, needs={"2d"}, purpose="executing a plan")
+    motion = select("motion", opts.motion, needs=kinds, purpose=f"plan {plan_id} (actions of kind {', '.join(kinds)})")
     outcomes = execute_plan(
         scenario,
         plan.actions,
-        propagator_component.create(),
-        motion_component.create(),
-        seed=seed,
-        budget=budget,
-        time_limit=time_limit,
+        physics=physics.name,
+        motion=motion.name,
+        seed=opts.seed,
+        budget=opts.budget,
+        physics_options=opts.options_for("propagator"),
+        motion_options=opts.options_for("motion"),
+        guard=opts.action_timeout,
         progress=progress,
     )
-    return PlanExecution(
-        scenario=scenario,
-        plan_id=plan_id,
-        plan=plan,
-        physics=propagator_component.name,
-        motion=motion_component.name,
-        seed=seed,
-        outcomes=outcomes,
-    )
+    return PlanExecution(scenario, plan_id, plan, physics.name, motion.name, opts.seed, outcomes)

@@ -15,32 +15,58 @@ A plugin is any module or object with such functions, published in the
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import pluggy
 
 if TYPE_CHECKING:
-    from physplan.registry import Registry
+    from physplan.registry import ComponentKind, Registry
 
-__all__ = ["PROJECT", "hookimpl", "hookspec"]
+__all__ = ["PROJECT", "hookimpl", "hookspec", "registration_hooks"]
+
+F = TypeVar("F", bound=Callable[..., Any])
 
 PROJECT = "physplan"
 """The pluggy project name and the entry-point group."""
 
 hookspec = pluggy.HookspecMarker(PROJECT)
 hookimpl = pluggy.HookimplMarker(PROJECT)
-"""Marker for the functions of a physplan plugin."""
+"""Marker for the functions of a physplan plugin (``tryfirst``, ``trylast`` and ``wrapper`` work as in pluggy)."""
+
+_KIND_ATTRIBUTE = "physplan_kind"
+
+
+def _registers(kind: ComponentKind) -> Callable[[F], F]:
+    """Mark a hookspec as the registration hook of component ``kind``."""
+
+    def mark(function: F) -> F:
+        setattr(function, _KIND_ATTRIBUTE, kind)
+        return hookspec(function)
+
+    return mark
+
+
+def registration_hooks() -> dict[ComponentKind, str]:
+    """Component kind → the name of the hook that registers it, read off this module."""
+    found: dict[ComponentKind, str] = {}
+    for name, value in globals().items():
+        kind = getattr(value, _KIND_ATTRIBUTE, None)
+        if kind is not None and name.startswith("physplan_"):
+            found[kind] = name
+    return found
 
 
 # --- knowledge -------------------------------------------------------------
 
 
-@hookspec
-def physplan_register_knowledge_sources(registry: Registry) -> None:
+@_registers("knowledge")
+def physplan_register_knowledge_sources(registry: Registry[Any]) -> None:
     """Register loaders that turn scenario files into a :class:`~physplan.Scenario`.
 
-    Each factory builds a :class:`~physplan.protocols.KnowledgeSource`. The
-    capabilities are the file suffixes it reads, e.g. ``{".ttl", ".owl"}``.
+    Each factory builds a :class:`~physplan.protocols.KnowledgeSource`. Give
+    the file suffixes it reads with ``suffixes={".ttl", ".owl"}``; capability
+    ``domain-problem`` promises a :class:`~physplan.protocols.PairLoader`.
 
     :param registry: the registry of component kind ``"knowledge"``.
 
@@ -51,12 +77,14 @@ def physplan_register_knowledge_sources(registry: Registry) -> None:
 # --- task planning ---------------------------------------------------------
 
 
-@hookspec
-def physplan_register_task_planners(registry: Registry) -> None:
+@_registers("planner")
+def physplan_register_task_planners(registry: Registry[Any]) -> None:
     """Register task planners (:class:`~physplan.protocols.TaskPlanner`).
 
-    Capabilities name the PDDL features supported: ``"typing"``,
-    ``"negative-preconditions"``, ``"disjunctive-goals"``, ``"all-plans"``.
+    Capabilities name the PDDL features supported (``"typing"``,
+    ``"negative-preconditions"``, ``"disjunctive-goals"``), what the planner
+    returns (``"all-plans"``, ``"shortest"``) and ``"graph"`` for a
+    :class:`~physplan.protocols.GraphPlanner`.
 
     :param registry: the registry of component kind ``"planner"``.
 
@@ -67,12 +95,14 @@ def physplan_register_task_planners(registry: Registry) -> None:
 # --- physics ---------------------------------------------------------------
 
 
-@hookspec
-def physplan_register_propagators(registry: Registry) -> None:
+@_registers("propagator")
+def physplan_register_propagators(registry: Registry[Any]) -> None:
     """Register physics simulators (:class:`~physplan.protocols.Propagator`).
 
     Capabilities state the dimensionality (``"2d"``) and features
-    (``"freeze"``, ``"exact-state"``).
+    (``"freeze"``; ``"exact-state"``: a step depends on the state vector only,
+    which the sampling-based motion planners require; ``"reference"``: the
+    engine the conformance kit compares others with).
 
     :param registry: the registry of component kind ``"propagator"``.
 
@@ -83,8 +113,8 @@ def physplan_register_propagators(registry: Registry) -> None:
 # --- motion planning -------------------------------------------------------
 
 
-@hookspec
-def physplan_register_motion_planners(registry: Registry) -> None:
+@_registers("motion")
+def physplan_register_motion_planners(registry: Registry[Any]) -> None:
     """Register motion planners (:class:`~physplan.protocols.MotionPlanner`).
 
     Capabilities name the motion kinds they execute: ``"move"``, ``"push"``.
@@ -98,12 +128,33 @@ def physplan_register_motion_planners(registry: Registry) -> None:
 # --- costs -----------------------------------------------------------------
 
 
-@hookspec
-def physplan_register_cost_models(registry: Registry) -> None:
+@_registers("cost")
+def physplan_register_cost_models(registry: Registry[Any]) -> None:
     """Register cost models (:class:`~physplan.protocols.CostModel`) that price
-    actions and rank the plans.
+    actions in named cost components and rank the plans.
+
+    Capabilities name the motion kinds it prices (``"move"``, ``"push"``).
 
     :param registry: the registry of component kind ``"cost"``.
 
     .. versionadded:: 0.1
+    """
+
+
+# --- execution -------------------------------------------------------------
+
+
+@_registers("executor")
+def physplan_register_executors(registry: Registry[Any]) -> None:
+    """Register executors: where the actions of a run and the runs of a study execute.
+
+    Each factory takes ``workers`` (how many calls run at once) and its own
+    options, and builds a :class:`~physplan.protocols.Executor` (any
+    :class:`concurrent.futures.Executor` is one). Work is submitted as plain,
+    picklable data and module-level functions; each task builds its engines
+    inside the worker. Capabilities: ``"processes"``, ``"distributed"``.
+
+    :param registry: the registry of component kind ``"executor"``.
+
+    .. versionadded:: 0.2
     """

@@ -2,218 +2,300 @@
 
 from __future__ import annotations
 
-import math
 import time
-from collections.abc import Callable
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
+
+import pydantic
+from pydantic import JsonValue
 
 from physplan.catalog import load_scenario
-from physplan.config import default_component
-from physplan.errors import PlanningError, ScenarioError
-from physplan.evaluation import PrefixTree, execute_tree, price_plan
-from physplan.executors import make_executor
-from physplan.models import ComponentInfo, PlanEvaluation, PlanStatus, Report, Scenario
+from physplan.errors import ComponentError, PlanningError, ScenarioError
+from physplan.execution import PrefixTree, Progress, ProgressEvent, execute_tree, resolve_roles
+from physplan.executors import InProcessExecutor, shutdown_now
+from physplan.models import (
+    ComponentInfo,
+    CostSchema,
+    MotionKind,
+    PlanEvaluation,
+    PlanStatus,
+    Ranking,
+    Report,
+    RunOptions,
+    Scenario,
+)
 from physplan.planning import plan_all
-from physplan.plugins import get_plugin_manager
+from physplan.pricing import price_plan, rank_plans
+from physplan.protocols import Closeable, CostModel, Executor, SizedExecutor
 from physplan.registry import Component
+from physplan.selection import select
 
-__all__ = ["run", "run_with_scenario"]
-
-Progress = Callable[[int, int, str], None]
-
-
-def _check_options(mu: float, seed: int, budget: int | None, workers: int) -> None:
-    if not (isinstance(mu, int | float) and 0.0 <= mu <= 1.0):
-        raise PlanningError(f"mu must be between 0 and 1 (the weight of the push cost in α), got {mu}")
-    if seed < 1:
-        raise PlanningError(f"seed must be a positive integer (OMPL rejects 0), got {seed}")
-    if budget is not None and budget < 1:
-        raise PlanningError(f"budget must be a positive number of propagations, got {budget}")
-    if workers < 1:
-        raise PlanningError(f"workers must be at least 1, got {workers}")
+__all__ = ["RunResult", "reprice", "run", "run_options", "run_with_scenario"]
 
 
-def _info(component: Component) -> ComponentInfo:
-    return ComponentInfo(name=component.name, plugin=component.plugin, version=component.version)
+@dataclass(frozen=True)
+class RunResult:
+    """A run's report together with the scenario it was made from (the CLI draws its world)."""
+
+    scenario: Scenario
+    report: Report
 
 
-def _knowledge_info(scenario: Scenario) -> ComponentInfo:
-    registry = get_plugin_manager().registry("knowledge")
-    if scenario.knowledge in registry:
-        return _info(registry.get(scenario.knowledge))
-    return ComponentInfo(name=scenario.knowledge)
+def run_options(options: RunOptions | None = None, **fields: Any) -> RunOptions:
+    """``options`` with ``fields`` (any :class:`~physplan.RunOptions` field) set, validated.
+
+    :raises PlanningError: for an unknown option or a value out of range, in one line.
+    """
+    base = options.model_dump() if options is not None else {}
+    try:
+        return RunOptions.model_validate({**base, **fields})
+    except pydantic.ValidationError as exc:
+        first = exc.errors()[0]
+        where = ".".join(str(part) for part in first["loc"])
+        if first["type"] == "extra_forbidden":
+            known = ", ".join(RunOptions.model_fields)
+            raise PlanningError(f"unknown run option {where!r}; options: {known}") from None
+        raise PlanningError(f"option {where}: {first['msg']} (got {first.get('input')!r})") from None
 
 
 def run(
     scenario: Scenario | str | Path,
+    options: RunOptions | None = None,
+    /,
     *,
-    planner: str | None = None,
-    physics: str | None = None,
-    motion: str | None = None,
-    cost: str | None = None,
-    mu: float = 0.5,
-    seed: int = 1,
-    budget: int | None = None,
-    workers: int = 1,
-    horizon: int | None = None,
-    extra_levels: int = 0,
-    max_plans: int | None = None,
     progress: Progress | None = None,
+    executor: Executor | None = None,
+    **fields: Any,
 ) -> Report:
     """Evaluate every task plan of ``scenario`` in physics and rank them.
 
     Plans come from the task planner; each is played out action by action by
     the motion planner over the propagator (plans that share a prefix of
-    actions share its simulation); each action is priced by the cost model;
-    the cost model ranks the plans (for ``paper``: lowest α first).
+    actions share its simulation); each action is priced by the cost model in
+    the components it declares; the cost model ranks the plans (for ``paper``:
+    lowest α first)::
+
+        physplan.run("two-rooms", physics="pybullet", seed=3)
+        physplan.run("two-rooms", physplan.RunOptions(seed=3, mu=0.8))
 
     :param scenario: a loaded scenario, a bundled name (``"two-rooms"``) or a path.
-    :param planner: task planner name (default from config: ``graphplan``).
-    :param physics: propagator name (``pymunk``, ``pybullet``).
-    :param motion: motion planner name (``kpiece1``, ...).
-    :param cost: cost model name (``paper``).
-    :param mu: weight of the push cost in α, in [0, 1] (default 0.5).
-    :param seed: the one seed (≥ 1, default 1) from which every action's seed is derived.
-    :param budget: propagation budget per action; None: the motion request's default.
-    :param workers: processes evaluating actions in parallel (default 1); results do not depend on it.
-    :param horizon: task-planning horizon T; None: the planner's default rule.
-    :param extra_levels: levels added to the default horizon.
-    :param max_plans: evaluate at most this many plans (the first in planner order).
-    :param progress: ``progress(done, total, action)`` after each action is settled.
+    :param options: the run's options; ``fields`` set any of them by name
+        (``physics``, ``motion``, ``cost``, ``mu``, ``seed``, ``budget``,
+        ``workers``, ``executor``, ``horizon``, ``extra_levels``, ``max_plans``, ...).
+    :param progress: called with a :class:`~physplan.execution.ProgressEvent` as the run moves on.
+    :param executor: run the actions on this executor (it is not shut down)
+        instead of the ``executor`` component named in the options.
     :returns: the :class:`~physplan.Report`; everything but ``timings`` is a pure
         function of the inputs and the seed.
-    :raises PlanningError: for an option out of range or a scenario without any plan.
+    :raises PlanningError: for an option out of range. A scenario without any
+        task plan gives a report without plans whose ``message`` says so.
     :raises ComponentNotFound: for an unknown component name.
     :raises ScenarioError: for a scenario that cannot be read or has no physical world.
     """
-    _, report = run_with_scenario(
-        scenario,
-        planner=planner,
-        physics=physics,
-        motion=motion,
-        cost=cost,
-        mu=mu,
-        seed=seed,
-        budget=budget,
-        workers=workers,
-        horizon=horizon,
-        extra_levels=extra_levels,
-        max_plans=max_plans,
-        progress=progress,
-    )
-    return report
+    return run_with_scenario(scenario, options, progress=progress, executor=executor, **fields).report
+
+
+class _Clock:
+    def __init__(self, progress: Progress | None) -> None:
+        self.progress = progress
+        self.timings: dict[str, float] = {}
+        self.began = self.mark = time.perf_counter()
+        self.stage = ""
+
+    def enter(self, stage: str) -> None:
+        now = time.perf_counter()
+        if self.stage:
+            self.timings[self.stage] = self.timings.get(self.stage, 0.0) + now - self.mark
+        self.stage, self.mark = stage, now
+        if self.progress is not None and stage:
+            self.progress(ProgressEvent(stage))
+
+    def total(self) -> dict[str, float]:
+        self.enter("")
+        self.timings["total"] = time.perf_counter() - self.began
+        return self.timings
 
 
 def run_with_scenario(
     scenario: Scenario | str | Path,
+    options: RunOptions | None = None,
+    /,
     *,
-    planner: str | None = None,
-    physics: str | None = None,
-    motion: str | None = None,
-    cost: str | None = None,
-    mu: float = 0.5,
-    seed: int = 1,
-    budget: int | None = None,
-    workers: int = 1,
-    horizon: int | None = None,
-    extra_levels: int = 0,
-    max_plans: int | None = None,
     progress: Progress | None = None,
-) -> tuple[Scenario, Report]:
-    """:func:`run`, also handing back the loaded scenario (the CLI draws its world)."""
-    _check_options(mu, seed, budget, workers)
-    timings: dict[str, float] = {}
-    began = clock = time.perf_counter()
-
-    def lap(phase: str) -> None:
-        nonlocal clock
-        now = time.perf_counter()
-        timings[phase] = now - clock
-        clock = now
-
-    manager = get_plugin_manager()
-    # Look every component up first: a misspelt name fails before any work.
-    planner_c = manager.component("planner", planner or default_component("planner"))
-    physics_c = manager.component("propagator", physics or default_component("propagator"))
-    motion_c = manager.component("motion", motion or default_component("motion"))
-    cost_c = manager.component("cost", cost or default_component("cost"))
-    cost_model = cost_c.create()
+    executor: Executor | None = None,
+    **fields: Any,
+) -> RunResult:
+    """:func:`run`, also handing back the loaded scenario."""
+    opts = run_options(options, **fields)
+    clock = _Clock(progress)
+    clock.enter("setup")
+    # Look every component up (and build the cheap ones) first: a misspelt name
+    # or a bad option fails before any work.
+    planner_c = select("planner", opts.planner)
+    physics_c = select("propagator", opts.physics, needs={"2d"}, purpose="physplan run")
+    motion_c = select("motion", opts.motion)
+    cost_c = select("cost", opts.cost)
+    # One worker and no executor named: the actions run in this process, no executor component needed.
+    inline = executor is None and opts.executor is None and opts.workers == 1
+    executor_c = select("executor", opts.executor) if executor is None and not inline else None
+    cost_model = cost_c.create(**opts.options_for("cost"))
+    schema = _schema(cost_c, cost_model)
     # Build the simulator and motion planner once here, so a broken one fails
     # before any work and forked workers inherit their (already imported) modules.
-    probe = physics_c.create()
-    close = getattr(probe, "close", None)
-    if callable(close):
-        close()
-    motion_c.create()
-    lap("setup")
+    probe = physics_c.create(**opts.options_for("propagator"))
+    if isinstance(probe, Closeable):
+        probe.close()
+    motion_c.create(**opts.options_for("motion"))
 
+    clock.enter("knowledge")
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
-    lap("knowledge")
     if scenario.world is None:
         raise ScenarioError(
             "has no physical world (task level only); physplan run needs geometry and masses", source=scenario.source
         )
 
-    plans = plan_all(scenario, planner_c.name, horizon=horizon, extra_levels=extra_levels, max_plans=max_plans)
-    lap("task planning")
+    clock.enter("task planning")
+    plans = plan_all(
+        scenario, planner_c.name, horizon=opts.horizon, extra_levels=opts.extra_levels, max_plans=opts.max_plans
+    )
+    components = (
+        ("knowledge", _knowledge_info(scenario)),
+        ("planner", _info(planner_c, {})),
+        ("physics", _info(physics_c, opts.options_for("propagator"))),
+        ("motion", _info(motion_c, opts.options_for("motion"))),
+        ("cost", _info(cost_c, opts.options_for("cost"))),
+    )
     if plans.status is not PlanStatus.SOLVED or not plans.plans:
         levels = plans.horizon
         searched = f" within {levels} level{'' if levels == 1 else 's'}" if levels is not None else ""
-        raise PlanningError(f"{scenario.source}: no task plan reaches the goal{searched}")
+        empty = Report(
+            scenario=scenario.id,
+            options=opts,
+            components=components,
+            cost=schema,
+            horizon=plans.horizon,
+            evaluations=(),
+            ranking=Ranking(order=()),
+            timings=tuple(clock.total().items()),
+            message=f"no task plan reaches the goal{searched}",
+        )
+        return RunResult(scenario=scenario, report=empty)
+    kinds = sorted(
+        {resolve_roles(scenario, a)[0].value for p in plans.plans for a in p.actions} - {MotionKind.NONE.value}
+    )
+    purpose = f"scenario {scenario.id!r} (actions of kind {', '.join(kinds)})"
+    select("motion", motion_c.name, needs=kinds, purpose=purpose)
+    select("cost", cost_c.name, needs=kinds, purpose=purpose)
 
+    clock.enter("motion planning")
     tree = PrefixTree(plans.plans)
-    slots = min(workers, len(tree))
-    executor = make_executor(slots)
+    owned = executor is None
+    if executor is None:
+        executor = (
+            InProcessExecutor()
+            if executor_c is None
+            else executor_c.create(workers=min(opts.workers, max(1, len(tree))))
+        )
+    slots = executor.max_workers if isinstance(executor, SizedExecutor) else opts.workers
+    guard = opts.action_timeout
     try:
         execute_tree(
             scenario,
             tree,
             physics=physics_c.name,
             motion=motion_c.name,
-            seed=seed,
-            budget=budget,
+            seed=opts.seed,
+            budget=opts.budget,
             executor=executor,
             slots=slots,
+            physics_options=opts.options_for("propagator"),
+            motion_options=opts.options_for("motion"),
+            guard=guard,
             progress=progress,
         )
     except BaseException:
-        # An error or Ctrl-C: drop the queued actions instead of finishing them.
-        executor.shutdown(wait=False, cancel_futures=True)
+        # An error or Ctrl-C: stop the workers instead of finishing the queue.
+        if owned:
+            shutdown_now(executor)
         raise
-    executor.shutdown(wait=True)
-    lap("motion planning")
+    if owned:
+        executor.shutdown(wait=True)
 
-    evaluations = []
-    for plan_id, (plan, leaf) in enumerate(zip(plans.plans, tree.leaves, strict=True), start=1):
-        outcomes = [tree.nodes[i].outcome for i in tree.path(leaf)]
-        assert all(o is not None for o in outcomes)
-        evaluations.append(price_plan(plan_id, plan, outcomes, cost_model))  # type: ignore[arg-type]
-    ranking = cost_model.rank(evaluations, mu)
-    evaluations = [_with_alpha(ev, ranking.alpha(ev.plan_id)) for ev in evaluations]
-    lap("costs")
-    timings["total"] = time.perf_counter() - began
-
+    clock.enter("costs")
+    label = cost_c.label
+    evaluations = [
+        price_plan(plan_id, plan, tree.outcomes(i), cost_model, schema, label=label)
+        for i, (plan_id, plan) in enumerate(enumerate(plans.plans, start=1))
+    ]
+    ranking, scored = rank_plans(cost_model, schema, evaluations, label=label)
+    timings = clock.total()
     report = Report(
         scenario=scenario.id,
-        seed=seed,
-        mu=mu,
-        components=(
-            ("knowledge", _knowledge_info(scenario)),
-            ("planner", _info(planner_c)),
-            ("physics", _info(physics_c)),
-            ("motion", _info(motion_c)),
-            ("cost", _info(cost_c)),
-        ),
+        options=opts,
+        components=components,
+        cost=schema,
         horizon=plans.horizon,
-        evaluations=tuple(evaluations),
+        evaluations=scored,
         ranking=ranking,
         timings=tuple(timings.items()),
     )
-    return scenario, report
+    return RunResult(scenario=scenario, report=report)
 
 
-def _with_alpha(evaluation: PlanEvaluation, alpha: float | None) -> PlanEvaluation:
-    if alpha is not None and not math.isfinite(alpha):
-        alpha = None
-    return evaluation.model_copy(update={"alpha": alpha})
+def reprice(report: Report, *, cost: str | None = None, **cost_options: Any) -> Report:
+    """The same played-out plans priced and ranked again, without rerunning any physics.
+
+    For instance every μ of a study from one run: ``reprice(report, mu=0.8)``.
+    The new options are merged over the report's; ``cost`` picks another cost model.
+    """
+    cost_c = select("cost", cost or report.component("cost").name)
+    merged = dict(report.component("cost").options) if cost is None else {}
+    merged.update(cost_options)
+    opts = report.options.model_copy(update={"cost": cost_c.name, "mu": merged.get("mu", report.options.mu)})
+    model = cost_c.create(**merged)
+    schema = _schema(cost_c, model)
+    evaluations: list[PlanEvaluation] = [
+        price_plan(ev.plan_id, ev.plan, ev.outcomes, model, schema, label=cost_c.label) for ev in report.evaluations
+    ]
+    ranking, scored = rank_plans(model, schema, evaluations, label=cost_c.label)
+    components = tuple((stage, _info(cost_c, merged) if stage == "cost" else info) for stage, info in report.components)
+    return report.model_copy(
+        update={"options": opts, "components": components, "cost": schema, "evaluations": scored, "ranking": ranking}
+    )
+
+
+def _schema(component: Component[CostModel], model: CostModel) -> CostSchema:
+    schema = getattr(model, "schema", None)
+    if not isinstance(schema, CostSchema):
+        raise ComponentError(f"{component.label} declares no CostSchema (its schema is {schema!r})")
+    return schema
+
+
+def _built_options(component: Component[Any], given: Mapping[str, Any]) -> tuple[tuple[str, JsonValue], ...]:
+    """The options a component was built with: the given ones over its defaults, as JSON values."""
+    if component.options_model is not None:
+        values = component.options_model.model_validate(dict(given)).model_dump(mode="json")
+    else:
+        values = {option.name: option.default for option in component.options()} | dict(given)
+    return tuple(sorted(values.items()))
+
+
+def _info(component: Component[Any], given: Mapping[str, Any]) -> ComponentInfo:
+    return ComponentInfo(
+        name=component.name,
+        plugin=component.plugin,
+        version=component.version,
+        options=_built_options(component, given),
+    )
+
+
+def _knowledge_info(scenario: Scenario) -> ComponentInfo:
+    from physplan.plugins import get_plugin_manager
+
+    registry = get_plugin_manager().registry("knowledge")
+    if scenario.knowledge in registry:
+        return _info(registry.get(scenario.knowledge), {})
+    return ComponentInfo(name=scenario.knowledge)

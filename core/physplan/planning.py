@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-from physplan.config import default_component
-from physplan.errors import CapabilityError
 from physplan.models import PlanLimits, PlanSet, PlanStatus, Scenario, TaskPlan
-from physplan.plugins import get_plugin_manager
+from physplan.selection import select
 
 __all__ = ["plan_all", "required_features"]
 
@@ -41,14 +39,8 @@ def plan_all(
     :raises ComponentNotFound: for an unknown planner.
     :raises CapabilityError: if the planner cannot handle the scenario's features.
     """
-    component = get_plugin_manager().component("planner", planner or default_component("planner"))
-    needed = required_features(scenario)
-    if mode == "all":
-        needed.add("all-plans")
-    try:
-        component.require(*sorted(needed))
-    except CapabilityError as exc:
-        raise CapabilityError(f"scenario {scenario.id!r} needs {', '.join(sorted(needed))}: {exc}") from None
+    needed = required_features(scenario) | {"all-plans" if mode == "all" else "shortest"}
+    component = select("planner", planner, needs=needed, purpose=f"scenario {scenario.id!r}")
     limits = PlanLimits(horizon=horizon, extra_levels=extra_levels, max_plans=max_plans, mode=mode)
     stream = component.create().plans(scenario.domain, scenario.problem, limits)
     plans: list[TaskPlan] = list(stream)

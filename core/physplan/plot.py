@@ -1,7 +1,8 @@
 """Drawing a run: the world and each plan's executed trajectories (like the paper's Figs. 5–6).
 
-matplotlib is imported when a plot is drawn, never at import time, and always
-with the non-interactive Agg backend (no display needed).
+matplotlib is imported when a plot is drawn, never at import time, and drawn
+on a bare :class:`matplotlib.figure.Figure` (no pyplot, no backend switch), so
+it needs no display and leaves the host program's matplotlib settings alone.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from physplan.errors import PhysplanError
+from physplan.files import output_file
 from physplan.models import ActionStatus, MotionKind, PlanEvaluation, Report, World, footprint
 
 __all__ = ["PLOT_SUFFIXES", "check_plot_path", "plot_report"]
@@ -40,25 +42,25 @@ def check_plot_path(path: str | Path) -> Path:
     return path
 
 
-def _patch(plt: Any, points: tuple[tuple[float, float], ...], **style: Any) -> Any:
-    return plt.Polygon(points, closed=True, **style)
+def _patch(patches: Any, points: tuple[tuple[float, float], ...], **style: Any) -> Any:
+    return patches.Polygon(points, closed=True, **style)
 
 
-def _draw_world(ax: Any, plt: Any, world: World) -> None:
+def _draw_world(ax: Any, patches: Any, world: World) -> None:
     b = world.bounds
-    ax.add_patch(plt.Rectangle((b.x_min, b.y_min), b.x_max - b.x_min, b.y_max - b.y_min, fill=False, lw=1.5))
+    ax.add_patch(patches.Rectangle((b.x_min, b.y_min), b.x_max - b.x_min, b.y_max - b.y_min, fill=False, lw=1.5))
     for region in world.regions:
         colour = _REGION_COLOURS.get(region.kinds[0].value, "#eeeeee")
-        ax.add_patch(_patch(plt, footprint(region.shape, region.pose), fc=colour, ec="none", alpha=0.7, zorder=0))
+        ax.add_patch(_patch(patches, footprint(region.shape, region.pose), fc=colour, ec="none", alpha=0.7, zorder=0))
         ax.annotate(
             region.name, (region.pose.x, region.pose.y), fontsize=6, ha="center", va="center", color="#555555", zorder=1
         )
     for body in world.fixed:
-        ax.add_patch(_patch(plt, footprint(body.shape, body.pose), fc="#999999", ec="#555555", zorder=2))
+        ax.add_patch(_patch(patches, footprint(body.shape, body.pose), fc="#999999", ec="#555555", zorder=2))
 
 
-def _draw_plan(ax: Any, plt: Any, world: World, evaluation: PlanEvaluation, *, alpha: float | None, best: bool) -> None:
-    _draw_world(ax, plt, world)
+def _draw_plan(ax: Any, patches: Any, world: World, evaluation: PlanEvaluation, *, score: str, best: bool) -> None:
+    _draw_world(ax, patches, world)
     moved: set[int] = set()
     for position, outcome in enumerate(evaluation.outcomes):
         states = outcome.trajectory.states
@@ -74,23 +76,25 @@ def _draw_plan(ax: Any, plt: Any, world: World, evaluation: PlanEvaluation, *, a
             label=f"{position + 1} {outcome.action}",
         )
         if outcome.kind is MotionKind.PUSH and outcome.object_index is not None:
-            o = 4 + 6 * outcome.object_index
+            o = world.object_offset(outcome.object_index)
             ax.plot([s[o] for s in states], [s[o + 1] for s in states], color="tab:red", lw=1.0, ls="--", zorder=4)
             moved.add(outcome.object_index)
     end = evaluation.outcomes[-1].end_state if evaluation.outcomes else world.initial_state()
     for i, body in enumerate(world.movable):
-        ax.add_patch(_patch(plt, footprint(body.shape, body.pose), fill=False, ec="tab:red", ls=":", lw=0.8, zorder=3))
-        o = 4 + 6 * i
+        ax.add_patch(
+            _patch(patches, footprint(body.shape, body.pose), fill=False, ec="tab:red", ls=":", lw=0.8, zorder=3)
+        )
+        o = world.object_offset(i)
         if len(end) > o + 2:
             pose = body.pose.model_copy(update={"x": end[o], "y": end[o + 1], "yaw": end[o + 2]})
             face = "#e8a0a0" if i in moved else "#f0c8c8"
-            ax.add_patch(_patch(plt, footprint(body.shape, pose), fc=face, ec="tab:red", lw=0.8, zorder=3))
+            ax.add_patch(_patch(patches, footprint(body.shape, pose), fc=face, ec="tab:red", lw=0.8, zorder=3))
     robot = world.robot
-    ax.add_patch(plt.Circle((robot.pose.x, robot.pose.y), robot.shape.radius, fc="none", ec="tab:green", zorder=5))
+    ax.add_patch(patches.Circle((robot.pose.x, robot.pose.y), robot.shape.radius, fc="none", ec="tab:green", zorder=5))
     if len(end) >= 2:
-        ax.add_patch(plt.Circle((end[0], end[1]), robot.shape.radius, fc="tab:green", ec="darkgreen", zorder=5))
+        ax.add_patch(patches.Circle((end[0], end[1]), robot.shape.radius, fc="tab:green", ec="darkgreen", zorder=5))
     if evaluation.feasible:
-        verdict = f"α = {alpha:.5f}" if alpha is not None else "feasible"
+        verdict = score or "feasible"
         if best:
             verdict += " (chosen)"
     else:
@@ -117,28 +121,27 @@ def plot_report(world: World, report: Report, path: str | Path) -> Path:
     :raises PhysplanError: for an unsupported suffix.
     """
     path = check_plot_path(path)
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
+    from matplotlib import patches
+    from matplotlib.figure import Figure
 
     count = max(1, len(report.evaluations))
     cols = min(count, 3)
     rows = math.ceil(count / cols)
     b = world.bounds
     aspect = (b.y_max - b.y_min) / (b.x_max - b.x_min)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 4.2 * rows * aspect + 0.6), squeeze=False)
-    try:
-        for ax in axes.flat[count:]:
-            ax.set_visible(False)
-        for ax, evaluation in zip(axes.flat, report.evaluations, strict=False):
-            alpha = report.ranking.alpha(evaluation.plan_id)
-            _draw_plan(ax, plt, world, evaluation, alpha=alpha, best=evaluation.plan_id == report.ranking.best)
-        fig.suptitle(f"{report.scenario}: seed {report.seed}, μ = {report.mu}", fontsize=9)
-        fig.tight_layout()
-        # A fixed date keeps SVG output reproducible for the same report.
-        metadata = {"Date": None} if path.suffix.lower() == ".svg" else {"Software": "physplan"}
-        fig.savefig(path, dpi=150, metadata=metadata)
-    finally:
-        plt.close(fig)
+    fig = Figure(figsize=(4.2 * cols, 4.2 * rows * aspect + 0.6))
+    axes = fig.subplots(rows, cols, squeeze=False)
+    for ax in axes.flat[count:]:
+        ax.set_visible(False)
+    symbol = report.cost.score.symbol if report.cost.score is not None else ""
+    for ax, evaluation in zip(axes.flat, report.evaluations, strict=False):
+        score = f"{symbol} = {evaluation.score:.5f}" if symbol and evaluation.score is not None else ""
+        _draw_plan(ax, patches, world, evaluation, score=score, best=evaluation.plan_id == report.ranking.best)
+    settings = ", ".join([f"seed {report.seed}", *(f"{sym} = {value}" for sym, value in report.cost.parameters)])
+    fig.suptitle(f"{report.scenario}: {settings}", fontsize=9)
+    fig.tight_layout()
+    # A fixed date keeps SVG output reproducible for the same report.
+    metadata = {"Date": None} if path.suffix.lower() == ".svg" else {"Software": "physplan"}
+    with output_file(path) as temporary:
+        fig.savefig(temporary, dpi=150, metadata=metadata, format=path.suffix.lower().lstrip("."))
     return path

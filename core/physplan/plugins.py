@@ -1,9 +1,23 @@
-"""The plugin manager: discovery, isolation of broken plugins, component lookup.
+"""The plugin manager: discovery, containment of broken plugins, component lookup.
 
 Plugins are found through one entry-point group, ``physplan``; the bundled ones
 are published there like any third-party plugin, and nothing in the core names
 them. Loading is lazy: importing :mod:`physplan` loads no plugin; the first
 lookup of a component does.
+
+Containment. A plugin cannot take the others (or physplan) down:
+
+- its import runs with a time limit (``PHYSPLAN_PLUGIN_TIMEOUT`` seconds,
+  default 30); an exception, ``SystemExit`` or ``KeyboardInterrupt`` raised by
+  the import, and anything it prints (to Python's or the C library's stdout
+  and stderr) are caught and reported as that plugin's error by
+  ``physplan plugins``, so ``physplan run --json -`` stays clean JSON;
+- each of its hook implementations runs through a thin wrapper that tells the
+  registry who is registering and records an exception as that plugin's
+  error; pluggy itself calls the implementations, so ``tryfirst``,
+  ``trylast`` and ``wrapper=True`` hook implementations work as in pluggy;
+- a name it registers that physplan's own distribution also registers stays
+  physplan's (see :class:`~physplan.registry.Registry`).
 
 Environment switches:
 
@@ -12,26 +26,38 @@ Environment switches:
     only those plugins are loaded.
 ``PHYSPLAN_DISABLE_PLUGINS``
     Comma-separated block-list of entry-point names.
+``PHYSPLAN_PLUGIN_TIMEOUT``
+    Seconds a plugin's import may take (default 30; 0 for no limit).
 """
 
 from __future__ import annotations
 
+import functools
 import importlib.metadata
+import inspect
+import io
 import os
-from collections.abc import Iterator
-from contextlib import contextmanager
+import sys
+import tempfile
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager, redirect_stderr, redirect_stdout
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, Literal, overload
 
 import pluggy
 
 from physplan import hookspecs
-from physplan.errors import PluginLoadError
+from physplan.errors import PluginError, PluginLoadError
 from physplan.registry import KINDS, Component, ComponentKind, Registry
+
+if TYPE_CHECKING:
+    from physplan.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
 
 __all__ = [
     "ALLOW_ENV",
     "BLOCK_ENV",
+    "TIMEOUT_ENV",
     "PluginInfo",
     "PluginManager",
     "get_plugin_manager",
@@ -40,14 +66,8 @@ __all__ = [
 
 ALLOW_ENV = "PHYSPLAN_PLUGINS"
 BLOCK_ENV = "PHYSPLAN_DISABLE_PLUGINS"
-
-_HOOKS: dict[ComponentKind, str] = {
-    "knowledge": "physplan_register_knowledge_sources",
-    "planner": "physplan_register_task_planners",
-    "propagator": "physplan_register_propagators",
-    "motion": "physplan_register_motion_planners",
-    "cost": "physplan_register_cost_models",
-}
+TIMEOUT_ENV = "PHYSPLAN_PLUGIN_TIMEOUT"
+_DEFAULT_TIMEOUT = 30.0
 
 
 @dataclass
@@ -60,6 +80,7 @@ class PluginInfo:
     hooks: list[str] = field(default_factory=list)
     components: dict[str, list[str]] = field(default_factory=dict)
     errors: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -70,6 +91,7 @@ class PluginInfo:
             "hooks": sorted(self.hooks),
             "components": {kind: sorted(names) for kind, names in sorted(self.components.items())},
             "errors": list(self.errors),
+            "warnings": list(self.warnings),
         }
 
 
@@ -77,6 +99,47 @@ def _names(value: str | None) -> set[str] | None:
     if value is None:
         return None
     return {part.strip() for part in value.split(",") if part.strip()}
+
+
+def _timeout() -> float | None:
+    text = os.environ.get(TIMEOUT_ENV, "").strip()
+    if not text:
+        return _DEFAULT_TIMEOUT
+    try:
+        value = float(text)
+    except ValueError:
+        raise PluginError(f"{TIMEOUT_ENV} must be a number of seconds, got {text!r}") from None
+    return None if value <= 0 else value
+
+
+class _Printed:
+    """Everything written to stdout/stderr (Python's and the C library's) inside the block."""
+
+    def __init__(self) -> None:
+        self.text = ""
+
+    @contextmanager
+    def capture(self) -> Iterator[None]:
+        python = io.StringIO()
+        saved: list[tuple[int, int]] = []
+        with tempfile.TemporaryFile(mode="w+b") as sink:
+            for fd in (1, 2):
+                try:
+                    sys.stdout.flush() if fd == 1 else sys.stderr.flush()
+                    saved.append((fd, os.dup(fd)))
+                    os.dup2(sink.fileno(), fd)
+                except (OSError, ValueError, AttributeError):  # no such descriptor (embedded interpreters)
+                    continue
+            try:
+                with redirect_stdout(python), redirect_stderr(python):
+                    yield
+            finally:
+                for fd, copy in saved:
+                    os.dup2(copy, fd)
+                    os.close(copy)
+                sink.seek(0)
+                raw = sink.read().decode("utf-8", errors="replace")
+                self.text = (python.getvalue() + raw).strip()
 
 
 class PluginManager:
@@ -88,11 +151,14 @@ class PluginManager:
     def __init__(self, *, entry_points: bool = True) -> None:
         self._pm = pluggy.PluginManager(hookspecs.PROJECT)
         self._pm.add_hookspecs(hookspecs)
+        self._hooks = hookspecs.registration_hooks()
         self._use_entry_points = entry_points
         self._loaded = False
-        self._registries: dict[ComponentKind, Registry] = {}
+        self._registries: dict[ComponentKind, Registry[Any]] = {}
         self._errors: dict[str, list[PluginLoadError]] = {}
+        self._warnings: dict[str, list[str]] = {}
         self._distributions: dict[str, tuple[str, str]] = {}
+        self._current: Registry[Any] | None = None
 
     # -- loading ------------------------------------------------------------
 
@@ -114,15 +180,91 @@ class PluginManager:
         self._registries.clear()
 
     def _register(self, plugin: object, name: str, distribution: str | None) -> None:
+        contained = self._contain(plugin, name)
         try:
-            self._pm.register(plugin, name=name)
+            self._pm.register(contained, name=name)
         except (pluggy.PluginValidationError, ValueError) as exc:
-            raise PluginLoadError(name, distribution, str(exc)) from exc
+            raise PluginLoadError(name, distribution, " ".join(str(exc).split())) from exc
         try:
             self._pm.check_pending()
         except pluggy.PluginValidationError as exc:
-            self._pm.unregister(plugin, name=name)
-            raise PluginLoadError(name, distribution, str(exc)) from exc
+            self._pm.unregister(contained, name=name)
+            raise PluginLoadError(name, distribution, " ".join(str(exc).split())) from exc
+
+    def _contain(self, plugin: object, name: str) -> object:
+        """A stand-in for ``plugin`` whose hook implementations bind the registry and contain errors.
+
+        Only attributes marked with :data:`~physplan.hookimpl` are wrapped (with
+        their markers, so pluggy orders and validates them as the originals).
+        Unmarked ``physplan_*`` attributes are kept, so pluggy's check for
+        misspelt hooks still sees them.
+        """
+        marker = hookspecs.PROJECT + "_impl"
+        members: dict[str, Any] = {}
+        for attr in dir(plugin):
+            try:
+                value = inspect.getattr_static(plugin, attr)
+            except AttributeError:
+                continue
+            if isinstance(value, staticmethod | classmethod):
+                value = getattr(plugin, attr)
+            elif inspect.isfunction(value) and not inspect.ismodule(plugin) and not isinstance(plugin, type):
+                value = getattr(plugin, attr)  # bound method of an instance plugin
+            if not callable(value):
+                continue
+            if getattr(value, marker, None) is not None:
+                members[attr] = self._isolated(value, name)
+            elif attr.startswith("physplan_"):
+                members[attr] = value
+        return _ContainedPlugin(name, plugin, members)
+
+    def _isolated(self, function: Callable[..., Any], plugin: str) -> Callable[..., Any]:
+        opts = getattr(function, hookspecs.PROJECT + "_impl", {}) or {}
+        manager = self
+
+        def bind() -> None:
+            if manager._current is not None:
+                dist, version = manager._distributions.get(plugin, ("", ""))
+                manager._current.bind(plugin, version=version, distribution=dist)
+
+        if opts.get("wrapper") or opts.get("hookwrapper"):
+
+            @functools.wraps(function)
+            def wrapper(*args: Any, **kwargs: Any) -> Any:
+                # Re-bind whenever the wrapper's own code runs: before its yield and after it resumes.
+                inner = function(*args, **kwargs)
+                bind()
+                first = next(inner)
+                try:
+                    sent = yield first
+                except BaseException as exc:
+                    bind()
+                    try:
+                        inner.throw(exc)
+                    except StopIteration as stop:
+                        return stop.value
+                    raise RuntimeError(f"hook wrapper of plugin {plugin!r} yielded twice") from None
+                bind()
+                try:
+                    inner.send(sent)
+                except StopIteration as stop:
+                    return stop.value
+                raise RuntimeError(f"hook wrapper of plugin {plugin!r} yielded twice")
+
+            return wrapper
+
+        @functools.wraps(function)
+        def contained(*args: Any, **kwargs: Any) -> Any:
+            bind()
+            try:
+                return function(*args, **kwargs)
+            except Exception as exc:  # a plugin's bug must not take the others down
+                hook = getattr(function, "__name__", "hook")
+                dist = manager._distributions.get(plugin, ("", ""))[0] or None
+                manager._record(PluginLoadError(plugin, dist, f"{hook} raised {type(exc).__name__}: {exc}"))
+                return None
+
+        return contained
 
     def load(self) -> None:
         """Discover and register the entry-point plugins (once)."""
@@ -133,6 +275,7 @@ class PluginManager:
             return
         allow = _names(os.environ.get(ALLOW_ENV))
         block = _names(os.environ.get(BLOCK_ENV)) or set()
+        limit = _timeout()
         entry_points = sorted(importlib.metadata.entry_points(group=hookspecs.PROJECT), key=lambda ep: ep.name)
         for ep in entry_points:
             if ep.name in block or (allow is not None and ep.name not in allow):
@@ -140,47 +283,74 @@ class PluginManager:
             if self._pm.get_plugin(ep.name) is not None:
                 continue
             dist = ep.dist.name if ep.dist is not None else None
-            try:
-                plugin = ep.load()
-            except Exception as exc:  # any import-time failure of a third-party module
-                self._record(PluginLoadError(ep.name, dist, f"{type(exc).__name__}: {exc}"))
-                continue
-            try:
-                self._register(plugin, ep.name, dist)
-            except PluginLoadError as exc:
-                self._record(exc)
-                continue
             if ep.dist is not None:
                 self._distributions[ep.name] = (ep.dist.name, ep.dist.version)
+            try:
+                plugin, printed = _import(ep, limit)
+                if printed:
+                    first = printed.splitlines()[0][:160]
+                    self._warnings.setdefault(ep.name, []).append(f"printed at import (contained): {first!r}")
+                self._register(plugin, ep.name, dist)
+            except PluginLoadError as exc:
+                self._record(PluginLoadError(ep.name, dist, exc.reason))
 
     def _record(self, error: PluginLoadError) -> None:
         self._errors.setdefault(error.plugin, []).append(error)
 
     # -- components ---------------------------------------------------------
 
-    def registry(self, kind: ComponentKind) -> Registry:
-        """Every component of ``kind``, registered by every loaded plugin.
-
-        Each plugin's hook runs on its own: one that raises is reported in
-        :attr:`errors` and the others' components stay available.
-        """
+    @overload
+    def registry(self, kind: Literal["knowledge"]) -> Registry[KnowledgeSource]: ...
+    @overload
+    def registry(self, kind: Literal["planner"]) -> Registry[TaskPlanner]: ...
+    @overload
+    def registry(self, kind: Literal["propagator"]) -> Registry[Propagator]: ...
+    @overload
+    def registry(self, kind: Literal["motion"]) -> Registry[MotionPlanner]: ...
+    @overload
+    def registry(self, kind: Literal["cost"]) -> Registry[CostModel]: ...
+    @overload
+    def registry(self, kind: Literal["executor"]) -> Registry[Executor]: ...
+    @overload
+    def registry(self, kind: ComponentKind) -> Registry[Any]: ...
+    def registry(self, kind: ComponentKind) -> Registry[Any]:
+        """Every component of ``kind``, registered by every loaded plugin (through pluggy's hook call)."""
         self.load()
         if kind in self._registries:
             return self._registries[kind]
-        registry = Registry(kind)
-        hook = getattr(self._pm.hook, _HOOKS[kind])
-        for impl in sorted(hook.get_hookimpls(), key=lambda i: i.plugin_name):
-            dist, version = self._distributions.get(impl.plugin_name, ("", ""))
-            registry._bind(impl.plugin_name, version)
-            try:
-                impl.function(*({"registry": registry}[arg] for arg in impl.argnames))
-            except Exception as exc:  # a plugin's bug must not take the others down
-                reason = f"{_HOOKS[kind]} raised {type(exc).__name__}: {exc}"
-                self._record(PluginLoadError(impl.plugin_name, dist or None, reason))
+        registry: Registry[Any] = Registry(kind)
+        hook = getattr(self._pm.hook, self._hooks[kind])
+        self._current = registry
+        try:
+            hook(registry=registry)
+        except Exception as exc:  # only a hook *wrapper* can get here: plain implementations are contained
+            plugins = sorted({impl.plugin_name for impl in hook.get_hookimpls() if impl.wrapper or impl.hookwrapper})
+            for plugin in plugins:
+                dist = self._distributions.get(plugin, ("", ""))[0] or None
+                reason = f"{self._hooks[kind]} wrapper raised {type(exc).__name__}: {exc}"
+                self._record(PluginLoadError(plugin, dist, reason))
+        finally:
+            self._current = None
+        for plugin, problem in registry.problems:
+            self._record(PluginLoadError(plugin, self._distributions.get(plugin, ("", ""))[0] or None, problem))
         self._registries[kind] = registry
         return registry
 
-    def component(self, kind: ComponentKind, name: str) -> Component:
+    @overload
+    def component(self, kind: Literal["knowledge"], name: str) -> Component[KnowledgeSource]: ...
+    @overload
+    def component(self, kind: Literal["planner"], name: str) -> Component[TaskPlanner]: ...
+    @overload
+    def component(self, kind: Literal["propagator"], name: str) -> Component[Propagator]: ...
+    @overload
+    def component(self, kind: Literal["motion"], name: str) -> Component[MotionPlanner]: ...
+    @overload
+    def component(self, kind: Literal["cost"], name: str) -> Component[CostModel]: ...
+    @overload
+    def component(self, kind: Literal["executor"], name: str) -> Component[Executor]: ...
+    @overload
+    def component(self, kind: ComponentKind, name: str) -> Component[Any]: ...
+    def component(self, kind: ComponentKind, name: str) -> Component[Any]:
         """The component of ``kind`` called ``name``.
 
         :raises ComponentNotFound: with the installed names of that kind.
@@ -200,23 +370,67 @@ class PluginManager:
         for name, plugin in self._pm.list_name_plugin():
             dist, version = self._distributions.get(name, ("", ""))
             info = PluginInfo(name=name, distribution=dist, version=version)
-            for impl in self._pm.get_hookcallers(plugin) or []:
-                info.hooks.append(impl.name)
+            for caller in self._pm.get_hookcallers(plugin) or []:
+                info.hooks.append(caller.name)
             infos[name] = info
-        for dist_plugin, facade in self._pm.list_plugin_distributions():
-            plugin_name = self._pm.get_name(dist_plugin)
-            if plugin_name is not None and plugin_name in infos and not infos[plugin_name].distribution:
-                infos[plugin_name].distribution = facade.metadata["name"]
-                infos[plugin_name].version = facade.version
         for kind in KINDS:
             for component in self._registries[kind]:
                 info = infos.setdefault(component.plugin, PluginInfo(name=component.plugin))
                 info.components.setdefault(kind, []).append(component.name)
         for failed, errors in self._errors.items():
             if failed not in infos:
-                infos[failed] = PluginInfo(name=failed, distribution=errors[0].distribution or "")
+                dist, version = self._distributions.get(failed, (errors[0].distribution or "", ""))
+                infos[failed] = PluginInfo(name=failed, distribution=dist, version=version)
             infos[failed].errors.extend(e.reason for e in errors)
+        for name, warnings in self._warnings.items():
+            infos.setdefault(name, PluginInfo(name=name)).warnings.extend(warnings)
         return [infos[name] for name in sorted(infos)]
+
+
+class _ContainedPlugin:
+    """What pluggy registers in a plugin's place: its hook implementations, contained."""
+
+    def __init__(self, name: str, plugin: object, members: dict[str, Any]) -> None:
+        self.__dict__.update(members)
+        self._physplan_name = name
+        self._physplan_plugin = plugin
+
+    def __repr__(self) -> str:
+        return f"<physplan plugin {self._physplan_name!r}: {self._physplan_plugin!r}>"
+
+
+def _import(ep: importlib.metadata.EntryPoint, limit: float | None) -> tuple[object, str]:
+    """``ep.load()`` with its exceptions, exits, interrupts and output contained, within ``limit`` seconds.
+
+    :returns: the plugin object and what its import printed.
+    :raises PluginLoadError: for an import that raised, exited or did not finish in time.
+    """
+    dist = ep.dist.name if ep.dist is not None else None
+    result: dict[str, Any] = {}
+    printed = _Printed()
+
+    def target() -> None:
+        try:
+            result["plugin"] = ep.load()
+        except BaseException as exc:  # SystemExit and KeyboardInterrupt from a plugin are its failure, not ours
+            result["error"] = exc
+
+    with printed.capture():
+        if limit is None:
+            target()
+        else:
+            thread = threading.Thread(target=target, name=f"physplan-import-{ep.name}", daemon=True)
+            thread.start()
+            thread.join(limit)
+            if thread.is_alive():
+                result["error"] = TimeoutError(f"its import did not finish within {limit:g} s ({TIMEOUT_ENV})")
+    error = result.get("error")
+    if error is not None:
+        kind = type(error).__name__
+        detail = str(error) if not isinstance(error, SystemExit) else f"exit status {error.code!r}"
+        reason = f"{kind}: {detail}" if not isinstance(error, TimeoutError) else detail
+        raise PluginLoadError(ep.name, dist, reason)
+    return result["plugin"], printed.text
 
 
 _current: PluginManager | None = None

@@ -1,16 +1,25 @@
-"""What each kind of component must do. Plugins implement these structurally."""
+"""What each kind of component must do. Plugins implement these structurally.
+
+The main protocol of each kind is what :meth:`physplan.Component.create` checks
+the built object against. The small optional protocols (:class:`PairLoader`,
+:class:`GraphPlanner`, :class:`Closeable`, :class:`SizedExecutor`) are extra
+abilities the core uses when a component has them; a component that declares
+the matching capability must implement the matching protocol.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from concurrent.futures import Future
 from pathlib import Path
-from typing import Protocol, runtime_checkable
+from typing import Any, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
 
 from physplan.models import (
     ActionOutcome,
+    CostSchema,
     Domain,
     MotionRequest,
     PlanEvaluation,
@@ -24,7 +33,22 @@ from physplan.models import (
     World,
 )
 
-__all__ = ["CostModel", "KnowledgeSource", "MotionPlanner", "PlanStream", "Propagator", "TaskPlanner"]
+__all__ = [
+    "Closeable",
+    "CostModel",
+    "Executor",
+    "GraphPlanner",
+    "KnowledgeSource",
+    "MotionPlanner",
+    "PairLoader",
+    "PlanStream",
+    "Propagator",
+    "SizedExecutor",
+    "TaskPlanner",
+    "protocol_for",
+]
+
+T = TypeVar("T")
 
 
 @runtime_checkable
@@ -39,6 +63,14 @@ class KnowledgeSource(Protocol):
 
     def validate(self, path: Path) -> list[str]:
         """Every problem of ``path``, one human line each; empty when clean."""
+
+
+@runtime_checkable
+class PairLoader(Protocol):
+    """A knowledge source that reads a domain file and a problem file (capability ``domain-problem``)."""
+
+    def load_pair(self, domain: Path, problem: Path) -> Scenario:
+        """Read the pair. :raises ScenarioError: naming the file and element."""
 
 
 @runtime_checkable
@@ -63,11 +95,21 @@ class TaskPlanner(Protocol):
 
 
 @runtime_checkable
+class GraphPlanner(Protocol):
+    """A task planner that draws its planning graph (capability ``graph``)."""
+
+    def graph_dot(self, domain: Domain, problem: Problem, limits: PlanLimits, *, noops: bool, mutexes: bool) -> str:
+        """The planning graph up to the horizon of ``limits`` as Graphviz DOT."""
+
+
+@runtime_checkable
 class Propagator(Protocol):
-    """A physics simulator behind one float state vector (see DESIGN.md).
+    """A physics simulator behind one float state vector.
 
     The state is robot ``(x, y, vx, vy)`` then each movable object
-    ``(x, y, yaw, vx, vy, wz)`` in scenario order, in SI units.
+    ``(x, y, yaw, vx, vy, wz)`` in scenario order, in SI units (see
+    :meth:`physplan.World.object_slice`). The core calls :meth:`reset` and
+    :meth:`set_state` before it hands a propagator to a motion planner.
     """
 
     def reset(self, world: World) -> None:
@@ -83,10 +125,18 @@ class Propagator(Protocol):
         """Apply force ``control`` = (fx, fy) [N] to the robot for ``duration`` [s]."""
 
     def required_push_force(self, name: str) -> float:
-        """Force [N] needed to slide movable object ``name`` (μ·m·g)."""
+        """Force [N] needed to slide movable object ``name`` (μ·m·g with the world's g)."""
 
     def freeze(self, names: Iterable[str]) -> None:
         """Hold the named movable objects still (they cost nothing to simulate); others move."""
+
+
+@runtime_checkable
+class Closeable(Protocol):
+    """A component holding resources (an engine connection) to release when done."""
+
+    def close(self) -> None:
+        """Release them; the component is not used afterwards."""
 
 
 @runtime_checkable
@@ -94,15 +144,69 @@ class MotionPlanner(Protocol):
     """Plays out one ground action in physics."""
 
     def solve(self, request: MotionRequest, propagator: Propagator) -> ActionOutcome:
-        """Plan the action from ``request.state``; never raises for a failed search (that is a status)."""
+        """Plan the action from ``request.state``; never raises for a failed search (that is a status).
+
+        The caller has reset ``propagator`` with ``request.world`` and set it to ``request.state``.
+        """
 
 
 @runtime_checkable
 class CostModel(Protocol):
-    """Prices actions and ranks plans."""
+    """Prices actions in named components and ranks plans.
 
-    def action_cost(self, outcome: ActionOutcome) -> float:
-        """Cost of one executed action; ``math.inf`` when it failed."""
+    ``schema`` declares the components (names and units), the score the model
+    ranks by (or none) and the options the verdict states; the core, the
+    report, the tables and the plots show what it declares.
+    """
 
-    def rank(self, evaluations: Sequence[PlanEvaluation], mu: float) -> Ranking:
-        """Order the plans (best first) and say why each other one lost."""
+    @property
+    def schema(self) -> CostSchema:
+        """What this model charges and how it ranks."""
+
+    def action_cost(self, outcome: ActionOutcome) -> dict[str, float]:
+        """Component → cost of one executed action; ``math.inf`` for an action that failed.
+
+        Components that do not apply to the action are left out (a move has no push cost).
+        """
+
+    def rank(self, evaluations: Sequence[PlanEvaluation]) -> Ranking:
+        """Order the plans (best first), score them if the model has a score, and say why each other one lost."""
+
+
+@runtime_checkable
+class Executor(Protocol):
+    """Where work runs: a :class:`concurrent.futures.Executor` or anything with the same two methods.
+
+    Work items are plain, picklable data and module-level functions; every task
+    builds its engines itself, so nothing engine-made crosses the boundary.
+    """
+
+    def submit(self, fn: Callable[..., T], /, *args: Any, **kwargs: Any) -> Future[T]:
+        """Schedule ``fn(*args, **kwargs)``."""
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        """Release the workers."""
+
+
+@runtime_checkable
+class SizedExecutor(Protocol):
+    """An executor that says how many calls it runs at once."""
+
+    @property
+    def max_workers(self) -> int:
+        """Number of calls that run in parallel."""
+
+
+_PROTOCOLS: dict[str, type] = {
+    "knowledge": KnowledgeSource,
+    "planner": TaskPlanner,
+    "propagator": Propagator,
+    "motion": MotionPlanner,
+    "cost": CostModel,
+    "executor": Executor,
+}
+
+
+def protocol_for(kind: str) -> type:
+    """The protocol that components of ``kind`` implement."""
+    return _PROTOCOLS[kind]

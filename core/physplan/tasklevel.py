@@ -9,11 +9,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from physplan.config import default_component
-from physplan.errors import CapabilityError, ScenarioError
+from physplan.errors import ComponentError, ScenarioError
 from physplan.models import PlanLimits, Scenario
 from physplan.planning import required_features
 from physplan.plugins import get_plugin_manager
+from physplan.protocols import GraphPlanner, PairLoader
+from physplan.selection import select
 
 __all__ = ["load_domain_problem", "planning_graph_dot"]
 
@@ -21,8 +22,8 @@ __all__ = ["load_domain_problem", "planning_graph_dot"]
 def load_domain_problem(domain: str | Path, problem: str | Path, *, knowledge: str | None = None) -> Scenario:
     """A task-level scenario from a domain file and a problem file.
 
-    The knowledge source must declare ``domain-problem`` and provide
-    ``load_pair(domain, problem) -> Scenario``.
+    The knowledge source must declare ``domain-problem`` and be a
+    :class:`~physplan.protocols.PairLoader`.
 
     :param knowledge: force the knowledge source by name.
     :raises ScenarioError: if a file is missing or no installed source reads the pair.
@@ -33,15 +34,17 @@ def load_domain_problem(domain: str | Path, problem: str | Path, *, knowledge: s
         if not path.is_file():
             raise ScenarioError("no such file" if not path.exists() else "not a file", source=str(path))
     registry = get_plugin_manager().registry("knowledge")
-    candidates = [registry.get(knowledge)] if knowledge else list(registry)
+    if knowledge:
+        candidates = [select("knowledge", knowledge, needs={"domain-problem"}, purpose="a domain + problem pair")]
+    else:
+        candidates = [c for c in registry if c.supports("domain-problem") and not c.unavailable]
     for component in candidates:
-        if "domain-problem" not in component.capabilities:
-            continue
         source = component.create()
+        if not isinstance(source, PairLoader):
+            raise ComponentError(f"{component.label} declares domain-problem but has no load_pair(domain, problem)")
         if source.can_load(problem) and source.can_load(domain):
-            scenario: Scenario = source.load_pair(domain, problem)
-            return scenario
-    readers = ", ".join(c.name for c in registry if "domain-problem" in c.capabilities) or "none installed"
+            return source.load_pair(domain, problem)
+    readers = ", ".join(c.name for c in registry if c.supports("domain-problem")) or "none installed"
     raise ScenarioError(
         f"no knowledge source reads a domain + problem pair like {domain.name} + {problem.name}; "
         f"domain-problem readers: {readers}",
@@ -65,12 +68,10 @@ def planning_graph_dot(
     :param mutexes: draw mutex pairs.
     :raises CapabilityError: if the planner has no planning graph to show.
     """
-    component = get_plugin_manager().component("planner", planner or default_component("planner"))
-    needed = sorted({"graph", *required_features(scenario)})
-    try:
-        component.require(*needed)
-    except CapabilityError as exc:
-        raise CapabilityError(f"scenario {scenario.id!r} needs {', '.join(needed)}: {exc}") from None
+    needed = {"graph", *required_features(scenario)}
+    component = select("planner", planner, needs=needed, purpose=f"scenario {scenario.id!r}")
+    planner_object = component.create()
+    if not isinstance(planner_object, GraphPlanner):
+        raise ComponentError(f"{component.label} declares graph but has no graph_dot(...)")
     limits = PlanLimits(horizon=horizon, extra_levels=extra_levels)
-    text: str = component.create().graph_dot(scenario.domain, scenario.problem, limits, noops=noops, mutexes=mutexes)
-    return text
+    return planner_object.graph_dot(scenario.domain, scenario.problem, limits, noops=noops, mutexes=mutexes)

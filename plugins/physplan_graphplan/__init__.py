@@ -8,21 +8,20 @@ the planner also has ``graph_dot(domain, problem, limits, noops=, mutexes=)``.
 
 from __future__ import annotations
 
-from typing import Any
-
-from physplan import hookimpl
+from physplan import Registry, hookimpl
+from physplan.protocols import TaskPlanner
 
 __all__ = ["physplan_register_task_planners"]
 
 
-def _factory(**options: Any) -> Any:
+def _factory() -> TaskPlanner:
     from physplan_graphplan.planner import GraphplanPlanner
 
-    return GraphplanPlanner(**options)
+    return GraphplanPlanner()
 
 
 @hookimpl
-def physplan_register_task_planners(registry: Any) -> None:
+def physplan_register_task_planners(registry: Registry[TaskPlanner]) -> None:
     """Register the ``graphplan`` task planner."""
     registry.add(
         "graphplan",

@@ -252,7 +252,6 @@ class OmplMotionPlanner:
         pushed, goal_distance = self._goal(request)
         outcome = _Outcome(request, pushed, started)
 
-        propagator.reset(world)
         if pushed is not None:
             needed = float(propagator.required_push_force(pushed))
             if needed > world.robot.max_force:
@@ -452,18 +451,23 @@ def _constructible(algorithm: str) -> bool:
     return _CONSTRUCTIBLE[algorithm]
 
 
-def _require_constructor(algorithm: str) -> None:
-    """Raise :class:`NotAvailableError` when the installed OMPL bindings cannot build ``algorithm``.
+def unavailable_reason(algorithm: str) -> str:
+    """Why the installed OMPL bindings cannot build the control planner ``algorithm`` ('' when they can).
 
     OMPL 2.0.1's Python bindings declare ``SST`` and ``PDST`` without a
     constructor; a later release may add them, so this is probed, not assumed.
     """
-    if not _constructible(algorithm):
+    if _constructible(algorithm):
+        return ""
+    return f"the installed OMPL Python bindings cannot construct ompl.control.{ALGORITHMS[algorithm]}"
+
+
+def _require_constructor(algorithm: str) -> None:
+    """Raise :class:`NotAvailableError` when the installed OMPL bindings cannot build ``algorithm``."""
+    reason = unavailable_reason(algorithm)
+    if reason:
         working = ", ".join(name for name in ALGORITHMS if _constructible(name))
-        raise NotAvailableError(
-            f"motion planner {algorithm!r}: the installed OMPL Python bindings cannot construct "
-            f"ompl.control.{ALGORITHMS[algorithm]}; use one of: {working}"
-        )
+        raise NotAvailableError(f"motion planner {algorithm!r}: {reason}; use one of: {working}")
 
 
 def _state_ok(reduced: Sequence[float], geometry: _Geometry, layout: _Layout) -> bool:

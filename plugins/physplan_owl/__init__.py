@@ -7,27 +7,26 @@ imported only when a scenario is read, so ``physplan plugins`` stays fast.
 
 from __future__ import annotations
 
-from typing import Any
-
-from physplan import hookimpl
+from physplan import Registry, hookimpl
+from physplan.protocols import KnowledgeSource
 
 __all__ = ["physplan_register_knowledge_sources"]
 
 SUFFIXES = (".ttl", ".owl", ".rdf", ".xml", ".nt")
 
 
-def _factory(**options: Any) -> Any:
+def _factory() -> KnowledgeSource:
     from physplan_owl.source import OwlKnowledgeSource
 
-    return OwlKnowledgeSource(**options)
+    return OwlKnowledgeSource()
 
 
 @hookimpl
-def physplan_register_knowledge_sources(registry: Any) -> None:
+def physplan_register_knowledge_sources(registry: Registry[KnowledgeSource]) -> None:
     """Register the ``owl`` knowledge source."""
     registry.add(
         "owl",
         _factory,
         description="physplan ontology scenarios (Turtle, RDF/XML, N-Triples) via rdflib, SHACL validation",
-        capabilities=SUFFIXES,
+        suffixes=SUFFIXES,
     )

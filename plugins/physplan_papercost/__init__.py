@@ -12,25 +12,34 @@ The implementation lives in :mod:`physplan_papercost.cost` and
 
 from __future__ import annotations
 
-from typing import Any
-
 from physplan import Registry, hookimpl
+from physplan.protocols import CostModel
+from pydantic import BaseModel, ConfigDict, Field
 
-__all__ = ["physplan_register_cost_models"]
+__all__ = ["PaperOptions", "physplan_register_cost_models"]
 
 
-def _paper_cost(**options: Any) -> Any:
+class PaperOptions(BaseModel):
+    """The options of the ``paper`` cost model."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    mu: float = Field(0.5, ge=0, le=1, description="weight μ of the push cost in α, in [0, 1] [-]")
+
+
+def _paper_cost(*, mu: float) -> CostModel:
     from physplan_papercost.cost import PaperCost
 
-    return PaperCost(**options)
+    return PaperCost(mu=mu)
 
 
 @hookimpl
-def physplan_register_cost_models(registry: Registry) -> None:
+def physplan_register_cost_models(registry: Registry[CostModel]) -> None:
     """Register the ``paper`` cost model."""
     registry.add(
         "paper",
         _paper_cost,
         description="the paper's push cost Σ|f|·d/Δt and move cost Σ|f|·Δt·ρ, ranked by α (Akbari et al. 2015)",
         capabilities={"move", "push"},
+        options=PaperOptions,
     )

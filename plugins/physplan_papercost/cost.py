@@ -27,9 +27,19 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 
-from physplan.models import ActionOutcome, ActionStatus, Application, MotionKind, PlanEvaluation, Ranking
+from physplan.models import (
+    ActionOutcome,
+    ActionStatus,
+    Application,
+    CostComponent,
+    CostSchema,
+    MotionKind,
+    PlanEvaluation,
+    Ranking,
+    Score,
+)
 
-from physplan_papercost.ranking import rank
+from physplan_papercost.ranking import MOVE, PUSH, rank
 
 __all__ = ["PaperCost", "action_cost", "merge_applications", "move_cost", "push_cost"]
 
@@ -110,13 +120,36 @@ def action_cost(outcome: ActionOutcome) -> float:
     return 0.0
 
 
+_COMPONENTS = (
+    CostComponent(name=MOVE, unit="N·m·s", description="c_m = Σ|f|·Δt·ρ over a move's applications (eq. 2)"),
+    CostComponent(name=PUSH, unit="J/s", description="c_p = Σ|f|·d/Δt over a push's applications (eq. 1)"),
+)
+_ALPHA = Score(
+    name="alpha",
+    symbol="α",
+    label="task-feasibility α",
+    description="μ·C_p/max C_p + (1−μ)·C_m/max C_m over the feasible plans (eq. 4); lowest wins",
+)
+
+
 class PaperCost:
-    """The cost model registered as ``paper``: eqs. 1–2 per action, α (eq. 4) to rank."""
+    """The cost model registered as ``paper``: eqs. 1–2 per action, α (eq. 4) to rank.
 
-    def action_cost(self, outcome: ActionOutcome) -> float:
-        """See :func:`action_cost`."""
-        return action_cost(outcome)
+    :param mu: weight μ of the push cost in α, in [0, 1].
+    """
 
-    def rank(self, evaluations: Sequence[PlanEvaluation], mu: float) -> Ranking:
+    def __init__(self, mu: float = 0.5) -> None:
+        self.mu = float(mu)
+        self.schema = CostSchema(components=_COMPONENTS, score=_ALPHA, parameters=(("μ", str(mu)),))
+
+    def action_cost(self, outcome: ActionOutcome) -> dict[str, float]:
+        """``{"push": c_p}`` for a push, ``{"move": c_m}`` for a move (see :func:`action_cost`), ``{}`` otherwise."""
+        if outcome.kind is MotionKind.PUSH:
+            return {PUSH: action_cost(outcome)}
+        if outcome.kind is MotionKind.MOVE:
+            return {MOVE: action_cost(outcome)}
+        return {}
+
+    def rank(self, evaluations: Sequence[PlanEvaluation]) -> Ranking:
         """Rank by the task-feasibility parameter α; see :func:`physplan_papercost.ranking.rank`."""
-        return rank(evaluations, mu)
+        return rank(evaluations, self.mu)

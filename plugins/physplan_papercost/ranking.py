@@ -17,7 +17,12 @@ from collections.abc import Sequence
 from physplan.errors import PlanningError
 from physplan.models import ActionStatus, PlanEvaluation, Ranking
 
-__all__ = ["rank", "task_feasibility"]
+MOVE = "move"
+"""The move cost component (c_m, N·m·s)."""
+PUSH = "push"
+"""The push cost component (c_p, J/s)."""
+
+__all__ = ["MOVE", "PUSH", "rank", "task_feasibility"]
 
 # α values closer than this are ties: sums of the same costs in another order
 # may differ in the last bits, and that must not decide a ranking.
@@ -29,6 +34,14 @@ def _check_mu(mu: float) -> None:
         raise PlanningError(f"mu must be between 0 and 1 (the weight of the push cost in α), got {mu}")
 
 
+def _push(ev: PlanEvaluation) -> float | None:
+    return ev.total(PUSH)
+
+
+def _move(ev: PlanEvaluation) -> float | None:
+    return ev.total(MOVE)
+
+
 def task_feasibility(evaluations: Sequence[PlanEvaluation], mu: float) -> dict[int, float | None]:
     """α of every plan (``None`` for an infeasible one), keyed by plan id.
 
@@ -37,15 +50,15 @@ def task_feasibility(evaluations: Sequence[PlanEvaluation], mu: float) -> dict[i
     """
     _check_mu(mu)
     feasible = [ev for ev in evaluations if ev.feasible]
-    max_push = max((ev.push_cost or 0.0 for ev in feasible), default=0.0)
-    max_move = max((ev.move_cost or 0.0 for ev in feasible), default=0.0)
+    max_push = max((_push(ev) or 0.0 for ev in feasible), default=0.0)
+    max_move = max((_move(ev) or 0.0 for ev in feasible), default=0.0)
     alphas: dict[int, float | None] = {}
     for ev in evaluations:
         if not ev.feasible:
             alphas[ev.plan_id] = None
             continue
-        push = (ev.push_cost or 0.0) / max_push if max_push > 0 else 0.0
-        move = (ev.move_cost or 0.0) / max_move if max_move > 0 else 0.0
+        push = (_push(ev) or 0.0) / max_push if max_push > 0 else 0.0
+        move = (_move(ev) or 0.0) / max_move if max_move > 0 else 0.0
         alphas[ev.plan_id] = mu * push + (1.0 - mu) * move
     return alphas
 
@@ -76,8 +89,8 @@ def _lost(ev: PlanEvaluation, alpha: float, best: PlanEvaluation, best_alpha: fl
     if abs(alpha - best_alpha) > _TIE:
         return (
             f"α {alpha:.5f} > {best_alpha:.5f} of plan {best.plan_id}: "
-            f"push cost {_num(ev.push_cost)} vs {_num(best.push_cost)} J/s, "
-            f"move cost {_num(ev.move_cost)} vs {_num(best.move_cost)} N·m·s"
+            f"push cost {_num(_push(ev))} vs {_num(_push(best))} J/s, "
+            f"move cost {_num(_move(ev))} vs {_num(_move(best))} N·m·s"
         )
     mine, theirs = len(ev.plan.actions), len(best.plan.actions)
     if mine != theirs:
@@ -116,7 +129,7 @@ def rank(evaluations: Sequence[PlanEvaluation], mu: float) -> Ranking:
     for ev in infeasible:
         reasons.append((ev.plan_id, _failure(ev)))
     return Ranking(
-        alphas=tuple((ev.plan_id, alphas[ev.plan_id]) for ev in sorted(evaluations, key=lambda e: e.plan_id)),
+        scores=tuple((ev.plan_id, alphas[ev.plan_id]) for ev in sorted(evaluations, key=lambda e: e.plan_id)),
         order=tuple(ev.plan_id for ev in (*feasible, *infeasible)),
         best=best.plan_id if best is not None else None,
         reasons=tuple(sorted(reasons)),

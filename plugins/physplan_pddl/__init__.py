@@ -6,25 +6,25 @@ Registers the knowledge source ``pddl``. Besides ``load(problem)`` it offers
 
 from __future__ import annotations
 
-from typing import Any
-
-from physplan import hookimpl
+from physplan import Registry, hookimpl
+from physplan.protocols import KnowledgeSource
 
 __all__ = ["physplan_register_knowledge_sources"]
 
 
-def _factory(**options: Any) -> Any:
+def _factory() -> KnowledgeSource:
     from physplan_pddl.source import PddlKnowledgeSource
 
-    return PddlKnowledgeSource(**options)
+    return PddlKnowledgeSource()
 
 
 @hookimpl
-def physplan_register_knowledge_sources(registry: Any) -> None:
+def physplan_register_knowledge_sources(registry: Registry[KnowledgeSource]) -> None:
     """Register the ``pddl`` knowledge source."""
     registry.add(
         "pddl",
         _factory,
         description="PDDL domain + problem (STRIPS, typing, negative preconditions, or-goals); task level only",
-        capabilities={".pddl", "domain-problem"},
+        capabilities={"domain-problem"},
+        suffixes={".pddl"},
     )

@@ -8,10 +8,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from physplan import hookimpl
+from physplan import Registry, hookimpl
+from physplan.protocols import Propagator
 
 
-def _factory(**options: Any) -> Any:
+def _factory(**options: Any) -> Propagator:
     """Build a :class:`physplan_pybullet.propagator.PybulletPropagator` (options: see its constructor)."""
     from physplan_pybullet.propagator import PybulletPropagator
 
@@ -19,7 +20,7 @@ def _factory(**options: Any) -> Any:
 
 
 @hookimpl
-def physplan_register_propagators(registry: Any) -> None:
+def physplan_register_propagators(registry: Registry[Propagator]) -> None:
     """Register the ``pybullet`` propagator."""
     registry.add(
         "pybullet",

@@ -8,10 +8,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from physplan import hookimpl
+from physplan import Registry, hookimpl
+from physplan.protocols import Propagator
 
 
-def _factory(**options: Any) -> Any:
+def _factory(**options: Any) -> Propagator:
     """Build a :class:`physplan_pymunk.propagator.PymunkPropagator` (options: see its constructor)."""
     from physplan_pymunk.propagator import PymunkPropagator
 
@@ -19,11 +20,14 @@ def _factory(**options: Any) -> Any:
 
 
 @hookimpl
-def physplan_register_propagators(registry: Any) -> None:
+def physplan_register_propagators(registry: Registry[Propagator]) -> None:
     """Register the ``pymunk`` propagator."""
+    from physplan_pymunk.chipmunk import problem
+
     registry.add(
         "pymunk",
         _factory,
+        unavailable=problem(),
         description="pymunk 2-D top-down physics (floor friction by pivot/gear joints)",
         capabilities={"2d", "freeze", "exact-state", "reference"},
     )

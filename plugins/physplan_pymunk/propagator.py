@@ -49,9 +49,10 @@ nothing touches during a step, cannot change in it: it is neither reset nor
 read (contact ``begin`` handlers tell which objects were touched), so idle
 objects cost next to nothing even when they are not frozen.
 
-Those resets go through Chipmunk's C functions as pymunk's cffi module exposes
-them (``pymunk._chipmunk``), as does the per-sub-step loop: pymunk's Python
-wrappers cost about as much as the physics itself.
+Those resets go through Chipmunk's C functions, as does the per-sub-step loop
+(pymunk's Python wrappers cost about as much as the physics itself); every
+such access lives in :mod:`physplan_pymunk.chipmunk`, checked against the
+installed pymunk's version.
 """
 
 from __future__ import annotations
@@ -67,6 +68,8 @@ import pymunk
 from physplan.errors import PhysicsError
 from physplan.models import Box, Disc, Polygon, StepLog, World, convex_pieces, mean_radius
 from physplan.propagation import checked_state, checked_step
+
+from physplan_pymunk import chipmunk
 
 __all__ = ["PymunkPropagator", "mean_radius"]
 
@@ -240,7 +243,7 @@ class PymunkPropagator:
         for i in self._moving:
             space.add(self._bodies[i], self._shapes[i])
         self._dynamic_shapes = [rshape] + [self._shapes[i] for i in self._moving]
-        self._moving_bodies = [self._bodies[i]._body for i in self._moving]
+        self._moving_bodies = [chipmunk.body(self._bodies[i]) for i in self._moving]
         # Each moving object's (x, y, yaw, vx, vy, wz) at the start of the next step,
         # and whether its last step may have left an impulse in its floor joints.
         self._motion = {i: tuple(values[4 + 6 * i : 10 + 6 * i]) for i in self._moving}
@@ -252,11 +255,11 @@ class PymunkPropagator:
         self._touched_now: set[int] = set()
         # _clear_caches re-adds moving shapes with these ids, so the broad phase
         # keeps finding contacts in the same order.
-        self._shape_ids = [shape._hashid for shape in self._dynamic_shapes]
-        self._robot_shape_id = rshape._hashid
-        self._object_shape_ids = {i: self._shapes[i]._hashid for i in self._moving}
-        self._next_shape_id = _shape_id_counter(space)
-        self._joint_resets: dict[int, tuple[_JointReset, _JointReset]] = {}
+        self._shape_ids = [chipmunk.shape_id(shape) for shape in self._dynamic_shapes]
+        self._robot_shape_id = chipmunk.shape_id(rshape)
+        self._object_shape_ids = {i: chipmunk.shape_id(self._shapes[i]) for i in self._moving}
+        self._next_shape_id = chipmunk.shape_id_counter(space)
+        self._joint_resets: dict[int, tuple[chipmunk.JointReset, chipmunk.JointReset]] = {}
         self._pivots: list[pymunk.Constraint | None] = [None] * len(self._bodies)
         self._gears: list[pymunk.Constraint | None] = [None] * len(self._bodies)
         for i in self._moving:
@@ -268,7 +271,7 @@ class PymunkPropagator:
         self._robot_hits: set[int] = set()
         # The momentum shortcut needs every contact to begin anew in each step, as
         # it does when exact mode clears the caches (and pymunk's handler objects).
-        self._momentum = self.exact and hasattr(space, "_handlers")
+        self._momentum = self.exact
         self._pending: list[float] | None = None
         self._install_handlers()
 
@@ -285,8 +288,10 @@ class PymunkPropagator:
         self._space.add(pivot, gear)
         self._pivots[i] = pivot
         self._gears[i] = gear
-        if _CHIPMUNK is not None:
-            self._joint_resets[i] = (_JointReset(pivot, self._push_force[i]), _JointReset(gear, self._push_torque[i]))
+        self._joint_resets[i] = (
+            chipmunk.JointReset(pivot, self._push_force[i]),
+            chipmunk.JointReset(gear, self._push_torque[i]),
+        )
 
     @staticmethod
     def _static_shapes(body: pymunk.Body, shape: Box | Disc | Polygon, name: str) -> list[pymunk.Shape]:
@@ -333,11 +338,11 @@ class PymunkPropagator:
 
         impulses = self._impulses
         hypot = math.hypot
-        total_impulse = _LIB.cpArbiterTotalImpulse
+        total_impulse = chipmunk.lib.cpArbiterTotalImpulse
 
         def pusher(i: int) -> Any:
             def post_solve(arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
-                j = total_impulse(arbiter._arbiter)
+                j = total_impulse(chipmunk.arbiter(arbiter))
                 impulses[i] += hypot(j.x, j.y)
 
             return post_solve
@@ -390,7 +395,7 @@ class PymunkPropagator:
             space.on_collision(_MOVABLE + i, _FIXED, begin=wall_toucher(i), separate=separate_fixed)
             space.on_collision(_MOVABLE + i, _BOUND, begin=pair_toucher(i))
             if self._momentum:
-                handler = space._handlers[(_MOVABLE + i, _ROBOT)]
+                handler = chipmunk.handler(space, _MOVABLE + i, _ROBOT)
                 handler.data.setdefault("post_solve", None)  # pymunk passes it to the callback
                 self._push_handlers.append(handler)
         # Object-object pairs (frozen-frozen ones never touch).
@@ -458,10 +463,10 @@ class PymunkPropagator:
     def get_state(self) -> npt.NDArray[np.float64]:
         """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
         self._require_world()
-        cp = _LIB
+        cp = chipmunk.lib
         get_position, get_velocity = cp.cpBodyGetPosition, cp.cpBodyGetVelocity
         get_angle, get_spin = cp.cpBodyGetAngle, cp.cpBodyGetAngularVelocity
-        r = self._robot._body
+        r = chipmunk.body(self._robot)
         p, v = get_position(r), get_velocity(r)
         out = [p.x, p.y, v.x, v.y]
         frozen = self._frozen_state
@@ -469,7 +474,7 @@ class PymunkPropagator:
             if i in frozen:
                 out.extend(frozen[i].tolist())
                 continue
-            b = body._body
+            b = chipmunk.body(body)
             p, v = get_position(b), get_velocity(b)
             out.extend((p.x, p.y, get_angle(b), v.x, v.y, get_spin(b)))
         return np.array(out, dtype=np.float64)
@@ -484,10 +489,10 @@ class PymunkPropagator:
         """
         values = checked_state(self._require_world(), state)
         self._pending = values
-        cp = _LIB
+        cp = chipmunk.lib
         set_position, set_velocity = cp.cpBodySetPosition, cp.cpBodySetVelocity
         set_angle, set_spin = cp.cpBodySetAngle, cp.cpBodySetAngularVelocity
-        r = self._robot._body
+        r = chipmunk.body(self._robot)
         set_position(r, (values[0], values[1]))
         set_velocity(r, (values[2], values[3]))
         motion, quiet = self._motion, self._quiet
@@ -563,23 +568,20 @@ class PymunkPropagator:
         re-initialised. Done with Chipmunk's C API (through pymunk's cffi module)
         because pymunk's wrappers cost several microseconds each.
         """
-        cp = _CHIPMUNK
-        if cp is None:
-            self._clear_caches_slowly()
-            return
-        space = self._space._space
+        cp = chipmunk.lib
+        space = chipmunk.space(self._space)
         quiet = self._quiet
         moving = [i for i in self._moving if not quiet[i]]
         shapes = [self._robot_shape] + [self._shapes[i] for i in moving]
         ids = [self._robot_shape_id] + [self._object_shape_ids[i] for i in moving]
         for shape in shapes:
-            cp.cpSpaceRemoveShape(space, shape._shape)
+            cp.cpSpaceRemoveShape(space, chipmunk.shape(shape))
             # Contacts leave a position-correction velocity that Chipmunk applies
             # at the start of the next step; integrating over dt = 0 clears it.
-            cp.cpBodyUpdatePosition(shape.body._body, 0.0)
+            cp.cpBodyUpdatePosition(chipmunk.body(shape.body), 0.0)
         for shape, shape_id in zip(shapes, ids, strict=True):
             cp.cpSpaceSetShapeIDCounter(space, shape_id)
-            cp.cpSpaceAddShape(space, shape._shape)
+            cp.cpSpaceAddShape(space, chipmunk.shape(shape))
         cp.cpSpaceSetShapeIDCounter(space, self._next_shape_id)
         # A joint's impulse is reset when it may be non-zero: when Chipmunk reports
         # one, or when the object moved at all in its last step (an impulse below
@@ -594,10 +596,6 @@ class PymunkPropagator:
             if stirred[i] or impulse(gear.constraint) != 0.0:
                 gear.gear(space)
             stirred[i] = False
-
-    def _clear_caches_slowly(self) -> None:
-        """The same as :meth:`_clear_caches` through pymunk's public API only (a rebuild)."""
-        self._build(self.get_state())
 
     def step(self, control: Sequence[float], duration: float) -> StepLog:
         """Push the robot with ``control`` = (fx, fy) [N] for ``duration`` [s].
@@ -649,7 +647,7 @@ class PymunkPropagator:
         """
         # The hot loop calls Chipmunk's C functions directly (through pymunk's cffi
         # module): pymunk's property wrappers cost about as much as the physics.
-        cp = _LIB
+        cp = chipmunk.lib
         impulses = self._impulses
         for i in range(len(impulses)):
             impulses[i] = 0.0
@@ -660,8 +658,8 @@ class PymunkPropagator:
         get_position, get_velocity = cp.cpBodyGetPosition, cp.cpBodyGetVelocity
         set_force, space_step = cp.cpBodySetForce, cp.cpSpaceStep
         moving_bodies = self._moving_bodies
-        robot = self._robot._body
-        space = self._space._space
+        robot = chipmunk.body(self._robot)
+        space = chipmunk.space(self._space)
         drag = self._drag
         mass = self._robot.mass
         p = get_position(robot)
@@ -735,93 +733,3 @@ class PymunkPropagator:
     def world(self) -> World:
         """The world the simulation was built from."""
         return self._require_world()
-
-
-def _chipmunk() -> Any:
-    """pymunk's cffi binding of Chipmunk, if it has every function _clear_caches needs."""
-    try:
-        from pymunk._chipmunk import ffi, lib
-    except ImportError:  # pragma: no cover - a pymunk without its cffi module
-        return None
-    needed = (
-        "cpSpaceRemoveShape",
-        "cpSpaceAddShape",
-        "cpSpaceGetShapeIDCounter",
-        "cpSpaceSetShapeIDCounter",
-        "cpBodyUpdatePosition",
-        "cpSpaceRemoveConstraint",
-        "cpSpaceAddConstraint",
-        "cpPivotJointInit",
-        "cpGearJointInit",
-        "cpConstraintGetUserData",
-        "cpConstraintSetUserData",
-        "cpConstraintSetMaxForce",
-        "cpConstraintSetMaxBias",
-        "cpConstraintGetBodyA",
-        "cpConstraintGetBodyB",
-        "cpConstraintGetImpulse",
-    )
-    if not all(hasattr(lib, name) for name in needed):  # pragma: no cover - other pymunk versions
-        return None
-    return _Chipmunk(lib, ffi)
-
-
-class _Chipmunk:
-    """The C functions used on the hot path, and the cffi module to cast pointers."""
-
-    def __init__(self, lib: Any, ffi: Any) -> None:
-        self.__dict__.update({name: getattr(lib, name) for name in dir(lib) if name.startswith("cp")})
-        self.ffi = ffi
-
-    def __getattr__(self, name: str) -> Any:  # pragma: no cover - only the names above are used
-        raise AttributeError(name)
-
-
-_CHIPMUNK = _chipmunk()
-_LIB: Any = __import__("pymunk._chipmunk", fromlist=["lib"]).lib
-"""Chipmunk's C functions as pymunk's cffi module exposes them (the hot path uses them directly)."""
-
-
-def _shape_id_counter(space: pymunk.Space) -> int:
-    """Chipmunk's next shape id (-1 when unavailable)."""
-    return -1 if _CHIPMUNK is None else int(_CHIPMUNK.cpSpaceGetShapeIDCounter(space._space))
-
-
-class _JointReset:
-    """Puts one floor joint back to a zero accumulated impulse, in place (same object, settings)."""
-
-    __slots__ = ("a", "b", "constraint", "data", "limit", "typed")
-
-    def __init__(self, joint: pymunk.Constraint, limit: float) -> None:
-        cp = _CHIPMUNK
-        self.constraint = joint._constraint
-        kind = "cpPivotJoint *" if isinstance(joint, pymunk.PivotJoint) else "cpGearJoint *"
-        self.typed = cp.ffi.cast(kind, self.constraint)
-        self.a = cp.cpConstraintGetBodyA(self.constraint)
-        self.b = cp.cpConstraintGetBodyB(self.constraint)
-        self.data = cp.cpConstraintGetUserData(self.constraint)
-        self.limit = limit
-
-    def pivot(self, space: Any) -> None:
-        """Re-initialise a pivot joint at the bodies' centres."""
-        cp, c = _CHIPMUNK, self.constraint
-        cp.cpSpaceRemoveConstraint(space, c)
-        cp.cpPivotJointInit(self.typed, self.a, self.b, _ORIGIN, _ORIGIN)
-        self._restore(space)
-
-    def gear(self, space: Any) -> None:
-        """Re-initialise a gear joint with phase 0 and ratio 1."""
-        cp = _CHIPMUNK
-        cp.cpSpaceRemoveConstraint(space, self.constraint)
-        cp.cpGearJointInit(self.typed, self.a, self.b, 0.0, 1.0)
-        self._restore(space)
-
-    def _restore(self, space: Any) -> None:
-        cp, c = _CHIPMUNK, self.constraint
-        cp.cpConstraintSetMaxForce(c, self.limit)
-        cp.cpConstraintSetMaxBias(c, 0.0)
-        cp.cpConstraintSetUserData(c, self.data)
-        cp.cpSpaceAddConstraint(space, c)
-
-
-_ORIGIN = (0.0, 0.0)

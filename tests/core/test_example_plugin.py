@@ -62,8 +62,46 @@ def test_example_cost_model_is_selectable_by_name(installed_example: Path, tmp_p
         "ok = ActionOutcome(action=GroundAction(name='move'), kind=MotionKind.MOVE, status=ActionStatus.SOLVED,"
         " applications=(app,), end_state=(0.0, 0.0, 0.0, 0.0))\n"
         "bad = ok.model_copy(update={'status': ActionStatus.NO_PATH})\n"
-        "print(c.plugin, model.action_cost(ok), math.isinf(model.action_cost(bad)))\n"
+        "print(c.plugin, model.action_cost(ok)['work'], math.isinf(model.action_cost(bad)['work']))\n"
     )
     proc = _run(installed_example, "-c", code, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.split() == ["energy", "10.0", "True"]
+
+
+def test_run_prints_the_example_models_own_units_and_no_alpha(installed_example: Path, tmp_path: Path) -> None:
+    proc = _run(
+        installed_example,
+        "-m",
+        "physplan",
+        "run",
+        "two-rooms",
+        "--cost",
+        "energy",
+        "--quiet",
+        "--json",
+        "r.json",
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    out = proc.stdout
+    assert out.count("work (J)") == 2  # one column per plan table
+    assert "α" not in out
+    assert "push (J/s)" not in out
+    assert "move (N·m·s)" not in out
+    assert "chosen: plan " in out
+    assert "(seed 1)" in out
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert report["cost"]["components"] == [
+        {"name": "work", "unit": "J", "description": "Σ|f|·ρ over the action's applications"}
+    ]
+    assert report["cost"]["score"] is None
+    assert all(set(plan["costs"]) == {"work"} and plan["score"] is None for plan in report["plans"])
+    works = {plan["id"]: plan["costs"]["work"] for plan in report["plans"]}
+    assert report["best"] == min(works, key=lambda pid: works[pid])
+    # --mu belongs to the paper's model; the example has no such option.
+    refused = _run(
+        installed_example, "-m", "physplan", "run", "two-rooms", "--cost", "energy", "--mu", "0.3", cwd=tmp_path
+    )
+    assert refused.returncode == 2
+    assert "cost 'energy' (plugin 'energy') has no option 'mu'" in refused.stderr

@@ -7,8 +7,14 @@ import json
 import physplan
 import pytest
 from physplan.errors import DomainError, PlanningError
-from physplan.evaluation import action_seed
-from physplan.execution import execute_plan, execute_task_plan, motion_request, resolve_roles
+from physplan.execution import (
+    ProgressEvent,
+    action_seed,
+    execute_plan,
+    execute_task_plan,
+    motion_request,
+    resolve_roles,
+)
 from physplan.models import ActionOutcome, ActionStatus, GroundAction, MotionKind, MotionRequest, Scenario
 from physplan.protocols import Propagator
 
@@ -82,19 +88,18 @@ def test_bad_actions_are_domain_errors(two_rooms: Scenario) -> None:
 def test_a_scenario_without_world_cannot_be_executed(two_rooms: Scenario) -> None:
     task_only = two_rooms.model_copy(update={"world": None})
     with pytest.raises(PlanningError, match="no world"):
-        execute_plan(task_only, _actions(PLAN_B), _pymunk(), physplan.component("motion", "kpiece1").create())
+        execute_plan(task_only, _actions(PLAN_B), physics="pymunk", motion="kpiece1")
 
 
 def test_a_failed_push_skips_the_rest_of_the_plan(too_heavy: Scenario) -> None:
-    seen: list[tuple[int, ActionStatus]] = []
+    seen: list[tuple[int | None, ActionStatus]] = []
+
+    def note(event: ProgressEvent) -> None:
+        if event.finished is not None:
+            seen.append((event.position, event.finished.status))
+
     outcomes = execute_plan(
-        too_heavy,
-        _actions(PLAN_B),
-        _pymunk(),
-        physplan.component("motion", "kpiece1").create(),
-        seed=1,
-        budget=20000,
-        progress=lambda i, o: seen.append((i, o.status)),
+        too_heavy, _actions(PLAN_B), physics="pymunk", motion="kpiece1", seed=1, budget=20000, progress=note
     )
     assert [o.status for o in outcomes] == [ActionStatus.SOLVED, ActionStatus.TOO_HEAVY, ActionStatus.SKIPPED]
     assert seen == [(i, o.status) for i, o in enumerate(outcomes)]
@@ -107,11 +112,10 @@ def test_a_failed_push_skips_the_rest_of_the_plan(too_heavy: Scenario) -> None:
 
 
 def test_end_states_carry_over_and_prefixes_repeat(two_rooms: Scenario) -> None:
-    planner = physplan.component("motion", "kpiece1").create()
-    prefix = execute_plan(two_rooms, _actions(PLAN_A[:2]), _pymunk(), planner, seed=3, budget=20000)
+    prefix = execute_plan(two_rooms, _actions(PLAN_A[:2]), physics="pymunk", motion="kpiece1", seed=3, budget=20000)
     assert [o.status for o in prefix] == [ActionStatus.SOLVED, ActionStatus.SOLVED]
     assert prefix[1].trajectory.states[0] == prefix[0].end_state
-    longer = execute_plan(two_rooms, _actions(PLAN_A[:3]), _pymunk(), planner, seed=3, budget=20000)
+    longer = execute_plan(two_rooms, _actions(PLAN_A[:3]), physics="pymunk", motion="kpiece1", seed=3, budget=20000)
 
     def plain(o: ActionOutcome) -> dict[str, object]:
         return o.model_dump(exclude={"planning_time"})
@@ -119,7 +123,10 @@ def test_end_states_carry_over_and_prefixes_repeat(two_rooms: Scenario) -> None:
     assert [plain(o) for o in longer[:2]] == [plain(o) for o in prefix]
     # the seed of each action depends on the run seed and its position only
     request = motion_request(two_rooms, _actions(PLAN_A)[0], None, seed=action_seed(3, 0), budget=20000)
-    alone = planner.solve(request, _pymunk())
+    propagator = _pymunk()
+    propagator.reset(request.world)
+    propagator.set_state(request.state)
+    alone = physplan.component("motion", "kpiece1").create().solve(request, propagator)
     assert plain(alone) == plain(prefix[0])
 
 
@@ -158,6 +165,7 @@ def test_cli_execute_prints_each_outcome(physplan_cli) -> None:  # type: ignore[
 
 def test_cli_execute_errors_are_one_line(physplan_cli) -> None:  # type: ignore[no-untyped-def]
     missing = physplan_cli("execute", "two-rooms", "--plan", "9")
+    assert "there is no plan 9; the task planner found 2 (ids 1..2)" in missing.stderr
     assert missing.exit_code == 2
     assert missing.stderr.startswith("physplan: error:")
     assert len(missing.stderr.strip().splitlines()) == 1

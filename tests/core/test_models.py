@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
+import math
+
 import json
 import math
 
@@ -31,7 +34,18 @@ from physplan import (
     TaskPlan,
     World,
 )
-from physplan.models import ActionSchema, ComponentInfo, Parameter, Predicate, footprint
+from physplan.models import (
+    ActionSchema,
+    ComponentInfo,
+    CostBreakdown,
+    CostComponent,
+    CostSchema,
+    Parameter,
+    Predicate,
+    RunOptions,
+    Score,
+    footprint,
+)
 
 
 def _robot(**overrides: object) -> Robot:
@@ -174,30 +188,49 @@ def test_report_json_is_stable_and_documented() -> None:
         planning_time=0.25,
     )
     evaluation = PlanEvaluation(
-        plan_id=1, plan=TaskPlan(steps=((action,),)), outcomes=(outcome,), costs=(0.1,), push_cost=0.0, move_cost=0.1
+        plan_id=1,
+        plan=TaskPlan(steps=((action,),)),
+        outcomes=(outcome,),
+        costs=(CostBreakdown.of({"move": 0.1}),),
+        totals=CostBreakdown.of({"move": 0.1, "push": 0.0}),
+        score=0.5,
+    )
+    schema = CostSchema(
+        components=(CostComponent(name="move", unit="N·m·s"), CostComponent(name="push", unit="J/s")),
+        score=Score(name="alpha", symbol="α", label="task-feasibility α"),
+        parameters=(("μ", "0.5"),),
     )
     report = Report(
         scenario="s",
-        seed=1,
-        mu=0.5,
-        components=(("cost", ComponentInfo(name="paper", plugin="papercost", version="0.1.0")),),
+        options=RunOptions(seed=1),
+        components=(
+            ("cost", ComponentInfo(name="paper", plugin="papercost", version="0.1.0", options=(("mu", 0.5),))),
+        ),
+        cost=schema,
         evaluations=(evaluation,),
-        ranking=Ranking(alphas=((1, 0.5),), order=(1,), best=1),
+        ranking=Ranking(scores=((1, 0.5),), order=(1,), best=1),
         timings=(("total", 1.5),),
     )
     data = json.loads(report.to_json())
     assert data["best"] == 1
+    assert data["schema_version"] == 2
     assert data["plans"][0]["actions"][0] == {
         "action": "(move robot goal p1)",
         "kind": "move",
         "status": "solved",
-        "cost": 0.1,
+        "costs": {"move": 0.1},
         "applications": 1,
         "propagations": 0,
         "end_state": [1.0, 1.0, 0.0, 0.0],
     }
     assert data["plans"][0]["feasible"] is True
-    assert data["plans"][0]["alpha"] == 0.5
+    assert data["plans"][0]["score"] == 0.5
+    assert data["plans"][0]["costs"] == {"move": 0.1, "push": 0.0}
+    assert data["components"]["cost"]["options"] == {"mu": 0.5}
+    assert report.cost_option("mu") == 0.5
+    assert data["options"]["seed"] == 1
+    assert "workers" not in data["options"]
+    assert data["execution"] == {"workers": 1, "executor": None, "action_timeout": None}
     assert report.to_json() == report.to_json()
     assert report.best is evaluation
 
@@ -218,10 +251,18 @@ def test_convex_pieces_split_concave_polygons_only() -> None:
     assert area == pytest.approx(3.0)
 
 
-def test_unchecked_step_log_equals_the_validated_one() -> None:
+def test_step_logs_are_checked_on_request() -> None:
     from physplan.models import StepLog
 
     fast = StepLog.unchecked(0.5, (0.1, 0.0), (0.2, 0.0), False)
     slow = StepLog(robot_distance=0.5, displacements=(0.1, 0.0), impulses=(0.2, 0.0), touched_fixed=False)
     assert fast == slow
-    assert fast.model_dump() == slow.model_dump()
+    assert slow.checked() is slow
+    with pytest.raises(ValueError, match="robot_distance must be a finite number"):
+        StepLog(math.nan, (), ()).checked()
+    with pytest.raises(ValueError, match="robot_distance must be >= 0"):
+        StepLog(-1.0, (), ()).checked()
+    with pytest.raises(ValueError, match="impulses must be a tuple of finite numbers"):
+        StepLog(0.0, (0.0,), (math.inf,)).checked()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        slow.robot_distance = 2.0  # type: ignore[misc]

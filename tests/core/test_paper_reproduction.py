@@ -33,7 +33,7 @@ def test_plan_a_wins_for_seeds_1_to_5(two_rooms: physplan.Scenario, physics: str
     assert best is not None
     assert tuple(str(a) for a in best.plan.actions) == PLAN_A
     assert all(ev.feasible for ev in report.evaluations)
-    alpha_a, alpha_b = report.ranking.alpha(2), report.ranking.alpha(1)
+    alpha_a, alpha_b = report.ranking.score(2), report.ranking.score(1)
     assert alpha_a is not None
     assert alpha_b is not None
     assert alpha_a < alpha_b

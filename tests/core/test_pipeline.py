@@ -19,7 +19,7 @@ from typing import Any
 import physplan
 import pytest
 from physplan.errors import ComponentNotFound, PlanningError, ScenarioError
-from physplan.evaluation import PrefixTree, action_seed
+from physplan.execution import PrefixTree, ProgressEvent, action_seed
 from physplan.models import (
     ActionOutcome,
     ActionSchema,
@@ -230,12 +230,13 @@ class StraightPlanner:
 def toy(plugin_sandbox: Any) -> Any:
     """A sandbox with the toy planner, propagator and motion planner plus the bundled cost model."""
     from physplan import hookimpl
+    from physplan_local import physplan_register_executors
     from physplan_papercost import physplan_register_cost_models
 
     class Toy:
         @hookimpl
         def physplan_register_knowledge_sources(self, registry: Any) -> None:
-            registry.add("toy", ToySource, capabilities={".toy"})
+            registry.add("toy", ToySource, suffixes={".toy"})
 
         @hookimpl
         def physplan_register_task_planners(self, registry: Any) -> None:
@@ -252,6 +253,7 @@ def toy(plugin_sandbox: Any) -> Any:
     sandbox = plugin_sandbox(entry_points=False)
     sandbox.register(Toy(), "toy")
     sandbox.register(SimpleNamespace(physplan_register_cost_models=physplan_register_cost_models), "papercost")
+    sandbox.register(SimpleNamespace(physplan_register_executors=physplan_register_executors), "local")
     SOLVES.clear()
     return sandbox
 
@@ -296,9 +298,9 @@ def test_failed_action_makes_the_plan_infeasible_and_skips_the_rest(toy: Any) ->
     blocked = by_text["(move robot blocked p5) (move robot goal p6)"]
     assert not blocked.feasible
     assert [o.status for o in blocked.outcomes] == [ActionStatus.NO_PATH, ActionStatus.SKIPPED]
-    assert blocked.costs == (None, None)
-    assert blocked.alpha is None
-    assert report.ranking.alpha(blocked.plan_id) is None
+    assert [c.as_dict() for c in blocked.costs] == [{"move": None}, {"move": None}]
+    assert blocked.score is None
+    assert report.ranking.score(blocked.plan_id) is None
     assert report.ranking.order[-1] == blocked.plan_id
     why = dict(report.ranking.reasons)[blocked.plan_id]
     assert "no-path" in why
@@ -318,19 +320,37 @@ def test_shared_prefix_gives_both_plans_the_same_outcome(toy: Any) -> None:
 def test_report_layout(toy: Any) -> None:
     report = _run()
     data = json.loads(report.to_json())
-    assert set(data) == {"scenario", "seed", "mu", "components", "plans", "best", "timings"}
+    assert set(data) == {
+        "schema_version",
+        "scenario",
+        "seed",
+        "options",
+        "components",
+        "cost",
+        "horizon",
+        "plans",
+        "best",
+        "order",
+        "reasons",
+        "message",
+        "execution",
+        "timings",
+    }
     assert set(data["components"]) == {"knowledge", "planner", "physics", "motion", "cost"}
     assert data["components"]["physics"]["name"] == "point"
-    assert set(data["components"]["cost"]) == {"name", "version"}
+    assert set(data["components"]["cost"]) == {"name", "plugin", "version", "options"}
+    assert data["components"]["cost"]["options"] == {"mu": 0.5}
+    assert [c["name"] for c in data["cost"]["components"]] == ["move", "push"]
+    assert data["cost"]["score"]["symbol"] == "α"
     plan = data["plans"][0]
-    assert set(plan) == {"id", "actions", "push_cost", "move_cost", "feasible", "alpha"}
-    assert set(plan["actions"][0]) >= {"action", "kind", "status", "cost", "applications", "end_state"}
+    assert set(plan) == {"id", "actions", "costs", "feasible", "score"}
+    assert set(plan["actions"][0]) >= {"action", "kind", "status", "costs", "applications", "end_state"}
     assert data["best"] == report.ranking.best
     # Plans are listed by (length, actions): the blocked one is plan 2.
     assert data["best"] in {1, 3}
     blocked = next(p for p in data["plans"] if not p["feasible"])
-    assert blocked["alpha"] is None
-    assert blocked["move_cost"] is None
+    assert blocked["score"] is None
+    assert blocked["costs"]["move"] is None
     assert [a["status"] for a in blocked["actions"]] == ["no-path", "skipped"]
     assert set(data["timings"]) == {"setup", "knowledge", "task planning", "motion planning", "costs", "total"}
 
@@ -341,6 +361,7 @@ def test_seed_changes_the_outcome_and_is_reproducible(toy: Any) -> None:
     other = json.loads(_run(seed=2).to_json())
     for data in (one, again, other):
         data.pop("timings")
+        data.pop("execution")
     assert one == again
     assert one["plans"] != other["plans"]
 
@@ -350,16 +371,27 @@ def test_two_workers_give_byte_identical_json(toy: Any) -> None:
     def without_timings(report: physplan.Report) -> str:
         data = json.loads(report.to_json())
         data.pop("timings")
+        assert data.pop("execution")["workers"] == report.options.workers
         return json.dumps(data, sort_keys=True)
 
     assert without_timings(_run(workers=1)) == without_timings(_run(workers=2))
 
 
 def test_progress_reports_every_action(toy: Any) -> None:
-    seen: list[tuple[int, int, str]] = []
-    _run(progress=lambda done, total, what: seen.append((done, total, what)))
-    assert [d for d, _, _ in seen] == [1, 2, 3, 4, 5, 6]
-    assert {t for _, t, _ in seen} == {6}
+    seen: list[ProgressEvent] = []
+    _run(progress=seen.append)
+    settled = [e for e in seen if e.finished is not None]
+    assert [e.done for e in settled] == [1, 2, 3, 4, 5, 6]
+    assert {e.total for e in settled} == {6}
+    assert [e.stage for e in seen if e.done == 0 and not e.running] == [
+        "setup",
+        "knowledge",
+        "task planning",
+        "motion planning",
+        "costs",
+    ]
+    # Before an action is simulated, the display is told which one runs.
+    assert any(e.running == ("(move robot a p1)",) and e.finished is None for e in seen)
 
 
 def test_max_plans_limits_the_evaluation(toy: Any) -> None:
@@ -370,7 +402,7 @@ def test_max_plans_limits_the_evaluation(toy: Any) -> None:
 
 @pytest.mark.parametrize("mu", [-0.5, 1.01])
 def test_mu_outside_unit_interval(toy: Any, mu: float) -> None:
-    with pytest.raises(PlanningError, match="mu must be between 0 and 1"):
+    with pytest.raises(PlanningError, match="option mu: Input should be"):
         _run(mu=mu)
 
 
@@ -379,9 +411,12 @@ def test_unknown_component_lists_installed(toy: Any) -> None:
         _run(physics="ode")
 
 
-def test_no_plan_is_an_error(toy: Any) -> None:
-    with pytest.raises(PlanningError, match="toy.ttl: no task plan reaches the goal"):
-        _run(_scenario(plans=()))
+def test_no_plan_gives_a_report_without_plans(toy: Any) -> None:
+    report = _run(_scenario(plans=()))
+    assert report.evaluations == ()
+    assert report.ranking.best is None
+    assert not report.feasible
+    assert report.message == "no task plan reaches the goal within 3 levels"
 
 
 def test_task_level_scenario_is_an_error(toy: Any) -> None:
@@ -404,19 +439,28 @@ def _cli_args(path: Any, *extra: str) -> list[str]:
 
 
 def test_cli_prints_tables_verdict_and_reasons(physplan_cli: Any, toy_file: Any) -> None:
-    result = physplan_cli(*_cli_args(toy_file))
+    result = physplan_cli(*_cli_args(toy_file, "--quiet"))
     assert result.exit_code == 0, result.stderr
     out = result.stdout
     report = _run()
     best = report.ranking.best
     assert f"plan {best} (chosen)" in out
-    assert f"chosen: plan {best} (α = {report.ranking.alpha(best):.5f}, μ = 0.5, seed 1)" in out
+    assert f"chosen: plan {best} (α = {report.ranking.score(best):.5f}, μ = 0.5, seed 1)" in out
     for plan_id, why in report.ranking.reasons:
         assert f"plan {plan_id}: {why}" in out
     assert out.count("task-feasibility α") == 3
     assert "∞" in out  # the blocked plan's costs
     assert "infeasible" in out
-    assert result.stderr == ""  # no progress bar off a terminal
+    assert result.stderr == ""  # --quiet: no progress at all
+
+
+def test_cli_logs_progress_lines_off_a_terminal(physplan_cli: Any, toy_file: Any) -> None:
+    result = physplan_cli(*_cli_args(toy_file))
+    assert result.exit_code == 0, result.stderr
+    lines = result.stderr.splitlines()
+    assert lines[0].startswith("physplan: setup")
+    assert any(line.startswith("physplan: 1/6 (move robot") and "solved" in line for line in lines)
+    assert any(line.startswith("physplan: 6/6 ") for line in lines)
 
 
 def test_cli_json_to_file_and_stdout(physplan_cli: Any, toy_file: Any, tmp_path: Any) -> None:
@@ -440,14 +484,15 @@ def test_cli_plot_svg(physplan_cli: Any, toy_file: Any, tmp_path: Any) -> None:
     assert f"plot written to {target}" in result.stdout
 
 
-def test_cli_no_plan_is_one_line(physplan_cli: Any, toy: Any, tmp_path: Any) -> None:
+def test_cli_no_plan_exits_1_and_still_writes_the_report(physplan_cli: Any, toy: Any, tmp_path: Any) -> None:
     path = tmp_path / "empty.toy"
     path.write_text("[]")
-    result = physplan_cli(*_cli_args(path))
-    assert result.exit_code == 2
-    assert result.stderr.strip().splitlines() == [
-        f"physplan: error: {path}: no task plan reaches the goal within 3 levels"
-    ]
+    target = tmp_path / "report.json"
+    result = physplan_cli(*_cli_args(path, "--quiet", "--json", str(target)))
+    assert result.exit_code == 1
+    assert result.stderr == ""
+    assert "no feasible plan (μ = 0.5, seed 1): no task plan reaches the goal within 3 levels" in result.stdout
+    assert json.loads(target.read_text())["plans"] == []
 
 
 @pytest.mark.parametrize("workers", [1, 2])

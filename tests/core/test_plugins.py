@@ -14,7 +14,7 @@ import pytest
 from physplan import ComponentNotFound, PluginLoadError, hookimpl
 from physplan.plugins import PluginManager, use_plugin_manager
 
-BUNDLED = {"owl", "pddl", "graphplan", "ompl", "pymunk", "pybullet", "papercost"}
+BUNDLED = {"owl", "pddl", "graphplan", "ompl", "pymunk", "pybullet", "papercost", "local"}
 
 
 def make_distribution(root: Path, dist: str, modules: dict[str, str], entry_points: dict[str, str]) -> Path:
@@ -34,17 +34,18 @@ def make_distribution(root: Path, dist: str, modules: dict[str, str], entry_poin
 
 
 GOOD = """
-    from physplan import hookimpl
+    from physplan import CostComponent, CostSchema, hookimpl
 
     class Shout:
+        schema = CostSchema(components=(CostComponent(name="noise", unit="dB"),))
         def action_cost(self, outcome):
-            return 1.0
-        def rank(self, evaluations, mu):
+            return {"noise": 1.0}
+        def rank(self, evaluations):
             raise NotImplementedError
 
     @hookimpl
     def physplan_register_cost_models(registry):
-        registry.add("shout", Shout, description="test cost", capabilities={"loud"})
+        registry.add("shout", Shout, description="test cost", capabilities={"move"})
 """
 
 
@@ -118,7 +119,7 @@ def test_broken_plugins_are_reported_and_the_others_work(third_party: Path) -> N
     component = manager.component("cost", "shout")
     assert component.plugin == "good"
     assert component.version == "1.2.3"
-    assert component.create().action_cost(None) == 1.0
+    assert component.create().action_cost(None) == {"noise": 1.0}
     assert set(infos) >= BUNDLED
 
 
@@ -157,7 +158,7 @@ def test_unknown_component_lists_installed_names(plugin_sandbox) -> None:
         physplan.components("engine")  # type: ignore[arg-type]
 
 
-def test_duplicate_component_names_are_reported(plugin_sandbox) -> None:
+def test_a_name_two_third_party_plugins_register_belongs_to_neither(plugin_sandbox) -> None:
     sandbox = plugin_sandbox()
 
     class First:
@@ -170,8 +171,117 @@ def test_duplicate_component_names_are_reported(plugin_sandbox) -> None:
 
     sandbox.register(First(), "first")
     sandbox.register(Second(), "second")
-    assert physplan.components("cost") == {"same": object}
-    assert "registered by both plugin 'first' and 'second'" in str(sandbox.manager.errors[0])
+    assert physplan.components("cost") == {}
+    with pytest.raises(physplan.PluginError, match="cost 'same' is registered by plugins 'first' and 'second'"):
+        physplan.component("cost", "same")
+    reasons = {e.plugin: e.reason for e in sandbox.manager.errors}
+    assert reasons == {p: "cost 'same' is registered by more than one plugin" for p in ("first", "second")}
+
+
+@pytest.mark.parametrize("name", ["aaadup", "zzzdup"])
+def test_bundled_components_win_name_clashes_whatever_the_plugin_is_called(plugin_sandbox, name: str) -> None:
+    from physplan_papercost import physplan_register_cost_models
+    from physplan_pymunk import physplan_register_propagators
+
+    sandbox = plugin_sandbox()
+
+    class Impostor:
+        @hookimpl
+        def physplan_register_propagators(self, registry):
+            registry.add("pymunk", object)
+
+        @hookimpl
+        def physplan_register_cost_models(self, registry):
+            registry.add("paper", object)
+
+    class Bundled:
+        pass
+
+    bundled = Bundled()
+    bundled.physplan_register_propagators = physplan_register_propagators  # type: ignore[attr-defined]
+    bundled.physplan_register_cost_models = physplan_register_cost_models  # type: ignore[attr-defined]
+    sandbox.manager.register(Impostor(), name)
+    sandbox.manager.register(bundled, "bundled", distribution="physplan", version=physplan.__version__)
+    assert physplan.component("propagator", "pymunk").plugin == "bundled"
+    assert physplan.component("cost", "paper").plugin == "bundled"
+    infos = {info.name: info for info in sandbox.manager.plugins()}
+    assert infos["bundled"].errors == []
+    assert sorted(infos[name].errors) == [
+        "cost 'paper' is physplan's own; this one is ignored",
+        "propagator 'pymunk' is physplan's own; this one is ignored",
+    ]
+
+
+def test_unknown_capabilities_and_bad_names_are_the_plugins_error(plugin_sandbox) -> None:
+    sandbox = plugin_sandbox()
+
+    class Plugin:
+        @hookimpl
+        def physplan_register_propagators(self, registry):
+            registry.add("fine", object, capabilities={"2d"})
+            registry.add("loud", object, capabilities={"loud"})
+
+        @hookimpl
+        def physplan_register_cost_models(self, registry):
+            registry.add("Shouty Name", object)
+
+    sandbox.register(Plugin(), "odd")
+    assert set(physplan.components("propagator")) == {"fine"}
+    assert physplan.components("cost") == {}
+    reasons = " | ".join(e.reason for e in sandbox.manager.errors)
+    assert "declares unknown capability 'loud'; a propagator may declare: 2d, exact-state, freeze, reference" in reasons
+    assert "invalid cost name 'Shouty Name'" in reasons
+
+
+def test_create_checks_the_protocol(plugin_sandbox) -> None:
+    sandbox = plugin_sandbox()
+
+    class Half:
+        def reset(self, world):
+            pass
+
+    class Plugin:
+        @hookimpl
+        def physplan_register_propagators(self, registry):
+            registry.add("half", Half)
+
+    sandbox.register(Plugin(), "half")
+    with pytest.raises(physplan.PluginError, match=r"propagator 'half' \(plugin 'half'\) built a Half, which is not a"):
+        physplan.component("propagator", "half").create()
+
+
+def test_hook_ordering_and_wrappers_go_through_pluggy(plugin_sandbox) -> None:
+    sandbox = plugin_sandbox()
+    calls: list[str] = []
+
+    class Early:
+        @hookimpl(tryfirst=True)
+        def physplan_register_cost_models(self, registry):
+            calls.append("early")
+            registry.add("early", object)
+
+    class Late:
+        @hookimpl(trylast=True)
+        def physplan_register_cost_models(self, registry):
+            calls.append("late")
+            registry.add("late", object)
+
+    class Wrapper:
+        @hookimpl(wrapper=True)
+        def physplan_register_cost_models(self, registry):
+            calls.append("before")
+            result = yield
+            calls.append(f"after: {', '.join(registry.names())}")
+            registry.add("wrapped", object)
+            return result
+
+    sandbox.register(Late(), "a-late")
+    sandbox.register(Early(), "z-early")
+    sandbox.register(Wrapper(), "wrapper")
+    assert set(physplan.components("cost")) == {"early", "late", "wrapped"}
+    assert calls == ["before", "early", "late", "after: early, late"]
+    assert physplan.component("cost", "wrapped").plugin == "wrapper"
+    assert physplan.component("cost", "early").plugin == "z-early"
 
 
 def test_directly_registered_bad_plugin_raises(plugin_sandbox) -> None:
@@ -228,3 +338,58 @@ def test_cli_plugins_json_from_another_directory(third_party: Path, tmp_path: Pa
     assert infos["good"]["components"] == {"cost": ["shout"]}
     assert infos["broken"]["errors"]
     assert "Traceback" not in proc.stderr
+
+
+PRINTS = """
+    import os
+    print("hello from a plugin")
+    os.write(1, b"and from C\\n")  # below Python: the C library's stdout
+""" + GOOD.replace('"shout"', '"whisper"')
+
+
+@pytest.fixture
+def hostile(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """Plugins that exit, interrupt, print or hang at import, beside a good one."""
+    root = make_distribution(
+        tmp_path / "hostile",
+        "physplan-hostile",
+        {
+            "pp_good": GOOD,
+            "pp_exits": "import sys\nsys.exit(3)\n",
+            "pp_interrupts": "raise KeyboardInterrupt\n",
+            "pp_prints": PRINTS,
+            "pp_hangs": "import time\ntime.sleep(60)\n",
+        },
+        {
+            "good": "pp_good",
+            "exits": "pp_exits",
+            "interrupts": "pp_interrupts",
+            "prints": "pp_prints",
+            "hangs": "pp_hangs",
+        },
+    )
+    monkeypatch.syspath_prepend(str(root))
+    monkeypatch.delenv("PHYSPLAN_PLUGINS", raising=False)
+    monkeypatch.delenv("PHYSPLAN_DISABLE_PLUGINS", raising=False)
+    return root
+
+
+def test_exits_interrupts_output_and_hangs_at_import_are_contained(hostile: Path) -> None:
+    env = {**os.environ, "PYTHONPATH": str(hostile), "PHYSPLAN_PLUGIN_TIMEOUT": "1"}
+    proc = subprocess.run(
+        [sys.executable, "-m", "physplan", "plugins", "--json"], capture_output=True, text=True, env=env, timeout=60
+    )
+    assert proc.returncode == 0, proc.stderr
+    infos = {info["name"]: info for info in json.loads(proc.stdout)}  # stdout is clean JSON
+    assert infos["good"]["components"] == {"cost": ["shout"]}
+    assert infos["exits"]["errors"] == ["SystemExit: exit status 3"]
+    assert infos["interrupts"]["errors"][0].startswith("KeyboardInterrupt")
+    assert infos["hangs"]["errors"] == ["its import did not finish within 1 s (PHYSPLAN_PLUGIN_TIMEOUT)"]
+    assert infos["prints"]["components"] == {"cost": ["whisper"]}
+    assert infos["prints"]["warnings"] == ["printed at import (contained): 'hello from a plugin'"]
+    assert proc.stderr == ""
+    scenarios = subprocess.run(
+        [sys.executable, "-m", "physplan", "scenarios", "--json"], capture_output=True, text=True, env=env, timeout=60
+    )
+    assert scenarios.returncode == 0, scenarios.stderr
+    assert "two-rooms" in json.loads(scenarios.stdout)

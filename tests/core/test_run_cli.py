@@ -38,30 +38,47 @@ def _one_error_line(result: Any) -> str:
         (("--motion", "prm"), "unknown motion 'prm'; installed:"),
         (("--cost", "cheap"), "unknown cost 'cheap'; installed: "),
         (("--planner", "ff"), "unknown planner 'ff'; installed:"),
-        (("--mu", "1.5"), "mu must be between 0 and 1"),
-        (("--mu", "-0.1"), "mu must be between 0 and 1"),
-        (("--seed", "0"), "seed must be a positive integer"),
-        (("--workers", "0"), "workers must be at least 1"),
+        (("--mu", "1.5"), "Invalid value for '--mu': 1.5 is not in the range 0.0<=x<=1.0"),
+        (("--mu", "-0.1"), "Invalid value for '--mu': -0.1 is not in the range 0.0<=x<=1.0"),
+        (("--seed", "0"), "Invalid value for '--seed': 0 is not in the range x>=1"),
+        (("--workers", "0"), "Invalid value for '--workers': 0 is not in the range x>=1"),
+        (("--horizon", "-1"), "Invalid value for '--horizon': -1 is not in the range x>=0"),
+        (("--extra-levels", "-1"), "Invalid value for '--extra-levels': -1 is not in the range x>=0"),
+        (("--max-plans", "0"), "Invalid value for '--max-plans': 0 is not in the range x>=1"),
+        (("--budget", "0"), "Invalid value for '--budget': 0 is not in the range x>=1"),
+        (("--json", ""), "the JSON report file name is empty"),
+        (("--json", "missing/x.json"), "missing/x.json: the folder missing does not exist"),
+        (("--json", "."), ".: is a directory; give a file name for the JSON report"),
+        (("--plot", "missing/x.png"), "missing/x.png: the folder missing does not exist"),
+        (("-o", "physics"), "expected KIND.NAME=VALUE"),
+        (("-o", "engine.x=1"), "unknown component kind 'engine'"),
+        (("-o", "motion.cells=2"), "motion 'kpiece1' (plugin 'ompl'): no option 'cells'; its options: goal_tolerance"),
+        (("-o", "motion.cell_size=-1"), "motion 'kpiece1' (plugin 'ompl'): option cell_size: Input should be greater"),
+        (("--physics", ""), "unknown propagator ''"),
         (("--plot", "runs.gif"), "runs.gif: cannot draw a .gif file; use .png or .svg"),
     ],
 )
 def test_bad_options_are_one_line_exit_2(
-    physplan_cli: Any, tmp_path: Path, args: tuple[str, ...], expected: str
+    physplan_cli: Any, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, args: tuple[str, ...], expected: str
 ) -> None:
-    result = physplan_cli("run", "two-rooms", *args)
+    monkeypatch.chdir(tmp_path)  # relative output paths land here, and nothing may
+    result = physplan_cli("run", "two-rooms", *args, "--quiet")
     assert expected in _one_error_line(result)
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_unknown_scenario(physplan_cli: Any) -> None:
-    line = _one_error_line(physplan_cli("run", "four-rooms"))
+    line = _one_error_line(physplan_cli("run", "four-rooms", "--quiet"))
     assert "four-rooms" in line
     assert "bundled: " in line
 
 
-def test_scenario_without_a_plan(physplan_cli: Any) -> None:
+def test_scenario_without_a_plan_exits_1(physplan_cli: Any) -> None:
     # No goal alternative is reachable in one level.
-    line = _one_error_line(physplan_cli("run", "two-rooms", "--horizon", "1"))
-    assert "no task plan reaches the goal within 1 level" in line
+    result = physplan_cli("run", "two-rooms", "--horizon", "1", "--quiet")
+    assert result.exit_code == 1
+    assert result.stderr == ""
+    assert "no feasible plan (μ = 0.5, seed 1): no task plan reaches the goal within 1 level" in result.stdout
 
 
 @pytest.fixture(scope="module")
@@ -104,12 +121,12 @@ def _check_two_rooms(plans: dict[int, dict[str, Any]], best: int | None) -> None
     assert " ".join(a["action"] for a in plans[1]["actions"]) == PLAN_B
     feasible = {pid: p for pid, p in plans.items() if p["feasible"]}
     assert feasible, "no plan of two-rooms solved"
-    assert best == min(feasible, key=lambda pid: feasible[pid]["alpha"])
+    assert best == min(feasible, key=lambda pid: feasible[pid]["score"])
     for plan in feasible.values():
-        assert 0.0 <= plan["alpha"] <= 1.0
+        assert 0.0 <= plan["score"] <= 1.0
         for action in plan["actions"]:
             assert action["status"] == "solved"
-            assert action["cost"] >= 0.0
+            assert all(value >= 0.0 for value in action["costs"].values())
             assert action["applications"] >= 0
 
 
@@ -161,6 +178,7 @@ def _without_timings(report: physplan.Report) -> str:
     data = json.loads(report.to_json())
     assert set(data["timings"]) == {"setup", "knowledge", "task planning", "motion planning", "costs", "total"}
     data.pop("timings")
+    data.pop("execution")
     return json.dumps(data, indent=2, sort_keys=True)
 
 
@@ -170,7 +188,7 @@ def test_too_heavy_plan_is_infeasible_and_another_is_chosen(too_heavy: Any) -> N
     heavy = by_text[PLAN_B]
     assert not heavy.feasible
     assert [o.status.value for o in heavy.outcomes] == ["solved", "too-heavy", "skipped"]
-    assert heavy.alpha is None
+    assert heavy.score is None
     assert report.ranking.best == by_text[PLAN_A].plan_id
     why = dict(report.ranking.reasons)[heavy.plan_id]
     assert "too-heavy" in why

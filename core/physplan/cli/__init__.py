@@ -1,21 +1,37 @@
 """The ``physplan`` command line: thin click commands over the library.
 
 Each command group lives in its own module and attaches itself to :data:`cli`.
-A :class:`~physplan.PhysplanError` anywhere becomes one line on stderr and
-exit status 2.
+
+Exit status, for every command:
+
+``0``   success (for ``run``: a feasible plan was chosen)
+``1``   the input was read but nothing feasible was found (``run``: no task plan,
+        or every plan infeasible; the report is still written)
+``2``   bad input or usage: one line on stderr naming the file and the element
+``3``   an internal error (a bug in physplan or in a plugin): one line naming what
+        failed; ``physplan --debug ...`` (or ``PHYSPLAN_DEBUG=1``) shows the traceback
+``130`` interrupted (Ctrl-C); ``143`` terminated (SIGTERM)
 """
 
 from __future__ import annotations
 
 import os
+import signal
 import sys
-from typing import Any
+import traceback
+from types import FrameType
+from typing import Any, NoReturn
 
 import click
 
 from physplan.errors import PhysplanError
 
-__all__ = ["cli", "main"]
+__all__ = ["INTERNAL_ERROR", "INTERRUPTED", "NOTHING_FEASIBLE", "TERMINATED", "cli", "main", "nothing_feasible"]
+
+NOTHING_FEASIBLE = 1
+INTERNAL_ERROR = 3
+INTERRUPTED = 130
+TERMINATED = 143
 
 
 class HandledError(click.ClickException):
@@ -27,9 +43,41 @@ class HandledError(click.ClickException):
         click.echo(f"physplan: error: {self.format_message()}", err=True)
 
 
+class InternalError(HandledError):
+    """An unexpected exception: one line, exit status 3 (the traceback with ``--debug``)."""
+
+    exit_code = INTERNAL_ERROR
+
+    def show(self, file: Any = None) -> None:
+        click.echo(f"physplan: internal error: {self.format_message()}", err=True)
+
+
+class Interrupted(HandledError):
+    """Ctrl-C: one line, exit status 130."""
+
+    exit_code = INTERRUPTED
+
+    def show(self, file: Any = None) -> None:
+        click.echo(f"physplan: {self.format_message()}", err=True)
+
+
+class Terminated(Interrupted):
+    """SIGTERM: one line, exit status 143."""
+
+    exit_code = TERMINATED
+
+
+class _Terminated(BaseException):
+    """Raised in the main thread by SIGTERM, so cleanup (stopping workers) runs as for Ctrl-C."""
+
+
 def _one_line(exc: click.UsageError) -> HandledError:
     where = exc.ctx.command_path if exc.ctx is not None else "physplan"
     return HandledError(f"{where}: {exc.format_message()} (see '{where} --help')")
+
+
+def _flat(text: str) -> str:
+    return " ".join(text.split("\n"))
 
 
 _HELP_ERRORS = tuple(
@@ -37,8 +85,13 @@ _HELP_ERRORS = tuple(
 )
 
 
+def _debugging(ctx: click.Context) -> bool:
+    root = ctx.find_root()
+    return bool(root.params.get("debug")) or os.environ.get("PHYSPLAN_DEBUG", "") not in ("", "0")
+
+
 class PhysplanGroup(click.Group):
-    """A click group that reports physplan errors and usage errors as one line, exit 2."""
+    """A click group that turns every failure into one line and a documented exit status."""
 
     def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
         try:
@@ -52,11 +105,44 @@ class PhysplanGroup(click.Group):
         try:
             return super().invoke(ctx)
         except PhysplanError as exc:
-            raise HandledError(" ".join(str(exc).split("\n"))) from exc
+            if _debugging(ctx):
+                traceback.print_exc()
+            raise HandledError(_flat(str(exc))) from exc
         except _HELP_ERRORS:
             raise
         except click.UsageError as exc:
             raise _one_line(exc) from exc
+        except (click.ClickException, click.exceptions.Exit, click.Abort):
+            raise
+        except KeyboardInterrupt as exc:
+            raise Interrupted("interrupted") from exc
+        except _Terminated as exc:
+            raise Terminated("terminated") from exc
+        except Exception as exc:
+            if _debugging(ctx):
+                traceback.print_exc()
+            where = _origin(exc)
+            raise InternalError(
+                _flat(f"{type(exc).__name__}: {exc}{where} (run 'physplan --debug ...' for the traceback)")
+            ) from exc
+
+
+def _origin(exc: BaseException) -> str:
+    """`` in plugin 'x'`` / `` in physplan.y`` : where the innermost frame of ``exc`` comes from."""
+    frames = traceback.extract_tb(exc.__traceback__)
+    for frame in reversed(frames):
+        module = frame.filename.replace("\\", "/")
+        for marker in ("/physplan_", "/physplan/"):
+            if marker in module:
+                tail = module.rsplit(marker, 1)[1].removesuffix(".py").replace("/", ".")
+                name = ("physplan_" if marker == "/physplan_" else "physplan.") + tail
+                return f" (in {name}, line {frame.lineno})"
+    return ""
+
+
+def nothing_feasible() -> NoReturn:
+    """End the command with exit status 1: read fine, but nothing feasible was found."""
+    raise click.exceptions.Exit(NOTHING_FEASIBLE)
 
 
 def _version() -> str:
@@ -67,23 +153,29 @@ def _version() -> str:
 
 @click.group(cls=PhysplanGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(version=_version(), prog_name="physplan", message="%(prog)s %(version)s")
-def cli() -> None:
+@click.option("--debug", is_flag=True, help="Show the traceback of an error (also PHYSPLAN_DEBUG=1).")
+def cli(debug: bool) -> None:
     """Physics-based task and motion planning: every task plan, played out in physics, ranked."""
 
 
+def _terminate(_signum: int, _frame: FrameType | None) -> None:
+    raise _Terminated()
+
+
 def main() -> None:
-    """Console entry point."""
+    """Console entry point: SIGTERM stops the command as Ctrl-C does (workers included)."""
+    if hasattr(signal, "SIGTERM"):
+        signal.signal(signal.SIGTERM, _terminate)
     try:
         cli.main(prog_name="physplan")
         code: int = 0
     except SystemExit as exc:
         code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    except _Terminated:  # outside a command (while parsing the arguments)
+        click.echo("physplan: terminated", err=True)
+        code = TERMINATED
     sys.stdout.flush()
     sys.stderr.flush()
-    if "ompl" in sys.modules:
-        # nanobind reports "leaked" OMPL objects at interpreter exit; they are
-        # harmless (see NOTES.md) but alarm users, so skip that teardown.
-        os._exit(code)
     sys.exit(code)
 
 

@@ -1,4 +1,8 @@
-"""``physplan execute``: play one task plan out in physics, action by action."""
+"""``physplan execute``: play one task plan out in physics, action by action.
+
+It runs the same executor as ``physplan run`` on a prefix tree of one plan, so
+plan N's outcomes here are those of plan N in a run with the same seed.
+"""
 
 from __future__ import annotations
 
@@ -8,9 +12,12 @@ from typing import Any
 import click
 
 from physplan.catalog import load_scenario
-from physplan.cli import cli
-from physplan.execution import PlanExecution, execute_task_plan
-from physplan.models import ActionOutcome
+from physplan.cli import cli, nothing_feasible
+from physplan.cli._options import collect, run_options
+from physplan.execution import ProgressEvent, execute_task_plan
+from physplan.models import ActionOutcome, ActionStatus
+
+_NOT_FOR_EXECUTE = ("cost", "mu", "workers", "executor", "max_plans")
 
 
 def _outcome_json(position: int, outcome: ActionOutcome) -> dict[str, Any]:
@@ -30,7 +37,7 @@ def _outcome_json(position: int, outcome: ActionOutcome) -> dict[str, Any]:
 
 def _outcome_line(position: int, outcome: ActionOutcome) -> str:
     line = f"{position + 1:>2} {outcome.action!s:<40} {outcome.status.value:<9}"
-    if outcome.status.value != "skipped":
+    if outcome.status is not ActionStatus.SKIPPED:
         line += f" {outcome.propagations:>6} propagations {outcome.planning_time:7.2f} s"
     if outcome.applications:
         duration = sum(app.duration for app in outcome.applications)
@@ -50,51 +57,42 @@ def _outcome_line(position: int, outcome: ActionOutcome) -> str:
     required=True,
     help="Plan id: its position (from 1) in the task planner's list.",
 )
-@click.option("--planner", default=None, help="Task planner (default: graphplan).")
-@click.option("--physics", default=None, help="Propagator (default: pymunk).")
-@click.option("--motion", default=None, help="Motion planner (default: kpiece1).")
-@click.option(
-    "--seed", type=click.IntRange(min=1), default=1, show_default=True, help="Run seed (action i uses seed*1009+i)."
-)
-@click.option("--budget", type=click.IntRange(min=1), default=None, help="Propagations per action.")
+@run_options(exclude=_NOT_FOR_EXECUTE)
 @click.option("--json", "as_json", is_flag=True, help="Print the outcomes as JSON instead of lines.")
-def execute(
-    *,
-    scenario: str,
-    plan_id: int,
-    planner: str | None,
-    physics: str | None,
-    motion: str | None,
-    seed: int,
-    budget: int | None,
-    as_json: bool,
-) -> None:
-    """Play plan N of SCENARIO out in physics and print each action's outcome."""
+def execute(*, scenario: str, plan_id: int, as_json: bool, **values: Any) -> None:
+    """Play plan N of SCENARIO out in physics and print each action's outcome.
+
+    Exit status 1 when an action of the plan is not solved.
+    """
+    options = collect(values)
     loaded = load_scenario(scenario)
 
-    def show(position: int, outcome: ActionOutcome) -> None:
-        if as_json:
+    def show(event: ProgressEvent) -> None:
+        if as_json or event.finished is None or event.position is None:
             return
-        if position == 0:
-            click.echo(f"{loaded.id}: plan {plan_id}, seed {seed}")
-        click.echo(_outcome_line(position, outcome))
+        if event.position == 0:
+            click.echo(f"{loaded.id}: plan {plan_id}, seed {options.seed}")
+        click.echo(_outcome_line(event.position, event.finished))
 
-    result: PlanExecution = execute_task_plan(
-        loaded, plan_id, physics=physics, motion=motion, planner=planner, seed=seed, budget=budget, progress=show
-    )
+    result = execute_task_plan(loaded, plan_id, options, progress=show)
+    outcomes, physics, motion = result.outcomes, result.physics, result.motion
+    plan = result.plan
+    solved = all(o.status is ActionStatus.SOLVED for o in outcomes)
     if as_json:
         document = {
             "scenario": loaded.id,
             "plan": plan_id,
-            "actions": [str(a) for a in result.plan.actions],
-            "physics": result.physics,
-            "motion": result.motion,
-            "seed": seed,
-            "budget": budget,
-            "solved": result.solved,
-            "outcomes": [_outcome_json(i, o) for i, o in enumerate(result.outcomes)],
+            "actions": [str(a) for a in plan.actions],
+            "physics": physics,
+            "motion": motion,
+            "seed": options.seed,
+            "budget": options.budget,
+            "solved": solved,
+            "outcomes": [_outcome_json(i, o) for i, o in enumerate(outcomes)],
         }
         click.echo(json.dumps(document, indent=2))
     else:
-        verdict = "every action solved" if result.solved else "plan failed"
-        click.echo(f"{verdict} (physics {result.physics}, motion {result.motion})")
+        verdict = "every action solved" if solved else "plan failed"
+        click.echo(f"{verdict} (physics {physics}, motion {motion})")
+    if not solved:
+        nothing_feasible()

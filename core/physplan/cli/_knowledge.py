@@ -10,9 +10,8 @@ import click
 from rich.console import Console
 from rich.table import Table
 
-from physplan.catalog import knowledge_source_for, resolve_scenario
+from physplan.catalog import knowledge_source_for, load_scenario, resolve_scenario
 from physplan.cli import cli
-from physplan.errors import ScenarioError
 from physplan.models import ActionSchema, Scenario, World
 from physplan.pddl_export import write_pddl
 
@@ -20,10 +19,7 @@ __all__ = ["scenario_summary"]
 
 
 def _load(name_or_path: str, knowledge: str | None) -> Scenario:
-    path = resolve_scenario(name_or_path)
-    _, source = knowledge_source_for(path, knowledge)
-    scenario: Scenario = source.load(path)  # type: ignore[attr-defined]
-    return scenario
+    return load_scenario(name_or_path, knowledge=knowledge)
 
 
 def _action_summary(action: ActionSchema) -> dict[str, Any]:
@@ -180,14 +176,7 @@ def validate(ctx: click.Context, scenario: str, knowledge: str | None) -> None:
     """
     path = resolve_scenario(scenario)
     _, source = knowledge_source_for(path, knowledge)
-    if hasattr(source, "validate"):
-        problems: list[str] = list(source.validate(path))
-    else:  # a source that only loads: a load failure is its one problem
-        try:
-            source.load(path)  # type: ignore[attr-defined]
-            problems = []
-        except ScenarioError as exc:
-            problems = [str(exc)]
+    problems: list[str] = list(source.validate(path))
     if problems:
         for line in problems:
             click.echo(" ".join(line.split("\n")))

@@ -1,10 +1,12 @@
 """The core data models: frozen pydantic models with units in every field's description."""
 
 from physplan.models._base import Finite, FrozenModel
+from physplan.models.costs import CostBreakdown, CostComponent, CostSchema, PlanEvaluation, Ranking, Score
 from physplan.models.geometry import Box, Disc, Polygon, Pose2D, Shape, convex_pieces, footprint, is_convex, mean_radius
+from physplan.models.options import OptionValue, RunOptions
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, StepLog, Trajectory
 from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
-from physplan.models.report import ComponentInfo, PlanEvaluation, Ranking, Report
+from physplan.models.report import REPORT_SCHEMA_VERSION, ComponentInfo, Report
 from physplan.models.scenario import Scenario
 from physplan.models.tasks import (
     ActionSchema,
@@ -19,10 +21,25 @@ from physplan.models.tasks import (
     TypeDeclaration,
     TypedObject,
 )
-from physplan.models.world import GRAVITY, Bounds, FixedObstacle, MovableObject, Path, Region, RegionKind, Robot, World
+from physplan.models.world import (
+    GRAVITY,
+    OBJECT_STATE,
+    ROBOT_STATE,
+    Bounds,
+    FixedObstacle,
+    MovableObject,
+    Path,
+    Region,
+    RegionKind,
+    Robot,
+    World,
+)
 
 __all__ = [
     "GRAVITY",
+    "OBJECT_STATE",
+    "REPORT_SCHEMA_VERSION",
+    "ROBOT_STATE",
     "ActionOutcome",
     "ActionSchema",
     "ActionStatus",
@@ -31,6 +48,9 @@ __all__ = [
     "Bounds",
     "Box",
     "ComponentInfo",
+    "CostBreakdown",
+    "CostComponent",
+    "CostSchema",
     "Disc",
     "Domain",
     "Finite",
@@ -40,6 +60,7 @@ __all__ = [
     "MotionKind",
     "MotionRequest",
     "MovableObject",
+    "OptionValue",
     "Parameter",
     "Path",
     "PlanEvaluation",
@@ -56,7 +77,9 @@ __all__ = [
     "Report",
     "Robot",
     "RoleBinding",
+    "RunOptions",
     "Scenario",
+    "Score",
     "Shape",
     "StepLog",
     "TaskPlan",

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
+from dataclasses import dataclass
 from enum import StrEnum
 
 from pydantic import Field
@@ -21,70 +22,51 @@ __all__ = [
 ]
 
 
-class StepLog(FrozenModel):
-    """What happened during one propagator step."""
+@dataclass(frozen=True, slots=True)
+class StepLog:
+    """What happened during one propagator step.
 
-    robot_distance: Finite = Field(ge=0, description="path length the robot travelled [m]")
-    displacements: tuple[Finite, ...] = Field(description="straight-line displacement of each movable object [m]")
-    impulses: tuple[Finite, ...] = Field(description="contact impulse the robot gave each movable object [N·s]")
-    touched_fixed: bool = Field(False, description="whether any body touched a fixed obstacle")
+    A plain frozen dataclass, not a pydantic model: a propagator builds one per
+    step, hundreds of thousands of times per plan, so it is not validated on
+    construction. :meth:`checked` validates one (the conformance kit checks
+    every propagator's logs with it).
+
+    :param robot_distance: path length the robot travelled [m], ≥ 0.
+    :param displacements: straight-line displacement of each movable object [m].
+    :param impulses: contact impulse the robot gave each movable object [N·s].
+    :param touched_fixed: whether any body touched a fixed obstacle.
+    """
+
+    robot_distance: float
+    displacements: tuple[float, ...]
+    impulses: tuple[float, ...]
+    touched_fixed: bool = False
 
     @classmethod
     def unchecked(
         cls, robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...], touched_fixed: bool
     ) -> StepLog:
-        """Build a log from values the caller guarantees valid, skipping validation.
+        """The same as the constructor (kept for propagators written against physplan 0.1)."""
+        return cls(robot_distance, displacements, impulses, touched_fixed)
 
-        For a propagator's hot loop (a step is called hundreds of thousands of
-        times per plan). The result equals what the validating constructor builds.
+    def checked(self) -> StepLog:
+        """This log, if every value is a finite number in range.
+
+        :raises ValueError: naming the first bad field.
         """
-        return _build_step_log(robot_distance, displacements, impulses, touched_fixed)
-
-
-def _fast_step_log_builder() -> Callable[[float, tuple[float, ...], tuple[float, ...], bool], StepLog]:
-    """The quickest way to build a valid StepLog that this pydantic version accepts.
-
-    Writing the instance dict directly is several times cheaper than
-    ``model_construct``; it is used only if it builds exactly what the
-    validating constructor builds, checked once here.
-    """
-    fields = frozenset(StepLog.model_fields)
-    setattr_ = object.__setattr__
-
-    def direct(
-        robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...], touched_fixed: bool
-    ) -> StepLog:
-        log = object.__new__(StepLog)
-        setattr_(
-            log,
-            "__dict__",
-            {
-                "robot_distance": robot_distance,
-                "displacements": displacements,
-                "impulses": impulses,
-                "touched_fixed": touched_fixed,
-            },
-        )
-        setattr_(log, "__pydantic_fields_set__", fields)
-        setattr_(log, "__pydantic_extra__", None)
-        setattr_(log, "__pydantic_private__", None)
-        return log
-
-    def constructed(
-        robot_distance: float, displacements: tuple[float, ...], impulses: tuple[float, ...], touched_fixed: bool
-    ) -> StepLog:
-        return StepLog.model_construct(
-            robot_distance=robot_distance, displacements=displacements, impulses=impulses, touched_fixed=touched_fixed
-        )
-
-    reference = StepLog(robot_distance=1.5, displacements=(0.25,), impulses=(0.5,), touched_fixed=True)
-    try:
-        probe = direct(1.5, (0.25,), (0.5,), True)
-        if probe == reference and repr(probe) == repr(reference) and probe.model_dump() == reference.model_dump():
-            return direct
-    except Exception:  # a pydantic whose internals differ: fall back to its public fast path
-        pass
-    return constructed
+        if not (isinstance(self.robot_distance, int | float) and math.isfinite(self.robot_distance)):
+            raise ValueError(f"robot_distance must be a finite number of metres, got {self.robot_distance!r}")
+        if self.robot_distance < 0:
+            raise ValueError(f"robot_distance must be >= 0 m, got {self.robot_distance!r}")
+        for name in ("displacements", "impulses"):
+            values = getattr(self, name)
+            if not isinstance(values, tuple) or not all(
+                isinstance(v, int | float) and math.isfinite(v) for v in values
+            ):
+                raise ValueError(f"{name} must be a tuple of finite numbers, got {values!r}")
+        if not isinstance(self.touched_fixed, bool):
+            raise ValueError(f"touched_fixed must be a bool, got {self.touched_fixed!r}")
+        return self
 
 
 class Application(FrozenModel):
@@ -169,6 +151,3 @@ class ActionOutcome(FrozenModel):
         "application's displacements (the pipeline fills it in from ``object`` when a planner leaves it out)",
     )
     message: str = Field("", description="why it failed, for people")
-
-
-_build_step_log = _fast_step_log_builder()

@@ -1,50 +1,24 @@
-"""Plan evaluations, rankings and the report of one run."""
+"""The report of one run: every plan, priced in the cost model's components, and the verdict."""
 
 from __future__ import annotations
 
 import json
 from typing import Any
 
-from pydantic import Field
+from pydantic import Field, JsonValue
 
 from physplan.models._base import Finite, FrozenModel
-from physplan.models.outcomes import ActionOutcome
-from physplan.models.plans import TaskPlan
+from physplan.models.costs import CostSchema, PlanEvaluation, Ranking
+from physplan.models.options import RunOptions
 
-__all__ = ["ComponentInfo", "PlanEvaluation", "Ranking", "Report"]
+__all__ = ["EXECUTION_OPTIONS", "REPORT_SCHEMA_VERSION", "ComponentInfo", "Report"]
 
+REPORT_SCHEMA_VERSION = 2
+"""Version of the JSON report's shape (``schema_version``); bumped when a key changes meaning or goes."""
 
-class PlanEvaluation(FrozenModel):
-    """A task plan played out in physics and priced.
-
-    Costs are ``None`` where infinite (an action failed or was not attempted).
-    """
-
-    plan_id: int = Field(ge=1, description="1-based position of the plan in the planner's order")
-    plan: TaskPlan = Field(description="the task plan")
-    outcomes: tuple[ActionOutcome, ...] = Field(description="one per action of the plan's linearisation")
-    costs: tuple[Finite | None, ...] = Field(description="cost of each action; None where infinite")
-    push_cost: Finite | None = Field(None, ge=0, description="C_p: total push cost [J/s]; None where infinite")
-    move_cost: Finite | None = Field(None, ge=0, description="C_m: total move cost [N·m·s]; None where infinite")
-    alpha: Finite | None = Field(None, ge=0, description="task-feasibility α; None for infeasible plans")
-
-    @property
-    def feasible(self) -> bool:
-        """Whether every action was solved."""
-        return self.push_cost is not None and self.move_cost is not None
-
-
-class Ranking(FrozenModel):
-    """The cost model's verdict over all plans."""
-
-    alphas: tuple[tuple[int, Finite | None], ...] = Field(description="(plan id, α or None) for every plan")
-    order: tuple[int, ...] = Field(description="plan ids, best first; infeasible plans last")
-    best: int | None = Field(None, description="id of the chosen plan, None if none is feasible")
-    reasons: tuple[tuple[int, str], ...] = Field((), description="(plan id, why it lost or failed)")
-
-    def alpha(self, plan_id: int) -> float | None:
-        """α of plan ``plan_id``."""
-        return dict(self.alphas)[plan_id]
+EXECUTION_OPTIONS = ("workers", "executor", "action_timeout")
+"""Run options that say where and how a run executed, not what it computed: the JSON report keeps them
+under ``execution``, beside ``timings``, outside the part that is a pure function of the inputs and the seed."""
 
 
 class ComponentInfo(FrozenModel):
@@ -53,6 +27,9 @@ class ComponentInfo(FrozenModel):
     name: str = Field(description="component name")
     plugin: str = Field("", description="plugin that registered it")
     version: str = Field("", description="version of the distribution that ships it")
+    options: tuple[tuple[str, JsonValue], ...] = Field(
+        (), description="(option, value) the component was built with, defaults included"
+    )
 
 
 class Report(FrozenModel):
@@ -60,13 +37,32 @@ class Report(FrozenModel):
     ``timings``, a pure function of the inputs and the seed."""
 
     scenario: str = Field(description="scenario id (bundled name or file name)")
-    seed: int = Field(description="the one seed")
-    mu: Finite = Field(ge=0, le=1, description="weight μ of the push cost in α")
+    options: RunOptions = Field(RunOptions(), description="the options of the run")
     components: tuple[tuple[str, ComponentInfo], ...] = Field(description="(stage, component)")
+    cost: CostSchema = Field(description="what the cost model charges and how it ranks")
     horizon: int | None = Field(None, description="task-planning horizon used")
     evaluations: tuple[PlanEvaluation, ...] = Field(description="every plan with its evaluation")
-    ranking: Ranking = Field(description="α and the order of the plans")
+    ranking: Ranking = Field(description="the order of the plans and the chosen one")
     timings: tuple[tuple[str, Finite], ...] = Field((), description="(phase, wall time [s])")
+    message: str = Field("", description="why no plan was evaluated (no task plan reaches the goal), for people")
+
+    @property
+    def feasible(self) -> bool:
+        """Whether a plan was chosen (some plan is feasible)."""
+        return self.ranking.best is not None
+
+    @property
+    def seed(self) -> int:
+        """The run's seed."""
+        return self.options.seed
+
+    def component(self, stage: str) -> ComponentInfo:
+        """The component that did ``stage`` (``physics``, ``cost``, ...); ``KeyError`` if none."""
+        return dict(self.components)[stage]
+
+    def cost_option(self, name: str) -> JsonValue:
+        """The value the cost model was built with for option ``name`` (``None`` if it has none)."""
+        return dict(self.component("cost").options).get(name)
 
     @property
     def best(self) -> PlanEvaluation | None:
@@ -76,15 +72,20 @@ class Report(FrozenModel):
                 return evaluation
         return None
 
-    def to_dict(self) -> dict[str, Any]:
-        """The report as documented in DESIGN.md ("The report"), plus each
-        action's ``propagations`` (the budget it spent).
+    def evaluation(self, plan_id: int) -> PlanEvaluation:
+        """The evaluation of plan ``plan_id``; ``KeyError`` if there is none."""
+        for evaluation in self.evaluations:
+            if evaluation.plan_id == plan_id:
+                return evaluation
+        raise KeyError(plan_id)
 
-        Infinite costs are ``None`` (JSON ``null``) next to a non-"solved"
-        status. Everything but ``timings`` is a pure function of the inputs and
-        the seed.
+    def to_dict(self) -> dict[str, Any]:
+        """The documented JSON form (``docs/report.md``).
+
+        Costs are keyed by the cost model's component names; infinite costs are
+        ``None`` (JSON ``null``) next to a non-"solved" status. Everything but
+        ``timings`` and ``execution`` is a pure function of the inputs and the seed.
         """
-        alphas = dict(self.ranking.alphas)
         plans = []
         for ev in self.evaluations:
             actions = [
@@ -92,30 +93,39 @@ class Report(FrozenModel):
                     "action": str(outcome.action),
                     "kind": outcome.kind.value,
                     "status": outcome.status.value,
-                    "cost": cost,
+                    "costs": costs.as_dict(),
                     "applications": len(outcome.applications),
                     "propagations": outcome.propagations,
                     "end_state": list(outcome.end_state),
                 }
-                for outcome, cost in zip(ev.outcomes, ev.costs, strict=True)
+                for outcome, costs in zip(ev.outcomes, ev.costs, strict=True)
             ]
             plans.append(
                 {
                     "id": ev.plan_id,
                     "actions": actions,
-                    "push_cost": ev.push_cost,
-                    "move_cost": ev.move_cost,
+                    "costs": ev.totals.as_dict(),
                     "feasible": ev.feasible,
-                    "alpha": alphas.get(ev.plan_id),
+                    "score": ev.score,
                 }
             )
         return {
+            "schema_version": REPORT_SCHEMA_VERSION,
             "scenario": self.scenario,
             "seed": self.seed,
-            "mu": self.mu,
-            "components": {stage: {"name": c.name, "version": c.version} for stage, c in self.components},
+            "options": self.options.model_dump(mode="json", exclude=set(EXECUTION_OPTIONS)),
+            "execution": self.options.model_dump(mode="json", include=set(EXECUTION_OPTIONS)),
+            "components": {
+                stage: {"name": c.name, "plugin": c.plugin, "version": c.version, "options": dict(c.options)}
+                for stage, c in self.components
+            },
+            "cost": self.cost.model_dump(mode="json"),
+            "horizon": self.horizon,
             "plans": plans,
             "best": self.ranking.best,
+            "message": self.message,
+            "order": list(self.ranking.order),
+            "reasons": {str(plan_id): why for plan_id, why in self.ranking.reasons},
             "timings": dict(self.timings),
         }
 

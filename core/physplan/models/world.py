@@ -11,6 +11,8 @@ from physplan.models.geometry import Disc, Pose2D, Shape
 
 __all__ = [
     "GRAVITY",
+    "OBJECT_STATE",
+    "ROBOT_STATE",
     "Bounds",
     "FixedObstacle",
     "MovableObject",
@@ -23,6 +25,11 @@ __all__ = [
 
 GRAVITY = 9.81
 """Standard gravity [m/s²] used for floor friction μ·m·g."""
+
+ROBOT_STATE = ("x", "y", "vx", "vy")
+"""The robot's entries at the head of the state vector [m, m, m/s, m/s]."""
+OBJECT_STATE = ("x", "y", "yaw", "vx", "vy", "wz")
+"""Each movable object's entries in the state vector [m, m, rad, m/s, m/s, rad/s]."""
 
 
 class Bounds(FrozenModel):
@@ -160,7 +167,28 @@ class World(FrozenModel):
     @property
     def state_size(self) -> int:
         """Length of the dynamic state vector."""
-        return 4 + 6 * len(self.movable)
+        return len(ROBOT_STATE) + len(OBJECT_STATE) * len(self.movable)
+
+    def object_offset(self, which: int | str) -> int:
+        """Index in the state vector of movable object ``which``'s x (by position or name).
+
+        :raises KeyError: for an unknown name; ``IndexError`` for a position out of range.
+        """
+        index = self.movable_index(which) if isinstance(which, str) else which
+        if not 0 <= index < len(self.movable):
+            raise IndexError(f"movable object {index} of {len(self.movable)}")
+        return len(ROBOT_STATE) + len(OBJECT_STATE) * index
+
+    def object_slice(self, which: int | str) -> slice:
+        """The state-vector slice ``(x, y, yaw, vx, vy, wz)`` of movable object ``which`` (position or name)."""
+        start = self.object_offset(which)
+        return slice(start, start + len(OBJECT_STATE))
+
+    def state_owner(self, entry: int) -> str:
+        """Who state-vector entry ``entry`` belongs to: "robot 'r'" or "movable object 'box'"."""
+        if entry < len(ROBOT_STATE):
+            return f"robot {self.robot.name!r}"
+        return f"movable object {self.movable[(entry - len(ROBOT_STATE)) // len(OBJECT_STATE)].name!r}"
 
     def initial_state(self) -> tuple[float, ...]:
         """The state vector of the world at rest in its start poses."""

@@ -558,6 +558,10 @@ def _check_vector(state: Any, world: World) -> None:
 def _check_log(log: StepLog, world: World) -> None:
     if not isinstance(log, StepLog):
         raise AssertionError(f"step() must return a StepLog, got {type(log).__name__}")
+    try:
+        log.checked()
+    except ValueError as exc:
+        raise AssertionError(f"step() returned a bad StepLog: {exc}") from None
     n = len(world.movable)
     if len(log.displacements) != n or len(log.impulses) != n:
         raise AssertionError(f"step log must have {n} displacements and impulses, got {log!r}")

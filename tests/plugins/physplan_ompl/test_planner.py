@@ -11,7 +11,7 @@ from collections.abc import Callable, Sequence
 
 import physplan
 import pytest
-from physplan.errors import NotAvailableError, PlanningError
+from physplan.errors import NotAvailableError, PlanningError, PluginError
 from physplan.execution import motion_request
 from physplan.models import (
     ActionOutcome,
@@ -35,8 +35,14 @@ PUSH_C = "(push robot box_c m_c corridor2 p5 p3)"
 
 
 def _planner(name: str = "kpiece1") -> MotionPlanner:
-    planner: MotionPlanner = physplan.component("motion", name).create()
-    return planner
+    return physplan.component("motion", name).create()
+
+
+def _ready(propagator: Propagator, request: MotionRequest) -> Propagator:
+    """``propagator`` as the core hands it to a motion planner: reset with the world, set to the request's state."""
+    propagator.reset(request.world)
+    propagator.set_state(request.state)
+    return propagator
 
 
 def _placed(world: World, state: Sequence[float], **bodies: tuple[float, float]) -> tuple[float, ...]:
@@ -164,7 +170,7 @@ def test_every_planner_is_registered_with_move_and_push() -> None:
 
 def test_move_across_a_room(two_rooms: Scenario, make_propagator: Factory) -> None:
     request = _request(two_rooms, MOVE_ACROSS, seed=3, budget=20000)
-    outcome = _planner().solve(request, make_propagator())
+    outcome = _planner().solve(request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.SOLVED, outcome.message
     assert outcome.kind is MotionKind.MOVE
     assert 0 < outcome.propagations <= 20000 + request.max_control_steps
@@ -180,7 +186,7 @@ def test_move_across_a_room(two_rooms: Scenario, make_propagator: Factory) -> No
 
 def test_move_through_a_corridor(two_rooms: Scenario, make_propagator: Factory) -> None:
     request = _request(two_rooms, MOVE_CORRIDOR, _corridor_state(two_rooms), seed=2, budget=30000)
-    outcome = _planner().solve(request, make_propagator())
+    outcome = _planner().solve(request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.SOLVED, outcome.message
     goal = request.world.region("goal")
     x, y = outcome.end_state[:2]
@@ -197,7 +203,7 @@ def test_push_box_b_out_of_corridor1(two_rooms: Scenario, make_propagator: Facto
     world = two_rooms.world
     assert world is not None
     request = _request(two_rooms, PUSH_B, _push_b_state(two_rooms), seed=1, budget=30000)
-    outcome = _planner().solve(request, make_propagator())
+    outcome = _planner().solve(request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.SOLVED, outcome.message
     assert outcome.kind is MotionKind.PUSH
     assert outcome.object == "box_b"
@@ -223,7 +229,7 @@ def test_too_heavy_is_decided_without_planning(too_heavy: Scenario, make_propaga
     m_c = world.region("m_c").pose
     state = _placed(world, world.initial_state(), robot=(m_c.x, m_c.y))
     request = _request(too_heavy, PUSH_C, state)
-    outcome = _planner().solve(request, make_propagator())
+    outcome = _planner().solve(request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.TOO_HEAVY
     assert outcome.propagations == 0
     assert outcome.trajectory.states == ()
@@ -237,15 +243,17 @@ def test_same_seed_same_result_in_process(two_rooms: Scenario, make_propagator: 
     request = _request(two_rooms, PUSH_B, _push_b_state(two_rooms), seed=1, budget=30000)
     planner = _planner()
     shared = make_propagator()
-    first = planner.solve(request, shared)
+    first = planner.solve(request, _ready(shared, request))
     # something else in between, on the same propagator
-    planner.solve(_request(two_rooms, MOVE_ACROSS, seed=5, budget=2000), shared)
-    again = planner.solve(request, shared)
-    fresh = _planner().solve(request, make_propagator())
+    between = _request(two_rooms, MOVE_ACROSS, seed=5, budget=2000)
+    planner.solve(between, _ready(shared, between))
+    again = planner.solve(request, _ready(shared, request))
+    fresh = _planner().solve(request, _ready(make_propagator(), request))
     dump = first.model_dump(exclude={"planning_time"})
     assert again.model_dump(exclude={"planning_time"}) == dump
     assert fresh.model_dump(exclude={"planning_time"}) == dump
-    other = planner.solve(request.model_copy(update={"seed": 4}), shared)
+    reseeded = request.model_copy(update={"seed": 4})
+    other = planner.solve(reseeded, _ready(shared, reseeded))
     assert other.trajectory != first.trajectory
 
 
@@ -258,6 +266,8 @@ scenario = physplan.load_scenario("two-rooms")
 state = tuple(json.loads(sys.argv[2]))
 request = motion_request(scenario, GroundAction.parse(sys.argv[3]), state, seed=1, budget=30000)
 propagator = physplan.component("propagator", sys.argv[1]).create()
+propagator.reset(request.world)
+propagator.set_state(request.state)
 outcome = physplan.component("motion", "kpiece1").create().solve(request, propagator)
 sys.stdout.write(outcome.model_dump_json(exclude={"planning_time"}))
 sys.stdout.flush()
@@ -269,7 +279,7 @@ os._exit(0)  # skip nanobind's leak report at interpreter exit
 def test_same_seed_same_result_in_a_fresh_process(two_rooms: Scenario, physics: str) -> None:
     state = _push_b_state(two_rooms)
     request = _request(two_rooms, PUSH_B, state, seed=1, budget=30000)
-    here = _planner().solve(request, physplan.component("propagator", physics).create())
+    here = _planner().solve(request, _ready(physplan.component("propagator", physics).create(), request))
     child = subprocess.run(
         [sys.executable, "-c", _CHILD, physics, json.dumps(list(state)), PUSH_B],
         capture_output=True,
@@ -283,7 +293,7 @@ def test_same_seed_same_result_in_a_fresh_process(two_rooms: Scenario, physics: 
 
 def test_budget_exhausted_is_no_path(two_rooms: Scenario, make_propagator: Factory) -> None:
     request = _request(two_rooms, MOVE_ACROSS, seed=1, budget=30)
-    outcome = _planner().solve(request, make_propagator())
+    outcome = _planner().solve(request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.NO_PATH
     assert 30 <= outcome.propagations <= 30 + request.max_control_steps
     assert outcome.end_state == request.state
@@ -293,7 +303,7 @@ def test_budget_exhausted_is_no_path(two_rooms: Scenario, make_propagator: Facto
 def test_wall_clock_cap_is_timeout(two_rooms: Scenario, make_propagator: Factory) -> None:
     # a cap far below one planner iteration: the outcome does not depend on the machine
     request = _request(two_rooms, MOVE_ACROSS, seed=1, budget=10**9, time_limit=1e-9)
-    outcome = _planner().solve(request, make_propagator())
+    outcome = _planner().solve(request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.TIMEOUT
     assert outcome.end_state == request.state
 
@@ -302,7 +312,8 @@ def test_start_inside_a_wall_is_invalid(two_rooms: Scenario, make_propagator: Fa
     world = two_rooms.world
     assert world is not None
     state = _placed(world, world.initial_state(), robot=(5.0, 4.0))  # inside wall_middle
-    outcome = _planner().solve(_request(two_rooms, MOVE_ACROSS, state), make_propagator())
+    request = _request(two_rooms, MOVE_ACROSS, state)
+    outcome = _planner().solve(request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.INVALID
     assert outcome.propagations == 0
 
@@ -312,7 +323,8 @@ def test_goal_already_reached_costs_nothing(two_rooms: Scenario, make_propagator
     assert world is not None
     m_c = world.region("m_c").pose
     state = _placed(world, world.initial_state(), robot=(m_c.x, m_c.y - 0.1))  # inside m_c
-    outcome = _planner().solve(_request(two_rooms, MOVE_ACROSS, state), make_propagator())
+    request = _request(two_rooms, MOVE_ACROSS, state)
+    outcome = _planner().solve(request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.SOLVED
     assert outcome.propagations == 0
     assert outcome.applications == ()
@@ -322,7 +334,7 @@ def test_goal_already_reached_costs_nothing(two_rooms: Scenario, make_propagator
 @pytest.mark.parametrize("name", ["rrt", "est"])
 def test_other_planners_solve_a_short_move(two_rooms: Scenario, name: str) -> None:
     request = _request(two_rooms, "(move robot m_a p1)", seed=1)  # default budget: EST needs ~20k here
-    outcome = _planner(name).solve(request, physplan.component("propagator", "pymunk").create())
+    outcome = _planner(name).solve(request, _ready(physplan.component("propagator", "pymunk").create(), request))
     assert outcome.status is ActionStatus.SOLVED, outcome.message
     assert_consistent(outcome, request)
     assert_never_touches_a_wall(outcome, request.world)
@@ -333,10 +345,17 @@ def test_planners_the_bindings_lack_say_so(name: str) -> None:
     # OMPL 2.0.1's Python bindings expose SST and PDST without a constructor.
     component = physplan.component("motion", name)
     if name in {n for n in ALGORITHMS if _constructible(n)}:
-        assert component.create().algorithm == name
+        assert component.unavailable == ""
+        assert component.create().algorithm == name  # type: ignore[attr-defined]
     else:
-        with pytest.raises(NotAvailableError, match=rf"{name}.*kpiece1"):
+        assert "cannot construct" in component.unavailable
+        with pytest.raises(PluginError, match=rf"motion {name!r} .*is not available on this installation"):
             component.create()
+        with pytest.raises(PluginError, match=rf"is not available here: .*; available: est, kpiece1, rrt"):
+            physplan.select("motion", name)
+        # The planner class itself still refuses with the planners that work.
+        with pytest.raises(NotAvailableError, match=rf"{name}.*kpiece1"):
+            OmplMotionPlanner(name)
 
 
 def test_bad_requests_raise_planning_errors(two_rooms: Scenario) -> None:

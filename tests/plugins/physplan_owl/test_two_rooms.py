@@ -153,7 +153,7 @@ def test_scenario_metadata(scenario: physplan.Scenario) -> None:
 
 def test_registered_with_its_suffixes() -> None:
     component = physplan.component("knowledge", "owl")
-    assert component.capabilities == frozenset({".ttl", ".owl", ".rdf", ".xml", ".nt"})
+    assert component.suffixes == frozenset({".ttl", ".owl", ".rdf", ".xml", ".nt"})
     source = component.create()
     assert isinstance(source, KnowledgeSource)
     assert source.can_load(Path("x.TTL"))

@@ -16,6 +16,7 @@ from physplan.models import (
     PlanEvaluation,
     TaskPlan,
 )
+from physplan.pricing import price_plan
 from physplan.protocols import CostModel
 from physplan_papercost.cost import PaperCost, action_cost, merge_applications, move_cost, push_cost
 from physplan_papercost.ranking import rank, task_feasibility
@@ -58,17 +59,9 @@ def _outcome(text: str, cost: float | None, status: ActionStatus = ActionStatus.
 
 
 def _evaluation(plan_id: int, outcomes: list[ActionOutcome], model: PaperCost) -> PlanEvaluation:
-    costs = [model.action_cost(o) for o in outcomes]
-    push = sum(c for o, c in zip(outcomes, costs, strict=True) if o.kind is MotionKind.PUSH)
-    move = sum(c for o, c in zip(outcomes, costs, strict=True) if o.kind is MotionKind.MOVE)
-    return PlanEvaluation(
-        plan_id=plan_id,
-        plan=TaskPlan(steps=tuple((o.action,) for o in outcomes)),
-        outcomes=tuple(outcomes),
-        costs=tuple(None if math.isinf(c) else c for c in costs),
-        push_cost=None if math.isinf(push) else push,
-        move_cost=None if math.isinf(move) else move,
-    )
+    """The plan priced by the core, exactly as ``physplan.run`` prices it."""
+    plan = TaskPlan(steps=tuple((o.action,) for o in outcomes))
+    return price_plan(plan_id, plan, outcomes, model, model.schema)
 
 
 def _plan(plan_id: int, texts: tuple[str, ...], costs: tuple[float, ...], model: PaperCost) -> PlanEvaluation:
@@ -84,19 +77,33 @@ def test_registered_component_is_a_cost_model(model: PaperCost) -> None:
     assert isinstance(model, PaperCost)
     assert isinstance(model, CostModel)
     assert {"move", "push"} <= physplan.component("cost", "paper").capabilities
+    assert [c.heading for c in model.schema.components] == ["move (N·m·s)", "push (J/s)"]
+    assert model.schema.score is not None
+    assert model.schema.score.label == "task-feasibility α"
+    assert model.schema.parameters == (("μ", "0.5"),)
+    assert physplan.component("cost", "paper").create(mu=0.8).schema.parameters == (("μ", "0.8"),)
+
+
+def test_mu_is_an_option_of_the_paper_model() -> None:
+    component = physplan.component("cost", "paper")
+    assert [(o.name, o.default) for o in component.options()] == [("mu", 0.5)]
+    with pytest.raises(physplan.PluginError, match=r"cost 'paper' \(plugin 'papercost'\): option mu: Input should be"):
+        component.create(mu=1.5)
+    with pytest.raises(physplan.PluginError, match="no option 'nu'; its options: mu"):
+        component.create(nu=0.5)
 
 
 def test_table_one_alpha(model: PaperCost) -> None:
     # plan id 1 = B, plan id 2 = A (plans are listed by (length, actions)).
     plan_b = _plan(1, PLAN_B, TABLE_B, model)
     plan_a = _plan(2, PLAN_A, TABLE_A, model)
-    assert plan_a.push_cost == pytest.approx(16.92343)
-    assert plan_a.move_cost == pytest.approx(0.13259)
-    assert plan_b.push_cost == pytest.approx(17.73759)
-    assert plan_b.move_cost == pytest.approx(0.15108)
-    ranking = model.rank([plan_b, plan_a], 0.5)
-    assert ranking.alpha(2) == pytest.approx(0.91585, abs=1e-5)
-    assert ranking.alpha(1) == pytest.approx(1.0)
+    assert plan_a.total("push") == pytest.approx(16.92343)
+    assert plan_a.total("move") == pytest.approx(0.13259)
+    assert plan_b.total("push") == pytest.approx(17.73759)
+    assert plan_b.total("move") == pytest.approx(0.15108)
+    ranking = model.rank([plan_b, plan_a])
+    assert ranking.score(2) == pytest.approx(0.91585, abs=1e-5)
+    assert ranking.score(1) == pytest.approx(1.0)
     assert ranking.best == 2
     assert ranking.order == (2, 1)
     ((lost_id, why),) = ranking.reasons
@@ -108,8 +115,8 @@ def test_table_one_alpha(model: PaperCost) -> None:
 def test_mu_weights_push_against_move(model: PaperCost) -> None:
     plan_b = _plan(1, PLAN_B, (0.01, 10.0, 0.01), model)  # cheap moves, dear push
     plan_a = _plan(2, PLAN_A, (1.0, 1.0, 1.0, 1.0, 1.0), model)  # dear moves, cheap pushes
-    assert model.rank([plan_b, plan_a], 1.0).best == 2  # only pushes count
-    assert model.rank([plan_b, plan_a], 0.0).best == 1  # only moves count
+    assert PaperCost(mu=1.0).rank([plan_b, plan_a]).best == 2  # only pushes count
+    assert PaperCost(mu=0.0).rank([plan_b, plan_a]).best == 1  # only moves count
     alphas = task_feasibility([plan_b, plan_a], 0.0)
     assert alphas[2] == pytest.approx(1.0)
     assert alphas[1] == pytest.approx(0.02 / 3.0)
@@ -146,9 +153,9 @@ def test_infeasible_plan_is_last_and_explained(model: PaperCost) -> None:
     ranking = rank([heavy, plan_a], 0.5)
     assert ranking.best == 2
     assert ranking.order == (2, 1)
-    assert ranking.alpha(1) is None
+    assert ranking.score(1) is None
     # The only feasible plan is its own maximum.
-    assert ranking.alpha(2) == pytest.approx(1.0)
+    assert ranking.score(2) == pytest.approx(1.0)
     why = dict(ranking.reasons)[1]
     assert "infeasible" in why
     assert "action 2 of 3" in why
@@ -169,7 +176,7 @@ def test_ties_go_to_fewer_actions_then_actions_text(model: PaperCost) -> None:
     long_plan = _plan(1, PLAN_A, (1.0, 1.0, 1.0, 1.0, 1.0), model)
     short_plan = _plan(2, PLAN_B, (1.5, 2.0, 1.5), model)  # same C_p = 2 and C_m = 3
     ranking = rank([long_plan, short_plan], 0.5)
-    assert ranking.alpha(1) == ranking.alpha(2) == pytest.approx(1.0)
+    assert ranking.score(1) == ranking.score(2) == pytest.approx(1.0)
     assert ranking.best == 2
     assert "fewer actions" in dict(ranking.reasons)[1]
 
@@ -184,7 +191,7 @@ def test_ties_go_to_fewer_actions_then_actions_text(model: PaperCost) -> None:
 @pytest.mark.parametrize("mu", [-0.1, 1.5, math.nan])
 def test_mu_outside_unit_interval_is_an_error(model: PaperCost, mu: float) -> None:
     with pytest.raises(PlanningError, match="mu must be between 0 and 1"):
-        model.rank([_plan(1, PLAN_B, TABLE_B, model)], mu)
+        PaperCost(mu=mu).rank([_plan(1, PLAN_B, TABLE_B, model)])
 
 
 def test_cost_does_not_depend_on_how_the_path_is_cut() -> None:

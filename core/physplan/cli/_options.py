@@ -1,0 +1,131 @@
+"""Command-line options generated from :class:`~physplan.RunOptions`: each option is written once, in the model.
+
+:func:`run_options` adds ``--planner``, ``--physics``, ``--seed``, ``--budget``
+... to a click command, with the model's description as help and its bounds as
+click ranges; :func:`collect` turns the parsed values back into a
+``RunOptions``. ``-o/--option KIND.NAME=VALUE`` sets a component's own option
+(``-o physics.substep=0.01``, ``-o motion.cell_size=0.1``).
+"""
+
+from __future__ import annotations
+
+import json
+import types
+from collections.abc import Callable, Iterable
+from typing import Annotated, Any, TypeVar, Union, get_args, get_origin
+
+import annotated_types
+import click
+
+from physplan.models import RunOptions
+from physplan.pipeline import run_options as validated
+
+__all__ = ["STAGES", "collect", "parse_component_option", "run_options"]
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+STAGES = {
+    "physics": "propagator",
+    "propagator": "propagator",
+    "motion": "motion",
+    "cost": "cost",
+    "planner": "planner",
+    "executor": "executor",
+    "knowledge": "knowledge",
+}
+"""What ``-o STAGE.NAME=VALUE`` may name, and the component kind it means."""
+
+_HIDDEN = {"component_options"}
+_METAVARS = {"seed": "N", "budget": "N", "workers": "N", "horizon": "T", "extra_levels": "K", "max_plans": "N"}
+
+
+def _base(annotation: Any) -> Any:
+    """The plain type under ``X | None`` and ``Annotated[X, ...]``."""
+    origin = get_origin(annotation)
+    if origin is Union or origin is types.UnionType:
+        return _base(next(a for a in get_args(annotation) if a is not type(None)))
+    if origin is Annotated:
+        return _base(get_args(annotation)[0])
+    return annotation
+
+
+def _click_type(name: str) -> click.ParamType[Any]:
+    info = RunOptions.model_fields[name]
+    kind = _base(info.annotation)
+    low: float | None = None
+    high: float | None = None
+    open_low = False
+    for meta in info.metadata:
+        if isinstance(meta, annotated_types.Ge):
+            low = float(meta.ge)  # type: ignore[arg-type]
+        elif isinstance(meta, annotated_types.Gt):
+            low, open_low = float(meta.gt), True  # type: ignore[arg-type]
+        elif isinstance(meta, annotated_types.Le):
+            high = float(meta.le)  # type: ignore[arg-type]
+    if kind is int:
+        return click.IntRange(min=None if low is None else int(low), max=None if high is None else int(high))
+    if kind is float:
+        return click.FloatRange(min=low, max=high, min_open=open_low)
+    return click.STRING
+
+
+def run_options(*, exclude: Iterable[str] = ()) -> Callable[[F], F]:
+    """Add a click option for every :class:`~physplan.RunOptions` field (but ``exclude``), and ``-o/--option``."""
+    skipped = set(exclude) | _HIDDEN
+
+    def decorate(command: F) -> F:
+        decorated: Any = click.option(
+            "-o",
+            "--option",
+            "component_options",
+            multiple=True,
+            metavar="KIND.NAME=VALUE",
+            help="A component's own option, e.g. -o physics.substep=0.01 or -o motion.cell_size=0.1 "
+            "('physplan plugins --options' lists them). Repeatable.",
+        )(command)
+        for name in reversed(list(RunOptions.model_fields)):
+            if name in skipped:
+                continue
+            info = RunOptions.model_fields[name]
+            default = info.default
+            text = (info.description or "").rstrip(".")
+            help_text = text[0].upper() + text[1:] + "." if text else None
+            decorated = click.option(
+                "--" + name.replace("_", "-"),
+                name,
+                type=_click_type(name),
+                default=default,
+                show_default=default is not None,
+                metavar=_METAVARS.get(name),
+                help=help_text,
+            )(decorated)
+        return decorated  # type: ignore[no-any-return]
+
+    return decorate
+
+
+def parse_component_option(text: str) -> tuple[str, str, Any]:
+    """``"physics.substep=0.01"`` → ``("propagator", "substep", 0.01)``.
+
+    The value is read as JSON when it is JSON (numbers, true/false, null, lists), else kept as text.
+
+    :raises click.BadParameter: for text not of the form KIND.NAME=VALUE or an unknown KIND.
+    """
+    key, sep, raw = text.partition("=")
+    stage, dot, option = key.strip().partition(".")
+    if not sep or not dot or not option:
+        raise click.BadParameter(f"expected KIND.NAME=VALUE (e.g. physics.substep=0.01), got {text!r}")
+    if stage not in STAGES:
+        raise click.BadParameter(f"unknown component kind {stage!r} in {text!r}; kinds: {', '.join(STAGES)}")
+    try:
+        value: Any = json.loads(raw)
+    except ValueError:
+        value = raw
+    return STAGES[stage], option, value
+
+
+def collect(values: dict[str, Any]) -> RunOptions:
+    """The :class:`~physplan.RunOptions` of a command's parsed values (other values are ignored)."""
+    given = {name: values[name] for name in RunOptions.model_fields if name in values and name not in _HIDDEN}
+    extra = tuple(parse_component_option(text) for text in values.get("component_options", ()))
+    return validated(None, **given, component_options=extra)

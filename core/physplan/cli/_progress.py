@@ -1,0 +1,76 @@
+"""Progress of a long command: what stage runs, which action is being simulated, how far, how long.
+
+On a terminal: a rich progress bar on stderr, naming the stage or the running
+action, with actions done / total over all plans, the elapsed time and an
+estimate of the time left. Elsewhere (a pipe, a file, CI): plain log lines on
+stderr, one per stage and one per settled action. ``--quiet`` shows neither.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+from rich.console import Console
+
+from physplan.execution import Progress, ProgressEvent
+
+__all__ = ["progress_display"]
+
+
+def _describe(event: ProgressEvent) -> str:
+    if event.stage != "motion planning" or not event.running:
+        return event.stage
+    more = f" (+{len(event.running) - 1} more)" if len(event.running) > 1 else ""
+    return f"simulating {event.running[0]}{more}"
+
+
+@contextmanager
+def progress_display(*, quiet: bool = False, console: Console | None = None) -> Iterator[Progress | None]:
+    """A progress callback for :func:`physplan.run` (``None`` when ``quiet``)."""
+    if quiet:
+        yield None
+        return
+    console = console or Console(stderr=True)
+    if not console.is_terminal:
+        yield _log_lines(console)
+        return
+    from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.progress import Progress as RichProgress
+
+    with RichProgress(
+        TextColumn("[progress.description]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        TextColumn("eta"),
+        TimeRemainingColumn(),
+        console=console,
+        transient=True,
+    ) as bar:
+        task = bar.add_task("setup", total=None)
+
+        def update(event: ProgressEvent) -> None:
+            bar.update(task, completed=event.done, total=event.total, description=_describe(event))
+
+        yield update
+
+
+def _log_lines(console: Console) -> Progress:
+    began = time.perf_counter()
+
+    def log(event: ProgressEvent) -> None:
+        elapsed = time.perf_counter() - began
+        if event.finished is not None:
+            outcome = event.finished
+            console.print(
+                f"physplan: {event.done}/{event.total} {outcome.action} {outcome.status.value} "
+                f"({outcome.propagations} propagations; {elapsed:.1f} s)",
+                highlight=False,
+                soft_wrap=True,
+            )
+        elif event.stage != "motion planning" or (event.done == 0 and not event.running):
+            console.print(f"physplan: {event.stage} ({elapsed:.1f} s)", highlight=False)
+
+    return log

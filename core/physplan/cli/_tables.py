@@ -1,0 +1,66 @@
+"""A report as the terminal shows it: one table per plan in the cost model's own columns, then the verdict.
+
+The columns are what the cost model declares (:class:`~physplan.CostSchema`):
+one per cost component, headed by its name and unit, then a row of totals and,
+when the model ranks by a score, a row with the score. For the paper's model
+that is Table I of the paper: move (N·m·s), push (J/s), task-feasibility α.
+"""
+
+from __future__ import annotations
+
+from rich.console import Console
+from rich.table import Table
+
+from physplan.models import PlanEvaluation, Report
+
+__all__ = ["plan_table", "print_report", "verdict"]
+
+
+def _cost(value: float | None) -> str:
+    return "∞" if value is None else f"{value:.5f}"
+
+
+def plan_table(report: Report, evaluation: PlanEvaluation) -> Table:
+    """One plan: per-action costs by component, the totals, the score."""
+    schema = report.cost
+    chosen = evaluation.plan_id == report.ranking.best
+    title = f"plan {evaluation.plan_id}" + (" (chosen)" if chosen else "")
+    table = Table(title=title, title_justify="left", title_style="bold" if chosen else "")
+    table.add_column("#", justify="right")
+    table.add_column("action")
+    table.add_column("status")
+    for component in schema.components:
+        table.add_column(component.heading, justify="right")
+    for position, (outcome, costs) in enumerate(zip(evaluation.outcomes, evaluation.costs, strict=True), start=1):
+        cells = [_cost(costs.get(c.name)) if c.name in costs else "" for c in schema.components]
+        table.add_row(str(position), str(outcome.action), outcome.status.value, *cells)
+    table.add_section()
+    table.add_row("", "total", "", *(_cost(evaluation.total(c.name)) for c in schema.components))
+    if schema.score is not None:
+        score = evaluation.score
+        shown = "infeasible" if score is None else f"{score:.5f}"
+        table.add_row("", schema.score.label, "", *([""] * (len(schema.components) - 1)), shown)
+    return table
+
+
+def verdict(report: Report) -> str:
+    """``chosen: plan 2 (α = 0.63237, μ = 0.5, seed 1): (move ...) ...`` (rich markup), or why none was."""
+    schema = report.cost
+    settings = [f"{symbol} = {value}" for symbol, value in schema.parameters] + [f"seed {report.seed}"]
+    best = report.best
+    if best is None:
+        why = f": {report.message}" if report.message else ""
+        return f"[bold]no feasible plan[/bold] ({', '.join(settings)}){why}"
+    if schema.score is not None and best.score is not None:
+        settings.insert(0, f"{schema.score.symbol} = {best.score:.5f}")
+    return f"[bold]chosen: plan {best.plan_id}[/bold] ({', '.join(settings)}): {best.plan}"
+
+
+def print_report(report: Report, console: Console) -> None:
+    """The tables of every plan, then the verdict and why each other plan lost or failed."""
+    for evaluation in report.evaluations:
+        console.print(plan_table(report, evaluation))
+        console.print()
+    console.print(verdict(report), soft_wrap=True)
+    for plan_id, why in report.ranking.reasons:
+        console.print(f"plan {plan_id}: {why}", soft_wrap=True, highlight=False)

@@ -1,0 +1,121 @@
+"""Writing the user's output files safely: checked before the work, written whole or not at all.
+
+Every file physplan writes (``--json``, ``--plot``, ``--dot``, ``export-pddl``,
+study results) goes through :func:`check_output` before the long part of a
+command starts, and through :func:`write_atomically` at the end: the content
+goes to a temporary file in the same folder, which then replaces the target
+in one rename. A failure (a full disk, a file-size limit, Ctrl-C) leaves the
+old file as it was and no new file behind.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Callable, Iterable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+from physplan.errors import PhysplanError
+
+__all__ = ["OutputError", "check_output", "output_file", "write_atomically"]
+
+
+class OutputError(PhysplanError, OSError):
+    """An output file cannot be written (its folder is missing, it is a directory, the disk is full...)."""
+
+
+def check_output(path: str | Path, *, inputs: Iterable[str | Path] = (), what: str = "output") -> Path:
+    """``path`` as a :class:`~pathlib.Path`, if a file can be written there.
+
+    :param inputs: files the command reads; writing over one of them is refused.
+    :raises OutputError: for a path that is empty, a directory, in a folder that
+        does not exist or cannot be written, or one of ``inputs``.
+    """
+    text = str(path)
+    if not text.strip():
+        raise OutputError(f"the {what} file name is empty")
+    target = Path(text)
+    if target.is_dir():
+        raise OutputError(f"{target}: is a directory; give a file name for the {what}")
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise OutputError(f"{target}: the folder {folder} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputError(f"{target}: the folder {folder} is not writable")
+    if target.exists() and not target.is_file() and not _is_device(target):
+        raise OutputError(f"{target}: not a regular file")
+    resolved = target.resolve()
+    for source in inputs:
+        if Path(source).exists() and Path(source).resolve() == resolved:
+            raise OutputError(f"{target}: refusing to overwrite an input file with the {what}")
+    return target
+
+
+def _is_device(path: Path) -> bool:
+    """Character devices (``/dev/null``, ``/dev/stdout``) are written in place, not replaced."""
+    import stat
+
+    try:
+        return stat.S_ISCHR(path.stat().st_mode)
+    except OSError:
+        return False
+
+
+@contextmanager
+def output_file(path: Path) -> Iterator[Path]:
+    """A temporary path beside ``path`` (same suffix) that replaces ``path`` when the block succeeds.
+
+    For writers that want a file name (matplotlib's ``savefig``). A device
+    (``/dev/null``) is written directly.
+
+    :raises OutputError: if writing or renaming fails; the temporary file is removed.
+    """
+    if _is_device(path):
+        try:
+            yield path
+        except OSError as exc:
+            raise OutputError(f"{path}: cannot write: {exc.strerror or exc}") from None
+        return
+    folder = path.parent if str(path.parent) else Path(".")
+    handle, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix or ".tmp", dir=folder)
+    os.close(handle)
+    temporary = Path(name)
+    try:
+        yield temporary
+        _replace(temporary, path)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write: {exc.strerror or exc}") from None
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            temporary.unlink()
+
+
+def _replace(temporary: Path, path: Path) -> None:
+    mode = path.stat().st_mode & 0o777 if path.exists() else 0o666 & ~_umask()
+    os.chmod(temporary, mode)
+    os.replace(temporary, path)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def write_atomically(path: str | Path, content: str | bytes | Callable[[Path], None]) -> None:
+    """Write ``content`` (UTF-8 text, bytes, or a function that writes a given path) to ``path``, whole or not at all.
+
+    :raises OutputError: naming the file and the reason (no space, too large, ...).
+    """
+    with output_file(Path(path)) as temporary:
+        if callable(content):
+            content(temporary)
+            return
+        data = content.encode("utf-8") if isinstance(content, str) else content
+        with open(temporary, "wb") as stream:
+            stream.write(data)
+            stream.flush()
+            if not _is_device(temporary):
+                os.fsync(stream.fileno())

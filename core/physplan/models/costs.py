@@ -1,0 +1,161 @@
+"""The cost contract: what a cost model declares, and the priced plans and ranking it produces.
+
+A cost model names its *cost components* (the paper's: ``move`` [N·m·s] and
+``push`` [J/s]) and, when it ranks by a number, its *score* (the paper's
+task-feasibility α). The core prices every action into those components,
+sums them per plan, asks the model to rank, and the report, the tables and
+the plots show exactly what the model declared: its names, its units, its
+score or none.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterator, Mapping
+
+from pydantic import Field, model_validator
+
+from physplan.models._base import Finite, FrozenModel
+from physplan.models.outcomes import ActionOutcome, ActionStatus
+from physplan.models.plans import TaskPlan
+
+__all__ = [
+    "CostBreakdown",
+    "CostComponent",
+    "CostSchema",
+    "PlanEvaluation",
+    "Ranking",
+    "Score",
+]
+
+_NAME = re.compile(r"^[a-z][a-z0-9_]*$")
+
+
+class CostComponent(FrozenModel):
+    """One named cost a model charges, with its unit."""
+
+    name: str = Field(description="key in reports and tables, e.g. 'push' (lower case, digits, '_')")
+    unit: str = Field(description="unit of the values, e.g. 'J/s', 'N·m·s'; '' for dimensionless")
+    description: str = Field("", description="what the cost measures, one line")
+
+    @model_validator(mode="after")
+    def _named(self) -> CostComponent:
+        if not _NAME.match(self.name):
+            raise ValueError(f"cost component name {self.name!r} must be lower case letters, digits and '_'")
+        return self
+
+    @property
+    def heading(self) -> str:
+        """Column heading: ``push (J/s)``, or just the name when dimensionless."""
+        return f"{self.name} ({self.unit})" if self.unit else self.name
+
+
+class Score(FrozenModel):
+    """The number a cost model ranks plans by (lower is better)."""
+
+    name: str = Field(description="key, e.g. 'alpha'")
+    symbol: str = Field(description="how the verdict writes it, e.g. 'α'")
+    label: str = Field(description="row label in the tables, e.g. 'task-feasibility α'")
+    unit: str = Field("", description="unit of the score; '' for dimensionless")
+    description: str = Field("", description="what the score is, one line")
+
+
+class CostSchema(FrozenModel):
+    """What a cost model declares: its components, its score, the options that shape the ranking."""
+
+    components: tuple[CostComponent, ...] = Field(min_length=1, description="cost components, in column order")
+    score: Score | None = Field(None, description="the ranking score; None when the model ranks without one")
+    parameters: tuple[tuple[str, str], ...] = Field(
+        (), description="(symbol, value) of the options the verdict states, e.g. (('μ', '0.5'),)"
+    )
+
+    @model_validator(mode="after")
+    def _unique(self) -> CostSchema:
+        names = [c.name for c in self.components]
+        if len(set(names)) != len(names):
+            raise ValueError(f"cost component names repeat: {names}")
+        return self
+
+    def names(self) -> tuple[str, ...]:
+        """The component names, in declared order."""
+        return tuple(c.name for c in self.components)
+
+    def component(self, name: str) -> CostComponent:
+        """The component called ``name``; ``KeyError`` if there is none."""
+        for component in self.components:
+            if component.name == name:
+                return component
+        raise KeyError(name)
+
+
+class CostBreakdown(FrozenModel):
+    """Named costs: ``None`` where infinite (a failed or skipped action), components not charged left out."""
+
+    values: tuple[tuple[str, Finite | None], ...] = Field((), description="(component, value or None if infinite)")
+
+    @classmethod
+    def of(cls, mapping: Mapping[str, float | None]) -> CostBreakdown:
+        """From a mapping; infinite values become ``None``."""
+        return cls(
+            values=tuple(
+                (name, None if value is None or math.isinf(value) else float(value)) for name, value in mapping.items()
+            )
+        )
+
+    def get(self, name: str) -> float | None:
+        """The value of ``name`` (``None`` if infinite or not charged)."""
+        for key, value in self.values:
+            if key == name:
+                return value
+        return None
+
+    def __contains__(self, name: object) -> bool:
+        return any(key == name for key, _ in self.values)
+
+    def __iter__(self) -> Iterator[tuple[str, float | None]]:  # type: ignore[override]
+        return iter(self.values)
+
+    @property
+    def finite(self) -> bool:
+        """Whether every charged value is finite."""
+        return all(value is not None for _, value in self.values)
+
+    def as_dict(self) -> dict[str, float | None]:
+        """``{component: value}`` for JSON."""
+        return dict(self.values)
+
+
+class PlanEvaluation(FrozenModel):
+    """A task plan played out in physics and priced in the cost model's components."""
+
+    plan_id: int = Field(ge=1, description="1-based position of the plan in the planner's order")
+    plan: TaskPlan = Field(description="the task plan")
+    outcomes: tuple[ActionOutcome, ...] = Field(description="one per action of the plan's linearisation")
+    costs: tuple[CostBreakdown, ...] = Field(description="each action's costs, by component")
+    totals: CostBreakdown = Field(description="each component summed over the plan; None where infinite")
+    score: Finite | None = Field(None, description="the ranking score (the paper's α); None for infeasible plans")
+
+    @property
+    def feasible(self) -> bool:
+        """Whether every action was solved."""
+        return all(o.status is ActionStatus.SOLVED for o in self.outcomes)
+
+    def total(self, name: str) -> float | None:
+        """The plan's total of component ``name`` (``None`` if infinite)."""
+        return self.totals.get(name)
+
+
+class Ranking(FrozenModel):
+    """The cost model's verdict over all plans."""
+
+    scores: tuple[tuple[int, Finite | None], ...] = Field(
+        (), description="(plan id, score or None) for every plan, when the model has a score"
+    )
+    order: tuple[int, ...] = Field(description="plan ids, best first; infeasible plans last")
+    best: int | None = Field(None, description="id of the chosen plan, None if none is feasible")
+    reasons: tuple[tuple[int, str], ...] = Field((), description="(plan id, why it lost or failed)")
+
+    def score(self, plan_id: int) -> float | None:
+        """The score of plan ``plan_id`` (``None`` if infeasible or the model has no score)."""
+        return dict(self.scores).get(plan_id)
