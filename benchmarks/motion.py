@@ -67,15 +67,15 @@ def main() -> int:
     )
     failures = 0
     for physics in names:
-        planner = physplan.component("motion", args.motion).create()
-        propagator = physplan.component("propagator", physics).create()
         for plan_name, texts in PLANS.items():
             actions = [GroundAction.parse(t) for t in texts]
             stats: list[dict[str, list[float]]] = [{"props": [], "time": []} for _ in actions]
             statuses: list[list[str]] = [[] for _ in actions]
             started = time.perf_counter()
             for seed in range(1, args.seeds + 1):
-                outcomes = execute_plan(scenario, actions, propagator, planner, seed=seed, budget=budget)
+                outcomes = execute_plan(
+                    scenario, actions, physics=physics, motion=args.motion, seed=seed, budget=budget
+                )
                 for i, outcome in enumerate(outcomes):
                     statuses[i].append(outcome.status.value)
                     if outcome.status is not ActionStatus.SKIPPED:

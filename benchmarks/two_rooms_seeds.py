@@ -41,9 +41,12 @@ def main() -> None:
         for seed in _seeds(args.seeds):
             began = time.perf_counter()
             report = physplan.run(scenario, physics=physics, seed=seed, mu=args.mu, budget=args.budget)
-            alphas = ", ".join(f"{pid}: {'-' if a is None else f'{a:.3f}'}" for pid, a in report.ranking.alphas)
+            alphas = ", ".join(f"{pid}: {'-' if a is None else f'{a:.3f}'}" for pid, a in report.ranking.scores)
             costs = " | ".join(
-                f"{ev.plan_id}: " + " ".join("x" if c is None else f"{c:.0f}" for c in ev.costs)
+                f"{ev.plan_id}: "
+                + " ".join(
+                    "x" if None in c.as_dict().values() else f"{sum(c.as_dict().values()):.0f}" for c in ev.costs
+                )
                 for ev in report.evaluations
             )
             print(

@@ -31,7 +31,7 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 import numpy.typing as npt
-import pybullet
+from physplan_pybullet.engine import pybullet
 from physplan.errors import PhysicsError
 from physplan.models import Box, Disc, Polygon, StepLog, World, convex_pieces, footprint, mean_radius
 from physplan.propagation import checked_state, checked_step

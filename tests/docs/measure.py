@@ -63,14 +63,11 @@ def measure_two_rooms() -> str:
             rows.append("| **Cost** | " + " | ".join(["**Plan B**"] + [""] * (width - 1)) + " | **Total** |")
         else:
             rows[0] = rows[0].replace("| Plan |", "| Plan A |", 1)
-        for kind, unit, total in (("move", "N·m·s", ev.move_cost), ("push", "J/s", ev.push_cost)):
-            cells = [
-                number(cost) if outcome.kind.value == kind else ""
-                for outcome, cost in zip(ev.outcomes, ev.costs, strict=True)
-            ]
+        for kind, unit, total in (("move", "N·m·s", ev.total("move")), ("push", "J/s", ev.total("push"))):
+            cells = [number(cost.get(kind)) if kind in cost else "" for cost in ev.costs]
             cells += [""] * (width - len(cells))
             rows.append(f"| {kind.capitalize()} ({unit}) | " + " | ".join(cells) + f" | {number(total)} |")
-        alpha = "infeasible" if ev.alpha is None else f"**{ev.alpha:.5f}**"
+        alpha = "infeasible" if ev.score is None else f"**{ev.score:.5f}**"
         rows.append("| Task-feasibility parameter | " + " | ".join([""] * width) + f" | {alpha} |")
     winner = next((label for label, ev in named if ev.plan_id == report.ranking.best), None)
     verdict = {

@@ -77,7 +77,9 @@ def test_the_example_cost_plugin_runs_the_worked_scenario(plugin_sandbox: Callab
     report = physplan.run(DETOUR, cost="energy", seed=1)
     assert dict(report.components)["cost"].name == "energy"
     assert report.ranking.best is not None
-    work = dict(report.ranking.alphas)
+    assert report.cost.score is None
     for evaluation in report.evaluations:
         assert evaluation.feasible
-        assert work[evaluation.plan_id] == pytest.approx(sum(c for c in evaluation.costs if c is not None))
+        assert evaluation.score is None
+        total = sum(c.get("work") or 0.0 for c in evaluation.costs)
+        assert evaluation.total("work") == pytest.approx(total)
