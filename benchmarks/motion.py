@@ -100,4 +100,4 @@ def main() -> int:
 if __name__ == "__main__":
     code = main()
     sys.stdout.flush()
-    os._exit(code)  # skip nanobind's leak report at interpreter exit (see NOTES.md)
+    os._exit(code)  # skip nanobind's harmless "leaked" report at interpreter exit

@@ -4,7 +4,7 @@ One :meth:`OmplMotionPlanner.solve` call turns a :class:`~physplan.MotionRequest
 into an OMPL control problem, solves it under a propagation budget, and plays
 the solution back through the propagator to log the physics of every control.
 
-The problem (DESIGN.md "Motion planning per action"):
+The problem (docs/architecture.md, "Motion planning per action"):
 
 * **State space**: the robot ``(x, y, vx, vy)`` plus, for a push, the pushed
   object's ``(x, y, yaw, vx, vy, wz)``; every other movable object is frozen by
@@ -33,7 +33,7 @@ seconds): each piece of the solution path restarts from the planner's stored
 state (the truth; an open-loop replay of pushes drifts), the steps inside it
 come from re-running the piece's control, and each piece ends on the
 planner's next stored state. Its applications merge maximal runs of equal
-consecutive controls (DESIGN.md "Costs"). Frozen objects keep their positions
+consecutive controls (docs/architecture.md, "Costs and how a path is cut"). Frozen objects keep their positions
 with zero velocity in every state of the outcome. ``propagations`` counts the search's propagator calls only, not the
 play-back.
 """
@@ -321,7 +321,7 @@ class OmplMotionPlanner:
         if self.quiet:
             ou.setLogLevel(ou.LOG_ERROR)
         # Re-seeding makes OMPL complain that sampling already started; it is
-        # still deterministic (NOTES.md), so hide that one message.
+        # still deterministic (seeding per action is what makes runs repeat), so hide that one message.
         level = ou.getLogLevel()
         ou.setLogLevel(ou.LOG_NONE)
         ou.RNG.setSeed(request.seed)
@@ -588,7 +588,7 @@ def _applications(
     logs: Sequence[StepLog],
     step: float,
 ) -> list[Application]:
-    """Merge maximal runs of equal consecutive controls into applications (DESIGN.md "Costs")."""
+    """Merge maximal runs of equal consecutive controls into applications (docs/architecture.md, "Costs")."""
     count = len(world.movable)
     result: list[Application] = []
     first = 0

@@ -79,7 +79,7 @@ def _parse(domain: str, problem: str, disjunctive: bool) -> tuple[object, object
         parsed = DomainParser()(domain)
         parser = ProblemParser()
         if disjunctive:
-            # pddl 0.5.1 ignores a problem's own :requirements when it checks an `or` (NOTES.md).
+            # pddl 0.5.1 ignores a problem's own :requirements when it checks an `or`.
             parser._transformer._domain_transformer._extended_requirements = {Requirements.DIS_PRECONDITION}
         return parsed, parser(problem)
     finally:

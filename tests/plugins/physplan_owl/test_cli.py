@@ -77,7 +77,7 @@ def _parse(domain: str, problem: str) -> tuple[object, object]:
         parsed_domain = DomainParser()(domain)
         parser = ProblemParser()
         # pddl 0.5.1 checks a problem's `or` against its (empty) domain requirements, ignoring the
-        # problem's own (:requirements); give it the ones the problem declares (see NOTES.md).
+        # problem's own (:requirements); give it the ones the problem declares.
         parser._transformer._domain_transformer._extended_requirements = {Requirements.DIS_PRECONDITION}
         return parsed_domain, parser(problem)
     finally:
