@@ -569,7 +569,7 @@ def _play_back(
             if j == steps - 1:
                 full_states.append(layout.expand(states[k + 1]))
             else:
-                full_states.append(layout.expand(layout.reduce(propagator.get_state())))
+                full_states.append(layout.expand(layout.reduce(propagator.get_state().tolist())))
             controls.append(force)
     applications = _applications(request.world, full_states, controls, logs, step)
     return outcome.finish(

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from physplan.models import RegionKind, World
+from physplan.models import Box, Region, RegionKind, World
 
 from physplan_owl.geometry import outline, penetration
 from physplan_owl.issues import Issue
@@ -114,11 +114,12 @@ def check_world(world: World, *, geometry_only: bool = False) -> list[Issue]:
     return issues
 
 
-def _centre_inside(region: object, x: float, y: float) -> bool:
+def _centre_inside(region: Region, x: float, y: float) -> bool:
     import math
 
-    pose = region.pose  # type: ignore[attr-defined]
-    shape = region.shape  # type: ignore[attr-defined]
+    pose, shape = region.pose, region.shape
+    if not isinstance(shape, Box):
+        return False
     c, s = math.cos(-pose.yaw), math.sin(-pose.yaw)
     dx, dy = x - pose.x, y - pose.y
     lx, ly = c * dx - s * dy, s * dx + c * dy

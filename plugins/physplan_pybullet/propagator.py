@@ -31,10 +31,21 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 import numpy.typing as npt
-from physplan_pybullet.engine import pybullet
 from physplan.errors import PhysicsError
-from physplan.models import Box, Disc, Polygon, StepLog, World, convex_pieces, footprint, mean_radius
+from physplan.models import (
+    Box,
+    Disc,
+    Polygon,
+    StepLog,
+    World,
+    bounding_radius,
+    convex_pieces,
+    footprint,
+    mean_radius,
+)
 from physplan.propagation import checked_state, checked_step
+
+from physplan_pybullet.engine import pybullet
 
 __all__ = ["PybulletPropagator", "mean_radius"]
 
@@ -166,10 +177,7 @@ class PybulletPropagator:
                 self._labels[body] = f"fixed obstacle {obstacle.name!r}"
         self._bound_ids: set[int] = set()
         self._add_bound_walls(world, friction)
-        self._reach = [
-            math.hypot(o.shape.size_x, o.shape.size_y) / 2 if isinstance(o.shape, Box) else o.shape.radius
-            for o in world.movable
-        ]  # type: ignore[union-attr]
+        self._reach = [bounding_radius(o.shape) for o in world.movable]
         self._touching = True
 
         values = state.tolist()
@@ -180,7 +188,7 @@ class PybulletPropagator:
                 pose = (values[k], values[k + 1], values[k + 2])
                 (body,) = self._static_bodies(obj.shape, pose, obj.name, friction)
             else:
-                body = self._planar_body(obj.shape, obj.mass, friction, yaw=True)
+                body = self._planar_body(_movable_shape(obj.shape), obj.mass, friction, yaw=True)
                 self._set_joint_friction(body, self._push_force[i], self._push_force[i], self._push_torque[i])
             self._ids.append(body)
             self._labels[body] = f"movable object {obj.name!r}"
@@ -270,7 +278,7 @@ class PybulletPropagator:
     ) -> list[int]:
         c = self._client
         if isinstance(shape, Polygon):
-            points = [tuple(map(float, p)) for p in shape.points]
+            points = [(float(p[0]), float(p[1])) for p in shape.points]
             try:
                 pieces = convex_pieces(points)
             except ValueError as exc:
@@ -401,7 +409,8 @@ class PybulletPropagator:
         # What Bullet now holds (it gives back exactly what was written): step()
         # starts from these instead of asking again.
         self._robot_now = (values[0], values[2], values[1], values[3])
-        now = self._moving_now = {}
+        now: dict[int, tuple[float, float, float, float]] = {}
+        self._moving_now = now
         for i in self._moving:
             k = 4 + 6 * i
             body = ids[i]
@@ -469,7 +478,7 @@ class PybulletPropagator:
         pad = 0.05  # more than Bullet's collision margin and our touch distance
         world = self._require_world()
         x, vx, y, vy = self._robot_now
-        reach = world.robot.shape.radius + math.hypot(vx, vy) * duration  # type: ignore[union-attr]
+        reach = world.robot.shape.radius + math.hypot(vx, vy) * duration
         reach += force * duration * duration / (2 * world.robot.mass) + pad
         bodies = [(self._robot, x, y, reach)]
         for i, (bx, bvx, by, bvy) in self._moving_now.items():
@@ -597,3 +606,10 @@ class PybulletPropagator:
     def world(self) -> World:
         """The world the simulation was built from."""
         return self._require_world()
+
+
+def _movable_shape(shape: Box | Disc | Polygon) -> Box | Disc:
+    """``shape`` as a box or disc (reset refuses polygons for movable objects)."""
+    if isinstance(shape, Polygon):
+        raise PhysicsError("only box and disc shapes can move, got a polygon")
+    return shape

@@ -82,7 +82,7 @@ def _find() -> tuple[Any, Any, str]:
     if major != "7":
         return None, None, f"pymunk {pymunk.version} is installed; the propagator needs {SUPPORTED}"
     try:
-        from pymunk._chipmunk import ffi as found_ffi
+        from pymunk._chipmunk import ffi as found_ffi  # type: ignore[import-not-found]
         from pymunk._chipmunk import lib as found_lib
     except ImportError as exc:
         return None, None, f"pymunk {pymunk.version} has no cffi module pymunk._chipmunk ({exc}); needs {SUPPORTED}"

@@ -186,10 +186,10 @@ class PymunkPropagator:
             body.position = (obstacle.pose.x, obstacle.pose.y)
             body.angle = obstacle.pose.yaw
             shapes = self._static_shapes(body, obstacle.shape, obstacle.name)
-            for shape in shapes:
-                shape.collision_type = _FIXED
-                shape.friction = friction
-                shape.elasticity = 0.0
+            for piece in shapes:
+                piece.collision_type = _FIXED
+                piece.friction = friction
+                piece.elasticity = 0.0
             space.add(body, *shapes)
             self._fixed_bodies.append(body)
         self._add_bound_walls(world, friction)
@@ -208,14 +208,14 @@ class PymunkPropagator:
                 if isinstance(obj.shape, Box):
                     moment = pymunk.moment_for_box(obj.mass, (obj.shape.size_x, obj.shape.size_y))
                 else:
-                    moment = pymunk.moment_for_circle(obj.mass, 0.0, obj.shape.radius)  # type: ignore[union-attr]
+                    moment = pymunk.moment_for_circle(obj.mass, 0.0, _disc(obj.shape).radius)
                 body = pymunk.Body(obj.mass, moment)
             body.position = (values[k], values[k + 1])
             body.angle = values[k + 2]
             if isinstance(obj.shape, Box):
                 shape: pymunk.Shape = pymunk.Poly.create_box(body, (obj.shape.size_x, obj.shape.size_y))
             else:
-                shape = pymunk.Circle(body, obj.shape.radius)  # type: ignore[union-attr]
+                shape = pymunk.Circle(body, _disc(obj.shape).radius)
             if not frozen:
                 body.velocity = (values[k + 3], values[k + 4])
                 body.angular_velocity = values[k + 5]
@@ -232,7 +232,7 @@ class PymunkPropagator:
         rbody = pymunk.Body(robot.mass, math.inf)
         rbody.position = (values[0], values[1])
         rbody.velocity = (values[2], values[3])
-        rshape = pymunk.Circle(rbody, robot.shape.radius)  # type: ignore[union-attr]
+        rshape = pymunk.Circle(rbody, robot.shape.radius)
         rshape.collision_type = _ROBOT
         rshape.friction = friction
         rshape.elasticity = 0.0
@@ -413,15 +413,15 @@ class PymunkPropagator:
     @staticmethod
     def _hash_cell(world: World) -> float:
         """Spatial-hash cell size [m]: about the size of a moving body."""
-        sizes = [2 * world.robot.shape.radius]  # type: ignore[union-attr]
+        sizes = [2 * world.robot.shape.radius]
         for obj in world.movable:
             shape = obj.shape
-            sizes.append(max(shape.size_x, shape.size_y) if isinstance(shape, Box) else 2 * shape.radius)  # type: ignore[union-attr]
+            sizes.append(max(shape.size_x, shape.size_y) if isinstance(shape, Box) else 2 * _disc(shape).radius)
         return max(0.05, float(np.median(sizes)))
 
     def _check_placement(self, world: World) -> None:
         bounds = world.bounds
-        names = {self._robot_shape: f"robot {self._robot_name!r}"}
+        names: dict[pymunk.Shape, str] = {self._robot_shape: f"robot {self._robot_name!r}"}
         names.update({s: f"movable object {n!r}" for s, n in zip(self._shapes, self._names, strict=True)})
         for body in self._space.bodies:
             if body.body_type == pymunk.Body.STATIC:
@@ -578,7 +578,9 @@ class PymunkPropagator:
             cp.cpSpaceRemoveShape(space, chipmunk.shape(shape))
             # Contacts leave a position-correction velocity that Chipmunk applies
             # at the start of the next step; integrating over dt = 0 clears it.
-            cp.cpBodyUpdatePosition(chipmunk.body(shape.body), 0.0)
+            owner = shape.body
+            assert owner is not None  # every moving shape is attached to its body
+            cp.cpBodyUpdatePosition(chipmunk.body(owner), 0.0)
         for shape, shape_id in zip(shapes, ids, strict=True):
             cp.cpSpaceSetShapeIDCounter(space, shape_id)
             cp.cpSpaceAddShape(space, chipmunk.shape(shape))
@@ -733,3 +735,10 @@ class PymunkPropagator:
     def world(self) -> World:
         """The world the simulation was built from."""
         return self._require_world()
+
+
+def _disc(shape: Box | Disc | Polygon) -> Disc:
+    """``shape`` as a disc (movable objects are boxes or discs; reset refuses anything else)."""
+    if not isinstance(shape, Disc):
+        raise PhysicsError(f"expected a disc, got a {type(shape).__name__}")
+    return shape

@@ -2,7 +2,18 @@
 
 from physplan.models._base import Finite, FrozenModel
 from physplan.models.costs import CostBreakdown, CostComponent, CostSchema, PlanEvaluation, Ranking, Score
-from physplan.models.geometry import Box, Disc, Polygon, Pose2D, Shape, convex_pieces, footprint, is_convex, mean_radius
+from physplan.models.geometry import (
+    Box,
+    Disc,
+    Polygon,
+    Pose2D,
+    Shape,
+    bounding_radius,
+    convex_pieces,
+    footprint,
+    is_convex,
+    mean_radius,
+)
 from physplan.models.options import OptionValue, RunOptions
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, StepLog, Trajectory
 from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
@@ -87,6 +98,7 @@ __all__ = [
     "TypeDeclaration",
     "TypedObject",
     "World",
+    "bounding_radius",
     "convex_pieces",
     "footprint",
     "is_convex",

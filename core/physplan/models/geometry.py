@@ -10,7 +10,18 @@ from pydantic import Field, model_validator
 
 from physplan.models._base import Finite, FrozenModel
 
-__all__ = ["Box", "Disc", "Polygon", "Pose2D", "Shape", "convex_pieces", "footprint", "is_convex", "mean_radius"]
+__all__ = [
+    "Box",
+    "Disc",
+    "Polygon",
+    "Pose2D",
+    "Shape",
+    "bounding_radius",
+    "convex_pieces",
+    "footprint",
+    "is_convex",
+    "mean_radius",
+]
 
 
 class Pose2D(FrozenModel):
@@ -77,6 +88,15 @@ def footprint(shape: Box | Disc | Polygon, pose: Pose2D, *, segments: int = 16) 
         local = list(shape.points)
     c, s = math.cos(pose.yaw), math.sin(pose.yaw)
     return tuple((pose.x + c * px - s * py, pose.y + s * px + c * py) for px, py in local)
+
+
+def bounding_radius(shape: Box | Disc | Polygon) -> float:
+    """The radius [m] of the smallest disc about the shape's own origin that holds it."""
+    if isinstance(shape, Box):
+        return math.hypot(shape.size_x, shape.size_y) / 2
+    if isinstance(shape, Disc):
+        return shape.radius
+    return max(math.hypot(x, y) for x, y in shape.points)
 
 
 def mean_radius(shape: Box | Disc) -> float:

@@ -2,8 +2,9 @@
 
 Any physics engine behind physplan's propagator protocol (the bundled
 ``pymunk`` and ``pybullet`` ones, or a third party's) can prove that it keeps
-the propagator contract (docs/architecture.md, "The propagator contract") with these checks. They need nothing but a factory
-that returns a fresh, un-reset propagator; the worlds are built here.
+the propagator contract (docs/architecture.md, "The propagator contract")
+with these checks. They need nothing but a factory that returns a fresh,
+un-reset propagator; the worlds are built here.
 
 Use from pytest (one test per check, so failures are reported one by one)::
 
