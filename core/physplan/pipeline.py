@@ -20,6 +20,7 @@ from physplan.models import (
     CostSchema,
     MotionKind,
     PlanEvaluation,
+    PlanSet,
     PlanStatus,
     Ranking,
     Report,
@@ -28,7 +29,7 @@ from physplan.models import (
 )
 from physplan.planning import plan_all
 from physplan.pricing import price_plan, rank_plans
-from physplan.protocols import Closeable, CostModel, Executor, SizedExecutor
+from physplan.protocols import Closeable, CostModel, Executor, MotionPlanner, Propagator, SizedExecutor, TaskPlanner
 from physplan.registry import Component
 from physplan.selection import select
 
@@ -118,6 +119,108 @@ class _Clock:
         return self.timings
 
 
+@dataclass(frozen=True)
+class _Components:
+    """The run's components, selected and checked before any work."""
+
+    planner: Component[TaskPlanner]
+    physics: Component[Propagator]
+    motion: Component[MotionPlanner]
+    cost: Component[CostModel]
+    executor: Component[Executor] | None
+    cost_model: CostModel
+    schema: CostSchema
+
+    def infos(self, scenario: Scenario, opts: RunOptions) -> tuple[tuple[str, ComponentInfo], ...]:
+        """(stage, component) as the report records them."""
+        return (
+            ("knowledge", _knowledge_info(scenario)),
+            ("planner", _info(self.planner, {})),
+            ("physics", _info(self.physics, opts.options_for("propagator"))),
+            ("motion", _info(self.motion, opts.options_for("motion"))),
+            ("cost", _info(self.cost, opts.options_for("cost"))),
+        )
+
+
+def _select_components(opts: RunOptions, executor: Executor | None) -> _Components:
+    """Look every component up, and build the cheap ones, so a misspelt name or a bad option fails first."""
+    planner = select("planner", opts.planner)
+    physics = select("propagator", opts.physics, needs={"2d"}, purpose="physplan run")
+    motion = select("motion", opts.motion)
+    cost = select("cost", opts.cost)
+    # One worker and no executor named: the actions run in this process, no executor component needed.
+    inline = executor is None and opts.executor is None and opts.workers == 1
+    executor_c = select("executor", opts.executor) if executor is None and not inline else None
+    cost_model = cost.create(**opts.options_for("cost"))
+    # Build the simulator and motion planner once here, so a broken one fails
+    # before any work and forked workers inherit their (already imported) modules.
+    probe = physics.create(**opts.options_for("propagator"))
+    if isinstance(probe, Closeable):
+        probe.close()
+    motion.create(**opts.options_for("motion"))
+    return _Components(planner, physics, motion, cost, executor_c, cost_model, _schema(cost, cost_model))
+
+
+def _physical(scenario: Scenario | str | Path) -> Scenario:
+    loaded = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    if loaded.world is None:
+        raise ScenarioError(
+            "has no physical world (task level only); physplan run needs geometry and masses", source=loaded.source
+        )
+    return loaded
+
+
+def _check_kinds(scenario: Scenario, plans: PlanSet, components: _Components) -> None:
+    """The motion planner and the cost model must handle every motion kind the plans contain."""
+    kinds = sorted(
+        {resolve_roles(scenario, a)[0].value for p in plans.plans for a in p.actions} - {MotionKind.NONE.value}
+    )
+    purpose = f"scenario {scenario.id!r} (actions of kind {', '.join(kinds)})"
+    select("motion", components.motion.name, needs=kinds, purpose=purpose)
+    select("cost", components.cost.name, needs=kinds, purpose=purpose)
+
+
+def _play(
+    scenario: Scenario,
+    plans: PlanSet,
+    components: _Components,
+    opts: RunOptions,
+    *,
+    executor: Executor | None,
+    progress: Progress | None,
+) -> PrefixTree:
+    """Every distinct prefix of the plans simulated once, on ``executor`` or one built for the run."""
+    tree = PrefixTree(plans.plans)
+    owned = executor is None
+    if executor is None:
+        workers = min(opts.workers, max(1, len(tree)))
+        executor = InProcessExecutor() if components.executor is None else components.executor.create(workers=workers)
+    slots = executor.max_workers if isinstance(executor, SizedExecutor) else opts.workers
+    try:
+        execute_tree(
+            scenario,
+            tree,
+            physics=components.physics.name,
+            motion=components.motion.name,
+            seed=opts.seed,
+            budget=opts.budget,
+            executor=executor,
+            slots=slots,
+            physics_options=opts.options_for("propagator"),
+            motion_options=opts.options_for("motion"),
+            guard=opts.action_timeout,
+            progress=progress,
+        )
+    except BaseException:
+        # An error or Ctrl-C: stop the workers instead of finishing the queue.
+        if owned:
+            shutdown_now(executor)
+        raise
+    if owned:
+        executor.shutdown(wait=True)
+    return tree
+
+
 def run_with_scenario(
     scenario: Scenario | str | Path,
     options: RunOptions | None = None,
@@ -131,118 +234,46 @@ def run_with_scenario(
     opts = run_options(options, **fields)
     clock = _Clock(progress)
     clock.enter("setup")
-    # Look every component up (and build the cheap ones) first: a misspelt name
-    # or a bad option fails before any work.
-    planner_c = select("planner", opts.planner)
-    physics_c = select("propagator", opts.physics, needs={"2d"}, purpose="physplan run")
-    motion_c = select("motion", opts.motion)
-    cost_c = select("cost", opts.cost)
-    # One worker and no executor named: the actions run in this process, no executor component needed.
-    inline = executor is None and opts.executor is None and opts.workers == 1
-    executor_c = select("executor", opts.executor) if executor is None and not inline else None
-    cost_model = cost_c.create(**opts.options_for("cost"))
-    schema = _schema(cost_c, cost_model)
-    # Build the simulator and motion planner once here, so a broken one fails
-    # before any work and forked workers inherit their (already imported) modules.
-    probe = physics_c.create(**opts.options_for("propagator"))
-    if isinstance(probe, Closeable):
-        probe.close()
-    motion_c.create(**opts.options_for("motion"))
-
+    components = _select_components(opts, executor)
     clock.enter("knowledge")
-    if not isinstance(scenario, Scenario):
-        scenario = load_scenario(scenario)
-    if scenario.world is None:
-        raise ScenarioError(
-            "has no physical world (task level only); physplan run needs geometry and masses", source=scenario.source
-        )
-
+    scenario = _physical(scenario)
     clock.enter("task planning")
     plans = plan_all(
-        scenario, planner_c.name, horizon=opts.horizon, extra_levels=opts.extra_levels, max_plans=opts.max_plans
+        scenario,
+        components.planner.name,
+        horizon=opts.horizon,
+        extra_levels=opts.extra_levels,
+        max_plans=opts.max_plans,
     )
-    components = (
-        ("knowledge", _knowledge_info(scenario)),
-        ("planner", _info(planner_c, {})),
-        ("physics", _info(physics_c, opts.options_for("propagator"))),
-        ("motion", _info(motion_c, opts.options_for("motion"))),
-        ("cost", _info(cost_c, opts.options_for("cost"))),
+    report = Report(
+        scenario=scenario.id,
+        options=opts,
+        components=components.infos(scenario, opts),
+        cost=components.schema,
+        horizon=plans.horizon,
+        evaluations=(),
+        ranking=Ranking(order=()),
     )
     if plans.status is not PlanStatus.SOLVED or not plans.plans:
         levels = plans.horizon
         searched = f" within {levels} level{'' if levels == 1 else 's'}" if levels is not None else ""
-        empty = Report(
-            scenario=scenario.id,
-            options=opts,
-            components=components,
-            cost=schema,
-            horizon=plans.horizon,
-            evaluations=(),
-            ranking=Ranking(order=()),
-            timings=tuple(clock.total().items()),
-            message=f"no task plan reaches the goal{searched}",
-        )
-        return RunResult(scenario=scenario, report=empty)
-    kinds = sorted(
-        {resolve_roles(scenario, a)[0].value for p in plans.plans for a in p.actions} - {MotionKind.NONE.value}
-    )
-    purpose = f"scenario {scenario.id!r} (actions of kind {', '.join(kinds)})"
-    select("motion", motion_c.name, needs=kinds, purpose=purpose)
-    select("cost", cost_c.name, needs=kinds, purpose=purpose)
-
+        message = f"no task plan reaches the goal{searched}"
+        timings = tuple(clock.total().items())
+        return RunResult(scenario, report.model_copy(update={"timings": timings, "message": message}))
+    _check_kinds(scenario, plans, components)
     clock.enter("motion planning")
-    tree = PrefixTree(plans.plans)
-    owned = executor is None
-    if executor is None:
-        executor = (
-            InProcessExecutor()
-            if executor_c is None
-            else executor_c.create(workers=min(opts.workers, max(1, len(tree))))
-        )
-    slots = executor.max_workers if isinstance(executor, SizedExecutor) else opts.workers
-    guard = opts.action_timeout
-    try:
-        execute_tree(
-            scenario,
-            tree,
-            physics=physics_c.name,
-            motion=motion_c.name,
-            seed=opts.seed,
-            budget=opts.budget,
-            executor=executor,
-            slots=slots,
-            physics_options=opts.options_for("propagator"),
-            motion_options=opts.options_for("motion"),
-            guard=guard,
-            progress=progress,
-        )
-    except BaseException:
-        # An error or Ctrl-C: stop the workers instead of finishing the queue.
-        if owned:
-            shutdown_now(executor)
-        raise
-    if owned:
-        executor.shutdown(wait=True)
-
+    tree = _play(scenario, plans, components, opts, executor=executor, progress=progress)
     clock.enter("costs")
-    label = cost_c.label
+    label = components.cost.label
     evaluations = [
-        price_plan(plan_id, plan, tree.outcomes(i), cost_model, schema, label=label)
+        price_plan(plan_id, plan, tree.outcomes(i), components.cost_model, components.schema, label=label)
         for i, (plan_id, plan) in enumerate(enumerate(plans.plans, start=1))
     ]
-    ranking, scored = rank_plans(cost_model, schema, evaluations, label=label)
-    timings = clock.total()
-    report = Report(
-        scenario=scenario.id,
-        options=opts,
-        components=components,
-        cost=schema,
-        horizon=plans.horizon,
-        evaluations=scored,
-        ranking=ranking,
-        timings=tuple(timings.items()),
+    ranking, scored = rank_plans(components.cost_model, components.schema, evaluations, label=label)
+    timings = tuple(clock.total().items())
+    return RunResult(
+        scenario, report.model_copy(update={"evaluations": scored, "ranking": ranking, "timings": timings})
     )
-    return RunResult(scenario=scenario, report=report)
 
 
 def reprice(report: Report, *, cost: str | None = None, **cost_options: Any) -> Report:

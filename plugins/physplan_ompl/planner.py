@@ -149,14 +149,14 @@ class _Layout:
         self.slots: tuple[int, ...] = _ROBOT_SLOTS
         self.object_offset: int | None = None
         if pushed is not None:
-            offset = 4 + 6 * world.movable_index(pushed)
+            offset = world.object_offset(pushed)
             self.object_offset = 4
             self.slots = _ROBOT_SLOTS + tuple(range(offset, offset + 6))
         base = [float(v) for v in request.state]
         # Frozen bodies do not move during the action: their velocities are zero.
         for i in range(len(world.movable)):
             if world.movable[i].name != pushed:
-                o = 4 + 6 * i
+                o = world.object_offset(i)
                 base[o + 3] = base[o + 4] = base[o + 5] = 0.0
         self.base = base
         self.dim = len(self.slots)
@@ -315,10 +315,60 @@ class OmplMotionPlanner:
         outcome: _Outcome,
     ) -> ActionOutcome:
         import ompl.base as ob
+
+        problem = _ControlProblem(
+            self, request, propagator=propagator, layout=layout, geometry=geometry, goal_distance=goal_distance
+        )
+        budget = request.budget
+        time_limit = request.time_limit
+        began = time.perf_counter()
+        timed_out = False
+
+        def stop() -> bool:
+            nonlocal timed_out
+            if problem.calls >= budget:
+                return True
+            if time_limit is not None and time.perf_counter() - began >= time_limit:
+                timed_out = True
+                return True
+            return False
+
+        status = problem.setup.solve(ob.PlannerTerminationCondition(stop))
+        outcome.propagations = problem.calls
+        exact = status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION and problem.setup.haveExactSolutionPath()
+        if not exact:
+            if timed_out:
+                message = f"no path within {time_limit:g} s ({problem.calls} propagations)"
+                return outcome.finish(ActionStatus.TIMEOUT, message=message)
+            return outcome.finish(ActionStatus.NO_PATH, message=f"no path within {problem.calls} propagations")
+        states, pieces = problem.solution()
+        if goal_distance(states[-1]) >= self.goal_tolerance:  # defensive: OMPL said exact
+            return outcome.finish(ActionStatus.NO_PATH, message="the planner's path does not reach the goal")
+        return _play_back(request, propagator=propagator, layout=layout, states=states, pieces=pieces, outcome=outcome)
+
+
+class _ControlProblem:
+    """One action as an OMPL control problem: spaces, propagation, validity, goal, start and planner.
+
+    The propagation callback counts its calls (the budget) and writes the
+    contact flag of the state it produces (see the module docs).
+    """
+
+    def __init__(
+        self,
+        planner: OmplMotionPlanner,
+        request: MotionRequest,
+        *,
+        propagator: Propagator,
+        layout: _Layout,
+        geometry: _Geometry,
+        goal_distance: Callable[[Sequence[float]], float],
+    ) -> None:
+        import ompl.base as ob
         import ompl.control as oc
         import ompl.util as ou
 
-        if self.quiet:
+        if planner.quiet:
             ou.setLogLevel(ou.LOG_ERROR)
         # Re-seeding makes OMPL complain that sampling already started; it is
         # still deterministic (seeding per action is what makes runs repeat), so hide that one message.
@@ -326,33 +376,49 @@ class OmplMotionPlanner:
         ou.setLogLevel(ou.LOG_NONE)
         ou.RNG.setSeed(request.seed)
         ou.setLogLevel(level)
-        world = request.world
-        dim = layout.dim
+        self.request = request
+        self.calls = 0
+        self.limit = request.world.robot.max_force
+        dim = self.dim = layout.dim
         space = ob.RealVectorStateSpace(dim + 1)
-        space.setBounds(_state_bounds(ob, world, layout, self.max_speed))
+        space.setBounds(_state_bounds(ob, request.world, layout, planner.max_speed))
         controls = oc.RealVectorControlSpace(space, 2)
         force_bounds = ob.RealVectorBounds(2)
-        force_bounds.setLow(-world.robot.max_force)
-        force_bounds.setHigh(world.robot.max_force)
+        force_bounds.setLow(-self.limit)
+        force_bounds.setHigh(self.limit)
         controls.setBounds(force_bounds)
-        names = self.move_projection if layout.object_offset is None else self.push_projection
+        names = planner.move_projection if layout.object_offset is None else planner.push_projection
         projected = [COORDINATES[name] for name in names]
         space.registerDefaultProjection(
-            ob.RealVectorOrthogonalProjectionEvaluator(space, [self.cell_size] * len(projected), projected)
+            ob.RealVectorOrthogonalProjectionEvaluator(space, [planner.cell_size] * len(projected), projected)
         )
-
-        setup = oc.SimpleSetup(controls)
+        setup = self.setup = oc.SimpleSetup(controls)
         info = setup.getSpaceInformation()
         info.setPropagationStepSize(request.step_size)
         shortest = request.min_control_steps
         info.setMinMaxControlDuration(shortest, max(shortest, request.max_control_steps))
+        setup.setStatePropagator(self._propagator(propagator, layout))
+        setup.setStateValidityChecker(lambda state: self._valid(state, geometry, layout))
 
-        limit = world.robot.max_force
-        calls = 0
+        class _Goal(ob.GoalRegion):  # type: ignore[misc]
+            def distanceGoal(self, state: object) -> float:  # OMPL's name
+                return float(goal_distance([state[i] for i in range(dim)]))  # type: ignore[index]
+
+        goal = _Goal(info)
+        goal.setThreshold(planner.goal_tolerance)
+        setup.setGoal(goal)
+        start = space.allocState()
+        for i, value in enumerate(layout.reduce(layout.base)):
+            start[i] = value
+        start[dim] = 0.0
+        setup.setStartState(start)
+        setup.setPlanner(getattr(oc, ALGORITHMS[planner.algorithm])(info))
+
+    def _propagator(self, propagator: Propagator, layout: _Layout) -> Callable[[object, object, float, object], None]:
+        dim, limit = self.dim, self.limit
 
         def propagate(start: object, control: object, duration: float, result: object) -> None:
-            nonlocal calls
-            calls += 1
+            self.calls += 1
             reduced = [start[i] for i in range(dim)]  # type: ignore[index]  # read all before writing
             fx, fy = _clip(control[0], control[1], limit)  # type: ignore[index]
             propagator.set_state(layout.expand(reduced))
@@ -368,63 +434,27 @@ class OmplMotionPlanner:
                 result[i] = values[i]  # type: ignore[index]
             result[dim] = 0.0  # type: ignore[index]
 
-        def valid(state: object) -> bool:
-            if state[dim] > 0.5:  # type: ignore[index]
-                return False
-            return _state_ok([state[i] for i in range(dim)], geometry, layout)  # type: ignore[index]
+        return propagate
 
-        setup.setStatePropagator(propagate)
-        setup.setStateValidityChecker(valid)
-
-        class _Goal(ob.GoalRegion):  # type: ignore[misc]
-            def distanceGoal(self, state: object) -> float:  # OMPL's name
-                return float(goal_distance([state[i] for i in range(dim)]))  # type: ignore[index]
-
-        goal = _Goal(info)
-        goal.setThreshold(self.goal_tolerance)
-        setup.setGoal(goal)
-        start = space.allocState()
-        for i, value in enumerate(layout.reduce(layout.base)):
-            start[i] = value
-        start[dim] = 0.0
-        setup.setStartState(start)
-        setup.setPlanner(getattr(oc, ALGORITHMS[self.algorithm])(info))
-
-        budget = request.budget
-        time_limit = request.time_limit
-        began = time.perf_counter()
-        timed_out = False
-
-        def stop() -> bool:
-            nonlocal timed_out
-            if calls >= budget:
-                return True
-            if time_limit is not None and time.perf_counter() - began >= time_limit:
-                timed_out = True
-                return True
+    def _valid(self, state: object, geometry: _Geometry, layout: _Layout) -> bool:
+        dim = self.dim
+        if state[dim] > 0.5:  # type: ignore[index]
             return False
+        return _state_ok([state[i] for i in range(dim)], geometry, layout)  # type: ignore[index]
 
-        status = setup.solve(ob.PlannerTerminationCondition(stop))
-        outcome.propagations = calls
-        exact = status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION and setup.haveExactSolutionPath()
-        if not exact:
-            if timed_out:
-                message = f"no path within {time_limit:g} s ({calls} propagations)"
-                return outcome.finish(ActionStatus.TIMEOUT, message=message)
-            return outcome.finish(ActionStatus.NO_PATH, message=f"no path within {calls} propagations")
-
-        path = setup.getSolutionPath()
+    def solution(self) -> tuple[list[list[float]], list[tuple[tuple[float, float], int]]]:
+        """The solution path's states (reduced) and its pieces: (clipped force, number of steps)."""
+        path = self.setup.getSolutionPath()
+        dim, limit, step = self.dim, self.limit, self.request.step_size
         states = [[path.getState(k)[i] for i in range(dim)] for k in range(path.getStateCount())]
         pieces = [
             (
                 _clip(path.getControl(k)[0], path.getControl(k)[1], limit),
-                max(1, round(path.getControlDuration(k) / request.step_size)),
+                max(1, round(path.getControlDuration(k) / step)),
             )
             for k in range(path.getControlCount())
         ]
-        if goal_distance(states[-1]) >= self.goal_tolerance:  # defensive: OMPL said exact
-            return outcome.finish(ActionStatus.NO_PATH, message="the planner's path does not reach the goal")
-        return _play_back(request, propagator=propagator, layout=layout, states=states, pieces=pieces, outcome=outcome)
+        return states, pieces
 
 
 _CONSTRUCTIBLE: dict[str, bool] = {}
@@ -599,7 +629,8 @@ def _applications(
         run = logs[first : last + 1]
         begin, end = states[first], states[last + 1]
         displacements = tuple(
-            math.hypot(end[4 + 6 * i] - begin[4 + 6 * i], end[5 + 6 * i] - begin[5 + 6 * i]) for i in range(count)
+            math.hypot(end[o] - begin[o], end[o + 1] - begin[o + 1])
+            for o in (world.object_offset(i) for i in range(count))
         )
         impulses = tuple(sum(log.impulses[i] for log in run if i < len(log.impulses)) for i in range(count))
         result.append(

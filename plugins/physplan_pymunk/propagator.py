@@ -142,6 +142,7 @@ class PymunkPropagator:
         self._drag = robot.drag
         self._names = [obj.name for obj in world.movable]
         self._index = {name: i for i, name in enumerate(self._names)}
+        self._offsets = [world.object_offset(i) for i in range(len(world.movable))]
         self._push_force = [obj.required_push_force for obj in world.movable]
         self._push_torque = [
             f * mean_radius(obj.shape)  # type: ignore[arg-type]
@@ -180,6 +181,14 @@ class PymunkPropagator:
         # Friction of a contact is the product of both shapes' values.
         friction = math.sqrt(self.contact_friction)
 
+        self._add_fixed_obstacles(world, friction)
+        self._add_movables(world, values, friction)
+        self._add_robot(world, values, friction)
+        self._track_moving(values)
+
+    def _add_fixed_obstacles(self, world: World, friction: float) -> None:
+        """Fixed obstacles and the bound walls: static shapes, added first and in a fixed order."""
+        space = self._space
         self._fixed_bodies: list[pymunk.Body] = []
         for obstacle in world.fixed:
             body = pymunk.Body(body_type=pymunk.Body.STATIC)
@@ -194,10 +203,13 @@ class PymunkPropagator:
             self._fixed_bodies.append(body)
         self._add_bound_walls(world, friction)
 
+    def _add_movables(self, world: World, values: list[float], friction: float) -> None:
+        """A body and shape per movable object; the frozen ones (static bodies) go into the space now."""
+        space = self._space
         self._bodies: list[pymunk.Body] = []
         self._shapes: list[pymunk.Shape] = []
         for i, obj in enumerate(world.movable):
-            k = 4 + 6 * i
+            k = self._offsets[i]
             frozen = i in self._frozen
             if frozen:
                 body = pymunk.Body(body_type=pymunk.Body.STATIC)
@@ -228,6 +240,9 @@ class PymunkPropagator:
         for i in sorted(self._frozen):
             space.add(self._bodies[i], self._shapes[i])
 
+    def _add_robot(self, world: World, values: list[float], friction: float) -> None:
+        """The robot, then the moving objects, go into the space."""
+        space = self._space
         robot = world.robot
         rbody = pymunk.Body(robot.mass, math.inf)
         rbody.position = (values[0], values[1])
@@ -242,16 +257,23 @@ class PymunkPropagator:
         self._moving = [i for i in range(len(self._bodies)) if i not in self._frozen]
         for i in self._moving:
             space.add(self._bodies[i], self._shapes[i])
+
+    def _track_moving(self, values: list[float]) -> None:
+        """Bookkeeping of the moving objects: their ids, floor joints, last motion and contacts."""
+        space = self._space
+        rshape = self._robot_shape
         self._dynamic_shapes = [rshape] + [self._shapes[i] for i in self._moving]
         self._moving_bodies = [chipmunk.body(self._bodies[i]) for i in self._moving]
         # Each moving object's (x, y, yaw, vx, vy, wz) at the start of the next step,
         # and whether its last step may have left an impulse in its floor joints.
-        self._motion = {i: tuple(values[4 + 6 * i : 10 + 6 * i]) for i in self._moving}
+        self._motion = {i: tuple(values[self._offsets[i] : self._offsets[i] + 6]) for i in self._moving}
         self._stirred = dict.fromkeys(self._moving, False)
         # A *quiet* object is exactly at rest, untouched, with idle floor joints and
         # no contacts: a step cannot change it unless something touches it, so
         # step() neither resets nor reads it (a large saving with many objects).
-        self._quiet = {i: self.exact and not any(values[7 + 6 * i : 10 + 6 * i]) for i in self._moving}
+        self._quiet = {
+            i: self.exact and not any(values[self._offsets[i] + 3 : self._offsets[i] + 6]) for i in self._moving
+        }
         self._touched_now: set[int] = set()
         # _clear_caches re-adds moving shapes with these ids, so the broad phase
         # keeps finding contacts in the same order.
@@ -497,7 +519,7 @@ class PymunkPropagator:
         set_velocity(r, (values[2], values[3]))
         motion, quiet = self._motion, self._quiet
         for i, b in zip(self._moving, self._moving_bodies, strict=True):
-            k = 4 + 6 * i
+            k = self._offsets[i]
             motion[i] = tuple(values[k : k + 6])
             if quiet[i] and (values[k + 3] or values[k + 4] or values[k + 5]):
                 quiet[i] = False
@@ -511,7 +533,7 @@ class PymunkPropagator:
     def _set_frozen(self, values: list[float]) -> None:
         moved = False
         for i, old in self._frozen_state.items():
-            k = 4 + 6 * i
+            k = self._offsets[i]
             new = values[k : k + 6]
             if new[:3] != old.tolist()[:3]:
                 moved = True
@@ -548,7 +570,7 @@ class PymunkPropagator:
         for i in self._frozen - wanted:
             del self._frozen_state[i]
         for i in wanted - self._frozen:
-            self._frozen_state[i] = state[4 + 6 * i : 10 + 6 * i].copy()
+            self._frozen_state[i] = state[self._require_world().object_slice(i)].copy()
         self._frozen = wanted
         self._build(state)
 

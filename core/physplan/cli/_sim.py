@@ -45,7 +45,7 @@ class SimulationResult:
             self.world.robot.name: dict(zip(("x", "y", "vx", "vy"), self.state[:4], strict=True)),
         }
         for i, body in enumerate(self.world.movable):
-            values = self.state[4 + 6 * i : 10 + 6 * i]
+            values = self.state[self.world.object_slice(i)]
             bodies[body.name] = dict(zip(("x", "y", "yaw", "vx", "vy", "wz"), values, strict=True))
             bodies[body.name]["displacement"] = self.displacements[i]
             bodies[body.name]["impulse"] = self.impulses[i]
@@ -173,8 +173,9 @@ def sim(
         f"{result.robot_distance:.4f}",
     )
     for i, body in enumerate(world.movable):
-        x, y, yaw, vx, vy, wz = s[4 + 6 * i : 10 + 6 * i]
-        moved = math.hypot(x - s0[4 + 6 * i], y - s0[5 + 6 * i])
+        x, y, yaw, vx, vy, wz = s[world.object_slice(i)]
+        o = world.object_offset(i)
+        moved = math.hypot(x - s0[o], y - s0[o + 1])
         table.add_row(
             body.name, f"{x:.4f}", f"{y:.4f}", f"{yaw:.4f}", f"{vx:.4f}", f"{vy:.4f}", f"{wz:.4f}", f"{moved:.4f}"
         )

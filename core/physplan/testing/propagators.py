@@ -334,7 +334,7 @@ class PropagatorConformance:
         _same(p.get_state(), s, "get_state() after set_state(get_state())")
         arbitrary = np.array(world.initial_state(), dtype=np.float64)
         arbitrary[:4] = (-1.25, 0.5, 0.3, -0.2)
-        arbitrary[4 + 6 * 2 : 4 + 6 * 3] = (0.5, 2.5, 1.0, 0.1, -0.2, 0.3)
+        arbitrary[world.object_slice(2)] = (0.5, 2.5, 1.0, 0.1, -0.2, 0.3)
         p.set_state(arbitrary)
         _same(p.get_state(), arbitrary, "get_state() after set_state(s)")
         p.set_state(arbitrary.tolist())
