@@ -8,7 +8,8 @@ whose workers
 
 - ignore SIGINT: a Ctrl-C to the terminal's process group reaches physplan,
   which stops them itself (:meth:`LocalExecutor.terminate`), instead of
-  every worker dying in the middle of a call;
+  every worker dying in the middle of a call; SIGTERM ends them quietly
+  (a forked worker would otherwise inherit physplan's own SIGTERM handler);
 - die with their parent on Linux (``PR_SET_PDEATHSIG``): a physplan killed
   with SIGKILL leaves no orphan behind;
 - report their process ids, so :meth:`LocalExecutor.terminate` kills exactly them.
@@ -38,6 +39,8 @@ _PR_SET_PDEATHSIG = 1
 def _start_worker(pids: Any) -> None:
     """Runs first in every worker process (see the module docs)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    # A forked worker inherits physplan's SIGTERM handler; the pool stops workers with SIGTERM.
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
     if sys.platform.startswith("linux"):
         with contextlib.suppress(OSError, AttributeError):
             ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
