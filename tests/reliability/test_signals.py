@@ -61,7 +61,7 @@ def _start() -> tuple[subprocess.Popen[str], list[int]]:
             break
         time.sleep(0.05)
     proc.kill()
-    out, err = proc.communicate()
+    _, err = proc.communicate()
     raise AssertionError(f"the run did not start two workers: {err[-2000:]}")
 
 

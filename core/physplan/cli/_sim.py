@@ -16,12 +16,14 @@ import click
 
 from physplan.catalog import load_scenario
 from physplan.cli import cli
-from physplan.config import default_component
 from physplan.errors import PhysicsError, ScenarioError
 from physplan.models import StepLog, World
-from physplan.plugins import get_plugin_manager
+from physplan.selection import select
 
-__all__ = ["SimulationResult", "simulate"]
+__all__ = ["MAX_SECONDS", "SimulationResult", "simulate"]
+
+MAX_SECONDS = 3600.0
+"""The longest push ``physplan sim`` simulates [s]: an hour of simulated time is 36,000 controls."""
 
 
 @dataclass(frozen=True)
@@ -79,7 +81,11 @@ def simulate(
     """
     if not (math.isfinite(seconds) and seconds > 0):
         raise PhysicsError(f"--seconds must be a positive number of seconds, got {seconds!r}")
-    propagator = get_plugin_manager().component("propagator", physics).create(**(options or {}))
+    if seconds > MAX_SECONDS:
+        raise PhysicsError(f"--seconds {seconds:g} is more than physplan sim simulates ({MAX_SECONDS:g} s at most)")
+    if not (math.isfinite(step) and step > 0):
+        raise PhysicsError(f"the control step must be a positive number of seconds, got {step!r}")
+    propagator = select("propagator", physics).create(**(options or {}))
     propagator.reset(world)
     start = tuple(float(v) for v in propagator.get_state())
     distance = 0.0
@@ -129,8 +135,18 @@ def _force(_ctx: click.Context, _param: click.Parameter, value: str) -> tuple[fl
     metavar="FX,FY",
     help="Planar force on the robot [N], e.g. --force=20,-5 (clipped to the robot's max force).",
 )
-@click.option("--seconds", type=float, required=True, help="How long to apply it [s].")
-@click.option("--substep", type=float, default=None, help="Physics sub-step [s] (default: the engine's, 1/60).")
+@click.option(
+    "--seconds",
+    type=click.FloatRange(min=0.0, min_open=True, max=MAX_SECONDS),
+    required=True,
+    help=f"How long to apply it [s] (at most {MAX_SECONDS:g}).",
+)
+@click.option(
+    "--substep",
+    type=click.FloatRange(min=0.0, min_open=True, max=1.0),
+    default=None,
+    help="Physics sub-step [s] (default: the engine's, 1/60).",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
 def sim(
     *,
@@ -149,11 +165,16 @@ def sim(
             "has no physical world (task level only); physplan sim needs geometry and masses",
             source=str(loaded.source or scenario),
         )
-    name = physics or default_component("propagator")
+    name = select("propagator", physics, needs={"2d"}, purpose="physplan sim").name
     options = {} if substep is None else {"substep": substep}
     result = simulate(world, name, force, seconds, options=options)
+    if not all(math.isfinite(v) for v in (*result.state, result.robot_distance, *result.impulses)):
+        raise PhysicsError(
+            f"the simulation with {name} ended in a non-finite state (it diverged); "
+            "the scenario's masses, forces or drag are outside what the engine integrates"
+        )
     if as_json:
-        click.echo(json.dumps(result.as_dict(), indent=2, sort_keys=True))
+        click.echo(json.dumps(result.as_dict(), indent=2, sort_keys=True, allow_nan=False))
         return
     from rich.console import Console
     from rich.table import Table
