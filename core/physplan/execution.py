@@ -26,9 +26,11 @@ from __future__ import annotations
 
 import hashlib
 import heapq
+import inspect
 import signal
 import threading
 import time
+import traceback
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, wait
 from contextlib import contextmanager
@@ -198,6 +200,11 @@ def evaluate_action(task: ActionTask) -> ActionOutcome:
         except PhysplanError:
             raise
         except Exception as exc:
+            if _raised_in(exc, propagator, planner):
+                raise ComponentError(
+                    f"{physics.label} raised while {motion.name!r} planned {request.action}: "
+                    f"{type(exc).__name__}: {exc}"
+                ) from exc
             raise ComponentError(
                 f"{motion.label} raised on {request.action}: {type(exc).__name__}: {exc} (physics {physics.name!r})"
             ) from exc
@@ -205,6 +212,25 @@ def evaluate_action(task: ActionTask) -> ActionOutcome:
         if isinstance(propagator, Closeable):
             propagator.close()
     return _checked_outcome(outcome, request, motion.label)
+
+
+def _raised_in(exc: BaseException, suspect: object, other: object) -> bool:
+    """Whether ``exc`` came from ``suspect``'s code rather than ``other``'s: whose module the innermost
+    frame of either belongs to (a propagator's exception surfaces through the motion planner's solve)."""
+
+    def module_file(obj: object) -> str | None:
+        try:
+            return inspect.getfile(type(obj))
+        except (TypeError, OSError):  # a class without a file (built in, or made in a REPL)
+            return None
+
+    mine, theirs = module_file(suspect), module_file(other)
+    for frame in reversed(traceback.extract_tb(exc.__traceback__)):
+        if frame.filename == mine:
+            return True
+        if frame.filename == theirs:
+            return False
+    return False
 
 
 def _checked_outcome(outcome: object, request: MotionRequest, label: str) -> ActionOutcome:

@@ -33,7 +33,13 @@ from physplan.protocols import Closeable, CostModel, Executor, MotionPlanner, Pr
 from physplan.registry import Component
 from physplan.selection import select
 
-__all__ = ["RunResult", "reprice", "run", "run_options", "run_with_scenario"]
+__all__ = ["DEFAULT_ACTION_TIMEOUT", "RunResult", "reprice", "run", "run_options", "run_with_scenario"]
+
+DEFAULT_ACTION_TIMEOUT = 600.0
+"""The per-action wall-clock guard [s] when actions run in worker processes and none is given.
+
+Generous on purpose: it only stops a component that hangs (the bundled ones finish
+an action in seconds within their propagation budget)."""
 
 
 @dataclass(frozen=True)
@@ -196,6 +202,9 @@ def _play(
         workers = min(opts.workers, max(1, len(tree)))
         executor = InProcessExecutor() if components.executor is None else components.executor.create(workers=workers)
     slots = executor.max_workers if isinstance(executor, SizedExecutor) else opts.workers
+    guard = opts.action_timeout
+    if guard is None and not isinstance(executor, InProcessExecutor):
+        guard = DEFAULT_ACTION_TIMEOUT
     try:
         execute_tree(
             scenario,
@@ -208,7 +217,7 @@ def _play(
             slots=slots,
             physics_options=opts.options_for("propagator"),
             motion_options=opts.options_for("motion"),
-            guard=opts.action_timeout,
+            guard=guard,
             progress=progress,
         )
     except BaseException:

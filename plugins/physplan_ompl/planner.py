@@ -338,9 +338,10 @@ class OmplMotionPlanner:
         exact = status.getStatus() == ob.PlannerStatus.EXACT_SOLUTION and problem.setup.haveExactSolutionPath()
         if not exact:
             if timed_out:
-                message = f"no path within {time_limit:g} s ({problem.calls} propagations)"
+                message = f"no path within {time_limit:g} s ({problem.calls} propagations){problem.diverged()}"
                 return outcome.finish(ActionStatus.TIMEOUT, message=message)
-            return outcome.finish(ActionStatus.NO_PATH, message=f"no path within {problem.calls} propagations")
+            message = f"no path within {problem.calls} propagations{problem.diverged()}"
+            return outcome.finish(ActionStatus.NO_PATH, message=message)
         states, pieces = problem.solution()
         if goal_distance(states[-1]) >= self.goal_tolerance:  # defensive: OMPL said exact
             return outcome.finish(ActionStatus.NO_PATH, message="the planner's path does not reach the goal")
@@ -378,6 +379,8 @@ class _ControlProblem:
         ou.setLogLevel(level)
         self.request = request
         self.calls = 0
+        self.non_finite = 0
+        self.first_non_finite = ""
         self.limit = request.world.robot.max_force
         dim = self.dim = layout.dim
         space = ob.RealVectorStateSpace(dim + 1)
@@ -425,7 +428,10 @@ class _ControlProblem:
             log = propagator.step((fx, fy), duration)
             full = propagator.get_state()
             values = [float(full[i]) for i in layout.slots]
-            if log.touched_fixed or not all(math.isfinite(v) for v in values):
+            finite = all(math.isfinite(v) for v in values)
+            if not finite:
+                self.note_non_finite(values, layout)
+            if log.touched_fixed or not finite:
                 for i in range(dim):
                     result[i] = reduced[i]  # type: ignore[index]
                 result[dim] = _FLAG_INVALID  # type: ignore[index]
@@ -435,6 +441,24 @@ class _ControlProblem:
             result[dim] = 0.0  # type: ignore[index]
 
         return propagate
+
+    def note_non_finite(self, values: Sequence[float], layout: _Layout) -> None:
+        """Count a propagate that produced a non-finite state; remember the first bad entry."""
+        self.non_finite += 1
+        if self.first_non_finite:
+            return
+        k = next(i for i, v in enumerate(values) if not math.isfinite(v))
+        entry = layout.slots[k]
+        self.first_non_finite = f"entry {entry} ({self.request.world.state_owner(entry)}) = {values[k]!r}"
+
+    def diverged(self) -> str:
+        """A sentence for a failure message when the propagator produced non-finite states ('' if it never did)."""
+        if not self.non_finite:
+            return ""
+        return (
+            f"; the propagator returned a non-finite state in {self.non_finite} of {self.calls} propagations "
+            f"(first: {self.first_non_finite})"
+        )
 
     def _valid(self, state: object, geometry: _Geometry, layout: _Layout) -> bool:
         dim = self.dim

@@ -43,7 +43,10 @@ def test_sim_table_and_both_engines_agree(physplan_cli):
     ("args", "message"),
     [
         (["--force", "1,nan", "--seconds", "1"], "control force must be finite"),
-        (["--force", "1,1", "--seconds", "-1"], "Invalid value for '--seconds': -1.0 is not in the range 0.0<x<=3600.0"),
+        (
+            ["--force", "1,1", "--seconds", "-1"],
+            "Invalid value for '--seconds': -1.0 is not in the range 0.0<x<=3600.0",
+        ),
         (["--force", "1,1", "--seconds", "1e308"], "Invalid value for '--seconds': 1e+308 is not in the range"),
         (["--force", "1,1", "--seconds", "nan"], "--seconds must be a positive number of seconds, got nan"),
         (["--force", "1,1", "--seconds", "1", "--substep", "0"], "Invalid value for '--substep'"),
