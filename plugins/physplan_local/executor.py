@@ -6,10 +6,10 @@ With one worker every call runs in the calling process
 start in milliseconds and inherit the loaded plugins; spawned elsewhere)
 whose workers
 
-- ignore SIGINT: a Ctrl-C to the terminal's process group reaches physplan,
-  which stops them itself (:meth:`LocalExecutor.terminate`), instead of
-  every worker dying in the middle of a call; SIGTERM ends them quietly
-  (a forked worker would otherwise inherit physplan's own SIGTERM handler);
+- ignore SIGINT and SIGTERM: a Ctrl-C or a SIGTERM to the terminal's process
+  group reaches physplan, which stops them itself
+  (:meth:`LocalExecutor.terminate`, with SIGKILL), instead of every worker
+  dying in the middle of a call, which would look like a crash;
 - die with their parent on Linux (``PR_SET_PDEATHSIG``): a physplan killed
   with SIGKILL leaves no orphan behind;
 - report their process ids, so :meth:`LocalExecutor.terminate` kills exactly them.
@@ -38,9 +38,10 @@ _PR_SET_PDEATHSIG = 1
 
 def _start_worker(pids: Any) -> None:
     """Runs first in every worker process (see the module docs)."""
+    # physplan itself stops its workers (SIGKILL), whoever got the signal first: a signal to the
+    # whole process group must not make a worker's death look like a crash.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    # A forked worker inherits physplan's SIGTERM handler; the pool stops workers with SIGTERM.
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     if sys.platform.startswith("linux"):
         with contextlib.suppress(OSError, AttributeError):
             ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import physplan
@@ -127,10 +127,10 @@ class Misbehaving:
 
 
 @pytest.fixture
-def misbehaving(plugin_sandbox: Any) -> Iterator[Any]:
+def misbehaving(plugin_sandbox: Any) -> Any:
     sandbox = plugin_sandbox(entry_points=True)
     sandbox.register(Misbehaving(), "misbehaving")
-    yield sandbox
+    return sandbox
 
 
 @pytest.mark.parametrize(
