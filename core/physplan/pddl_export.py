@@ -6,17 +6,117 @@ alternatives become ``(or (and ...) (and ...))`` and the requirement
 (some parsers read the problem's requirements only). Negative preconditions
 become ``(not ...)`` with ``:negative-preconditions``. Motion kinds and roles
 have no PDDL form; they are written as comments.
+
+PDDL readers such as Unified Planning's keep types, objects, predicates and
+actions in one namespace, so a name used twice (the object ``robot`` of type
+``robot``) is refused. :func:`pddl_names` renames the later kinds
+consistently in both files, in this order of precedence: objects (and
+constants) keep their names, then actions, then predicates, then types; a
+clash gets a suffix (``robot`` the type becomes ``robot-type``). Plans mention
+only actions and objects, so a plan read back in PDDL names maps to physplan's
+with :meth:`PddlNames.action_from_pddl` (and usually needs nothing at all).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from physplan.errors import PhysplanError
-from physplan.models import Atom, Domain, Problem
+from physplan.models import Atom, Domain, GroundAction, Problem
 
-__all__ = ["domain_text", "problem_text", "requirements", "write_pddl"]
+__all__ = ["PddlNames", "domain_text", "pddl_names", "problem_text", "requirements", "write_pddl"]
+
+_RESERVED = frozenset({"object", "either", "and", "or", "not", "define", "domain", "problem", "forall", "exists"})
+"""Words a PDDL reader may take for its own in a name position (``object`` is the root type)."""
+
+_SUFFIX = {"action": "act", "predicate": "pred", "type": "type", "object": "obj"}
+
+
+@dataclass(frozen=True)
+class PddlNames:
+    """physplan name → PDDL name, per kind (every name, also those that keep their spelling)."""
+
+    objects: Mapping[str, str] = field(default_factory=dict)
+    actions: Mapping[str, str] = field(default_factory=dict)
+    predicates: Mapping[str, str] = field(default_factory=dict)
+    types: Mapping[str, str] = field(default_factory=dict)
+
+    def object(self, name: str) -> str:
+        """The PDDL name of object (or constant) ``name``."""
+        return self.objects.get(name, name)
+
+    def action(self, name: str) -> str:
+        """The PDDL name of action schema ``name``."""
+        return self.actions.get(name, name)
+
+    def predicate(self, name: str) -> str:
+        """The PDDL name of predicate ``name``."""
+        return self.predicates.get(name, name)
+
+    def type(self, name: str) -> str:
+        """The PDDL name of type ``name``."""
+        return self.types.get(name, name)
+
+    def object_from_pddl(self, name: str) -> str:
+        """The physplan name of the PDDL object ``name`` (PDDL is case-insensitive)."""
+        return _reverse(self.objects, name)
+
+    def action_from_pddl(self, name: str) -> str:
+        """The physplan name of the PDDL action ``name``."""
+        return _reverse(self.actions, name)
+
+    def ground_action_from_pddl(self, name: str, args: Iterable[str]) -> GroundAction:
+        """A ground action of a plan written in PDDL names, in physplan's names."""
+        return GroundAction(name=self.action_from_pddl(name), args=tuple(self.object_from_pddl(a) for a in args))
+
+
+def _reverse(mapping: Mapping[str, str], name: str) -> str:
+    key = name.lower()
+    for original, renamed in mapping.items():
+        if renamed.lower() == key:
+            return original
+    return name
+
+
+def pddl_names(domain: Domain | None, problem: Problem | None = None) -> PddlNames:
+    """The renaming that makes every name of ``domain`` and ``problem`` unique across kinds.
+
+    Objects and constants keep their names (unless one is a PDDL keyword), then
+    actions, predicates and types in that order keep theirs unless an earlier
+    kind (or a keyword) took it, case-insensitively; a renamed one gets a
+    suffix by kind (``-act``, ``-pred``, ``-type``, then ``-2``, ``-3`` ...).
+    Pass the same domain and problem for both files so they agree.
+    """
+    objects = [o.name for o in (*(domain.constants if domain else ()), *(problem.objects if problem else ()))]
+    actions = [a.name for a in domain.actions] if domain else []
+    predicates = [p.name for p in domain.predicates] if domain else []
+    types = [t.name for t in domain.types if t.name != "object"] if domain else []
+    if problem is not None:
+        types += [o.type for o in problem.objects if o.type != "object"]
+    everything = {n.lower() for n in (*objects, *actions, *predicates, *types)}
+    taken: set[str] = set()
+    maps: dict[str, dict[str, str]] = {}
+    for kind, names in (("object", objects), ("action", actions), ("predicate", predicates), ("type", types)):
+        renamed: dict[str, str] = {}
+        kept: set[str] = set()
+        for name in dict.fromkeys(names):
+            key = name.lower()
+            if key in taken or key in _RESERVED:
+                candidate = f"{name}-{_SUFFIX[kind]}"
+                number = 2
+                while candidate.lower() in everything or candidate.lower() in taken or candidate.lower() in kept:
+                    candidate = f"{name}-{_SUFFIX[kind]}-{number}"
+                    number += 1
+                renamed[name] = candidate
+                kept.add(candidate.lower())
+            else:
+                renamed[name] = name
+                kept.add(key)
+        taken |= kept
+        maps[kind] = renamed
+    return PddlNames(objects=maps["object"], actions=maps["action"], predicates=maps["predicate"], types=maps["type"])
 
 
 def requirements(domain: Domain, problem: Problem | None = None) -> tuple[str, ...]:
@@ -31,8 +131,9 @@ def requirements(domain: Domain, problem: Problem | None = None) -> tuple[str, .
     return tuple(needed)
 
 
-def _atom(atom: Atom) -> str:
-    return str(atom)
+def _atom(atom: Atom, names: PddlNames) -> str:
+    args = (a if a.startswith("?") else names.object(a) for a in atom.args)
+    return "(" + " ".join((names.predicate(atom.predicate), *args)) + ")"
 
 
 def _conjunction(atoms: Iterable[str]) -> str:
@@ -58,8 +159,12 @@ def _typed(names: Iterable[tuple[str, str]]) -> str:
     return " ".join(out)
 
 
-def domain_text(domain: Domain, problem: Problem | None = None) -> str:
-    """The PDDL domain file (``problem`` only adds the requirements its goal needs)."""
+def domain_text(domain: Domain, problem: Problem | None = None, *, names: PddlNames | None = None) -> str:
+    """The PDDL domain file (``problem`` adds the requirements its goal needs and the names it takes).
+
+    :param names: the renaming (default: :func:`pddl_names` of ``domain`` and ``problem``).
+    """
+    names = names or pddl_names(domain, problem)
     lines = [f"(define (domain {domain.name})"]
     lines.append(f"  (:requirements {' '.join(requirements(domain, problem))})")
     if domain.types:
@@ -67,34 +172,40 @@ def domain_text(domain: Domain, problem: Problem | None = None) -> str:
         for t in domain.types:
             if t.name == "object":
                 continue
-            by_parent.setdefault(t.parent or "object", []).append(t.name)
+            by_parent.setdefault(names.type(t.parent or "object"), []).append(names.type(t.name))
         body = " ".join(" ".join(names) + f" - {parent}" for parent, names in by_parent.items())
         lines.append(f"  (:types {body})")
     if domain.constants:
-        lines.append(f"  (:constants {_typed((c.name, c.type) for c in domain.constants)})")
+        constants = _typed((names.object(c.name), names.type(c.type)) for c in domain.constants)
+        lines.append(f"  (:constants {constants})")
     preds = []
     for predicate in domain.predicates:
-        args = _typed((f"?x{i}", t) for i, t in enumerate(predicate.types, start=1))
-        preds.append(f"({predicate.name}{' ' + args if args else ''})")
+        args = _typed((f"?x{i}", names.type(t)) for i, t in enumerate(predicate.types, start=1))
+        preds.append(f"({names.predicate(predicate.name)}{' ' + args if args else ''})")
     lines.append("  (:predicates " + "\n               ".join(preds) + ")")
     for action in domain.actions:
         lines.append("")
         roles = " ".join(f"{b.role}={b.parameter}" for b in action.roles)
         lines.append(f"  ; motion: {action.motion.value}" + (f"; roles: {roles}" if roles else ""))
-        lines.append(f"  (:action {action.name}")
-        params = _typed((p.name, p.type) for p in action.parameters)
+        lines.append(f"  (:action {names.action(action.name)}")
+        params = _typed((p.name, names.type(p.type)) for p in action.parameters)
         lines.append(f"    :parameters ({params})")
-        pre = [_atom(a) for a in action.preconditions] + [f"(not {_atom(a)})" for a in action.negative_preconditions]
+        pre = [_atom(a, names) for a in action.preconditions]
+        pre += [f"(not {_atom(a, names)})" for a in action.negative_preconditions]
         # An empty precondition is written as (and): some parsers (pddl 0.5.1) need the key.
         lines.append(f"    :precondition {_conjunction(pre)}")
-        effects = [_atom(a) for a in action.add] + [f"(not {_atom(a)})" for a in action.delete]
+        effects = [_atom(a, names) for a in action.add] + [f"(not {_atom(a, names)})" for a in action.delete]
         lines.append(f"    :effect {_conjunction(effects) if effects else '(and)'})")
     lines.append(")")
     return "\n".join(lines) + "\n"
 
 
-def problem_text(problem: Problem, domain: Domain | None = None) -> str:
-    """The PDDL problem file; several goal alternatives become ``(or (and ...) ...)``."""
+def problem_text(problem: Problem, domain: Domain | None = None, *, names: PddlNames | None = None) -> str:
+    """The PDDL problem file; several goal alternatives become ``(or (and ...) ...)``.
+
+    :param names: the renaming (default: :func:`pddl_names` of ``domain`` and ``problem``).
+    """
+    names = names or pddl_names(domain, problem)
     lines = [f"(define (problem {problem.name})", f"  (:domain {problem.domain})"]
     if domain is not None:
         lines.append(f"  (:requirements {' '.join(requirements(domain, problem))})")
@@ -102,13 +213,13 @@ def problem_text(problem: Problem, domain: Domain | None = None) -> str:
         lines.append("  (:requirements :strips :typing :disjunctive-preconditions)")
     # Objects the domain declares as constants are not declared again.
     constants = {c.name for c in domain.constants} if domain is not None else set()
-    objects = [(o.name, o.type) for o in problem.objects if o.name not in constants]
+    objects = [(names.object(o.name), names.type(o.type)) for o in problem.objects if o.name not in constants]
     if objects:
         lines.append(f"  (:objects {_typed(objects)})")
     lines.append("  (:init")
-    lines += [f"    {_atom(fact)}" for fact in problem.init]
+    lines += [f"    {_atom(fact, names)}" for fact in problem.init]
     lines.append("  )")
-    alternatives = [[_atom(a) for a in alternative] for alternative in problem.goal]
+    alternatives = [[_atom(a, names) for a in alternative] for alternative in problem.goal]
     if len(alternatives) == 1:
         goal = _conjunction(alternatives[0]) if alternatives[0] else "(and)"
     else:
@@ -136,7 +247,8 @@ def write_pddl(domain: Domain, problem: Problem, directory: Path, *, force: bool
     existing = [str(t) for t in targets if t.exists()]
     if existing and not force:
         raise PhysplanError(f"{', '.join(existing)}: already exists; use --force to overwrite")
-    texts = (domain_text(domain, problem), problem_text(problem, domain))
+    names = pddl_names(domain, problem)
+    texts = (domain_text(domain, problem, names=names), problem_text(problem, domain, names=names))
     try:
         directory.mkdir(parents=True, exist_ok=True)
         for target, text in zip(targets, texts, strict=True):

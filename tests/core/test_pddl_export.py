@@ -14,6 +14,7 @@ from physplan.models import (
     ActionSchema,
     Atom,
     Domain,
+    GroundAction,
     MotionKind,
     Parameter,
     Predicate,
@@ -149,3 +150,55 @@ def test_write_into_a_file_is_an_error(tmp_path: Path) -> None:
     target.write_text("x")
     with pytest.raises(PhysplanError, match="exists and is not a directory"):
         write_pddl(DOMAIN, _problem(((_atom("(ready)"),),)), target)
+
+
+CLASHING = Domain(
+    name="clash",
+    types=(TypeDeclaration(name="robot"), TypeDeclaration(name="go"), TypeDeclaration(name="robot-type")),
+    predicates=(Predicate(name="go", types=("robot",)), Predicate(name="at", types=("robot", "go"))),
+    actions=(
+        ActionSchema(
+            name="go",
+            parameters=(Parameter(name="?r", type="robot"), Parameter(name="?p", type="go")),
+            add=(_atom("(go ?r)"), _atom("(at ?r ?p)")),
+        ),
+    ),
+)
+CLASHING_PROBLEM = Problem(
+    name="p",
+    domain="clash",
+    objects=(TypedObject(name="robot", type="robot"), TypedObject(name="at", type="go")),
+    goal=((_atom("(at robot at)"),),),
+)
+
+
+def test_names_used_twice_are_renamed_by_precedence_consistently_in_both_files() -> None:
+    from physplan.pddl_export import pddl_names
+
+    names = pddl_names(CLASHING, CLASHING_PROBLEM)
+    # objects keep their names, then actions, predicates, types; suffixes avoid every other name
+    assert names.object("robot") == "robot"
+    assert names.object("at") == "at"
+    assert names.action("go") == "go"
+    assert names.predicate("go") == "go-pred"
+    assert names.predicate("at") == "at-pred"
+    assert names.type("robot") == "robot-type-2"  # "robot-type" is already a type
+    assert names.type("robot-type") == "robot-type"
+    assert names.type("go") == "go-type"
+    domain, problem = domain_text(CLASHING, CLASHING_PROBLEM), problem_text(CLASHING_PROBLEM, CLASHING)
+    assert "(:types robot-type-2 go-type robot-type - object)" in domain
+    assert "(go-pred ?x1 - robot-type-2)" in domain
+    assert ":parameters (?r - robot-type-2 ?p - go-type)" in domain
+    assert ":effect (and (go-pred ?r) (at-pred ?r ?p)))" in domain
+    assert "(:objects robot - robot-type-2 at - go-type)" in problem
+    assert "(:goal (at-pred robot at))" in problem
+    assert names.ground_action_from_pddl("GO", ["Robot", "at"]) == GroundAction(name="go", args=("robot", "at"))
+
+
+def test_names_without_clashes_are_unchanged() -> None:
+    from physplan.pddl_export import pddl_names
+
+    problem = _problem(((_atom("(ready)"),),))
+    names = pddl_names(DOMAIN, problem)
+    for kind in (names.objects, names.actions, names.predicates, names.types):
+        assert all(k == v for k, v in kind.items())
