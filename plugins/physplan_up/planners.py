@@ -1,0 +1,151 @@
+"""Unified Planning engines as physplan task planners (``up:NAME``).
+
+A UP engine sees physplan's task level through the PDDL export, read by UP's
+own PDDL reader. Its plans are mapped back to physplan's ground actions and
+passed through physplan's reference semantics (:mod:`physplan.traces`): each
+plan is cut down to a perfectly justified subsequence, put in Foata normal
+form, and classes already seen are dropped; the plans are listed by
+(length, actions), as the bundled GraphPlan lists them.
+
+- ``mode="shortest"``: the engine's one plan (OneshotPlanner), justified.
+  ``horizon`` is its length.
+- ``mode="all"`` (top-k engines only, e.g. SymK): every loopless plan of at
+  most L actions (a perfectly justified plan never revisits a state, so
+  nothing is lost), justified and deduplicated. L is ``limits.horizon`` when
+  given; by default the length of the longest of the goal alternatives'
+  shortest plans (each alternative solved on its own: the sequential form of
+  the paper's rule that every alternative must appear), plus
+  ``limits.extra_levels``. For a sequential planner a level is one action.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from typing import Any
+
+from physplan.errors import CapabilityError, NotAvailableError, PlanningError
+from physplan.models import Domain, GroundAction, PlanLimits, PlanStatus, Problem, TaskPlan
+from physplan.traces import PlanTraces
+from unified_planning.engines import PlanGenerationResultStatus as Status
+from unified_planning.environment import Environment
+
+from physplan_up.convert import plan_from_up, to_up
+
+__all__ = ["UpPlanStream", "UpTaskPlanner", "environment"]
+
+_FAILED = {Status.INTERNAL_ERROR, Status.UNSUPPORTED_PROBLEM, Status.MEMOUT, Status.TIMEOUT}
+
+_environment: Environment | None = None
+
+
+def environment() -> Environment:
+    """physplan's own UP environment (engines' credits are not printed; the user's global one is untouched)."""
+    global _environment
+    if _environment is None:
+        _environment = Environment()
+        _environment.credits_stream = None
+    return _environment
+
+
+class UpTaskPlanner:
+    """A :class:`~physplan.protocols.TaskPlanner` over the UP engine ``engine``.
+
+    :param engine: the engine's name in UP's factory (``symk``, ``fast-downward``...).
+    :param top_k: the engine enumerates every plan up to a length bound (needed for ``mode="all"``).
+    """
+
+    def __init__(self, engine: str, *, top_k: bool = False) -> None:
+        self.engine = engine
+        self.top_k = top_k
+
+    def plans(self, domain: Domain, problem: Problem, limits: PlanLimits) -> UpPlanStream:
+        """The engine's plans as physplan trace classes, lazily (nothing runs until iteration).
+
+        :raises PlanningError: for an unknown mode.
+        """
+        if limits.mode not in ("all", "shortest"):
+            raise PlanningError(f"up:{self.engine}: unknown mode {limits.mode!r}; modes: all, shortest")
+        return UpPlanStream(self, domain, problem, limits)
+
+
+class UpPlanStream:
+    """The lazy result of :meth:`UpTaskPlanner.plans`; ``horizon`` is the plan-length bound used."""
+
+    def __init__(self, planner: UpTaskPlanner, domain: Domain, problem: Problem, limits: PlanLimits) -> None:
+        self.planner = planner
+        self.domain = domain
+        self.problem = problem
+        self.limits = limits
+        self.horizon: int | None = None
+        self.status: PlanStatus = PlanStatus.UNSOLVABLE
+
+    @property
+    def label(self) -> str:
+        return f"up:{self.planner.engine}"
+
+    def _engine_class(self, up_problem: Any) -> Any:
+        factory = environment().factory
+        if self.planner.engine not in factory.engines:
+            raise NotAvailableError(
+                f"{self.label}: UP has no engine {self.planner.engine!r}; installed: {', '.join(factory.engines)}"
+            )
+        engine = factory.engine(self.planner.engine)
+        if not engine.supports(up_problem.kind):
+            features = ", ".join(sorted(up_problem.kind.features))
+            raise CapabilityError(f"{self.label}: the UP engine does not support this problem's kind ({features})")
+        return engine
+
+    def _solve(self, domain: Domain, problem: Problem, **params: Any) -> Iterator[tuple[GroundAction, ...]]:
+        """Every plan the engine returns for ``problem`` (oneshot without params, anytime with them)."""
+        up_problem, names = to_up(domain, problem, environment())
+        engine = self._engine_class(up_problem)
+        factory = environment().factory
+        if params or not engine.is_oneshot_planner():
+            with factory.AnytimePlanner(name=self.planner.engine, params=params) as planner:
+                results = list(planner.get_solutions(up_problem))
+        else:
+            with factory.OneshotPlanner(name=self.planner.engine) as planner:
+                results = [planner.solve(up_problem)]
+        for result in results:
+            if result.status in _FAILED:
+                why = "; ".join(m.message.strip() for m in result.log_messages or () if m.message.strip())
+                raise PlanningError(
+                    f"{self.label}: the engine ended with {result.status.name}" + (f": {why}" if why else "")
+                )
+            if result.plan is not None:
+                yield plan_from_up(result.plan, names)
+
+    def _top_k(self, domain: Domain, problem: Problem, bound: int) -> Iterator[tuple[GroundAction, ...]]:
+        # SymK's bound is exclusive; loopless ("simple") plans lose no perfectly justified one
+        return self._solve(domain, problem, number_of_plans=None, loopless=True, plan_cost_bound=bound + 1)
+
+    def _default_bound(self) -> int | None:
+        lengths = []
+        for alternative in self.problem.goal:
+            single = self.problem.model_copy(update={"goal": (alternative,)})
+            first = next(self._solve(self.domain, single, number_of_plans=1, loopless=True), None)
+            if first is not None:
+                lengths.append(len(first))
+        return max(lengths) + self.limits.extra_levels if lengths else None
+
+    def _classes(self) -> list[TaskPlan]:
+        traces = PlanTraces(self.domain, self.problem)
+        if self.limits.mode == "shortest":
+            raw = list(self._solve(self.domain, self.problem))
+            plans = traces.classes(raw, justify=True)
+            self.horizon = max((len(p.actions) for p in plans), default=None)
+            return plans
+        if not self.planner.top_k:
+            raise CapabilityError(f"{self.label}: the engine returns one plan; it cannot enumerate all plans")
+        bound = self.limits.horizon if self.limits.horizon is not None else self._default_bound()
+        self.horizon = bound
+        if bound is None:
+            return []
+        return traces.classes(self._top_k(self.domain, self.problem, bound), justify=True)
+
+    def __iter__(self) -> Iterator[TaskPlan]:
+        for count, plan in enumerate(self._classes(), start=1):
+            self.status = PlanStatus.SOLVED
+            yield plan
+            if self.limits.max_plans is not None and count >= self.limits.max_plans:
+                return
