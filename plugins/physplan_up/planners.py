@@ -20,6 +20,7 @@ form, and classes already seen are dropped; the plans are listed by
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Iterator
 from typing import Any
 
@@ -27,24 +28,35 @@ from physplan.errors import CapabilityError, NotAvailableError, PlanningError
 from physplan.models import Domain, GroundAction, PlanLimits, PlanStatus, Problem, TaskPlan
 from physplan.traces import PlanTraces
 from unified_planning.engines import PlanGenerationResultStatus as Status
-from unified_planning.environment import Environment
+from unified_planning.environment import Environment, get_environment
 
 from physplan_up.convert import plan_from_up, to_up
 
-__all__ = ["UpPlanStream", "UpTaskPlanner", "environment"]
+__all__ = ["UpPlanStream", "UpTaskPlanner", "environment", "quiet_credits"]
 
 _FAILED = {Status.INTERNAL_ERROR, Status.UNSUPPORTED_PROBLEM, Status.MEMOUT, Status.TIMEOUT}
 
-_environment: Environment | None = None
-
 
 def environment() -> Environment:
-    """physplan's own UP environment (engines' credits are not printed; the user's global one is untouched)."""
-    global _environment
-    if _environment is None:
-        _environment = Environment()
-        _environment.credits_stream = None
-    return _environment
+    """The UP environment physplan plans in: UP's global one.
+
+    Not a private one: UP 1.3 grounds some actions (in its validator and
+    simulator) in the global environment whatever the problem's, and then
+    refuses to mix the two.
+    """
+    return get_environment()
+
+
+@contextlib.contextmanager
+def quiet_credits() -> Iterator[None]:
+    """Engines print their credits on stdout when created; physplan's output (``--json``) must stay clean."""
+    env = environment()
+    stream = env.credits_stream
+    env.credits_stream = None
+    try:
+        yield
+    finally:
+        env.credits_stream = stream
 
 
 class UpTaskPlanner:
@@ -101,10 +113,10 @@ class UpPlanStream:
         engine = self._engine_class(up_problem)
         factory = environment().factory
         if params or not engine.is_oneshot_planner():
-            with factory.AnytimePlanner(name=self.planner.engine, params=params) as planner:
+            with quiet_credits(), factory.AnytimePlanner(name=self.planner.engine, params=params) as planner:
                 results = list(planner.get_solutions(up_problem))
         else:
-            with factory.OneshotPlanner(name=self.planner.engine) as planner:
+            with quiet_credits(), factory.OneshotPlanner(name=self.planner.engine) as planner:
                 results = [planner.solve(up_problem)]
         for result in results:
             if result.status in _FAILED:
