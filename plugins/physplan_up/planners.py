@@ -8,7 +8,9 @@ form, and classes already seen are dropped; the plans are listed by
 (length, actions), as the bundled GraphPlan lists them.
 
 - ``mode="shortest"``: the engine's one plan (OneshotPlanner), justified.
-  ``horizon`` is its length.
+  ``horizon`` is its length; a given ``limits.horizon`` drops it when it is
+  longer (exact for optimal engines; a satisficing one may have missed a
+  shorter plan).
 - ``mode="all"`` (top-k engines only, e.g. SymK): every loopless plan of at
   most L actions (a perfectly justified plan never revisits a state, so
   nothing is lost), justified and deduplicated. L is ``limits.horizon`` when
@@ -33,6 +35,11 @@ from unified_planning.environment import Environment, get_environment
 from physplan_up.convert import plan_from_up, to_up
 
 __all__ = ["UpPlanStream", "UpTaskPlanner", "environment", "quiet_credits"]
+
+_TOP_QUALITY = {
+    "symk": "symq_bd(simple=true,plan_selection=top_k(num_plans=infinity,dump_plans=true),quality=1.0)",
+}
+"""Engine → parameter value that makes it return every loopless plan of optimal length."""
 
 _FAILED = {Status.INTERNAL_ERROR, Status.UNSUPPORTED_PROBLEM, Status.MEMOUT, Status.TIMEOUT}
 
@@ -131,6 +138,13 @@ class UpPlanStream:
         # SymK's bound is exclusive; loopless ("simple") plans lose no perfectly justified one
         return self._solve(domain, problem, number_of_plans=None, loopless=True, plan_cost_bound=bound + 1)
 
+    def _all_optimal(self) -> list[tuple[GroundAction, ...]] | None:
+        """Every loopless optimal plan in one run, for engines that can (SymK's top-quality search); else None."""
+        config = _TOP_QUALITY.get(self.planner.engine)
+        return (
+            None if config is None else list(self._solve(self.domain, self.problem, symk_anytime_search_config=config))
+        )
+
     def _default_bound(self) -> int | None:
         lengths = []
         for alternative in self.problem.goal:
@@ -145,14 +159,26 @@ class UpPlanStream:
         if self.limits.mode == "shortest":
             raw = list(self._solve(self.domain, self.problem))
             plans = traces.classes(raw, justify=True)
-            self.horizon = max((len(p.actions) for p in plans), default=None)
+            if self.limits.horizon is not None:  # the engine cannot be bounded: its plan is kept or not
+                plans = [p for p in plans if len(p.actions) <= self.limits.horizon]
+                self.horizon = self.limits.horizon
+            else:
+                self.horizon = max((len(p.actions) for p in plans), default=None)
             return plans
         if not self.planner.top_k:
             raise CapabilityError(f"{self.label}: the engine returns one plan; it cannot enumerate all plans")
+        if self.limits.horizon is None and self.limits.extra_levels == 0 and len(self.problem.goal) == 1:
+            # one alternative: its shortest plans are exactly the plans within the default bound
+            optimal = self._all_optimal()
+            if optimal is not None:
+                self.horizon = min((len(p) for p in optimal), default=None)
+                return traces.classes(optimal, justify=True)
         bound = self.limits.horizon if self.limits.horizon is not None else self._default_bound()
         self.horizon = bound
         if bound is None:
             return []
+        if bound == 0:  # only the empty plan fits: no engine run needed
+            return [TaskPlan(steps=(), goal=traces.satisfied(traces.init))] if traces.is_plan(()) else []
         return traces.classes(self._top_k(self.domain, self.problem, bound), justify=True)
 
     def __iter__(self) -> Iterator[TaskPlan]:
