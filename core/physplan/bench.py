@@ -1,0 +1,403 @@
+"""Benchmarks in OMPL's format: physplan runs as an OMPL benchmark log, and its database for Planner Arena.
+
+One benchmark is one *experiment* (a scenario); each motion planner × physics
+engine is one *planner configuration*; each seed is one *run* of
+:func:`physplan.run`. A run's properties are what :func:`run_measures` reads
+from its :class:`~physplan.Report` (time, solved, propagations, the chosen
+plan's costs and α, every plan's α, the chosen plan). The log is the text
+format OMPL's ``ompl::tools::Benchmark`` writes, so OMPL's own
+``ompl_benchmark_statistics`` (shipped by the ``ompl`` wheel) turns it into
+the SQLite database that Planner Arena (plannerarena.org) reads, with the
+tables ``experiments``, ``plannerConfigs``, ``runs``, ``progress`` and ``enums``.
+
+Files are written atomically (a temporary file in the same folder, then a
+rename): an interrupted benchmark leaves the previous files as they were.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import platform
+import secrets
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from datetime import datetime, timezone
+from pathlib import Path
+
+from physplan.catalog import load_scenario
+from physplan.errors import PhysplanError, PlanningError
+from physplan.models import Report, Scenario
+from physplan.pipeline import run
+from physplan.plugins import get_plugin_manager
+
+__all__ = [
+    "Benchmark",
+    "Measure",
+    "PlannerConfig",
+    "check_output_paths",
+    "convert_to_database",
+    "log_text",
+    "parse_names",
+    "parse_seeds",
+    "run_benchmark",
+    "run_measures",
+    "write_log",
+]
+
+MAX_SEEDS = 100_000
+"""A seed range longer than this is refused (a typo such as ``1-2000000`` would run for days)."""
+
+
+@dataclass(frozen=True)
+class Measure:
+    """One run property: its name (words, no ``;``), its SQL type, its value (None: unknown or infinite)."""
+
+    name: str
+    type: str
+    value: float | int | bool | str | None
+
+
+def run_measures(report: Report) -> list[Measure]:
+    """The numbers a benchmark records for one run: everything it knows comes from here.
+
+    ``time`` is the run's wall time [s]; ``solved`` whether a feasible plan was
+    chosen; ``propagations`` the propagator calls of every action of every
+    plan; ``push cost`` [J/s], ``move cost`` [N·m·s] and ``alpha`` those of
+    the chosen plan; ``plan N alpha`` each plan's α (empty when infeasible);
+    ``chosen plan`` its id and ``chosen actions`` its actions.
+    """
+    best = report.best
+    measures = [
+        Measure("time", "REAL", dict(report.timings).get("total", math.nan)),
+        Measure("solved", "BOOLEAN", best is not None),
+        Measure(
+            "propagations",
+            "INTEGER",
+            sum(outcome.propagations for ev in report.evaluations for outcome in ev.outcomes),
+        ),
+        Measure("plans", "INTEGER", len(report.evaluations)),
+        Measure("feasible plans", "INTEGER", sum(1 for ev in report.evaluations if ev.feasible)),
+        Measure("push cost", "REAL", None if best is None else best.push_cost),
+        Measure("move cost", "REAL", None if best is None else best.move_cost),
+        Measure("alpha", "REAL", None if best is None else report.ranking.alpha(best.plan_id)),
+        Measure("chosen plan", "INTEGER", None if best is None else best.plan_id),
+        Measure("chosen actions", "VARCHAR(2048)", "" if best is None else str(best.plan)),
+    ]
+    measures += [
+        Measure(f"plan {ev.plan_id} alpha", "REAL", report.ranking.alpha(ev.plan_id)) for ev in report.evaluations
+    ]
+    return measures
+
+
+@dataclass
+class PlannerConfig:
+    """One motion planner × physics engine, with a row of measures per seed."""
+
+    motion: str
+    physics: str
+    settings: dict[str, str] = field(default_factory=dict)
+    runs: list[list[Measure]] = field(default_factory=list)
+
+    @property
+    def name(self) -> str:
+        """The configuration's name in the log and the database (``kpiece1+pymunk``)."""
+        return f"{self.motion}+{self.physics}"
+
+
+@dataclass
+class Benchmark:
+    """One experiment: a scenario, its seeds and every configuration's runs."""
+
+    scenario: str
+    seeds: tuple[int, ...]
+    properties: dict[str, str]
+    configs: list[PlannerConfig]
+    started: datetime
+    total_time: float = 0.0
+
+
+def parse_seeds(text: str) -> tuple[int, ...]:
+    """``"1-20"``, ``"3"``, ``"1,4,9"`` or ``"1-3,10-12"`` → the seeds in order, each once.
+
+    :raises ValueError: naming the bad part (seeds are integers ≥ 1; a range goes up).
+    """
+    seeds: dict[int, None] = {}
+    for part in text.split(","):
+        piece = part.strip()
+        low, sep, high = piece.partition("-")
+        try:
+            first = int(low)
+            last = int(high) if sep else first
+        except ValueError:
+            raise ValueError(f"{piece!r} is not a seed or a range like 1-20") from None
+        if first < 1 or last < 1:
+            raise ValueError(f"{piece!r}: seeds are integers ≥ 1 (OMPL rejects 0)")
+        if last < first:
+            raise ValueError(f"{piece!r}: a range goes from the lower seed to the higher")
+        if last - first + len(seeds) >= MAX_SEEDS:
+            raise ValueError(f"{piece!r}: more than {MAX_SEEDS} seeds")
+        seeds.update(dict.fromkeys(range(first, last + 1)))
+    if not seeds:
+        raise ValueError(f"{text!r} names no seed")
+    return tuple(seeds)
+
+
+def parse_names(text: str) -> tuple[str, ...]:
+    """``"kpiece1,rrt"`` → ``("kpiece1", "rrt")`` (blanks dropped, each once)."""
+    return tuple(dict.fromkeys(n.strip() for n in text.split(",") if n.strip()))
+
+
+def check_output_paths(out: Path, database: Path | None, *, inputs: Iterable[Path] = (), force: bool = False) -> None:
+    """Refuse output paths that cannot be written, before any work.
+
+    :raises PhysplanError: when a folder is missing or not writable, a path is
+        a directory, an input file or the other output, or a file exists and
+        ``force`` is false.
+    """
+    targets = [out] if database is None else [out, database]
+    if database is not None and out.resolve() == database.resolve():
+        raise PhysplanError(f"{out}: the log and the database must be different files")
+    given = {Path(p).resolve() for p in inputs}
+    for target in targets:
+        folder = target.parent if str(target.parent) else Path(".")
+        if target.resolve() in given:
+            raise PhysplanError(f"{target}: refusing to overwrite an input file")
+        if target.is_dir():
+            raise PhysplanError(f"{target}: is a directory, expected a file name")
+        if not folder.is_dir():
+            raise PhysplanError(f"{target}: folder {folder} does not exist")
+        if not os.access(folder, os.W_OK):
+            raise PhysplanError(f"{target}: folder {folder} is not writable")
+        if target.exists() and not force:
+            raise PhysplanError(f"{target}: already exists; use --force to overwrite")
+
+
+def _check_components(motion: Sequence[str], physics: Sequence[str]) -> dict[str, str]:
+    """Look every component up and build each motion planner once; their versions by name."""
+    manager = get_plugin_manager()
+    if not motion or not physics:
+        raise PlanningError("name at least one motion planner and one physics engine")
+    versions = {}
+    for name in physics:
+        component = manager.component("propagator", name)
+        versions[f"physics {name}"] = component.version
+    for name in motion:
+        component = manager.component("motion", name)
+        component.create()  # NotAvailableError (e.g. OMPL bindings without SST) before the long part
+        versions[f"motion {name}"] = component.version
+    return versions
+
+
+def run_benchmark(
+    scenario: Scenario | str | Path,
+    *,
+    motion: Sequence[str],
+    physics: Sequence[str],
+    seeds: Sequence[int],
+    budget: int | None = None,
+    mu: float = 0.5,
+    planner: str | None = None,
+    cost: str | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+) -> Benchmark:
+    """Run ``physplan.run`` for every motion planner × physics engine × seed.
+
+    :param progress: ``progress(done, total, what)`` after each run.
+    :raises ComponentNotFound: for an unknown component, before any run.
+    :raises NotAvailableError: for a motion planner the installed bindings cannot build, before any run.
+    :raises PlanningError: for bad options or a scenario without any plan.
+    """
+    if not seeds or any(s < 1 for s in seeds):
+        raise PlanningError(f"seeds must be integers ≥ 1, got {list(seeds)}")
+    versions = _check_components(motion, physics)
+    loaded = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    from physplan import __version__
+
+    properties = {
+        "scenario": loaded.id,
+        "physplan version": __version__,
+        "mu": repr(mu),
+        "budget": "default" if budget is None else str(budget),
+        "task planner": planner or "default",
+        "cost model": cost or "default",
+    }
+    started = datetime.now(timezone.utc)  # noqa: UP017  (the log's date, in UTC)
+    clock = time.perf_counter()
+    configs = []
+    total = len(motion) * len(physics) * len(seeds)
+    done = 0
+    for motion_name in motion:
+        for physics_name in physics:
+            config = PlannerConfig(
+                motion=motion_name,
+                physics=physics_name,
+                settings={
+                    "motion planner": motion_name,
+                    "physics engine": physics_name,
+                    "motion version": versions[f"motion {motion_name}"],
+                    "physics version": versions[f"physics {physics_name}"],
+                },
+            )
+            for seed in seeds:
+                report = run(
+                    loaded, physics=physics_name, motion=motion_name, seed=seed, budget=budget, mu=mu,
+                    planner=planner, cost=cost,
+                )  # fmt: skip
+                config.runs.append([Measure("seed", "INTEGER", seed), *run_measures(report)])
+                done += 1
+                if progress is not None:
+                    progress(done, total, f"{config.name} seed {seed}")
+            configs.append(config)
+    return Benchmark(
+        scenario=loaded.id,
+        seeds=tuple(seeds),
+        properties=properties,
+        configs=configs,
+        started=started,
+        total_time=time.perf_counter() - clock,
+    )
+
+
+def _value(measure: Measure) -> str:
+    value = measure.value
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "1" if value else "0"
+    if isinstance(value, float):
+        return "inf" if math.isinf(value) else repr(value)
+    text = str(value)
+    if ";" in text or "\n" in text:
+        raise ValueError(f"run property {measure.name!r}: {text!r} holds ';' or a line break")
+    return text
+
+
+def _columns(config: PlannerConfig) -> list[tuple[str, str]]:
+    """Every property any run of ``config`` has, in first-seen order."""
+    found: dict[str, str] = {}
+    for row in config.runs:
+        for measure in row:
+            found.setdefault(measure.name, measure.type)
+    return list(found.items())
+
+
+def _cpu() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text(encoding="utf-8").splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def log_text(benchmark: Benchmark) -> str:
+    """The benchmark as an OMPL benchmark log (the format of ``ompl::tools::Benchmark::saveResultsToStream``)."""
+    from physplan import __version__
+
+    lines = [
+        f"physplan version {__version__}",
+        f"Experiment {benchmark.scenario}",
+        f"{len(benchmark.properties)} experiment properties",
+    ]
+    lines += [f"{name} VARCHAR(256) = {value}" for name, value in benchmark.properties.items()]
+    lines += [
+        f"Running on {socket.gethostname() or 'localhost'}",
+        f"Starting at {benchmark.started.strftime('%Y-%m-%d %H:%M:%S')}",
+        "<<<|",
+        f"physplan bench {benchmark.scenario}: seeds {' '.join(map(str, benchmark.seeds))}; "
+        + ", ".join(f"{k} {v}" for k, v in benchmark.properties.items()),
+        "|>>>",
+        "<<<|",
+        _cpu(),
+        "|>>>",
+        f"{benchmark.seeds[0]} is the random seed",
+        "0 seconds per run",  # runs are bounded by a propagation budget, not by time
+        "0 MB per run",
+        f"{len(benchmark.seeds)} runs per planner",
+        f"{benchmark.total_time!r} seconds spent to collect the data",
+        "0 enum types",
+        f"{len(benchmark.configs)} planners",
+    ]
+    for config in benchmark.configs:
+        columns = _columns(config)
+        lines.append(config.name)
+        lines.append(f"{len(config.settings)} common properties")
+        lines += [f"{name} = {value}" for name, value in config.settings.items()]
+        lines.append(f"{len(columns)} properties for each run")
+        lines += [f"{name} {kind}" for name, kind in columns]
+        lines.append(f"{len(config.runs)} runs")
+        for row in config.runs:
+            by_name = {m.name: m for m in row}
+            values = [_value(by_name[name]) if name in by_name else "" for name, _ in columns]
+            lines.append("".join(f"{v}; " for v in values))
+        lines.append(".")
+    return "\n".join(lines) + "\n"
+
+
+def _atomic(target: Path, write: Callable[[Path], None]) -> None:
+    """``write(temporary)`` in ``target``'s folder, then rename it onto ``target``.
+
+    The temporary file is created like any new file (the umask decides its mode).
+    """
+    while True:
+        temporary = target.with_name(f".{target.name}.{secrets.token_hex(4)}.tmp")
+        try:
+            os.close(os.open(temporary, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
+            break
+        except FileExistsError:
+            continue
+    try:
+        write(temporary)
+        os.replace(temporary, target)
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+
+
+def write_log(benchmark: Benchmark, path: Path) -> Path:
+    """Write the OMPL benchmark log atomically.
+
+    :raises PhysplanError: when the file cannot be written.
+    """
+    text = log_text(benchmark)
+
+    def write(temporary: Path) -> None:
+        temporary.write_text(text, encoding="utf-8")
+
+    try:
+        _atomic(path, write)
+    except OSError as exc:
+        raise PhysplanError(f"{path}: cannot write the benchmark log: {exc.strerror or exc}") from None
+    return path
+
+
+def convert_to_database(log: Path, database: Path) -> Path:
+    """Turn an OMPL benchmark log into Planner Arena's SQLite database with OMPL's ``ompl_benchmark_statistics``.
+
+    The command is run from the ``ompl`` package this Python has (``python -m
+    ompl.ompl_benchmark_statistics``), writing a temporary database that then
+    replaces ``database``.
+
+    :raises PhysplanError: when the command fails (its last line of output is quoted).
+    """
+
+    def convert(temporary: Path) -> None:
+        temporary.unlink()  # the command refuses to overwrite without --append; it creates the file
+        command = [sys.executable, "-m", "ompl.ompl_benchmark_statistics", "-d", str(temporary), str(log)]
+        done = subprocess.run(command, capture_output=True, text=True, check=False)
+        if done.returncode != 0 or not temporary.exists():
+            lines = (done.stderr or done.stdout).strip().splitlines()
+            last = lines[-1] if lines else "no output"
+            raise PhysplanError(f"{log}: ompl_benchmark_statistics failed (exit {done.returncode}): {last}")
+
+    try:
+        _atomic(database, convert)
+    except OSError as exc:
+        raise PhysplanError(f"{database}: cannot write the database: {exc.strerror or exc}") from None
+    return database
