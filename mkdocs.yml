@@ -34,6 +34,8 @@ nav:
       - Getting started: user-guide.md
       - Writing a scenario: scenarios.md
       - Reading the report: report.md
+      - physplan and Unified Planning: unified-planning.md
+      - Benchmarking with OMPL's tools: benchmarking.md
   - Architecture: architecture.md
   - Plugin author guide:
       - Overview and packaging: plugins/index.md

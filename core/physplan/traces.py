@@ -1,7 +1,7 @@
 """What a task plan is, planner-agnostic: applying ground actions, perfect justification, trace classes.
 
 The reference implementation of the task planner's contract ("What all plans
-means" in ``docs/architecture.md``) over the core models, for any planner: a
+means", ``docs/plugins/task-planner.md``) over the core models, for any planner: a
 third-party planner, a Unified Planning engine whose plans come back as
 sequences, or a conformance check. It favours clarity over speed (states are
 frozen sets of atoms); the bundled GraphPlan keeps its own bitset version and a

@@ -2,7 +2,7 @@
 
 A motion planner (the bundled OMPL ones, ``kpiece1``, ``rrt``, ``est``, or a
 third party's) proves it keeps the contract of "Motion planning per action"
-(``docs/architecture.md``) with these checks. They need a factory that returns
+(``docs/plugins/motion-planner.md``) with these checks. They need a factory that returns
 a fresh planner; the worlds and requests are built here, and the physics is
 the reference propagator (``pymunk``, looked up by name) unless another
 propagator factory is given.

@@ -2,7 +2,7 @@
 
 A task planner (the bundled ``graphplan``, a Unified Planning engine behind
 ``up:NAME``, or a third party's) proves it keeps the contract of "What all
-plans means" (``docs/architecture.md``) with these checks. They need a factory
+plans means" (``docs/plugins/task-planner.md``) with these checks. They need a factory
 that returns a fresh planner and the capabilities it declares; the problems
 are built here, and every plan is judged by physplan's planner-agnostic
 reference, :class:`physplan.traces.PlanTraces`.
