@@ -20,9 +20,11 @@ installed) raises :class:`unittest.SkipTest`, and so does every check of a
 planner whose factory raises :class:`~physplan.NotAvailableError` (OMPL
 bindings that cannot build SST or PDST).
 
-The checks (SI units; worlds: :func:`move_world` — a free 10 m room with a
-1 m target square 1 m ahead; :func:`push_world` — a 2 kg box (μ 0.3) in a
-1 m critical square, the robot touching it):
+The worlds (SI units): :func:`move_world`, a free 10 m room with a 1 m
+target square 1 m ahead of the robot; :func:`push_world`, a 2 kg box (μ 0.3)
+in a 1 m critical square with the robot touching it.
+
+The checks:
 
 ``move``
     The move is solved within a 10 000-propagation budget; the trajectory

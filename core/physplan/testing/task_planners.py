@@ -20,10 +20,12 @@ that cannot run (no reference planner installed, a capability not declared)
 raises :class:`unittest.SkipTest`. A planner whose factory raises
 :class:`~physplan.NotAvailableError` is skipped with its message.
 
-The checks (problems: :func:`rooms_problem` — two goal alternatives, one
-route needing a door unlocked, deletes that allow loops; :func:`parallel_problem` —
-two independent actions, one trace class with two orders; :func:`guard_problem` —
-a negative precondition; :func:`unreachable_problem` — no plan at all):
+The problems: :func:`rooms_problem` (two goal alternatives, one route needing
+a door unlocked, deletes that allow loops), :func:`parallel_problem` (two
+independent actions: one trace class, two orders), :func:`guard_problem` (a
+negative precondition) and :func:`unreachable_problem` (no plan at all).
+
+The checks:
 
 ``valid_and_justified``
     Every plan applies from the initial state, reaches the goal alternative it
