@@ -11,6 +11,7 @@ import pytest
 from pddl.parser.domain import DomainParser
 from pddl.parser.problem import ProblemParser
 from pddl.requirements import Requirements
+from physplan.pddl_export import pddl_names
 
 
 def test_show_json_lists_the_papers_conditions(physplan_cli) -> None:
@@ -137,4 +138,8 @@ def test_exported_pddl_reads_back_as_the_same_task(physplan_cli, tmp_path: Path)
         assert [str(a) for a in theirs.preconditions] == [str(a) for a in mine.preconditions]
         assert [str(a) for a in theirs.add] == [str(a) for a in mine.add]
         assert [str(a) for a in theirs.delete] == [str(a) for a in mine.delete]
-        assert [(p.name, p.type) for p in theirs.parameters] == [(p.name, p.type) for p in mine.parameters]
+        # the type `robot` is exported as `robot-type`: PDDL readers keep one namespace and the object is `robot`
+        renamed = pddl_names(original.domain, original.problem)
+        assert [(p.name, p.type) for p in theirs.parameters] == [
+            (p.name, renamed.type(p.type)) for p in mine.parameters
+        ]
