@@ -7,7 +7,8 @@ Usage::
 BENCHMARKS_DIR holds one folder per IPC domain with ``domain.pddl`` and its
 problems (the Fast Downward benchmark collection's layout). For each problem
 UP's PDDL reader reads the pair (problems it cannot read are counted, not
-planned), then, in a child process killed after ``--timeout`` seconds:
+planned), then, in a child process killed after ``--timeout`` seconds
+(counted from when its imports are done):
 
 - ``OneshotPlanner(name="physplan-graphplan")`` solves it and UP's
   ``PlanValidator`` checks the plan;
@@ -29,6 +30,7 @@ import statistics
 import sys
 import time
 from pathlib import Path
+from queue import Empty
 from typing import Any
 
 
@@ -47,6 +49,10 @@ def _solve(domain: str, problem: str, max_plans: int, queue: Any) -> None:
     except Exception as exc:
         queue.put({"read": False, "why": f"{type(exc).__name__}: {str(exc)[:80]}"})
         return
+    import physplan
+
+    physplan.component("planner", "graphplan")  # load the plugins before the clock starts
+    queue.put({"ready": True})
     began = time.perf_counter()
     with OneshotPlanner(name="physplan-graphplan") as planner:
         result = planner.solve(up_problem)
@@ -83,12 +89,16 @@ def _run(domain: Path, problem: Path, timeout: float, max_plans: int) -> dict[st
     queue = context.Queue()
     child = context.Process(target=_solve, args=(str(domain), str(problem), max_plans, queue))
     child.start()
-    child.join(timeout)
+    try:
+        first = queue.get(timeout=300)  # imports and reading, on a loaded machine
+        if first.get("ready"):
+            first = queue.get(timeout=timeout)  # the clock: planning and validation only
+    except Empty:
+        first = {"read": True, "solved": False, "status": "TIMEOUT" if child.is_alive() else f"exit {child.exitcode}"}
     if child.is_alive():
         child.terminate()
-        child.join()
-        return {"read": True, "solved": False, "status": "TIMEOUT"}
-    return queue.get() if not queue.empty() else {"read": True, "solved": False, "status": f"exit {child.exitcode}"}
+    child.join()
+    return first
 
 
 def main() -> int:
