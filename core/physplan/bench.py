@@ -33,7 +33,7 @@ from physplan.catalog import load_scenario
 from physplan.errors import PhysplanError, PlanningError
 from physplan.models import Report, Scenario
 from physplan.pipeline import run
-from physplan.plugins import get_plugin_manager
+from physplan.selection import select
 
 __all__ = [
     "Benchmark",
@@ -67,11 +67,18 @@ def run_measures(report: Report) -> list[Measure]:
 
     ``time`` is the run's wall time [s]; ``solved`` whether a feasible plan was
     chosen; ``propagations`` the propagator calls of every action of every
-    plan; ``push cost`` [J/s], ``move cost`` [N·m·s] and ``alpha`` those of
-    the chosen plan; ``plan N alpha`` each plan's α (empty when infeasible);
-    ``chosen plan`` its id and ``chosen actions`` its actions.
+    plan; then, for the chosen plan, one ``NAME cost`` per component the cost
+    model declares (the paper's: ``move cost`` [N·m·s], ``push cost`` [J/s])
+    and its score under the score's name (the paper's ``alpha``); ``plan N
+    alpha`` each plan's score (empty when infeasible); ``chosen plan`` its id
+    and ``chosen actions`` its actions.
     """
     best = report.best
+    score = report.cost.score.name if report.cost.score is not None else None
+    costs = [
+        Measure(f"{component.name} cost", "REAL", None if best is None else best.total(component.name))
+        for component in report.cost.components
+    ]
     measures = [
         Measure("time", "REAL", dict(report.timings).get("total", math.nan)),
         Measure("solved", "BOOLEAN", best is not None),
@@ -82,15 +89,13 @@ def run_measures(report: Report) -> list[Measure]:
         ),
         Measure("plans", "INTEGER", len(report.evaluations)),
         Measure("feasible plans", "INTEGER", sum(1 for ev in report.evaluations if ev.feasible)),
-        Measure("push cost", "REAL", None if best is None else best.push_cost),
-        Measure("move cost", "REAL", None if best is None else best.move_cost),
-        Measure("alpha", "REAL", None if best is None else report.ranking.alpha(best.plan_id)),
+        *costs,
         Measure("chosen plan", "INTEGER", None if best is None else best.plan_id),
         Measure("chosen actions", "VARCHAR(2048)", "" if best is None else str(best.plan)),
     ]
-    measures += [
-        Measure(f"plan {ev.plan_id} alpha", "REAL", report.ranking.alpha(ev.plan_id)) for ev in report.evaluations
-    ]
+    if score is not None:
+        measures.insert(len(costs) + 5, Measure(score, "REAL", None if best is None else best.score))
+        measures += [Measure(f"plan {ev.plan_id} {score}", "REAL", ev.score) for ev in report.evaluations]
     return measures
 
 
@@ -179,17 +184,15 @@ def check_output_paths(out: Path, database: Path | None, *, inputs: Iterable[Pat
 
 def _check_components(motion: Sequence[str], physics: Sequence[str]) -> dict[str, str]:
     """Look every component up and build each motion planner once; their versions by name."""
-    manager = get_plugin_manager()
     if not motion or not physics:
         raise PlanningError("name at least one motion planner and one physics engine")
     versions = {}
     for name in physics:
-        component = manager.component("propagator", name)
-        versions[f"physics {name}"] = component.version
+        versions[f"physics {name}"] = select("propagator", name, needs={"2d"}, purpose="physplan bench").version
     for name in motion:
-        component = manager.component("motion", name)
-        component.create()  # NotAvailableError (e.g. OMPL bindings without SST) before the long part
-        versions[f"motion {name}"] = component.version
+        planner = select("motion", name)  # an unavailable one (OMPL bindings without SST) fails here
+        planner.create()
+        versions[f"motion {name}"] = planner.version
     return versions
 
 
@@ -200,7 +203,7 @@ def run_benchmark(
     physics: Sequence[str],
     seeds: Sequence[int],
     budget: int | None = None,
-    mu: float = 0.5,
+    mu: float | None = None,
     planner: str | None = None,
     cost: str | None = None,
     progress: Callable[[int, int, str], None] | None = None,
@@ -221,7 +224,7 @@ def run_benchmark(
     properties = {
         "scenario": loaded.id,
         "physplan version": __version__,
-        "mu": repr(mu),
+        "mu": "default" if mu is None else repr(mu),
         "budget": "default" if budget is None else str(budget),
         "task planner": planner or "default",
         "cost model": cost or "default",

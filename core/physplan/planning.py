@@ -39,7 +39,8 @@ def plan_all(
     :raises ComponentNotFound: for an unknown planner.
     :raises CapabilityError: if the planner cannot handle the scenario's features.
     """
-    needed = required_features(scenario) | {"all-plans" if mode == "all" else "shortest"}
+    # Any planner can give one plan ("shortest" mode); only an all-plans planner gives them all.
+    needed = required_features(scenario) | ({"all-plans"} if mode == "all" else set())
     component = select("planner", planner, needs=needed, purpose=f"scenario {scenario.id!r}")
     limits = PlanLimits(horizon=horizon, extra_levels=extra_levels, max_plans=max_plans, mode=mode)
     stream = component.create().plans(scenario.domain, scenario.problem, limits)

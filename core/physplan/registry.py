@@ -26,7 +26,7 @@ from typing import Any, Generic, Literal, TypeVar, cast, get_args
 
 import pydantic
 
-from physplan.errors import CapabilityError, ComponentNotFound, PluginError
+from physplan.errors import CapabilityError, ComponentNotFound, NotAvailableError, PluginError
 
 __all__ = [
     "BUNDLED_DISTRIBUTION",
@@ -55,7 +55,8 @@ class Capability(StrEnum):
     file, :class:`~physplan.protocols.PairLoader`), ``overrides`` (applies
     what-if overrides before validation). Task planners: the PDDL features
     they take (``typing``, ``negative-preconditions``, ``disjunctive-goals``),
-    what they return (``all-plans``, ``shortest``) and ``graph`` (they draw a
+    what they return (``all-plans``: every plan; ``shortest``: the plans they
+    return are shortest, not merely valid) and ``graph`` (they draw a
     planning graph, :class:`~physplan.protocols.GraphPlanner`). Propagators:
     ``2d`` (the planar model of the state vector), ``freeze`` (they can hold
     objects still), ``exact-state`` (a step depends only on the state vector,
@@ -176,12 +177,13 @@ class Component(Generic[T]):
     def create(self, **options: Any) -> T:
         """Build a fresh instance, with ``options`` checked against the component's options model.
 
-        :raises PluginError: for an unavailable component, an unknown or invalid
-            option, a factory that raises, or an object that does not implement
-            the kind's protocol; the message names the component.
+        :raises NotAvailableError: for a component that cannot be created on this installation.
+        :raises PluginError: for an unknown or invalid option, a factory that
+            raises, or an object that does not implement the kind's protocol;
+            the message names the component.
         """
         if self.unavailable:
-            raise PluginError(f"{self.label} is not available on this installation: {self.unavailable}")
+            raise NotAvailableError(f"{self.label} is not available on this installation: {self.unavailable}")
         if self.options_model is not None:
             try:
                 checked = self.options_model.model_validate(options)

@@ -13,7 +13,7 @@ from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any, Literal, overload
 
 from physplan.config import default_component
-from physplan.errors import CapabilityError, PluginError
+from physplan.errors import CapabilityError, NotAvailableError
 from physplan.plugins import get_plugin_manager
 from physplan.registry import Capability, Component, ComponentKind
 
@@ -55,7 +55,7 @@ def select(
     :param needs: capabilities the request needs (:class:`~physplan.registry.Capability` values).
     :param purpose: what they are needed for, for the error message ("scenario 'two-rooms'").
     :raises ComponentNotFound: for an unknown name, listing the installed ones.
-    :raises PluginError: for a component that is not available on this installation.
+    :raises NotAvailableError: for a component that is not available on this installation.
     :raises CapabilityError: when it lacks a needed capability; the message lists
         the installed components of the kind that have them.
     """
@@ -63,7 +63,9 @@ def select(
     component = registry.get(default_component(kind) if name is None else name)
     if component.unavailable:
         working = ", ".join(c.name for c in registry if not c.unavailable) or "none"
-        raise PluginError(f"{component.label} is not available here: {component.unavailable}; available: {working}")
+        raise NotAvailableError(
+            f"{component.label} is not available here: {component.unavailable}; available: {working}"
+        )
     wanted = sorted({Capability(c) for c in needs})
     missing = [c for c in wanted if c not in component.capabilities]
     if missing:

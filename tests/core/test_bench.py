@@ -82,12 +82,12 @@ def test_run_measures_reads_the_report() -> None:
     best = report.best
     assert best is not None
     assert measures["solved"].value is True
-    assert measures["push cost"] == Measure("push cost", "REAL", best.push_cost)
-    assert measures["move cost"].value == best.move_cost
-    assert measures["alpha"].value == report.ranking.alpha(best.plan_id)
+    assert measures["push cost"] == Measure("push cost", "REAL", best.total("push"))
+    assert measures["move cost"].value == best.total("move")
+    assert measures["alpha"].value == report.ranking.score(best.plan_id)
     assert measures["chosen actions"].value == str(best.plan)
     assert measures["plans"].value == len(report.evaluations) == 2
-    assert measures["plan 1 alpha"].value == report.ranking.alpha(1)
+    assert measures["plan 1 alpha"].value == report.ranking.score(1)
     assert all(";" not in m.name and m.name.replace(" ", "").isalnum() for m in measures.values())
 
 

@@ -56,12 +56,13 @@ class WrongEnd(Wrapper):
 
 
 class PushesAnyway(Wrapper):
+    """Searches for a push of a box it cannot move, and reports a failed search instead of too-heavy."""
+
     def solve(self, request: MotionRequest, propagator: Any) -> ActionOutcome:
-        world = request.world
-        light = tuple(b.model_copy(update={"mass": 2.0}) for b in world.movable)
-        return super().solve(
-            request.model_copy(update={"world": world.model_copy(update={"movable": light})}), propagator
-        )
+        outcome = super().solve(request, propagator)
+        if outcome.status is ActionStatus.TOO_HEAVY:
+            return outcome.model_copy(update={"status": ActionStatus.NO_PATH, "propagations": request.budget})
+        return outcome
 
 
 class RaisesOnFailure(Wrapper):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import click
@@ -10,7 +12,6 @@ from rich.console import Console
 from physplan.bench import check_output_paths, convert_to_database, parse_names, parse_seeds, run_benchmark, write_log
 from physplan.catalog import resolve_scenario
 from physplan.cli import cli
-from physplan.cli._run import _progress_bar
 from physplan.config import default_component
 
 
@@ -30,6 +31,25 @@ def _names(ctx: click.Context, param: click.Parameter, value: str | None) -> tup
     return names
 
 
+@contextlib.contextmanager
+def _runs_bar(console: Console) -> Iterator[Callable[[int, int, str], None] | None]:
+    """Runs done / total with the time left on a terminal; nothing elsewhere."""
+    if not console.is_terminal:
+        yield None
+        return
+    from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.progress import Progress as RichProgress
+
+    columns = (BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), TimeRemainingColumn())
+    with RichProgress(TextColumn("{task.description}"), *columns, console=console, transient=True) as bar:
+        task = bar.add_task("benchmark", total=None)
+
+        def update(done: int, total: int, what: str) -> None:
+            bar.update(task, completed=done, total=total, description=what)
+
+        yield update
+
+
 @cli.command("bench")
 @click.argument("scenario")
 @click.option("--motion", callback=_names, help="Motion planners, comma-separated (default: kpiece1).")
@@ -39,7 +59,7 @@ def _names(ctx: click.Context, param: click.Parameter, value: str | None) -> tup
 @click.option("--db", "database", type=click.Path(path_type=Path), help="Also write Planner Arena's SQLite database.")
 @click.option("--budget", type=click.IntRange(min=1), metavar="N", help="Propagation budget per action.")
 @click.option(
-    "--mu", type=click.FloatRange(0, 1), default=0.5, show_default=True, help="Weight μ of the push cost in α."
+    "--mu", type=click.FloatRange(0, 1), default=None, help="Weight μ of the push cost in α (paper cost model)."
 )
 @click.option("--planner", default=None, help="Task planner (default: graphplan).")
 @click.option("--cost", default=None, help="Cost model (default: paper).")
@@ -53,7 +73,7 @@ def bench_command(
     out: Path,
     database: Path | None,
     budget: int | None,
-    mu: float,
+    mu: float | None,
     planner: str | None,
     cost: str | None,
     force: bool,
@@ -68,7 +88,7 @@ def bench_command(
     check_output_paths(out, database, inputs=[source], force=force)  # before the long part
     motions = motion or (default_component("motion"),)
     engines = physics or (default_component("propagator"),)
-    with _progress_bar(Console(stderr=True)) as progress:
+    with _runs_bar(Console(stderr=True)) as progress:
         result = run_benchmark(
             source if Path(scenario).exists() else scenario,
             motion=motions,

@@ -221,9 +221,17 @@ class MotionPlannerConformance:
         except ComponentNotFound as exc:
             raise unittest.SkipTest(f"propagator {REFERENCE_ENGINE!r} is not installed: {exc}") from None
 
+    def _ready(self, request: MotionRequest) -> Any:
+        """A fresh propagator as the core hands it over: reset with the world, set to the request's state."""
+        propagator = self._propagator()
+        propagator.reset(request.world)
+        if len(request.state) == request.world.state_size:
+            propagator.set_state(request.state)
+        return propagator
+
     def _solve(self, request: MotionRequest) -> ActionOutcome:
         planner = self._planner()
-        propagator = self._propagator()
+        propagator = self._ready(request)
         try:
             outcome = planner.solve(request, propagator)
         except Exception as exc:
@@ -320,7 +328,7 @@ class MotionPlannerConformance:
         ]
         for label, request in cases:
             try:
-                self._planner().solve(request, self._propagator())
+                self._planner().solve(request, self._ready(request))
             except PhysplanError as exc:
                 if "\n" in str(exc) or not str(exc):
                     raise AssertionError(f"the error for {label} is not one line: {exc!r}") from exc

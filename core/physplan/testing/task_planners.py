@@ -233,7 +233,9 @@ class TaskPlannerConformance:
         self._cache: dict[tuple[Domain, Problem, PlanLimits], tuple[list[TaskPlan], Any]] = {}
 
     @classmethod
-    def for_component(cls, component: Component, *, reference: str = REFERENCE_PLANNER) -> TaskPlannerConformance:
+    def for_component(
+        cls, component: Component[TaskPlanner], *, reference: str = REFERENCE_PLANNER
+    ) -> TaskPlannerConformance:
         """The kit for a registered planner, with its declared capabilities."""
         return cls(component.create, capabilities=component.capabilities, name=component.name, reference=reference)
 

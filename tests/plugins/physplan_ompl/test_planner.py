@@ -11,7 +11,7 @@ from collections.abc import Callable, Sequence
 
 import physplan
 import pytest
-from physplan.errors import NotAvailableError, PlanningError, PluginError
+from physplan.errors import NotAvailableError, PlanningError
 from physplan.execution import motion_request
 from physplan.models import (
     ActionOutcome,
@@ -349,9 +349,9 @@ def test_planners_the_bindings_lack_say_so(name: str) -> None:
         assert component.create().algorithm == name  # type: ignore[attr-defined]
     else:
         assert "cannot construct" in component.unavailable
-        with pytest.raises(PluginError, match=rf"motion {name!r} .*is not available on this installation"):
+        with pytest.raises(NotAvailableError, match=rf"motion {name!r} .*is not available on this installation"):
             component.create()
-        with pytest.raises(PluginError, match=r"is not available here: .*; available: est, kpiece1, rrt"):
+        with pytest.raises(NotAvailableError, match=r"is not available here: .*; available: est, kpiece1, rrt"):
             physplan.select("motion", name)
         # The planner class itself still refuses with the planners that work.
         with pytest.raises(NotAvailableError, match=rf"{name}.*kpiece1"):

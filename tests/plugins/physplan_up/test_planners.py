@@ -111,7 +111,7 @@ def test_physplan_run_with_up_symk_chooses_the_bundled_planners_plan() -> None:
     # everything but the planner's name and the timings is the same report
     mine, theirs = ours.to_dict(), bundled.to_dict()
     for report in (mine, theirs):
-        del report["timings"], report["components"]["planner"]
+        del report["timings"], report["components"]["planner"], report["options"]["planner"]
     assert mine == theirs
 
 
