@@ -32,9 +32,7 @@ PHASES = ("setup", "knowledge", "task planning", "motion planning", "costs")
 
 
 def _without_timings(report: physplan.Report) -> str:
-    data = json.loads(report.to_json())
-    data.pop("timings")
-    return json.dumps(data, sort_keys=True)
+    return json.dumps(report.reproducible_dict(), sort_keys=True)
 
 
 def _one(scenario: str, workers: int, seed: int, args: argparse.Namespace) -> physplan.Report:

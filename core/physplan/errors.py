@@ -18,7 +18,8 @@ The hierarchy::
     ├── CapabilityError            a component cannot do what was asked of it
     ├── PhysicsError               (also a ValueError) a state, control or world the engine cannot take
     ├── PlanningError              a planner was called with an impossible request
-    └── NotAvailableError          a feature that no installed component provides yet
+    ├── NotAvailableError          a feature that no installed component provides yet
+    └── ReportError                a report file is missing, malformed or of another schema version
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ __all__ = [
     "PlanningError",
     "PluginError",
     "PluginLoadError",
+    "ReportError",
     "ScenarioError",
     "ScenarioValidationError",
 ]
@@ -146,3 +148,10 @@ class PlanningError(PhysplanError):
 
 class NotAvailableError(PhysplanError):
     """The feature exists in the API but no installed component provides it yet."""
+
+
+class ReportError(PhysplanError):
+    """A JSON report cannot be read back: no such file, not JSON, another schema version, or a bad element.
+
+    The message names the file and, where one is at fault, the element (``plans[1].actions[0].status``).
+    """

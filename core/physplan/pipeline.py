@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import datetime
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -29,6 +30,7 @@ from physplan.models import (
 from physplan.planning import plan_all
 from physplan.pricing import price_plan, rank_plans
 from physplan.protocols import Closeable, CostModel, Executor, SizedExecutor
+from physplan.provenance import collect_provenance, scenario_digest
 from physplan.registry import Component
 from physplan.selection import select
 
@@ -129,6 +131,7 @@ def run_with_scenario(
 ) -> RunResult:
     """:func:`run`, also handing back the loaded scenario."""
     opts = run_options(options, **fields)
+    started = datetime.datetime.now(datetime.UTC)
     clock = _Clock(progress)
     clock.enter("setup")
     # Look every component up (and build the cheap ones) first: a misspelt name
@@ -168,6 +171,12 @@ def run_with_scenario(
         ("motion", _info(motion_c, opts.options_for("motion"))),
         ("cost", _info(cost_c, opts.options_for("cost"))),
     )
+    # What the run was made from and with: the file's digest (reproducible) and the machine's facts (not).
+    recorded: dict[str, Any] = {
+        "scenario_sha256": scenario_digest(scenario.source),
+        "world": scenario.world,
+        "provenance": collect_provenance((info for _, info in components), source=scenario.source, started=started),
+    }
     if plans.status is not PlanStatus.SOLVED or not plans.plans:
         levels = plans.horizon
         searched = f" within {levels} level{'' if levels == 1 else 's'}" if levels is not None else ""
@@ -181,6 +190,7 @@ def run_with_scenario(
             ranking=Ranking(order=()),
             timings=tuple(clock.total().items()),
             message=f"no task plan reaches the goal{searched}",
+            **recorded,
         )
         return RunResult(scenario=scenario, report=empty)
     kinds = sorted(
@@ -241,6 +251,7 @@ def run_with_scenario(
         evaluations=scored,
         ranking=ranking,
         timings=tuple(timings.items()),
+        **recorded,
     )
     return RunResult(scenario=scenario, report=report)
 
@@ -287,6 +298,7 @@ def _info(component: Component[Any], given: Mapping[str, Any]) -> ComponentInfo:
     return ComponentInfo(
         name=component.name,
         plugin=component.plugin,
+        distribution=component.distribution,
         version=component.version,
         options=_built_options(component, given),
     )

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
-
 import json
 import math
 
@@ -213,15 +211,21 @@ def test_report_json_is_stable_and_documented() -> None:
     )
     data = json.loads(report.to_json())
     assert data["best"] == 1
-    assert data["schema_version"] == 2
+    assert data["schema_version"] == 3
     assert data["plans"][0]["actions"][0] == {
         "action": "(move robot goal p1)",
         "kind": "move",
         "status": "solved",
         "costs": {"move": 0.1},
-        "applications": 1,
+        "applications": [
+            {"force": [1.0, 0.0], "duration": 0.5, "robot_distance": 0.2, "displacements": [0.0], "impulses": []}
+        ],
         "propagations": 0,
         "end_state": [1.0, 1.0, 0.0, 0.0],
+        "object": None,
+        "object_index": None,
+        "message": "",
+        "trajectory": None,
     }
     assert data["plans"][0]["feasible"] is True
     assert data["plans"][0]["score"] == 0.5

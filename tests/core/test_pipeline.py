@@ -323,7 +323,12 @@ def test_report_layout(toy: Any) -> None:
     assert set(data) == {
         "schema_version",
         "scenario",
+        "scenario_sha256",
         "seed",
+        "budget",
+        "world",
+        "scores",
+        "provenance",
         "options",
         "components",
         "cost",
@@ -338,12 +343,12 @@ def test_report_layout(toy: Any) -> None:
     }
     assert set(data["components"]) == {"knowledge", "planner", "physics", "motion", "cost"}
     assert data["components"]["physics"]["name"] == "point"
-    assert set(data["components"]["cost"]) == {"name", "plugin", "version", "options"}
+    assert set(data["components"]["cost"]) == {"name", "plugin", "distribution", "version", "options"}
     assert data["components"]["cost"]["options"] == {"mu": 0.5}
     assert [c["name"] for c in data["cost"]["components"]] == ["move", "push"]
     assert data["cost"]["score"]["symbol"] == "α"
     plan = data["plans"][0]
-    assert set(plan) == {"id", "actions", "costs", "feasible", "score"}
+    assert set(plan) == {"id", "goal", "steps", "actions", "costs", "feasible", "score"}
     assert set(plan["actions"][0]) >= {"action", "kind", "status", "costs", "applications", "end_state"}
     assert data["best"] == report.ranking.best
     # Plans are listed by (length, actions): the blocked one is plan 2.
@@ -356,12 +361,9 @@ def test_report_layout(toy: Any) -> None:
 
 
 def test_seed_changes_the_outcome_and_is_reproducible(toy: Any) -> None:
-    one = json.loads(_run(seed=1).to_json())
-    again = json.loads(_run(seed=1).to_json())
-    other = json.loads(_run(seed=2).to_json())
-    for data in (one, again, other):
-        data.pop("timings")
-        data.pop("execution")
+    one = _run(seed=1).reproducible_dict()
+    again = _run(seed=1).reproducible_dict()
+    other = _run(seed=2).reproducible_dict()
     assert one == again
     assert one["plans"] != other["plans"]
 
@@ -369,10 +371,8 @@ def test_seed_changes_the_outcome_and_is_reproducible(toy: Any) -> None:
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="the sandbox's plugins reach workers by fork only")
 def test_two_workers_give_byte_identical_json(toy: Any) -> None:
     def without_timings(report: physplan.Report) -> str:
-        data = json.loads(report.to_json())
-        data.pop("timings")
-        assert data.pop("execution")["workers"] == report.options.workers
-        return json.dumps(data, sort_keys=True)
+        assert report.to_dict()["execution"]["workers"] == report.options.workers
+        return json.dumps(report.reproducible_dict(), sort_keys=True)
 
     assert without_timings(_run(workers=1)) == without_timings(_run(workers=2))
 
@@ -469,8 +469,9 @@ def test_cli_json_to_file_and_stdout(physplan_cli: Any, toy_file: Any, tmp_path:
     to_stdout = physplan_cli(*_cli_args(toy_file, "--json", "-", "--seed", "3"))
     assert to_stdout.exit_code == 0
     from_file, printed = json.loads(target.read_text()), json.loads(to_stdout.stdout)
-    from_file.pop("timings")
-    printed.pop("timings")
+    for data in (from_file, printed):
+        for key in physplan.models.report.NOT_REPRODUCIBLE:
+            data.pop(key)
     assert from_file == printed
     assert from_file["scenario"] == "world"
     assert from_file["seed"] == 3

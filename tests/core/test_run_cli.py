@@ -127,7 +127,7 @@ def _check_two_rooms(plans: dict[int, dict[str, Any]], best: int | None) -> None
         for action in plan["actions"]:
             assert action["status"] == "solved"
             assert all(value >= 0.0 for value in action["costs"].values())
-            assert action["applications"] >= 0
+            assert all(app["duration"] > 0 for app in action["applications"])
 
 
 @pytest.mark.slow
@@ -177,9 +177,7 @@ def too_heavy() -> tuple[physplan.Scenario, physplan.Report, physplan.Report]:
 def _without_timings(report: physplan.Report) -> str:
     data = json.loads(report.to_json())
     assert set(data["timings"]) == {"setup", "knowledge", "task planning", "motion planning", "costs", "total"}
-    data.pop("timings")
-    data.pop("execution")
-    return json.dumps(data, indent=2, sort_keys=True)
+    return json.dumps(report.reproducible_dict(), indent=2, sort_keys=True)
 
 
 def test_too_heavy_plan_is_infeasible_and_another_is_chosen(too_heavy: Any) -> None:

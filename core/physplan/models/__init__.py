@@ -6,7 +6,7 @@ from physplan.models.geometry import Box, Disc, Polygon, Pose2D, Shape, convex_p
 from physplan.models.options import OptionValue, RunOptions
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, StepLog, Trajectory
 from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
-from physplan.models.report import REPORT_SCHEMA_VERSION, ComponentInfo, Report
+from physplan.models.report import REPORT_SCHEMA_VERSION, ComponentInfo, Provenance, Report, ReportFile
 from physplan.models.scenario import Scenario
 from physplan.models.tasks import (
     ActionSchema,
@@ -71,10 +71,12 @@ __all__ = [
     "Pose2D",
     "Predicate",
     "Problem",
+    "Provenance",
     "Ranking",
     "Region",
     "RegionKind",
     "Report",
+    "ReportFile",
     "Robot",
     "RoleBinding",
     "RunOptions",
