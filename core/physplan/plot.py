@@ -31,11 +31,15 @@ if TYPE_CHECKING:
 __all__ = [
     "CAPTION",
     "PLOT_SUFFIXES",
+    "add_key",
     "check_plot_path",
     "draw_report",
     "draw_world",
+    "draw_world_background",
     "figure_png",
     "figure_svg",
+    "label_world",
+    "panel_axes",
     "plot_report",
 ]
 
@@ -192,8 +196,14 @@ def _place_labels(ax: Axes, things: Sequence[_Thing], obstacles: Sequence[tuple[
         placed.append((box, 1.0))
 
 
-def _label_world(ax: Axes, world: World, boxes: Sequence[tuple[str, tuple[tuple[float, float], ...]]]) -> None:
-    """Label the regions and the boxes (at ``boxes``' outlines) by name, avoiding walls, boxes and each other."""
+def label_world(
+    ax: Axes, world: World, boxes: Sequence[tuple[str, tuple[tuple[float, float], ...]]], *, name_boxes: bool = True
+) -> None:
+    """Label the regions and (with ``name_boxes``) the boxes at ``boxes``' outlines by name.
+
+    Labels avoid the walls, the boxes, the robot's start and each other; call
+    it once the figure's layout is final.
+    """
     from matplotlib.transforms import Bbox
 
     to_display = ax.transData.transform
@@ -213,7 +223,8 @@ def _label_world(ax: Axes, world: World, boxes: Sequence[tuple[str, tuple[tuple[
     ]
     # A label over another region is allowed but not preferred.
     obstacles += [(bbox(t.points), 0.15) for t in regions]
-    things = [_Thing(name, points, "tab:red", inside=False) for name, points in boxes] + regions
+    things = [_Thing(name, points, "tab:red", inside=False) for name, points in boxes] if name_boxes else []
+    things += regions
     _place_labels(ax, things, obstacles)
 
 
@@ -334,7 +345,7 @@ def _world_size(world: World) -> tuple[float, float]:
     return _PANEL_WIDTH, _PANEL_WIDTH * aspect
 
 
-def _panels(fig: Figure, world: World, count: int, cols: int, legend: float, *, caption: bool) -> list[Axes]:
+def panel_axes(fig: Figure, world: World, count: int, cols: int, legend: float, *, caption: bool) -> list[Axes]:
     """Axes for ``count`` world panels in rows of ``cols``, placed in inches so nothing overlaps.
 
     Each panel has its title above, its x axis and a legend of ``legend``
@@ -372,7 +383,7 @@ def draw_report(world: World, report: Report) -> Figure:
     longest = max((len(ev.outcomes) for ev in report.evaluations), default=0)
     fig = Figure()
     FigureCanvasAgg(fig)
-    axes = _panels(fig, world, count, cols, 0.3 + 0.16 * longest, caption=True)
+    axes = panel_axes(fig, world, count, cols, 0.3 + 0.16 * longest, caption=True)
     symbol = report.cost.score.symbol if report.cost.score is not None else ""
     for ax, evaluation in zip(axes, report.evaluations, strict=False):
         score = f"{symbol} = {evaluation.score:.5f}" if symbol and evaluation.score is not None else ""
@@ -393,7 +404,7 @@ def draw_world(world: World, title: str = "") -> Figure:
 
     fig = Figure()
     FigureCanvasAgg(fig)
-    (ax,) = _panels(fig, world, 1, 1, 0.0, caption=False)
+    (ax,) = panel_axes(fig, world, 1, 1, 0.0, caption=False)
     draw_world_background(ax, world)
     boxes = []
     for body in world.movable:
@@ -412,6 +423,16 @@ def _finish(fig: Figure, axes: Sequence[Axes], world: World, title: str, *, capt
     _, fig_h = fig.get_size_inches()
     if title:
         fig.suptitle(title, fontsize=_FONT + 2.5, y=1 - 0.12 / fig_h, va="top")
+    add_key(fig)
+    if caption:
+        fig.text(0.5, 0.08 / fig_h, CAPTION, ha="center", va="bottom", fontsize=_FONT - 1, color="#333333")
+    for ax in axes:
+        label_world(ax, world, getattr(ax, "_physplan_boxes", []))
+
+
+def add_key(fig: Figure) -> None:
+    """The key of marks (region kinds, walls, boxes, paths, robot) under the figure's title."""
+    _, fig_h = fig.get_size_inches()
     fig.legend(
         handles=_key_handles(),
         loc="upper center",
@@ -422,10 +443,6 @@ def _finish(fig: Figure, axes: Sequence[Axes], world: World, title: str, *, capt
         handlelength=1.6,
         columnspacing=1.2,
     )
-    if caption:
-        fig.text(0.5, 0.08 / fig_h, CAPTION, ha="center", va="bottom", fontsize=_FONT - 1, color="#333333")
-    for ax in axes:
-        _label_world(ax, world, getattr(ax, "_physplan_boxes", []))
 
 
 def figure_svg(fig: Figure) -> str:

@@ -8,7 +8,6 @@ interrupted.
 
 from __future__ import annotations
 
-import time
 from typing import Any
 
 import click
@@ -16,11 +15,11 @@ from rich.console import Console
 
 from physplan.cli import cli, nothing_feasible
 from physplan.cli._options import collect, run_options
+from physplan.cli._outputs import check_drawings, drawing_options, write_drawings
 from physplan.cli._progress import progress_display
 from physplan.cli._tables import plan_table, print_report, verdict
 from physplan.files import check_output, write_atomically
 from physplan.pipeline import run_with_scenario
-from physplan.plot import check_plot_path, plot_report
 
 __all__ = ["plan_table", "print_report", "verdict"]
 
@@ -29,9 +28,24 @@ __all__ = ["plan_table", "print_report", "verdict"]
 @click.argument("scenario")
 @run_options()
 @click.option("--json", "json_file", default=None, metavar="FILE", help="Write the report as JSON ('-': stdout).")
-@click.option("--plot", "plot_file", default=None, metavar="FILE", help="Draw each plan's trajectories (.png/.svg).")
+@click.option(
+    "--keep-trajectories",
+    is_flag=True,
+    help="Keep every action's trajectory in the JSON report (to draw or animate it later; larger file).",
+)
+@drawing_options
 @click.option("-q", "--quiet", is_flag=True, help="No progress display or log lines.")
-def run_command(scenario: str, *, json_file: str | None, plot_file: str | None, quiet: bool, **values: Any) -> None:
+def run_command(
+    scenario: str,
+    *,
+    json_file: str | None,
+    keep_trajectories: bool,
+    plot_file: str | None,
+    html_file: str | None,
+    animate_file: str | None,
+    quiet: bool,
+    **values: Any,
+) -> None:
     """Play every task plan of SCENARIO out in physics, price it and choose the best.
 
     SCENARIO is a bundled name (see 'physplan scenarios') or a scenario file.
@@ -41,9 +55,7 @@ def run_command(scenario: str, *, json_file: str | None, plot_file: str | None, 
     options = collect(values)
     # Check every output before the long part, so a typo costs nothing.
     json_path = check_output(json_file, inputs=[scenario], what="JSON report") if json_file not in (None, "-") else None
-    plot_path = check_plot_path(plot_file) if plot_file is not None else None
-    if plot_path is not None:
-        check_output(plot_path, inputs=[scenario], what="plot")
+    drawings = check_drawings(plot_file, html_file, animate_file, inputs=[scenario])
     console = Console()
     if not console.is_terminal:
         console = Console(width=120)  # wide enough for a table of push actions in files and pipes
@@ -51,15 +63,16 @@ def run_command(scenario: str, *, json_file: str | None, plot_file: str | None, 
         result = run_with_scenario(scenario, options, progress=progress)
     report = result.report
     if json_file == "-":
-        click.echo(report.to_json(), nl=False)
+        click.echo(report.to_json(trajectories=keep_trajectories), nl=False)
     else:
         print_report(report, console)
     if json_path is not None:
-        write_atomically(json_path, report.to_json())
-    if plot_path is not None and result.scenario.world is not None and report.evaluations:
-        began = time.perf_counter()
-        plot_report(result.scenario.world, report, plot_path)
+        write_atomically(json_path, report.to_json(trajectories=keep_trajectories))
+
+    def say(line: str) -> None:
         if json_file != "-":
-            console.print(f"plot written to {plot_path} ({time.perf_counter() - began:.1f} s)", highlight=False)
+            console.print(line, highlight=False)
+
+    write_drawings(report, drawings, say)
     if not report.feasible:
         nothing_feasible()

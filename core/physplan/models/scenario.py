@@ -21,3 +21,22 @@ class Scenario(FrozenModel):
     domain: Domain = Field(description="action schemas")
     problem: Problem = Field(description="objects, initial facts, goal alternatives")
     description: str = Field("", description="one-line human description")
+
+    def __repr__(self) -> str:
+        parts = []
+        if self.world is not None:
+            parts.append(f"{len(self.world.movable)} boxes, {len(self.world.regions)} regions")
+        else:
+            parts.append("task level only")
+        goals = len(self.problem.goal)
+        parts.append(f"{len(self.domain.actions)} action schemas, {goals} goal alternative{'' if goals == 1 else 's'}")
+        return f"<Scenario {self.id!r}: {', '.join(parts)}; read by {self.knowledge or '?'} from {self.source}>"
+
+    def __str__(self) -> str:
+        return repr(self)
+
+    def _repr_html_(self) -> str:
+        """Jupyter's rich display: what the scenario holds and a drawing of its world (inline SVG)."""
+        from physplan.html import scenario_fragment
+
+        return scenario_fragment(self)
