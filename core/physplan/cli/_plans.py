@@ -92,7 +92,7 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
         f" ({found.planner})"
     )
     for number, plan in enumerate(found.plans, start=1):
-        click.echo(f"plan {number}: {len(plan.actions)} actions, {plan.height} steps, goal alternative {plan.goal}")
+        click.echo(f"plan {number}: {len(plan.actions)} actions, {plan.height} steps, goal alternative {plan.goal + 1}")
         for index, step in enumerate(plan.steps, start=1):
             click.echo(f"  {index:>3}. " + "  ".join(str(a) for a in step))
 

@@ -62,7 +62,7 @@ def test_readable_listing(physplan_cli) -> None:  # type: ignore[no-untyped-def]
     result = physplan_cli("plans", *TWO_ROOMS)
     assert result.exit_code == 0
     assert "solved, horizon 5, 2 plans" in result.stdout
-    assert "plan 1: 3 actions, 3 steps, goal alternative 1" in result.stdout
+    assert "plan 1: 3 actions, 3 steps, goal alternative 2" in result.stdout  # numbered from 1, as plans are
     assert "(push robot box_b m_b1 corridor1 p4 p2)" in result.stdout
 
 
