@@ -411,7 +411,7 @@ class OmplMotionPlanner:
             if timed_out:
                 message = f"no path within {time_limit:g} s ({calls} propagations)"
                 return outcome.finish(ActionStatus.TIMEOUT, message=message)
-            return outcome.finish(ActionStatus.NO_PATH, message=f"no path within {calls} propagations")
+            return outcome.finish(ActionStatus.NO_PATH, message=f"no path within the budget of {budget} propagations")
 
         path = setup.getSolutionPath()
         states = [[path.getState(k)[i] for i in range(dim)] for k in range(path.getStateCount())]
