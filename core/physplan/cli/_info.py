@@ -14,21 +14,56 @@ from physplan.errors import PhysplanError
 from physplan.plugins import get_plugin_manager
 
 
+def _unavailable() -> dict[str, dict[str, dict[str, str]]]:
+    """plugin → kind → component name → why it cannot be created on this installation."""
+    from physplan.registry import KINDS
+
+    manager = get_plugin_manager()
+    found: dict[str, dict[str, dict[str, str]]] = {}
+    for kind in KINDS:
+        for component in manager.registry(kind):
+            if component.unavailable:
+                found.setdefault(component.plugin, {}).setdefault(kind, {})[component.name] = component.unavailable
+    return found
+
+
 @cli.command()
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
 def plugins(as_json: bool) -> None:
-    """List installed plugins, their components and load errors."""
+    """List installed plugins, their components and load errors.
+
+    A component that cannot be created on this installation is listed as
+    unavailable, with the reason; it is never chosen as a default.
+    """
     infos = get_plugin_manager().plugins()
+    unavailable = _unavailable()
     if as_json:
-        click.echo(json.dumps([info.as_dict() for info in infos], indent=2, sort_keys=True))
+        listing = [{**info.as_dict(), "unavailable": unavailable.get(info.name, {})} for info in infos]
+        click.echo(json.dumps(listing, indent=2, sort_keys=True))
         return
     table = Table(title="physplan plugins")
     for column in ("plugin", "distribution", "version", "components", "errors"):
         table.add_column(column)
     for info in infos:
-        components = "\n".join(f"{kind}: {', '.join(sorted(names))}" for kind, names in sorted(info.components.items()))
-        table.add_row(info.name, info.distribution, info.version, components or "-", "\n".join(info.errors) or "-")
-    Console().print(table)
+        missing = unavailable.get(info.name, {})
+        lines = []
+        for kind, names in sorted(info.components.items()):
+            working = sorted(n for n in names if n not in missing.get(kind, {}))
+            line = f"{kind}: {', '.join(working) or '-'}"
+            if missing.get(kind):
+                line += f" (unavailable: {', '.join(sorted(missing[kind]))})"
+            lines.append(line)
+        table.add_row(
+            info.name, info.distribution, info.version, "\n".join(lines) or "-", "\n".join(info.errors) or "-"
+        )
+    console = Console()
+    console.print(table)
+    for plugin, kinds in sorted(unavailable.items()):
+        for kind, reasons in sorted(kinds.items()):
+            for name, reason in sorted(reasons.items()):
+                console.print(
+                    f"unavailable: {kind} {name!r} (plugin {plugin!r}): {reason}", highlight=False, soft_wrap=True
+                )
 
 
 def _description(name: str) -> str:
