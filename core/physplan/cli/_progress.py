@@ -19,11 +19,27 @@ from physplan.execution import Progress, ProgressEvent
 __all__ = ["progress_display"]
 
 
+_STAGES = {
+    "setup": "setup: building the components",
+    "knowledge": "reading the scenario",
+    "task planning": "task planning: every plan",
+    "motion planning": "motion planning",
+    "costs": "pricing and ranking the plans",
+}
+
+
 def _describe(event: ProgressEvent) -> str:
     if event.stage != "motion planning" or not event.running:
-        return event.stage
+        return _STAGES.get(event.stage, event.stage)
     more = f" (+{len(event.running) - 1} more)" if len(event.running) > 1 else ""
     return f"simulating {event.running[0]}{more}"
+
+
+def _eta(done: int, total: int | None, elapsed: float) -> str:
+    """`` eta 12 s``: the motion planning left, at the mean pace of the actions settled so far."""
+    if not done or total is None or done >= total:
+        return ""
+    return f", eta {elapsed / done * (total - done):.0f} s"
 
 
 @contextmanager
@@ -49,28 +65,36 @@ def progress_display(*, quiet: bool = False, console: Console | None = None) -> 
         console=console,
         transient=True,
     ) as bar:
-        task = bar.add_task("setup", total=None)
+        task = bar.add_task(_STAGES["setup"], total=None)
 
         def update(event: ProgressEvent) -> None:
-            bar.update(task, completed=event.done, total=event.total, description=_describe(event))
+            if event.stage == "motion planning":
+                bar.update(task, completed=event.done, total=event.total, description=_describe(event))
+            else:  # stages outside motion planning carry no count: keep the actions' count as it stands
+                bar.update(task, description=_describe(event))
 
         yield update
 
 
 def _log_lines(console: Console) -> Progress:
     began = time.perf_counter()
+    motion: list[float] = []  # when motion planning began
 
     def log(event: ProgressEvent) -> None:
-        elapsed = time.perf_counter() - began
+        now = time.perf_counter()
+        elapsed = now - began
+        if event.stage == "motion planning" and not motion:
+            motion.append(now)
         if event.finished is not None:
             outcome = event.finished
+            eta = _eta(event.done, event.total, now - motion[0]) if motion else ""
             console.print(
                 f"physplan: {event.done}/{event.total} {outcome.action} {outcome.status.value} "
-                f"({outcome.propagations} propagations; {elapsed:.1f} s)",
+                f"({outcome.propagations} propagations; {elapsed:.1f} s{eta})",
                 highlight=False,
                 soft_wrap=True,
             )
         elif event.stage != "motion planning" or (event.done == 0 and not event.running):
-            console.print(f"physplan: {event.stage} ({elapsed:.1f} s)", highlight=False)
+            console.print(f"physplan: {_STAGES.get(event.stage, event.stage)} ({elapsed:.1f} s)", highlight=False)
 
     return log
