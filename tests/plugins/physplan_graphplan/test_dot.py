@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import re
 import shutil
 import subprocess
@@ -42,9 +43,11 @@ def test_levels_run_left_to_right_in_their_own_columns(two_rooms_dot: tuple[str,
             continue
         level_of = {name: int(name[1:].split("_")[0]) for name in (source, target)}
         if source.startswith("f"):
-            assert target.startswith("a") and level_of[target] == level_of[source] + 1, (source, target)
+            assert target.startswith("a"), (source, target)
+            assert level_of[target] == level_of[source] + 1, (source, target)
         else:
-            assert target.startswith("f") and level_of[target] == level_of[source], (source, target)
+            assert target.startswith("f"), (source, target)
+            assert level_of[target] == level_of[source], (source, target)
 
 
 def test_facts_are_numbered_with_a_legend_and_actions_name_what_they_connect(
@@ -81,7 +84,8 @@ def test_the_plans_actions_and_their_facts_are_highlighted(two_rooms_dot: tuple[
     # The goal facts the plans reach are highlighted at the plans' last levels.
     legend = {fact: n for n, fact in re.findall(r'<td align="right">(\d+)</td><td align="left">([^<]+)</td>', text)}
     goal_p4 = re.search(rf'f5_\d+ \[shape=circle, .*label="{legend["(at robot goal p4)"]}".*\];', text)
-    assert goal_p4 is not None and PLAN_COLOUR in goal_p4[0]
+    assert goal_p4 is not None
+    assert PLAN_COLOUR in goal_p4[0]
     # Edges between highlighted nodes are drawn in the plan colour, the rest grey.
     assert f'[color="{PLAN_COLOUR}", penwidth=1.6]' in text
     assert text.count(PLAN_COLOUR) < text.count(" -> ")
@@ -104,6 +108,6 @@ def test_graphviz_lays_the_levels_out_left_to_right(
         for kind in ("a", "f")
         if any(name.startswith(f"{kind}{k}_") for name in x)
     ]
-    for left, right in zip(columns, columns[1:]):
+    for left, right in itertools.pairwise(columns):
         assert max(left) < min(right), "a level overlaps the next one"
     assert x["legend"] > max(x[name] for name in x if name != "legend")
