@@ -23,7 +23,16 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 
 def drawing_options(function: F) -> F:
-    """Add ``--plot``, ``--html`` and ``--animate`` to a command."""
+    """Add ``--plot``, ``--html``, ``--animate`` and ``--frames`` to a command."""
+    function = click.option(
+        "--frames",
+        "animation_frames",
+        type=click.IntRange(min=2, max=2000),
+        default=90,
+        show_default=True,
+        metavar="N",
+        help="Frames of the --animate file, spread over the longest plan's simulated time (10 per second).",
+    )(function)
     function = click.option(
         "--animate",
         "animate_file",
@@ -50,10 +59,16 @@ class Drawings:
     plot: Path | None = None
     html: Path | None = None
     animation: Path | None = None
+    frames: int = 90
 
 
 def check_drawings(
-    plot_file: str | None, html_file: str | None, animate_file: str | None, *, inputs: Iterable[str | Path]
+    plot_file: str | None,
+    html_file: str | None,
+    animate_file: str | None,
+    *,
+    inputs: Iterable[str | Path],
+    frames: int = 90,
 ) -> Drawings:
     """Check every asked-for output before any work: suffix, folder, not an input file.
 
@@ -70,7 +85,7 @@ def check_drawings(
     for path, what in ((plot, "plot"), (html, "HTML report"), (animation, "animation")):
         if path is not None:
             check_output(path, inputs=sources, what=what)
-    return Drawings(plot=plot, html=html, animation=animation)
+    return Drawings(plot=plot, html=html, animation=animation, frames=frames)
 
 
 def write_drawings(report: Report, drawings: Drawings, say: Callable[[str], None]) -> None:
@@ -93,5 +108,5 @@ def write_drawings(report: Report, drawings: Drawings, say: Callable[[str], None
         say(f"HTML report written to {drawings.html} ({size / 1024:.0f} KiB, {time.perf_counter() - began:.1f} s)")
     if drawings.animation is not None:
         began = time.perf_counter()
-        animate_report(report, drawings.animation)
+        animate_report(report, drawings.animation, frames=drawings.frames)
         say(f"animation written to {drawings.animation} ({time.perf_counter() - began:.1f} s)")

@@ -37,13 +37,20 @@ def provenance_lines(report: Report) -> list[str]:
 @cli.command("show-report")
 @click.argument("report_file", metavar="FILE")
 @drawing_options
-def show_report(report_file: str, *, plot_file: str | None, html_file: str | None, animate_file: str | None) -> None:
+def show_report(
+    report_file: str,
+    *,
+    plot_file: str | None,
+    html_file: str | None,
+    animate_file: str | None,
+    animation_frames: int,
+) -> None:
     """Print the tables of the JSON report FILE (from 'physplan run --json') and how it was made.
 
     With --plot, --html or --animate it draws the report again; an animation
     needs a report written with --keep-trajectories.
     """
-    drawings = check_drawings(plot_file, html_file, animate_file, inputs=[report_file])
+    drawings = check_drawings(plot_file, html_file, animate_file, inputs=[report_file], frames=animation_frames)
     report = Report.from_json(report_file)
     if drawings.animation is not None and not report.has_trajectories:
         raise PhysplanError(

@@ -43,6 +43,7 @@ def run_command(
     plot_file: str | None,
     html_file: str | None,
     animate_file: str | None,
+    animation_frames: int,
     quiet: bool,
     **values: Any,
 ) -> None:
@@ -55,7 +56,7 @@ def run_command(
     options = collect(values)
     # Check every output before the long part, so a typo costs nothing.
     json_path = check_output(json_file, inputs=[scenario], what="JSON report") if json_file not in (None, "-") else None
-    drawings = check_drawings(plot_file, html_file, animate_file, inputs=[scenario])
+    drawings = check_drawings(plot_file, html_file, animate_file, inputs=[scenario], frames=animation_frames)
     console = Console()
     if not console.is_terminal:
         console = Console(width=120)  # wide enough for a table of push actions in files and pipes
