@@ -34,6 +34,7 @@ nav:
       - Getting started: user-guide.md
       - Writing a scenario: scenarios.md
       - Reading the report: report.md
+      - In a notebook: notebook.md
   - Architecture: architecture.md
   - Plugin author guide:
       - Overview and packaging: plugins/index.md
@@ -47,5 +48,6 @@ nav:
       - Data models and units: reference/models.md
       - Ontology: reference/ontology.md
       - Command line: reference/cli.md
+      - Report JSON Schema: reference/report-schema.md
   - Paper reproduction: paper.md
   - Writing docs: contributing-docs.md

@@ -31,6 +31,10 @@ Generators (``<!-- begin: generated NAME ARGS -->``):
 ``components``          every component of physplan's own plugins: kind, name, capabilities.
 ``docstring MODULE HEADING``  the part of MODULE's docstring after the paragraph that starts
                         with HEADING (reST definition lists become Markdown ones).
+``report-schema``       the JSON Schema of the report file, generated from ``ReportFile``.
+
+``docgen.py`` also rewrites ``core/physplan/schemas/report.schema.json`` (the schema shipped
+in the package) when it differs from the one the code generates.
 """
 
 from __future__ import annotations
@@ -493,6 +497,22 @@ def render_docstring(module_name: str, *heading: str) -> str:
     return _ROLE.sub(lambda m: f"`{m['target'].rsplit('.', 1)[-1] if m['tilde'] else m['target']}`", text) + "\n"
 
 
+# --- the report's JSON Schema ---------------------------------------------------------------
+
+REPORT_SCHEMA = ROOT / "core" / "physplan" / "schemas" / "report.schema.json"
+
+
+def _report_schema_text() -> str:
+    from physplan.models.report import report_schema_text
+
+    return report_schema_text()
+
+
+def render_report_schema() -> str:
+    """The report file's JSON Schema as a fenced block (the text of the shipped file)."""
+    return f"```json\n{_report_schema_text()}```\n"
+
+
 # --- regions -------------------------------------------------------------------------------
 
 _GENERATORS: dict[str, Callable[..., str]] = {
@@ -506,6 +526,7 @@ _GENERATORS: dict[str, Callable[..., str]] = {
     "modules": render_modules,
     "environment": render_environment,
     "world": render_world,
+    "report-schema": render_report_schema,
 }
 
 
@@ -544,12 +565,17 @@ def stale_pages() -> list[Path]:
 def main(argv: list[str]) -> int:
     """``docgen.py`` rewrites stale pages; ``docgen.py --check`` only lists them (exit 1 if any)."""
     check = "--check" in argv
+    schema_stale = REPORT_SCHEMA.read_text(encoding="utf-8") != _report_schema_text()
+    if schema_stale:
+        print(f"{'stale' if check else 'regenerated'}: {REPORT_SCHEMA.relative_to(ROOT)}")
+        if not check:
+            REPORT_SCHEMA.write_text(_report_schema_text(), encoding="utf-8")
     stale = stale_pages()
     for page in stale:
         print(f"{'stale' if check else 'regenerated'}: {page.relative_to(ROOT)}")
         if not check:
             page.write_text(regenerate(page.read_text(encoding="utf-8")), encoding="utf-8")
-    return 1 if check and stale else 0
+    return 1 if check and (stale or schema_stale) else 0
 
 
 if __name__ == "__main__":
