@@ -397,3 +397,11 @@ def test_the_wall_check_catches_contact(two_rooms: Scenario) -> None:
         )
         with pytest.raises(AssertionError, match="wall_middle"):
             assert_never_touches_a_wall(outcome, world)
+
+
+def test_no_path_message_states_the_budget_given(two_rooms: Scenario, make_propagator: Factory) -> None:
+    request = _request(two_rooms, MOVE_ACROSS, seed=1, budget=50)
+    outcome = _planner().solve(request, _ready(make_propagator(), request))
+    assert outcome.status is ActionStatus.NO_PATH
+    assert outcome.message == "no path within the budget of 50 propagations"
+    assert outcome.propagations >= 50  # the search may overshoot the budget by a few calls; the message does not
