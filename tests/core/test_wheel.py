@@ -38,6 +38,7 @@ def test_wheel_contains_every_package_and_data_file(wheel: Path) -> None:
         if (package / "__init__.py").exists():
             assert f"{package.name}/__init__.py" in names
     assert "physplan/py.typed" in names
+    assert "physplan/schemas/report.schema.json" in names  # the report's JSON Schema ships with the package
     entry_points = next(n for n in names if n.endswith(".dist-info/entry_points.txt"))
     text = zipfile.ZipFile(wheel).read(entry_points).decode()
     assert "[physplan]" in text
@@ -52,7 +53,11 @@ def test_installed_wheel_works_outside_the_checkout(wheel: Path, tmp_path: Path)
         capture_output=True,
     )
     env = {**os.environ, "PYTHONPATH": str(target)}
-    code = "import physplan, json; print(json.dumps([physplan.__file__, {k: str(v) for k, v in physplan.bundled_scenarios().items()}]))"
+    code = (
+        "import physplan, json; from physplan.models.report import shipped_report_schema as s; "
+        "assert s()['title'] == 'physplan report'; "
+        "print(json.dumps([physplan.__file__, {k: str(v) for k, v in physplan.bundled_scenarios().items()}]))"
+    )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, env=env)
     assert proc.returncode == 0, proc.stderr
     module, scenarios = json.loads(proc.stdout)
