@@ -105,7 +105,9 @@ def test_graph_dot(physplan_cli, tmp_path: Path) -> None:  # type: ignore[no-unt
     assert text.startswith("digraph planning_graph {")
     assert text.rstrip().endswith("}")
     assert text.count("subgraph cluster_f") == 6  # fact levels 0..5
-    assert '[shape=box, label="(push robot box_b m_b1 corridor1 p4 p2)\\n4,11 → 12", style=bold, color="#1f5fbf"' in text
+    assert (
+        '[shape=box, label="(push robot box_b m_b1 corridor1 p4 p2)\\n4,11 → 12", style=bold, color="#1f5fbf"' in text
+    )
     assert "noop" in text
     assert "style=dashed, color=red" not in text
     result = physplan_cli("graph", TWO_ROOMS[1], "--dot", str(target), "--no-noops", "--mutexes", "--horizon", "3")

@@ -351,7 +351,7 @@ def test_planners_the_bindings_lack_say_so(name: str) -> None:
         assert "cannot construct" in component.unavailable
         with pytest.raises(PluginError, match=rf"motion {name!r} .*is not available on this installation"):
             component.create()
-        with pytest.raises(PluginError, match=rf"is not available here: .*; available: est, kpiece1, rrt"):
+        with pytest.raises(PluginError, match=r"is not available here: .*; available: est, kpiece1, rrt"):
             physplan.select("motion", name)
         # The planner class itself still refuses with the planners that work.
         with pytest.raises(NotAvailableError, match=rf"{name}.*kpiece1"):
