@@ -36,6 +36,7 @@ nav:
       - Reading the report: report.md
       - physplan and Unified Planning: unified-planning.md
       - Benchmarking with OMPL's tools: benchmarking.md
+      - In a notebook: notebook.md
   - Architecture: architecture.md
   - Plugin author guide:
       - Overview and packaging: plugins/index.md
@@ -49,5 +50,6 @@ nav:
       - Data models and units: reference/models.md
       - Ontology: reference/ontology.md
       - Command line: reference/cli.md
+      - Report JSON Schema: reference/report-schema.md
   - Paper reproduction: paper.md
   - Writing docs: contributing-docs.md

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import datetime
+import datetime
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -30,6 +32,7 @@ from physplan.models import (
 from physplan.planning import plan_all
 from physplan.pricing import price_plan, rank_plans
 from physplan.protocols import Closeable, CostModel, Executor, MotionPlanner, Propagator, SizedExecutor, TaskPlanner
+from physplan.provenance import collect_provenance, scenario_digest
 from physplan.registry import Component
 from physplan.selection import select
 
@@ -241,6 +244,7 @@ def run_with_scenario(
 ) -> RunResult:
     """:func:`run`, also handing back the loaded scenario."""
     opts = run_options(options, **fields)
+    started = datetime.datetime.now(datetime.UTC)
     clock = _Clock(progress)
     clock.enter("setup")
     components = _select_components(opts, executor)
@@ -254,14 +258,19 @@ def run_with_scenario(
         extra_levels=opts.extra_levels,
         max_plans=opts.max_plans,
     )
+    infos = components.infos(scenario, opts)
     report = Report(
         scenario=scenario.id,
         options=opts,
-        components=components.infos(scenario, opts),
+        components=infos,
         cost=components.schema,
         horizon=plans.horizon,
         evaluations=(),
         ranking=Ranking(order=()),
+        # What the run was made from and with: the file's digest (reproducible) and the machine's facts (not).
+        scenario_sha256=scenario_digest(scenario.source),
+        world=scenario.world,
+        provenance=collect_provenance((info for _, info in infos), source=scenario.source, started=started),
     )
     if plans.status is not PlanStatus.SOLVED or not plans.plans:
         levels = plans.horizon
@@ -327,6 +336,7 @@ def _info(component: Component[Any], given: Mapping[str, Any]) -> ComponentInfo:
     return ComponentInfo(
         name=component.name,
         plugin=component.plugin,
+        distribution=component.distribution,
         version=component.version,
         options=_built_options(component, given),
     )

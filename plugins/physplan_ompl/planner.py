@@ -340,7 +340,7 @@ class OmplMotionPlanner:
             if timed_out:
                 message = f"no path within {time_limit:g} s ({problem.calls} propagations){problem.diverged()}"
                 return outcome.finish(ActionStatus.TIMEOUT, message=message)
-            message = f"no path within {problem.calls} propagations{problem.diverged()}"
+            message = f"no path within the budget of {budget} propagations{problem.diverged()}"
             return outcome.finish(ActionStatus.NO_PATH, message=message)
         states, pieces = problem.solution()
         if goal_distance(states[-1]) >= self.goal_tolerance:  # defensive: OMPL said exact

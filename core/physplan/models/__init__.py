@@ -17,7 +17,7 @@ from physplan.models.geometry import (
 from physplan.models.options import OptionValue, RunOptions
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, StepLog, Trajectory
 from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
-from physplan.models.report import REPORT_SCHEMA_VERSION, ComponentInfo, Report
+from physplan.models.report import REPORT_SCHEMA_VERSION, ComponentInfo, Provenance, Report, ReportFile
 from physplan.models.scenario import Scenario
 from physplan.models.tasks import (
     ActionSchema,
@@ -82,10 +82,12 @@ __all__ = [
     "Pose2D",
     "Predicate",
     "Problem",
+    "Provenance",
     "Ranking",
     "Region",
     "RegionKind",
     "Report",
+    "ReportFile",
     "Robot",
     "RoleBinding",
     "RunOptions",
