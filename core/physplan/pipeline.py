@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import datetime
-import datetime
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass

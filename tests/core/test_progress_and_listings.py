@@ -125,6 +125,6 @@ def test_plugins_lists_an_unavailable_component_with_its_reason(plugin_sandbox: 
     assert engines["unavailable"] == {"propagator": {"needs-gpu": "no CUDA device on this machine"}}
     # Never used by default or by name: the error says why and what works.
     with pytest.raises(
-        physplan.PluginError, match="not available here: no CUDA device on this machine; available: works"
+        physplan.NotAvailableError, match="not available here: no CUDA device on this machine; available: works"
     ):
         physplan.select("propagator", "needs-gpu")

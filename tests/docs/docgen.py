@@ -98,6 +98,9 @@ def _type_name(tp: Any) -> str:
         if len(args) == 2 and args[1] is Ellipsis:
             return f"tuple[{_type_name(args[0])}, ...]"
         return "tuple[" + ", ".join(_type_name(a) for a in args) + "]"
+    if origin in (dict, list, set, frozenset) or (origin is not None and args):
+        name = getattr(origin, "__name__", str(origin))
+        return f"{name}[" + ", ".join(_type_name(a) for a in args) + "]"
     if tp is type(None):
         return "None"
     if isinstance(tp, type):

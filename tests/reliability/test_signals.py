@@ -18,8 +18,26 @@ import pytest
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process-tree checks read /proc")
 
-# A long run: a large budget keeps the workers busy for many seconds.
-ARGS = ["run", "two-rooms", "--workers", "2", "--quiet", "--budget", "400000", "--seed", "3"]
+# Two-rooms with both corridors walled off beyond the boxes: every push searches its whole
+# (large) budget in vain, so the two workers stay busy for many seconds whatever the machine.
+BLOCKERS = """
+:blocker_north a pp:FixedObject ; pp:x 5.55 ; pp:y 6.0 ; pp:sizeX 0.1 ; pp:sizeY 1.0 .
+:blocker_south a pp:FixedObject ; pp:x 5.6 ; pp:y -4.5 ; pp:sizeX 0.1 ; pp:sizeY 1.0 .
+"""
+
+
+@pytest.fixture(scope="module")
+def blocked(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    import physplan
+
+    text = physplan.bundled_scenarios()["two-rooms"].read_text(encoding="utf-8")
+    path = tmp_path_factory.mktemp("blocked") / "blocked.ttl"
+    path.write_text(text + BLOCKERS, encoding="utf-8")
+    return path
+
+
+def _args(scenario: Path) -> list[str]:
+    return ["run", str(scenario), "--workers", "2", "--quiet", "--budget", "400000", "--seed", "3"]
 
 
 def _children(pid: int) -> list[int]:
@@ -43,9 +61,9 @@ def _alive(pid: int) -> bool:
     return state != "Z"
 
 
-def _start() -> tuple[subprocess.Popen[str], list[int]]:
+def _start(scenario: Path) -> tuple[subprocess.Popen[str], list[int]]:
     proc = subprocess.Popen(
-        [sys.executable, "-m", "physplan", *ARGS],
+        [sys.executable, "-m", "physplan", *_args(scenario)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -82,8 +100,8 @@ def _no_orphans(workers: list[int]) -> None:
     ],
     ids=["ctrl-c-to-the-group", "sigint-to-physplan", "sigterm-to-physplan", "sigterm-to-the-group"],
 )
-def test_interrupts_end_physplan_and_its_workers(deliver, status: int, line: str) -> None:  # type: ignore[no-untyped-def]
-    proc, workers = _start()
+def test_interrupts_end_physplan_and_its_workers(blocked: Path, deliver, status: int, line: str) -> None:  # type: ignore[no-untyped-def]
+    proc, workers = _start(blocked)
     deliver(proc)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == status, err
@@ -91,8 +109,8 @@ def test_interrupts_end_physplan_and_its_workers(deliver, status: int, line: str
     _no_orphans(workers)
 
 
-def test_a_killed_worker_is_one_line_and_leaves_no_orphan() -> None:
-    proc, workers = _start()
+def test_a_killed_worker_is_one_line_and_leaves_no_orphan(blocked: Path) -> None:
+    proc, workers = _start(blocked)
     os.kill(workers[0], signal.SIGKILL)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 2, err
@@ -103,8 +121,8 @@ def test_a_killed_worker_is_one_line_and_leaves_no_orphan() -> None:
     _no_orphans(workers)
 
 
-def test_workers_die_with_a_killed_physplan() -> None:
-    proc, workers = _start()
+def test_workers_die_with_a_killed_physplan(blocked: Path) -> None:
+    proc, workers = _start(blocked)
     proc.kill()  # SIGKILL: physplan cannot clean up; the workers' parent-death signal does
     proc.communicate(timeout=30)
     _no_orphans(workers)

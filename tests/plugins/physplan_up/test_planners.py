@@ -109,9 +109,9 @@ def test_physplan_run_with_up_symk_chooses_the_bundled_planners_plan() -> None:
     assert ours.ranking.best == 2  # plan A, as in the paper
     assert dict(ours.components)["planner"].name == "up:symk"
     # everything but the planner's name and the timings is the same report
-    mine, theirs = ours.to_dict(), bundled.to_dict()
+    mine, theirs = ours.reproducible_dict(), bundled.reproducible_dict()
     for report in (mine, theirs):
-        del report["timings"], report["components"]["planner"], report["options"]["planner"]
+        del report["components"]["planner"], report["options"]["planner"]
     assert mine == theirs
 
 
