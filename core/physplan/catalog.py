@@ -40,6 +40,10 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
     if path.exists():
         if path.is_dir():
             raise ScenarioError("is a directory, expected a scenario file", source=text)
+        if not path.is_file():  # a FIFO or a device would block or never end
+            raise ScenarioError(
+                "is not a regular file (a FIFO, a socket or a device); give a scenario file", source=text
+            )
         return path
     bundled = bundled_scenarios()
     if text in bundled:

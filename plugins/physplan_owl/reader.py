@@ -10,6 +10,7 @@ reasoning the loader needs is done, by hand and cheaply: the
 from __future__ import annotations
 
 import difflib
+import math
 from decimal import Decimal, InvalidOperation
 
 from physplan.models import (
@@ -176,7 +177,16 @@ class GraphReader:
         if non_negative and value < 0:
             self._issue(element, f"{qname(prop)} must not be negative ({what}), got {node}", qname(prop))
             return default
-        return float(value)
+        number = float(value)
+        if not math.isfinite(number) or (positive and number == 0.0):
+            shown = str(node) if len(str(node)) <= 24 else f"{str(node)[:12]}…({len(str(node))} characters)"
+            self._issue(
+                element,
+                f"{qname(prop)} is out of the range a computer can hold ({what}), got {shown}",
+                qname(prop),
+            )
+            return default
+        return number
 
     def integer(self, subject: Node, prop: URIRef, what: str) -> int | None:
         """A required positive-or-zero integer property value."""
@@ -216,6 +226,7 @@ class GraphReader:
         classes |= set(self.graph.subjects(RDFS.subClassOf, None)) | set(self.graph.objects(None, RDFS.subClassOf))
         properties = {p for t in _PROPERTY_TYPES for p in self.graph.subjects(RDF.type, t)}
         properties |= set(self.graph.subjects(RDFS.subPropertyOf, None))
+        links = set(self.graph.subjects(RDF.type, OWL.ObjectProperty))
         reported: set[Node] = set()
         for subject, prop, obj in sorted(self.user, key=lambda t: tuple(str(x) for x in t)):
             if prop == RDF.type:
@@ -228,6 +239,12 @@ class GraphReader:
                 reported.add(prop)
                 self._issue(
                     self._label(subject), f"unknown property {qname(prop)}{_suggest(prop, properties)}", qname(prop)
+                )
+            elif prop in links and isinstance(obj, Literal):
+                self._issue(
+                    self._label(subject),
+                    f"{qname(prop)} must link to an individual, not the text {str(obj)!r}: write :{obj} without quotes",
+                    qname(prop),
                 )
 
     def _label(self, node: Node) -> str:
@@ -479,6 +496,8 @@ class GraphReader:
                     f"{qname(prop)} is missing: the region the path {'leaves' if prop == PP.fromRegion else 'reaches'}",
                     qname(prop),
                 )
+            elif isinstance(value, Literal):
+                continue  # reported by check_terms: text where a link belongs
             elif value not in regions:
                 self._issue(
                     element,
@@ -489,6 +508,8 @@ class GraphReader:
                 ends.append(self.name(value))
         via = []
         for value in sorted(self.graph.objects(node, PP.via), key=str):
+            if isinstance(value, Literal):
+                continue  # reported by check_terms
             if value not in regions:
                 self._issue(
                     element,

@@ -9,8 +9,11 @@ those files (no network access ever), and relative or ``file:`` IRIs to files.
 
 from __future__ import annotations
 
+import contextlib
 import importlib.resources
+import logging
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from urllib.parse import unquote, urlparse
@@ -127,23 +130,82 @@ def _first_bad_ntriples_line(data: bytes) -> int | None:
     return None
 
 
+MAX_FILE_SIZE = 64 * 1024 * 1024
+"""The largest scenario file read [bytes]; a scenario is a few kilobytes, an ontology a few megabytes."""
+MAX_ENTITY_LENGTH = 4096
+"""The longest replacement text an RDF/XML entity may declare [characters] (Protégé's are namespace IRIs)."""
+
+_ENTITY = re.compile(rb"<!ENTITY\s+(%\s+)?([^\s>]+)\s+(SYSTEM|PUBLIC|\"([^\"]*)\"|'([^']*)')", re.IGNORECASE)
+
+
+def _check_entities(data: bytes, path: Path) -> None:
+    """Refuse the entity declarations that make an XML parser expand without bound ("billion laughs")
+    or read other files: entities that use other entities, external ones, parameter ones, long ones.
+    Plain abbreviations such as Protégé's ``<!ENTITY owl "http://www.w3.org/2002/07/owl#">`` pass."""
+    if b"<!ENTITY" not in data.upper() and b"<!entity" not in data:
+        return
+    for match in _ENTITY.finditer(data):
+        name = match.group(2).decode("utf-8", "replace")
+        value = match.group(4) if match.group(4) is not None else match.group(5)
+        if match.group(1) or value is None:
+            why = "a parameter entity" if match.group(1) else "an external entity"
+            raise ScenarioError(f"RDF/XML declares {why} {name!r}, which physplan does not read", source=str(path))
+        if b"&" in value or b"%" in value:
+            raise ScenarioError(
+                f"RDF/XML entity {name!r} refers to other entities: nested entity expansion is refused",
+                source=str(path),
+            )
+        if len(value) > MAX_ENTITY_LENGTH:
+            raise ScenarioError(
+                f"RDF/XML entity {name!r} is {len(value)} characters long (at most {MAX_ENTITY_LENGTH})",
+                source=str(path),
+            )
+
+
+@contextlib.contextmanager
+def _quiet_rdflib() -> Iterator[None]:
+    """rdflib logs its own traceback for a literal it cannot convert; physplan reports the element instead."""
+    logger = logging.getLogger("rdflib")
+    level = logger.level
+    logger.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        logger.setLevel(level)
+
+
 def parse_file(path: Path, fmt: str | None = None) -> Graph:
     """Parse one RDF file.
 
-    :raises ScenarioError: for a missing or unreadable file, or a syntax error (with its line).
+    Only regular files are read (a FIFO or a device would block or never end),
+    at most :data:`MAX_FILE_SIZE` bytes, and RDF/XML entity declarations that
+    could expand without bound are refused.
+
+    :raises ScenarioError: for a missing, unreadable, irregular or oversized
+        file, a refused entity, or a syntax error (with its line).
     """
     if not path.exists():
         raise ScenarioError("no such file", source=str(path))
     if path.is_dir():
         raise ScenarioError("is a directory, expected a scenario file", source=str(path))
+    if not path.is_file():
+        raise ScenarioError(
+            "is not a regular file (a FIFO, a socket or a device); give a scenario file", source=str(path)
+        )
+    size = path.stat().st_size
+    if size > MAX_FILE_SIZE:
+        raise ScenarioError(f"is {size} bytes, more than a scenario file may be ({MAX_FILE_SIZE})", source=str(path))
     fmt = fmt or format_for(path)
     try:
         data = path.read_bytes()
     except OSError as exc:
         raise ScenarioError(f"cannot read file: {exc.strerror}", source=str(path)) from exc
+    if fmt == "xml":
+        _check_entities(data, path)
     graph = Graph()
     try:
-        graph.parse(data=data, format=fmt, publicID=path.resolve().as_uri())
+        with _quiet_rdflib():
+            graph.parse(data=data, format=fmt, publicID=path.resolve().as_uri())
     except Exception as exc:  # rdflib raises many unrelated types for malformed input
         message, where = _syntax_message(exc, fmt, data)
         raise ScenarioError(message, source=str(path), element=where) from None
