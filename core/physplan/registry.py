@@ -249,12 +249,10 @@ def _check_protocol(component: Component[Any], instance: object) -> None:
 
     protocol = protocol_for(component.kind)
     if not isinstance(instance, protocol):
-        missing = [
-            name
-            for name in getattr(protocol, "__protocol_attrs__", ())
-            if not callable(getattr(instance, name, None)) and not hasattr(instance, name)
-        ]
-        lacks = f"; it lacks {', '.join(sorted(missing))}" if missing else ""
+        members = {name for name in vars(protocol) if not name.startswith("_")}
+        members |= set(getattr(protocol, "__annotations__", {}))
+        missing = sorted(name for name in members if not hasattr(instance, name))
+        lacks = f"; it lacks {', '.join(missing)}" if missing else ""
         raise PluginError(
             f"{component.label} built a {type(instance).__name__}, which is not a {protocol.__name__}{lacks}"
         )

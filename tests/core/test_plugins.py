@@ -246,7 +246,10 @@ def test_create_checks_the_protocol(plugin_sandbox) -> None:
             registry.add("half", Half)
 
     sandbox.register(Plugin(), "half")
-    with pytest.raises(physplan.PluginError, match=r"propagator 'half' \(plugin 'half'\) built a Half, which is not a"):
+    with pytest.raises(
+        physplan.PluginError,
+        match=r"propagator 'half' \(plugin 'half'\) built a Half, which is not a Propagator; it lacks freeze, get_state, required_push_force, set_state, step",
+    ):
         physplan.component("propagator", "half").create()
 
 
