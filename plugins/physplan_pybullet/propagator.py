@@ -10,12 +10,18 @@ Model (the same as the pymunk propagator's, so a World behaves alike in both):
   ``drag·v`` [N], is a ``TORQUE_CONTROL`` command on the robot's joints at every
   sub-step (their default velocity motors are switched off).
 - Floor friction is a ``VELOCITY_CONTROL`` motor with target velocity 0 on each
-  object joint: the x and y motors together may use at most ``F`` [N] (``F`` =
-  the required push force, μ·m·g unless ``min_push_force`` is given), split
-  between the axes along the object's velocity at the start of each step (at
-  rest each axis may use all of ``F``; see ``friction_updates``); the yaw motor
-  at most ``F·r̄`` [N·m] (``r̄`` the mean
-  distance of the footprint from its centre).
+  object joint, with one friction circle: the x and y motors together never
+  exert more than ``F`` [N] (``F`` = the required push force, μ·m·g with the
+  world's g unless ``min_push_force`` is given), in any direction. Each motor's
+  limit is a box, so the circle is kept by splitting ``F`` between the axes at
+  every sub-step: along the object's velocity while it slides (then both motors
+  saturate and the friction is ``F`` against the motion, Coulomb's law); and for
+  an object at rest or about to stop (slower than friction stops in one
+  sub-step), each axis first gets all of ``F``, and if the two motors together
+  needed more than ``F`` the sub-step is redone from its start with ``F`` split
+  along the friction they needed (the object then slides, as it must). The
+  yaw motor may use at most ``F·r̄`` [N·m] (``r̄`` the mean distance of the
+  footprint from its centre).
 - Body-body contacts are inelastic, with friction ``contact_friction``.
 - Fixed obstacles (boxes, discs, convex or concave polygons) and the four walls
   that model the world bounds are static bodies; touching a bound wall is *not*
@@ -42,6 +48,10 @@ _OVERLAP_TOLERANCE = 1e-4
 """Penetration [m] tolerated between bodies at reset (touching is fine)."""
 _TOUCH_DISTANCE = 1e-3
 """Contact points farther apart than this [m] are Bullet's look-ahead, not touching."""
+_AT_REST = (1.0, 1.0)
+"""Friction split of an object at rest: each of its x and y motors may first use all of ``F``."""
+_CIRCLE_TOLERANCE = 1e-6
+"""Relative excess over ``F`` the x and y friction motors may use together before a sub-step is redone."""
 
 
 class PybulletPropagator:
@@ -55,9 +65,6 @@ class PybulletPropagator:
     :param exact: start every step without Bullet's contact manifolds, so that a
         step depends on the state vector only (history independence).
     :param engine_parameters: extra ``pybullet.setPhysicsEngineParameter`` keywords.
-    :param friction_updates: how often the floor friction is re-split between the
-        x and y motors along each object's velocity: ``"step"`` (at the start of
-        every :meth:`step`, cheaper) or ``"substep"`` (after every physics sub-step).
     :param seed: accepted for interface compatibility; the simulation is deterministic.
     """
 
@@ -70,7 +77,6 @@ class PybulletPropagator:
         wall_thickness: float = 1.0,
         exact: bool = True,
         engine_parameters: dict[str, float] | None = None,
-        friction_updates: str = "step",
         seed: int | None = None,
     ) -> None:
         if not (math.isfinite(substep) and substep > 0):
@@ -85,9 +91,6 @@ class PybulletPropagator:
         self.wall_thickness = float(wall_thickness)
         self.exact = bool(exact)
         self.engine_parameters = dict(engine_parameters or {})
-        if friction_updates not in ("step", "substep"):
-            raise PhysicsError(f"friction_updates must be 'step' or 'substep', got {friction_updates!r}")
-        self.friction_updates = friction_updates
         self.seed = seed
         self._world: World | None = None
         self._client = pybullet.connect(pybullet.DIRECT)
@@ -166,10 +169,7 @@ class PybulletPropagator:
                 self._labels[body] = f"fixed obstacle {obstacle.name!r}"
         self._bound_ids: set[int] = set()
         self._add_bound_walls(world, friction)
-        self._reach = [
-            math.hypot(o.shape.size_x, o.shape.size_y) / 2 if isinstance(o.shape, Box) else o.shape.radius
-            for o in world.movable
-        ]  # type: ignore[union-attr]
+        self._reach = [_reach(o.shape) for o in world.movable]
         self._touching = True
 
         values = state.tolist()
@@ -180,6 +180,7 @@ class PybulletPropagator:
                 pose = (values[k], values[k + 1], values[k + 2])
                 (body,) = self._static_bodies(obj.shape, pose, obj.name, friction)
             else:
+                assert isinstance(obj.shape, Box | Disc)  # checked by reset
                 body = self._planar_body(obj.shape, obj.mass, friction, yaw=True)
                 self._set_joint_friction(body, self._push_force[i], self._push_force[i], self._push_torque[i])
             self._ids.append(body)
@@ -193,7 +194,8 @@ class PybulletPropagator:
         self._moving = [i for i in range(len(self._ids)) if i not in self._frozen]
         self._moving_ids = [self._ids[i] for i in self._moving]
         self._id_index = {body: i for i, body in enumerate(self._ids)}
-        self._friction_split = dict.fromkeys(self._moving, (1.0, 1.0))
+        self._friction_split = dict.fromkeys(self._moving, _AT_REST)
+        self._mass = {i: world.movable[i].mass for i in self._moving}
         self._write_state(values)
 
     def _shape(self, shape: Box | Disc, friction: float) -> int:
@@ -270,7 +272,7 @@ class PybulletPropagator:
     ) -> list[int]:
         c = self._client
         if isinstance(shape, Polygon):
-            points = [tuple(map(float, p)) for p in shape.points]
+            points = [(float(px), float(py)) for px, py in shape.points]
             try:
                 pieces = convex_pieces(points)
             except ValueError as exc:
@@ -401,7 +403,8 @@ class PybulletPropagator:
         # What Bullet now holds (it gives back exactly what was written): step()
         # starts from these instead of asking again.
         self._robot_now = (values[0], values[2], values[1], values[3])
-        now = self._moving_now = {}
+        now: dict[int, tuple[float, float, float, float]] = {}
+        self._moving_now = now
         for i in self._moving:
             k = 4 + 6 * i
             body = ids[i]
@@ -410,14 +413,61 @@ class PybulletPropagator:
             reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
             now[i] = (values[k], values[k + 3], values[k + 1], values[k + 4])
 
-    def _update_friction(self, i: int, vx: float, vy: float, split: dict[int, tuple[float, float]]) -> None:
-        """Split the floor friction between the x and y motors along the velocity (vx, vy)."""
+    def _split_friction(self, i: int, vx: float, vy: float, dt: float) -> bool:
+        """Split object ``i``'s floor friction between its x and y motors for the next sub-step.
+
+        Along the velocity (vx, vy) [m/s] when the object slides faster than
+        friction alone stops in ``dt`` [s]; otherwise all of ``F`` on each axis,
+        to be checked by :meth:`_project_friction`. Returns whether it is the latter.
+        """
         speed = math.hypot(vx, vy)
-        new = (abs(vx) / speed, abs(vy) / speed) if speed > 1e-6 else (1.0, 1.0)
-        if new != split[i]:
-            split[i] = new
+        if speed * self._mass[i] > self._push_force[i] * dt:
+            self._set_split(i, (abs(vx) / speed, abs(vy) / speed))
+            return False
+        self._set_split(i, _AT_REST)
+        return True
+
+    def _set_split(self, i: int, new: tuple[float, float]) -> None:
+        if new != self._friction_split[i]:
+            self._friction_split[i] = new
             force = self._push_force[i]
             self._set_joint_friction(self._ids[i], force * new[0], force * new[1], self._push_torque[i])
+
+    def _project_friction(self, resting: Sequence[int]) -> bool:
+        """After a sub-step: whether an object given all of ``F`` on each axis used more than ``F`` in all.
+
+        Its motors are then limited to ``F·|m_x|/|m|`` and ``F·|m_y|/|m|``, (m_x, m_y)
+        the forces they exerted: the friction reaches ``F`` along the direction it
+        was needed in and exceeds it in none; the sub-step must be redone.
+        """
+        c = self._client
+        get_states = pybullet.getJointStates
+        redo = False
+        for i in resting:
+            (*_, mx), (*_, my) = get_states(self._ids[i], (0, 1), physicsClientId=c)
+            need = math.hypot(mx, my)
+            if need > self._push_force[i] * (1.0 + _CIRCLE_TOLERANCE):
+                self._set_split(i, (abs(mx) / need, abs(my) / need))
+                redo = True
+        return redo
+
+    def _joint_snapshot(self) -> list[tuple[int, int, float, float]]:
+        """(body, joint, position, velocity) of every joint of the robot and the moving objects."""
+        c = self._client
+        get_states = pybullet.getJointStates
+        out = []
+        for body, joints in ((self._robot, (0, 1)), *((b, (0, 1, 2)) for b in self._moving_ids)):
+            for joint, (q, v, *_) in zip(joints, get_states(body, joints, physicsClientId=c), strict=True):
+                out.append((body, joint, q, v))
+        return out
+
+    def _joint_restore(self, snapshot: list[tuple[int, int, float, float]]) -> None:
+        """Put the joints back as :meth:`_joint_snapshot` read them, without contact manifolds."""
+        c = self._client
+        self._clear_caches()
+        reset = pybullet.resetJointState
+        for body, joint, q, v in snapshot:
+            reset(body, joint, q, v, physicsClientId=c)
 
     # -- freezing -----------------------------------------------------------
 
@@ -469,7 +519,7 @@ class PybulletPropagator:
         pad = 0.05  # more than Bullet's collision margin and our touch distance
         world = self._require_world()
         x, vx, y, vy = self._robot_now
-        reach = world.robot.shape.radius + math.hypot(vx, vy) * duration  # type: ignore[union-attr]
+        reach = _reach(world.robot.shape) + math.hypot(vx, vy) * duration
         reach += force * duration * duration / (2 * world.robot.mass) + pad
         bodies = [(self._robot, x, y, reach)]
         for i, (bx, bvx, by, bvy) in self._moving_now.items():
@@ -522,7 +572,6 @@ class PybulletPropagator:
         robot = self._robot
         ids = self._ids
         moving = self._moving
-        split = self._friction_split
         id_index = self._id_index
         fixed = self._fixed_ids
         drag = self._drag
@@ -531,18 +580,25 @@ class PybulletPropagator:
         impulses = [0.0] * len(ids)
         touched_fixed = False
         starts = self._moving_now
-        for i, (_, wx, _, wy) in starts.items():
-            self._update_friction(i, wx, wy, split)
-        every_substep = self.friction_updates == "substep"
+        velocities = {i: (wx, wy) for i, (_, wx, _, wy) in starts.items()}
         px, vx, py, vy = self._robot_now
         # Asking Bullet for contacts after every sub-step costs more than the rest
         # of our work: skip it when no moving body can reach anything this step.
         query = self._touching or self._anything_within_reach(duration, hypot(fx, fy))
         touching = False
         distance = 0.0
+        split_friction = self._split_friction
         for _ in range(n):
+            resting = [i for i in moving if split_friction(i, *velocities[i], dt)]
+            # An object at rest can only be set sliding by a contact: without one in reach
+            # its friction stays within the circle.
+            before = self._joint_snapshot() if resting and query else None
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
             step_simulation(physicsClientId=c)
+            if before is not None and self._project_friction(resting):
+                self._joint_restore(before)
+                control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
+                step_simulation(physicsClientId=c)
             (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
             distance += hypot(x - px, y - py)
             px, py = x, y
@@ -557,10 +613,9 @@ class PybulletPropagator:
                     impulses[id_index[b]] += hypot(point[9], point[10], point[12]) * dt
                 elif b == robot and a in id_index:
                     impulses[id_index[a]] += hypot(point[9], point[10], point[12]) * dt
-            if every_substep:
-                for i in moving:
-                    (_, wx, *_), (_, wy, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
-                    self._update_friction(i, wx, wy, split)
+            for i in moving:
+                (_, wx, *_), (_, wy, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
+                velocities[i] = (wx, wy)
         displacements = [0.0] * len(ids)
         now = {}
         for i in moving:
@@ -597,3 +652,12 @@ class PybulletPropagator:
     def world(self) -> World:
         """The world the simulation was built from."""
         return self._require_world()
+
+
+def _reach(shape: Box | Disc | Polygon) -> float:
+    """The largest distance [m] of ``shape``'s outline from its centre."""
+    if isinstance(shape, Box):
+        return math.hypot(shape.size_x, shape.size_y) / 2
+    if isinstance(shape, Disc):
+        return shape.radius
+    return max(math.hypot(px, py) for px, py in shape.points)
