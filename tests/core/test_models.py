@@ -119,6 +119,18 @@ def test_world_state_layout() -> None:
     assert world.movable[0].required_push_force == pytest.approx(0.4 * 2 * 9.81)
 
 
+def test_required_push_force_uses_the_worlds_gravity() -> None:
+    world = _world()
+    box = world.movable[0]
+    assert world.required_push_force(box) == pytest.approx(0.4 * 2 * 9.81)
+    moon = world.model_copy(update={"gravity": 1.62})
+    assert moon.required_push_force(box.name) == pytest.approx(0.4 * 2 * 1.62)
+    given = moon.model_copy(update={"movable": (box.model_copy(update={"min_push_force": 3.0}),)})
+    assert given.required_push_force(box.name) == 3.0
+    with pytest.raises(KeyError):
+        world.required_push_force("nothing")
+
+
 def test_footprint_of_rotated_box() -> None:
     corners = footprint(Box(size_x=2, size_y=1), Pose2D(x=0, y=0, yaw=math.pi / 2))
     xs = sorted(round(x, 9) for x, _ in corners)

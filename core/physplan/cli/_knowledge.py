@@ -49,7 +49,7 @@ def _world_summary(world: World) -> dict[str, Any]:
         "gravity": world.gravity,
         "robot": body(world.robot),
         "fixed": [body(b) for b in world.fixed],
-        "movable": [dict(body(b), required_push_force=round(b.required_push_force, 6)) for b in world.movable],
+        "movable": [dict(body(b), required_push_force=round(world.required_push_force(b), 6)) for b in world.movable],
     }
 
 

@@ -22,7 +22,7 @@ __all__ = [
 ]
 
 GRAVITY = 9.81
-"""Standard gravity [m/s²] used for floor friction μ·m·g."""
+"""Standard gravity [m/s²]: the default of :attr:`World.gravity`."""
 
 
 class Bounds(FrozenModel):
@@ -79,7 +79,11 @@ class MovableObject(FrozenModel):
 
     @property
     def required_push_force(self) -> float:
-        """The force [N] needed to make the object slide: given, or μ·m·g."""
+        """The force [N] needed to make the object slide at standard gravity: given, or μ·m·:data:`GRAVITY`.
+
+        An object does not know its world: :meth:`World.required_push_force`
+        uses the world's gravity and is what physics and planning use.
+        """
         if self.min_push_force is not None:
             return self.min_push_force
         return self.friction * self.mass * GRAVITY
@@ -175,6 +179,17 @@ class World(FrozenModel):
             if region.name == name:
                 return region
         raise KeyError(name)
+
+    def required_push_force(self, body: MovableObject | str) -> float:
+        """The force [N] needed to make movable object ``body`` (or the one called so) slide:
+        its ``min_push_force`` if given, else μ·m·g with this world's :attr:`gravity`.
+
+        :raises KeyError: for a name that is not a movable object.
+        """
+        obj = body if isinstance(body, MovableObject) else self.movable[self.movable_index(body)]
+        if obj.min_push_force is not None:
+            return obj.min_push_force
+        return obj.friction * obj.mass * self.gravity
 
     def movable_index(self, name: str) -> int:
         """Position of movable object ``name`` in ``movable`` (and the state vector)."""
