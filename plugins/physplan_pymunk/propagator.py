@@ -8,10 +8,12 @@ Model (shared with the pybullet propagator, so a World behaves alike in both):
   drag ``drag·v`` [N], applied at every sub-step.
 - Every movable object slides with Coulomb floor friction: a pivot joint to the
   static world with ``max_bias = 0`` and ``max_force = F`` (``F`` = the object's
-  required push force, μ·m·g unless ``min_push_force`` is given) holds the
-  object's centre still unless pushed harder than ``F``; a gear joint limited to
-  ``F·r̄`` [N·m] (``r̄`` the mean distance of the footprint from its centre:
-  uniform pressure) does the same for rotation.
+  required push force, μ·m·g with the world's g unless ``min_push_force`` is given)
+  holds the object's centre still unless pushed harder than ``F`` (Chipmunk
+  clamps the joint's impulse vector by its length: one friction circle, the
+  same in every direction); a gear joint limited to ``F·r̄`` [N·m] (``r̄`` the
+  mean distance of the footprint from its centre: uniform pressure) does the
+  same for rotation.
 - Contacts between bodies are inelastic with friction ``contact_friction``.
 - Fixed obstacles are static shapes (boxes, discs, polygons; concave polygons
   are split into convex pieces).
@@ -139,7 +141,7 @@ class PymunkPropagator:
         self._drag = robot.drag
         self._names = [obj.name for obj in world.movable]
         self._index = {name: i for i, name in enumerate(self._names)}
-        self._push_force = [obj.required_push_force for obj in world.movable]
+        self._push_force = [world.required_push_force(obj) for obj in world.movable]
         self._push_torque = [
             f * mean_radius(obj.shape)  # type: ignore[arg-type]
             for f, obj in zip(self._push_force, world.movable, strict=True)
@@ -721,7 +723,7 @@ class PymunkPropagator:
     # -- queries ------------------------------------------------------------
 
     def required_push_force(self, name: str) -> float:
-        """Force [N] needed to slide movable object ``name``: ``min_push_force`` or μ·m·g.
+        """Force [N] needed to slide movable object ``name``: ``min_push_force`` or μ·m·g (the world's g).
 
         :raises PhysicsError: if ``name`` is not a movable object.
         """

@@ -110,6 +110,23 @@ class FrictionTooWeak(Wrapper):
                 pivot.max_force /= 4
 
 
+class IgnoresGravity(Wrapper):
+    """Floor friction at standard gravity whatever the world's g."""
+
+    def reset(self, world: World) -> None:
+        self.inner.reset(world.model_copy(update={"gravity": 9.81}))
+
+
+class Anisotropic(Wrapper):
+    """A diagonal push needs √2 times the force of an axis push (friction motors per axis)."""
+
+    def step(self, control: Sequence[float], duration: float) -> StepLog:
+        fx, fy = control
+        norm = math.hypot(fx, fy)
+        scale = max(abs(fx), abs(fy)) / norm if norm > 0 else 1.0
+        return self.inner.step((fx * scale, fy * scale), duration)
+
+
 class WallsArePorous(Wrapper):
     def reset(self, world: World) -> None:
         self.inner.reset(world.model_copy(update={"fixed": ()}))
@@ -148,6 +165,8 @@ def test_a_sound_wrapper_passes_agreement() -> None:
         (LossyState, "round_trip", "not bit-identical"),
         (AcceptsNaN, "bad_input", "NaN robot x was accepted"),
         (FrictionTooWeak, "push_threshold", "required_push_force"),
+        (IgnoresGravity, "push_threshold", "g = 1.62"),
+        (Anisotropic, "isotropy", "not isotropic"),
         (WallsArePorous, "wall", "beyond the wall"),
         (FreezeIgnored, "freeze", "frozen box was displaced"),
         (Drifting, "agreement", "vs reference 'pymunk'"),

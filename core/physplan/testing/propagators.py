@@ -36,7 +36,17 @@ The checks and their tolerances (SI units):
     with 18 N (below μ·m·g) it moves less than 1 mm in 1 s; pushed with 60 N
     it slides more than 0.1 m; the log reports the displacement (within
     1 mm of the state) and a positive contact impulse.
-    ``required_push_force`` is μ·m·g (within 1e-9 relative) or ``min_push_force``.
+    ``required_push_force`` is μ·m·g (within 1e-9 relative) or ``min_push_force``,
+    with the world's g: on a world with g = 1.62 m/s² it is μ·m·1.62, and the
+    box then slides under 18 N.
+``isotropy``
+    Floor friction is the same in every direction (one friction circle). A 5 kg
+    disc (μ 0.5, radius 0.25 m) touching the robot is pushed along the x axis
+    and along the diagonal: the smallest robot force that keeps it sliding
+    (found by bisection to 0.2 %: it moves more than 1 mm during the second
+    second of a 2 s push) along the diagonal is within 5 % of the one along the
+    axis, and pushed with 2·μ·m·g for 2 s it travels as far along the diagonal
+    as along the axis, within 5 %, drifting sideways less than 1 cm.
 ``too_heavy``
     A 100 kg box (μ·m·g = 490 N) pushed with the robot's full 100 N for 2 s
     moves less than 1 mm.
@@ -93,6 +103,7 @@ __all__ = [
     "agreement_world",
     "conformance_tests",
     "free_world",
+    "isotropy_world",
     "jam_world",
     "push_world",
     "wall_world",
@@ -105,6 +116,7 @@ CHECKS: tuple[str, ...] = (
     "free_motion",
     "push_threshold",
     "too_heavy",
+    "isotropy",
     "wall",
     "round_trip",
     "history_independence",
@@ -132,8 +144,11 @@ def free_world() -> World:
     return World(bounds=_bounds(), robot=_robot())
 
 
-def push_world(mass: float = 5.0, friction: float = 0.5, min_push_force: float | None = None) -> World:
-    """The robot (radius 0.2 m) touching a 0.5 m box centred at (0.45, 0): ``mass`` kg, μ ``friction``."""
+def push_world(
+    mass: float = 5.0, friction: float = 0.5, min_push_force: float | None = None, gravity: float = 9.81
+) -> World:
+    """The robot (radius 0.2 m) touching a 0.5 m box centred at (0.45, 0): ``mass`` kg, μ ``friction``,
+    under ``gravity`` [m/s²]."""
     box = MovableObject(
         name="box",
         shape=Box(size_x=0.5, size_y=0.5),
@@ -142,7 +157,20 @@ def push_world(mass: float = 5.0, friction: float = 0.5, min_push_force: float |
         friction=friction,
         min_push_force=min_push_force,
     )
-    return World(bounds=_bounds(), robot=_robot(), movable=(box,))
+    return World(bounds=_bounds(), robot=_robot(), movable=(box,), gravity=gravity)
+
+
+def isotropy_world(heading: float) -> World:
+    """A 5 kg disc (μ 0.5, radius 0.25 m) touching the robot in direction ``heading`` [rad]."""
+    reach = 0.2 + 0.25 + 1e-4
+    disc = MovableObject(
+        name="disc",
+        shape=Disc(radius=0.25),
+        pose=Pose2D(x=reach * math.cos(heading), y=reach * math.sin(heading)),
+        mass=5.0,
+        friction=0.5,
+    )
+    return World(bounds=_bounds(), robot=_robot(), movable=(disc,))
 
 
 def wall_world() -> World:
@@ -270,6 +298,22 @@ class PropagatorConformance:
         _close(needed, 0.5 * 5.0 * world.gravity, 1e-9 * needed, "required_push_force of a 5 kg box with μ 0.5 [N]")
         given = self._fresh(push_world(min_push_force=7.0)).required_push_force("box")
         _close(given, 7.0, 1e-12, "required_push_force with min_push_force 7 N [N]")
+        moon = push_world(gravity=1.62)
+        light = self._fresh(moon)
+        _close(
+            light.required_push_force("box"),
+            0.5 * 5.0 * 1.62,
+            1e-9,
+            "required_push_force of a 5 kg box with μ 0.5 where g = 1.62 m/s² [N]",
+        )
+        before = light.get_state()
+        for _ in range(10):
+            light.step((18.0, 0.0), _STEP)
+        if light.get_state()[4] - before[4] < 0.1:
+            raise AssertionError(
+                "where g = 1.62 m/s² (μ·m·g = 4.05 N) a 5 kg box pushed with 18 N moved less than 0.1 m in 1 s: "
+                "the floor friction ignores World.gravity"
+            )
 
         start = p.get_state()
         for _ in range(10):
@@ -301,6 +345,47 @@ class PropagatorConformance:
         moved = math.hypot(*(p.get_state()[4:6] - start[4:6]))
         if moved > 1e-3:
             raise AssertionError(f"a 100 kg box (μ·m·g = 490 N) pushed with 100 N moved {moved:.4g} m in 2 s")
+
+    def check_isotropy(self) -> None:
+        """Floor friction is the same in every direction: a diagonal push needs the force an axis push needs."""
+        needed = 0.5 * 5.0 * 9.81
+
+        def pushed(heading: float, force: float) -> tuple[float, float, float]:
+            """(distance along ``heading`` in 2 s, in the second second, sideways in 2 s) [m]."""
+            p = self._fresh(isotropy_world(heading))
+            ux, uy = math.cos(heading), math.sin(heading)
+            start = p.get_state()
+            for _ in range(10):
+                p.step((force * ux, force * uy), _STEP)
+            middle = p.get_state()
+            for _ in range(10):
+                p.step((force * ux, force * uy), _STEP)
+            end = p.get_state()
+            dx, dy = end[4] - start[4], end[5] - start[5]
+            late = math.hypot(end[4] - middle[4], end[5] - middle[5])
+            return dx * ux + dy * uy, late, -dx * uy + dy * ux
+
+        def threshold(heading: float) -> float:
+            low, high = 0.5 * needed, 2.0 * needed
+            while high - low > 0.002 * needed:
+                middle = (low + high) / 2
+                if pushed(heading, middle)[1] > 1e-3:
+                    high = middle
+                else:
+                    low = middle
+            return high
+
+        axis, diagonal = threshold(0.0), threshold(math.pi / 4)
+        if abs(diagonal - axis) > 0.05 * axis:
+            raise AssertionError(
+                f"a 5 kg disc with μ 0.5 (μ·m·g = {needed:.4g} N) starts sliding under {axis:.4g} N along the x axis "
+                f"but needs {diagonal:.4g} N along the diagonal (more than 5 % apart: friction is not isotropic)"
+            )
+        along_axis, _, _ = pushed(0.0, 2 * needed)
+        along_diagonal, _, sideways = pushed(math.pi / 4, 2 * needed)
+        _close(along_diagonal, along_axis, 0.05 * along_axis, "distance pushed along the diagonal vs the x axis [m]")
+        if abs(sideways) > 0.01:
+            raise AssertionError(f"a disc pushed along the diagonal drifted {sideways:.4g} m sideways in 2 s")
 
     def check_wall(self) -> None:
         """The robot cannot pass a fixed wall, and touching it is reported."""

@@ -233,6 +233,20 @@ def test_too_heavy_is_decided_without_planning(too_heavy: Scenario, make_propaga
     assert "N" in outcome.message
 
 
+def test_too_heavy_follows_the_worlds_gravity(too_heavy: Scenario, make_propagator: Factory) -> None:
+    """box_c needs μ·m·g = 98 N on Earth; where g = 3 m/s² it needs 30 N, within the robot's 40 N."""
+    world = too_heavy.world
+    assert world is not None
+    light = too_heavy.model_copy(update={"world": world.model_copy(update={"gravity": 3.0})})
+    assert light.world is not None
+    assert light.world.required_push_force("box_c") < world.robot.max_force < world.required_push_force("box_c")
+    m_c = world.region("m_c").pose
+    state = _placed(world, world.initial_state(), robot=(m_c.x, m_c.y))
+    outcome = _planner().solve(_request(light, PUSH_C, state, budget=200), make_propagator())
+    assert outcome.status is not ActionStatus.TOO_HEAVY, outcome.message
+    assert outcome.propagations > 0
+
+
 def test_same_seed_same_result_in_process(two_rooms: Scenario, make_propagator: Factory) -> None:
     request = _request(two_rooms, PUSH_B, _push_b_state(two_rooms), seed=1, budget=30000)
     planner = _planner()
