@@ -2,7 +2,7 @@
 
 Push cost, per push action (eq. 1 generalised to unequal applications)::
 
-    c_p = Σ_k |f_k| · d_k / Δt_k        [N·m/s = J/s]
+    c_p = Σ_k |F_k| · d_k / Δt_k        [N·m/s = J/s]
 
 Move cost, per move action (eq. 2)::
 
@@ -10,7 +10,20 @@ Move cost, per move action (eq. 2)::
 
 where the sums run over the *applications* of the action: maximal runs of
 equal consecutive controls. ``d_k`` is the displacement of the pushed object
-and ``ρ_i`` the distance the robot covers during application ``k``/``i``.
+and ``ρ_i`` the distance the robot covers during application ``k``/``i``;
+``f_i`` is the control force on the robot.
+
+Which force is "the force applied by the robot" in eq. 1? Two readings:
+
+- ``"contact"`` (the default, :func:`push_cost`): ``F_k`` is the mean force
+  the robot exerted **on the pushed object** during application ``k``, its
+  contact impulse over the duration (``Application.impulses[i] / Δt_k``).
+  It is what a push costs physically: pushing a box that needs μ·m·g to slide
+  takes at least μ·m·g, so c_p grows with the box's mass and friction.
+- ``"control"`` (:func:`control_push_cost`): ``F_k`` is the control force
+  ``f_k`` the motion planner applied to the robot, the literal reading. The
+  planner samples controls with the same distribution whatever the box
+  weighs, so this c_p does not follow the box's mass.
 
 Why applications and not raw controls: KPIECE returns one control split into
 pieces of identical value, and a cost summed over those pieces depends on how
@@ -26,12 +39,27 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
+from typing import Literal
 
+from physplan.errors import PlanningError
 from physplan.models import ActionOutcome, ActionStatus, Application, MotionKind, PlanEvaluation, Ranking
 
 from physplan_papercost.ranking import rank
 
-__all__ = ["PaperCost", "action_cost", "merge_applications", "move_cost", "push_cost"]
+__all__ = [
+    "PUSH_FORCES",
+    "PaperCost",
+    "action_cost",
+    "contact_force",
+    "control_push_cost",
+    "merge_applications",
+    "move_cost",
+    "push_cost",
+]
+
+PushForce = Literal["contact", "control"]
+PUSH_FORCES: tuple[PushForce, ...] = ("contact", "control")
+"""The readings of the force in eq. 1: on the pushed object (default), or the robot's control."""
 
 
 def merge_applications(applications: Iterable[Application]) -> tuple[Application, ...]:
@@ -61,12 +89,41 @@ def merge_applications(applications: Iterable[Application]) -> tuple[Application
     return tuple(merged)
 
 
+def contact_force(application: Application, object_index: int) -> float:
+    """|F| [N]: the mean force the robot exerted on object ``object_index`` during ``application``
+    (its contact impulse [N·s] over the duration [s]).
+
+    :raises ValueError: if the application records no contact impulses (a
+        motion planner that does not pass the propagator's impulses on).
+    """
+    if not application.impulses:
+        raise ValueError(
+            "the push's applications record no contact impulses, so the force on the object is unknown; "
+            "price it with the control force instead (cost model 'paper-control')"
+        )
+    return application.impulses[object_index] / application.duration
+
+
 def push_cost(applications: Sequence[Application], object_index: int) -> float:
-    """c_p = Σ_k |f_k| · d_k / Δt_k [J/s] over merged applications.
+    """c_p = Σ_k |F_k| · d_k / Δt_k [J/s] over merged applications, ``F_k`` the force on the object.
 
     :param applications: the push's applications, in order.
     :param object_index: position of the pushed object in each application's
-        ``displacements`` (its index in ``World.movable``).
+        ``displacements`` and ``impulses`` (its index in ``World.movable``).
+    :raises IndexError: if an application has no displacement or impulse at that index.
+    :raises ValueError: if the applications record no contact impulses.
+    """
+    total = 0.0
+    for app in merge_applications(applications):
+        total += contact_force(app, object_index) * app.displacements[object_index] / app.duration
+    return total
+
+
+def control_push_cost(applications: Sequence[Application], object_index: int) -> float:
+    """c_p = Σ_k |f_k| · d_k / Δt_k [J/s] over merged applications, ``f_k`` the control force on the robot.
+
+    :param applications: the push's applications, in order.
+    :param object_index: position of the pushed object in each application's ``displacements``.
     :raises IndexError: if an application has no displacement at that index.
     """
     total = 0.0
@@ -96,14 +153,19 @@ def _pushed_index(outcome: ActionOutcome) -> int:
     )
 
 
-def action_cost(outcome: ActionOutcome) -> float:
+def action_cost(outcome: ActionOutcome, push_force: PushForce = "contact") -> float:
     """The paper's cost of one executed action: c_p for a push, c_m for a move.
 
     ``math.inf`` unless the action was solved; 0 for an action without motion.
+
+    :param push_force: the reading of eq. 1's force: ``"contact"`` (on the
+        object, :func:`push_cost`) or ``"control"`` (:func:`control_push_cost`).
     """
     if outcome.status is not ActionStatus.SOLVED:
         return math.inf
     if outcome.kind is MotionKind.PUSH:
+        if push_force == "control":
+            return control_push_cost(outcome.applications, _pushed_index(outcome))
         return push_cost(outcome.applications, _pushed_index(outcome))
     if outcome.kind is MotionKind.MOVE:
         return move_cost(outcome.applications)
@@ -111,11 +173,25 @@ def action_cost(outcome: ActionOutcome) -> float:
 
 
 class PaperCost:
-    """The cost model registered as ``paper``: eqs. 1–2 per action, α (eq. 4) to rank."""
+    """The cost models registered as ``paper`` and ``paper-control``: eqs. 1–2 per action, α (eq. 4) to rank.
+
+    :param push_force: the force of eq. 1: ``"contact"`` (``paper``: the force
+        on the pushed object) or ``"control"`` (``paper-control``: the robot's
+        control force).
+    :raises PlanningError: for another value.
+    """
+
+    def __init__(self, push_force: PushForce = "contact") -> None:
+        if push_force not in PUSH_FORCES:
+            raise PlanningError(
+                f"push_force must be one of {', '.join(PUSH_FORCES)} (the force of the paper's eq. 1), "
+                f"got {push_force!r}"
+            )
+        self.push_force: PushForce = push_force
 
     def action_cost(self, outcome: ActionOutcome) -> float:
         """See :func:`action_cost`."""
-        return action_cost(outcome)
+        return action_cost(outcome, self.push_force)
 
     def rank(self, evaluations: Sequence[PlanEvaluation], mu: float) -> Ranking:
         """Rank by the task-feasibility parameter α; see :func:`physplan_papercost.ranking.rank`."""
