@@ -3,13 +3,23 @@
 from __future__ import annotations
 
 import importlib.resources
+import inspect
 from pathlib import Path
+from typing import Any
 
 from physplan.errors import ScenarioError
-from physplan.models import Scenario
+from physplan.models import Override, Scenario
+from physplan.overrides import OverridesLike, parse_overrides
 from physplan.plugins import get_plugin_manager
 
-__all__ = ["bundled_scenarios", "knowledge_source_for", "load_scenario", "resolve_scenario"]
+__all__ = [
+    "bundled_scenarios",
+    "knowledge_source_for",
+    "load_scenario",
+    "resolve_scenario",
+    "source_load",
+    "source_validate",
+]
 
 _SUFFIXES = (".ttl", ".owl", ".rdf", ".nt", ".xml", ".pddl")
 
@@ -64,15 +74,69 @@ def knowledge_source_for(path: Path, name: str | None = None) -> tuple[str, obje
     raise ScenarioError(f"no knowledge source reads this kind of file; installed: {readers}", source=str(path))
 
 
-def load_scenario(name_or_path: str | Path, *, knowledge: str | None = None) -> Scenario:
+def _with_overrides(source: object, method: str, path: Path, overrides: tuple[Override, ...]) -> Any:
+    """``source.method(path)``, handing ``overrides`` over when there are any.
+
+    A knowledge source written before overrides existed keeps working without
+    them; given some, it is refused with one line.
+    """
+    call = getattr(source, method)
+    if not overrides:
+        return call(path)
+    try:
+        accepts = "overrides" in inspect.signature(call).parameters
+    except (TypeError, ValueError):  # a builtin or C method: no signature to read
+        accepts = False
+    if not accepts:
+        given = " ".join(f"--set {o}" for o in overrides)
+        raise ScenarioError(
+            f"the knowledge source that reads it ({type(source).__name__}) cannot apply overrides ({given})",
+            source=str(path),
+        )
+    return call(path, overrides=overrides)
+
+
+def source_load(source: object, path: Path, overrides: OverridesLike | None = None) -> Scenario:
+    """``source.load(path, overrides=...)``, the overrides parsed first.
+
+    :raises ScenarioError: for a malformed override, a source that cannot apply
+        overrides, or whatever the source raises.
+    """
+    scenario: Scenario = _with_overrides(source, "load", path, parse_overrides(overrides, source=str(path)))
+    return scenario
+
+
+def source_validate(source: object, path: Path, overrides: OverridesLike | None = None) -> list[str]:
+    """``source.validate(path, overrides=...)``: every problem, one line each.
+
+    A source without ``validate`` has one problem at most: its load failure.
+
+    :raises ScenarioError: for a malformed override or a source that cannot apply overrides.
+    """
+    parsed = parse_overrides(overrides, source=str(path))
+    if hasattr(source, "validate"):
+        return list(_with_overrides(source, "validate", path, parsed))
+    try:
+        _with_overrides(source, "load", path, parsed)
+    except ScenarioError as exc:
+        return [str(exc)]
+    return []
+
+
+def load_scenario(
+    name_or_path: str | Path, *, knowledge: str | None = None, overrides: OverridesLike | None = None
+) -> Scenario:
     """Load a bundled scenario by name or any scenario file by path.
 
     :param name_or_path: ``"two-rooms"`` or a path to a Turtle, RDF/XML, N-Triples file.
     :param knowledge: force the knowledge source (default: the first that reads the file).
-    :raises ScenarioError: naming the file and the offending element.
+    :param overrides: what-if changes applied to the scenario as written, before
+        it is checked: ``{"box_c.mass": 1.0}`` or ``["box_c.mass=1.0", "robot.maxForce=60"]``
+        (see :mod:`physplan.overrides`); the scenario records them.
+    :raises ScenarioError: naming the file and the offending element (an unknown
+        entity or property, a value that is not a number or out of range included).
     :raises ComponentNotFound: for an unknown knowledge source.
     """
     path = resolve_scenario(name_or_path)
     _, source = knowledge_source_for(path, knowledge)
-    scenario: Scenario = source.load(path)  # type: ignore[attr-defined]
-    return scenario
+    return source_load(source, path, overrides)

@@ -13,6 +13,7 @@ from physplan.models import (
     ActionOutcome,
     Domain,
     MotionRequest,
+    Override,
     PlanEvaluation,
     PlanLimits,
     PlanStatus,
@@ -34,11 +35,18 @@ class KnowledgeSource(Protocol):
     def can_load(self, path: Path) -> bool:
         """Whether this source reads ``path`` (usually by suffix)."""
 
-    def load(self, path: Path) -> Scenario:
-        """Read ``path``. :raises ScenarioError: naming the file and element."""
+    def load(self, path: Path, overrides: Sequence[Override] = ()) -> Scenario:
+        """Read ``path``, with ``overrides`` applied to it as written (before any check).
 
-    def validate(self, path: Path) -> list[str]:
-        """Every problem of ``path``, one human line each; empty when clean."""
+        The scenario records the overrides it applied. A source that cannot
+        apply overrides raises for any.
+
+        :raises ScenarioError: naming the file and element (an unknown entity or
+            property of an override, or a value out of range, included).
+        """
+
+    def validate(self, path: Path, overrides: Sequence[Override] = ()) -> list[str]:
+        """Every problem of ``path`` (with ``overrides`` applied), one human line each; empty when clean."""
 
 
 @runtime_checkable

@@ -5,7 +5,7 @@ from physplan.models.geometry import Box, Disc, Polygon, Pose2D, Shape, convex_p
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, StepLog, Trajectory
 from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
 from physplan.models.report import ComponentInfo, PlanEvaluation, Ranking, Report
-from physplan.models.scenario import Scenario
+from physplan.models.scenario import Override, Scenario
 from physplan.models.tasks import (
     ActionSchema,
     Atom,
@@ -40,6 +40,7 @@ __all__ = [
     "MotionKind",
     "MotionRequest",
     "MovableObject",
+    "Override",
     "Parameter",
     "Path",
     "PlanEvaluation",

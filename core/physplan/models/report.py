@@ -10,6 +10,7 @@ from pydantic import Field
 from physplan.models._base import Finite, FrozenModel
 from physplan.models.outcomes import ActionOutcome
 from physplan.models.plans import TaskPlan
+from physplan.models.scenario import Override
 
 __all__ = ["ComponentInfo", "PlanEvaluation", "Ranking", "Report"]
 
@@ -67,6 +68,7 @@ class Report(FrozenModel):
     evaluations: tuple[PlanEvaluation, ...] = Field(description="every plan with its evaluation")
     ranking: Ranking = Field(description="α and the order of the plans")
     timings: tuple[tuple[str, Finite], ...] = Field((), description="(phase, wall time [s])")
+    overrides: tuple[Override, ...] = Field((), description="the what-if overrides the scenario was read with")
 
     @property
     def best(self) -> PlanEvaluation | None:
@@ -78,7 +80,8 @@ class Report(FrozenModel):
 
     def to_dict(self) -> dict[str, Any]:
         """The report as documented in DESIGN.md ("The report"), plus each
-        action's ``propagations`` (the budget it spent).
+        action's ``propagations`` (the budget it spent) and the what-if
+        ``overrides`` (``{"box_c.mass": 1.0}``; empty when none).
 
         Infinite costs are ``None`` (JSON ``null``) next to a non-"solved"
         status. Everything but ``timings`` is a pure function of the inputs and
@@ -111,6 +114,7 @@ class Report(FrozenModel):
             )
         return {
             "scenario": self.scenario,
+            "overrides": {o.key: o.value for o in self.overrides},
             "seed": self.seed,
             "mu": self.mu,
             "components": {stage: {"name": c.name, "version": c.version} for stage, c in self.components},

@@ -4,11 +4,31 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from physplan.models._base import FrozenModel
+from physplan.models._base import Finite, FrozenModel
 from physplan.models.tasks import Domain, Problem
 from physplan.models.world import World
 
-__all__ = ["Scenario"]
+__all__ = ["Override", "Scenario"]
+
+
+class Override(FrozenModel):
+    """A what-if change of one numeric property of one scenario individual (``--set box_c.mass=1.0``).
+
+    Applied by the knowledge source to the scenario as written, before any
+    validation, so the value is checked like one written in the file.
+    """
+
+    entity: str = Field(min_length=1, description="the individual, by its local name (box_c, robot)")
+    prop: str = Field(min_length=1, description="the ontology property, by its local name (mass for pp:mass, maxForce)")
+    value: Finite = Field(description="the new value, in the property's unit (pp:mass: kg, pp:maxForce: N)")
+
+    @property
+    def key(self) -> str:
+        """``entity.property``, e.g. ``box_c.mass``."""
+        return f"{self.entity}.{self.prop}"
+
+    def __str__(self) -> str:
+        return f"{self.key}={self.value}"
 
 
 class Scenario(FrozenModel):
@@ -21,3 +41,4 @@ class Scenario(FrozenModel):
     domain: Domain = Field(description="action schemas")
     problem: Problem = Field(description="objects, initial facts, goal alternatives")
     description: str = Field("", description="one-line human description")
+    overrides: tuple[Override, ...] = Field((), description="the what-if overrides applied when it was read")
