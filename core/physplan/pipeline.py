@@ -13,6 +13,7 @@ from physplan.errors import PlanningError, ScenarioError
 from physplan.evaluation import PrefixTree, execute_tree, price_plan
 from physplan.executors import make_executor
 from physplan.models import ComponentInfo, PlanEvaluation, PlanStatus, Report, Scenario
+from physplan.overrides import OverridesLike
 from physplan.planning import plan_all
 from physplan.plugins import get_plugin_manager
 from physplan.registry import Component
@@ -59,6 +60,7 @@ def run(
     extra_levels: int = 0,
     max_plans: int | None = None,
     progress: Progress | None = None,
+    overrides: OverridesLike | None = None,
 ) -> Report:
     """Evaluate every task plan of ``scenario`` in physics and rank them.
 
@@ -80,11 +82,14 @@ def run(
     :param extra_levels: levels added to the default horizon.
     :param max_plans: evaluate at most this many plans (the first in planner order).
     :param progress: ``progress(done, total, action)`` after each action is settled.
+    :param overrides: what-if changes applied when the scenario is read (a name
+        or path): ``{"box_c.mass": 1.0}`` or ``["box_c.mass=1.0"]``; the report records them.
     :returns: the :class:`~physplan.Report`; everything but ``timings`` is a pure
         function of the inputs and the seed.
     :raises PlanningError: for an option out of range or a scenario without any plan.
     :raises ComponentNotFound: for an unknown component name.
-    :raises ScenarioError: for a scenario that cannot be read or has no physical world.
+    :raises ScenarioError: for a scenario that cannot be read or has no physical world,
+        or overrides given with an already loaded scenario.
     """
     _, report = run_with_scenario(
         scenario,
@@ -100,6 +105,7 @@ def run(
         extra_levels=extra_levels,
         max_plans=max_plans,
         progress=progress,
+        overrides=overrides,
     )
     return report
 
@@ -119,6 +125,7 @@ def run_with_scenario(
     extra_levels: int = 0,
     max_plans: int | None = None,
     progress: Progress | None = None,
+    overrides: OverridesLike | None = None,
 ) -> tuple[Scenario, Report]:
     """:func:`run`, also handing back the loaded scenario (the CLI draws its world)."""
     _check_options(mu, seed, budget, workers)
@@ -148,7 +155,13 @@ def run_with_scenario(
     lap("setup")
 
     if not isinstance(scenario, Scenario):
-        scenario = load_scenario(scenario)
+        scenario = load_scenario(scenario, overrides=overrides)
+    elif overrides:
+        raise ScenarioError(
+            "overrides are applied when a scenario is read: pass its name or path to run(), "
+            "or load it with physplan.load_scenario(..., overrides=...)",
+            source=scenario.source,
+        )
     lap("knowledge")
     if scenario.world is None:
         raise ScenarioError(
@@ -209,6 +222,7 @@ def run_with_scenario(
         evaluations=tuple(evaluations),
         ranking=ranking,
         timings=tuple(timings.items()),
+        overrides=scenario.overrides,
     )
     return scenario, report
 

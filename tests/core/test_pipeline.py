@@ -318,7 +318,8 @@ def test_shared_prefix_gives_both_plans_the_same_outcome(toy: Any) -> None:
 def test_report_layout(toy: Any) -> None:
     report = _run()
     data = json.loads(report.to_json())
-    assert set(data) == {"scenario", "seed", "mu", "components", "plans", "best", "timings"}
+    assert set(data) == {"scenario", "overrides", "seed", "mu", "components", "plans", "best", "timings"}
+    assert data["overrides"] == {}
     assert set(data["components"]) == {"knowledge", "planner", "physics", "motion", "cost"}
     assert data["components"]["physics"]["name"] == "point"
     assert set(data["components"]["cost"]) == {"name", "version"}

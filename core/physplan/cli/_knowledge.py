@@ -10,20 +10,13 @@ import click
 from rich.console import Console
 from rich.table import Table
 
-from physplan.catalog import knowledge_source_for, resolve_scenario
+from physplan.catalog import knowledge_source_for, load_scenario, resolve_scenario, source_validate
 from physplan.cli import cli
-from physplan.errors import ScenarioError
+from physplan.cli._options import overrides_option
 from physplan.models import ActionSchema, Scenario, World
 from physplan.pddl_export import write_pddl
 
 __all__ = ["scenario_summary"]
-
-
-def _load(name_or_path: str, knowledge: str | None) -> Scenario:
-    path = resolve_scenario(name_or_path)
-    _, source = knowledge_source_for(path, knowledge)
-    scenario: Scenario = source.load(path)  # type: ignore[attr-defined]
-    return scenario
 
 
 def _action_summary(action: ActionSchema) -> dict[str, Any]:
@@ -62,6 +55,7 @@ def scenario_summary(scenario: Scenario) -> dict[str, Any]:
         "source": scenario.source,
         "knowledge": scenario.knowledge,
         "description": scenario.description,
+        "overrides": {o.key: o.value for o in scenario.overrides},
         "domain": domain.name,
         "objects": [{"name": o.name, "type": o.type} for o in problem.objects],
         "regions": [],
@@ -92,6 +86,9 @@ def _print_summary(summary: dict[str, Any], console: Console) -> None:
     console.print(f"[bold]{summary['scenario']}[/bold]  ({summary['source']}, read by {summary['knowledge']})")
     if summary["description"]:
         console.print(summary["description"])
+    if summary["overrides"]:
+        given = ", ".join(f"{key} = {value}" for key, value in summary["overrides"].items())
+        console.print(f"what if: {given} (--set)", markup=False)
     by_type: dict[str, list[str]] = {}
     for obj in summary["objects"]:
         by_type.setdefault(obj["type"], []).append(obj["name"])
@@ -172,22 +169,16 @@ _KNOWLEDGE = click.option(
 @cli.command()
 @click.argument("scenario")
 @_KNOWLEDGE
+@overrides_option
 @click.pass_context
-def validate(ctx: click.Context, scenario: str, knowledge: str | None) -> None:
+def validate(ctx: click.Context, scenario: str, knowledge: str | None, overrides: tuple[str, ...]) -> None:
     """Check SCENARIO (a bundled name or a file) and list every problem, one per line.
 
     Exit status 0 when it is clean, 2 otherwise.
     """
     path = resolve_scenario(scenario)
     _, source = knowledge_source_for(path, knowledge)
-    if hasattr(source, "validate"):
-        problems: list[str] = list(source.validate(path))
-    else:  # a source that only loads: a load failure is its one problem
-        try:
-            source.load(path)  # type: ignore[attr-defined]
-            problems = []
-        except ScenarioError as exc:
-            problems = [str(exc)]
+    problems = source_validate(source, path, overrides)
     if problems:
         for line in problems:
             click.echo(" ".join(line.split("\n")))
@@ -200,9 +191,10 @@ def validate(ctx: click.Context, scenario: str, knowledge: str | None) -> None:
 @click.argument("scenario")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of text.")
 @_KNOWLEDGE
-def show(scenario: str, as_json: bool, knowledge: str | None) -> None:
+@overrides_option
+def show(scenario: str, as_json: bool, knowledge: str | None, overrides: tuple[str, ...]) -> None:
     """Show SCENARIO as physplan understood it: objects, regions, paths, initial facts, goals, actions."""
-    summary = scenario_summary(_load(scenario, knowledge))
+    summary = scenario_summary(load_scenario(scenario, knowledge=knowledge, overrides=overrides))
     if as_json:
         click.echo(json.dumps(summary, indent=2, ensure_ascii=False))
         return
@@ -219,7 +211,7 @@ def export_pddl(scenario: str, directory: Path, force: bool, knowledge: str | No
 
     Goal alternatives become an (or ...). Existing files are kept unless --force.
     """
-    loaded = _load(scenario, knowledge)
+    loaded = load_scenario(scenario, knowledge=knowledge)
     written = write_pddl(loaded.domain, loaded.problem, directory, force=force)
     for target in written:
         click.echo(str(target))

@@ -10,16 +10,24 @@ import click
 
 from physplan.catalog import load_scenario
 from physplan.cli import cli
+from physplan.cli._options import overrides_option
 from physplan.errors import ScenarioError
 from physplan.models import PlanSet, Scenario
 from physplan.planning import plan_all
 from physplan.tasklevel import load_domain_problem, planning_graph_dot
 
 
-def _scenario(files: tuple[str, ...], knowledge: str | None) -> Scenario:
+def _scenario(files: tuple[str, ...], knowledge: str | None, overrides: tuple[str, ...] = ()) -> Scenario:
     if len(files) == 1:
-        return load_scenario(files[0], knowledge=knowledge)
+        return load_scenario(files[0], knowledge=knowledge, overrides=overrides)
     if len(files) == 2:
+        if overrides:
+            given = " ".join(f"--set {o}" for o in overrides)
+            raise ScenarioError(
+                f"cannot apply {given}: a PDDL domain and problem are task level only, "
+                "with no physical properties to override",
+                source=files[1],
+            )
         return load_domain_problem(files[0], files[1], knowledge=knowledge)
     raise click.UsageError("give SCENARIO or DOMAIN.pddl PROBLEM.pddl")
 
@@ -61,6 +69,7 @@ _knowledge = click.option("--knowledge", help="Force the knowledge source.")
 @_planner
 @click.option("--shortest", is_flag=True, help="Classic GraphPlan: the first plan only.")
 @_knowledge
+@overrides_option
 def plans(  # noqa: PLR0917  (one parameter per click option)
     files: tuple[str, ...],
     as_json: bool,
@@ -70,11 +79,12 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
     planner: str | None,
     shortest: bool,
     knowledge: str | None,
+    overrides: tuple[str, ...],
 ) -> None:
     """List every task plan of a scenario (trace classes, Foata steps, by length)."""
     if horizon is not None and extra_levels:
         raise click.UsageError("--horizon and --extra-levels exclude each other")
-    scenario = _scenario(files, knowledge)
+    scenario = _scenario(files, knowledge, overrides)
     found = plan_all(
         scenario,
         planner,

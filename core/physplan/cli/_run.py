@@ -12,6 +12,7 @@ from rich.console import Console
 from rich.table import Table
 
 from physplan.cli import cli
+from physplan.cli._options import overrides_option
 from physplan.models import MotionKind, MotionRequest, PlanEvaluation, Report
 from physplan.pipeline import Progress, run_with_scenario
 from physplan.plot import check_plot_path, plot_report
@@ -107,6 +108,7 @@ def _progress_bar(console: Console) -> Iterator[Progress | None]:
 @click.option("--horizon", type=int, default=None, metavar="T", help="Task-planning horizon (default: planner's rule).")
 @click.option("--extra-levels", type=int, default=0, metavar="K", help="Levels added to the default horizon.")
 @click.option("--max-plans", type=int, default=None, metavar="N", help="Evaluate at most N plans.")
+@overrides_option
 def run_command(
     scenario: str,
     *,
@@ -123,6 +125,7 @@ def run_command(
     horizon: int | None,
     extra_levels: int,
     max_plans: int | None,
+    overrides: tuple[str, ...],
 ) -> None:
     """Play every task plan of SCENARIO out in physics, price it and choose the best.
 
@@ -147,6 +150,7 @@ def run_command(
             extra_levels=extra_levels,
             max_plans=max_plans,
             progress=progress,
+            overrides=overrides,
         )
     if json_file == "-":
         click.echo(report.to_json(), nl=False)
