@@ -122,4 +122,4 @@ def _centre_inside(region: object, x: float, y: float) -> bool:
     c, s = math.cos(-pose.yaw), math.sin(-pose.yaw)
     dx, dy = x - pose.x, y - pose.y
     lx, ly = c * dx - s * dy, s * dx + c * dy
-    return abs(lx) <= shape.size_x / 2 + 1e-9 and abs(ly) <= shape.size_y / 2 + 1e-9
+    return bool(abs(lx) <= shape.size_x / 2 + 1e-9 and abs(ly) <= shape.size_y / 2 + 1e-9)

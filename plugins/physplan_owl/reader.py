@@ -361,9 +361,10 @@ class GraphReader:
             return None
         if not ok:
             # Keep what could be read, so geometry checks still report their problems too.
-            names = {b.name for b in movable}
+            movable_names = {b.name for b in movable}
             regions = [
-                r if r.owner is None or r.owner in names else r.model_copy(update={"owner": None}) for r in regions
+                r if r.owner is None or r.owner in movable_names else r.model_copy(update={"owner": None})
+                for r in regions
             ]
             known = {r.name for r in regions}
             paths = [p for p in paths if {p.source, p.target, *p.via} <= known]
@@ -532,7 +533,7 @@ class GraphReader:
             self._issue("pp:Domain", "more than one pp:Domain: " + ", ".join(self.name(d) for d in domains))
             ok = False
         name = self.name(domains[0]) if domains else "physplan"
-        types = []
+        types: list[TypeDeclaration] = []
         for cls in sorted(set(self.graph.subjects(PP.taskType, None)), key=str):
             own = str(self.graph.value(cls, PP.taskType))
             parent = "object"

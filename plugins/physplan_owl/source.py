@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from physplan.errors import ScenarioError, ScenarioValidationError
-from physplan.models import Problem, Scenario
+from physplan.models import Override, Problem, Scenario
 from rdflib import OWL, RDF, RDFS
 
 from physplan_owl.checks import check_world
 from physplan_owl.issues import Issue
+from physplan_owl.overrides import annotate, apply_overrides
 from physplan_owl.reader import GraphReader
 from physplan_owl.reasoning import goal_alternatives, initial_facts
 from physplan_owl.vocabulary import PP, LoadedGraph, load_with_imports
@@ -28,18 +30,32 @@ class Reading:
     scenario: Scenario | None
     issues: list[Issue] = field(default_factory=list)
     graph: LoadedGraph | None = None
+    applied: dict[tuple[str, str], str] = field(default_factory=dict)
+    """(individual, ``pp:property``) → the override that set it, as written."""
 
 
 def _scenario_id(path: Path) -> str:
     return path.name.rsplit(".", 1)[0]
 
 
-def read_scenario(path: Path, *, source: str | None = None) -> Reading:
-    """Parse ``path`` and build the Scenario, collecting every problem.
+def read_scenario(path: Path, *, source: str | None = None, overrides: Sequence[Override] = ()) -> Reading:
+    """Parse ``path``, apply ``overrides`` to it and build the Scenario, collecting every problem.
 
-    :raises ScenarioError: only when the file cannot be parsed at all (missing, syntax error, bad import).
+    :raises ScenarioError: when the file cannot be parsed at all (missing, syntax
+        error, bad import) or an override names an unknown individual or property.
     """
     loaded = load_with_imports(path)
+    applied = apply_overrides(loaded, overrides, path)
+    reading = _read(path, loaded, source)
+    if applied:
+        reading.issues = annotate(reading.issues, applied)
+        reading.applied = applied
+    if reading.scenario is not None and overrides:
+        reading.scenario = reading.scenario.model_copy(update={"overrides": tuple(overrides)})
+    return reading
+
+
+def _read(path: Path, loaded: LoadedGraph, source: str | None) -> Reading:
     reader = GraphReader(loaded.merged, loaded.user)
     reader.check_terms()
     world = reader.read_world()
@@ -137,13 +153,13 @@ class OwlKnowledgeSource:
         """Whether ``path`` has an RDF suffix (.ttl .owl .rdf .xml .nt)."""
         return Path(path).suffix.lower() in SUFFIXES
 
-    def load(self, path: Path) -> Scenario:
-        """Read ``path`` into a Scenario.
+    def load(self, path: Path, overrides: Sequence[Override] = ()) -> Scenario:
+        """Read ``path`` into a Scenario, with the what-if ``overrides`` applied to it as written.
 
         :raises ScenarioError: naming the file and the first offending element (all of them: ``validate``).
         """
         path = Path(path)
-        reading = read_scenario(path)
+        reading = read_scenario(path, overrides=overrides)
         if reading.scenario is None:
             issues = reading.issues or [Issue("scenario", "could not be read")]
             if len(issues) == 1:
@@ -153,18 +169,20 @@ class OwlKnowledgeSource:
             raise error
         return reading.scenario
 
-    def validate(self, path: Path) -> list[str]:
-        """Every problem of ``path`` (SHACL shapes and model checks), one line each; empty when clean."""
+    def validate(self, path: Path, overrides: Sequence[Override] = ()) -> list[str]:
+        """Every problem of ``path`` with ``overrides`` applied (SHACL shapes and model checks),
+        one line each; empty when clean."""
         from physplan_owl.shapes import shacl_issues
 
         path = Path(path)
         try:
-            reading = read_scenario(path)
+            reading = read_scenario(path, overrides=overrides)
         except ScenarioError as exc:
             return [str(exc)]
         # The reader's messages are the more specific ones; SHACL adds what the reader does not check.
         issues = list(reading.issues)
         seen = {(i.element, i.prop) for i in issues}
         if reading.graph is not None:
-            issues += [i for i in shacl_issues(reading.graph) if (i.element, i.prop) not in seen]
+            shacl = [i for i in shacl_issues(reading.graph) if (i.element, i.prop) not in seen]
+            issues += annotate(shacl, reading.applied)
         return [issue.line(str(path)) for issue in issues]

@@ -2,14 +2,25 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 from physplan.errors import PhysplanError, ScenarioError
-from physplan.models import Scenario
+from physplan.models import Override, Scenario
 
 from physplan_pddl.reader import domain_name, parse_domain, parse_problem, problem_domain_name, read_file
 
-__all__ = ["PddlKnowledgeSource"]
+__all__ = ["PddlKnowledgeSource", "refuse_overrides"]
+
+
+def refuse_overrides(path: Path, overrides: Sequence[Override]) -> None:
+    """:raises ScenarioError: if there are overrides: a PDDL problem is task level only."""
+    if overrides:
+        given = " ".join(f"--set {o}" for o in overrides)
+        raise ScenarioError(
+            f"cannot apply {given}: a PDDL problem is task level only, it has no physical properties to override",
+            source=str(path),
+        )
 
 
 class PddlKnowledgeSource:
@@ -23,16 +34,18 @@ class PddlKnowledgeSource:
         """Whether ``path`` ends in ``.pddl``."""
         return Path(path).suffix.lower() == ".pddl"
 
-    def load(self, path: Path) -> Scenario:
+    def load(self, path: Path, overrides: Sequence[Override] = ()) -> Scenario:
         """Read a problem file and the domain it names.
 
         The domain is ``domain.pddl`` in the same folder, or else the one
         ``.pddl`` file there whose ``(define (domain NAME))`` matches the
         problem's ``(:domain NAME)``.
 
+        :param overrides: refused: PDDL has no physical properties to override.
         :raises ScenarioError: naming the file, the line and the cause.
         """
         path = Path(path)
+        refuse_overrides(path, overrides)
         text = read_file(path)
         if domain_name(text, str(path)) is not None:
             raise ScenarioError(
@@ -87,8 +100,9 @@ class PddlKnowledgeSource:
             description=f"PDDL problem {parsed_problem.name} of domain {parsed_domain.name}",
         )
 
-    def validate(self, path: Path) -> list[str]:
+    def validate(self, path: Path, overrides: Sequence[Override] = ()) -> list[str]:
         """Every problem found reading ``path`` (the reader stops at the first one), or []."""
+        refuse_overrides(Path(path), overrides)
         try:
             self.load(Path(path))
         except PhysplanError as exc:
