@@ -185,10 +185,10 @@ class PymunkPropagator:
             body.position = (obstacle.pose.x, obstacle.pose.y)
             body.angle = obstacle.pose.yaw
             shapes = self._static_shapes(body, obstacle.shape, obstacle.name)
-            for shape in shapes:
-                shape.collision_type = _FIXED
-                shape.friction = friction
-                shape.elasticity = 0.0
+            for piece in shapes:
+                piece.collision_type = _FIXED
+                piece.friction = friction
+                piece.elasticity = 0.0
             space.add(body, *shapes)
             self._fixed_bodies.append(body)
         self._add_bound_walls(world, friction)
@@ -231,7 +231,7 @@ class PymunkPropagator:
         rbody = pymunk.Body(robot.mass, math.inf)
         rbody.position = (values[0], values[1])
         rbody.velocity = (values[2], values[3])
-        rshape = pymunk.Circle(rbody, robot.shape.radius)  # type: ignore[union-attr]
+        rshape = pymunk.Circle(rbody, robot.shape.radius)
         rshape.collision_type = _ROBOT
         rshape.friction = friction
         rshape.elasticity = 0.0
@@ -410,7 +410,7 @@ class PymunkPropagator:
     @staticmethod
     def _hash_cell(world: World) -> float:
         """Spatial-hash cell size [m]: about the size of a moving body."""
-        sizes = [2 * world.robot.shape.radius]  # type: ignore[union-attr]
+        sizes = [2 * world.robot.shape.radius]
         for obj in world.movable:
             shape = obj.shape
             sizes.append(max(shape.size_x, shape.size_y) if isinstance(shape, Box) else 2 * shape.radius)  # type: ignore[union-attr]
@@ -418,7 +418,7 @@ class PymunkPropagator:
 
     def _check_placement(self, world: World) -> None:
         bounds = world.bounds
-        names = {self._robot_shape: f"robot {self._robot_name!r}"}
+        names: dict[pymunk.Shape, str] = {self._robot_shape: f"robot {self._robot_name!r}"}
         names.update({s: f"movable object {n!r}" for s, n in zip(self._shapes, self._names, strict=True)})
         for body in self._space.bodies:
             if body.body_type == pymunk.Body.STATIC:
@@ -578,7 +578,7 @@ class PymunkPropagator:
             cp.cpSpaceRemoveShape(space, shape._shape)
             # Contacts leave a position-correction velocity that Chipmunk applies
             # at the start of the next step; integrating over dt = 0 clears it.
-            cp.cpBodyUpdatePosition(shape.body._body, 0.0)
+            cp.cpBodyUpdatePosition(shape.body._body, 0.0)  # type: ignore[union-attr]  # every shape has a body
         for shape, shape_id in zip(shapes, ids, strict=True):
             cp.cpSpaceSetShapeIDCounter(space, shape_id)
             cp.cpSpaceAddShape(space, shape._shape)
@@ -742,7 +742,7 @@ class PymunkPropagator:
 def _chipmunk() -> Any:
     """pymunk's cffi binding of Chipmunk, if it has every function _clear_caches needs."""
     try:
-        from pymunk._chipmunk import ffi, lib
+        from pymunk._chipmunk import ffi, lib  # type: ignore[import-not-found]
     except ImportError:  # pragma: no cover - a pymunk without its cffi module
         return None
     needed = (
