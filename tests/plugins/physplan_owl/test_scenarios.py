@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+import math
 from pathlib import Path
 
 import physplan
@@ -99,3 +101,46 @@ def test_load_reads_every_suffix_case(tmp_path: Path) -> None:
     target = tmp_path / "two-rooms.TTL"
     target.write_bytes(bundled_scenarios()["two-rooms"].read_bytes())
     assert physplan.load_scenario(target).problem == physplan.load_scenario("two-rooms").problem
+
+
+def _route_lengths(name: str) -> tuple[float, float]:
+    """Region centre to centre: plan A (start, m_a, m_b1, corridor1, goal), plan B (start, m_c, corridor2, goal) [m]."""
+    world = physplan.load_scenario(name).world
+    assert world is not None
+
+    def length(*regions: str) -> float:
+        points = [(world.region(r).pose.x, world.region(r).pose.y) for r in regions]
+        return sum(math.dist(p, q) for p, q in itertools.pairwise(points))
+
+    return length("start", "m_a", "m_b1", "corridor1", "goal"), length("start", "m_c", "corridor2", "goal")
+
+
+def test_two_rooms_has_figure_one_proportions() -> None:
+    """No detour: the corridors mirror each other and plan B's route is at most 1.5 times plan A's."""
+    world = physplan.load_scenario("two-rooms").world
+    assert world is not None
+    corridor1, corridor2 = world.region("corridor1"), world.region("corridor2")
+    assert corridor1.shape == corridor2.shape
+    assert corridor1.pose.x == corridor2.pose.x
+    height = world.bounds.y_max - world.bounds.y_min
+    assert world.bounds.y_max - corridor1.pose.y == pytest.approx(corridor2.pose.y - world.bounds.y_min)
+    assert height <= world.bounds.x_max - world.bounds.x_min
+    plan_a, plan_b = _route_lengths("two-rooms")
+    assert plan_a < plan_b <= 1.5 * plan_a
+    forces = {b.name: world.required_push_force(b) for b in world.movable}
+    assert forces["box_a"] == forces["box_b"] < forces["box_c"] / 5 < forces["box_c"] < world.robot.max_force
+
+
+def test_balanced_rooms_is_two_rooms_with_equal_routes() -> None:
+    """The same bodies, walls, regions and physics; only start and goal moved to mid-height."""
+    two, balanced = physplan.load_scenario("two-rooms").world, physplan.load_scenario("balanced-rooms").world
+    assert two is not None
+    assert balanced is not None
+    assert balanced.fixed == two.fixed
+    assert balanced.movable == two.movable
+    assert balanced.robot.model_copy(update={"pose": two.robot.pose}) == two.robot
+    moved = {r.name for r in balanced.regions if r not in two.regions}
+    assert moved == {"start", "goal"}
+    plan_a, plan_b = _route_lengths("balanced-rooms")
+    assert 0.75 * plan_a <= plan_b <= plan_a  # about equal, plan B (one push) the shorter
+    assert physplan.load_scenario("balanced-rooms").problem.init == physplan.load_scenario("two-rooms").problem.init
