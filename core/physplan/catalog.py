@@ -102,7 +102,11 @@ def source_load(source: object, path: Path, overrides: OverridesLike | None = No
     :raises ScenarioError: for a malformed override, a source that cannot apply
         overrides, or whatever the source raises.
     """
-    scenario: Scenario = _with_overrides(source, "load", path, parse_overrides(overrides, source=str(path)))
+    parsed = parse_overrides(overrides, source=str(path))
+    scenario: Scenario = _with_overrides(source, "load", path, parsed)
+    if parsed and scenario.overrides != parsed:
+        # The report shows what the scenario was read with, whether or not the source recorded it.
+        scenario = scenario.model_copy(update={"overrides": parsed})
     return scenario
 
 
