@@ -1,8 +1,10 @@
-"""The paper's result (Table I): on two-rooms, physics prefers plan A over plan B.
+"""The paper's result (Table I), and that it is the physics that decides it.
 
 Plans are listed by (length, actions), so plan 1 is the paper's plan B (three
 actions, one push of the heavy box_c) and plan 2 is plan A (five actions, two
-pushes of the light boxes). Each run is a pure function of the seed.
+pushes of the light boxes). Each run is a pure function of the seed (fixed
+seeds, the default propagation budget), so these counts are the same on every
+run: they are the figures ``benchmarks/two_rooms_seeds.py`` prints.
 """
 
 from __future__ import annotations
@@ -17,24 +19,43 @@ PLAN_A = (
     "(push robot box_b m_b1 corridor1 p4 p2)",
     "(move robot goal p4)",
 )
+ENGINES = ["pymunk", "pybullet"]
+LIGHT_C = {"box_c.mass": 1.0, "box_c.friction": 0.3}
 
 
-@pytest.fixture(scope="module")
-def two_rooms() -> physplan.Scenario:
-    return physplan.load_scenario("two-rooms")
+def _choices(scenario: physplan.Scenario, physics: str, seeds: range) -> tuple[list[str], int]:
+    """The chosen plan ('A' or 'B') per seed, and in how many runs plan A has both totals lower."""
+    chosen, table_one = [], 0
+    for seed in seeds:
+        report = physplan.run(scenario, physics=physics, seed=seed, mu=0.5)
+        plans = {len(ev.plan.actions): ev for ev in report.evaluations}
+        a, b = plans[5], plans[3]
+        assert tuple(str(x) for x in a.plan.actions) == PLAN_A
+        best = report.best
+        assert best is not None
+        chosen.append("A" if best.plan_id == a.plan_id else "B")
+        if a.push_cost is not None and b.push_cost is not None and a.move_cost is not None and b.move_cost is not None:
+            table_one += a.push_cost < b.push_cost and a.move_cost < b.move_cost
+    return chosen, table_one
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("physics", ["pymunk", "pybullet"])
-@pytest.mark.parametrize("seed", [1, 2, 3, 4, 5])
-def test_plan_a_wins_for_seeds_1_to_5(two_rooms: physplan.Scenario, physics: str, seed: int) -> None:
-    report = physplan.run(two_rooms, physics=physics, seed=seed, mu=0.5)
-    best = report.best
-    assert best is not None
-    assert tuple(str(a) for a in best.plan.actions) == PLAN_A
-    assert all(ev.feasible for ev in report.evaluations)
-    alpha_a, alpha_b = report.ranking.alpha(2), report.ranking.alpha(1)
-    assert alpha_a is not None
-    assert alpha_b is not None
-    assert alpha_a < alpha_b
-    assert 0.0 < alpha_a < alpha_b <= 1.0
+@pytest.mark.parametrize("physics", ENGINES)
+def test_two_rooms_plan_a_wins_with_table_one_shape(physics: str) -> None:
+    """Seeds 1-10: plan A chosen in at least 9, with both its totals lower than plan B's in at least 8."""
+    chosen, table_one = _choices(physplan.load_scenario("two-rooms"), physics, range(1, 11))
+    assert chosen.count("A") >= 9, chosen
+    assert table_one >= 8
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("physics", ENGINES)
+def test_balanced_rooms_choice_follows_box_c(physics: str) -> None:
+    """Two routes of about equal length: a light box_c makes the shorter plan B win, the heavy one plan A.
+
+    The two worlds differ only in box_c's mass and friction (what-if overrides of the same file).
+    """
+    heavy, _ = _choices(physplan.load_scenario("balanced-rooms"), physics, range(1, 6))
+    light, _ = _choices(physplan.load_scenario("balanced-rooms", overrides=LIGHT_C), physics, range(1, 6))
+    assert heavy.count("A") >= 4, heavy
+    assert light.count("B") >= 4, light

@@ -7,16 +7,24 @@ regions (``docgen.py``) they are not checked in CI. They live in regions::
     ...
     <!-- end: measured -->
 
-and this script re-measures them, and redraws ``docs/img/two-rooms.png``::
+in the pages of ``docs/`` and in ``README.md``, and this script re-measures them, and redraws
+``docs/img/two-rooms.png`` and ``docs/img/sensitivity.png``::
 
-    python tests/docs/measure.py
+    python tests/docs/measure.py                  # every measurement (about half an hour on one core)
+    python tests/docs/measure.py two-rooms detour # only these
 
 Measurements:
 
-``two-rooms``   ``physplan run two-rooms`` (pymunk, KPIECE1, seed 1, μ = 0.5) in the layout of
-                the paper's Table I, and which plan won.
-``two-rooms-cli``  what ``physplan run two-rooms`` prints.
-``detour``      the terminal table of plan 2 of ``physplan run docs/examples/detour.ttl``.
+``two-rooms``        ``physplan run two-rooms`` (pymunk, KPIECE1, seed 1, μ = 0.5) in the layout of
+                     the paper's Table I, and which plan won; redraws ``docs/img/two-rooms.png``.
+``two-rooms-cli``    what ``physplan run two-rooms`` prints.
+``two-rooms-readme`` the same, as the README shows it.
+``detour``           the terminal table of plan 2 of ``physplan run docs/examples/detour.ttl``.
+``physics-decides``  which plan wins over seeds on two-rooms and balanced-rooms, with box C
+                     heavy or light and with either reading of the push cost
+                     (``benchmarks/two_rooms_seeds.py``'s counts).
+``sensitivity``      ``benchmarks/sensitivity.py``: c_p against box C's mass and friction, and the
+                     flip on balanced-rooms; redraws ``docs/img/sensitivity.png``.
 """
 
 from __future__ import annotations
@@ -31,6 +39,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = ROOT / "docs"
 IMAGE = DOCS / "img" / "two-rooms.png"
+SENSITIVITY_IMAGE = DOCS / "img" / "sensitivity.png"
 
 _REGION = re.compile(
     r"(?P<begin><!-- begin: measured (?P<name>[\w\-]+) -->\n)(?P<body>.*?)(?P<end><!-- end: measured -->)",
@@ -96,31 +105,118 @@ def measure_detour() -> str:
     return f"```text\n{table}\n```\n"
 
 
+def _printed_run() -> str:
+    return "\n".join(line.rstrip() for line in _cli("run", "two-rooms").splitlines()).strip("\n")
+
+
 def measure_two_rooms_cli() -> str:
     """What ``physplan run two-rooms`` prints."""
-    text = "\n".join(line.rstrip() for line in _cli("run", "two-rooms").splitlines()).strip("\n")
-    return f"```text\n$ physplan run two-rooms\n{text}\n```\n"
+    return f"```text\n$ physplan run two-rooms\n{_printed_run()}\n```\n"
+
+
+def measure_two_rooms_readme() -> str:
+    """What ``physplan run two-rooms`` prints, in the README's plain block."""
+    return f"```\n{_printed_run()}\n```\n"
+
+
+PHYSICS_DECIDES = (
+    # (scenario, what-if overrides, cost model, seeds, how the row names box C)
+    ("two-rooms", {}, "paper", range(1, 11), "heavy (6.5 kg, μ 0.6)"),
+    ("two-rooms", {"box_c.mass": 1.0, "box_c.friction": 0.3}, "paper", range(1, 11), "light (1 kg, μ 0.3)"),
+    ("two-rooms", {}, "paper-control", range(1, 11), "heavy (6.5 kg, μ 0.6)"),
+    ("balanced-rooms", {}, "paper", range(1, 6), "heavy (6.5 kg, μ 0.6)"),
+    ("balanced-rooms", {"box_c.mass": 1.0, "box_c.friction": 0.3}, "paper", range(1, 6), "light (1 kg, μ 0.3)"),
+)
+
+
+def measure_physics_decides() -> str:
+    """How often plan A wins, and with both totals lower, per world, box C, cost reading and engine."""
+    import physplan
+
+    rows = [
+        "| world | box C | cost | engine | plan A chosen | plan B chosen | A has both totals lower |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name, overrides, cost, seeds, label in PHYSICS_DECIDES:
+        scenario = physplan.load_scenario(name, overrides=overrides)
+        for physics in ("pymunk", "pybullet"):
+            a_wins = b_wins = lower = 0
+            for seed in seeds:
+                report = physplan.run(scenario, physics=physics, cost=cost, seed=seed)
+                plans = {len(ev.plan.actions): ev for ev in report.evaluations}
+                a, b = plans[5], plans[3]
+                a_wins += report.ranking.best == a.plan_id
+                b_wins += report.ranking.best == b.plan_id
+                pa, pb, ma, mb = a.push_cost, b.push_cost, a.move_cost, b.move_cost
+                if pa is not None and pb is not None and ma is not None and mb is not None:
+                    lower += pa < pb and ma < mb
+            n = len(seeds)
+            rows.append(f"| `{name}` | {label} | `{cost}` | {physics} | {a_wins}/{n} | {b_wins}/{n} | {lower}/{n} |")
+    version = physplan.__version__
+    return (
+        f"Measured with physplan {version} (KPIECE1, μ = 0.5, the default budget; seeds 1-10 on two-rooms, "
+        "1-5 on balanced-rooms; `python benchmarks/two_rooms_seeds.py --scenario NAME [--set ...] [--cost ...]` "
+        "prints every run):\n\n" + "\n".join(rows) + "\n"
+    )
+
+
+def measure_sensitivity() -> str:
+    """The tables ``benchmarks/sensitivity.py`` prints (it also redraws the figure)."""
+    env = {**os.environ, "COLUMNS": "100", "TERM": "dumb"}
+    script = ROOT / "benchmarks" / "sensitivity.py"
+    proc = subprocess.run(
+        [sys.executable, str(script), "--plot", str(SENSITIVITY_IMAGE)],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    lines = [line.rstrip() for line in proc.stdout.splitlines() if not line.startswith(("drawn:", "("))]
+    text = "\n".join(lines).strip("\n")
+    return f"```text\n$ python benchmarks/sensitivity.py --plot docs/img/sensitivity.png\n{text}\n```\n"
 
 
 MEASUREMENTS: dict[str, Callable[[], str]] = {
     "two-rooms": measure_two_rooms,
     "two-rooms-cli": measure_two_rooms_cli,
+    "two-rooms-readme": measure_two_rooms_readme,
     "detour": measure_detour,
+    "physics-decides": measure_physics_decides,
+    "sensitivity": measure_sensitivity,
 }
 
 
-def main() -> int:
-    """Re-measure every region of every page and redraw the two-rooms plot."""
-    for page in sorted(DOCS.rglob("*.md")):
+def main(argv: list[str]) -> int:
+    """Re-measure the regions named in ``argv`` (default: all) of every page; redraw the plots they own."""
+    wanted = set(argv) or set(MEASUREMENTS)
+    unknown = sorted(wanted - set(MEASUREMENTS))
+    if unknown:
+        print(f"unknown measurements: {', '.join(unknown)}; known: {', '.join(MEASUREMENTS)}", file=sys.stderr)
+        return 2
+    done: dict[str, str] = {}
+
+    def measured(match: re.Match[str]) -> str:
+        name = match["name"]
+        if name not in wanted:
+            return match[0]
+        if name not in done:  # a measurement shown on several pages runs once
+            done[name] = MEASUREMENTS[name]()
+        return match["begin"] + done[name] + match["end"]
+
+    for page in [ROOT / "README.md", *sorted(DOCS.rglob("*.md"))]:
         text = page.read_text(encoding="utf-8")
-        new = _REGION.sub(lambda m: m["begin"] + MEASUREMENTS[m["name"]]() + m["end"], text)
+        new = _REGION.sub(measured, text)
         if new != text:
             page.write_text(new, encoding="utf-8")
             print(f"measured: {page.relative_to(ROOT)}")
-    _cli("run", "two-rooms", "--plot", str(IMAGE))
-    print(f"drawn: {IMAGE.relative_to(ROOT)}")
+    if "two-rooms" in wanted:
+        _cli("run", "two-rooms", "--plot", str(IMAGE))
+        print(f"drawn: {IMAGE.relative_to(ROOT)}")
+    if "sensitivity" in done:
+        print(f"drawn: {SENSITIVITY_IMAGE.relative_to(ROOT)}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))
