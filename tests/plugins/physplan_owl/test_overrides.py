@@ -62,7 +62,7 @@ def test_a_property_the_individual_does_not_state_can_be_set_within_its_domain()
         ("robot.maxForce=0", r"robot: pp:maxForce must be positive"),
         ("floor.gravity=-9.81", r"floor: pp:gravity must be positive"),
         ("box_c.sizeX=0", r"box_c: pp:sizeX must be positive"),
-        ("box_c.y=-5.3", r"box_c: overlaps fixed obstacle wall_south"),
+        ("box_c.y=1.3", r"box_c: overlaps fixed obstacle wall_south"),
         ("box_c.mass=heavy", r"two-rooms\.ttl: box_c: pp:mass: the value of --set box_c\.mass=heavy must be a number"),
     ],
 )
@@ -132,7 +132,7 @@ def test_the_scenario_file_is_left_untouched(tmp_path: Path) -> None:
     with pytest.raises(ScenarioError):
         physplan.load_scenario(copy, overrides={"box_c.mass": -1.0})
     assert copy.read_bytes() == before
-    assert physplan.load_scenario(copy).world.movable[2].mass == 6.0  # type: ignore[union-attr]
+    assert physplan.load_scenario(copy).world.movable[2].mass == 6.5  # type: ignore[union-attr]
 
 
 def test_shacl_sees_the_overridden_value(tmp_path: Path) -> None:
