@@ -34,6 +34,7 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Iterable, Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -433,41 +434,35 @@ class PybulletPropagator:
             force = self._push_force[i]
             self._set_joint_friction(self._ids[i], force * new[0], force * new[1], self._push_torque[i])
 
-    def _project_friction(self, resting: Sequence[int]) -> bool:
+    def _project_friction(self, resting: Sequence[int], joints: dict[int, Any]) -> bool:
         """After a sub-step: whether an object given all of ``F`` on each axis used more than ``F`` in all.
 
         Its motors are then limited to ``F·|m_x|/|m|`` and ``F·|m_y|/|m|``, (m_x, m_y)
-        the forces they exerted: the friction reaches ``F`` along the direction it
-        was needed in and exceeds it in none; the sub-step must be redone.
+        the forces they exerted (read off ``joints``, Bullet's joint states after
+        the sub-step): the friction reaches ``F`` along the direction it was
+        needed in and exceeds it in none; the sub-step must be redone.
         """
-        c = self._client
-        get_states = pybullet.getJointStates
         redo = False
         for i in resting:
-            (*_, mx), (*_, my) = get_states(self._ids[i], (0, 1), physicsClientId=c)
+            (*_, mx), (*_, my), _ = joints[i]
             need = math.hypot(mx, my)
             if need > self._push_force[i] * (1.0 + _CIRCLE_TOLERANCE):
                 self._set_split(i, (abs(mx) / need, abs(my) / need))
                 redo = True
         return redo
 
-    def _joint_snapshot(self) -> list[tuple[int, int, float, float]]:
-        """(body, joint, position, velocity) of every joint of the robot and the moving objects."""
-        c = self._client
-        get_states = pybullet.getJointStates
-        out = []
-        for body, joints in ((self._robot, (0, 1)), *((b, (0, 1, 2)) for b in self._moving_ids)):
-            for joint, (q, v, *_) in zip(joints, get_states(body, joints, physicsClientId=c), strict=True):
-                out.append((body, joint, q, v))
-        return out
-
-    def _joint_restore(self, snapshot: list[tuple[int, int, float, float]]) -> None:
-        """Put the joints back as :meth:`_joint_snapshot` read them, without contact manifolds."""
+    def _joint_restore(self, robot: tuple[float, float, float, float], joints: dict[int, Any]) -> None:
+        """Put the robot (x, vx, y, vy) and the moving objects' ``joints`` states back, without contact manifolds."""
         c = self._client
         self._clear_caches()
         reset = pybullet.resetJointState
-        for body, joint, q, v in snapshot:
-            reset(body, joint, q, v, physicsClientId=c)
+        x, vx, y, vy = robot
+        reset(self._robot, 0, x, vx, physicsClientId=c)
+        reset(self._robot, 1, y, vy, physicsClientId=c)
+        for i, states in joints.items():
+            body = self._ids[i]
+            for joint, (q, v, *_) in enumerate(states):
+                reset(body, joint, q, v, physicsClientId=c)
 
     # -- freezing -----------------------------------------------------------
 
@@ -580,7 +575,8 @@ class PybulletPropagator:
         impulses = [0.0] * len(ids)
         touched_fixed = False
         starts = self._moving_now
-        velocities = {i: (wx, wy) for i, (_, wx, _, wy) in starts.items()}
+        # Each moving object's joints (x, y, yaw): position, velocity, reaction, motor force.
+        joints = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
         px, vx, py, vy = self._robot_now
         # Asking Bullet for contacts after every sub-step costs more than the rest
         # of our work: skip it when no moving body can reach anything this step.
@@ -589,16 +585,18 @@ class PybulletPropagator:
         distance = 0.0
         split_friction = self._split_friction
         for _ in range(n):
-            resting = [i for i in moving if split_friction(i, *velocities[i], dt)]
-            # An object at rest can only be set sliding by a contact: without one in reach
-            # its friction stays within the circle.
-            before = self._joint_snapshot() if resting and query else None
+            resting = [i for i in moving if split_friction(i, joints[i][0][1], joints[i][1][1], dt)]
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
             step_simulation(physicsClientId=c)
-            if before is not None and self._project_friction(resting):
-                self._joint_restore(before)
+            after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
+            # An object at rest can only be set sliding by a contact: without one in reach
+            # its friction stays within the circle.
+            if resting and query and self._project_friction(resting, after):
+                self._joint_restore((px, vx, py, vy), joints)
                 control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
                 step_simulation(physicsClientId=c)
+                after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
+            joints = after
             (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
             distance += hypot(x - px, y - py)
             px, py = x, y
@@ -613,13 +611,10 @@ class PybulletPropagator:
                     impulses[id_index[b]] += hypot(point[9], point[10], point[12]) * dt
                 elif b == robot and a in id_index:
                     impulses[id_index[a]] += hypot(point[9], point[10], point[12]) * dt
-            for i in moving:
-                (_, wx, *_), (_, wy, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
-                velocities[i] = (wx, wy)
         displacements = [0.0] * len(ids)
         now = {}
         for i in moving:
-            (x, wx, *_), (y, wy, *_) = get_states(ids[i], (0, 1), physicsClientId=c)
+            (x, wx, *_), (y, wy, *_), _ = joints[i]
             x0, _, y0, _ = starts[i]
             displacements[i] = hypot(x - x0, y - y0)
             now[i] = (x, wx, y, wy)
