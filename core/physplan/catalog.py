@@ -4,13 +4,23 @@ from __future__ import annotations
 
 import importlib.resources
 from pathlib import Path
+from typing import Any
 
 from physplan.errors import ScenarioError
-from physplan.models import Scenario
+from physplan.models import Override, Scenario
+from physplan.overrides import OverridesLike, parse_overrides
 from physplan.plugins import get_plugin_manager
 from physplan.protocols import KnowledgeSource
 
-__all__ = ["bundled_scenarios", "knowledge_source_for", "load_scenario", "resolve_scenario", "scenario_suffixes"]
+__all__ = [
+    "bundled_scenarios",
+    "knowledge_source_for",
+    "load_scenario",
+    "resolve_scenario",
+    "scenario_suffixes",
+    "source_load",
+    "source_validate",
+]
 
 
 def scenario_suffixes() -> frozenset[str]:
@@ -75,14 +85,66 @@ def knowledge_source_for(path: Path, name: str | None = None) -> tuple[str, Know
     raise ScenarioError(f"no knowledge source reads this kind of file; installed: {readers}", source=str(path))
 
 
-def load_scenario(name_or_path: str | Path, *, knowledge: str | None = None) -> Scenario:
+def _with_overrides(
+    name: str, source: KnowledgeSource, method: str, path: Path, overrides: tuple[Override, ...]
+) -> Any:
+    """``source.method(path)``, handing ``overrides`` over when there are any.
+
+    Only a source that declares the capability ``overrides`` is given any; to
+    another, overrides are refused with one line.
+    """
+    call = getattr(source, method)
+    if not overrides:
+        return call(path)
+    component = get_plugin_manager().registry("knowledge").get(name)
+    if not component.supports("overrides"):
+        given = " ".join(f"--set {o}" for o in overrides)
+        raise ScenarioError(
+            f"the knowledge source that reads it ({component.label}) cannot apply overrides ({given})",
+            source=str(path),
+        )
+    return call(path, overrides=overrides)
+
+
+def source_load(name: str, source: KnowledgeSource, path: Path, overrides: OverridesLike | None = None) -> Scenario:
+    """``source.load(path, overrides=...)``, the overrides parsed first (``name``: the source's component).
+
+    :raises ScenarioError: for a malformed override, a source that cannot apply
+        overrides, or whatever the source raises.
+    """
+    parsed = parse_overrides(overrides, source=str(path))
+    scenario: Scenario = _with_overrides(name, source, "load", path, parsed)
+    if parsed and scenario.overrides != parsed:
+        # The report shows what the scenario was read with, whether or not the source recorded it.
+        scenario = scenario.model_copy(update={"overrides": parsed})
+    return scenario
+
+
+def source_validate(
+    name: str, source: KnowledgeSource, path: Path, overrides: OverridesLike | None = None
+) -> list[str]:
+    """``source.validate(path, overrides=...)``: every problem, one line each.
+
+    :raises ScenarioError: for a malformed override or a source that cannot apply overrides.
+    """
+    parsed = parse_overrides(overrides, source=str(path))
+    return list(_with_overrides(name, source, "validate", path, parsed))
+
+
+def load_scenario(
+    name_or_path: str | Path, *, knowledge: str | None = None, overrides: OverridesLike | None = None
+) -> Scenario:
     """Load a bundled scenario by name or any scenario file by path.
 
     :param name_or_path: ``"two-rooms"`` or a path to a Turtle, RDF/XML, N-Triples file.
     :param knowledge: force the knowledge source (default: the first that reads the file).
-    :raises ScenarioError: naming the file and the offending element.
+    :param overrides: what-if changes applied to the scenario as written, before
+        it is checked: ``{"box_c.mass": 1.0}`` or ``["box_c.mass=1.0", "robot.maxForce=60"]``
+        (see :mod:`physplan.overrides`); the scenario records them.
+    :raises ScenarioError: naming the file and the offending element (an unknown
+        entity or property, a value that is not a number or out of range included).
     :raises ComponentNotFound: for an unknown knowledge source.
     """
     path = resolve_scenario(name_or_path)
-    _, source = knowledge_source_for(path, knowledge)
-    return source.load(path)
+    name, source = knowledge_source_for(path, knowledge)
+    return source_load(name, source, path, overrides)

@@ -28,6 +28,7 @@ from physplan.models import (
     RunOptions,
     Scenario,
 )
+from physplan.overrides import parse_overrides
 from physplan.planning import plan_all
 from physplan.pricing import price_plan, rank_plans
 from physplan.protocols import Closeable, CostModel, Executor, MotionPlanner, Propagator, SizedExecutor, TaskPlanner
@@ -57,7 +58,9 @@ def run_options(options: RunOptions | None = None, **fields: Any) -> RunOptions:
 
     :raises PlanningError: for an unknown option or a value out of range, in one line.
     """
-    base = options.model_dump() if options is not None else {}
+    base = dict(options) if options is not None else {}
+    if "overrides" in fields:
+        fields = {**fields, "overrides": parse_overrides(fields["overrides"])}
     try:
         return RunOptions.model_validate({**base, **fields})
     except pydantic.ValidationError as exc:
@@ -92,7 +95,9 @@ def run(
     :param scenario: a loaded scenario, a bundled name (``"two-rooms"``) or a path.
     :param options: the run's options; ``fields`` set any of them by name
         (``physics``, ``motion``, ``cost``, ``mu``, ``seed``, ``budget``,
-        ``workers``, ``executor``, ``horizon``, ``extra_levels``, ``max_plans``, ...).
+        ``workers``, ``executor``, ``horizon``, ``extra_levels``, ``max_plans``,
+        ``overrides`` — what-if changes applied when the scenario is read,
+        ``{"box_c.mass": 1.0}`` or ``["box_c.mass=1.0"]`` — ...).
     :param progress: called with a :class:`~physplan.execution.ProgressEvent` as the run moves on.
     :param executor: run the actions on this executor (it is not shut down)
         instead of the ``executor`` component named in the options.
@@ -101,7 +106,8 @@ def run(
     :raises PlanningError: for an option out of range. A scenario without any
         task plan gives a report without plans whose ``message`` says so.
     :raises ComponentNotFound: for an unknown component name.
-    :raises ScenarioError: for a scenario that cannot be read or has no physical world.
+    :raises ScenarioError: for a scenario that cannot be read or has no physical world,
+        or overrides given with an already loaded scenario.
     """
     return run_with_scenario(scenario, options, progress=progress, executor=executor, **fields).report
 
@@ -169,8 +175,18 @@ def _select_components(opts: RunOptions, executor: Executor | None) -> _Componen
     return _Components(planner, physics, motion, cost, executor_c, cost_model, _schema(cost, cost_model))
 
 
-def _physical(scenario: Scenario | str | Path) -> Scenario:
-    loaded = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+def _physical(scenario: Scenario | str | Path, opts: RunOptions) -> Scenario:
+    """The scenario, read with the run's overrides; a loaded one must come with none (it was read already)."""
+    if isinstance(scenario, Scenario):
+        if opts.overrides and tuple(opts.overrides) != scenario.overrides:
+            raise ScenarioError(
+                "overrides are applied when a scenario is read: pass its name or path to run(), "
+                "or load it with physplan.load_scenario(..., overrides=...)",
+                source=scenario.source,
+            )
+        loaded = scenario
+    else:
+        loaded = load_scenario(scenario, overrides=opts.overrides)
     if loaded.world is None:
         raise ScenarioError(
             "has no physical world (task level only); physplan run needs geometry and masses", source=loaded.source
@@ -248,7 +264,9 @@ def run_with_scenario(
     clock.enter("setup")
     components = _select_components(opts, executor)
     clock.enter("knowledge")
-    scenario = _physical(scenario)
+    scenario = _physical(scenario, opts)
+    if scenario.overrides and not opts.overrides:  # a scenario loaded with overrides: the report says so
+        opts = opts.model_copy(update={"overrides": scenario.overrides})
     clock.enter("task planning")
     plans = plan_all(
         scenario,

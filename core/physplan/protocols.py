@@ -22,6 +22,7 @@ from physplan.models import (
     CostSchema,
     Domain,
     MotionRequest,
+    Override,
     PlanEvaluation,
     PlanLimits,
     PlanStatus,
@@ -58,11 +59,18 @@ class KnowledgeSource(Protocol):
     def can_load(self, path: Path) -> bool:
         """Whether this source reads ``path`` (usually by suffix)."""
 
-    def load(self, path: Path) -> Scenario:
-        """Read ``path``. :raises ScenarioError: naming the file and element."""
+    def load(self, path: Path, overrides: Sequence[Override] = ()) -> Scenario:
+        """Read ``path``, with ``overrides`` applied to it as written (before any check).
 
-    def validate(self, path: Path) -> list[str]:
-        """Every problem of ``path``, one human line each; empty when clean."""
+        Only a source that declares the capability ``overrides`` is given any;
+        the scenario records the overrides it applied.
+
+        :raises ScenarioError: naming the file and element (an unknown entity or
+            property of an override, or a value out of range, included).
+        """
+
+    def validate(self, path: Path, overrides: Sequence[Override] = ()) -> list[str]:
+        """Every problem of ``path`` (with ``overrides`` applied), one human line each; empty when clean."""
 
 
 @runtime_checkable

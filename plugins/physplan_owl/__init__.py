@@ -29,4 +29,5 @@ def physplan_register_knowledge_sources(registry: Registry[KnowledgeSource]) -> 
         _factory,
         description="physplan ontology scenarios (Turtle, RDF/XML, N-Triples) via rdflib, SHACL validation",
         suffixes=SUFFIXES,
+        capabilities={"overrides"},
     )

@@ -2,15 +2,21 @@
 
 Registers the cost model ``paper``:
 
-- push cost ``c_p = Σ_k |f_k|·d_k/Δt_k`` [J/s] per push action,
+- push cost ``c_p = Σ_k |F_k|·d_k/Δt_k`` [J/s] per push action, ``F_k`` the
+  mean force the robot exerted on the pushed object (contact impulse / Δt_k),
 - move cost ``c_m = Σ_i |f_i|·Δt_i·ρ_i`` [N·m·s] per move action,
-- task-feasibility ``α_j = μ·C_p^j/max C_p + (1−μ)·C_m^j/max C_m`` over the feasible plans.
+- task-feasibility ``α_j = μ·C_p^j/max C_p + (1−μ)·C_m^j/max C_m`` over the feasible plans;
+
+and ``paper-control``, the same with ``F_k`` read as the robot's control
+force ``f_k`` (the literal reading of the paper's eq. 1), for comparison.
 
 The implementation lives in :mod:`physplan_papercost.cost` and
 :mod:`physplan_papercost.ranking`, imported when the component is created.
 """
 
 from __future__ import annotations
+
+from typing import Literal
 
 from physplan import Registry, hookimpl
 from physplan.protocols import CostModel
@@ -20,26 +26,47 @@ __all__ = ["PaperOptions", "physplan_register_cost_models"]
 
 
 class PaperOptions(BaseModel):
-    """The options of the ``paper`` cost model."""
+    """The options of the ``paper`` and ``paper-control`` cost models."""
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     mu: float = Field(0.5, ge=0, le=1, description="weight μ of the push cost in α, in [0, 1] [-]")
+    push_force: Literal["contact", "control"] = Field(
+        "contact",
+        description="the force of eq. 1: 'contact' (the mean force on the pushed object) or 'control' "
+        "(the robot's sampled control force)",
+    )
 
 
-def _paper_cost(*, mu: float) -> CostModel:
+class PaperControlOptions(PaperOptions):
+    """``paper-control``: the paper's model with the control-force reading of eq. 1."""
+
+    push_force: Literal["contact", "control"] = Field(
+        "control", description="the force of eq. 1 (this model's default: the robot's control force)"
+    )
+
+
+def _paper_cost(*, mu: float, push_force: Literal["contact", "control"]) -> CostModel:
     from physplan_papercost.cost import PaperCost
 
-    return PaperCost(mu=mu)
+    return PaperCost(mu=mu, push_force=push_force)
 
 
 @hookimpl
 def physplan_register_cost_models(registry: Registry[CostModel]) -> None:
-    """Register the ``paper`` cost model."""
+    """Register the ``paper`` and ``paper-control`` cost models."""
     registry.add(
         "paper",
         _paper_cost,
-        description="the paper's push cost Σ|f|·d/Δt and move cost Σ|f|·Δt·ρ, ranked by α (Akbari et al. 2015)",
+        description="the paper's push cost Σ|F|·d/Δt (F: the force on the pushed object) and move cost "
+        "Σ|f|·Δt·ρ, ranked by α (Akbari et al. 2015)",
         capabilities={"move", "push"},
         options=PaperOptions,
+    )
+    registry.add(
+        "paper-control",
+        _paper_cost,
+        description="'paper' with the push cost's force read as the robot's control force (for comparison)",
+        capabilities={"move", "push"},
+        options=PaperControlOptions,
     )

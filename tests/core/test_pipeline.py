@@ -344,7 +344,7 @@ def test_report_layout(toy: Any) -> None:
     assert set(data["components"]) == {"knowledge", "planner", "physics", "motion", "cost"}
     assert data["components"]["physics"]["name"] == "point"
     assert set(data["components"]["cost"]) == {"name", "plugin", "distribution", "version", "options"}
-    assert data["components"]["cost"]["options"] == {"mu": 0.5}
+    assert data["components"]["cost"]["options"] == {"mu": 0.5, "push_force": "contact"}
     assert [c["name"] for c in data["cost"]["components"]] == ["move", "push"]
     assert data["cost"]["score"]["symbol"] == "α"
     plan = data["plans"][0]

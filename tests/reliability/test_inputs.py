@@ -121,7 +121,11 @@ def test_text_where_a_link_belongs_says_so(physplan_cli: Any, tmp_path: Path) ->
 def test_an_unreadable_literal_is_one_line_without_rdflibs_log(physplan_cli: Any, tmp_path: Path) -> None:
     path = tmp_path / "world.ttl"
     typed = '"two"^^<http://www.w3.org/2001/XMLSchema#decimal>'
-    path.write_text(TWO_ROOMS.replace("pp:mass 6.0 ;", f"pp:mass {typed} ;"))
+    text, found = re.subn(
+        r"(:box_c a pp:ManipulatableObject ;.*?pp:mass )[0-9.]+", rf"\g<1>{typed}", TWO_ROOMS, count=1, flags=re.S
+    )
+    assert found == 1
+    path.write_text(text)
     result = physplan_cli("validate", str(path))
     assert result.exit_code == 2
     assert "Traceback" not in result.stderr

@@ -18,21 +18,26 @@ import pytest
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="process-tree checks read /proc")
 
-# Two-rooms with both corridors walled off beyond the boxes: every push searches its whole
-# (large) budget in vain, so the two workers stay busy for many seconds whatever the machine.
-BLOCKERS = """
-:blocker_north a pp:FixedObject ; pp:x 5.55 ; pp:y 6.0 ; pp:sizeX 0.1 ; pp:sizeY 1.0 .
-:blocker_south a pp:FixedObject ; pp:x 5.6 ; pp:y -4.5 ; pp:sizeX 0.1 ; pp:sizeY 1.0 .
-"""
-
 
 @pytest.fixture(scope="module")
 def blocked(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Two-rooms with both corridors walled off at their east ends: every push searches its whole (large)
+    budget in vain, so the two workers stay busy for a minute whatever the machine."""
     import physplan
 
+    world = physplan.load_scenario("two-rooms").world
+    assert world is not None
+    walls = []
+    for name in ("corridor1", "corridor2"):
+        corridor = world.region(name)
+        x = corridor.pose.x + corridor.shape.size_x / 2 - 0.1  # type: ignore[union-attr]
+        height = corridor.shape.size_y  # type: ignore[union-attr]
+        walls.append(
+            f":blocker_{name} a pp:FixedObject ; pp:x {x} ; pp:y {corridor.pose.y} ; pp:sizeX 0.1 ; pp:sizeY {height} ."
+        )
     text = physplan.bundled_scenarios()["two-rooms"].read_text(encoding="utf-8")
     path = tmp_path_factory.mktemp("blocked") / "blocked.ttl"
-    path.write_text(text + BLOCKERS, encoding="utf-8")
+    path.write_text(text + "\n" + "\n".join(walls) + "\n", encoding="utf-8")
     return path
 
 

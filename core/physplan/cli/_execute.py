@@ -64,7 +64,7 @@ def execute(*, scenario: str, plan_id: int, as_json: bool, **values: Any) -> Non
 
     Exit status 1 when an action of the plan is not solved.
     """
-    options = collect(values)
+    options = collect(values, source=scenario)
     loaded = load_scenario(scenario)
 
     def show(event: ProgressEvent) -> None:

@@ -9,6 +9,7 @@ click ranges; :func:`collect` turns the parsed values back into a
 
 from __future__ import annotations
 
+import contextlib
 import json
 import types
 from collections.abc import Callable, Iterable
@@ -17,10 +18,13 @@ from typing import Annotated, Any, TypeVar, Union, get_args, get_origin
 import annotated_types
 import click
 
+from physplan.catalog import resolve_scenario
+from physplan.errors import PhysplanError
 from physplan.models import RunOptions
+from physplan.overrides import parse_overrides
 from physplan.pipeline import run_options as validated
 
-__all__ = ["STAGES", "collect", "parse_component_option", "run_options"]
+__all__ = ["STAGES", "collect", "overrides_option", "parse_component_option", "run_options"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -35,7 +39,7 @@ STAGES = {
 }
 """What ``-o STAGE.NAME=VALUE`` may name, and the component kind it means."""
 
-_HIDDEN = {"component_options"}
+_HIDDEN = {"component_options", "overrides"}
 _METAVARS = {"seed": "N", "budget": "N", "workers": "N", "horizon": "T", "extra_levels": "K", "max_plans": "N"}
 
 
@@ -74,7 +78,8 @@ def run_options(*, exclude: Iterable[str] = ()) -> Callable[[F], F]:
     skipped = set(exclude) | _HIDDEN
 
     def decorate(command: F) -> F:
-        decorated: Any = click.option(
+        decorated: Any = command if "overrides" in skipped - _HIDDEN else overrides_option(command)
+        decorated = click.option(
             "-o",
             "--option",
             "component_options",
@@ -82,7 +87,7 @@ def run_options(*, exclude: Iterable[str] = ()) -> Callable[[F], F]:
             metavar="KIND.NAME=VALUE",
             help="A component's own option, e.g. -o physics.substep=0.01 or -o motion.cell_size=0.1 "
             "('physplan plugins --options' lists them). Repeatable.",
-        )(command)
+        )(decorated)
         for name in reversed(list(RunOptions.model_fields)):
             if name in skipped:
                 continue
@@ -124,8 +129,30 @@ def parse_component_option(text: str) -> tuple[str, str, Any]:
     return STAGES[stage], option, value
 
 
-def collect(values: dict[str, Any]) -> RunOptions:
-    """The :class:`~physplan.RunOptions` of a command's parsed values (other values are ignored)."""
+def collect(values: dict[str, Any], *, source: str | None = None) -> RunOptions:
+    """The :class:`~physplan.RunOptions` of a command's parsed values (other values are ignored).
+
+    :param source: the scenario the command reads (a bundled name or a path), named in an override's error.
+    """
     given = {name: values[name] for name in RunOptions.model_fields if name in values and name not in _HIDDEN}
     extra = tuple(parse_component_option(text) for text in values.get("component_options", ()))
-    return validated(None, **given, component_options=extra)
+    where = source
+    if source is not None:
+        with contextlib.suppress(PhysplanError):  # an unknown scenario is reported when it is read
+            where = str(resolve_scenario(source))
+    overrides = parse_overrides(values.get("overrides") or (), source=where)
+    return validated(None, **given, component_options=extra, overrides=overrides)
+
+
+def overrides_option(command: F) -> F:
+    """``--set ENTITY.PROPERTY=VALUE`` (repeatable), handed to the command as ``overrides``."""
+    option = click.option(
+        "--set",
+        "overrides",
+        multiple=True,
+        metavar="ENTITY.PROPERTY=VALUE",
+        help="What if: give a scenario individual's numeric property another value before the scenario is "
+        "checked, e.g. --set box_c.mass=1.0 (repeatable; properties as in the ontology: mass, friction, "
+        "maxForce, drag, x, y, ...).",
+    )
+    return option(command)

@@ -53,7 +53,7 @@ def run_command(
     Exit status: 0 a feasible plan was chosen, 1 none was (the report is still
     written), 2 bad input, 130 interrupted.
     """
-    options = collect(values)
+    options = collect(values, source=scenario)
     # Check every output before the long part, so a typo costs nothing.
     json_path = check_output(json_file, inputs=[scenario], what="JSON report") if json_file not in (None, "-") else None
     drawings = check_drawings(plot_file, html_file, animate_file, inputs=[scenario], frames=animation_frames)

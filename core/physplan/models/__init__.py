@@ -18,7 +18,7 @@ from physplan.models.options import OptionValue, RunOptions
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, StepLog, Trajectory
 from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
 from physplan.models.report import REPORT_SCHEMA_VERSION, ComponentInfo, Provenance, Report, ReportFile
-from physplan.models.scenario import Scenario
+from physplan.models.scenario import Override, Scenario
 from physplan.models.tasks import (
     ActionSchema,
     Atom,
@@ -72,6 +72,7 @@ __all__ = [
     "MotionRequest",
     "MovableObject",
     "OptionValue",
+    "Override",
     "Parameter",
     "Path",
     "PlanEvaluation",

@@ -12,6 +12,7 @@ from typing import Any
 from pydantic import Field, field_validator
 
 from physplan.models._base import Finite, FrozenModel
+from physplan.models.scenario import Override
 
 __all__ = ["OptionValue", "RunOptions"]
 
@@ -49,6 +50,9 @@ class RunOptions(FrozenModel):
         gt=0,
         description="wall-clock guard per action [s] on top of the propagation budget; "
         "a component that exceeds it is an error (default: none in-process, 600 s with workers)",
+    )
+    overrides: tuple[Override, ...] = Field(
+        (), description="what-if changes applied when the scenario is read (--set ENTITY.PROPERTY=VALUE)"
     )
     component_options: tuple[tuple[str, str, OptionValue], ...] = Field(
         (), description="(kind, option, value) given to the components' factories, e.g. ('propagator', 'substep', 0.01)"

@@ -331,6 +331,7 @@ def _options_schema(*, execution: bool) -> dict[str, Any]:
     file's schema without anything else to change.
     """
     schema = RunOptions.model_json_schema()
+    schema = _inline_refs(schema, schema.pop("$defs", {}))
     keep = [name for name in schema["properties"] if (name in EXECUTION_OPTIONS) == execution]
     schema["properties"] = {name: schema["properties"][name] for name in keep}
     schema["required"] = keep  # the file always writes every option, defaults included
@@ -342,6 +343,18 @@ def _options_schema(*, execution: bool) -> dict[str, Any]:
         else "The run's options (RunOptions), null where the default applied; the result is a function of these"
     )
     return schema
+
+
+def _inline_refs(node: Any, defs: dict[str, Any]) -> Any:
+    """``node`` with every ``{"$ref": "#/$defs/NAME"}`` replaced by that definition (it is embedded elsewhere)."""
+    if isinstance(node, dict):
+        ref = node.get("$ref")
+        if isinstance(ref, str) and ref.startswith("#/$defs/"):
+            return _inline_refs(defs[ref.removeprefix("#/$defs/")], defs)
+        return {key: _inline_refs(value, defs) for key, value in node.items()}
+    if isinstance(node, list):
+        return [_inline_refs(item, defs) for item in node]
+    return node
 
 
 class ComponentEntry(_FileModel):

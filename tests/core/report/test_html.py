@@ -36,7 +36,7 @@ def _chromium() -> str | None:
     return "/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None
 
 
-def test_the_page_is_self_contained(cli_run: CliRun) -> None:
+def test_the_page_is_self_contained(cli_run: CliRun, report: physplan.Report) -> None:
     page = cli_run.html.read_text(encoding="utf-8")
     assert page.startswith("<!DOCTYPE html>")
     assert "<script" not in page
@@ -44,7 +44,8 @@ def test_the_page_is_self_contained(cli_run: CliRun) -> None:
     assert not re.search(r"""(?:src|href)\s*=\s*['"](?!data:|#)""", page)
     assert "@import" not in page
     assert "url(http" not in page
-    for needed in ("The chosen plan", "Why the others lost", "plan 1: α 0.77342 &gt; 0.63237", "Trajectories"):
+    lost = f"plan 1: α {report.ranking.score(1):.5f} &gt; {report.ranking.score(2):.5f}"
+    for needed in ("The chosen plan", "Why the others lost", lost, "Trajectories"):
         assert needed in page, needed
     assert 'id="plan-1"' in page
     assert 'id="plan-2"' in page
@@ -55,7 +56,7 @@ def test_the_page_is_self_contained(cli_run: CliRun) -> None:
         assert value in page
 
 
-def test_chromium_shows_the_report_without_errors(cli_run: CliRun, tmp_path: Path) -> None:
+def test_chromium_shows_the_report_without_errors(cli_run: CliRun, report: physplan.Report, tmp_path: Path) -> None:
     chromium = _chromium()
     if chromium is None:
         if os.environ.get("CI"):
@@ -83,7 +84,7 @@ def test_chromium_shows_the_report_without_errors(cli_run: CliRun, tmp_path: Pat
             chosen = page.locator("#plan-2 caption")
             assert chosen.inner_text() == "plan 2 (chosen)"
             assert page.locator("#plan-2 tbody tr").count() == 5
-            assert "0.63237" in page.locator("#plan-2 tfoot").inner_text()
+            assert f"{report.ranking.score(2):.5f}" in page.locator("#plan-2 tfoot").inner_text()
             plot = page.locator("figure.trajectories svg")
             assert plot.count() == 1
             box = plot.bounding_box()

@@ -133,7 +133,8 @@ def test_a_report_read_back_reprices_like_the_run(report: physplan.Report) -> No
 
 def test_repr_is_short_and_notebooks_get_html(report: physplan.Report) -> None:
     text = repr(report)
-    assert text == "<Report 'two-rooms': 2 plans, chosen plan 2 (α = 0.63237), seed 1, pymunk/kpiece1/paper>"
+    alpha = report.ranking.score(2)
+    assert text == f"<Report 'two-rooms': 2 plans, chosen plan 2 (α = {alpha:.5f}), seed 1, pymunk/kpiece1/paper>"
     scenario = physplan.load_scenario("two-rooms")
     assert len(repr(scenario)) < 200
     assert repr(scenario).startswith("<Scenario 'two-rooms': 3 boxes, 7 regions")

@@ -26,7 +26,8 @@ def test_show_report_reprints_the_tables_of_the_run(physplan_cli: Any, cli_run: 
     printed = cli_run.stdout.split("plot written to")[0]
     assert printed.strip()
     assert printed in shown.stdout
-    assert "chosen: plan 2 (α = 0.63237, μ = 0.5, seed 1)" in shown.stdout
+    alpha = physplan.Report.from_json(cli_run.json).ranking.score(2)
+    assert f"chosen: plan 2 (α = {alpha:.5f}, μ = 0.5, seed 1)" in shown.stdout
     tail = shown.stdout[len(printed) :]
     assert "scenario two-rooms (sha256 " in tail
     assert "seed 1, budget 20000, horizon 5" in tail
