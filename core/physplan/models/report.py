@@ -330,8 +330,8 @@ def _options_schema(*, execution: bool) -> dict[str, Any]:
     Built from :class:`RunOptions` itself, so an option added there is in the
     file's schema without anything else to change.
     """
-    schema = RunOptions.model_json_schema()
-    schema = _inline_refs(schema, schema.pop("$defs", {}))
+    generated = RunOptions.model_json_schema()
+    schema: dict[str, Any] = _inline_refs(generated, generated.pop("$defs", {}))
     keep = [name for name in schema["properties"] if (name in EXECUTION_OPTIONS) == execution]
     schema["properties"] = {name: schema["properties"][name] for name in keep}
     schema["required"] = keep  # the file always writes every option, defaults included
