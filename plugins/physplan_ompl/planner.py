@@ -45,7 +45,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from physplan.errors import NotAvailableError, PlanningError
+from physplan.errors import NotAvailableError, PhysicsError, PlanningError
 from physplan.models import (
     ActionOutcome,
     ActionStatus,
@@ -425,7 +425,14 @@ class _ControlProblem:
             reduced = [start[i] for i in range(dim)]  # type: ignore[index]  # read all before writing
             fx, fy = _clip(control[0], control[1], limit)  # type: ignore[index]
             propagator.set_state(layout.expand(reduced))
-            log = propagator.step((fx, fy), duration)
+            try:
+                log = propagator.step((fx, fy), duration)
+            except PhysicsError as exc:  # the engine diverged from this state: an invalid state, named later
+                self.note_non_finite((), layout, str(exc))
+                for i in range(dim):
+                    result[i] = reduced[i]  # type: ignore[index]
+                result[dim] = _FLAG_INVALID  # type: ignore[index]
+                return
             full = propagator.get_state()
             values = [float(full[i]) for i in layout.slots]
             finite = all(math.isfinite(v) for v in values)
@@ -442,10 +449,13 @@ class _ControlProblem:
 
         return propagate
 
-    def note_non_finite(self, values: Sequence[float], layout: _Layout) -> None:
-        """Count a propagate that produced a non-finite state; remember the first bad entry."""
+    def note_non_finite(self, values: Sequence[float], layout: _Layout, why: str = "") -> None:
+        """Count a propagate that produced a non-finite state (or whose step failed, ``why``); remember the first."""
         self.non_finite += 1
         if self.first_non_finite:
+            return
+        if why:
+            self.first_non_finite = why
             return
         k = next(i for i, v in enumerate(values) if not math.isfinite(v))
         entry = layout.slots[k]

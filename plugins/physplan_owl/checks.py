@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from physplan.models import Box, Region, RegionKind, World
+from physplan.physics_limits import integration_problems
 
 from physplan_owl.geometry import outline, penetration
 from physplan_owl.issues import Issue
@@ -19,7 +20,7 @@ def check_world(world: World, *, geometry_only: bool = False) -> list[Issue]:
     :param geometry_only: check bounds and overlaps only (for a partly read world, whose
         missing paths or regions would make reachability checks report false problems).
     """
-    issues: list[Issue] = []
+    issues: list[Issue] = [Issue(p.element, p.message, p.prop) for p in integration_problems(world)]
     bounds = world.bounds
     bodies = [(world.robot.name, "robot", outline(world.robot.shape, world.robot.pose))]
     bodies += [(b.name, "object", outline(b.shape, b.pose)) for b in world.movable]

@@ -10,6 +10,24 @@ from typing import Any
 
 from physplan import Registry, hookimpl
 from physplan.protocols import Propagator
+from pydantic import BaseModel, ConfigDict, Field
+
+__all__ = ["PybulletOptions", "physplan_register_propagators"]
+
+
+class PybulletOptions(BaseModel):
+    """The options of the ``pybullet`` propagator (``-o physics.iterations=100``)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    substep: float = Field(1.0 / 60.0, gt=0, le=1.0, description="physics sub-step [s]")
+    iterations: int = Field(50, ge=1, le=1000, description="Bullet solver iterations per sub-step")
+    contact_friction: float = Field(0.3, ge=0, le=10, description="friction coefficient of body-body contacts [-]")
+    wall_thickness: float = Field(1.0, gt=0, le=100, description="thickness of the walls along the world bounds [m]")
+    exact: bool = Field(True, description="start every step without Bullet's contact manifolds (history independence)")
+    engine_parameters: dict[str, float] | None = Field(
+        None, description="extra pybullet.setPhysicsEngineParameter keywords"
+    )
 
 
 def _factory(**options: Any) -> Propagator:
@@ -27,4 +45,5 @@ def physplan_register_propagators(registry: Registry[Propagator]) -> None:
         _factory,
         description="pybullet physics, every body a planar jointed multibody (prismatic x/y, revolute z)",
         capabilities={"2d", "freeze", "exact-state"},
+        options=PybulletOptions,
     )

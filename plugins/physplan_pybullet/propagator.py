@@ -50,6 +50,7 @@ from physplan.models import (
     footprint,
     mean_radius,
 )
+from physplan.physics_limits import integration_problems
 from physplan.propagation import checked_state, checked_step
 
 from physplan_pybullet.engine import pybullet
@@ -127,6 +128,9 @@ class PybulletPropagator:
         :raises PhysicsError: for an unsupported shape, a body outside the bounds,
             or bodies that overlap, naming the body.
         """
+        problems = integration_problems(world, substep=self.substep)
+        if problems:
+            raise PhysicsError(str(problems[0]))
         robot = world.robot
         if not isinstance(robot.shape, Disc):
             raise PhysicsError(f"robot {robot.name!r}: the robot must be a disc")

@@ -10,6 +10,22 @@ from typing import Any
 
 from physplan import Registry, hookimpl
 from physplan.protocols import Propagator
+from pydantic import BaseModel, ConfigDict, Field
+
+__all__ = ["PymunkOptions", "physplan_register_propagators"]
+
+
+class PymunkOptions(BaseModel):
+    """The options of the ``pymunk`` propagator (``-o physics.substep=0.01``)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    substep: float = Field(1.0 / 60.0, gt=0, le=1.0, description="physics sub-step [s]")
+    iterations: int = Field(10, ge=1, le=1000, description="Chipmunk solver iterations per sub-step")
+    contact_friction: float = Field(0.3, ge=0, le=10, description="friction coefficient of body-body contacts [-]")
+    exact: bool = Field(True, description="reset Chipmunk's solver caches before every step (history independence)")
+    collision_slop: float = Field(1e-3, ge=0, le=0.1, description="penetration allowed between touching bodies [m]")
+    wall_thickness: float = Field(1.0, gt=0, le=100, description="thickness of the walls along the world bounds [m]")
 
 
 def _factory(**options: Any) -> Propagator:
@@ -28,6 +44,7 @@ def physplan_register_propagators(registry: Registry[Propagator]) -> None:
         "pymunk",
         _factory,
         unavailable=problem(),
+        options=PymunkOptions,
         description="pymunk 2-D top-down physics (floor friction by pivot/gear joints)",
         capabilities={"2d", "freeze", "exact-state", "reference"},
     )

@@ -69,6 +69,7 @@ import numpy.typing as npt
 import pymunk
 from physplan.errors import PhysicsError
 from physplan.models import Box, Disc, Polygon, StepLog, World, convex_pieces, mean_radius
+from physplan.physics_limits import integration_problems
 from physplan.propagation import checked_state, checked_step
 
 from physplan_pymunk import chipmunk
@@ -132,6 +133,9 @@ class PymunkPropagator:
         :raises PhysicsError: for an unsupported shape, a body outside the bounds,
             or bodies that overlap, naming the body.
         """
+        problems = integration_problems(world, substep=self.substep)
+        if problems:
+            raise PhysicsError(str(problems[0]))
         robot = world.robot
         if not isinstance(robot.shape, Disc):
             raise PhysicsError(f"robot {robot.name!r}: the robot must be a disc")

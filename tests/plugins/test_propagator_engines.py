@@ -96,3 +96,19 @@ def test_random_histories_never_change_a_step(make: Factory, scenario: str) -> N
         fresh.set_state(start)
         assert fresh.step(control, duration) == log
         assert np.array_equal(fresh.get_state(), seen[-1])
+
+
+@pytest.mark.parametrize("name", ["pymunk", "pybullet"])
+def test_the_declared_options_are_the_engines_own(name: str) -> None:
+    """The options model a propagator is registered with names the engine's keywords, with the same defaults."""
+    import inspect
+
+    component = physplan.component("propagator", name)
+    assert component.options_model is not None
+    engine = type(component.create())
+    parameters = inspect.signature(engine.__init__).parameters
+    for option in component.options():
+        assert option.name in parameters, option.name
+        assert parameters[option.name].default == option.default, option.name
+    with pytest.raises(physplan.PluginError, match=rf"propagator '{name}' .*option substep: Input should be greater"):
+        component.create(substep=0)

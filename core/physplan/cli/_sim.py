@@ -16,6 +16,7 @@ import click
 
 from physplan.catalog import load_scenario
 from physplan.cli import cli
+from physplan.cli._options import overrides_option
 from physplan.errors import PhysicsError, ScenarioError
 from physplan.models import StepLog, World
 from physplan.selection import select
@@ -148,6 +149,7 @@ def _force(_ctx: click.Context, _param: click.Parameter, value: str) -> tuple[fl
     help="Physics sub-step [s] (default: the engine's, 1/60).",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
+@overrides_option
 def sim(
     *,
     scenario: str,
@@ -156,9 +158,10 @@ def sim(
     seconds: float,
     substep: float | None,
     as_json: bool,
+    overrides: tuple[str, ...],
 ) -> None:
     """Push the robot of SCENARIO with a constant force and print the resulting state."""
-    loaded = load_scenario(scenario)
+    loaded = load_scenario(scenario, overrides=overrides)
     world = loaded.world
     if world is None:
         raise ScenarioError(
