@@ -19,11 +19,13 @@ with :meth:`PddlNames.action_from_pddl` (and usually needs nothing at all).
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from physplan.errors import PhysplanError
+from physplan.files import output_file
 from physplan.models import Atom, Domain, GroundAction, Problem
 
 __all__ = ["PddlNames", "domain_text", "pddl_names", "problem_text", "requirements", "write_pddl"]
@@ -249,10 +251,20 @@ def write_pddl(domain: Domain, problem: Problem, directory: Path, *, force: bool
         raise PhysplanError(f"{', '.join(existing)}: already exists; use --force to overwrite")
     names = pddl_names(domain, problem)
     texts = (domain_text(domain, problem, names=names), problem_text(problem, domain, names=names))
+    created = not directory.exists()
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        for target, text in zip(targets, texts, strict=True):
-            target.write_text(text, encoding="utf-8")
     except OSError as exc:
-        raise PhysplanError(f"{directory}: cannot write PDDL files: {exc.strerror}") from exc
+        raise PhysplanError(f"{directory}: cannot create the folder: {exc.strerror}") from exc
+    try:
+        # Both files are written in full before either replaces anything: a failure leaves neither.
+        with output_file(targets[0]) as domain_tmp, output_file(targets[1]) as problem_tmp:
+            for temporary, text in ((domain_tmp, texts[0]), (problem_tmp, texts[1])):
+                with open(temporary, "w", encoding="utf-8") as stream:
+                    stream.write(text)
+    except PhysplanError:
+        if created:
+            with contextlib.suppress(OSError):
+                directory.rmdir()
+        raise
     return targets

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 from typing import Any
 
 import click
@@ -12,6 +11,7 @@ from physplan.catalog import load_scenario
 from physplan.cli import cli
 from physplan.cli._options import overrides_option
 from physplan.errors import ScenarioError
+from physplan.files import check_output, write_atomically
 from physplan.models import PlanSet, Scenario
 from physplan.planning import plan_all
 from physplan.tasklevel import load_domain_problem, planning_graph_dot
@@ -127,18 +127,13 @@ def graph(  # noqa: PLR0917  (one parameter per click option)
     knowledge: str | None,
 ) -> None:
     """Write the planning graph up to the horizon as Graphviz DOT (the paper's Fig. 2)."""
+    target = None if dot_file == "-" else check_output(dot_file, inputs=files, what="DOT graph")
     scenario = _scenario(files, knowledge)
     text = planning_graph_dot(
         scenario, planner, horizon=horizon, extra_levels=extra_levels, noops=not no_noops, mutexes=mutexes
     )
-    if dot_file == "-":
+    if target is None:
         click.echo(text, nl=False)
         return
-    target = Path(dot_file)
-    if target.resolve() in {Path(f).resolve() for f in files}:
-        raise ScenarioError("refusing to overwrite an input file with the graph", source=dot_file)
-    try:
-        target.write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise ScenarioError(f"cannot write: {exc.strerror or exc}", source=dot_file) from None
+    write_atomically(target, text)
     click.echo(f"wrote {target} ({text.count(' -> ')} edges)")
