@@ -176,3 +176,17 @@ def test_a_mangled_scenario_is_validated_cleanly(physplan_cli: Any, tmp_path: Pa
         message = str(exc)
     assert "\n" not in message
     assert not message or message.startswith(str(path))
+
+
+def test_validate_fails_a_scenario_whose_goal_no_task_plan_reaches(physplan_cli: Any, tmp_path: Path) -> None:
+    """Geometry and paths are fine, but every manipulatable region belongs to box_a: nothing opens a corridor."""
+    path = tmp_path / "world.ttl"
+    path.write_text(
+        TWO_ROOMS.replace("pp:manipulatableRegionOf :box_c", "pp:manipulatableRegionOf :box_a").replace(
+            "pp:manipulatableRegionOf :box_b", "pp:manipulatableRegionOf :box_a"
+        )
+    )
+    result = physplan_cli("validate", str(path))
+    assert result.exit_code == 2
+    assert result.stdout.strip() == f"{path}: goal: no task plan reaches any goal alternative (task planner graphplan)"
+    assert physplan_cli("validate", "two-rooms").exit_code == 0

@@ -15,6 +15,7 @@ from physplan.cli import cli
 from physplan.cli._options import overrides_option
 from physplan.models import ActionSchema, Scenario, World
 from physplan.pddl_export import write_pddl
+from physplan.planning import plan_all
 
 __all__ = ["scenario_summary"]
 
@@ -179,12 +180,28 @@ def validate(ctx: click.Context, scenario: str, knowledge: str | None, overrides
     path = resolve_scenario(scenario)
     name, source = knowledge_source_for(path, knowledge)
     problems = source_validate(name, source, path, overrides)
+    if not problems:
+        problems = _task_problems(load_scenario(path, knowledge=knowledge, overrides=overrides))
     if problems:
         for line in problems:
             click.echo(" ".join(line.split("\n")))
         click.echo(f"physplan: {len(problems)} problem{'s' if len(problems) != 1 else ''} in {path}", err=True)
         ctx.exit(2)
     click.echo(f"{path}: ok")
+
+
+def _task_problems(scenario: Scenario) -> list[str]:
+    """A physical scenario whose goal no task plan reaches is not clean, whatever its geometry says.
+
+    The default task planner is asked for one plan (classic mode); a task-level
+    (PDDL) problem is not planned here, since that may be as hard as solving it.
+    """
+    if scenario.world is None:
+        return []
+    found = plan_all(scenario, mode="shortest")
+    if found.plans:
+        return []
+    return [f"{scenario.source}: goal: no task plan reaches any goal alternative (task planner {found.planner})"]
 
 
 @cli.command()
