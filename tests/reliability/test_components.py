@@ -180,3 +180,39 @@ def test_a_hanging_propagator_is_stopped_by_the_guard_in_process(misbehaving: An
     with pytest.raises(ComponentError, match=r"did not finish within 1 s"):
         physplan.run("two-rooms", physics="sleepy", action_timeout=1.0, **FAST)
     assert time.monotonic() - began < 20
+
+
+class _BrokenSource:
+    def can_load(self, path: Any) -> bool:
+        return str(path).endswith(".broken")
+
+    def load(self, path: Any, overrides: Any = ()) -> Any:
+        raise RuntimeError("the reader has a bug")
+
+    def validate(self, path: Any, overrides: Any = ()) -> list[str]:
+        return []
+
+
+def test_an_unexpected_exception_is_one_line_with_exit_3_and_debug_shows_it(
+    plugin_sandbox: Any, physplan_cli: Any, tmp_path: Any
+) -> None:
+    sandbox = plugin_sandbox(entry_points=True)
+
+    class Plugin:
+        @hookimpl
+        def physplan_register_knowledge_sources(self, registry: Any) -> None:
+            registry.add("broken", _BrokenSource, suffixes={".broken"})
+
+    sandbox.register(Plugin(), "broken")
+    world = tmp_path / "world.broken"
+    world.write_text("x")
+    result = physplan_cli("show", str(world))
+    assert result.exit_code == 3
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1
+    assert lines[0].startswith("physplan: internal error: RuntimeError: the reader has a bug (in ")
+    assert "run 'physplan --debug ...' for the traceback" in lines[0]
+    debug = physplan_cli("--debug", "show", str(world))
+    assert debug.exit_code == 3
+    assert "Traceback (most recent call last)" in debug.stderr
+    assert "raise RuntimeError" in debug.stderr

@@ -155,7 +155,18 @@ def _version() -> str:
 @click.version_option(version=_version(), prog_name="physplan", message="%(prog)s %(version)s")
 @click.option("--debug", is_flag=True, help="Show the traceback of an error (also PHYSPLAN_DEBUG=1).")
 def cli(debug: bool) -> None:
-    """Physics-based task and motion planning: every task plan, played out in physics, ranked."""
+    """Physics-based task and motion planning: every task plan, played out in physics, ranked.
+
+    \b
+    Exit status of every command:
+      0    success (run: a feasible plan was chosen)
+      1    the input was read but nothing feasible was found (run: no task
+           plan, or every plan infeasible; the report is still written)
+      2    bad input or usage: one line naming the file and the element
+      3    internal error (a bug in physplan or a plugin): one line; --debug
+           shows the traceback
+      130  interrupted (Ctrl-C); 143 terminated (SIGTERM)
+    """
 
 
 def _terminate(_signum: int, _frame: FrameType | None) -> None:
