@@ -112,8 +112,8 @@ class PhysplanGroup(click.Group):
             raise
         except click.UsageError as exc:
             raise _one_line(exc) from exc
-        except (click.ClickException, click.exceptions.Exit, click.Abort):
-            raise
+        except (click.ClickException, click.exceptions.Exit, click.Abort, BrokenPipeError):
+            raise  # click reports these itself (a closed pipe, as in 'physplan plans X | head', quietly)
         except KeyboardInterrupt as exc:
             raise Interrupted("interrupted") from exc
         except _Terminated as exc:
