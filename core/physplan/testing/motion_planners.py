@@ -78,6 +78,7 @@ from physplan.models import (
     footprint,
 )
 from physplan.protocols import MotionPlanner, Propagator
+from physplan.testing._kit import ConformanceKit
 
 __all__ = [
     "CHECKS",
@@ -164,13 +165,15 @@ def push_request(world: World | None = None, **settings: Any) -> MotionRequest:
     )
 
 
-class MotionPlannerConformance:
+class MotionPlannerConformance(ConformanceKit):
     """The conformance checks for one motion planner implementation.
 
     :param factory: returns a fresh motion planner; called with no arguments, several times.
     :param propagator: returns a fresh propagator (default: the reference engine by name).
     :param seed: the seed of every request (≥ 1).
     """
+
+    CHECKS = CHECKS
 
     def __init__(
         self,
@@ -184,26 +187,6 @@ class MotionPlannerConformance:
         self.seed = seed
 
     # -- running --------------------------------------------------------------
-
-    def run(self, check: str) -> None:
-        """Run one check by name (one of :data:`CHECKS`).
-
-        :raises AssertionError: when the planner violates the contract.
-        :raises unittest.SkipTest: when the check cannot run here.
-        """
-        if check not in CHECKS:
-            raise ValueError(f"unknown conformance check {check!r}; checks: {', '.join(CHECKS)}")
-        getattr(self, f"check_{check}")()
-
-    def run_all(self) -> list[str]:
-        """Run every check; returns the names of the skipped ones."""
-        skipped = []
-        for check in CHECKS:
-            try:
-                self.run(check)
-            except unittest.SkipTest:
-                skipped.append(check)
-        return skipped
 
     def _planner(self) -> Any:
         try:

@@ -96,6 +96,7 @@ import numpy.typing as npt
 from physplan.errors import ComponentNotFound, PhysicsError
 from physplan.models import Bounds, Box, Disc, FixedObstacle, MovableObject, Pose2D, Robot, StepLog, World
 from physplan.protocols import Propagator
+from physplan.testing._kit import ConformanceKit
 
 __all__ = [
     "CHECKS",
@@ -208,7 +209,7 @@ AGREEMENT_CONTROLS: tuple[tuple[float, float], ...] = (
 """Forces [N] applied for 0.1 s each in the ``agreement`` check: accelerate, push the box, turn, coast."""
 
 
-class PropagatorConformance:
+class PropagatorConformance(ConformanceKit):
     """The conformance checks for one propagator implementation.
 
     :param factory: returns a fresh propagator (not yet reset); called with no
@@ -217,6 +218,8 @@ class PropagatorConformance:
     :param name: the name the engine under test is registered under, if any;
         when it equals ``reference`` the agreement check is skipped.
     """
+
+    CHECKS = CHECKS
 
     def __init__(
         self,
@@ -230,29 +233,6 @@ class PropagatorConformance:
         self.name = name
 
     # -- running ------------------------------------------------------------
-
-    def run(self, check: str) -> None:
-        """Run one check by name (one of :data:`CHECKS`).
-
-        :raises AssertionError: when the propagator violates the contract.
-        :raises unittest.SkipTest: when the check cannot run here.
-        """
-        if check not in CHECKS:
-            raise ValueError(f"unknown conformance check {check!r}; checks: {', '.join(CHECKS)}")
-        getattr(self, f"check_{check}")()
-
-    def run_all(self) -> list[str]:
-        """Run every check; returns the names of the skipped ones.
-
-        :raises AssertionError: at the first violated check.
-        """
-        skipped = []
-        for check in CHECKS:
-            try:
-                self.run(check)
-            except unittest.SkipTest:
-                skipped.append(check)
-        return skipped
 
     def _fresh(self, world: World) -> Any:
         propagator = self.factory()

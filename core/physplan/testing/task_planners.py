@@ -74,6 +74,7 @@ from physplan.models import (
 )
 from physplan.protocols import TaskPlanner
 from physplan.registry import Component
+from physplan.testing._kit import ConformanceKit
 from physplan.traces import PlanTraces
 
 __all__ = [
@@ -208,7 +209,7 @@ def unreachable_problem() -> tuple[Domain, Problem]:
     return domain, problem.model_copy(update={"init": (*init, _atom("(open hall office)"))})
 
 
-class TaskPlannerConformance:
+class TaskPlannerConformance(ConformanceKit):
     """The conformance checks for one task planner implementation.
 
     :param factory: returns a fresh planner; called with no arguments, several times.
@@ -217,6 +218,8 @@ class TaskPlannerConformance:
     :param name: the name it is registered under, if any (no agreement check with itself).
     :param reference: the planner the ``agreement`` check compares with.
     """
+
+    CHECKS = CHECKS
 
     def __init__(
         self,
@@ -240,26 +243,6 @@ class TaskPlannerConformance:
         return cls(component.create, capabilities=component.capabilities, name=component.name, reference=reference)
 
     # -- running --------------------------------------------------------------
-
-    def run(self, check: str) -> None:
-        """Run one check by name (one of :data:`CHECKS`).
-
-        :raises AssertionError: when the planner violates the contract.
-        :raises unittest.SkipTest: when the check cannot run here.
-        """
-        if check not in CHECKS:
-            raise ValueError(f"unknown conformance check {check!r}; checks: {', '.join(CHECKS)}")
-        getattr(self, f"check_{check}")()
-
-    def run_all(self) -> list[str]:
-        """Run every check; returns the names of the skipped ones."""
-        skipped = []
-        for check in CHECKS:
-            try:
-                self.run(check)
-            except unittest.SkipTest:
-                skipped.append(check)
-        return skipped
 
     @property
     def mode(self) -> str:
