@@ -180,4 +180,4 @@ def main() -> None:
 
 
 # Each command module attaches its commands to ``cli`` when imported.
-from physplan.cli import _execute, _info, _knowledge, _plans, _run, _sim  # noqa: E402, F401
+from physplan.cli import _execute, _info, _knowledge, _plans, _run, _sim, _study  # noqa: E402, F401
