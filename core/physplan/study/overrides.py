@@ -43,6 +43,7 @@ __all__ = [
     "OVERRIDE_KEY",
     "PERTURBABLE",
     "PROPERTIES",
+    "UNITS",
     "apply_overrides",
     "load_with_overrides",
     "merge_overrides",
@@ -57,6 +58,9 @@ PROPERTIES: Mapping[str, Mapping[str, str]] = {
     "movable object": {"mass": "mass", "friction": "friction", "minPushForce": "min_push_force"},
 }
 """Ontology property name → :class:`~physplan.World` field, by kind of entity."""
+
+UNITS: Mapping[str, str] = {"mass": "kg", "friction": "", "minPushForce": "N", "maxForce": "N", "drag": "N·s/m"}
+"""The unit of each overridable property ('' for dimensionless)."""
 
 PERTURBABLE = ("friction", "mass")
 """The properties ``--perturb`` draws (for every movable object)."""

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from physplan.files import output_file
-from physplan.study.overrides import parse_override
+from physplan.study.overrides import UNITS, parse_override
 
 __all__ = ["MAX_PANELS", "configuration_label", "plot_study"]
 
@@ -185,7 +185,8 @@ def _plot_share_grid(summary: Mapping[str, Any], key: str, folder: Path) -> Path
                 plans.setdefault(plan["id"], []).append((plan["share"], plan["low"], plan["high"]))
         plans = {pid: pts for pid, pts in plans.items() if len(pts) == len(xs)}
         _share_lines(ax, xs, plans)
-        ax.set_xlabel(key)
+        unit = UNITS.get(key.split(".", 1)[1], "")
+        ax.set_xlabel(f"{key} ({unit})" if unit else key)
         ax.set_title(f"{label}, μ = {_mu_text(mus[index])}", fontsize=8)
     count = len(rows) * len(mus)
     figure.suptitle(_title(f"plan chosen against {key}", summary, count), fontsize=9)

@@ -21,10 +21,11 @@ from typing import Any
 
 from physplan.executors import shutdown_now
 from physplan.files import OutputError, write_atomically
+from physplan.models import RunOptions
 from physplan.protocols import Executor, SizedExecutor
 from physplan.selection import select
 from physplan.study.config import Study, StudyError
-from physplan.study.journal import Journal
+from physplan.study.journal import RUNS_FILE, Journal, read_records
 from physplan.study.plan import StudyPlan, StudyTask, plan_study, run_task
 from physplan.study.plots import plot_study
 from physplan.study.summary import summarise
@@ -98,7 +99,8 @@ def _failed(record: Mapping[str, Any]) -> bool:
 
 def _create_executor(study: Study) -> tuple[Executor, str]:
     component = select("executor", study.executor)
-    options: dict[str, Any] = {"workers": study.workers}
+    options: dict[str, Any] = RunOptions(component_options=study.component_options).options_for("executor")
+    options["workers"] = study.workers
     if study.address is not None:
         options["address"] = study.address
     return component.create(**options), component.name
@@ -125,19 +127,30 @@ def run_study(
     :raises PhysplanError: for a bad study (before any run).
     """
     plan = study if isinstance(study, StudyPlan) else plan_study(study)
-    folder = prepare_folder(out)
-    with Journal(folder) as journal:
+    folder = Path(out)
+    wanted = {task.key for task in plan.tasks}
+    recorded = {record["key"] for record in read_records(folder / RUNS_FILE)} if folder.is_dir() else set()
+    owned = executor is None
+    if executor is None and wanted - recorded:
+        # Before the folder is made: an executor that cannot start leaves nothing behind.
+        executor, name = _create_executor(plan.study)
+    else:
+        name = type(executor).__name__
+    try:
+        prepare_folder(folder)
+        journal = Journal(folder)
+    except BaseException:
+        if owned and executor is not None:
+            shutdown_now(executor)
+        raise
+    with journal:
         known = journal.keys()
-        wanted = {task.key for task in plan.tasks}
         resumed = len(wanted & known)
         missing = [task for task in plan.tasks if task.key not in known]
         ran = 0
         if missing:
-            owned = executor is None
-            if executor is None:
+            if executor is None:  # another study recorded runs in between: start one now
                 executor, name = _create_executor(plan.study)
-            else:
-                name = type(executor).__name__
             slots = executor.max_workers if isinstance(executor, SizedExecutor) else plan.study.workers
             failed = sum(1 for record in journal.records if record["key"] in wanted and _failed(record))
             state = _Progress(progress, len(plan.tasks), resumed, failed)
@@ -154,8 +167,8 @@ def run_study(
                         f"recorded in {journal.path}; run the same study again to do the rest"
                     ) from None
                 raise
-            if owned:
-                executor.shutdown(wait=True)
+        if owned and executor is not None:
+            executor.shutdown(wait=True)
         records = {record["key"]: record for record in journal.records if record["key"] in wanted}
         dropped = journal.dropped
     summary = summarise(plan, records)

@@ -105,7 +105,8 @@ def _flips(by_mu: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
 def _group_summary(fields: Mapping[str, Any], records: Sequence[Mapping[str, Any]], expected: int) -> dict[str, Any]:
     reports = [record["report"] for record in records if record.get("report") is not None]
     errors = Counter(str(record["error"]) for record in records if record.get("error"))
-    schema = reports[0]["cost"] if reports else None
+    # The cost model's parameters (μ) vary across by_mu: the schema is kept without them.
+    schema = {k: v for k, v in reports[0]["cost"].items() if k != "parameters"} if reports else None
     names = [component["name"] for component in schema["components"]] if schema else []
     plans: dict[int, dict[str, Any]] = {}
     totals: dict[int, dict[str, list[float]]] = {}
