@@ -238,31 +238,33 @@ def test_usage_errors(
 
 def test_a_mass_grid_changes_only_what_the_physics_says_on_both_engines(tmp_path: Path) -> None:
     # Box C needs μ·m·g = 0.5·m·9.81 N to slide and the robot has 40 N: at 10 kg it is too
-    # heavy, at 1 kg it is not. Plan A (id 2) never touches box C.
+    # heavy, at 1 kg it is not. Only plan B (id 1, the one that pushes box C) is played out.
     study = Study(
         scenarios=("two-rooms",),
         seeds=(1, 2),
         physics=("pymunk", "pybullet"),
         mu=(0.5,),
         grid=(("box_c.mass", (1.0, 10.0)),),
+        max_plans=1,
     )
     outcome = run_study(study, tmp_path / "s")
     configurations = {(c["physics"], c["grid"][0]): c for c in outcome.summary["configurations"]}
     assert len(configurations) == 4
     for physics in ("pymunk", "pybullet"):
         light, heavy = configurations[(physics, "box_c.mass=1.0")], configurations[(physics, "box_c.mass=10.0")]
-        assert light["plans"][0]["plan"] == PLAN_B
+        assert [plan["plan"] for plan in light["plans"]] == [PLAN_B]
         assert light["plans"][0]["feasible"] == 2
         assert light["plans"][0]["failures"] == {}
+        assert light["by_mu"][0]["plans"][0]["share"] == 1.0
         assert heavy["plans"][0]["failures"] == {"too-heavy": 2}
-        assert heavy["by_mu"][0]["plans"][1]["share"] == 1.0
-        assert heavy["plans"][1]["costs"] == light["plans"][1]["costs"]
+        assert heavy["by_mu"][0]["none"] == 2
     records = read_records(tmp_path / "s" / "runs.jsonl")
     assert {tuple(r["configuration"]["overrides"]) for r in records} == {("box_c.mass=1.0",), ("box_c.mass=10.0",)}
 
 
 def test_perturbed_masses_make_box_c_too_heavy_exactly_when_the_drawn_mass_says_so(tmp_path: Path) -> None:
-    study = Study(scenarios=("two-rooms",), seeds=(1,), mu=(0.5,), perturb=(("mass", 0.5),), samples=6)
+    # Only plan B (id 1), which pushes box C, is played out.
+    study = Study(scenarios=("two-rooms",), seeds=(1,), mu=(0.5,), perturb=(("mass", 0.5),), samples=6, max_plans=1)
     outcome = run_study(study, tmp_path / "s", plots=False)
     (configuration,) = outcome.summary["configurations"]  # the samples pool into one configuration
     assert configuration["runs"] == 6

@@ -62,6 +62,14 @@ def _save(figure: Any, path: Path) -> Path:
     return path
 
 
+def _legend(ax: Any) -> None:
+    """A legend of the plans drawn, or a note that no plan was feasible."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "no feasible plan", transform=ax.transAxes, ha="center", va="center", fontsize=8)
+
+
 def _colour(plan_id: int) -> str:
     return _COLOURS[(plan_id - 1) % len(_COLOURS)]
 
@@ -111,7 +119,7 @@ def _plot_scores(
         ax.set_xlabel("μ")
         ax.set_ylabel(f"{score['symbol']} (lower wins)")
         ax.set_title(configuration_label(configuration, varying), fontsize=8)
-        ax.legend(fontsize=7)
+        _legend(ax)
         ax.tick_params(labelsize=7)
     figure.suptitle(_title(f"{score['label']} per plan", summary, len(shown)), fontsize=9)
     return _save(figure, folder / f"{score['name']}.png")
@@ -132,7 +140,7 @@ def _share_lines(ax: Any, xs: Sequence[float], plans: Mapping[int, list[tuple[fl
         ax.fill_between(xs, [p[1] for p in points], [p[2] for p in points], color=colour, alpha=0.15, lw=0)
     ax.set_ylim(-0.03, 1.03)
     ax.set_ylabel("share chosen (95 % CI)")
-    ax.legend(fontsize=7)
+    _legend(ax)
     ax.tick_params(labelsize=7)
 
 
