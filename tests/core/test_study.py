@@ -59,7 +59,9 @@ def test_the_ranking_at_each_mu_is_that_of_a_run_with_that_mu(finished: tuple[Pa
     out, _ = finished
     record = read_records(out / "runs.jsonl")[0]
     for mu in (0.0, 1.0):
-        report = physplan.run("two-rooms", seed=1, mu=mu, planner="graphplan", physics="pymunk", motion="kpiece1", cost="paper")
+        report = physplan.run(
+            "two-rooms", seed=1, mu=mu, planner="graphplan", physics="pymunk", motion="kpiece1", cost="paper"
+        )
         ranking = next(r for r in record["rankings"] if r["mu"] == mu)
         assert ranking["best"] == report.ranking.best
         assert ranking["order"] == list(report.ranking.order)
@@ -76,7 +78,7 @@ def test_the_summary_counts_shares_with_intervals_costs_and_flips(finished: tupl
     assert summary == json.loads(json.dumps(outcome.summary))
     assert summary["runs"] == {"planned": 2, "finished": 2, "errors": 0, "missing": 0}
     (configuration,) = summary["configurations"]
-    assert [plan["plan"] for plan in configuration["plans"]][0] == PLAN_B
+    assert next(plan["plan"] for plan in configuration["plans"]) == PLAN_B
     records = read_records(out / "runs.jsonl")
     for index, entry in enumerate(configuration["by_mu"]):
         assert entry["runs"] == 2
@@ -96,7 +98,8 @@ def test_the_summary_counts_shares_with_intervals_costs_and_flips(finished: tupl
     assert configuration["by_mu"][0]["plans"][1]["share"] == 1.0
     assert configuration["by_mu"][-1]["plans"][0]["share"] == 1.0
     (flip,) = configuration["flips"]
-    assert flip["from"] == 2 and flip["to"] == 1
+    assert flip["from"] == 2
+    assert flip["to"] == 1
     assert 0.5 <= flip["mu"] <= 1.0
 
 

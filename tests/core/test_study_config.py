@@ -20,7 +20,13 @@ from physplan.study.summary import _flips
 
 @pytest.mark.parametrize(
     ("successes", "trials", "low", "high"),
-    [(0, 10, 0.0, 0.27753), (5, 10, 0.23659, 0.76341), (10, 10, 0.72247, 1.0), (1, 1, 0.20654, 1.0), (7, 20, 0.18119, 0.56715)],
+    [
+        (0, 10, 0.0, 0.27753),
+        (5, 10, 0.23659, 0.76341),
+        (10, 10, 0.72247, 1.0),
+        (1, 1, 0.20654, 1.0),
+        (7, 20, 0.18119, 0.56715),
+    ],
 )
 def test_wilson_interval_matches_the_closed_form(successes: int, trials: int, low: float, high: float) -> None:
     interval = wilson_interval(successes, trials)
@@ -93,7 +99,10 @@ def test_parsers_reject_malformed_text(parse: object, text: str, message: str) -
         ({"mu": (1.5,)}, "mu: μ 1.5: not in [0, 1]"),
         ({"grid": (("box_c", (1.0,)),)}, "set: --set box_c: expected ENTITY.PROPERTY"),
         ({"grid": (("box_c.mass", (1.0, 1.0)),)}, "set: --set box_c.mass: values repeat"),
-        ({"perturb": (("colour", 0.1),)}, "perturb: --perturb colour: properties that can be perturbed: friction, mass"),
+        (
+            {"perturb": (("colour", 0.1),)},
+            "perturb: --perturb colour: properties that can be perturbed: friction, mass",
+        ),
         ({"perturb": (("mass", 1.0),)}, "perturb: --perturb mass: the spread must be in [0 %, 100 %)"),
         ({"samples": 3}, "samples=3 without perturb"),
         ({"workers": 0}, "workers: Input should be greater than or equal to 1 (got 0)"),
@@ -162,13 +171,12 @@ def two_rooms() -> physplan.Scenario:
 
 def test_overrides_change_only_the_named_property(two_rooms: physplan.Scenario) -> None:
     changed = apply_overrides(two_rooms, ["box_c.mass=2", "box_a.pp:friction=0.3", "robot.maxForce=55"])
-    assert changed.world is not None and two_rooms.world is not None
+    assert changed.world is not None
+    assert two_rooms.world is not None
     assert changed.world.movable[2].mass == 2.0
     assert changed.world.movable[0].friction == 0.3
     assert changed.world.robot.max_force == 55.0
-    restored = changed.world.model_copy(
-        update={"movable": two_rooms.world.movable, "robot": two_rooms.world.robot}
-    )
+    restored = changed.world.model_copy(update={"movable": two_rooms.world.movable, "robot": two_rooms.world.robot})
     assert restored == two_rooms.world
     assert apply_overrides(two_rooms, []) is two_rooms
 
@@ -218,7 +226,8 @@ def test_perturbations_are_seeded_uniform_draws_within_the_spread(two_rooms: phy
             factors.append((prop, value / getattr(body, prop)))
     for prop, spread in spreads:
         drawn = [f for p, f in factors if p == prop]
-        assert min(drawn) >= 1 - spread and max(drawn) <= 1 + spread
+        assert min(drawn) >= 1 - spread
+        assert max(drawn) <= 1 + spread
         # Uniform: about a quarter of the draws in each quarter of the range.
         assert 0.15 < sum(f < 1 - spread / 2 for f in drawn) / len(drawn) < 0.35
         assert math.isclose(sum(drawn) / len(drawn), 1.0, abs_tol=spread / 10)
