@@ -14,7 +14,7 @@ import pytest
 from physplan import ComponentNotFound, PluginLoadError, hookimpl
 from physplan.plugins import PluginManager, use_plugin_manager
 
-BUNDLED = {"owl", "pddl", "graphplan", "ompl", "pymunk", "pybullet", "papercost", "local"}
+BUNDLED = {"owl", "pddl", "graphplan", "ompl", "pymunk", "pybullet", "papercost", "local", "dask"}
 
 
 def make_distribution(root: Path, dist: str, modules: dict[str, str], entry_points: dict[str, str]) -> Path:
