@@ -13,7 +13,7 @@ See :mod:`physplan_dask.executor`.
 from __future__ import annotations
 
 import importlib.util
-from typing import Any
+from typing import Any, Literal
 
 from physplan import Registry, hookimpl
 from physplan.protocols import Executor
@@ -32,6 +32,9 @@ class DaskOptions(BaseModel):
         None, min_length=1, description="scheduler of an existing cluster, e.g. tcp://10.0.0.5:8786 (default: embedded)"
     )
     timeout: float = Field(30.0, gt=0, description="how long to wait for the scheduler and workers to come up [s]")
+    start_method: Literal["fork", "spawn", "forkserver"] | None = Field(
+        None, description="how the embedded cluster starts worker processes (default: fork on Linux, else spawn)"
+    )
 
 
 def _missing() -> str:

@@ -2,15 +2,20 @@
 
 The embedded cluster has ``workers`` single-threaded worker processes
 (physplan's runs are CPU-bound Python: threads would share one core), no
-dashboard, and Dask's own logs kept to errors. A worker process that dies
+dashboard, and Dask's own logs kept to errors. On Linux its worker processes
+are forked, like the ``local`` executor's, so they start in a fraction of a
+second with physplan's plugins and engines already imported (a spawned
+worker spends seconds importing them before its first task); ``start_method``
+chooses another way. A worker process that dies
 is replaced by its nanny and the scheduler reruns the task it held (up to
 ``distributed.scheduler.allowed-failures`` times); a task whose workers kept
 dying fails with :class:`concurrent.futures.BrokenExecutor`, like a broken
 process pool. Workers ignore SIGINT (physplan stops them itself on Ctrl-C)
 and, on Linux, die with the process that started them.
 
-Workers import physplan and its plugins by entry point: plugins registered
-only in code in the calling process do not exist there.
+Workers of a cluster found by ``address`` (and spawned ones) import physplan
+and its plugins by entry point: plugins registered only in code in the
+calling process do not exist there.
 """
 
 from __future__ import annotations
@@ -63,13 +68,21 @@ class DaskExecutor:
     :param workers: worker processes of the embedded cluster (ignored with ``address``).
     :param address: an existing scheduler (``tcp://host:8786``); default: start a LocalCluster.
     :param timeout: seconds to wait for the scheduler.
+    :param start_method: ``fork``, ``spawn`` or ``forkserver`` for the embedded
+        cluster's worker processes (default: fork on Linux, spawn elsewhere).
     :raises PluginError: if the cluster cannot be started or the scheduler not reached.
     """
 
-    def __init__(self, workers: int = 1, address: str | None = None, timeout: float = 30.0) -> None:
+    def __init__(
+        self, workers: int = 1, address: str | None = None, timeout: float = 30.0, start_method: str | None = None
+    ) -> None:
+        import dask
         from distributed import Client, LocalCluster
 
         self._cluster: Any = None
+        # Held while the executor lives: a worker the nanny restarts is started the same way.
+        method = start_method or ("fork" if sys.platform.startswith("linux") else "spawn")
+        self._config: Any = dask.config.set({"distributed.worker.multiprocessing-method": method})
         try:
             if address is None:
                 self._cluster = LocalCluster(
@@ -85,6 +98,7 @@ class DaskExecutor:
                 self._client = Client(address, timeout=timeout)
         except (OSError, TimeoutError, ValueError) as exc:
             self._close_cluster()
+            self._config.__exit__(None, None, None)
             where = f"the scheduler at {address}" if address else "a local cluster"
             raise PluginError(f"executor 'dask': cannot reach {where}: {exc}") from None
         self._client.register_plugin(_guard_plugin())
@@ -134,6 +148,7 @@ class DaskExecutor:
         with contextlib.suppress(Exception):
             self._client.close()
         self._close_cluster()
+        self._config.__exit__(None, None, None)
 
     def terminate(self) -> None:
         """Cancel every call and, for the embedded cluster, stop its worker processes now."""

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import json
 import math
+import multiprocessing
 import os
+import time
 from pathlib import Path
 
 import physplan
@@ -274,14 +276,43 @@ def test_one_study_at_a_time_per_folder(tmp_path: Path) -> None:
         pass
 
 
-def test_a_failed_append_leaves_no_partial_line(tmp_path: Path) -> None:
+def test_a_failed_append_leaves_no_partial_line(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import errno
+
+    from physplan.study import journal as journal_module
+
     with Journal(tmp_path) as journal:
         journal.append(_record("a"))
-        os.close(journal._fd)  # the disk goes away
-        journal._fd = os.open(os.devnull, os.O_RDONLY)
-        with pytest.raises(StudyError, match="cannot append a run"):
+        real_write = os.write
+
+        def disk_full_halfway(fd: int, data: bytes) -> int:
+            real_write(fd, bytes(data[: len(data) // 2]))
+            raise OSError(errno.ENOSPC, "No space left on device")
+
+        monkeypatch.setattr(journal_module.os, "write", disk_full_halfway)
+        with pytest.raises(StudyError, match="cannot append a run: No space left on device"):
             journal.append(_record("b"))
-    assert [r["key"] for r in read_records(tmp_path / "runs.jsonl")] == ["a"]
+        monkeypatch.undo()
+        journal.append(_record("c"))
+    assert [r["key"] for r in read_records(tmp_path / "runs.jsonl")] == ["a", "c"]
+
+
+def _hold(seconds: float) -> None:
+    time.sleep(seconds)
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
+def test_a_forked_worker_does_not_keep_the_folder_locked(tmp_path: Path) -> None:
+    context = multiprocessing.get_context("fork")
+    with Journal(tmp_path):
+        child = context.Process(target=_hold, args=(30.0,))
+        child.start()
+    try:
+        with Journal(tmp_path):  # the child still runs, and holds no lock
+            pass
+    finally:
+        child.kill()
+        child.join()
 
 
 def test_study_defaults() -> None:

@@ -6,7 +6,8 @@ one, with Ctrl-C and SIGTERM held back while it is written. So a study that
 is interrupted, or whose process is killed, leaves every finished run on
 disk; at worst a crash in the middle of a write leaves an incomplete last
 line, which the next run of the study detects and drops before appending.
-A folder is written by one study at a time (an exclusive lock on the file).
+A folder is written by one study at a time (an exclusive lock on the file,
+which forked worker processes do not keep).
 """
 
 from __future__ import annotations
@@ -32,6 +33,20 @@ try:
     import fcntl
 except ImportError:  # not on Windows: the lock is then advisory only through the docs
     fcntl = None  # type: ignore[assignment]
+
+_OPEN: set[int] = set()
+"""Descriptors of the open journals: a forked worker closes them, so it never holds a folder's lock."""
+
+
+def _close_in_child() -> None:
+    for fd in _OPEN:
+        with contextlib.suppress(OSError):
+            os.close(fd)
+    _OPEN.clear()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_close_in_child)
 
 
 def _parse(path: Path, data: bytes) -> tuple[list[dict[str, Any]], int, bool]:
@@ -102,6 +117,7 @@ class Journal:
             self._fd = os.open(self.path, os.O_RDWR | os.O_APPEND | os.O_CREAT, 0o666)
         except OSError as exc:
             raise StudyError(f"{self.path}: cannot open the study's runs: {exc.strerror or exc}") from None
+        _OPEN.add(self._fd)
         try:
             self._lock()
             data = self._read_all()
@@ -110,10 +126,10 @@ class Journal:
                 os.ftruncate(self._fd, valid)
                 os.fsync(self._fd)
         except OSError as exc:
-            os.close(self._fd)
+            self.close()
             raise StudyError(f"{self.path}: cannot read the study's runs: {exc.strerror or exc}") from None
         except BaseException:
-            os.close(self._fd)
+            self.close()
             raise
 
     def _lock(self) -> None:
@@ -165,6 +181,7 @@ class Journal:
     def close(self) -> None:
         """Release the lock and the file."""
         if self._fd >= 0:
+            _OPEN.discard(self._fd)
             os.close(self._fd)
             self._fd = -1
 
