@@ -34,6 +34,7 @@ nav:
       - Getting started: user-guide.md
       - Writing a scenario: scenarios.md
       - Reading the report: report.md
+      - Studies: studies.md
   - Architecture: architecture.md
   - Plugin author guide:
       - Overview and packaging: plugins/index.md

@@ -110,7 +110,11 @@ def _plot_scores(
             if not kept:
                 continue
             boxes = ax.boxplot(
-                [d for _, d in kept], positions=[p for p, _ in kept], widths=width * 0.9, patch_artist=True
+                [d for _, d in kept],
+                positions=[p for p, _ in kept],
+                widths=width * 0.9,
+                patch_artist=True,
+                medianprops={"color": "black"},
             )
             for box in boxes["boxes"]:
                 box.set(facecolor=_colour(plan_id), alpha=0.5)
