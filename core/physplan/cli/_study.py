@@ -221,10 +221,14 @@ def _progress_bar(*, quiet: bool) -> Iterator[Callable[[StudyProgress], None] | 
         console=console,
         transient=True,
     ) as bar:
-        task = bar.add_task("study", total=None, failed=0)
+        task = bar.add_task("checking the study", total=None, failed=0)
 
         def update(event: StudyProgress) -> None:
-            what = event.last or (f"resuming ({event.resumed} recorded)" if event.resumed else "starting")
+            what = (
+                f"done: {event.last}"
+                if event.last
+                else (f"resuming: {event.resumed} recorded" if event.resumed else "starting")
+            )
             bar.update(task, completed=event.done, total=event.total, failed=event.failed, description=what)
 
         yield update

@@ -135,7 +135,7 @@ def run_study(
         # Before the folder is made: an executor that cannot start leaves nothing behind.
         executor, name = _create_executor(plan.study)
     else:
-        name = type(executor).__name__
+        name = type(executor).__name__ if executor is not None else ""
     try:
         prepare_folder(folder)
         journal = Journal(folder)
@@ -149,7 +149,7 @@ def run_study(
         missing = [task for task in plan.tasks if task.key not in known]
         ran = 0
         if missing:
-            if executor is None:  # another study recorded runs in between: start one now
+            if executor is None:  # the file changed since it was read: start one now
                 executor, name = _create_executor(plan.study)
             slots = executor.max_workers if isinstance(executor, SizedExecutor) else plan.study.workers
             failed = sum(1 for record in journal.records if record["key"] in wanted and _failed(record))
