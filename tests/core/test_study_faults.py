@@ -1,6 +1,6 @@
 """A study interrupted by Ctrl-C or losing a worker process keeps every finished run, and a rerun finishes it.
 
-These run ``python -m physplan study`` as a real subprocess in its own session
+These run the ``physplan study`` command as a real subprocess in its own session
 and send real signals: SIGINT to its process group (what a terminal's Ctrl-C
 does), SIGKILL to one of its pool's worker processes. Runs play out plan B
 only (``--max-plans 1``) to keep the study short; nothing here is timed.
@@ -24,12 +24,16 @@ SEEDS = 8
 STUDY = Study(scenarios=("two-rooms",), seeds=tuple(range(1, SEEDS + 1)), max_plans=1, workers=2)
 COMMAND = ("study", "two-rooms", "--seeds", f"1-{SEEDS}", "--max-plans", "1", "--workers", "2", "-q", "--no-plots")
 
+# ``python -m physplan``, with Ctrl-C handled as in a terminal's foreground command even when the
+# tests run as a shell's background job (which starts its commands with SIGINT ignored).
+_MAIN = "import signal; signal.signal(signal.SIGINT, signal.default_int_handler); from physplan.cli import main; main()"
+
 pytestmark = pytest.mark.skipif(not hasattr(os, "killpg"), reason="needs POSIX signals and process groups")
 
 
 def _start(out: Path) -> subprocess.Popen[str]:
     return subprocess.Popen(
-        [sys.executable, "-m", "physplan", *COMMAND, "--out", str(out)],
+        [sys.executable, "-c", _MAIN, *COMMAND, "--out", str(out)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
