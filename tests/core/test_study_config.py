@@ -8,6 +8,7 @@ import multiprocessing
 import os
 import time
 from pathlib import Path
+from typing import Any
 
 import physplan
 import pytest
@@ -297,16 +298,19 @@ def test_a_failed_append_leaves_no_partial_line(tmp_path: Path, monkeypatch: pyt
     assert [r["key"] for r in read_records(tmp_path / "runs.jsonl")] == ["a", "c"]
 
 
-def _hold(seconds: float) -> None:
+def _hold(started: Any, seconds: float) -> None:
+    started.set()  # the fork handlers have run by now
     time.sleep(seconds)
 
 
 @pytest.mark.skipif(not hasattr(os, "fork"), reason="needs fork")
 def test_a_forked_worker_does_not_keep_the_folder_locked(tmp_path: Path) -> None:
     context = multiprocessing.get_context("fork")
+    started = context.Event()
     with Journal(tmp_path):
-        child = context.Process(target=_hold, args=(30.0,))
+        child = context.Process(target=_hold, args=(started, 30.0))
         child.start()
+        assert started.wait(30)
     try:
         with Journal(tmp_path):  # the child still runs, and holds no lock
             pass
