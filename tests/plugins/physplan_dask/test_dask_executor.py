@@ -48,7 +48,7 @@ def test_dask_is_a_registered_executor_with_options() -> None:
     component = physplan.component("executor", "dask")
     assert component.supports("processes", "distributed")
     assert component.unavailable == ""
-    assert {option.name for option in component.options()} == {"workers", "address", "timeout"}
+    assert {option.name for option in component.options()} == {"workers", "address", "timeout", "start_method"}
     with pytest.raises(PluginError, match="option workers: Input should be greater than or equal to 1"):
         component.create(workers=0)
 
@@ -110,6 +110,7 @@ def test_a_killed_dask_worker_s_task_is_rerun(local: tuple[Path, StudyOutcome], 
 
 
 def test_an_existing_scheduler_by_address(local: tuple[Path, StudyOutcome], tmp_path: Path) -> None:
+    # Dask's own default: spawned workers, which find physplan's plugins by entry point, as on another machine.
     cluster = distributed.LocalCluster(
         n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
     )
