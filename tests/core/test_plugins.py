@@ -175,7 +175,7 @@ def test_a_name_two_third_party_plugins_register_belongs_to_neither(plugin_sandb
     with pytest.raises(physplan.PluginError, match="cost 'same' is registered by plugins 'first' and 'second'"):
         physplan.component("cost", "same")
     reasons = {e.plugin: e.reason for e in sandbox.manager.errors}
-    assert reasons == {p: "cost 'same' is registered by more than one plugin" for p in ("first", "second")}
+    assert reasons == dict.fromkeys(("first", "second"), "cost 'same' is registered by more than one plugin")
 
 
 @pytest.mark.parametrize("name", ["aaadup", "zzzdup"])
