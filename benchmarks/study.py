@@ -15,7 +15,11 @@ overhead over local with the same workers as a share of its study's time
 (target ≤ 10 %), with the load average before and after. Check that every
 executor recorded the same runs (timings aside). The dask executor needs the
 extra ``physplan[dask]``. Measure on an otherwise idle machine: the figures
-are shares of two cores.
+are shares of two cores. On a shared Linux machine with autogroup scheduling
+(``/proc/sys/kernel/sched_autogroup_enabled``), other sessions' busy processes
+take their share of the cores whatever the number of workers; as root,
+``echo -15 > /proc/self/autogroup`` before the benchmark (and ``echo 0`` after)
+gives this session the cores for the measurement.
 """
 
 from __future__ import annotations
