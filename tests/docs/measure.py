@@ -17,14 +17,19 @@ Measurements:
                 the paper's Table I, and which plan won.
 ``two-rooms-cli``  what ``physplan run two-rooms`` prints.
 ``detour``      the terminal table of plan 2 of ``physplan run docs/examples/detour.ttl``.
+``study-two-rooms``  what the studies page's 40-run ``physplan study`` prints, and its
+                ``share-mu.png`` as ``docs/img/study-share-mu.png``.
+``study-benchmark``  what ``benchmarks/study.py`` prints (without the load averages).
 """
 
 from __future__ import annotations
 
 import os
 import re
+import shutil
 import subprocess
 import sys
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -102,10 +107,38 @@ def measure_two_rooms_cli() -> str:
     return f"```text\n$ physplan run two-rooms\n{text}\n```\n"
 
 
+STUDY = ("study", "two-rooms", "--seeds", "1-20", "--physics", "pymunk,pybullet", "--mu", "0,0.5,1", "--workers", "2")
+
+
+def measure_study_two_rooms() -> str:
+    """What the studies page's ``physplan study`` prints; its choice-share plot goes to docs/img."""
+    env = {**os.environ, "COLUMNS": "100", "TERM": "dumb"}
+    physplan = Path(sys.executable).parent / "physplan"
+    with tempfile.TemporaryDirectory() as folder:
+        proc = subprocess.run(
+            [str(physplan), *STUDY, "--out", "s/"], cwd=folder, env=env, capture_output=True, text=True, check=True
+        )
+        shutil.copyfile(Path(folder) / "s" / "share-mu.png", DOCS / "img" / "study-share-mu.png")
+    text = "\n".join(line.rstrip() for line in proc.stdout.splitlines()).strip("\n")
+    return f"```text\n{text}\n```\n"
+
+
+def measure_study_benchmark() -> str:
+    """What ``benchmarks/study.py`` prints, without the load averages (they say when, not what)."""
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "study.py")], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    lines = [re.sub(r"; load [\d. ]+\)", ")", line) for line in proc.stdout.splitlines()]
+    kept = [line for line in lines if not line.startswith("load average")]
+    return "```text\n" + "\n".join(kept) + "\n```\n"
+
+
 MEASUREMENTS: dict[str, Callable[[], str]] = {
     "two-rooms": measure_two_rooms,
     "two-rooms-cli": measure_two_rooms_cli,
     "detour": measure_detour,
+    "study-two-rooms": measure_study_two_rooms,
+    "study-benchmark": measure_study_benchmark,
 }
 
 
