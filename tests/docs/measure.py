@@ -25,14 +25,19 @@ Measurements:
                      (``benchmarks/two_rooms_seeds.py``'s counts).
 ``sensitivity``      ``benchmarks/sensitivity.py``: c_p against box C's mass and friction, and the
                      flip on balanced-rooms; redraws ``docs/img/sensitivity.png``.
+``study-two-rooms``  what the studies page's 40-run ``physplan study`` prints, and its
+                     ``share-mu.png`` as ``docs/img/study-share-mu.png``.
+``study-benchmark``  what ``benchmarks/study.py`` prints (without the load averages).
 """
 
 from __future__ import annotations
 
 import os
 import re
+import shutil
 import subprocess
 import sys
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -174,6 +179,32 @@ def measure_sensitivity() -> str:
     return f"```text\n$ python benchmarks/sensitivity.py --plot docs/img/sensitivity.png\n{text}\n```\n"
 
 
+STUDY = ("study", "two-rooms", "--seeds", "1-20", "--physics", "pymunk,pybullet", "--mu", "0,0.5,1", "--workers", "2")
+
+
+def measure_study_two_rooms() -> str:
+    """What the studies page's ``physplan study`` prints; its choice-share plot goes to docs/img."""
+    env = {**os.environ, "COLUMNS": "100", "TERM": "dumb"}
+    physplan = Path(sys.executable).parent / "physplan"
+    with tempfile.TemporaryDirectory() as folder:
+        proc = subprocess.run(
+            [str(physplan), *STUDY, "--out", "s/"], cwd=folder, env=env, capture_output=True, text=True, check=True
+        )
+        shutil.copyfile(Path(folder) / "s" / "share-mu.png", DOCS / "img" / "study-share-mu.png")
+    text = "\n".join(line.rstrip() for line in proc.stdout.splitlines()).strip("\n")
+    return f"```text\n{text}\n```\n"
+
+
+def measure_study_benchmark() -> str:
+    """What ``benchmarks/study.py`` prints, without the load averages (they say when, not what)."""
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "study.py")], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    lines = [re.sub(r"; load [\d. ]+\)", ")", line) for line in proc.stdout.splitlines()]
+    kept = [line for line in lines if not line.startswith("load average")]
+    return "```text\n" + "\n".join(kept) + "\n```\n"
+
+
 MEASUREMENTS: dict[str, Callable[[], str]] = {
     "two-rooms": measure_two_rooms,
     "two-rooms-cli": measure_two_rooms_cli,
@@ -181,6 +212,8 @@ MEASUREMENTS: dict[str, Callable[[], str]] = {
     "detour": measure_detour,
     "physics-decides": measure_physics_decides,
     "sensitivity": measure_sensitivity,
+    "study-two-rooms": measure_study_two_rooms,
+    "study-benchmark": measure_study_benchmark,
 }
 
 
