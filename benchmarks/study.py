@@ -13,7 +13,7 @@ Prints each wall time (the median over repetitions), the speed-up of 2 local
 workers over 1 (target ≥ 1.7× on a 2-core machine), and the dask executor's
 overhead over local with the same workers as a share of its study's time
 (target ≤ 10 %), with the load average before and after. Check that every
-executor recorded the same runs (timings aside). The dask executor needs the
+executor recorded the same runs (provenance and timings aside). The dask executor needs the
 extra ``physplan[dask]``. Measure on an otherwise idle machine: the figures
 are shares of two cores. On a shared Linux machine with autogroup scheduling
 (``/proc/sys/kernel/sched_autogroup_enabled``), other sessions' busy processes
@@ -31,15 +31,13 @@ import tempfile
 import time
 from pathlib import Path
 
-from physplan.study import Study, plan_study, read_records, run_study
+from physplan.study import Study, plan_study, read_records, reproducible_record, run_study
 
 
 def _pure(folder: Path) -> dict[str, object]:
     records = {}
     for record in read_records(folder / "runs.jsonl"):
-        record.pop("execution")
-        record["report"].pop("timings")
-        records[record["key"]] = record
+        records[record["key"]] = reproducible_record(record)
     return records
 
 
@@ -81,7 +79,7 @@ def main() -> None:
                 )
     reference = next(iter(answers.values()))
     same = all(answer == reference for answer in answers.values())
-    print(f"same runs.jsonl records (timings aside) on every executor: {same}")
+    print(f"same runs.jsonl records (provenance and timings aside) on every executor: {same}")
     median = {name: statistics.median(values) for name, values in times.items()}
     w = args.workers
     if "local1" in median and f"local{w}" in median:

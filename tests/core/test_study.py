@@ -8,6 +8,7 @@ cases stop before any physics.
 
 from __future__ import annotations
 
+import itertools
 import json
 import shutil
 from pathlib import Path
@@ -15,7 +16,8 @@ from typing import Any
 
 import physplan
 import pytest
-from physplan.study import Study, StudyOutcome, plan_study, read_records, run_study
+from physplan.models.report import NOT_REPRODUCIBLE
+from physplan.study import Study, StudyOutcome, plan_study, read_records, reproducible_record, run_study
 from physplan.study.overrides import parse_override
 
 STUDY = Study(scenarios=("two-rooms",), seeds=(1, 2), mu=(0.0, 0.5, 1.0))
@@ -23,11 +25,8 @@ PLAN_B = "(move robot m_c p3) (push robot box_c m_c corridor2 p5 p3) (move robot
 
 
 def _pure(record: dict[str, Any]) -> dict[str, Any]:
-    """A record without what depends on where and how fast it ran."""
-    record = json.loads(json.dumps(record))
-    record.pop("execution")
-    record["report"].pop("timings")
-    return record
+    """A record without what depends on where, when and how fast it ran."""
+    return reproducible_record(record)
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +48,7 @@ def test_each_run_is_one_line_with_its_report_configuration_and_a_ranking_per_mu
         assert record["error"] is None
         assert record["configuration"]["physics"] == "pymunk"
         assert record["configuration"]["scenario"] == "two-rooms"
-        assert record["report"]["schema_version"] == 2
+        assert record["report"]["schema_version"] == 3
         assert record["report"]["seed"] == seed
         assert [r["mu"] for r in record["rankings"]] == [0.0, 0.5, 1.0]
         assert record["execution"]["executor"] == "local"
@@ -68,7 +67,8 @@ def test_the_ranking_at_each_mu_is_that_of_a_run_with_that_mu(finished: tuple[Pa
         assert ranking["scores"] == {str(plan_id): score for plan_id, score in report.ranking.scores}
         if mu == 0.0:  # the recorded report is the run at the study's first μ
             direct = report.to_dict()
-            direct.pop("timings")
+            for key in NOT_REPRODUCIBLE:
+                direct.pop(key, None)
             assert _pure(record)["report"] == direct
 
 
@@ -94,13 +94,33 @@ def test_the_summary_counts_shares_with_intervals_costs_and_flips(finished: tupl
         if pushes:
             assert plan["costs"]["push"]["n"] == len(pushes)
             assert plan["costs"]["push"]["median"] == pytest.approx(sum(pushes) / len(pushes))
-    # At μ = 0 only the move cost counts: plan B's long detour loses; at μ = 1 only the pushes count.
+    # At μ = 0 only the move cost counts: plan B's long detour loses. At μ = 1 only the pushes
+    # count: each run's winner is its plan with the cheaper pushes (one heavy box against two
+    # light ones, which way it goes depends on the seed's trajectories).
     assert configuration["by_mu"][0]["plans"][1]["share"] == 1.0
-    assert configuration["by_mu"][-1]["plans"][0]["share"] == 1.0
-    (flip,) = configuration["flips"]
-    assert flip["from"] == 2
-    assert flip["to"] == 1
-    assert 0.5 <= flip["mu"] <= 1.0
+    for record in records:
+        push = {p["id"]: p["costs"]["push"] for p in record["report"]["plans"] if p["feasible"]}
+        assert record["rankings"][-1]["best"] == min(push, key=push.__getitem__)
+    # A flip is claimed only between two μ values that each have one most chosen plan.
+    flips = [(flip["from"], flip["to"]) for flip in configuration["flips"]]
+    assert flips == _expected_flips(records, [entry["mu"] for entry in configuration["by_mu"]])
+    for flip in configuration["flips"]:
+        assert flip["between"][0] <= flip["mu"] <= flip["between"][1]
+
+
+def _leaders(records: list[dict[str, Any]], index: int) -> list[int]:
+    wins: dict[int, int] = {}
+    for record in records:
+        best = record["rankings"][index]["best"]
+        if best is not None:
+            wins[best] = wins.get(best, 0) + 1
+    return [plan for plan, count in wins.items() if wins and count == max(wins.values())]
+
+
+def _expected_flips(records: list[dict[str, Any]], mus: list[float]) -> list[tuple[int, int]]:
+    """(from, to) of each change of the one most chosen plan, counted from the runs' own rankings."""
+    modal = [leaders[0] for index in range(len(mus)) if len(leaders := _leaders(records, index)) == 1]
+    return [(a, b) for a, b in itertools.pairwise(modal) if a != b]
 
 
 def test_the_plots_are_drawn(finished: tuple[Path, StudyOutcome]) -> None:
@@ -162,7 +182,14 @@ def test_the_command_prints_shares_with_intervals_and_the_flip(
     assert "two-rooms · pymunk · kpiece1 · paper (2 of 2 runs)" in text
     assert "chosen [95 % CI]" in text
     assert "100% [34%–100%]" in text  # 2 of 2 runs: the Wilson interval of 2/2
-    assert "choice flips from plan 2 to plan 1 at μ ≈" in text
+    records = read_records(copy / "runs.jsonl")
+    leaders = [_leaders(records, index) for index in range(3)]
+    if _expected_flips(records, [0.0, 0.5, 1.0]):
+        assert "choice flips from plan" in text
+    elif any(len(group) > 1 for group in leaders):
+        assert "no clear flip (ties between plans" in text
+    else:
+        assert f"no flip: plan {leaders[0][0]} is chosen most often at every μ" in text
     assert f"plan 1: {PLAN_B}" in text
     assert "0 runs done now, 2 were recorded already" in text
 
@@ -184,8 +211,8 @@ def test_a_study_file_and_flags_over_it(physplan_cli: Any, finished: tuple[Path,
         (("--physics", "ode"), "unknown propagator 'ode'; installed:"),
         (("--motion", "prm"), "unknown motion 'prm'; installed:"),
         (("--executor", "ray"), "unknown executor 'ray'; installed:"),
-        (("--set", "box_z.mass=1,2"), "override 'box_z.mass=1.0': no robot or movable object 'box_z'"),
-        (("--set", "box_c.mass=1,-2"), "box_c: override 'box_c.mass=-2.0': mass Input should be greater than 0"),
+        (("--set", "box_z.mass=1,2"), "two-rooms.ttl: box_z: pp:mass: --set box_z.mass=1.0: the scenario has no"),
+        (("--set", "box_c.mass=1,-2"), "two-rooms.ttl: box_c: pp:mass must be positive"),
         (("--set", "box_c.mass"), "Invalid value for '--set': expected ENTITY.PROPERTY=V1,V2"),
         (("--samples", "2"), "samples=2 without perturb"),
         (("--perturb", "mass=150%"), "perturb: --perturb mass: the spread must be in [0 %, 100 %)"),
@@ -240,7 +267,7 @@ def test_usage_errors(
 
 
 def test_a_mass_grid_changes_only_what_the_physics_says_on_both_engines(tmp_path: Path) -> None:
-    # Box C needs μ·m·g = 0.5·m·9.81 N to slide and the robot has 40 N: at 10 kg it is too
+    # Box C needs μ·m·g = 0.6·m·9.81 N to slide and the robot has 40 N: at 10 kg it is too
     # heavy, at 1 kg it is not. Only plan B (id 1, the one that pushes box C) is played out.
     study = Study(
         scenarios=("two-rooms",),
@@ -271,13 +298,16 @@ def test_perturbed_masses_make_box_c_too_heavy_exactly_when_the_drawn_mass_says_
     outcome = run_study(study, tmp_path / "s", plots=False)
     (configuration,) = outcome.summary["configurations"]  # the samples pool into one configuration
     assert configuration["runs"] == 6
+    world = physplan.load_scenario("two-rooms").world
+    nominal = {box.name: box for box in world.movable}
     heavy = 0
     for record in read_records(tmp_path / "s" / "runs.jsonl"):
         masses = {e: v for e, p, v in map(parse_override, record["configuration"]["overrides"]) if p == "mass"}
-        assert set(masses) == {"box_a", "box_b", "box_c"}
-        assert all(1.0 <= masses[b] <= 3.0 for b in ("box_a", "box_b"))
-        assert 3.0 <= masses["box_c"] <= 9.0
-        too_heavy = 0.5 * masses["box_c"] * 9.81 > 40.0
+        assert set(masses) == set(nominal)
+        for name, mass in masses.items():  # ±50 % of the scenario's mass
+            assert 0.5 * nominal[name].mass <= mass <= 1.5 * nominal[name].mass
+        # Box C slides once the robot's force beats its friction μ·m·g.
+        too_heavy = nominal["box_c"].friction * masses["box_c"] * world.gravity > world.robot.max_force
         heavy += too_heavy
         plan_b = next(p for p in record["report"]["plans"] if p["id"] == 1)
         statuses = [a["status"] for a in plan_b["actions"]]

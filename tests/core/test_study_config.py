@@ -12,10 +12,11 @@ from typing import Any
 
 import physplan
 import pytest
+from physplan.cli._study import _flip_line
 from physplan.errors import ScenarioError
 from physplan.study import Journal, Study, StudyError, quartiles, read_records, read_study_file, wilson_interval
 from physplan.study.config import parse_floats, parse_grid, parse_names, parse_perturb, parse_seeds, study_from
-from physplan.study.overrides import apply_overrides, merge_overrides, parse_override, perturbations
+from physplan.study.overrides import load_with_overrides, merge_overrides, parse_override, perturbations
 from physplan.study.summary import _flips
 
 # --- statistics -------------------------------------------------------------------------------
@@ -62,6 +63,23 @@ def test_the_flip_is_where_the_two_shares_cross() -> None:
     assert _flips([_entry(0.0, {1: 1.0, 2: 0.0}), _entry(1.0, {1: 0.8, 2: 0.2})]) == []
     # A tie is no leader: no flip is claimed through it.
     assert _flips([_entry(0.0, {1: 0.5, 2: 0.5}), _entry(1.0, {1: 0.0, 2: 1.0})]) == []
+
+
+def _counted(mu: float, wins: dict[int, int]) -> dict[str, Any]:
+    plans = [{"id": plan_id, "best": best, "share": best / 4} for plan_id, best in wins.items()]
+    return {"mu": mu, "runs": 4, "plans": plans}
+
+
+def test_the_flip_line_says_where_it_flips_or_why_it_does_not() -> None:
+    flip = {"from": 2, "to": 1, "between": [0.5, 1.0], "mu": 0.6667}
+    assert (
+        _flip_line({"flips": [flip], "by_mu": []})
+        == "choice flips from plan 2 to plan 1 at μ ≈ 0.667 (between 0.5 and 1)"
+    )
+    steady = [_counted(0.0, {1: 1, 2: 3}), _counted(1.0, {1: 0, 2: 4})]
+    assert _flip_line({"flips": [], "by_mu": steady}) == "no flip: plan 2 is chosen most often at every μ"
+    tied = [_counted(0.0, {1: 0, 2: 4}), _counted(1.0, {1: 2, 2: 2})]
+    assert _flip_line({"flips": [], "by_mu": tied}).startswith("no clear flip (ties between plans")
 
 
 # --- flags and study files --------------------------------------------------------------------
@@ -173,7 +191,7 @@ def two_rooms() -> physplan.Scenario:
 
 
 def test_overrides_change_only_the_named_property(two_rooms: physplan.Scenario) -> None:
-    changed = apply_overrides(two_rooms, ["box_c.mass=2", "box_a.pp:friction=0.3", "robot.maxForce=55"])
+    changed = load_with_overrides("two-rooms", ["box_c.mass=2", "box_a.pp:friction=0.3", "robot.maxForce=55"])
     assert changed.world is not None
     assert two_rooms.world is not None
     assert changed.world.movable[2].mass == 2.0
@@ -181,25 +199,25 @@ def test_overrides_change_only_the_named_property(two_rooms: physplan.Scenario) 
     assert changed.world.robot.max_force == 55.0
     restored = changed.world.model_copy(update={"movable": two_rooms.world.movable, "robot": two_rooms.world.robot})
     assert restored == two_rooms.world
-    assert apply_overrides(two_rooms, []) is two_rooms
+    assert load_with_overrides("two-rooms", []) == two_rooms
 
 
 @pytest.mark.parametrize(
     ("override", "message"),
     [
-        ("box_z.mass=2", "override 'box_z.mass=2': no robot or movable object 'box_z'; overridable: robot, box_a"),
-        ("box_c.colour=2", "box_c: override 'box_c.colour=2': a movable object has no overridable property 'colour'"),
-        ("robot.friction=2", "robot: override 'robot.friction=2': a robot has no overridable property 'friction'"),
-        ("box_c.mass=-1", "box_c: override 'box_c.mass=-1': mass Input should be greater than 0 (got -1.0)"),
-        ("box_c.mass=heavy", "override 'box_c.mass=heavy': the value must be a finite number, got 'heavy'"),
-        ("box_c.mass=nan", "the value must be a finite number"),
+        ("box_z.mass=2", "box_z: pp:mass: --set box_z.mass=2.0: the scenario has no individual called 'box_z'"),
+        ("box_c.colour=2", "box_c: pp:colour: --set box_c.colour=2.0:"),
+        ("box_c.mass=-1", "box_c: pp:mass must be positive (mass [kg], positive), got -1.0"),
+        ("box_c.mass=heavy", "the value of --set box_c.mass=heavy must be a number, got 'heavy'"),
+        ("box_c.mass=nan", "must be a finite number"),
         ("box_c=2", "expected ENTITY.PROPERTY=VALUE"),
     ],
 )
-def test_bad_overrides_are_one_line(two_rooms: physplan.Scenario, override: str, message: str) -> None:
+def test_bad_overrides_are_one_line(override: str, message: str) -> None:
     with pytest.raises(ScenarioError) as caught:
-        apply_overrides(two_rooms, [override])
+        load_with_overrides("two-rooms", [override])
     assert message in str(caught.value)
+    assert "\n" not in str(caught.value)
     assert str(caught.value).split(": ")[0].endswith("two-rooms.ttl")
 
 

@@ -75,10 +75,11 @@ def _click_type(name: str) -> click.ParamType[Any]:
 
 def run_options(*, exclude: Iterable[str] = ()) -> Callable[[F], F]:
     """Add a click option for every :class:`~physplan.RunOptions` field (but ``exclude``), and ``-o/--option``."""
-    skipped = set(exclude) | _HIDDEN
+    excluded = set(exclude)
+    skipped = excluded | _HIDDEN
 
     def decorate(command: F) -> F:
-        decorated: Any = command if "overrides" in skipped - _HIDDEN else overrides_option(command)
+        decorated: Any = command if "overrides" in excluded else overrides_option(command)
         decorated = click.option(
             "-o",
             "--option",

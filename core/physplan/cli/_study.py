@@ -35,7 +35,7 @@ from physplan.study.runner import StudyProgress, run_study
 __all__ = ["print_summary"]
 
 # The RunOptions a study takes as lists (or not at all): its own options below.
-_OWN = ("physics", "motion", "cost", "mu", "seed", "workers", "executor", "action_timeout")
+_OWN = ("physics", "motion", "cost", "mu", "seed", "workers", "executor", "action_timeout", "overrides")
 
 
 def _parsed(parse: Callable[[Any], Any]) -> Callable[[click.Context, click.Parameter, Any], Any]:
@@ -304,10 +304,13 @@ def _flip_line(configuration: Mapping[str, Any]) -> str:
     entries = [e for e in configuration["by_mu"] if e["runs"]]
     if len(entries) < 2:
         return ""
-    leaders = {max(e["plans"], key=lambda p: p["best"])["id"] for e in entries if e["plans"]}
-    if len(leaders) == 1:
-        return f"no flip: plan {leaders.pop()} is chosen most often at every μ"
-    return "no clear flip (ties between plans)"
+    leaders = []
+    for entry in entries:
+        top = max((plan["best"] for plan in entry["plans"]), default=0)
+        leaders.append({plan["id"] for plan in entry["plans"] if top and plan["best"] == top})
+    if all(len(group) == 1 for group in leaders) and len(set.union(*leaders)) == 1:
+        return f"no flip: plan {leaders[0].pop()} is chosen most often at every μ"
+    return "no clear flip (ties between plans, or μ values where no plan is chosen)"
 
 
 def print_summary(summary: Mapping[str, Any], console: Console) -> None:

@@ -17,8 +17,8 @@ is ``physplan study`` (docs: the studies page).
 from __future__ import annotations
 
 from physplan.study.config import Study, StudyError, read_study_file, study_from
-from physplan.study.journal import RUNS_FILE, Journal, read_records
-from physplan.study.overrides import apply_overrides, load_with_overrides, perturbations
+from physplan.study.journal import RUNS_FILE, Journal, read_records, reproducible_record
+from physplan.study.overrides import load_with_overrides, perturbations
 from physplan.study.plan import RunConfiguration, StudyPlan, StudyTask, plan_study, run_task
 from physplan.study.runner import SUMMARY_FILE, StudyOutcome, StudyProgress, run_study
 from physplan.study.summary import quartiles, summarise, wilson_interval
@@ -34,13 +34,13 @@ __all__ = [
     "StudyPlan",
     "StudyProgress",
     "StudyTask",
-    "apply_overrides",
     "load_with_overrides",
     "perturbations",
     "plan_study",
     "quartiles",
     "read_records",
     "read_study_file",
+    "reproducible_record",
     "run_study",
     "run_task",
     "study_from",

@@ -72,6 +72,23 @@ def _parse(path: Path, data: bytes) -> tuple[list[dict[str, Any]], int, bool]:
     return records, offset, bool(last)
 
 
+def reproducible_record(record: dict[str, Any]) -> dict[str, Any]:
+    """A run record without what depends on where, when and how fast it ran.
+
+    Drops the record's ``execution`` and the report's non-reproducible parts
+    (:data:`physplan.models.report.NOT_REPRODUCIBLE`): two studies of the same
+    plan give equal reproducible records, whatever executor ran them.
+    """
+    from physplan.models.report import NOT_REPRODUCIBLE
+
+    pure: dict[str, Any] = json.loads(json.dumps(record))
+    pure.pop("execution", None)
+    if isinstance(pure.get("report"), dict):
+        for key in NOT_REPRODUCIBLE:
+            pure["report"].pop(key, None)
+    return pure
+
+
 def read_records(path: str | Path) -> list[dict[str, Any]]:
     """Every complete record of ``runs.jsonl`` at ``path`` (an incomplete last line is left out).
 

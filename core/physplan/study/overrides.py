@@ -1,9 +1,11 @@
 """What-if overrides of a study: ``entity.property=value`` strings, the ``--set`` grids and ``--perturb`` draws.
 
 Every run of a study loads its scenario through :func:`load_with_overrides`,
-the one place where an override meets a scenario. An override names an
-entity of the scenario's world by name (the robot, a movable object) and one
-of its physical properties by its ontology name, with or without ``pp:``:
+which hands the overrides to the knowledge source (``load_scenario(source,
+overrides=...)``): they are applied to the scenario as written and checked
+like values written in the file. An override names an individual of the
+scenario by name and one of its numeric properties by its ontology name, with
+or without ``pp:``; the ones a study's grids and perturbations use most:
 
 ==============  ===============================  ==================
 property        entities                         unit
@@ -27,24 +29,22 @@ same worlds on every machine.
 from __future__ import annotations
 
 import hashlib
-import math
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
-import pydantic
 
 from physplan.catalog import bundled_scenarios, load_scenario, resolve_scenario
 from physplan.errors import ScenarioError
-from physplan.models import MovableObject, Robot, Scenario, World
+from physplan.models import Scenario, World
+from physplan.overrides import parse_override as parse_core_override
 
 __all__ = [
     "OVERRIDE_KEY",
     "PERTURBABLE",
     "PROPERTIES",
     "UNITS",
-    "apply_overrides",
     "load_with_overrides",
     "merge_overrides",
     "override_text",
@@ -76,21 +76,12 @@ def override_text(entity: str, prop: str, value: float) -> str:
 
 
 def parse_override(text: str, *, source: str | None = None) -> tuple[str, str, float]:
-    """``"box_c.mass=2"`` → ``("box_c", "mass", 2.0)``: the syntax only (the entity is checked when applied).
+    """``"box_c.mass=2"`` → ``("box_c", "mass", 2.0)``: the syntax only (the entity is checked on reading).
 
     :raises ScenarioError: for text that is not ``ENTITY.PROPERTY=VALUE`` or a value that is not a finite number.
     """
-    key, sep, raw = text.strip().partition("=")
-    match = OVERRIDE_KEY.match(key.strip())
-    if not sep or match is None:
-        raise ScenarioError(f"override {text!r}: expected ENTITY.PROPERTY=VALUE, e.g. box_c.mass=2.0", source=source)
-    try:
-        value = float(raw)
-    except ValueError:
-        value = math.nan
-    if not math.isfinite(value):
-        raise ScenarioError(f"override {text!r}: the value must be a finite number, got {raw.strip()!r}", source=source)
-    return match["entity"], match["prop"], value
+    override = parse_core_override(text, source=source)
+    return override.entity, override.prop, override.value
 
 
 def merge_overrides(*groups: Iterable[str]) -> tuple[str, ...]:
@@ -102,62 +93,6 @@ def merge_overrides(*groups: Iterable[str]) -> tuple[str, ...]:
             merged.pop((entity, prop), None)
             merged[(entity, prop)] = value
     return tuple(override_text(entity, prop, value) for (entity, prop), value in merged.items())
-
-
-def _problem(exc: pydantic.ValidationError) -> str:
-    first = exc.errors()[0]
-    return f"{first['msg']} (got {first.get('input')!r})"
-
-
-def apply_overrides(scenario: Scenario, overrides: Sequence[str]) -> Scenario:
-    """``scenario`` with each override applied to its world model, checked like a value written in the file.
-
-    :raises ScenarioError: in one line naming the scenario and the override, for
-        an unknown entity or property, or a value out of the property's range.
-    """
-    if not overrides:
-        return scenario
-    source = scenario.source
-    world = scenario.world
-    if world is None:
-        raise ScenarioError("has no physical world, so nothing to override", source=source)
-    robot = world.robot
-    movable = {body.name: body for body in world.movable}
-    for text in overrides:
-        entity, prop, value = parse_override(text, source=source)
-        body: Robot | MovableObject
-        if entity == robot.name:
-            kind, body = "robot", robot
-        elif entity in movable:
-            kind, body = "movable object", movable[entity]
-        else:
-            names = ", ".join([robot.name, *movable]) or "none"
-            raise ScenarioError(
-                f"override {text!r}: no robot or movable object {entity!r}; overridable: {names}", source=source
-            )
-        field = PROPERTIES[kind].get(prop)
-        if field is None:
-            known = ", ".join(PROPERTIES[kind])
-            raise ScenarioError(
-                f"override {text!r}: a {kind} has no overridable property {prop!r}; properties: {known}",
-                source=source,
-                element=entity,
-            )
-        try:
-            changed = type(body).model_validate({**body.model_dump(), field: value})
-        except pydantic.ValidationError as exc:
-            raise ScenarioError(f"override {text!r}: {prop} {_problem(exc)}", source=source, element=entity) from None
-        if kind == "robot":
-            robot = changed  # type: ignore[assignment]
-        else:
-            movable[entity] = changed  # type: ignore[assignment]
-    try:
-        new_world = World.model_validate(
-            {**dict(world), "robot": robot, "movable": tuple(movable[body.name] for body in world.movable)}
-        )
-    except pydantic.ValidationError as exc:
-        raise ScenarioError(f"overrides {', '.join(overrides)}: {_problem(exc)}", source=source) from None
-    return scenario.model_copy(update={"world": new_world})
 
 
 def load_with_overrides(source: str, overrides: Sequence[str] = (), *, digest: str | None = None) -> Scenario:
@@ -174,9 +109,8 @@ def load_with_overrides(source: str, overrides: Sequence[str] = (), *, digest: s
             "on a cluster every worker needs the same scenario file at the same path",
             source=source,
         )
-    # When scenarios take overrides themselves (the knowledge source applies them to the
-    # scenario as written, before its checks), this becomes load_scenario(source, overrides=overrides).
-    return apply_overrides(load_scenario(source), overrides)
+    # The knowledge source applies them to the scenario as written, before its checks.
+    return load_scenario(source, overrides=overrides)
 
 
 def scenario_digest(source: str | Path) -> str:

@@ -32,7 +32,6 @@ from physplan.registry import ComponentKind
 from physplan.selection import select
 from physplan.study.config import Study, StudyError
 from physplan.study.overrides import (
-    apply_overrides,
     is_bundled,
     load_with_overrides,
     merge_overrides,
@@ -170,7 +169,7 @@ def plan_study(study: Study) -> StudyPlan:
         keys = [key for key, _ in study.grid]
         for values in itertools.product(*(values for _, values in study.grid)):
             point = tuple(f"{key}={value!r}" for key, value in zip(keys, values, strict=True))
-            at_point = apply_overrides(base, point)
+            at_point = load_with_overrides(where, point)
             assert at_point.world is not None
             samples: list[tuple[int | None, tuple[str, ...]]] = [(None, point)]
             if study.perturb:
@@ -178,7 +177,7 @@ def plan_study(study: Study) -> StudyPlan:
                 for index in range(1, study.samples + 1):
                     drawn = perturbations(at_point.world, study.perturb, seed=study.perturb_seed, sample=index)
                     overrides = merge_overrides(point, drawn)
-                    apply_overrides(base, overrides)  # a draw out of a property's range fails now
+                    load_with_overrides(where, overrides)  # a draw out of a property's range fails now
                     samples.append((index, overrides))
             for physics_name, motion_name, cost_name in itertools.product(physics, motion, costs):
                 for sample, overrides in samples:

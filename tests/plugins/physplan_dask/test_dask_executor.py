@@ -17,8 +17,16 @@ from typing import Any
 import physplan
 import pytest
 from physplan import Registry
-from physplan.errors import PluginError
-from physplan.study import Study, StudyOutcome, StudyProgress, plan_study, read_records, run_study
+from physplan.errors import NotAvailableError, PluginError
+from physplan.study import (
+    Study,
+    StudyOutcome,
+    StudyProgress,
+    plan_study,
+    read_records,
+    reproducible_record,
+    run_study,
+)
 
 distributed = pytest.importorskip("distributed")
 
@@ -32,9 +40,7 @@ def _pure(path: Path) -> dict[str, Any]:
     """Key → record without what depends on where and how fast it ran."""
     records = {}
     for record in read_records(path / "runs.jsonl"):
-        record.pop("execution")
-        record["report"].pop("timings")
-        records[record["key"]] = record
+        records[record["key"]] = reproducible_record(record)
     return records
 
 
@@ -61,7 +67,7 @@ def test_without_dask_the_executor_is_listed_unavailable_with_the_reason(monkeyp
     physplan_register_executors(registry)
     component = registry.get("dask")
     assert component.unavailable == "needs distributed (pip install 'physplan[dask]')"
-    with pytest.raises(PluginError, match=r"is not available on this installation: needs distributed"):
+    with pytest.raises(NotAvailableError, match=r"is not available on this installation: needs distributed"):
         component.create(workers=2)
 
 
