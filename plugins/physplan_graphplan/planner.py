@@ -22,9 +22,11 @@ from dataclasses import dataclass
 from physplan.errors import PlanningError
 from physplan.models import Domain, PlanLimits, PlanStatus, Problem, TaskPlan
 
+from physplan_graphplan.extraction import Extractor, NogoodTable
 from physplan_graphplan.graph import PlanningGraph
 from physplan_graphplan.grounding import GroundTask, bits, ground
-from physplan_graphplan.search import BackwardSearch
+from physplan_graphplan.search import TOP, FoataSearch, Node
+from physplan_graphplan.symmetry import Symmetry
 from physplan_graphplan.traces import Traces
 
 __all__ = ["GraphplanPlanner", "GraphplanStream", "Solver"]
@@ -38,7 +40,7 @@ class _Horizon:
 
 
 class Solver:
-    """Grounding, graph, search and trace post-processing for one problem.
+    """Grounding, graph, extraction, all-plans search and trace checks for one problem.
 
     :param domain: the STRIPS domain.
     :param problem: the problem with its goal alternatives.
@@ -47,8 +49,10 @@ class Solver:
     def __init__(self, domain: Domain, problem: Problem) -> None:
         self.task: GroundTask = ground(domain, problem)
         self.graph = PlanningGraph(self.task)
-        self.search = BackwardSearch(self.graph)
         self.traces = Traces(self.task)
+        self.symmetry = Symmetry(self.task, domain, problem)
+        self.extractor = Extractor(self.graph, self.symmetry)
+        self.search = FoataSearch(self.graph, self.traces.all_dependents(), self.extractor)
         self.nf = self.graph.num_facts
 
     # -- the horizon rule --------------------------------------------------------
@@ -56,10 +60,11 @@ class Solver:
     def horizon(self, *, shortest: bool = False) -> _Horizon:
         """Expand until every reachable alternative is extracted (or, ``shortest``, any one).
 
-        Alternatives that can never be reached are dropped once the graph has
-        levelled off and the nogoods memoised at the level-off level stop growing.
+        An alternative is given up when it is absent or mutex in the levelled-off
+        graph, or when the nogoods memoised at the level-off level stop growing and
+        the nogoods of the levelled-off levels are shown to be a fixpoint containing it.
         """
-        task, graph, search = self.task, self.graph, self.search
+        task, graph, extractor = self.task, self.graph, self.extractor
         pending = {i for i, g in enumerate(task.goals) if g is not None}
         first: dict[int, int] = {}
         history: dict[int, int] = {}
@@ -71,8 +76,7 @@ class Solver:
                 goals = task.goals[i]
                 assert goals is not None
                 possible = graph.goals_possible(k, goals)
-                # one solution decides extractability (classic GraphPlan search, nogoods memoised)
-                if possible and search.first(k, goals) is not None:
+                if possible and extractor.solvable(k, goals):
                     first[i] = k
                     pending.discard(i)
                     continue
@@ -80,9 +84,9 @@ class Solver:
                     if not possible:
                         pending.discard(i)  # absent or mutex in the levelled-off graph: never
                         continue
-                    count = search.nogood_count(n)
-                    if i in history and history[i] == count:
-                        pending.discard(i)  # Blum & Furst: the nogoods at level n stopped growing
+                    count = extractor.table(n).count
+                    if history.get(i) == count and self._never(n, goals):
+                        pending.discard(i)
                         continue
                     history[i] = count
             if shortest and first:
@@ -91,11 +95,66 @@ class Solver:
                 k += 1
         return _Horizon(levels=max(first.values()) if first else k, first=first)
 
-    # -- plans ---------------------------------------------------------------------
+    def _never(self, n: int, goals: int) -> bool:
+        """Whether the nogoods of levels ≥ ``n`` (the graph levelled off at ``n``) prove ``goals`` unreachable.
 
-    def _op_sequence(self, layout: list[int]) -> list[int]:
-        nf = self.nf
-        return [u - nf for level in layout for u in sorted(bits(level))]
+        The levels from ``n`` on are identical, so a family of nogoods in which every
+        member fails one level up *because of other members* fails at every level
+        (induction on the level). Members are dropped until the family is such a
+        fixpoint; ``goals`` is unreachable if it still contains one of them.
+        """
+        extractor = self.extractor
+        family = {ng for j in range(n, len(extractor.tables)) for ng in extractor.table(j).nogoods()}
+        key = goals
+        if extractor.symmetry is not None:
+            key = extractor.symmetry.canonical_facts(goals)[0]
+        while True:
+            table = NogoodTable()
+            for ng in family:
+                table.add(ng)
+            unsupported = {ng for ng in family if not self._supported(n + 1, ng, table)}
+            if not unsupported:
+                break
+            family -= unsupported
+        return any(not ng & ~key for ng in family)
+
+    def _supported(self, k: int, goals: int, table: NogoodTable) -> bool:
+        """Whether every GraphPlan assignment of ``goals`` at level ``k`` leads to subgoals containing a member
+        of ``table`` (up to symmetry)."""
+        graph = self.graph
+        level = graph.level(k)
+        below = graph.level(k - 1).facts
+        mutex = level.node_mutex
+        assert mutex is not None
+        symmetry = self.extractor.symmetry
+
+        def covered(sub: int) -> bool:
+            if symmetry is not None:
+                sub = symmetry.canonical_facts(sub)[0]
+            return bool(table.find(sub))
+
+        order = list(bits(goals))
+        cands = []
+        for g in order:
+            options = [g] if below >> g & 1 else []
+            options.extend(bits(graph.adders[g] & level.nodes & graph.op_nodes))
+            cands.append(options)
+        stack = [(0, 0, 0, 0, 0)]
+        while stack:
+            i, chosen, blocked, done, sub = stack.pop()
+            while i < len(order) and done >> order[i] & 1:
+                i += 1
+            if i == len(order):
+                if not covered(sub):
+                    return False
+                continue
+            for v in cands[i]:
+                if blocked >> v & 1:
+                    continue
+                stack.append((i + 1, chosen | 1 << v, blocked | mutex[v], done | graph.add[v], sub | graph.pre[v]))
+        return True
+
+    # -- plans ---------------------------------------------------------------------
 
     def _plan(self, steps: tuple[tuple[int, ...], ...], goal: int) -> TaskPlan:
         ops = self.task.ops
@@ -109,65 +168,47 @@ class Solver:
         assert reached is not None
         return reached
 
+    def roots(self, levels: int) -> list[Node]:
+        """The DAG roots of the goal alternatives that have a Foata layout within ``levels`` levels."""
+        found = []
+        for goals in dict.fromkeys(g for g in self.task.goals if g is not None):
+            if self.graph.goals_possible(levels, goals):
+                node = self.search.node(levels, goals, TOP)
+                if node is not None:
+                    found.append(node)
+        return found
+
     def _classes(self, levels: int) -> Iterator[tuple[int, tuple[tuple[int, ...], ...]]]:
-        """(length, Foata steps) of each class of ``ALL(levels)`` once, by non-decreasing length."""
-        task, graph, search = self.task, self.graph, self.search
-        roots = []
-        for goals in dict.fromkeys(g for g in task.goals if g is not None):
-            if graph.goals_possible(levels, goals) and search.solve(levels, goals) is not None:
-                roots.append(goals)
-        if not roots:
-            return
-        low = min(search.min_actions(levels, g) for g in roots)
-        high = max(search.max_actions(levels, g) for g in roots)
-        verdict: dict[tuple[tuple[int, ...], ...], bool] = {}
-        # every class of ALL(T) is found laid out as its own Foata form (DESIGN.md), so
-        # only Foata-shaped layouts are enumerated
-        dependents = [self.traces.dependents(i) for i in range(len(task.ops))]
-        for length in range(low, high + 1):
-            for goals in roots:
-                if not search.lengths(levels, goals) >> length & 1:
-                    continue
-                for layout in search.layouts(levels, goals, length, 0, dependents):
-                    steps = self.traces.foata(self._op_sequence(layout))
-                    if steps in verdict:
-                        continue
-                    keep = len(steps) <= levels and self.traces.perfectly_justified([i for step in steps for i in step])
-                    verdict[steps] = keep
-                    if keep:
-                        yield length, steps
+        """(length, Foata steps) of each class of ``ALL(levels)`` once, by (length, actions)."""
+        roots = self.roots(levels)
+        lengths = 0
+        for root in roots:
+            lengths |= root.lengths
+        for length in bits(lengths):
+            for steps in self.search.layouts(roots, length):
+                if self.traces.perfectly_justified([i for step in steps for i in step]):
+                    yield length, steps
 
     def has_plan(self, levels: int) -> bool:
-        """Whether ``ALL(levels)`` is not empty (stops at the first class)."""
-        return next(self._classes(levels), None) is not None
+        """Whether ``ALL(levels)`` is not empty: some plan of height ≤ ``levels`` exists.
+
+        Any plan contains a perfectly justified one of no greater height, so a live root is enough.
+        """
+        return bool(self.roots(levels))
 
     def all_plans(self, levels: int) -> Iterator[TaskPlan]:
-        """``ALL(levels)``: every class once, by (length, actions); lazy per length."""
-        ops = self.task.ops
-        batch: list[tuple[tuple[str, ...], tuple[tuple[int, ...], ...]]] = []
-        current = -1
-
-        def flush() -> Iterator[TaskPlan]:
-            batch.sort()
-            for _, steps in batch:
-                yield self._plan(steps, self._goal_reached([i for step in steps for i in step]))
-            batch.clear()
-
-        for length, steps in self._classes(levels):
-            if length != current:
-                yield from flush()
-                current = length
-            batch.append((tuple(ops[i].text for step in steps for i in step), steps))
-        yield from flush()
+        """``ALL(levels)``: every class once, by (length, actions), each computed when it is asked for."""
+        for _, steps in self._classes(levels):
+            yield self._plan(steps, self._goal_reached([i for step in steps for i in step]))
 
     def shortest_plan(self, levels: int) -> Iterator[TaskPlan]:
         """Classic GraphPlan: the first plan found at ``levels`` (no-ops dropped, Foata form)."""
         for goals in self.task.goals:
             if goals is None or not self.graph.goals_possible(levels, goals):
                 continue
-            layout = self.search.first(levels, goals)
+            layout = self.extractor.solution(levels, goals)
             if layout is not None:
-                sequence = self._op_sequence(layout)
+                sequence = [u - self.nf for level in layout for u in sorted(bits(level >> self.nf << self.nf))]
                 steps = self.traces.foata(sequence)
                 yield self._plan(steps, self._goal_reached([i for step in steps for i in step]))
                 return
@@ -198,11 +239,7 @@ class GraphplanStream:
         # the first level ≤ horizon with a plan
         for k in range(limits.horizon + 1):
             for goals in solver.task.goals:
-                if (
-                    goals is not None
-                    and solver.graph.goals_possible(k, goals)
-                    and solver.search.first(k, goals) is not None
-                ):
+                if goals is not None and solver.graph.goals_possible(k, goals) and solver.extractor.solvable(k, goals):
                     return k
         return int(limits.horizon)
 

@@ -1,73 +1,99 @@
-"""Backward search in the planning graph: every way to reach a goal set, memoised.
+"""The all-plans backward search: every Foata-shaped layout of a goal set, memoised as a DAG.
 
-``solve(k, G)`` answers "how can the facts ``G`` hold at level ``k``?" with
-every choice of action set at level ``k`` (each child: the actions and the
-subgoals they leave at level ``k-1``) whose subgoals are solvable in turn, or
-None when ``G`` is a nogood at ``k``. The answers form a DAG cached per
-(level, goal set) — failures are the memoised nogoods, successes the solution
-sets — so a goal set reached along many paths is solved once. It does not
-depend on the horizon, so searches at growing horizons share it.
+Every trace class of ``ALL(T)`` appears in the planning graph laid out as its
+own Foata normal form: step *i* at level *i*, levels above the last step empty.
+So the search regresses goal sets level by level but only builds layouts with
+that shape:
 
-Choice of actions at one level: each goal is covered by an action that adds it
-or, if no chosen action adds it, by its no-op; the chosen nodes are pairwise
-non-mutex; and each action adds a goal that no other chosen action adds and
-that no chosen action needs. That last rule only drops action sets that no
-perfectly justified plan uses (the action could be removed: the goal is added
-by another or already holds) and keeps every solvable goal set solvable
-(replace the action by no-ops of those goals), so nogoods and level-off stay exact.
+- the actions chosen at one level are pairwise **independent** (the trace
+  relation, stronger than GraphPlan's mutex) and non-mutex with each other and
+  with the goals carried down by no-ops;
+- each action adds a goal that no other action of the level adds and that no
+  action of the level needs, and none adds a goal that is carried by its no-op
+  (so the actions determine the no-ops, and an unneeded action is never tried);
+- each action of the level above **depends** on some action of this level (else
+  it would belong lower: the layout would not be a Foata form), so a level with
+  actions above it is never empty.
+
+A node of the DAG is (level ``k``, goal set, actions of the level above); its
+children are the choices above with a layout below, and the node records the
+numbers of actions of the layouts below it (a bitset), so only choices that can
+still make a given plan length are followed. Goal sets that
+:class:`~physplan_graphplan.extraction.Extractor` knows to be unreachable are
+pruned before they are searched. Nodes do not depend on the horizon: searches at
+growing horizons share them.
+
+Layouts are then read off the DAG in the order plans are listed — by length,
+then by the actions in execution order — with a best-first walk whose keys are
+each node's lexicographically smallest completion, so the first plans cost only
+what they need. Two filters that depend on the whole layout run during the walk:
+no goal set below may contain a goal set above it (everything in between could be
+removed), and no action may be undone by an action of the next level that alone
+uses its effects. Perfect justification is checked on each complete layout.
 """
 
 from __future__ import annotations
 
+import heapq
 from collections.abc import Iterator
+from dataclasses import dataclass, field
 
+from physplan_graphplan.extraction import Extractor
 from physplan_graphplan.graph import PlanningGraph
 from physplan_graphplan.grounding import GroundOp, bits
 
-__all__ = ["LEAF", "BackwardSearch"]
+__all__ = ["TOP", "FoataSearch", "Node"]
 
-Child = tuple[int, int]
-"""(action nodes chosen at this level, as a bitset over ground-action node ids; subgoals at the level below)."""
-
-LEAF: tuple[Child, ...] = ()
-"""The solution of a goal set at level 0 that holds initially: nothing left to do."""
+TOP = -1
+"""The ``above`` of a node with no actions above it (the empty top levels of a short plan)."""
 
 
-class BackwardSearch:
-    """All-solutions backward search with per-level memo tables.
+@dataclass(eq=False)
+class Node:
+    """A DAG node: the Foata layouts of ``goals`` at level ``k`` under the actions ``above``.
 
-    :param graph: the planning graph (expanded on demand).
+    ``children`` are (op bitset of the step at level ``k``, the step's ops sorted, the
+    child node at ``k-1``); ``lengths`` has bit *n* set when some layout below has
+    *n* actions.
     """
 
-    def __init__(self, graph: PlanningGraph) -> None:
+    k: int
+    goals: int
+    above: int
+    children: list[tuple[int, tuple[int, ...], Node]] = field(default_factory=list)
+    lengths: int = 0
+    best: dict[int, tuple[int, ...]] = field(default_factory=dict)
+    """Plan length → the lexicographically smallest completion (ops in execution order)."""
+
+
+_LEAF_LENGTHS = 1
+
+
+class FoataSearch:
+    """The memoised all-plans search over one planning graph.
+
+    :param graph: the planning graph (expanded on demand).
+    :param dependents: op index → bitset of the op indices that depend on it (the trace relation).
+    :param extractor: the extraction test whose nogoods prune goal sets.
+    """
+
+    def __init__(self, graph: PlanningGraph, dependents: list[int], extractor: Extractor) -> None:
         self.graph = graph
-        self.memo: list[dict[int, tuple[Child, ...] | None]] = []
-        self._lengths: dict[tuple[int, int], int] = {}
-        self._dead: set[tuple[int, int, int, int]] = set()
+        self.dependents = dependents
+        self.extractor = extractor
+        nf = graph.num_facts
+        self.dep_nodes = [d << nf for d in dependents]
+        self.nodes: dict[tuple[int, int, int], Node | None] = {}
+        self._leaves: dict[int, Node | None] = {}
         self._undoers: dict[int, int] = {}
-        self._context_prunes = 0
-        self._first_fail: list[set[int]] = []
+        self.choices_tried = 0
 
-    def _table(self, k: int) -> dict[int, tuple[Child, ...] | None]:
-        while len(self.memo) <= k:
-            self.memo.append({})
-        return self.memo[k]
+    # -- choices at one level -----------------------------------------------------
 
-    def nogood_count(self, k: int) -> int:
-        """How many goal sets are memoised as unsolvable at level ``k``."""
-        table = self._table(k)
-        return sum(1 for entry in table.values() if entry is None) + len(self._fails(k))
-
-    def _fails(self, k: int) -> set[int]:
-        while len(self._first_fail) <= k:
-            self._first_fail.append(set())
-        return self._first_fail[k]
-
-    # -- choices at one level ---------------------------------------------------
-
-    def choices(self, k: int, goals: int) -> Iterator[tuple[int, int]]:
-        """Every (action nodes, subgoals) for ``goals`` at level ``k`` ≥ 1, each action set once, lazily."""
+    def choices(self, k: int, goals: int, above: int) -> Iterator[tuple[int, int]]:
+        """Every (ops of the step at level ``k``, subgoals at ``k-1``) of a Foata layout, each once."""
         graph = self.graph
+        nf = graph.num_facts
         level = graph.level(k)
         below = graph.level(k - 1).facts
         nodes = level.nodes
@@ -75,13 +101,15 @@ class BackwardSearch:
         assert mutex is not None
         add = graph.add
         pre = graph.pre
-        # fewest achievers first: fail early, branch late
-        order = sorted(bits(goals), key=lambda g: ((graph.adders[g] & nodes).bit_count(), g))
-        achievers = {g: list(bits(graph.adders[g] & nodes & graph.op_nodes)) for g in order}
+        dep_nodes = self.dep_nodes
+        op_nodes = graph.op_nodes
+        adders = graph.adders
+        achievers = {g: adders[g] & nodes & op_nodes for g in bits(goals)}
+        order = sorted(achievers, key=lambda g: ((achievers[g]).bit_count() + (below >> g & 1), g))
+        lists = {g: list(bits(achievers[g])) for g in order}
+        demand = [] if above == TOP else [self.dependents[a] for a in bits(above)]
         seen: set[int] = set()
         m = len(order)
-        # an explicit stack of (goal index, chosen, covered, no-oped, blocked): a generator
-        # that can stop at the first choice (classic search) without deep ``yield from`` chains
         stack = [(0, 0, 0, 0, 0)]
         while stack:
             i, chosen, covered, nooped, blocked = stack.pop()
@@ -91,84 +119,159 @@ class BackwardSearch:
                 if chosen in seen:
                     continue
                 seen.add(chosen)
-                ops = list(bits(chosen))
-                needed = 0
-                for u in ops:
-                    needed |= pre[u]
-                justified = True
-                for u in ops:
-                    others = 0
-                    for v in ops:
-                        if v != u:
-                            others |= add[v]
-                    if not add[u] & goals & ~others & ~needed:
-                        justified = False
+                self.choices_tried += 1
+                ops = chosen >> nf
+                if above != TOP and not ops:
+                    continue
+                fail = False
+                for d in demand:
+                    if not d & ops:
+                        fail = True
                         break
-                if justified:
-                    yield chosen, needed | nooped
+                if fail:
+                    continue
+                needed = 0
+                for u in bits(chosen):
+                    needed |= pre[u]
+                if chosen & (chosen - 1):
+                    for u in bits(chosen):
+                        others = 0
+                        for v in bits(chosen ^ (1 << u)):
+                            others |= add[v]
+                        if not add[u] & goals & ~others & ~needed:
+                            fail = True
+                            break
+                    if fail:
+                        continue
+                elif chosen and not add[chosen.bit_length() - 1] & goals & ~needed:
+                    continue
+                yield ops, needed | nooped
                 continue
             g = order[i]
             bit = 1 << g
             pending = []
             if below & bit and not blocked & bit:
                 pending.append((i + 1, chosen, covered, nooped | bit, blocked | mutex[g]))
-            for u in achievers[g]:
+            for u in lists[g]:
                 if blocked >> u & 1 or add[u] & nooped:
                     continue
-                pending.append((i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u]))
+                pending.append(
+                    (i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u] | dep_nodes[u - nf])
+                )
             stack.extend(reversed(pending))  # no-op first, then the achievers in order
 
-    # -- all solutions ------------------------------------------------------------
+    # -- the DAG --------------------------------------------------------------------
 
-    def solve(self, k: int, goals: int) -> tuple[Child, ...] | None:
-        """Every way to have ``goals`` at level ``k`` (children of the DAG node), or None (a nogood).
-
-        ``goals`` must be present and pairwise non-mutex at level ``k``
-        (true of every subgoal set the search itself produces).
-        """
-        table = self._table(k)
-        if goals in table:
-            return table[goals]
-        if k == 0:
-            result: tuple[Child, ...] | None = LEAF if goals & ~self.graph.task.init == 0 else None
-            table[goals] = result
-            return result
-        children = []
-        # an explicit stack would avoid Python's recursion limit only for horizons in the hundreds
-        for chosen, sub in self.choices(k, goals):
-            if self.solve(k - 1, sub) is not None:
-                children.append((chosen, sub))
-        result = tuple(children) if children else None
-        table[goals] = result
-        return result
-
-    def lengths(self, k: int, goals: int) -> int:
-        """The numbers of ground actions of the solutions of a solvable (``k``, ``goals``), as a bitset."""
-        key = (k, goals)
-        found = self._lengths.get(key)
-        if found is None:
-            if k == 0:
-                found = 1
-            else:
-                children = self.memo[k][goals]
-                assert children is not None
-                found = 0
-                for chosen, sub in children:
-                    found |= self.lengths(k - 1, sub) << chosen.bit_count()
-            self._lengths[key] = found
+    def _leaf(self, goals: int) -> Node | None:
+        found = self._leaves.get(goals, 0)
+        if found == 0:
+            found = Node(0, goals, TOP, lengths=_LEAF_LENGTHS) if not goals & ~self.graph.task.init else None
+            self._leaves[goals] = found
+        assert found != 0
         return found
 
-    def min_actions(self, k: int, goals: int) -> int:
-        """The fewest ground actions of a solution of a solvable (``k``, ``goals``)."""
-        lengths = self.lengths(k, goals)
-        return (lengths & -lengths).bit_length() - 1
+    def node(self, k: int, goals: int, above: int = TOP) -> Node | None:
+        """The DAG node of (``k``, ``goals``, ``above``) with every layout below it, or None if there is none.
 
-    def max_actions(self, k: int, goals: int) -> int:
-        """The most ground actions of a solution of a solvable (``k``, ``goals``)."""
-        return self.lengths(k, goals).bit_length() - 1
+        ``goals`` must be present and pairwise non-mutex at level ``k``. Built
+        depth-first with an explicit stack (no recursion limit).
+        """
+        if k == 0:
+            return self._leaf(goals)
+        key = (k, goals, above)
+        memo = self.nodes
+        if key in memo:
+            return memo[key]
+        extractor = self.extractor
+        # frames: (key, choice iterator, node under construction, pending (ops, child key))
+        root = Node(k, goals, above)
+        stack: list[
+            tuple[tuple[int, int, int], Iterator[tuple[int, int]], Node, list[tuple[int, tuple[int, int, int]]]]
+        ]
+        stack = [(key, self.choices(k, goals, above), root, [])]
+        while stack:
+            fkey, iterator, node, pending = stack[-1]
+            if pending:
+                ops, ckey = pending.pop()
+                child = memo[ckey]
+                if child is not None:
+                    node.children.append((ops, tuple(bits(ops)), child))
+            descended = False
+            for ops, sub in iterator:
+                ck = node.k - 1
+                child_above = ops if ops else node.above
+                if ck == 0:
+                    child = self._leaf(sub)
+                    if child is not None:
+                        node.children.append((ops, tuple(bits(ops)), child))
+                    continue
+                ckey = (ck, sub, child_above)
+                if ckey in memo:
+                    child = memo[ckey]
+                    if child is not None:
+                        node.children.append((ops, tuple(bits(ops)), child))
+                    continue
+                if extractor.known_nogood(ck, sub):
+                    memo[ckey] = None
+                    continue
+                pending.append((ops, ckey))
+                stack.append((ckey, self.choices(ck, sub, child_above), Node(ck, sub, child_above), []))
+                descended = True
+                break
+            if descended:
+                continue
+            stack.pop()
+            lengths = 0
+            for ops, _, child in node.children:
+                lengths |= child.lengths << ops.bit_count()
+            node.lengths = lengths
+            memo[fkey] = node if node.children else None
+        return memo[key]
+
+    # -- reading layouts off the DAG ----------------------------------------------------
+
+    def best(self, node: Node, length: int) -> tuple[int, ...]:
+        """The lexicographically smallest completion of ``node`` with ``length`` actions (execution order).
+
+        ``length`` must be in ``node.lengths``. Computed once per (node, length), bottom-up with an explicit stack.
+        """
+        found = node.best.get(length)
+        if found is not None:
+            return found
+        stack = [(node, length)]
+        while stack:
+            n, r = stack[-1]
+            if r in n.best:
+                stack.pop()
+                continue
+            if n.k == 0:
+                n.best[r] = ()
+                stack.pop()
+                continue
+            missing = False
+            choice: tuple[int, ...] | None = None
+            for ops, step, child in n.children:
+                rest = r - len(step)
+                if rest < 0 or not child.lengths >> rest & 1:
+                    continue
+                below = child.best.get(rest)
+                if below is None:
+                    stack.append((child, rest))
+                    missing = True
+                    continue
+                if not missing:
+                    candidate = below + step
+                    if choice is None or candidate < choice:
+                        choice = candidate
+            if missing:
+                continue
+            assert choice is not None
+            n.best[r] = choice
+            stack.pop()
+        return node.best[length]
 
     def undoers(self, op: int) -> int:
-        """Ops ``b`` (indices) that ``op`` undoes: ``op`` restores only what ``b`` needed, ``b`` adds only what
+        """Ops ``b`` that ``op`` undoes: ``op`` restores only what ``b`` needed, ``b`` adds only what
         ``op`` deletes or what held already (compiled sets)."""
         found = self._undoers.get(op)
         if found is None:
@@ -180,75 +283,6 @@ class BackwardSearch:
                     found |= 1 << j
             self._undoers[op] = found
         return found
-
-    def layouts(  # noqa: PLR0917  (recursion state)
-        self,
-        k: int,
-        goals: int,
-        length: int,
-        above: int = 0,
-        dependents: list[int] | None = None,
-        trail: tuple[int, ...] = (),
-        above_goals: int = 0,
-    ) -> Iterator[list[int]]:
-        """Every solution of (``k``, ``goals``) with exactly ``length`` ground actions.
-
-        A solution is the list of chosen action-node sets for levels 1..k. With
-        ``dependents`` (op index → bitset of the op indices it depends on, the
-        trace relation) only the layouts a perfectly justified plan can have in
-        Foata form are produced:
-
-        - the actions of a level are pairwise independent and each depends on
-          some action of the level just below (``above`` is the op set of the
-          level above, whose goal set is ``above_goals``; 0 at the top or while
-          every level above is empty);
-        - no subgoal set contains the goal set of a level above it with actions
-          in between (``trail``): those actions could all be removed, since
-          regression guarantees the upper levels work from any state with that
-          goal set;
-        - no action is undone by an action of the level above that alone uses
-          its effects (the pair could be removed: the state after it only gains facts).
-        """
-        if k == 0:
-            if length == 0:
-                yield []
-            return
-        children = self.memo[k][goals]
-        assert children is not None
-        graph = self.graph
-        nf = graph.num_facts
-        ops_list = graph.task.ops
-        for chosen, sub in children:
-            rest = length - chosen.bit_count()
-            if rest < 0 or not self.lengths(k - 1, sub) >> rest & 1:
-                continue
-            ops = chosen >> nf
-            below_trail = trail
-            if dependents is not None:
-                if above and (not ops or any(not dependents[u] & ops for u in bits(above))):
-                    continue
-                if any(dependents[u] & ops & ~(1 << u) for u in bits(ops)):
-                    continue
-                if ops:
-                    below_trail = (*trail, goals)
-                    if any(not t & ~sub for t in below_trail):
-                        self._context_prunes += 1
-                        continue
-                if above and self._undone(above, above_goals, ops, ops_list):
-                    self._context_prunes += 1  # depends on the level above: not a memoisable dead end
-                    continue
-            key = (k - 1, sub, rest, ops)
-            if key in self._dead:
-                continue
-            prunes = self._context_prunes
-            produced = False
-            for lower in self.layouts(k - 1, sub, rest, ops, dependents, below_trail, goals):
-                produced = True
-                lower.append(chosen)
-                yield lower
-            if not produced and prunes == self._context_prunes:
-                # nothing below, whatever the trail: remember the dead end
-                self._dead.add(key)
 
     def _undone(self, above: int, above_goals: int, ops: int, ops_list: list[GroundOp]) -> bool:
         """Whether some op of ``ops`` is undone by an op of the level above that alone uses its effects."""
@@ -268,22 +302,45 @@ class BackwardSearch:
                     return True
         return False
 
-    # -- one solution (classic GraphPlan) -------------------------------------------
+    def layouts(self, roots: list[Node], length: int) -> Iterator[tuple[tuple[int, ...], ...]]:
+        """The layouts of ``length`` actions below ``roots``, as Foata steps (level 1 first), in order
+        of their actions, each once (a layout found under two roots is given once).
 
-    def first(self, k: int, goals: int) -> list[int] | None:
-        """One solution of (``k``, ``goals``), stopping at the first (failures memoised), or None."""
-        if k == 0:
-            return [] if goals & ~self.graph.task.init == 0 else None
-        table = self._table(k)
-        if table.get(goals, ()) is None:
-            return None
-        fails = self._fails(k)
-        if goals in fails:
-            return None
-        for chosen, sub in self.choices(k, goals):
-            lower = self.first(k - 1, sub)
-            if lower is not None:
-                lower.append(chosen)
-                return lower
-        fails.add(goals)
-        return None
+        Layouts the whole-layout filters reject are skipped; perfect justification is the caller's.
+        """
+        ops_list = self.graph.task.ops
+        heap: list[tuple[tuple[int, ...], int, Node, int, tuple[tuple[int, ...], ...], tuple[int, ...], int, int]] = []
+        counter = 0
+        for root in roots:
+            if root.lengths >> length & 1:
+                heap.append((self.best(root, length), counter, root, length, (), (), TOP, 0))
+                counter += 1
+        heapq.heapify(heap)
+        last: tuple[int, ...] | None = None
+        while heap:
+            key, _, node, rest, steps, trail, above, above_goals = heapq.heappop(heap)
+            if node.k == 0:
+                if rest == 0 and key != last:
+                    last = key
+                    yield steps
+                continue
+            suffix = key[len(key) - sum(len(s) for s in steps) :] if steps else ()
+            for ops, step, child in node.children:
+                r = rest - len(step)
+                if r < 0 or not child.lengths >> r & 1:
+                    continue
+                child_trail = trail
+                if ops:
+                    child_trail = (*trail, node.goals)
+                    sub = child.goals
+                    if any(not t & ~sub for t in child_trail):
+                        continue  # a goal set above is contained below: everything between is removable
+                    if above != TOP and self._undone(above, above_goals, ops, ops_list):
+                        continue
+                child_steps = (step, *steps) if ops else steps
+                child_key = self.best(child, r) + step + suffix
+                heapq.heappush(
+                    heap,
+                    (child_key, counter, child, r, child_steps, child_trail, ops if ops else above, node.goals),
+                )
+                counter += 1

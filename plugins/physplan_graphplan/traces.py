@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from physplan_graphplan.grounding import GroundOp, GroundTask
+from physplan_graphplan.grounding import GroundOp, GroundTask, bits
 
 __all__ = ["Traces"]
 
@@ -36,6 +36,40 @@ class Traces:
     def __init__(self, task: GroundTask) -> None:
         self.task = task
         self._dep: dict[int, int] = {}
+
+    def all_dependents(self) -> list[int]:
+        """For every op, the bitset of the ops that depend on it (computed once, through per-atom indexes)."""
+        if len(self._dep) == len(self.task.ops):
+            return [self._dep[i] for i in range(len(self.task.ops))]
+        ops = self.task.ops
+        pre_users: dict[int, int] = {}
+        effect_users: dict[int, int] = {}
+        add_users: dict[int, int] = {}
+        del_users: dict[int, int] = {}
+        for j, op in enumerate(ops):
+            bit = 1 << j
+            for x in bits(op.dep_pre):
+                pre_users[x] = pre_users.get(x, 0) | bit
+            for x in bits(op.dep_add):
+                add_users[x] = add_users.get(x, 0) | bit
+                effect_users[x] = effect_users.get(x, 0) | bit
+            for x in bits(op.dep_del):
+                del_users[x] = del_users.get(x, 0) | bit
+                effect_users[x] = effect_users.get(x, 0) | bit
+        result = []
+        for j, op in enumerate(ops):
+            dep = 1 << j
+            for x in bits(op.dep_add | op.dep_del):
+                dep |= pre_users.get(x, 0)
+            for x in bits(op.dep_pre):
+                dep |= effect_users.get(x, 0)
+            for x in bits(op.dep_del):
+                dep |= add_users.get(x, 0)
+            for x in bits(op.dep_add):
+                dep |= del_users.get(x, 0)
+            self._dep[j] = dep
+            result.append(dep)
+        return result
 
     def dependents(self, i: int) -> int:
         """Bitset of the ops that depend on op ``i``."""
@@ -70,8 +104,11 @@ class Traces:
         """Whether no proper subsequence of the plan ``sequence`` reaches a goal alternative.
 
         ``sequence`` must be a plan. Depth-first over keep/drop decisions with the
-        state simulated, memoising (position, state, dropped-something) that lead nowhere.
+        state simulated (an explicit stack, so plan length is not bounded by Python's
+        recursion limit), memoising (position, state, dropped-something) that lead nowhere.
         """
+        if not sequence:
+            return True
         task = self.task
         ops = [task.ops[i] for i in sequence]
         n = len(ops)
@@ -89,25 +126,26 @@ class Traces:
                     relaxed |= op.add
             return not reaches(relaxed)
 
-        def shorter_plan(pos: int, state: int, dropped: bool) -> bool:
-            if dropped and reaches(state):
-                return True  # drop everything that is left
-            if pos == n:
-                return False
-            key = (pos, state, dropped)
-            if key in dead:
-                return False
-            if dropped and hopeless(pos, state):
-                dead.add(key)
-                return False
-            op = ops[pos]
-            if shorter_plan(pos + 1, state, True):
-                return True
-            if op.pre & ~state == 0 and shorter_plan(pos + 1, (state & ~op.delete) | op.add, dropped):
-                return True
-            dead.add(key)
-            return False
-
-        if not sequence:
-            return True
-        return not shorter_plan(0, task.init, False)
+        # (position, state, dropped something, phase): phase 0 on arrival, 1 once the drop
+        # branch failed, 2 once the keep branch failed too
+        stack: list[tuple[int, int, bool, int]] = [(0, task.init, False, 0)]
+        while stack:
+            pos, state, dropped, phase = stack.pop()
+            if phase == 0:
+                if dropped and reaches(state):
+                    return False  # drop everything that is left: a shorter plan
+                if pos == n or (pos, state, dropped) in dead:
+                    continue
+                if dropped and hopeless(pos, state):
+                    dead.add((pos, state, dropped))
+                    continue
+                stack.append((pos, state, dropped, 1))
+                stack.append((pos + 1, state, True, 0))
+            elif phase == 1:
+                op = ops[pos]
+                stack.append((pos, state, dropped, 2))
+                if op.pre & ~state == 0:
+                    stack.append((pos + 1, (state & ~op.delete) | op.add, dropped, 0))
+            else:
+                dead.add((pos, state, dropped))
+        return True
