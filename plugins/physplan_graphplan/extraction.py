@@ -42,51 +42,70 @@ __all__ = ["Extractor", "NogoodTable"]
 
 
 class NogoodTable:
-    """Goal sets (bitsets) known to fail at one level, looked up by subset.
+    """Goal sets (fact bitsets) known to fail, each with the highest level it is known to fail at,
+    looked up by subset.
 
-    Each nogood is filed under its lowest fact, so a query scans only the
-    buckets of the facts it contains.
+    A query (level ``k``, goal set ``G``) asks for a nogood ``N ⊆ G`` of level ≥ ``k``.
+    Nogoods are numbered; per fact, a bitset of the nogoods containing it. ``N ⊆ G``
+    holds when ``N`` contains none of the facts outside ``G``, so a query clears the
+    nogoods of each outside fact from the candidates (the nogoods of level ≥ ``k``,
+    also a bitset) and stops as soon as none is left.
     """
 
-    __slots__ = ("_buckets", "_exact", "count")
+    __slots__ = ("_at_least", "_has", "_items", "_levels", "facts")
 
     def __init__(self) -> None:
-        self._buckets: dict[int, list[int]] = {}
-        self._exact: dict[int, int] = {}
-        self.count = 0
+        self._items: list[int] = []
+        self._levels: list[int] = []
+        self._has: dict[int, int] = {}
+        self._at_least: list[int] = []
+        self.facts = 0
+        """Every fact of some nogood."""
 
-    def add(self, nogood: int) -> None:
-        """File ``nogood`` (a non-empty fact bitset)."""
-        low = (nogood & -nogood).bit_length() - 1
-        bucket = self._buckets.get(low)
-        if bucket is None:
-            self._buckets[low] = [nogood]
-        else:
-            bucket.append(nogood)
-        self.count += 1
+    def __len__(self) -> int:
+        return len(self._items)
 
-    def find(self, goals: int) -> int:
-        """A filed nogood contained in ``goals``, or 0."""
-        hit = self._exact.get(goals)
-        if hit is not None:
-            return hit
-        buckets = self._buckets
-        rest = goals
-        while rest:
-            low = rest & -rest
-            rest ^= low
-            bucket = buckets.get(low.bit_length() - 1)
-            if bucket is not None:
-                for nogood in bucket:
-                    if not nogood & ~goals:
-                        if len(self._exact) < 1_000_000:
-                            self._exact[goals] = nogood
-                        return nogood
-        return 0
+    def add(self, nogood: int, level: int = 0) -> None:
+        """File ``nogood`` (a non-empty fact bitset) as failing at ``level`` and below."""
+        i = len(self._items)
+        bit = 1 << i
+        self._items.append(nogood)
+        self._levels.append(level)
+        has = self._has
+        for f in bits(nogood):
+            has[f] = has.get(f, 0) | bit
+        self.facts |= nogood
+        at_least = self._at_least
+        while len(at_least) <= level:
+            at_least.append(0)
+        for j in range(level + 1):
+            at_least[j] |= bit
 
-    def nogoods(self) -> list[int]:
-        """Every filed nogood."""
-        return [n for bucket in self._buckets.values() for n in bucket]
+    def find(self, goals: int, level: int = 0) -> int:
+        """A filed nogood of level ≥ ``level`` contained in ``goals``, or 0."""
+        at_least = self._at_least
+        if level >= len(at_least):
+            return 0
+        candidates = at_least[level]
+        if not candidates:
+            return 0
+        has = self._has
+        outside = self.facts & ~goals
+        while outside:
+            low = outside & -outside
+            outside ^= low
+            candidates &= ~has[low.bit_length() - 1]
+            if not candidates:
+                return 0
+        return self._items[(candidates & -candidates).bit_length() - 1]
+
+    def nogoods(self, level: int = 0) -> list[int]:
+        """Every filed nogood of level ≥ ``level``."""
+        return [n for n, lv in zip(self._items, self._levels, strict=True) if lv >= level]
+
+    def count(self, level: int) -> int:
+        """How many nogoods were filed at exactly ``level``."""
+        return sum(1 for lv in self._levels if lv == level)
 
 
 @dataclass
@@ -96,23 +115,40 @@ class _LevelData:
     below: int
     nodes: int
     mutex: dict[int, int]
-    candidates: dict[int, list[int]] = field(default_factory=dict)
+    candidates: dict[int, int] = field(default_factory=dict)
 
 
 class _Frame:
     """The assignment search for one (level, goal set), in the goal set's canonical numbering.
 
-    Variables are the goals in ``order``; ``node_of[p]`` is the node chosen for
-    variable ``p`` (-1 unassigned, -2 covered by an earlier choice); ``conf[p]``
-    the earlier variables blamed for the values of ``p`` that failed (a bitset of
-    positions) and ``inv[p]`` every variable involved in those failures.
+    Variables are the goals in ``order``. For variable ``p``: ``node_of[p]`` is the
+    node chosen (-1 unassigned, -2 covered by an earlier choice), ``left[p]`` the
+    candidates not tried yet (a node bitset: the no-op first, as it has the lowest
+    id), ``conf[p]`` the earlier variables blamed for its failed values and
+    ``inv[p]`` every variable involved in those failures (bitsets of positions);
+    ``chosen``/``blocked``/``covered``/``need`` hold the state before ``p`` was assigned.
     """
 
-    __slots__ = ("cands", "chosen", "conf", "data", "i", "inv", "k", "key", "node_of", "order", "perm", "snap", "vidx")
+    __slots__ = (
+        "blocked",
+        "cands",
+        "chosen",
+        "conf",
+        "covered",
+        "data",
+        "inv",
+        "k",
+        "key",
+        "left",
+        "need",
+        "node_of",
+        "order",
+        "perm",
+        "sub",
+        "where",
+    )
 
-    def __init__(
-        self, k: int, key: int, perm: object, data: _LevelData, order: list[int], cands: list[list[int]]
-    ) -> None:
+    def __init__(self, k: int, key: int, perm: object, data: _LevelData, order: list[int], cands: list[int]) -> None:
         m = len(order)
         self.k = k
         self.key = key
@@ -120,14 +156,17 @@ class _Frame:
         self.data = data
         self.order = order
         self.cands = cands
-        self.i = 0
-        self.vidx = [0] * m
+        self.left = [0] * m
         self.node_of = [-1] * m
         self.conf = [0] * m
         self.inv = [0] * m
-        self.snap: list[tuple[int, int, int]] = [(0, 0, 0)] * m
-        self.chosen = 0
-        """The nodes chosen so far (a bitset), valid once every variable is assigned."""
+        self.chosen = [0] * (m + 1)
+        self.blocked = [0] * (m + 1)
+        self.covered = [0] * (m + 1)
+        self.need = [0] * (m + 1)
+        self.where: dict[int, int] = {}
+        self.sub = 0
+        """The subgoals of the complete assignment (valid after ``_COMPLETE``)."""
 
 
 _COMPLETE = -1
@@ -143,19 +182,16 @@ class Extractor:
     def __init__(self, graph: PlanningGraph, symmetry: Symmetry | None = None) -> None:
         self.graph = graph
         self.symmetry = symmetry if symmetry is not None and symmetry.active else None
-        self.tables: list[NogoodTable] = []
+        self.nogoods = NogoodTable()
+        """Every nogood learnt, with its level (canonical numbering when symmetries are used)."""
         self._solved: list[dict[int, list[int]]] = []
+        self._hits: list[dict[int, int]] = []
+        """Per level: goal sets found to contain a nogood (a nogood stays one, so hits can be cached)."""
         self._levels: dict[int, _LevelData] = {}
         self.frames = 0
         """How many goal sets were searched (not answered from the tables)."""
 
     # -- tables ------------------------------------------------------------------
-
-    def table(self, k: int) -> NogoodTable:
-        """The nogoods memoised at level ``k`` (canonical numbering when symmetries are used)."""
-        while len(self.tables) <= k:
-            self.tables.append(NogoodTable())
-        return self.tables[k]
 
     def _solved_at(self, k: int) -> dict[int, list[int]]:
         while len(self._solved) <= k:
@@ -170,12 +206,16 @@ class Extractor:
         return bool(self._lookup(k, key))
 
     def _lookup(self, k: int, key: int) -> int:
-        tables = self.tables
-        for j in range(k, len(tables)):
-            found = tables[j].find(key)
-            if found:
-                return found
-        return 0
+        hits = self._hits
+        while len(hits) <= k:
+            hits.append({})
+        found = hits[k].get(key)
+        if found is not None:
+            return found
+        found = self.nogoods.find(key, k)
+        if found and len(hits[k]) < 2_000_000:
+            hits[k][key] = found
+        return found
 
     def _data(self, k: int) -> _LevelData:
         stable = self.graph.stable_level(k)
@@ -187,12 +227,13 @@ class Extractor:
             self._levels[stable] = data
         return data
 
-    def _candidates(self, data: _LevelData, fact: int) -> list[int]:
+    def _candidates(self, data: _LevelData, fact: int) -> int:
         found = data.candidates.get(fact)
         if found is None:
             graph = self.graph
-            found = [fact] if data.below >> fact & 1 else []
-            found.extend(bits(graph.adders[fact] & data.nodes & graph.op_nodes))
+            found = graph.adders[fact] & data.nodes & graph.op_nodes
+            if data.below >> fact & 1:
+                found |= 1 << fact
             data.candidates[fact] = found
         return found
 
@@ -236,7 +277,7 @@ class Extractor:
         data = self._data(k)
         facts = list(bits(key))
         cands = [self._candidates(data, f) for f in facts]
-        index = sorted(range(len(facts)), key=lambda j: (len(cands[j]), facts[j]))
+        index = sorted(range(len(facts)), key=lambda j: (cands[j].bit_count(), facts[j]))
         return _Frame(k, key, perm, data, [facts[j] for j in index], [cands[j] for j in index]), None, 0
 
     def _close(self, frame: _Frame, solution: list[int] | None, nogood: int) -> tuple[list[int] | None, int]:
@@ -248,7 +289,7 @@ class Extractor:
                 assert symmetry is not None
                 solution = symmetry.unmap_layout(solution, frame.perm)
             return solution, 0
-        self.table(frame.k).add(nogood)
+        self.nogoods.add(nogood, frame.k)
         if frame.perm is not None:
             assert symmetry is not None
             nogood = symmetry.unmap_facts(nogood, frame.perm)
@@ -266,7 +307,8 @@ class Extractor:
             if answered:
                 answered = False
                 if solution is not None:
-                    solution, nogood = self._close(f, [*solution, f.chosen], 0)
+                    m = len(f.order)
+                    solution, nogood = self._close(f, [*solution, f.chosen[m]], 0)
                     stack.pop()
                     answered = True
                     continue
@@ -277,15 +319,14 @@ class Extractor:
                     u = node_of[p]
                     if u >= 0 and pre[u] & nogood:
                         blame |= 1 << p
-                outcome = self._backjump(f, blame, blame)
+                h = blame.bit_length() - 1
+                f.conf[h] |= blame & ~(1 << h)
+                f.inv[h] |= blame
+                outcome = self._advance(f, h, resume=True)
             else:
-                outcome = self._advance(f)
+                outcome = self._advance(f, 0, resume=False)
             if outcome == _COMPLETE:
-                sub = 0
-                for u in f.node_of:
-                    if u >= 0:
-                        sub |= pre[u]
-                child, solution, nogood = self._open(f.k - 1, sub)
+                child, solution, nogood = self._open(f.k - 1, f.sub)
                 if child is None:
                     answered = True
                 else:
@@ -297,80 +338,66 @@ class Extractor:
             answered = True
         return solution
 
-    def _backjump(self, f: _Frame, conflict: int, involved: int) -> int:
-        """Resume at the latest variable of ``conflict``; if there is none, the frame's nogood."""
-        h = conflict.bit_length() - 1
-        if h < 0:
-            order = f.order
-            nogood = 0
-            for p in bits(involved):
-                nogood |= 1 << order[p]
-            return nogood
-        f.conf[h] |= conflict & ~(1 << h)
-        f.inv[h] |= involved
-        node_of, vidx, conf = f.node_of, f.vidx, f.conf
-        for p in range(h + 1, len(node_of)):
-            node_of[p] = -1
-            vidx[p] = 0
-            conf[p] = 0
-        f.i = h
-        return self._advance(f, resume=True)
+    def _advance(self, f: _Frame, i: int, *, resume: bool) -> int:  # noqa: C901  (one loop, kept flat for speed)
+        """Assign the variables from ``i`` on: ``_COMPLETE``, or the frame's nogood when it fails.
 
-    def _advance(self, f: _Frame, *, resume: bool = False) -> int:
-        """Assign the variables from ``f.i`` on: ``_COMPLETE``, or the frame's nogood when it fails.
-
-        With ``resume`` the variable ``f.i`` tries its next value (it was assigned before).
+        With ``resume`` variable ``i`` (assigned before, and blamed for a failure) tries
+        its next value and every later variable is entered afresh.
         """
         add = self.graph.add
+        pre = self.graph.pre
         mutex = f.data.mutex
-        order, cands, vidx, node_of, conf, inv, snap = f.order, f.cands, f.vidx, f.node_of, f.conf, f.inv, f.snap
+        order, cands, left, node_of, conf, inv = f.order, f.cands, f.left, f.node_of, f.conf, f.inv
+        chosen_at, blocked_at, covered_at, need_at, where = f.chosen, f.blocked, f.covered, f.need, f.where
         m = len(order)
-        i = f.i
-        chosen = blocked = covered = 0
         while True:
-            if i == m:
-                f.i = i
-                f.chosen = chosen
-                return _COMPLETE
             if not resume:
+                if i == m:
+                    f.sub = need_at[m]
+                    return _COMPLETE
                 # enter variable i afresh
-                snap[i] = (chosen, blocked, covered)
-                vidx[i] = 0
                 conf[i] = 0
                 inv[i] = 1 << i
-                if covered >> order[i] & 1:
+                if covered_at[i] >> order[i] & 1:
                     node_of[i] = -2
+                    chosen_at[i + 1] = chosen_at[i]
+                    blocked_at[i + 1] = blocked_at[i]
+                    covered_at[i + 1] = covered_at[i]
+                    need_at[i + 1] = need_at[i]
                     i += 1
                     continue
-            else:
-                # resumed (only decided variables are ever blamed, so never a covered one)
-                resume = False
-                chosen, blocked, covered = snap[i]
-            options = cands[i]
-            j = vidx[i]
-            picked = -1
-            while j < len(options):
-                v = options[j]
-                j += 1
-                if blocked >> v & 1:
-                    # mutex with an earlier choice: blame the earliest variable that made it
-                    hits = mutex[v] & chosen
-                    for p in range(i):
-                        u = node_of[p]
-                        if u >= 0 and hits >> u & 1:
-                            conf[i] |= 1 << p
-                            inv[i] |= 1 << p
-                            break
-                    continue
-                picked = v
-                break
-            vidx[i] = j
-            if picked >= 0:
-                node_of[i] = picked
-                snap_i = snap[i]
-                chosen = snap_i[0] | 1 << picked
-                blocked = snap_i[1] | mutex[picked]
-                covered = snap_i[2] | add[picked]
+                left[i] = cands[i]
+            resume = False
+            blocked = blocked_at[i]
+            options = left[i]
+            available = options & ~blocked
+            skipped = options if not available else options & blocked & ((available & -available) - 1)
+            if skipped:
+                # mutex with an earlier choice: blame the earliest variable that made it
+                chosen = chosen_at[i]
+                while skipped:
+                    s = skipped & -skipped
+                    skipped ^= s
+                    hits = mutex[s.bit_length() - 1] & chosen
+                    first = i
+                    while hits:
+                        h = hits & -hits
+                        hits ^= h
+                        p = where[h.bit_length() - 1]
+                        if p < first:
+                            first = p
+                    conf[i] |= 1 << first
+                    inv[i] |= 1 << first
+            if available:
+                low = available & -available
+                left[i] = options & ~((low << 1) - 1)
+                v = low.bit_length() - 1
+                node_of[i] = v
+                where[v] = i
+                chosen_at[i + 1] = chosen_at[i] | low
+                blocked_at[i + 1] = blocked | mutex[v]
+                covered_at[i + 1] = covered_at[i] | add[v]
+                need_at[i + 1] = need_at[i] | pre[v]
                 i += 1
                 continue
             # variable i exhausted: jump back to the latest variable blamed
@@ -383,9 +410,5 @@ class Extractor:
                 return nogood
             conf[h] |= conf[i] & ~(1 << h)
             inv[h] |= inv[i]
-            for p in range(h + 1, i + 1):
-                node_of[p] = -1
-                vidx[p] = 0
-                conf[p] = 0
             i = h
             resume = True

@@ -84,7 +84,7 @@ class Solver:
                     if not possible:
                         pending.discard(i)  # absent or mutex in the levelled-off graph: never
                         continue
-                    count = extractor.table(n).count
+                    count = extractor.nogoods.count(n)
                     if history.get(i) == count and self._never(n, goals):
                         pending.discard(i)
                         continue
@@ -104,7 +104,7 @@ class Solver:
         fixpoint; ``goals`` is unreachable if it still contains one of them.
         """
         extractor = self.extractor
-        family = {ng for j in range(n, len(extractor.tables)) for ng in extractor.table(j).nogoods()}
+        family = set(extractor.nogoods.nogoods(n))
         key = goals
         if extractor.symmetry is not None:
             key = extractor.symmetry.canonical_facts(goals)[0]

@@ -211,8 +211,8 @@ class FoataSearch:
                     if child is not None:
                         node.children.append((ops, tuple(bits(ops)), child))
                     continue
-                if extractor.known_nogood(ck, sub):
-                    memo[ckey] = None
+                if not extractor.solvable(ck, sub):
+                    memo[ckey] = None  # not even a GraphPlan solution below: no Foata layout either
                     continue
                 pending.append((ops, ckey))
                 stack.append((ckey, self.choices(ck, sub, child_above), Node(ck, sub, child_above), []))
