@@ -84,23 +84,20 @@ class GroundTask:
 
 
 def _subtypes(domain: Domain) -> dict[str, set[str]]:
+    """Type name → itself and every type below it (iteratively: any depth, cycles tolerated)."""
     children: dict[str, set[str]] = {}
     for t in domain.types:
         children.setdefault(t.parent or "object", set()).add(t.name)
     closure: dict[str, set[str]] = {}
-
-    def walk(name: str, seen: set[str]) -> set[str]:
-        if name in closure:
-            return closure[name]
-        result = {name}
-        for child in children.get(name, ()):
-            if child not in seen:
-                result |= walk(child, seen | {child})
-        closure[name] = result
-        return result
-
     for name in {"object", *(t.name for t in domain.types), *children}:
-        walk(name, {name})
+        result = {name}
+        stack = [name]
+        while stack:
+            for child in children.get(stack.pop(), ()):
+                if child not in result:
+                    result.add(child)
+                    stack.append(child)
+        closure[name] = result
     return closure
 
 
@@ -137,48 +134,53 @@ def _groundings(
         key=lambda a: (a.predicate not in static_predicates, len(reached.get(a.predicate, ()))),
     )
     free_params = [p.name for p in schema.parameters]
+    negatives = schema.negative_preconditions
 
-    def join(index: int, binding: dict[str, str]) -> Iterator[dict[str, str]]:
-        if index == len(pres):
-            rest = [p for p in free_params if p not in binding]
-            yield from enumerate_rest(rest, 0, binding)
-            return
-        atom = pres[index]
-        for values in reached.get(atom.predicate, ()):
-            new = binding
-            ok = True
-            for arg, value in zip(atom.args, values, strict=True):
-                if arg.startswith("?"):
-                    bound = new.get(arg)
-                    if bound is None:
-                        if value not in typed[arg]:
+    def statically_blocked(binding: dict[str, str]) -> bool:
+        for atom in negatives:
+            fact = _bind(atom, binding)
+            if fact[0] in static_predicates and fact in static_true:
+                return True
+        return False
+
+    # depth-first over the preconditions, then the parameters they leave free; an explicit
+    # stack keeps long precondition or parameter lists clear of Python's recursion limit
+    stack: list[tuple[int, dict[str, str]]] = [(0, {})]
+    while stack:
+        index, binding = stack.pop()
+        if index < len(pres):
+            atom = pres[index]
+            found = []
+            for values in reached.get(atom.predicate, ()):
+                new = binding
+                ok = True
+                for arg, value in zip(atom.args, values, strict=True):
+                    if arg.startswith("?"):
+                        bound = new.get(arg)
+                        if bound is None:
+                            if value not in typed[arg]:
+                                ok = False
+                                break
+                            if new is binding:
+                                new = dict(binding)
+                            new[arg] = value
+                        elif bound != value:
                             ok = False
                             break
-                        if new is binding:
-                            new = dict(binding)
-                        new[arg] = value
-                    elif bound != value:
+                    elif arg != value:
                         ok = False
                         break
-                elif arg != value:
-                    ok = False
-                    break
-            if ok:
-                yield from join(index + 1, new)
-
-    def enumerate_rest(rest: list[str], index: int, binding: dict[str, str]) -> Iterator[dict[str, str]]:
-        if index == len(rest):
-            for atom in schema.negative_preconditions:
-                fact = _bind(atom, binding)
-                if fact[0] in static_predicates and fact in static_true:
-                    return
-            yield binding
-            return
-        name = rest[index]
-        for value in sorted(typed[name]):
-            yield from enumerate_rest(rest, index + 1, {**binding, name: value})
-
-    yield from join(0, {})
+                if ok:
+                    found.append((index + 1, new))
+            stack.extend(reversed(found))
+            continue
+        rest = [p for p in free_params if p not in binding]
+        if not rest:
+            if not statically_blocked(binding):
+                yield binding
+            continue
+        name = rest[0]
+        stack.extend((index, {**binding, name: value}) for value in sorted(typed[name], reverse=True))
 
 
 def _fact_text(fact: Fact) -> str:

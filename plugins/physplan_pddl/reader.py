@@ -83,8 +83,9 @@ def _tokens(text: str) -> Iterator[tuple[str, int]]:
             yield c, line
             i += 1
         else:
-            j = i
-            while j < n and not text[j].isspace() and text[j] not in "();":
+            # like Fast Downward's reader, a '?' always starts a new token: '(aircraft?a)' is '(aircraft ?a)'
+            j = i + 1
+            while j < n and not text[j].isspace() and text[j] not in "();?":
                 j += 1
             yield text[i:j], line
             i = j
@@ -335,14 +336,10 @@ class _DomainReader:
             return []
         if not isinstance(node, SExpr):
             raise self.where.error(_line(node, self.top.line), f"action {aname}: {what} must be a list")
-        if not node:
-            return []
-        if node[0] == "and":
-            result: list[_Literal] = []
-            for child in node[1:]:
-                result.extend(self._conjunction(child, aname, declared, what, allow_negative=allow_negative))
-            return result
-        return [self._literal(node, aname, declared, what, allow_negative=allow_negative)]
+        result: list[_Literal] = []
+        for part in _conjuncts(node, self.where, f"action {aname}: {what}"):
+            result.append(self._literal(part, aname, declared, what, allow_negative=allow_negative))
+        return result
 
     def _literal(
         self, node: SExpr, aname: str, declared: dict[str, str], what: str, *, allow_negative: bool
@@ -372,6 +369,26 @@ class _DomainReader:
                     raise self.where.error(arg.line, f"{where}: undeclared parameter {arg}")
             elif arg not in self.constants:
                 raise self.where.error(arg.line, f"{where}: {arg} is neither a parameter nor a constant")
+
+
+def _conjuncts(node: SExpr, where: _Where, context: str) -> list[SExpr]:
+    """The conjuncts of ``node`` with nested ``(and ...)`` flattened, in order (iteratively: any depth).
+
+    :raises ScenarioError: for a conjunct that is not a list.
+    """
+    result: list[SExpr] = []
+    stack: list[object] = [node]
+    while stack:
+        item = stack.pop()
+        if not isinstance(item, SExpr):
+            raise where.error(_line(item, node.line), f"{context}: expected a list like '(pred ...)', found {item}")
+        if not item:
+            continue
+        if item[0] == "and":
+            stack.extend(reversed(item[1:]))
+        else:
+            result.append(item)
+    return result
 
 
 def _unique(atoms: Iterable[Atom]) -> list[Atom]:
@@ -462,7 +479,7 @@ def parse_problem(text: str, source: str, domain: Domain) -> Problem:
 
     def conjunction(node: object) -> tuple[Atom, ...]:
         if isinstance(node, SExpr) and node and node[0] == "and":
-            return tuple(_unique(atom(child, "goal") for child in node[1:]))
+            return tuple(_unique(atom(child, "goal") for child in _conjuncts(node, where, "goal")))
         return (atom(node, "goal"),)
 
     goal_line = top.line
