@@ -86,66 +86,77 @@ class FoataSearch:
         self.nodes: dict[tuple[int, int, int], Node | None] = {}
         self._leaves: dict[int, Node | None] = {}
         self._undoers: dict[int, int] = {}
+        self._level_data: dict[int, tuple[int, int, dict[int, int], dict[int, int]]] = {}
         self.choices_tried = 0
 
     # -- choices at one level -----------------------------------------------------
 
-    def choices(self, k: int, goals: int, above: int) -> Iterator[tuple[int, int]]:
+    def _achievers(self, k: int) -> tuple[int, int, dict[int, int], dict[int, int]]:
+        """(facts below, nodes, node mutexes, fact → its achieving action nodes) of action level ``k``."""
+        stable = self.graph.stable_level(k)
+        found = self._level_data.get(stable)
+        if found is None:
+            graph = self.graph
+            level = graph.level(stable)
+            assert level.node_mutex is not None
+            found = (graph.level(stable - 1).facts, level.nodes, level.node_mutex, {})
+            self._level_data[stable] = found
+        return found
+
+    def choices(self, k: int, goals: int, above: int) -> Iterator[tuple[int, int]]:  # noqa: C901, PLR0912
         """Every (ops of the step at level ``k``, subgoals at ``k-1``) of a Foata layout, each once."""
         graph = self.graph
         nf = graph.num_facts
-        level = graph.level(k)
-        below = graph.level(k - 1).facts
-        nodes = level.nodes
-        mutex = level.node_mutex
-        assert mutex is not None
+        below, nodes, mutex, achiever_cache = self._achievers(k)
         add = graph.add
         pre = graph.pre
         dep_nodes = self.dep_nodes
-        op_nodes = graph.op_nodes
-        adders = graph.adders
-        achievers = {g: adders[g] & nodes & op_nodes for g in bits(goals)}
+        achievers = {}
+        for g in bits(goals):
+            found = achiever_cache.get(g)
+            if found is None:
+                found = achiever_cache[g] = graph.adders[g] & nodes & graph.op_nodes
+            achievers[g] = found
         order = sorted(achievers, key=lambda g: ((achievers[g]).bit_count() + (below >> g & 1), g))
         lists = {g: list(bits(achievers[g])) for g in order}
-        demand = [] if above == TOP else [self.dependents[a] for a in bits(above)]
-        seen: set[int] = set()
         m = len(order)
+        # what the actions above demand: each must depend on some action here
+        demand = [] if above == TOP else [self.dependents[a] << nf for a in bits(above)]
+        reach = [0] * (m + 1)
+        for i in range(m - 1, -1, -1):
+            reach[i] = reach[i + 1] | achievers[order[i]]
+        seen: set[int] = set()
         stack = [(0, 0, 0, 0, 0)]
         while stack:
             i, chosen, covered, nooped, blocked = stack.pop()
             while i < m and covered >> order[i] & 1:
                 i += 1
+            if demand:
+                hopeless = False
+                for d in demand:
+                    if not d & chosen and not d & reach[i] & ~blocked:
+                        hopeless = True
+                        break
+                if hopeless:
+                    continue
             if i == m:
                 if chosen in seen:
                     continue
                 seen.add(chosen)
                 self.choices_tried += 1
-                ops = chosen >> nf
-                if above != TOP and not ops:
+                if above != TOP and not chosen:
                     continue
-                fail = False
-                for d in demand:
-                    if not d & ops:
-                        fail = True
-                        break
-                if fail:
-                    continue
+                # each action must add a goal that no other action adds and none needs
                 needed = 0
+                once = 0
+                twice = 0
                 for u in bits(chosen):
                     needed |= pre[u]
-                if chosen & (chosen - 1):
-                    for u in bits(chosen):
-                        others = 0
-                        for v in bits(chosen ^ (1 << u)):
-                            others |= add[v]
-                        if not add[u] & goals & ~others & ~needed:
-                            fail = True
-                            break
-                    if fail:
-                        continue
-                elif chosen and not add[chosen.bit_length() - 1] & goals & ~needed:
-                    continue
-                yield ops, needed | nooped
+                    twice |= once & add[u]
+                    once |= add[u]
+                useful = goals & ~needed & ~twice
+                if all(add[u] & useful for u in bits(chosen)):
+                    yield chosen >> nf, needed | nooped
                 continue
             g = order[i]
             bit = 1 << g
@@ -155,9 +166,7 @@ class FoataSearch:
             for u in lists[g]:
                 if blocked >> u & 1 or add[u] & nooped:
                     continue
-                pending.append(
-                    (i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u] | dep_nodes[u - nf])
-                )
+                pending.append((i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u] | dep_nodes[u - nf]))
             stack.extend(reversed(pending))  # no-op first, then the achievers in order
 
     # -- the DAG --------------------------------------------------------------------

@@ -30,6 +30,7 @@ Permutations are tuples mapping object index to object index.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 
 from physplan.models import Domain, Problem
@@ -39,6 +40,9 @@ from physplan_graphplan.grounding import GroundTask, bits
 __all__ = ["Symmetry"]
 
 Perm = tuple[int, ...]
+
+_WORTHWHILE = 6
+"""Below this group order (e.g. one pair of interchangeable objects) canonicalising costs more than it saves."""
 
 
 def _cells(
@@ -106,7 +110,10 @@ class Symmetry:
         self.task = task
         n = len(self.objects)
         cell_of = [-1] * n
-        for c, cell in enumerate(self.init_cells):
+        # goal sets are canonicalised under the goal group: the init group only adds
+        # permutations that the goal sets met in a backward search distinguish anyway
+        self.cells = self.goal_cells
+        for c, cell in enumerate(self.cells):
             for o in cell:
                 cell_of[o] = c
         self.cell_of = cell_of
@@ -132,8 +139,13 @@ class Symmetry:
         for f, cell_args in enumerate(self.fact_cell_args):
             if cell_args:
                 self.movable |= 1 << f
-        self.active = bool(self.init_cells)
-        """Whether any two objects are interchangeable."""
+        orbit = 1
+        for cell in self.cells:
+            orbit *= math.factorial(len(cell))
+        self.group_order = orbit
+        """The order of the goal group (a product of factorials)."""
+        self.active = orbit >= _WORTHWHILE
+        """Whether canonicalising goal sets pays: the goal group has at least ``_WORTHWHILE`` elements."""
         self._cache: dict[int, tuple[int, Perm | None]] = {}
 
     def _parse(self, text: str) -> tuple[str, tuple[int, ...]]:
@@ -201,7 +213,7 @@ class Symmetry:
         if not movable:
             result: tuple[int, Perm | None] = (facts, None)
         else:
-            perm = self._relabel(list(bits(movable)), self.init_cells)
+            perm = self._relabel(list(bits(movable)), self.cells)
             result = (self.map_facts(facts, perm), perm)
         if len(self._cache) < 500_000:
             self._cache[facts] = result
