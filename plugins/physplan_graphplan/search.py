@@ -60,6 +60,8 @@ class Node:
     k: int
     goals: int
     above: int
+    parent_goals: int = 0
+    """The goal set of level ``k+1`` when ``above`` is a step (it decides the two local redundancy filters)."""
     children: list[tuple[int, tuple[int, ...], Node]] = field(default_factory=list)
     lengths: int = 0
     best: dict[int, tuple[int, ...]] = field(default_factory=dict)
@@ -67,6 +69,9 @@ class Node:
 
 
 _LEAF_LENGTHS = 1
+
+_Key = tuple[int, int, int, int]
+"""(level, goals, above, goals of the level above)."""
 
 
 class FoataSearch:
@@ -83,7 +88,7 @@ class FoataSearch:
         self.extractor = extractor
         nf = graph.num_facts
         self.dep_nodes = [d << nf for d in dependents]
-        self.nodes: dict[tuple[int, int, int], Node | None] = {}
+        self.nodes: dict[_Key, Node | None] = {}
         self._leaves: dict[int, Node | None] = {}
         self._undoers: dict[int, int] = {}
         self._level_data: dict[int, tuple[int, int, dict[int, int], dict[int, int]]] = {}
@@ -103,14 +108,23 @@ class FoataSearch:
             self._level_data[stable] = found
         return found
 
-    def choices(self, k: int, goals: int, above: int) -> Iterator[tuple[int, int]]:  # noqa: C901, PLR0912
-        """Every (ops of the step at level ``k``, subgoals at ``k-1``) of a Foata layout, each once."""
+    def choices(  # noqa: C901, PLR0912, PLR0915
+        self, k: int, goals: int, above: int, parent_goals: int = 0
+    ) -> Iterator[tuple[int, int]]:
+        """Every (ops of the step at level ``k``, subgoals at ``k-1``) of a Foata layout, each once.
+
+        Under a step ``above`` whose level had the goals ``parent_goals``, a choice is
+        also dropped when its subgoals contain ``parent_goals`` (both steps could be
+        removed) or when one of its actions is undone by an action above that alone
+        uses its effects (the pair could be removed).
+        """
         graph = self.graph
         nf = graph.num_facts
         below, nodes, mutex, achiever_cache = self._achievers(k)
         add = graph.add
         pre = graph.pre
         dep_nodes = self.dep_nodes
+        ops_list = graph.task.ops
         achievers = {}
         for g in bits(goals):
             found = achiever_cache.get(g)
@@ -155,8 +169,13 @@ class FoataSearch:
                     twice |= once & add[u]
                     once |= add[u]
                 useful = goals & ~needed & ~twice
-                if all(add[u] & useful for u in bits(chosen)):
-                    yield chosen >> nf, needed | nooped
+                if not all(add[u] & useful for u in bits(chosen)):
+                    continue
+                sub = needed | nooped
+                ops = chosen >> nf
+                if above != TOP and (not parent_goals & ~sub or self._undone(above, parent_goals, ops, ops_list)):
+                    continue
+                yield ops, sub
                 continue
             g = order[i]
             bit = 1 << g
@@ -182,12 +201,14 @@ class FoataSearch:
     def node(self, k: int, goals: int, above: int = TOP) -> Node | None:
         """The DAG node of (``k``, ``goals``, ``above``) with every layout below it, or None if there is none.
 
+        Nodes under a step are keyed by the goals of the step's level too (see :meth:`choices`).
+
         ``goals`` must be present and pairwise non-mutex at level ``k``. Built
         depth-first with an explicit stack (no recursion limit).
         """
         if k == 0:
             return self._leaf(goals)
-        key = (k, goals, above)
+        key = (k, goals, above, 0)
         memo = self.nodes
         if key in memo:
             return memo[key]
@@ -195,7 +216,7 @@ class FoataSearch:
         # frames: (key, choice iterator, node under construction, pending (ops, child key))
         root = Node(k, goals, above)
         stack: list[
-            tuple[tuple[int, int, int], Iterator[tuple[int, int]], Node, list[tuple[int, tuple[int, int, int]]]]
+            tuple[_Key, Iterator[tuple[int, int]], Node, list[tuple[int, _Key]]]
         ]
         stack = [(key, self.choices(k, goals, above), root, [])]
         while stack:
@@ -209,12 +230,13 @@ class FoataSearch:
             for ops, sub in iterator:
                 ck = node.k - 1
                 child_above = ops if ops else node.above
+                child_parent = node.goals if ops else node.parent_goals
                 if ck == 0:
                     child = self._leaf(sub)
                     if child is not None:
                         node.children.append((ops, tuple(bits(ops)), child))
                     continue
-                ckey = (ck, sub, child_above)
+                ckey = (ck, sub, child_above, child_parent)
                 if ckey in memo:
                     child = memo[ckey]
                     if child is not None:
@@ -224,7 +246,14 @@ class FoataSearch:
                     memo[ckey] = None  # not even a GraphPlan solution below: no Foata layout either
                     continue
                 pending.append((ops, ckey))
-                stack.append((ckey, self.choices(ck, sub, child_above), Node(ck, sub, child_above), []))
+                stack.append(
+                    (
+                        ckey,
+                        self.choices(ck, sub, child_above, child_parent),
+                        Node(ck, sub, child_above, child_parent),
+                        [],
+                    )
+                )
                 descended = True
                 break
             if descended:
@@ -344,8 +373,6 @@ class FoataSearch:
                     sub = child.goals
                     if any(not t & ~sub for t in child_trail):
                         continue  # a goal set above is contained below: everything between is removable
-                    if above != TOP and self._undone(above, above_goals, ops, ops_list):
-                        continue
                 child_steps = (step, *steps) if ops else steps
                 child_key = self.best(child, r) + step + suffix
                 heapq.heappush(
