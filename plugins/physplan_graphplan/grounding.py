@@ -5,6 +5,11 @@ the delete relaxation) are built, by joining each schema's preconditions over
 the facts reached so far until nothing new appears — never over every
 permutation of the objects.
 
+Actions that change no state they apply in (all their add effects are
+preconditions, nothing is deleted — driving from a place to itself) are left
+out: no perfectly justified plan contains one, and in the planning graph the
+no-ops of their preconditions do everything they do.
+
 Negative preconditions are compiled away for the planning graph: an atom
 ``f`` that some action requires to be false gets a complementary fact
 ``(not f)``, added by the actions that delete ``f`` and deleted by those that
@@ -285,6 +290,10 @@ def ground(domain: Domain, problem: Problem) -> GroundTask:
                 delete |= 1 << i
                 if i in negated:
                     add |= 1 << negated[i]
+        if not add & ~pre and not delete:
+            # it changes no state it applies in (e.g. driving from a place to itself): no plan
+            # without detours uses it, and its no-ops do all it does in the planning graph
+            continue
         action = GroundAction(name=name, args=args)
         ops.append(GroundOp(action, str(action), pre, add, delete, dep_pre, dep_add, dep_del))
     ops.sort(key=lambda op: op.text)

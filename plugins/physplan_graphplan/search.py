@@ -88,6 +88,21 @@ class FoataSearch:
         self.extractor = extractor
         nf = graph.num_facts
         self.dep_nodes = [d << nf for d in dependents]
+        # an action that deletes a precondition of u can never be in the step just before u
+        # (the fact would have to be added back in that same step: a mutex), so only the
+        # other dependents can be the action that keeps u from moving down a level
+        ops = graph.task.ops
+        deleters: dict[int, int] = {}
+        for j, op in enumerate(ops):
+            for f in bits(op.delete):
+                deleters[f] = deleters.get(f, 0) | 1 << j
+        self.below_dependents = []
+        for j, op in enumerate(ops):
+            killers = 0
+            for f in bits(op.pre):
+                killers |= deleters.get(f, 0)
+            self.below_dependents.append(dependents[j] & ~killers)
+        self._foata_levels: list[int] = [0]
         self.nodes: dict[_Key, Node | None] = {}
         self._leaves: dict[int, Node | None] = {}
         self._undoers: dict[int, int] = {}
@@ -95,6 +110,33 @@ class FoataSearch:
         self.choices_tried = 0
 
     # -- choices at one level -----------------------------------------------------
+
+    def foata_level(self, k: int) -> int:
+        """The action nodes that can be in step ``k`` of a Foata layout (a superset, as a node bitset).
+
+        Step 1: the actions applicable initially; step ``k``: the actions of level ``k``
+        that depend on one that can be in step ``k-1`` (without deleting one of its
+        preconditions, which the step just before cannot do).
+        """
+        levels = self._foata_levels
+        graph = self.graph
+        nf = graph.num_facts
+        while len(levels) <= k:
+            j = len(levels)
+            nodes = graph.level(j).nodes & graph.op_nodes
+            if j == 1:
+                levels.append(nodes)
+                continue
+            previous = levels[j - 1] >> nf
+            found = 0
+            for u in bits(nodes):
+                if self.below_dependents[u - nf] & previous:
+                    found |= 1 << u
+            levels.append(found)
+            if found == levels[j - 1] and graph.leveled_off is not None and j > graph.leveled_off:
+                # stable from here on
+                pass
+        return levels[k]
 
     def _achievers(self, k: int) -> tuple[int, int, dict[int, int], dict[int, int]]:
         """(facts below, nodes, node mutexes, fact → its achieving action nodes) of action level ``k``."""
@@ -121,6 +163,7 @@ class FoataSearch:
         graph = self.graph
         nf = graph.num_facts
         below, nodes, mutex, achiever_cache = self._achievers(k)
+        allowed = self.foata_level(k)
         add = graph.add
         pre = graph.pre
         dep_nodes = self.dep_nodes
@@ -130,12 +173,19 @@ class FoataSearch:
             found = achiever_cache.get(g)
             if found is None:
                 found = achiever_cache[g] = graph.adders[g] & nodes & graph.op_nodes
-            achievers[g] = found
-        order = sorted(achievers, key=lambda g: ((achievers[g]).bit_count() + (below >> g & 1), g))
+            achievers[g] = found & allowed
+        # what the actions above demand: each must depend on some action here
+        demand = [] if above == TOP else [self.below_dependents[a] << nf for a in bits(above)]
+        wanted = 0
+        for d in demand:
+            wanted |= d
+        # goals whose achievers can meet a demand first (a demand that cannot be met is found
+        # before anything else is tried), then fewest achievers first: fail early, branch late
+        order = sorted(
+            achievers, key=lambda g: (not achievers[g] & wanted, achievers[g].bit_count() + (below >> g & 1), g)
+        )
         lists = {g: list(bits(achievers[g])) for g in order}
         m = len(order)
-        # what the actions above demand: each must depend on some action here
-        demand = [] if above == TOP else [self.dependents[a] << nf for a in bits(above)]
         reach = [0] * (m + 1)
         for i in range(m - 1, -1, -1):
             reach[i] = reach[i + 1] | achievers[order[i]]
