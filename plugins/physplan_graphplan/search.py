@@ -60,8 +60,9 @@ class Node:
     k: int
     goals: int
     above: int
-    parent_goals: int = 0
-    """The goal set of level ``k+1`` when ``above`` is a step (it decides the two local redundancy filters)."""
+    trail: tuple[int, ...] = ()
+    """The goal sets of the levels just above (nearest first, at most ``FoataSearch.window``) when ``above``
+    is a step: they decide the local redundancy filters."""
     children: list[tuple[int, tuple[int, ...], Node]] = field(default_factory=list)
     lengths: int = 0
     best: dict[int, tuple[int, ...]] = field(default_factory=dict)
@@ -70,8 +71,8 @@ class Node:
 
 _LEAF_LENGTHS = 1
 
-_Key = tuple[int, int, int, int]
-"""(level, goals, above, goals of the level above)."""
+_Key = tuple[int, int, int, tuple[int, ...]]
+"""(level, goals, above, goal sets of the levels just above)."""
 
 
 class FoataSearch:
@@ -103,6 +104,9 @@ class FoataSearch:
                 killers |= deleters.get(f, 0)
             self.below_dependents.append(dependents[j] & ~killers)
         self._foata_levels: list[int] = [0]
+        self.window = 1
+        self.prune = 2
+        """How many goal sets above a node are part of its key (and checked by its choices)."""
         self.nodes: dict[_Key, Node | None] = {}
         self._leaves: dict[int, Node | None] = {}
         self._undoers: dict[int, int] = {}
@@ -151,14 +155,14 @@ class FoataSearch:
         return found
 
     def choices(  # noqa: C901, PLR0912, PLR0915
-        self, k: int, goals: int, above: int, parent_goals: int = 0
+        self, k: int, goals: int, above: int, trail: tuple[int, ...] = ()
     ) -> Iterator[tuple[int, int]]:
         """Every (ops of the step at level ``k``, subgoals at ``k-1``) of a Foata layout, each once.
 
-        Under a step ``above`` whose level had the goals ``parent_goals``, a choice is
-        also dropped when its subgoals contain ``parent_goals`` (both steps could be
-        removed) or when one of its actions is undone by an action above that alone
-        uses its effects (the pair could be removed).
+        Under a step ``above`` with the goal sets ``trail`` of the levels above it, a
+        choice is also dropped when its subgoals contain one of them (every step in
+        between could be removed) or when one of its actions is undone by an action
+        just above that alone uses its effects (the pair could be removed).
         """
         graph = self.graph
         nf = graph.num_facts
@@ -223,7 +227,9 @@ class FoataSearch:
                     continue
                 sub = needed | nooped
                 ops = chosen >> nf
-                if above != TOP and (not parent_goals & ~sub or self._undone(above, parent_goals, ops, ops_list)):
+                if trail and (
+                    any(not g & ~sub for g in trail) or self._undone(above, trail[0], ops, ops_list)
+                ):
                     continue
                 yield ops, sub
                 continue
@@ -258,7 +264,7 @@ class FoataSearch:
         """
         if k == 0:
             return self._leaf(goals)
-        key = (k, goals, above, 0)
+        key: _Key = (k, goals, above, ())
         memo = self.nodes
         if key in memo:
             return memo[key]
@@ -280,27 +286,27 @@ class FoataSearch:
             for ops, sub in iterator:
                 ck = node.k - 1
                 child_above = ops if ops else node.above
-                child_parent = node.goals if ops else node.parent_goals
+                child_trail = (node.goals, *node.trail[: self.window - 1]) if ops else node.trail
                 if ck == 0:
                     child = self._leaf(sub)
                     if child is not None:
                         node.children.append((ops, tuple(bits(ops)), child))
                     continue
-                ckey = (ck, sub, child_above, child_parent)
+                ckey = (ck, sub, child_above, child_trail)
                 if ckey in memo:
                     child = memo[ckey]
                     if child is not None:
                         node.children.append((ops, tuple(bits(ops)), child))
                     continue
-                if not extractor.solvable(ck, sub):
+                if (extractor.known_nogood(ck, sub) if self.prune == 1 else not extractor.solvable(ck, sub) if self.prune == 2 else False):
                     memo[ckey] = None  # not even a GraphPlan solution below: no Foata layout either
                     continue
                 pending.append((ops, ckey))
                 stack.append(
                     (
                         ckey,
-                        self.choices(ck, sub, child_above, child_parent),
-                        Node(ck, sub, child_above, child_parent),
+                        self.choices(ck, sub, child_above, child_trail),
+                        Node(ck, sub, child_above, child_trail),
                         [],
                     )
                 )
