@@ -11,11 +11,11 @@ The public API::
 
 from __future__ import annotations
 
+import importlib
 import importlib.metadata
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from physplan.catalog import bundled_scenarios, load_scenario
 from physplan.errors import (
     CapabilityError,
     ComponentNotFound,
@@ -30,44 +30,112 @@ from physplan.errors import (
     ScenarioValidationError,
 )
 from physplan.hookspecs import hookimpl
-from physplan.models import (
-    ActionOutcome,
-    ActionSchema,
-    ActionStatus,
-    Application,
-    Atom,
-    Bounds,
-    Box,
-    Disc,
-    Domain,
-    FixedObstacle,
-    GroundAction,
-    MotionKind,
-    MotionRequest,
-    MovableObject,
-    Path,
-    PlanEvaluation,
-    PlanLimits,
-    PlanSet,
-    PlanStatus,
-    Polygon,
-    Pose2D,
-    Problem,
-    Ranking,
-    Region,
-    RegionKind,
-    Report,
-    Robot,
-    Scenario,
-    StepLog,
-    TaskPlan,
-    Trajectory,
-    World,
-)
-from physplan.pipeline import run
-from physplan.planning import plan_all
-from physplan.plugins import get_plugin_manager
-from physplan.registry import KINDS, Component, ComponentKind, Registry
+
+if TYPE_CHECKING:
+    from physplan.catalog import bundled_scenarios, load_scenario
+    from physplan.models import (
+        ActionOutcome,
+        ActionSchema,
+        ActionStatus,
+        Application,
+        Atom,
+        Bounds,
+        Box,
+        Disc,
+        Domain,
+        FixedObstacle,
+        GroundAction,
+        MotionKind,
+        MotionRequest,
+        MovableObject,
+        Path,
+        PlanEvaluation,
+        PlanLimits,
+        PlanSet,
+        PlanStatus,
+        Polygon,
+        Pose2D,
+        Problem,
+        Ranking,
+        Region,
+        RegionKind,
+        Report,
+        Robot,
+        Scenario,
+        StepLog,
+        TaskPlan,
+        Trajectory,
+        World,
+    )
+    from physplan.pipeline import run
+    from physplan.planning import plan_all
+    from physplan.plugins import get_plugin_manager as get_plugin_manager
+    from physplan.registry import KINDS, Component, ComponentKind, Registry
+
+# The rest of the public API is imported on first use (PEP 562), so that a command
+# that only plans (``physplan plans``) never loads the physics and plotting stack.
+_LAZY = {
+    "bundled_scenarios": "physplan.catalog",
+    "load_scenario": "physplan.catalog",
+    "run": "physplan.pipeline",
+    "plan_all": "physplan.planning",
+    "get_plugin_manager": "physplan.plugins",
+    "KINDS": "physplan.registry",
+    "Component": "physplan.registry",
+    "ComponentKind": "physplan.registry",
+    "Registry": "physplan.registry",
+    **dict.fromkeys(
+        (
+            "ActionOutcome",
+            "ActionSchema",
+            "ActionStatus",
+            "Application",
+            "Atom",
+            "Bounds",
+            "Box",
+            "Disc",
+            "Domain",
+            "FixedObstacle",
+            "GroundAction",
+            "MotionKind",
+            "MotionRequest",
+            "MovableObject",
+            "Path",
+            "PlanEvaluation",
+            "PlanLimits",
+            "PlanSet",
+            "PlanStatus",
+            "Polygon",
+            "Pose2D",
+            "Problem",
+            "Ranking",
+            "Region",
+            "RegionKind",
+            "Report",
+            "Robot",
+            "Scenario",
+            "StepLog",
+            "TaskPlan",
+            "Trajectory",
+            "World",
+        ),
+        "physplan.models",
+    ),
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'physplan' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})
+
 
 try:
     __version__ = importlib.metadata.version("physplan")
@@ -81,6 +149,9 @@ def components(kind: ComponentKind) -> dict[str, Callable[..., Any]]:
     :param kind: one of ``knowledge``, ``planner``, ``propagator``, ``motion``, ``cost``.
     :raises ValueError: for an unknown kind.
     """
+    from physplan.plugins import get_plugin_manager
+    from physplan.registry import KINDS
+
     if kind not in KINDS:
         raise ValueError(f"unknown component kind {kind!r}; kinds: {', '.join(KINDS)}")
     return {c.name: c.factory for c in get_plugin_manager().registry(kind)}
@@ -91,6 +162,8 @@ def component(kind: ComponentKind, name: str) -> Component:
 
     :raises ComponentNotFound: listing what is installed.
     """
+    from physplan.plugins import get_plugin_manager
+
     return get_plugin_manager().component(kind, name)
 
 
