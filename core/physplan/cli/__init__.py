@@ -7,6 +7,7 @@ exit status 2.
 
 from __future__ import annotations
 
+import importlib
 import os
 import sys
 from typing import Any
@@ -37,8 +38,54 @@ _HELP_ERRORS = tuple(
 )
 
 
+# Command name → the module that defines it. Modules are imported when their command
+# is used (or when every command is listed), so ``physplan plans`` does not load the
+# physics engines, the plotting stack or the OWL reader that other commands need.
+_COMMAND_MODULES = {
+    "execute": "_execute",
+    "export-pddl": "_knowledge",
+    "graph": "_plans",
+    "plans": "_plans",
+    "plugins": "_info",
+    "run": "_run",
+    "scenarios": "_info",
+    "show": "_knowledge",
+    "sim": "_sim",
+    "validate": "_knowledge",
+}
+
+
 class PhysplanGroup(click.Group):
-    """A click group that reports physplan errors and usage errors as one line, exit 2."""
+    """A click group that reports physplan errors and usage errors as one line, exit 2.
+
+    Its commands are imported on first use (see ``_COMMAND_MODULES``); reading
+    ``commands`` imports all of them.
+    """
+
+    @property  # type: ignore[override]
+    def commands(self) -> dict[str, click.Command]:
+        for module in dict.fromkeys(_COMMAND_MODULES.values()):
+            importlib.import_module(f"physplan.cli.{module}")
+        return self._commands
+
+    @commands.setter
+    def commands(self, value: dict[str, click.Command]) -> None:
+        self._commands = value
+
+    def add_command(self, cmd: click.Command, name: str | None = None) -> None:
+        name = name or cmd.name
+        if name is None:
+            raise TypeError("Command has no name.")
+        self._commands[name] = cmd
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        module = _COMMAND_MODULES.get(cmd_name)
+        if module is not None and cmd_name not in self._commands:
+            importlib.import_module(f"physplan.cli.{module}")
+        return self._commands.get(cmd_name)
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted(self.commands)
 
     def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
         try:
@@ -86,6 +133,3 @@ def main() -> None:
         os._exit(code)
     sys.exit(code)
 
-
-# Each command module attaches its commands to ``cli`` when imported.
-from physplan.cli import _execute, _info, _knowledge, _plans, _run, _sim  # noqa: E402, F401
