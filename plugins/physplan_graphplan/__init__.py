@@ -3,7 +3,9 @@
 Registers the task planner ``graphplan``: every trace class of perfectly
 justified plans up to the horizon (DESIGN.md, "What all plans means"), or with
 ``PlanLimits(mode="shortest")`` the classic first plan. Capability ``graph``:
-the planner also has ``graph_dot(domain, problem, limits, noops=, mutexes=)``.
+the planner also has ``graph_dot(domain, problem, limits, noops=, mutexes=)``;
+capability ``count``: ``count(domain, problem, limits)`` gives the number of
+classes and of their linearisations without listing them.
 """
 
 from __future__ import annotations
@@ -28,5 +30,13 @@ def physplan_register_task_planners(registry: Any) -> None:
         "graphplan",
         _factory,
         description="all-plans GraphPlan: every perfectly justified plan class up to the horizon (Foata form)",
-        capabilities={"typing", "negative-preconditions", "disjunctive-goals", "all-plans", "shortest", "graph"},
+        capabilities={
+            "typing",
+            "negative-preconditions",
+            "disjunctive-goals",
+            "all-plans",
+            "shortest",
+            "graph",
+            "count",
+        },
     )

@@ -198,11 +198,11 @@ def ground(domain: Domain, problem: Problem) -> GroundTask:
     :raises DomainError: if the problem names a predicate or object the domain does not know.
     """
     predicates = {p.name: p.arity for p in domain.predicates}
-    for fact in (*problem.init, *(a for alt in problem.goal for a in alt)):
-        if fact.predicate not in predicates:
-            raise DomainError(f"problem {problem.name!r}: {fact} uses unknown predicate {fact.predicate!r}")
-        if len(fact.args) != predicates[fact.predicate]:
-            raise DomainError(f"problem {problem.name!r}: {fact} has the wrong number of arguments")
+    for given in (*problem.init, *(a for alt in problem.goal for a in alt)):
+        if given.predicate not in predicates:
+            raise DomainError(f"problem {problem.name!r}: {given} uses unknown predicate {given.predicate!r}")
+        if len(given.args) != predicates[given.predicate]:
+            raise DomainError(f"problem {problem.name!r}: {given} has the wrong number of arguments")
     fluent_predicates = {a.predicate for s in domain.actions for a in (*s.add, *s.delete)}
     static_predicates = set(predicates) - fluent_predicates
     by_type = _objects_by_type(domain, problem)

@@ -29,7 +29,7 @@ from physplan_graphplan.search import TOP, FoataSearch, Node
 from physplan_graphplan.symmetry import Symmetry
 from physplan_graphplan.traces import Traces
 
-__all__ = ["GraphplanPlanner", "GraphplanStream", "Solver"]
+__all__ = ["GraphplanPlanner", "GraphplanStream", "PlanCount", "Solver", "decide_levels"]
 
 
 @dataclass
@@ -201,6 +201,35 @@ class Solver:
         for _, steps in self._classes(levels):
             yield self._plan(steps, self._goal_reached([i for step in steps for i in step]))
 
+    def count(self, levels: int) -> tuple[int, int]:
+        """(classes, linearisations) of ``ALL(levels)``, without building the plans.
+
+        With object symmetries, one class per group of symmetric ones is checked
+        and weighted by the group's size (perfect justification, the goal reached
+        and the number of linearisations are the same for every class of a group).
+        """
+        roots = self.roots(levels)
+        symmetry = self.symmetry
+        cells = tuple(frozenset(c) for c in symmetry.cells) if symmetry.cells else ()
+        if cells:
+            self.search.object_index = symmetry.index
+        root_goals = [root.goals for root in roots]
+        task = self.task
+        classes = 0
+        linear = 0
+        for index, steps, weight in self.search.weighted_layouts(roots, cells, symmetry.choice_key):
+            sequence = [i for step in steps for i in step]
+            if not self.traces.perfectly_justified(sequence):
+                continue
+            state = task.init
+            for i in sequence:
+                state = task.apply(state, task.ops[i])
+            if any(not goals & ~state for goals in root_goals[:index]):
+                continue  # found under an earlier root too: counted there
+            classes += weight
+            linear += weight * self.traces.linearisations(sequence)
+        return classes, linear
+
     def shortest_plan(self, levels: int) -> Iterator[TaskPlan]:
         """Classic GraphPlan: the first plan found at ``levels`` (no-ops dropped, Foata form)."""
         for goals in self.task.goals:
@@ -212,6 +241,39 @@ class Solver:
                 steps = self.traces.foata(sequence)
                 yield self._plan(steps, self._goal_reached([i for step in steps for i in step]))
                 return
+
+
+@dataclass(frozen=True)
+class PlanCount:
+    """How many plans ``ALL(T)`` holds, counted without listing them."""
+
+    horizon: int | None
+    """The levels searched (T); None if never decided."""
+    status: PlanStatus
+    classes: int
+    """Trace classes (each a perfectly justified plan in Foata form)."""
+    linearisations: int
+    """Sequential plans: the linearisations of every class together."""
+
+
+def decide_levels(solver: Solver, limits: PlanLimits) -> tuple[int, bool]:
+    """(the horizon T for ``limits`` in mode ``all``, whether a plan can exist).
+
+    Without a plan (no goal alternative can ever be reached) T is the level at which that was proved.
+    """
+    if limits.horizon is not None:
+        return limits.horizon, True
+    found = solver.horizon()
+    levels = found.levels
+    if not found.first:
+        return levels, False
+    # GraphPlan may place a producer in the same level as a consumer whose
+    # precondition already held; such a plan's Foata form is one step higher,
+    # so ALL(T) can be empty at the paper's T. Then T is the first level with
+    # a plan (at most the length of a shortest plan, so this ends).
+    while not solver.has_plan(levels):
+        levels += 1
+    return levels + limits.extra_levels, True
 
 
 class GraphplanStream:
@@ -244,25 +306,10 @@ class GraphplanStream:
         return int(limits.horizon)
 
     def _all(self, solver: Solver) -> Iterator[TaskPlan]:
-        limits = self.limits
-        if limits.horizon is not None:
-            self.horizon = limits.horizon
-            yield from solver.all_plans(limits.horizon)
-            return
-        found = solver.horizon()
-        levels = found.levels
-        if not found.first:
-            self.horizon = levels
-            return
-        # GraphPlan may place a producer in the same level as a consumer whose
-        # precondition already held; such a plan's Foata form is one step higher,
-        # so ALL(T) can be empty at the paper's T. Then T is the first level with
-        # a plan (at most the length of a shortest plan, so this ends).
-        while not solver.has_plan(levels):
-            levels += 1
-        levels += limits.extra_levels
+        levels, possible = decide_levels(solver, self.limits)
         self.horizon = levels
-        yield from solver.all_plans(levels)
+        if possible:
+            yield from solver.all_plans(levels)
 
     def __iter__(self) -> Iterator[TaskPlan]:
         solver = self.solver = Solver(self.domain, self.problem)
@@ -288,6 +335,21 @@ class GraphplanPlanner:
         :raises DomainError: when the problem names what the domain does not define.
         """
         return GraphplanStream(domain, problem, limits)
+
+    def count(self, domain: Domain, problem: Problem, limits: PlanLimits) -> PlanCount:
+        """How many classes ``ALL(T)`` has and how many sequential plans they stand for (capability ``count``).
+
+        ``limits.max_plans`` is ignored: everything is counted, nothing is listed.
+
+        :raises PlanningError: for a mode other than ``all``.
+        """
+        if limits.mode != "all":
+            raise PlanningError(f"graphplan: only mode 'all' can be counted, not {limits.mode!r}")
+        solver = Solver(domain, problem)
+        levels, possible = decide_levels(solver, limits)
+        classes, linear = solver.count(levels) if possible else (0, 0)
+        status = PlanStatus.SOLVED if classes else PlanStatus.UNSOLVABLE
+        return PlanCount(horizon=levels, status=status, classes=classes, linearisations=linear)
 
     def graph_dot(
         self, domain: Domain, problem: Problem, limits: PlanLimits, *, noops: bool = True, mutexes: bool = False

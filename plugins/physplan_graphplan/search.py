@@ -35,7 +35,7 @@ uses its effects. Perfect justification is checked on each complete layout.
 from __future__ import annotations
 
 import heapq
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 from physplan_graphplan.extraction import Extractor
@@ -104,6 +104,9 @@ class FoataSearch:
                 killers |= deleters.get(f, 0)
             self.below_dependents.append(dependents[j] & ~killers)
         self._foata_levels: list[int] = [0]
+        self._op_args: list[frozenset[str]] = [frozenset(op.action.args) for op in graph.task.ops]
+        self.object_index: dict[str, int] = {}
+        """Object name → index, as the symmetry numbers them (set by the solver when symmetries are used)."""
         self.window = 1
         self.prune = 2
         """How many goal sets above a node are part of its key (and checked by its choices)."""
@@ -227,9 +230,7 @@ class FoataSearch:
                     continue
                 sub = needed | nooped
                 ops = chosen >> nf
-                if trail and (
-                    any(not g & ~sub for g in trail) or self._undone(above, trail[0], ops, ops_list)
-                ):
+                if trail and (any(not g & ~sub for g in trail) or self._undone(above, trail[0], ops, ops_list)):
                     continue
                 yield ops, sub
                 continue
@@ -241,17 +242,18 @@ class FoataSearch:
             for u in lists[g]:
                 if blocked >> u & 1 or add[u] & nooped:
                     continue
-                pending.append((i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u] | dep_nodes[u - nf]))
+                pending.append(
+                    (i + 1, chosen | 1 << u, covered | add[u], nooped, blocked | mutex[u] | dep_nodes[u - nf])
+                )
             stack.extend(reversed(pending))  # no-op first, then the achievers in order
 
     # -- the DAG --------------------------------------------------------------------
 
     def _leaf(self, goals: int) -> Node | None:
-        found = self._leaves.get(goals, 0)
-        if found == 0:
-            found = Node(0, goals, TOP, lengths=_LEAF_LENGTHS) if not goals & ~self.graph.task.init else None
-            self._leaves[goals] = found
-        assert found != 0
+        if goals in self._leaves:
+            return self._leaves[goals]
+        found = Node(0, goals, TOP, lengths=_LEAF_LENGTHS) if not goals & ~self.graph.task.init else None
+        self._leaves[goals] = found
         return found
 
     def node(self, k: int, goals: int, above: int = TOP) -> Node | None:
@@ -271,9 +273,7 @@ class FoataSearch:
         extractor = self.extractor
         # frames: (key, choice iterator, node under construction, pending (ops, child key))
         root = Node(k, goals, above)
-        stack: list[
-            tuple[_Key, Iterator[tuple[int, int]], Node, list[tuple[int, _Key]]]
-        ]
+        stack: list[tuple[_Key, Iterator[tuple[int, int]], Node, list[tuple[int, _Key]]]]
         stack = [(key, self.choices(k, goals, above), root, [])]
         while stack:
             fkey, iterator, node, pending = stack[-1]
@@ -298,7 +298,13 @@ class FoataSearch:
                     if child is not None:
                         node.children.append((ops, tuple(bits(ops)), child))
                     continue
-                if (extractor.known_nogood(ck, sub) if self.prune == 1 else not extractor.solvable(ck, sub) if self.prune == 2 else False):
+                if (
+                    extractor.known_nogood(ck, sub)
+                    if self.prune == 1
+                    else not extractor.solvable(ck, sub)
+                    if self.prune == 2
+                    else False
+                ):
                     memo[ckey] = None  # not even a GraphPlan solution below: no Foata layout either
                     continue
                 pending.append((ops, ckey))
@@ -364,6 +370,11 @@ class FoataSearch:
             stack.pop()
         return node.best[length]
 
+    def _op_objects(self, step: tuple[int, ...]) -> frozenset[int]:
+        """The indices of the objects the actions of ``step`` mention."""
+        index = self.object_index
+        return frozenset(index[a] for u in step for a in self._op_args[u] if a in index)
+
     def undoers(self, op: int) -> int:
         """Ops ``b`` that ``op`` undoes: ``op`` restores only what ``b`` needed, ``b`` adds only what
         ``op`` deletes or what held already (compiled sets)."""
@@ -400,19 +411,21 @@ class FoataSearch:
         """The layouts of ``length`` actions below ``roots``, as Foata steps (level 1 first), in order
         of their actions, each once (a layout found under two roots is given once).
 
-        Layouts the whole-layout filters reject are skipped; perfect justification is the caller's.
+        Layouts the whole-layout filter rejects (a goal set contained in one below it)
+        are skipped; perfect justification is the caller's. A best-first walk: each
+        entry's key is the smallest sequence it can complete to, so entries leave the
+        heap in the order of the layouts they lead to.
         """
-        ops_list = self.graph.task.ops
-        heap: list[tuple[tuple[int, ...], int, Node, int, tuple[tuple[int, ...], ...], tuple[int, ...], int, int]] = []
+        heap: list[tuple[tuple[int, ...], int, Node, int, tuple[tuple[int, ...], ...], tuple[int, ...]]] = []
         counter = 0
         for root in roots:
             if root.lengths >> length & 1:
-                heap.append((self.best(root, length), counter, root, length, (), (), TOP, 0))
+                heap.append((self.best(root, length), counter, root, length, (), ()))
                 counter += 1
         heapq.heapify(heap)
         last: tuple[int, ...] | None = None
         while heap:
-            key, _, node, rest, steps, trail, above, above_goals = heapq.heappop(heap)
+            key, _, node, rest, steps, trail = heapq.heappop(heap)
             if node.k == 0:
                 if rest == 0 and key != last:
                     last = key
@@ -430,9 +443,55 @@ class FoataSearch:
                     if any(not t & ~sub for t in child_trail):
                         continue  # a goal set above is contained below: everything between is removable
                 child_steps = (step, *steps) if ops else steps
-                child_key = self.best(child, r) + step + suffix
-                heapq.heappush(
-                    heap,
-                    (child_key, counter, child, r, child_steps, child_trail, ops if ops else above, node.goals),
-                )
+                heapq.heappush(heap, (self.best(child, r) + step + suffix, counter, child, r, child_steps, child_trail))
                 counter += 1
+
+    def weighted_layouts(
+        self,
+        roots: list[Node],
+        cells: tuple[frozenset[int], ...],
+        key: Callable[[tuple[int, ...], tuple[frozenset[int], ...]], object] | None,
+    ) -> Iterator[tuple[int, tuple[tuple[int, ...], ...], int]]:
+        """(root index, layout, weight): one layout per group of symmetric layouts, with the group's size.
+
+        ``cells`` are sets of objects interchangeable in the whole problem (goal
+        included) and ``key(step, cells)`` is equal only for steps related by a
+        permutation within ``cells``. At each node the children are grouped by key;
+        one per group is followed, its weight multiplied by the group's size, and the
+        objects of its step become fixed below (so every layout below it is counted
+        once in the weights). Summing the weights of the layouts that pass a test the
+        symmetries preserve counts the layouts that pass it. With no cells (or no key)
+        every layout is given with weight 1. Depth-first, explicit stack.
+        """
+        stack: list[tuple[int, Node, tuple[frozenset[int], ...], int, tuple[tuple[int, ...], ...], tuple[int, ...]]]
+        stack = [(i, root, cells, 1, (), ()) for i, root in reversed(list(enumerate(roots)))]
+        op_objects = self._op_objects
+        while stack:
+            index, node, node_cells, weight, steps, trail = stack.pop()
+            if node.k == 0:
+                yield index, steps, weight
+                continue
+            # group key → [size, ops, step, child, child trail] of the first child with that key
+            groups: dict[object, tuple[int, int, tuple[int, ...], Node, tuple[int, ...]]] = {}
+            for ops, step, child in node.children:
+                child_trail = trail
+                if ops:
+                    child_trail = (*trail, node.goals)
+                    sub = child.goals
+                    if any(not t & ~sub for t in child_trail):
+                        continue
+                group_key: object = (ops,) if not node_cells or key is None or not ops else key(step, node_cells)
+                found = groups.get(group_key)
+                if found is None:
+                    groups[group_key] = (1, ops, step, child, child_trail)
+                else:
+                    groups[group_key] = (found[0] + 1, *found[1:])
+            pending = []
+            for size, ops, step, child, child_trail in groups.values():
+                child_cells = node_cells
+                if ops and node_cells:
+                    used = op_objects(step)
+                    child_cells = tuple(c for c in (cell - used for cell in node_cells) if len(c) > 1)
+                child_steps = (step, *steps) if ops else steps
+                pending.append((index, child, child_cells, weight * size, child_steps, child_trail))
+            stack.extend(reversed(pending))

@@ -222,7 +222,7 @@ class Symmetry:
     def _relabel(self, facts: Iterable[int], cells: Sequence[Sequence[int]]) -> Perm:
         """A permutation within ``cells`` sending the objects of ``facts`` to canonical slots."""
         cell_of = self.cell_of
-        colour: dict[int, object] = {}
+        colour: dict[int, int] = {}
         occurs: dict[int, list[int]] = {}
         fact_list = list(facts)
         for f in fact_list:
@@ -260,7 +260,7 @@ class Symmetry:
             present = [o for o in cell if o in occurs]
             if not present:
                 continue
-            present.sort(key=lambda o: (colour[o], o))  # type: ignore[return-value]
+            present.sort(key=lambda o: (colour[o], o))
             absent = [o for o in cell if o not in occurs]
             for slot, o in zip(cell, present + absent, strict=True):
                 perm[o] = slot
@@ -275,9 +275,9 @@ class Symmetry:
         being taken in the order of their shape (name and arguments, cell members blanked).
         """
         cell_index: dict[int, int] = {}
-        for c, cell in enumerate(cells):
+        for number, cell in enumerate(cells):
             for o in cell:
-                cell_index[o] = c
+                cell_index[o] = number
         shaped = []
         for u in ops:
             name, args = self.op_args[u]
@@ -289,13 +289,13 @@ class Symmetry:
         for (name, _), args in shaped:
             renamed = []
             for a in args:
-                c = cell_index.get(a)
-                if c is None:
+                which = cell_index.get(a)
+                if which is None:
                     renamed.append(a)
                     continue
                 if a not in rename:
-                    rename[a] = counters.get(c, 0)
-                    counters[c] = rename[a] + 1
-                renamed.append(-1 - 1000 * c - rename[a])
+                    rename[a] = counters.get(which, 0)
+                    counters[which] = rename[a] + 1
+                renamed.append(-1 - 1000 * which - rename[a])
             key.append((name, tuple(renamed)))
         return tuple(key)

@@ -100,6 +100,32 @@ class Traces:
             steps[step].append(op)
         return tuple(tuple(sorted(s)) for s in steps)
 
+    def linearisations(self, sequence: Sequence[int]) -> int:
+        """How many orders of ``sequence`` keep every pair of dependent actions in its order (one trace class).
+
+        Counts the ways through the down-sets of the dependence order, one size at a
+        time (only two sizes are held in memory).
+        """
+        n = len(sequence)
+        before = []
+        for j in range(n):
+            dep = self.dependents(sequence[j])
+            mask = 0
+            for i in range(j):
+                if dep >> sequence[i] & 1:
+                    mask |= 1 << i
+            before.append(mask)
+        ways = {0: 1}
+        for _ in range(n):
+            grown: dict[int, int] = {}
+            for done, count in ways.items():
+                for j in range(n):
+                    if not done >> j & 1 and not before[j] & ~done:
+                        key = done | 1 << j
+                        grown[key] = grown.get(key, 0) + count
+            ways = grown
+        return ways.get((1 << n) - 1, 0) if n else 1
+
     def perfectly_justified(self, sequence: Sequence[int]) -> bool:
         """Whether no proper subsequence of the plan ``sequence`` reaches a goal alternative.
 
