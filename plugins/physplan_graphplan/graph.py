@@ -118,10 +118,18 @@ class PlanningGraph:
             premutex[f] = fmutex[f]
         node_mutex: dict[int, int] = {}
         consumers = self.consumers
-        for u, pm in premutex.items():
+        # competing needs: the nodes that consume a fact mutex with one of u's preconditions
+        mutex_consumers = {}
+        for f in bits(facts):
             competing = 0
-            for q in bits(pm):
+            for q in bits(fmutex[f]):
                 competing |= consumers[q]
+            mutex_consumers[f] = competing
+        pre_list = self.pre_list
+        for u in premutex:
+            competing = 0
+            for f in pre_list[u]:
+                competing |= mutex_consumers[f]
             node_mutex[u] = (self.interference[u] | competing) & nodes
         new_facts = 0
         achievers = [0] * nf
@@ -136,13 +144,17 @@ class PlanningGraph:
                 comp |= nodes & ~node_mutex[u]
             compatible[f] = comp
         new_mutex = [0] * nf
-        fact_list = list(bits(new_facts))
-        for i, f in enumerate(fact_list):
+        # mutexes only disappear as the graph grows: a pair of old facts can be mutex here
+        # only if it was mutex one level down, so only those pairs and pairs with a new fact are tried
+        appeared = new_facts & ~facts
+        for f in bits(new_facts):
             comp = compatible[f]
-            for g in fact_list[i + 1 :]:
+            partners = (fmutex[f] | appeared) if facts >> f & 1 else new_facts
+            mutex = 0
+            for g in bits(partners & new_facts & ~(1 << f)):
                 if not comp & achievers[g]:
-                    new_mutex[f] |= 1 << g
-                    new_mutex[g] |= 1 << f
+                    mutex |= 1 << g
+            new_mutex[f] = mutex
         level = Level(facts=new_facts, fact_mutex=new_mutex, nodes=nodes, node_mutex=node_mutex)
         if new_facts == facts and new_mutex == fmutex:
             self.leveled_off = len(self.levels) - 1

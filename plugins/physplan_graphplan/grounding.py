@@ -130,14 +130,25 @@ def _groundings(
     by_type: dict[str, list[str]],
     static_true: set[Fact],
     static_predicates: set[str],
+    seed: tuple[int, set[tuple[str, ...]]] | None = None,
 ) -> Iterator[dict[str, str]]:
-    """Every binding of ``schema``'s parameters whose positive preconditions are in ``reached``."""
+    """Every binding of ``schema``'s parameters whose positive preconditions are in ``reached``.
+
+    With ``seed`` = (index, facts), only the bindings whose precondition number
+    ``index`` is one of ``facts`` (the facts new since the last round: semi-naive
+    evaluation, so each round joins only what can give new actions).
+    """
     typed = {p.name: set(by_type.get(p.type, ())) for p in schema.parameters}
     # join the most constraining (static, then fewest tuples) preconditions first
     pres = sorted(
         schema.preconditions,
         key=lambda a: (a.predicate not in static_predicates, len(reached.get(a.predicate, ()))),
     )
+    tuples: list[set[tuple[str, ...]]] = [reached.get(a.predicate, set()) for a in pres]
+    if seed is not None:
+        seeded = schema.preconditions[seed[0]]
+        pres = [seeded, *(a for i, a in enumerate(schema.preconditions) if i != seed[0])]
+        tuples = [seed[1], *(reached.get(a.predicate, set()) for a in pres[1:])]
     free_params = [p.name for p in schema.parameters]
     negatives = schema.negative_preconditions
 
@@ -156,7 +167,7 @@ def _groundings(
         if index < len(pres):
             atom = pres[index]
             found = []
-            for values in reached.get(atom.predicate, ()):
+            for values in tuples[index]:
                 new = binding
                 ok = True
                 for arg, value in zip(atom.args, values, strict=True):
@@ -213,22 +224,32 @@ def ground(domain: Domain, problem: Problem) -> GroundTask:
     for pred, args in init_facts:
         reached.setdefault(pred, set()).add(args)
     instances: dict[tuple[str, tuple[str, ...]], tuple[ActionSchema, dict[str, str]]] = {}
-    changed = True
-    while changed:
-        changed = False
+    delta: dict[str, set[tuple[str, ...]]] | None = None  # None: the first round joins everything
+    while delta is None or delta:
         new_facts: list[Fact] = []
         for schema in domain.actions:
-            for binding in _groundings(schema, reached, by_type, static_true, static_predicates):
-                key = (schema.name, tuple(binding[p.name] for p in schema.parameters))
-                if key in instances:
-                    continue
-                instances[key] = (schema, dict(binding))
-                new_facts.extend(_bind(a, binding) for a in schema.add)
+            if delta is None:
+                bindings = _groundings(schema, reached, by_type, static_true, static_predicates)
+                runs = [bindings]
+            else:
+                runs = [
+                    _groundings(schema, reached, by_type, static_true, static_predicates, (i, delta[a.predicate]))
+                    for i, a in enumerate(schema.preconditions)
+                    if a.predicate in delta
+                ]
+            for bindings in runs:
+                for binding in bindings:
+                    key = (schema.name, tuple(binding[p.name] for p in schema.parameters))
+                    if key in instances:
+                        continue
+                    instances[key] = (schema, dict(binding))
+                    new_facts.extend(_bind(a, binding) for a in schema.add)
+        delta = {}
         for pred, args in new_facts:
             bucket = reached.setdefault(pred, set())
             if args not in bucket:
                 bucket.add(args)
-                changed = True
+                delta.setdefault(pred, set()).add(args)
 
     reachable: set[Fact] = {(p, args) for p, tuples in reached.items() for args in tuples}
     # compiled fact ids: reachable fluent atoms, sorted for determinism

@@ -115,6 +115,8 @@ class FoataSearch:
         self._undoers: dict[int, int] = {}
         self._level_data: dict[int, tuple[int, int, dict[int, int], dict[int, int]]] = {}
         self.choices_tried = 0
+        self.walked = 0
+        """Entries taken off the walk's heap so far (what reading layouts has cost)."""
 
     # -- choices at one level -----------------------------------------------------
 
@@ -426,6 +428,7 @@ class FoataSearch:
         last: tuple[int, ...] | None = None
         while heap:
             key, _, node, rest, steps, trail = heapq.heappop(heap)
+            self.walked += 1
             if node.k == 0:
                 if rest == 0 and key != last:
                     last = key

@@ -10,9 +10,11 @@ import click
 
 from physplan.catalog import load_scenario
 from physplan.cli import cli
-from physplan.errors import ScenarioError
-from physplan.models import PlanSet, Scenario
-from physplan.planning import plan_all
+from physplan.config import default_component
+from physplan.errors import CapabilityError, ScenarioError
+from physplan.models import PlanLimits, PlanSet, Scenario
+from physplan.planning import plan_all, required_features
+from physplan.plugins import get_plugin_manager
 from physplan.tasklevel import load_domain_problem, planning_graph_dot
 
 
@@ -40,6 +42,28 @@ def plans_json(plans: PlanSet) -> dict[str, Any]:
     }
 
 
+def count_plans(scenario: Scenario, planner: str | None, *, horizon: int | None, extra_levels: int) -> dict[str, Any]:
+    """The documented ``plans --count --json`` form: how many plans, counted by a planner with capability ``count``.
+
+    :raises CapabilityError: if the planner cannot count or cannot handle the scenario.
+    """
+    component = get_plugin_manager().component("planner", planner or default_component("planner"))
+    needed = sorted({"all-plans", "count", *required_features(scenario)})
+    try:
+        component.require(*needed)
+    except CapabilityError as exc:
+        raise CapabilityError(f"scenario {scenario.id!r} needs {', '.join(needed)} to count: {exc}") from None
+    limits = PlanLimits(horizon=horizon, extra_levels=extra_levels)
+    counted = component.create().count(scenario.domain, scenario.problem, limits)
+    return {
+        "horizon": counted.horizon,
+        "status": str(counted.status.value),
+        "classes": int(counted.classes),
+        "linearisations": int(counted.linearisations),
+        "planner": component.name,
+    }
+
+
 _horizon = click.option("--horizon", type=click.IntRange(min=0), help="Number of levels T (default: the paper's rule).")
 _extra = click.option(
     "--extra-levels",
@@ -60,6 +84,12 @@ _knowledge = click.option("--knowledge", help="Force the knowledge source.")
 @click.option("--max-plans", type=click.IntRange(min=1), help="Stop after this many plans.")
 @_planner
 @click.option("--shortest", is_flag=True, help="Classic GraphPlan: the first plan only.")
+@click.option(
+    "--count",
+    "count_only",
+    is_flag=True,
+    help="Only count the plan classes and their linearisations (sequential plans), without listing them.",
+)
 @_knowledge
 def plans(  # noqa: PLR0917  (one parameter per click option)
     files: tuple[str, ...],
@@ -69,12 +99,30 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
     max_plans: int | None,
     planner: str | None,
     shortest: bool,
+    count_only: bool,
     knowledge: str | None,
 ) -> None:
-    """List every task plan of a scenario (trace classes, Foata steps, by length)."""
+    """List every task plan of a scenario (trace classes, Foata steps, by length).
+
+    Plans are listed by length, then by their actions in order, each as soon as it
+    is found; --max-plans stops the search after that many.
+    """
     if horizon is not None and extra_levels:
         raise click.UsageError("--horizon and --extra-levels exclude each other")
+    if count_only and (shortest or max_plans is not None):
+        raise click.UsageError("--count counts every plan: it excludes --shortest and --max-plans")
     scenario = _scenario(files, knowledge)
+    if count_only:
+        counted = count_plans(scenario, planner, horizon=horizon, extra_levels=extra_levels)
+        if as_json:
+            click.echo(json.dumps({key: value for key, value in counted.items() if key != "planner"}, indent=2))
+            return
+        classes = counted["classes"]
+        click.echo(
+            f"{scenario.id}: {counted['status']}, horizon {counted['horizon']}, {classes} plan"
+            f"{'s' if classes != 1 else ''}, {counted['linearisations']} linearisations ({counted['planner']})"
+        )
+        return
     found = plan_all(
         scenario,
         planner,
