@@ -148,7 +148,9 @@ class _Frame:
         "where",
     )
 
-    def __init__(self, k: int, key: int, perm: object, data: _LevelData, order: list[int], cands: list[int]) -> None:
+    def __init__(  # noqa: PLR0917  (one frame's whole state)
+        self, k: int, key: int, perm: object, data: _LevelData, order: list[int], cands: list[int]
+    ) -> None:
         m = len(order)
         self.k = k
         self.key = key
@@ -338,7 +340,7 @@ class Extractor:
             answered = True
         return solution
 
-    def _advance(self, f: _Frame, i: int, *, resume: bool) -> int:  # noqa: C901  (one loop, kept flat for speed)
+    def _advance(self, f: _Frame, i: int, *, resume: bool) -> int:
         """Assign the variables from ``i`` on: ``_COMPLETE``, or the frame's nogood when it fails.
 
         With ``resume`` variable ``i`` (assigned before, and blamed for a failure) tries
@@ -384,8 +386,7 @@ class Extractor:
                         h = hits & -hits
                         hits ^= h
                         p = where[h.bit_length() - 1]
-                        if p < first:
-                            first = p
+                        first = min(first, p)
                     conf[i] |= 1 << first
                     inv[i] |= 1 << first
             if available:

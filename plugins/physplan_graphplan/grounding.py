@@ -124,7 +124,7 @@ def _bind(atom: Atom, binding: dict[str, str]) -> Fact:
     return atom.predicate, tuple(binding.get(a, a) if a.startswith("?") else a for a in atom.args)
 
 
-def _groundings(
+def _groundings(  # noqa: PLR0917  (the grounding's shared tables)
     schema: ActionSchema,
     reached: dict[str, set[tuple[str, ...]]],
     by_type: dict[str, list[str]],

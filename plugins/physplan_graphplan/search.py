@@ -159,9 +159,7 @@ class FoataSearch:
             self._level_data[stable] = found
         return found
 
-    def choices(  # noqa: C901, PLR0912, PLR0915
-        self, k: int, goals: int, above: int, trail: tuple[int, ...] = ()
-    ) -> Iterator[tuple[int, int]]:
+    def choices(self, k: int, goals: int, above: int, trail: tuple[int, ...] = ()) -> Iterator[tuple[int, int]]:
         """Every (ops of the step at level ``k``, subgoals at ``k-1``) of a Foata layout, each once.
 
         Under a step ``above`` with the goal sets ``trail`` of the levels above it, a
@@ -352,7 +350,7 @@ class FoataSearch:
                 continue
             missing = False
             choice: tuple[int, ...] | None = None
-            for ops, step, child in n.children:
+            for _, step, child in n.children:
                 rest = r - len(step)
                 if rest < 0 or not child.lengths >> rest & 1:
                     continue
