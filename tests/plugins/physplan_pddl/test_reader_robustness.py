@@ -125,8 +125,11 @@ def test_any_nesting_of_and_reads_as_the_flat_conjunction(precondition: str) -> 
 @settings(max_examples=200, deadline=None, derandomize=True)
 @given(noise=st.text(alphabet="()? ;\nab-", max_size=60))
 def test_random_noise_is_a_clean_error_or_a_domain(noise: str) -> None:
+    message = ""
     try:
         parse_domain(domain_with(f"(and (ready) {noise})"), "noise.pddl")
     except ScenarioError as exc:
-        assert "\n" not in str(exc)
-        assert str(exc).startswith("noise.pddl")
+        message = str(exc)
+    if message:
+        assert "\n" not in message
+        assert message.startswith("noise.pddl")
