@@ -281,7 +281,8 @@ class Symmetry:
         shaped = []
         for u in ops:
             name, args = self.op_args[u]
-            shaped.append(((name, tuple(("c", cell_index[a]) if a in cell_index else a for a in args)), args))
+            shape = tuple((0, cell_index[a]) if a in cell_index else (1, a) for a in args)
+            shaped.append(((name, shape), args))
         shaped.sort()
         rename: dict[int, int] = {}
         counters: dict[int, int] = {}
