@@ -52,13 +52,16 @@ class NogoodTable:
     also a bitset) and stops as soon as none is left.
     """
 
-    __slots__ = ("_at_least", "_has", "_items", "_levels", "facts")
+    __slots__ = ("_at_least", "_has", "_items", "_levels", "_order", "_ordered", "_ordered_facts", "facts")
 
     def __init__(self) -> None:
         self._items: list[int] = []
         self._levels: list[int] = []
         self._has: dict[int, int] = {}
         self._at_least: list[int] = []
+        self._order: list[int] = []
+        self._ordered = 0
+        self._ordered_facts = 0
         self.facts = 0
         """Every fact of some nogood."""
 
@@ -90,14 +93,31 @@ class NogoodTable:
         if not candidates:
             return 0
         has = self._has
+        items = self._items
         outside = self.facts & ~goals
-        while outside:
-            low = outside & -outside
-            outside ^= low
-            candidates &= ~has[low.bit_length() - 1]
+        if self._ordered * 2 < len(items) or self._ordered_facts != self.facts:
+            # the facts in most nogoods first, so candidates run out early
+            self._order = sorted(has, key=lambda f: -has[f].bit_count())
+            self._ordered = len(items)
+            self._ordered_facts = self.facts
+        tried = 0
+        for f in self._order:  # every fact of a nogood: the order is rebuilt when a new one appears
+            if not outside >> f & 1:
+                continue
+            candidates &= ~has[f]
             if not candidates:
                 return 0
-        return self._items[(candidates & -candidates).bit_length() - 1]
+            tried += 1
+            if not tried & 3 and candidates.bit_count() <= 8:
+                # few left: test them directly instead of clearing the remaining facts
+                while candidates:
+                    low = candidates & -candidates
+                    candidates ^= low
+                    nogood = items[low.bit_length() - 1]
+                    if not nogood & ~goals:
+                        return nogood
+                return 0
+        return items[(candidates & -candidates).bit_length() - 1]
 
     def nogoods(self, level: int = 0) -> list[int]:
         """Every filed nogood of level ≥ ``level``."""
@@ -145,7 +165,6 @@ class _Frame:
         "order",
         "perm",
         "sub",
-        "where",
     )
 
     def __init__(  # noqa: PLR0917  (one frame's whole state)
@@ -166,7 +185,6 @@ class _Frame:
         self.blocked = [0] * (m + 1)
         self.covered = [0] * (m + 1)
         self.need = [0] * (m + 1)
-        self.where: dict[int, int] = {}
         self.sub = 0
         """The subgoals of the complete assignment (valid after ``_COMPLETE``)."""
 
@@ -350,7 +368,7 @@ class Extractor:
         pre = self.graph.pre
         mutex = f.data.mutex
         order, cands, left, node_of, conf, inv = f.order, f.cands, f.left, f.node_of, f.conf, f.inv
-        chosen_at, blocked_at, covered_at, need_at, where = f.chosen, f.blocked, f.covered, f.need, f.where
+        chosen_at, blocked_at, covered_at, need_at = f.chosen, f.blocked, f.covered, f.need
         m = len(order)
         while True:
             if not resume:
@@ -381,20 +399,21 @@ class Extractor:
                     s = skipped & -skipped
                     skipped ^= s
                     hits = mutex[s.bit_length() - 1] & chosen
-                    first = i
-                    while hits:
-                        h = hits & -hits
-                        hits ^= h
-                        p = where[h.bit_length() - 1]
-                        first = min(first, p)
-                    conf[i] |= 1 << first
-                    inv[i] |= 1 << first
+                    # the earliest variable whose node is hit: the first prefix of choices that hits
+                    low, high = 1, i
+                    while low < high:
+                        middle = (low + high) // 2
+                        if chosen_at[middle] & hits:
+                            high = middle
+                        else:
+                            low = middle + 1
+                    conf[i] |= 1 << (low - 1)
+                    inv[i] |= 1 << (low - 1)
             if available:
                 low = available & -available
                 left[i] = options & ~((low << 1) - 1)
                 v = low.bit_length() - 1
                 node_of[i] = v
-                where[v] = i
                 chosen_at[i + 1] = chosen_at[i] | low
                 blocked_at[i + 1] = blocked | mutex[v]
                 covered_at[i + 1] = covered_at[i] | add[v]
