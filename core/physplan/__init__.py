@@ -13,11 +13,11 @@ The public API::
 
 from __future__ import annotations
 
+import importlib
 import importlib.metadata
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Literal, overload
 
-from physplan.catalog import bundled_scenarios, load_scenario
 from physplan.errors import (
     CapabilityError,
     ComponentError,
@@ -33,57 +33,135 @@ from physplan.errors import (
     ScenarioError,
     ScenarioValidationError,
 )
-from physplan.execution import ProgressEvent, execute_plan
 from physplan.hookspecs import hookimpl
-from physplan.models import (
-    ActionOutcome,
-    ActionSchema,
-    ActionStatus,
-    Application,
-    Atom,
-    Bounds,
-    Box,
-    CostBreakdown,
-    CostComponent,
-    CostSchema,
-    Disc,
-    Domain,
-    FixedObstacle,
-    GroundAction,
-    MotionKind,
-    MotionRequest,
-    MovableObject,
-    Override,
-    Path,
-    PlanEvaluation,
-    PlanLimits,
-    PlanSet,
-    PlanStatus,
-    Polygon,
-    Pose2D,
-    Problem,
-    Provenance,
-    Ranking,
-    Region,
-    RegionKind,
-    Report,
-    Robot,
-    RunOptions,
-    Scenario,
-    Score,
-    StepLog,
-    TaskPlan,
-    Trajectory,
-    World,
-)
-from physplan.pipeline import reprice, run
-from physplan.planning import plan_all
-from physplan.plugins import get_plugin_manager
-from physplan.registry import KINDS, Capability, Component, ComponentKind, Registry
-from physplan.selection import select
 
 if TYPE_CHECKING:
+    from physplan.catalog import bundled_scenarios, load_scenario
+    from physplan.execution import ProgressEvent, execute_plan
+    from physplan.models import (
+        ActionOutcome,
+        ActionSchema,
+        ActionStatus,
+        Application,
+        Atom,
+        Bounds,
+        Box,
+        CostBreakdown,
+        CostComponent,
+        CostSchema,
+        Disc,
+        Domain,
+        FixedObstacle,
+        GroundAction,
+        MotionKind,
+        MotionRequest,
+        MovableObject,
+        Override,
+        Path,
+        PlanEvaluation,
+        PlanLimits,
+        PlanSet,
+        PlanStatus,
+        Polygon,
+        Pose2D,
+        Problem,
+        Provenance,
+        Ranking,
+        Region,
+        RegionKind,
+        Report,
+        Robot,
+        RunOptions,
+        Scenario,
+        Score,
+        StepLog,
+        TaskPlan,
+        Trajectory,
+        World,
+    )
+    from physplan.pipeline import reprice, run
+    from physplan.planning import plan_all
+    from physplan.plugins import get_plugin_manager as get_plugin_manager
     from physplan.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
+    from physplan.registry import KINDS, Capability, Component, ComponentKind, Registry
+    from physplan.selection import select
+
+# The rest of the public API is imported on first use (PEP 562), so that a command
+# that only plans (``physplan plans``) never loads the physics and plotting stack.
+_LAZY: dict[str, str] = {
+    "bundled_scenarios": "physplan.catalog",
+    "load_scenario": "physplan.catalog",
+    "ProgressEvent": "physplan.execution",
+    "execute_plan": "physplan.execution",
+    "reprice": "physplan.pipeline",
+    "run": "physplan.pipeline",
+    "plan_all": "physplan.planning",
+    "get_plugin_manager": "physplan.plugins",
+    "KINDS": "physplan.registry",
+    "Capability": "physplan.registry",
+    "Component": "physplan.registry",
+    "ComponentKind": "physplan.registry",
+    "Registry": "physplan.registry",
+    "select": "physplan.selection",
+    **dict.fromkeys(
+        (
+            "ActionOutcome",
+            "ActionSchema",
+            "ActionStatus",
+            "Application",
+            "Atom",
+            "Bounds",
+            "Box",
+            "CostBreakdown",
+            "CostComponent",
+            "CostSchema",
+            "Disc",
+            "Domain",
+            "FixedObstacle",
+            "GroundAction",
+            "MotionKind",
+            "MotionRequest",
+            "MovableObject",
+            "Override",
+            "Path",
+            "PlanEvaluation",
+            "PlanLimits",
+            "PlanSet",
+            "PlanStatus",
+            "Polygon",
+            "Pose2D",
+            "Problem",
+            "Provenance",
+            "Ranking",
+            "Region",
+            "RegionKind",
+            "Report",
+            "Robot",
+            "RunOptions",
+            "Scenario",
+            "Score",
+            "StepLog",
+            "TaskPlan",
+            "Trajectory",
+            "World",
+        ),
+        "physplan.models",
+    ),
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'physplan' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})
+
 
 try:
     __version__ = importlib.metadata.version("physplan")
@@ -97,6 +175,9 @@ def components(kind: ComponentKind) -> dict[str, Callable[..., Any]]:
     :param kind: one of ``knowledge``, ``planner``, ``propagator``, ``motion``, ``cost``, ``executor``.
     :raises ValueError: for an unknown kind.
     """
+    from physplan.plugins import get_plugin_manager as get_plugin_manager
+    from physplan.registry import KINDS
+
     if kind not in KINDS:
         raise ValueError(f"unknown component kind {kind!r}; kinds: {', '.join(KINDS)}")
     return {c.name: c.factory for c in get_plugin_manager().registry(kind)}
@@ -122,6 +203,8 @@ def component(kind: ComponentKind, name: str) -> Component[Any]:
 
     :raises ComponentNotFound: listing what is installed.
     """
+    from physplan.plugins import get_plugin_manager as get_plugin_manager
+
     return get_plugin_manager().component(kind, name)
 
 

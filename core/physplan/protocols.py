@@ -37,11 +37,13 @@ from physplan.models import (
 __all__ = [
     "Closeable",
     "CostModel",
+    "CountingPlanner",
     "Executor",
     "GraphPlanner",
     "KnowledgeSource",
     "MotionPlanner",
     "PairLoader",
+    "PlanCount",
     "PlanStream",
     "Propagator",
     "SizedExecutor",
@@ -108,6 +110,25 @@ class GraphPlanner(Protocol):
 
     def graph_dot(self, domain: Domain, problem: Problem, limits: PlanLimits, *, noops: bool, mutexes: bool) -> str:
         """The planning graph up to the horizon of ``limits`` as Graphviz DOT."""
+
+
+class PlanCount(Protocol):
+    """What a counting planner returns: how many plans, without the plans."""
+
+    horizon: int | None
+    status: PlanStatus
+    classes: int
+    """Plan classes (the plans :meth:`TaskPlanner.plans` would yield)."""
+    linearisations: int
+    """Sequential plans: the linearisations of every class together."""
+
+
+@runtime_checkable
+class CountingPlanner(Protocol):
+    """A task planner that counts its plans without listing them (capability ``count``)."""
+
+    def count(self, domain: Domain, problem: Problem, limits: PlanLimits) -> PlanCount:
+        """How many plans :meth:`TaskPlanner.plans` would yield for ``limits`` (``max_plans`` ignored)."""
 
 
 @runtime_checkable

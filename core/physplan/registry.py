@@ -56,8 +56,10 @@ class Capability(StrEnum):
     what-if overrides before validation). Task planners: the PDDL features
     they take (``typing``, ``negative-preconditions``, ``disjunctive-goals``),
     what they return (``all-plans``: every plan; ``shortest``: the plans they
-    return are shortest, not merely valid) and ``graph`` (they draw a
-    planning graph, :class:`~physplan.protocols.GraphPlanner`). Propagators:
+    return are shortest, not merely valid), ``graph`` (they draw a planning
+    graph, :class:`~physplan.protocols.GraphPlanner`) and ``count`` (they count
+    their plans without listing them, :class:`~physplan.protocols.CountingPlanner`).
+    Propagators:
     ``2d`` (the planar model of the state vector), ``freeze`` (they can hold
     objects still), ``exact-state`` (a step depends only on the state vector,
     which sampling-based motion planners need), ``reference`` (the engine the
@@ -75,6 +77,7 @@ class Capability(StrEnum):
     ALL_PLANS = "all-plans"
     SHORTEST = "shortest"
     GRAPH = "graph"
+    COUNT = "count"
     PLANAR = "2d"
     FREEZE = "freeze"
     EXACT_STATE = "exact-state"
@@ -100,6 +103,7 @@ _KIND_CAPABILITIES: dict[ComponentKind, frozenset[Capability]] = {
             Capability.ALL_PLANS,
             Capability.SHORTEST,
             Capability.GRAPH,
+            Capability.COUNT,
         }
     ),
     "propagator": frozenset({Capability.PLANAR, Capability.FREEZE, Capability.EXACT_STATE, Capability.REFERENCE}),

@@ -5,6 +5,11 @@ the delete relaxation) are built, by joining each schema's preconditions over
 the facts reached so far until nothing new appears — never over every
 permutation of the objects.
 
+Actions that change no state they apply in (all their add effects are
+preconditions, nothing is deleted — driving from a place to itself) are left
+out: no perfectly justified plan contains one, and in the planning graph the
+no-ops of their preconditions do everything they do.
+
 Negative preconditions are compiled away for the planning graph: an atom
 ``f`` that some action requires to be false gets a complementary fact
 ``(not f)``, added by the actions that delete ``f`` and deleted by those that
@@ -84,23 +89,20 @@ class GroundTask:
 
 
 def _subtypes(domain: Domain) -> dict[str, set[str]]:
+    """Type name → itself and every type below it (iteratively: any depth, cycles tolerated)."""
     children: dict[str, set[str]] = {}
     for t in domain.types:
         children.setdefault(t.parent or "object", set()).add(t.name)
     closure: dict[str, set[str]] = {}
-
-    def walk(name: str, seen: set[str]) -> set[str]:
-        if name in closure:
-            return closure[name]
-        result = {name}
-        for child in children.get(name, ()):
-            if child not in seen:
-                result |= walk(child, seen | {child})
-        closure[name] = result
-        return result
-
     for name in {"object", *(t.name for t in domain.types), *children}:
-        walk(name, {name})
+        result = {name}
+        stack = [name]
+        while stack:
+            for child in children.get(stack.pop(), ()):
+                if child not in result:
+                    result.add(child)
+                    stack.append(child)
+        closure[name] = result
     return closure
 
 
@@ -122,63 +124,79 @@ def _bind(atom: Atom, binding: dict[str, str]) -> Fact:
     return atom.predicate, tuple(binding.get(a, a) if a.startswith("?") else a for a in atom.args)
 
 
-def _groundings(
+def _groundings(  # noqa: PLR0917  (the grounding's shared tables)
     schema: ActionSchema,
     reached: dict[str, set[tuple[str, ...]]],
     by_type: dict[str, list[str]],
     static_true: set[Fact],
     static_predicates: set[str],
+    seed: tuple[int, set[tuple[str, ...]]] | None = None,
 ) -> Iterator[dict[str, str]]:
-    """Every binding of ``schema``'s parameters whose positive preconditions are in ``reached``."""
+    """Every binding of ``schema``'s parameters whose positive preconditions are in ``reached``.
+
+    With ``seed`` = (index, facts), only the bindings whose precondition number
+    ``index`` is one of ``facts`` (the facts new since the last round: semi-naive
+    evaluation, so each round joins only what can give new actions).
+    """
     typed = {p.name: set(by_type.get(p.type, ())) for p in schema.parameters}
     # join the most constraining (static, then fewest tuples) preconditions first
     pres = sorted(
         schema.preconditions,
         key=lambda a: (a.predicate not in static_predicates, len(reached.get(a.predicate, ()))),
     )
+    tuples: list[set[tuple[str, ...]]] = [reached.get(a.predicate, set()) for a in pres]
+    if seed is not None:
+        seeded = schema.preconditions[seed[0]]
+        pres = [seeded, *(a for i, a in enumerate(schema.preconditions) if i != seed[0])]
+        tuples = [seed[1], *(reached.get(a.predicate, set()) for a in pres[1:])]
     free_params = [p.name for p in schema.parameters]
+    negatives = schema.negative_preconditions
 
-    def join(index: int, binding: dict[str, str]) -> Iterator[dict[str, str]]:
-        if index == len(pres):
-            rest = [p for p in free_params if p not in binding]
-            yield from enumerate_rest(rest, 0, binding)
-            return
-        atom = pres[index]
-        for values in reached.get(atom.predicate, ()):
-            new = binding
-            ok = True
-            for arg, value in zip(atom.args, values, strict=True):
-                if arg.startswith("?"):
-                    bound = new.get(arg)
-                    if bound is None:
-                        if value not in typed[arg]:
+    def statically_blocked(binding: dict[str, str]) -> bool:
+        for atom in negatives:
+            fact = _bind(atom, binding)
+            if fact[0] in static_predicates and fact in static_true:
+                return True
+        return False
+
+    # depth-first over the preconditions, then the parameters they leave free; an explicit
+    # stack keeps long precondition or parameter lists clear of Python's recursion limit
+    stack: list[tuple[int, dict[str, str]]] = [(0, {})]
+    while stack:
+        index, binding = stack.pop()
+        if index < len(pres):
+            atom = pres[index]
+            found = []
+            for values in tuples[index]:
+                new = binding
+                ok = True
+                for arg, value in zip(atom.args, values, strict=True):
+                    if arg.startswith("?"):
+                        bound = new.get(arg)
+                        if bound is None:
+                            if value not in typed[arg]:
+                                ok = False
+                                break
+                            if new is binding:
+                                new = dict(binding)
+                            new[arg] = value
+                        elif bound != value:
                             ok = False
                             break
-                        if new is binding:
-                            new = dict(binding)
-                        new[arg] = value
-                    elif bound != value:
+                    elif arg != value:
                         ok = False
                         break
-                elif arg != value:
-                    ok = False
-                    break
-            if ok:
-                yield from join(index + 1, new)
-
-    def enumerate_rest(rest: list[str], index: int, binding: dict[str, str]) -> Iterator[dict[str, str]]:
-        if index == len(rest):
-            for atom in schema.negative_preconditions:
-                fact = _bind(atom, binding)
-                if fact[0] in static_predicates and fact in static_true:
-                    return
-            yield binding
-            return
-        name = rest[index]
-        for value in sorted(typed[name]):
-            yield from enumerate_rest(rest, index + 1, {**binding, name: value})
-
-    yield from join(0, {})
+                if ok:
+                    found.append((index + 1, new))
+            stack.extend(reversed(found))
+            continue
+        rest = [p for p in free_params if p not in binding]
+        if not rest:
+            if not statically_blocked(binding):
+                yield binding
+            continue
+        name = rest[0]
+        stack.extend((index, {**binding, name: value}) for value in sorted(typed[name], reverse=True))
 
 
 def _fact_text(fact: Fact) -> str:
@@ -191,11 +209,11 @@ def ground(domain: Domain, problem: Problem) -> GroundTask:
     :raises DomainError: if the problem names a predicate or object the domain does not know.
     """
     predicates = {p.name: p.arity for p in domain.predicates}
-    for fact in (*problem.init, *(a for alt in problem.goal for a in alt)):
-        if fact.predicate not in predicates:
-            raise DomainError(f"problem {problem.name!r}: {fact} uses unknown predicate {fact.predicate!r}")
-        if len(fact.args) != predicates[fact.predicate]:
-            raise DomainError(f"problem {problem.name!r}: {fact} has the wrong number of arguments")
+    for given in (*problem.init, *(a for alt in problem.goal for a in alt)):
+        if given.predicate not in predicates:
+            raise DomainError(f"problem {problem.name!r}: {given} uses unknown predicate {given.predicate!r}")
+        if len(given.args) != predicates[given.predicate]:
+            raise DomainError(f"problem {problem.name!r}: {given} has the wrong number of arguments")
     fluent_predicates = {a.predicate for s in domain.actions for a in (*s.add, *s.delete)}
     static_predicates = set(predicates) - fluent_predicates
     by_type = _objects_by_type(domain, problem)
@@ -206,22 +224,32 @@ def ground(domain: Domain, problem: Problem) -> GroundTask:
     for pred, args in init_facts:
         reached.setdefault(pred, set()).add(args)
     instances: dict[tuple[str, tuple[str, ...]], tuple[ActionSchema, dict[str, str]]] = {}
-    changed = True
-    while changed:
-        changed = False
+    delta: dict[str, set[tuple[str, ...]]] | None = None  # None: the first round joins everything
+    while delta is None or delta:
         new_facts: list[Fact] = []
         for schema in domain.actions:
-            for binding in _groundings(schema, reached, by_type, static_true, static_predicates):
-                key = (schema.name, tuple(binding[p.name] for p in schema.parameters))
-                if key in instances:
-                    continue
-                instances[key] = (schema, dict(binding))
-                new_facts.extend(_bind(a, binding) for a in schema.add)
+            if delta is None:
+                bindings = _groundings(schema, reached, by_type, static_true, static_predicates)
+                runs = [bindings]
+            else:
+                runs = [
+                    _groundings(schema, reached, by_type, static_true, static_predicates, (i, delta[a.predicate]))
+                    for i, a in enumerate(schema.preconditions)
+                    if a.predicate in delta
+                ]
+            for bindings in runs:
+                for binding in bindings:
+                    key = (schema.name, tuple(binding[p.name] for p in schema.parameters))
+                    if key in instances:
+                        continue
+                    instances[key] = (schema, dict(binding))
+                    new_facts.extend(_bind(a, binding) for a in schema.add)
+        delta = {}
         for pred, args in new_facts:
             bucket = reached.setdefault(pred, set())
             if args not in bucket:
                 bucket.add(args)
-                changed = True
+                delta.setdefault(pred, set()).add(args)
 
     reachable: set[Fact] = {(p, args) for p, tuples in reached.items() for args in tuples}
     # compiled fact ids: reachable fluent atoms, sorted for determinism
@@ -283,6 +311,10 @@ def ground(domain: Domain, problem: Problem) -> GroundTask:
                 delete |= 1 << i
                 if i in negated:
                     add |= 1 << negated[i]
+        if not add & ~pre and not delete:
+            # it changes no state it applies in (e.g. driving from a place to itself): no plan
+            # without detours uses it, and its no-ops do all it does in the planning graph
+            continue
         action = GroundAction(name=name, args=args)
         ops.append(GroundOp(action, str(action), pre, add, delete, dep_pre, dep_add, dep_del))
     ops.sort(key=lambda op: op.text)

@@ -15,6 +15,7 @@ Exit status, for every command:
 
 from __future__ import annotations
 
+import importlib
 import os
 import signal
 import sys
@@ -90,8 +91,57 @@ def _debugging(ctx: click.Context) -> bool:
     return bool(root.params.get("debug")) or os.environ.get("PHYSPLAN_DEBUG", "") not in ("", "0")
 
 
+# Command name → the module that defines it. Modules are imported when their command
+# is used (or when every command is listed), so ``physplan plans`` does not load the
+# physics engines, the plotting stack or the OWL reader that other commands need.
+_COMMAND_MODULES = {
+    "bench": "_bench",
+    "execute": "_execute",
+    "export-pddl": "_knowledge",
+    "graph": "_plans",
+    "plans": "_plans",
+    "plugins": "_info",
+    "run": "_run",
+    "scenarios": "_info",
+    "show": "_knowledge",
+    "show-report": "_report",
+    "sim": "_sim",
+    "study": "_study",
+    "validate": "_knowledge",
+}
+
+
 class PhysplanGroup(click.Group):
-    """A click group that turns every failure into one line and a documented exit status."""
+    """A click group that turns every failure into one line and a documented exit status.
+
+    Its commands are imported on first use (see ``_COMMAND_MODULES``); reading
+    ``commands`` imports all of them.
+    """
+
+    @property  # type: ignore[override]
+    def commands(self) -> dict[str, click.Command]:
+        for module in dict.fromkeys(_COMMAND_MODULES.values()):
+            importlib.import_module(f"physplan.cli.{module}")
+        return self._commands
+
+    @commands.setter
+    def commands(self, value: dict[str, click.Command]) -> None:
+        self._commands = value
+
+    def add_command(self, cmd: click.Command, name: str | None = None) -> None:
+        name = name or cmd.name
+        if name is None:
+            raise TypeError("Command has no name.")
+        self._commands[name] = cmd
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        module = _COMMAND_MODULES.get(cmd_name)
+        if module is not None and cmd_name not in self._commands:
+            importlib.import_module(f"physplan.cli.{module}")
+        return self._commands.get(cmd_name)
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return sorted(self.commands)
 
     def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
         try:
@@ -188,7 +238,3 @@ def main() -> None:
     sys.stdout.flush()
     sys.stderr.flush()
     sys.exit(code)
-
-
-# Each command module attaches its commands to ``cli`` when imported.
-from physplan.cli import _bench, _execute, _info, _knowledge, _plans, _report, _run, _sim, _study  # noqa: E402, F401

@@ -10,10 +10,12 @@ import click
 from physplan.catalog import load_scenario
 from physplan.cli import cli
 from physplan.cli._options import overrides_option
-from physplan.errors import ScenarioError
+from physplan.errors import PlanningError, ScenarioError
 from physplan.files import check_output, write_atomically
-from physplan.models import PlanSet, Scenario
-from physplan.planning import plan_all
+from physplan.models import PlanLimits, PlanSet, Scenario
+from physplan.planning import plan_all, required_features
+from physplan.protocols import CountingPlanner
+from physplan.selection import select
 from physplan.tasklevel import load_domain_problem, planning_graph_dot
 
 
@@ -48,6 +50,27 @@ def plans_json(plans: PlanSet) -> dict[str, Any]:
     }
 
 
+def count_plans(scenario: Scenario, planner: str | None, *, horizon: int | None, extra_levels: int) -> dict[str, Any]:
+    """The documented ``plans --count --json`` form: how many plans, counted by a planner with capability ``count``.
+
+    :raises CapabilityError: if the planner cannot count or cannot handle the scenario.
+    """
+    needed = {"all-plans", "count", *required_features(scenario)}
+    component = select("planner", planner, needs=needed, purpose=f"counting the plans of scenario {scenario.id!r}")
+    limits = PlanLimits(horizon=horizon, extra_levels=extra_levels)
+    counter = component.create()
+    if not isinstance(counter, CountingPlanner):
+        raise PlanningError(f"planner {component.name!r} declares capability 'count' but has no count() method")
+    counted = counter.count(scenario.domain, scenario.problem, limits)
+    return {
+        "horizon": counted.horizon,
+        "status": str(counted.status.value),
+        "classes": int(counted.classes),
+        "linearisations": int(counted.linearisations),
+        "planner": component.name,
+    }
+
+
 _horizon = click.option("--horizon", type=click.IntRange(min=0), help="Number of levels T (default: the paper's rule).")
 _extra = click.option(
     "--extra-levels",
@@ -68,6 +91,12 @@ _knowledge = click.option("--knowledge", help="Force the knowledge source.")
 @click.option("--max-plans", type=click.IntRange(min=1), help="Stop after this many plans.")
 @_planner
 @click.option("--shortest", is_flag=True, help="Classic GraphPlan: the first plan only.")
+@click.option(
+    "--count",
+    "count_only",
+    is_flag=True,
+    help="Only count the plan classes and their linearisations (sequential plans), without listing them.",
+)
 @_knowledge
 @overrides_option
 def plans(  # noqa: PLR0917  (one parameter per click option)
@@ -78,13 +107,31 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
     max_plans: int | None,
     planner: str | None,
     shortest: bool,
+    count_only: bool,
     knowledge: str | None,
     overrides: tuple[str, ...],
 ) -> None:
-    """List every task plan of a scenario (trace classes, Foata steps, by length)."""
+    """List every task plan of a scenario (trace classes, Foata steps, by length).
+
+    Plans are listed by length, then by their actions in order, each as soon as it
+    is found; --max-plans stops the search after that many.
+    """
     if horizon is not None and extra_levels:
         raise click.UsageError("--horizon and --extra-levels exclude each other")
+    if count_only and (shortest or max_plans is not None):
+        raise click.UsageError("--count counts every plan: it excludes --shortest and --max-plans")
     scenario = _scenario(files, knowledge, overrides)
+    if count_only:
+        counted = count_plans(scenario, planner, horizon=horizon, extra_levels=extra_levels)
+        if as_json:
+            click.echo(json.dumps({key: value for key, value in counted.items() if key != "planner"}, indent=2))
+            return
+        classes = counted["classes"]
+        click.echo(
+            f"{scenario.id}: {counted['status']}, horizon {counted['horizon']}, {classes} plan"
+            f"{'s' if classes != 1 else ''}, {counted['linearisations']} linearisations ({counted['planner']})"
+        )
+        return
     found = plan_all(
         scenario,
         planner,
