@@ -1,181 +1,269 @@
-"""All-plans GraphPlan against K* (top-quality planning) on IPC problems.
+"""All-plans GraphPlan against K* (unordered top-quality planning) on the IPC instances in ``benchmarks/ipc``.
 
-For gripper prob01/prob02, blocks 6-0/7-0 and logistics00 4-0, at the optimal
-horizon T* (the paper's rule) and at T*+1, T*+2, prints:
+Both tools are timed as whole commands, process start included:
 
-- ours: plan classes (trace classes of perfectly justified plans, Foata form),
-  their linearisations (sequential plans), the longest plan, wall time;
-- K*: every sequential plan up to the same length (``kstar-planner`` top-quality
-  mode, quality bound = longest / optimal cost), wall time (it runs Fast
-  Downward in a subprocess, translation included), how many of its plans are
-  linearisations of our classes, and the time ratio K* / ours.
+- ours: ``python -m physplan plans DOMAIN PROBLEM --json`` (every class of ALL(T),
+  printed as JSON to a pipe); for the instances marked *count*, ``--count --json``;
+- K*: ``kstar_planner DOMAIN PROBLEM -q 1.0 --unordered -t 120`` (kstar-planner
+  1.6.0: every multiset of actions among the sequentially optimal plans, one plan each).
 
-Run from the project root: ``/work/venv/bin/python benchmarks/plans.py``.
-K* is optional (``pip install kstar-planner``); without it only our figures are printed.
+A run under 10 s is repeated and the median of 3 is printed; a command that has
+not finished after ``--timeout`` seconds (default 120) is stopped and shown as
+``>120``. The two tools count different sets: ours are the trace classes of the
+perfectly justified plans of parallel height <= T (T the paper's horizon rule), K*'s
+the action multisets of the sequentially cheapest plans. For every instance both
+solve, the ``same`` column says whether the two give the same set of action
+multisets, and otherwise why not:
+
+- ``+N longer``: N of our classes have more actions than the sequential optimum
+  (they fit in T parallel steps but are not sequentially cheapest);
+- ``+N taller``: N of K*'s multisets have no plan of height <= T (sequentially
+  cheapest, but they need more parallel steps), so they are not in ALL(T);
+- ``N orders``: N multisets that are one K* plan are several of our classes (the
+  same actions in orders that are not a swap of independent neighbours apart).
+
+Run from the project root::
+
+    .venv/bin/python benchmarks/plans.py [--domain gripper ...] [--no-kstar] [--timeout 120]
+
+K* is optional: ``.venv/bin/pip install kstar-planner`` (not a project dependency);
+without it only our figures are printed. Instances (``INSTANCES``, copied from
+the Fast Downward benchmark collection into ``benchmarks/ipc``) are, for each of
+the nine IPC domains, the smallest problems in size order, plus the larger ones
+where the two planners part (blocks 10-0, logistics up to 10-0, gripper prob04
+counted). Both commands run without ``PYTHONDONTWRITEBYTECODE``, as on a user's
+machine, after one untimed warm-up run per tool. The machine's load average is
+printed first: the figures are only comparable on a quiet machine.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import json
+import os
+import shutil
+import signal
+import statistics
+import subprocess
 import sys
 import time
-from functools import cache
+from collections import Counter
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from physplan.models import PlanLimits, TaskPlan
-from physplan.tasklevel import load_domain_problem
-from physplan_graphplan.planner import GraphplanStream, Solver
-
 ROOT = Path(__file__).resolve().parents[1]
-BENCHMARKS = ROOT.parent / "shared" / "benchmarks"
-INSTANCES = [
-    ("gripper", "prob01.pddl"),
-    ("gripper", "prob02.pddl"),
-    ("blocks", "probBLOCKS-6-0.pddl"),
-    ("blocks", "probBLOCKS-7-0.pddl"),
-    ("logistics00", "probLOGISTICS-4-0.pddl"),
-]
+IPC = ROOT / "benchmarks" / "ipc"
+
+# domain → (problem files listed, in size order; problem files counted with --count instead)
+INSTANCES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "blocks": (
+        (*(f"probBLOCKS-{n}-{i}.pddl" for n in range(4, 10) for i in range(3)), "probBLOCKS-10-0.pddl"),
+        (),
+    ),
+    "depot": (("p01.pddl", "p02.pddl", "p03.pddl"), ()),
+    "driverlog": (("p01.pddl", "p02.pddl", "p03.pddl"), ()),
+    "gripper": (("prob01.pddl", "prob02.pddl", "prob03.pddl"), ("prob04.pddl",)),
+    "logistics00": (
+        tuple(f"probLOGISTICS-{n}-0.pddl" for n in range(4, 11)),
+        (),
+    ),
+    "miconic": (tuple(f"s{n}-0.pddl" for n in range(1, 8)), ()),
+    "rovers": (("p01.pddl", "p02.pddl", "p03.pddl"), ()),
+    "satellite": (("p01-pfile1.pddl", "p02-pfile2.pddl"), ()),
+    "zenotravel": (("p01.pddl", "p02.pddl", "p03.pddl"), ()),
+}
 
 
-def linearisations(solver: Solver, plan: TaskPlan) -> int:
-    """Linear extensions of the plan's dependence order (the sequential plans of its class)."""
-    index = {op.text: i for i, op in enumerate(solver.task.ops)}
-    ops = [index[str(a)] for a in plan.actions]
-    n = len(ops)
-    before = [0] * n
-    for j in range(n):
-        dep = solver.traces.dependents(ops[j])
-        before[j] = sum(1 << i for i in range(j) if dep >> ops[i] & 1)
+@dataclass
+class Run:
+    """One tool on one instance: median wall time of the whole command, what it found."""
 
-    @cache
-    def count(done: int) -> int:
-        if done == (1 << n) - 1:
-            return 1
-        return sum(count(done | 1 << j) for j in range(n) if not done >> j & 1 and before[j] & ~done == 0)
-
-    return count(0)
+    seconds: float | None = None
+    """None: stopped at the time limit."""
+    plans: list[tuple[str, ...]] = field(default_factory=list)
+    """Each plan as its actions in order (lower case, PDDL style)."""
+    count: int | None = None
+    error: str = ""
 
 
-def ours(domain_file: Path, problem_file: Path, extra: int) -> dict[str, object]:
-    scenario = load_domain_problem(domain_file, problem_file)
+# A user's Python caches bytecode; a sandbox that sets PYTHONDONTWRITEBYTECODE would
+# charge every run of either tool (K* is launched from Python too) for recompiling.
+_ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
+def _timed(command: list[str], timeout: float) -> tuple[float | None, str, str]:
+    """(wall seconds or None at the time limit, stdout, last stderr line on failure)."""
     start = time.perf_counter()
-    stream = GraphplanStream(scenario.domain, scenario.problem, PlanLimits(extra_levels=extra))
-    plans = list(stream)
-    elapsed = time.perf_counter() - start
-    assert stream.solver is not None
-    return {
-        "horizon": stream.horizon,
-        "plans": plans,
-        "classes": {p.steps for p in plans},
-        "linearisations": sum(linearisations(stream.solver, p) for p in plans),
-        "longest": max((len(p.actions) for p in plans), default=0),
-        "time": elapsed,
-        "solver": stream.solver,
-    }
-
-
-def kstar_available() -> str | None:
-    """None when K* can be run, else why not."""
-    try:
-        from kstar_planner import planners  # noqa: F401
-    except ImportError as exc:
-        return f"kstar-planner is not installed ({exc}); pip install kstar-planner"
-    return None
-
-
-def kstar(  # noqa: PLR0917
-    domain_file: Path, problem_file: Path, longest: int, optimum: int | None, timeout: int, cap: int
-) -> dict[str, object]:
-    from kstar_planner import planners
-
-    if optimum is None:
-        best = planners.plan_topk(domain_file, problem_file, number_of_plans_bound=1, timeout=timeout)
-        if not best["plans"]:
-            return {"error": "K* found no plan"}
-        optimum = int(best["plans"][0]["cost"])
-    quality = longest / optimum + 1e-9
-    start = time.perf_counter()
-    result = planners.plan_topq(
-        domain_file, problem_file, quality_bound=quality, number_of_plans_bound=cap, timeout=timeout
+    process = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_ENV, start_new_session=True
     )
+    try:
+        out, err = process.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(process.pid, signal.SIGKILL)  # the planner's own subprocesses too
+        process.communicate()
+        return None, "", ""
     elapsed = time.perf_counter() - start
-    return {
-        "optimum": optimum,
-        "plans": [tuple(f"({a})" for a in p["actions"]) for p in result["plans"]],
-        "time": elapsed,
-        "timeout": bool(result.get("timeout_triggered")),
-        "capped": len(result["plans"]) >= cap,
-    }
+    if process.returncode:
+        return elapsed, "", err.strip().splitlines()[-1] if err.strip() else f"exit {process.returncode}"
+    return elapsed, out, ""
 
 
-def classes_of(solver: Solver, sequences: list[tuple[str, ...]]) -> list[tuple[tuple[str, ...], ...]]:
-    """The Foata form (action texts) of each sequential plan."""
-    ops = solver.task.ops
-    index = {op.text: i for i, op in enumerate(ops)}
-    return [
-        tuple(tuple(ops[i].text for i in step) for step in solver.traces.foata([index[a] for a in seq]))
-        for seq in sequences
-    ]
+_WARM: set[str] = set()
+
+
+def _repeat(command: list[str], timeout: float) -> tuple[float | None, str, str]:
+    """Median of 3 runs when the first takes under 10 s, else the one run."""
+    if command[0] not in _WARM:  # one untimed run per tool first: file caches and bytecode warm
+        _WARM.add(command[0])
+        _timed(command, timeout)
+    first, out, error = _timed(command, timeout)
+    if first is None or error or first >= 10:
+        return first, out, error
+    times = [first]
+    for _ in range(2):
+        again, out, error = _timed(command, timeout)
+        if again is None or error:
+            return again, out, error
+        times.append(again)
+    return statistics.median(times), out, error
+
+
+def ours(domain: Path, problem: Path, *, count: bool, timeout: float) -> Run:
+    command = [sys.executable, "-m", "physplan", "plans", str(domain), str(problem), "--json"]
+    if count:
+        command.append("--count")
+    seconds, out, error = _repeat(command, timeout)
+    run = Run(seconds=seconds, error=error)
+    if out:
+        data = json.loads(out)
+        if count:
+            run.count = int(data["classes"])
+        else:
+            run.plans = [tuple(p["actions"]) for p in data["plans"]]
+            run.count = len(run.plans)
+    return run
+
+
+def kstar_command() -> list[str] | None:
+    """The K* command line, or None when kstar-planner is not installed."""
+    found = shutil.which("kstar_planner", path=str(Path(sys.executable).parent)) or shutil.which("kstar_planner")
+    return [found] if found else None
+
+
+def kstar(executable: list[str], domain: Path, problem: Path, *, timeout: float) -> Run:
+    command = [*executable, str(domain), str(problem), "-q", "1.0", "--unordered", "-t", str(int(timeout))]
+    seconds, out, error = _repeat(command, timeout + 10)
+    if seconds is not None and seconds > timeout:
+        seconds = None
+    run = Run(seconds=seconds, error=error)
+    plans: list[tuple[str, ...]] = []
+    current: list[str] | None = None
+    for line in out.splitlines():
+        if line.startswith("Plan "):
+            if current is not None:
+                plans.append(tuple(current))
+            current = []
+        elif current is not None and ". (" in line:
+            current.append(line.split(". ", 1)[1].strip().lower())
+    if current is not None:
+        plans.append(tuple(current))
+    if seconds is not None and not error:
+        run.plans = plans
+        run.count = len(plans)
+    return run
+
+
+def compare(domain: Path, problem: Path, mine: Run, theirs: Run) -> str:
+    """Whether the two found the same action multisets, and if not why (see the module docstring)."""
+    if not mine.plans or not theirs.plans:
+        return ""
+    from physplan.models import PlanLimits
+    from physplan.tasklevel import load_domain_problem
+    from physplan_graphplan.planner import Solver, decide_levels
+
+    ours_sets = Counter(tuple(sorted(p)) for p in mine.plans)
+    theirs_sets = {tuple(sorted(p)) for p in theirs.plans}
+    if set(ours_sets) == theirs_sets and all(n == 1 for n in ours_sets.values()):
+        return "same"
+    scenario = load_domain_problem(domain, problem)
+    solver = Solver(scenario.domain, scenario.problem)
+    levels, _ = decide_levels(solver, PlanLimits())
+    index = {op.text: i for i, op in enumerate(solver.task.ops)}
+    optimum = min(len(p) for p in theirs.plans)
+    reasons = []
+    longer = sum(1 for p in mine.plans if len(p) > optimum)
+    if longer:
+        reasons.append(f"+{longer} longer")
+    taller = 0
+    for plan in theirs.plans:
+        if tuple(sorted(plan)) in ours_sets:
+            continue
+        if all(a in index for a in plan) and len(solver.traces.foata([index[a] for a in plan])) > levels:
+            taller += 1
+    if taller:
+        reasons.append(f"+{taller} taller")
+    orders = sum(1 for multiset, n in ours_sets.items() if n > 1 and multiset in theirs_sets)
+    if orders:
+        reasons.append(f"{orders} orders")
+    missing = len(theirs_sets - set(ours_sets)) - taller
+    if missing > 0:
+        reasons.append(f"{missing} other")
+    return ", ".join(reasons) or "same multisets"
+
+
+def _seconds(value: float | None, timeout: float) -> str:
+    return f">{timeout:.0f}" if value is None else f"{value:.2f}"
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--levels", type=int, default=2, help="extra levels beyond the optimal horizon (default 2)")
-    parser.add_argument("--kstar-timeout", type=int, default=120, help="seconds per K* run (default 120)")
-    parser.add_argument("--kstar-cap", type=int, default=200000, help="stop K* after this many plans (default 200000)")
+    parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n", 1)[0])
+    parser.add_argument("--domain", action="append", help="only this domain (repeatable)")
+    parser.add_argument("--timeout", type=float, default=120.0, help="seconds per command (default 120)")
     parser.add_argument("--no-kstar", action="store_true", help="skip K*")
     args = parser.parse_args()
-    why_not = "disabled (--no-kstar)" if args.no_kstar else kstar_available()
-    if why_not:
-        print(f"K*: {why_not}; printing our figures only")
-    header = (
-        f"{'instance':<30} {'T':>3} {'classes':>8} {'linear.':>9} {'len':>4} {'ours s':>8} |"
-        f" {'K* plans':>9} {'in ours':>8} {'K* s':>8} {'K*/ours':>8}"
-    )
+    executable = None if args.no_kstar else kstar_command()
+    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())} on {os.cpu_count()} cores")
+    if executable is None:
+        print(
+            "K*: not run (" + ("--no-kstar" if args.no_kstar else "pip install kstar-planner") + "); our figures only"
+        )
+    header = f"{'instance':<30} {'ours s':>8} {'classes':>9} | {'K* s':>8} {'K* plans':>9} {'K*/ours':>8}  same"
     print(header)
     print("-" * len(header))
-    for folder, name in INSTANCES:
-        domain_file = BENCHMARKS / folder / "domain.pddl"
-        problem_file = BENCHMARKS / folder / name
-        optimum: int | None = None
-        for extra in range(args.levels + 1):
-            mine = ours(domain_file, problem_file, extra)
-            line = (
-                f"{folder + '/' + name.removesuffix('.pddl'):<30} {mine['horizon']:>3} {len(mine['classes']):>8}"  # type: ignore[arg-type]
-                f" {mine['linearisations']:>9} {mine['longest']:>4} {mine['time']:>8.3f} |"
-            )
-            if why_not:
-                print(line + " (K* not run)")
-                sys.stdout.flush()
+    wins = losses = 0
+    for folder, (problems, counted) in INSTANCES.items():
+        if args.domain and folder not in args.domain:
+            continue
+        domain = IPC / folder / "domain.pddl"
+        for name in (*problems, *counted):
+            problem = IPC / folder / name
+            count = name in counted
+            mine = ours(domain, problem, count=count, timeout=args.timeout)
+            label = f"{folder}/{name.removesuffix('.pddl')}" + (" (count)" if count else "")
+            line = f"{label:<30} {_seconds(mine.seconds, args.timeout):>8} {mine.count if mine.count is not None else '-':>9} |"
+            if mine.error:
+                line += f" ours failed: {mine.error}"
+            if executable is None or count:
+                print(line + (" (K* not run)" if executable is None else ""), flush=True)
                 continue
-            other = kstar(
-                domain_file,
-                problem_file,
-                int(mine["longest"]),
-                optimum,
-                args.kstar_timeout,
-                args.kstar_cap,  # type: ignore[call-overload]
-            )
-            if "error" in other:
-                print(line + f" {other['error']}")
-                continue
-            optimum = int(other["optimum"])  # type: ignore[arg-type]
-            sequences: list[tuple[str, ...]] = other["plans"]  # type: ignore[assignment]
-            found = classes_of(mine["solver"], sequences)  # type: ignore[arg-type]
-            ours_text = {
-                tuple(tuple(str(a) for a in step) for step in steps)
-                for steps in mine["classes"]  # type: ignore[attr-defined]
-            }
-            inside = sum(1 for f in found if f in ours_text)
-            ratio = other["time"] / mine["time"] if mine["time"] else float("inf")  # type: ignore[operator]
-            flag = " (timeout)" if other["timeout"] else (" (capped)" if other["capped"] else "")
-            print(line + f" {len(sequences):>9} {inside:>8} {other['time']:>8.3f} {ratio:>8.1f}{flag}")
-            sys.stdout.flush()
-    print()
-    print("classes: trace classes of perfectly justified plans of height <= T, each once (Foata form);")
-    print("linear.: their linearisations; len: longest plan; K* plans: every plan of length <= len;")
-    print("in ours: K* plans that are linearisations of our classes (= linear. when K* is complete).")
-    print("(capped)/(timeout): K* stopped early, so its time is a lower bound for the full enumeration.")
+            theirs = kstar(executable, domain, problem, timeout=args.timeout)
+            ratio = ""
+            if theirs.seconds is not None and mine.seconds is not None:
+                ratio = f"{theirs.seconds / mine.seconds:.1f}"
+                if mine.seconds < theirs.seconds:
+                    wins += 1
+                else:
+                    losses += 1
+            elif theirs.seconds is not None:
+                losses += 1
+            kplans = theirs.count if theirs.count is not None else "-"
+            same = compare(domain, problem, mine, theirs)
+            print(line + f" {_seconds(theirs.seconds, args.timeout):>8} {kplans:>9} {ratio:>8}  {same}", flush=True)
+    if executable is not None:
+        print(f"\ninstances K* solved: physplan faster on {wins}, not faster on {losses}")
 
 
 if __name__ == "__main__":

@@ -36,6 +36,8 @@ from physplan.errors import (
 from physplan.hookspecs import hookimpl
 
 if TYPE_CHECKING:
+    __version__: str
+
     from physplan.catalog import bundled_scenarios, load_scenario
     from physplan.execution import ProgressEvent, execute_plan
     from physplan.models import (
@@ -151,6 +153,13 @@ _LAZY: dict[str, str] = {
 
 
 def __getattr__(name: str) -> Any:
+    if name == "__version__":
+        try:
+            version = importlib.metadata.version("physplan")
+        except importlib.metadata.PackageNotFoundError:  # a source tree without metadata
+            version = "0.0.0"
+        globals()[name] = version
+        return version
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'physplan' has no attribute {name!r}")
@@ -160,13 +169,7 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted({*globals(), *_LAZY})
-
-
-try:
-    __version__ = importlib.metadata.version("physplan")
-except importlib.metadata.PackageNotFoundError:  # running from a source tree without metadata
-    __version__ = "0.0.0"
+    return sorted({*globals(), *_LAZY, "__version__"})
 
 
 def components(kind: ComponentKind) -> dict[str, Callable[..., Any]]:

@@ -12,27 +12,28 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import Future
 from pathlib import Path
-from typing import Any, Protocol, TypeVar, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, TypeVar, runtime_checkable
 
-import numpy as np
-import numpy.typing as npt
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
 
-from physplan.models import (
-    ActionOutcome,
-    CostSchema,
-    Domain,
-    MotionRequest,
-    Override,
-    PlanEvaluation,
-    PlanLimits,
-    PlanStatus,
-    Problem,
-    Ranking,
-    Scenario,
-    StepLog,
-    TaskPlan,
-    World,
-)
+    from physplan.models import (
+        ActionOutcome,
+        CostSchema,
+        Domain,
+        MotionRequest,
+        Override,
+        PlanEvaluation,
+        PlanLimits,
+        PlanStatus,
+        Problem,
+        Ranking,
+        Scenario,
+        StepLog,
+        TaskPlan,
+        World,
+    )
 
 __all__ = [
     "Closeable",

@@ -1,7 +1,7 @@
 """physplan plugin 'graphplan' (bundled): the paper's all-plans GraphPlan task planner.
 
 Registers the task planner ``graphplan``: every trace class of perfectly
-justified plans up to the horizon (DESIGN.md, "What all plans means"), or with
+justified plans up to the horizon (docs/plugins/task-planner.md, "Which plans"), or with
 ``PlanLimits(mode="shortest")`` the classic first plan. Capability ``graph``:
 the planner also has ``graph_dot(domain, problem, limits, noops=, mutexes=)``;
 capability ``count``: ``count(domain, problem, limits)`` gives the number of

@@ -14,7 +14,7 @@ Negative preconditions are compiled away for the planning graph: an atom
 ``f`` that some action requires to be false gets a complementary fact
 ``(not f)``, added by the actions that delete ``f`` and deleted by those that
 add it. The original ground sets are kept next to the compiled ones because
-the trace dependence relation of DESIGN.md is defined on them.
+the trace dependence relation (traces.py) is defined on them.
 """
 
 from __future__ import annotations

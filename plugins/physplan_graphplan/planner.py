@@ -1,7 +1,7 @@
 """The all-plans GraphPlan task planner (the paper's Section III-D).
 
 ``GraphplanPlanner.plans`` returns every trace class of perfectly justified
-plans of height ≤ T (``ALL(T)`` of DESIGN.md), each once, in Foata normal
+plans of height ≤ T (``ALL(T)``, docs/plugins/task-planner.md), each once, in Foata normal
 form, listed by (length, actions); ``mode="shortest"`` is classic GraphPlan
 (the first plan found at the first level where one exists).
 

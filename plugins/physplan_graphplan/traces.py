@@ -1,6 +1,6 @@
 """Trace classes of plans: the dependence relation, Foata normal form, perfect justification.
 
-Definitions are those of DESIGN.md ("What all plans means"). Two ground
+Definitions are those of docs/plugins/task-planner.md ("Which plans"). Two ground
 actions *depend* on each other when they are equal, when the effects (add or
 delete) of either touch an atom the other's precondition mentions (positively
 or negatively), or when either deletes what the other adds. The Foata normal
@@ -18,7 +18,7 @@ __all__ = ["Traces"]
 
 
 def depends(a: GroundOp, b: GroundOp) -> bool:
-    """The dependence relation of DESIGN.md between two ground actions."""
+    """The dependence relation between two ground actions."""
     if a is b or a.text == b.text:
         return True
     eff_a = a.dep_add | a.dep_del
@@ -30,7 +30,7 @@ class Traces:
     """Foata forms and perfect-justification checks over the ops of one task.
 
     Ops are referred to by their index in ``task.ops`` (sorted by their text,
-    so sorting indices sorts actions as DESIGN.md asks).
+    so sorting indices sorts actions as the plan order asks).
     """
 
     def __init__(self, task: GroundTask) -> None:

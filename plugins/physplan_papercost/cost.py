@@ -27,8 +27,8 @@ Which force is "the force applied by the robot" in eq. 1? Two readings:
 
 Why applications and not raw controls: KPIECE returns one control split into
 pieces of identical value, and a cost summed over those pieces depends on how
-the planner happened to cut the path (NOTES.md, "Costs depend on how the path
-is cut"). :func:`merge_applications` fixes one segmentation, so two outcomes
+the planner happened to cut the path (docs/paper.md, "Segmentation into
+applications"). :func:`merge_applications` fixes one segmentation, so two outcomes
 that apply the same forces for the same times cost the same.
 
 An action that was not solved (no path, too heavy, timeout, invalid,

@@ -451,7 +451,19 @@ def parse_problem(text: str, source: str, domain: Domain) -> Problem:
     types = {t.name: t.parent for t in domain.types}
     types.setdefault("object", None)
     predicates = {p.name: p.arity for p in domain.predicates}
+    signatures = {p.name: p.types for p in domain.predicates}
     objects: dict[str, str] = {c.name: c.type for c in domain.constants}
+
+    def is_a(kind: str, wanted: str) -> bool:
+        seen: set[str] = set()
+        current: str | None = kind
+        while current is not None and current not in seen:  # a cycle in the type tree cannot loop
+            if current == wanted:
+                return True
+            seen.add(current)
+            current = types.get(current)
+        return wanted == "object"
+
     init: list[Atom] = []
     goal: tuple[tuple[Atom, ...], ...] | None = None
     domain_ref: str | None = None
@@ -472,9 +484,15 @@ def parse_problem(text: str, source: str, domain: Domain) -> Problem:
             raise where.error(
                 node.line, f"{context}: ({pname} ...) has {len(args)} arguments, {pname} takes {predicates[pname]}"
             )
-        for arg in args:
+        for position, (arg, wanted) in enumerate(zip(args, signatures[pname], strict=True), start=1):
             if arg not in objects:
                 raise where.error(arg.line, f"{context}: unknown object {arg}")
+            if not is_a(objects[arg], wanted):
+                raise where.error(
+                    arg.line,
+                    f"{context}: ({pname} ...) argument {position} must be of type {wanted}, "
+                    f"but {arg} is a {objects[arg]}",
+                )
         return Atom(predicate=str(pname), args=tuple(str(a) for a in args))
 
     def conjunction(node: object) -> tuple[Atom, ...]:

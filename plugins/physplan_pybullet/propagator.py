@@ -1,4 +1,4 @@
-"""The pybullet propagator: every body a planar jointed multibody (see NOTES.md for why).
+"""The pybullet propagator: every body a planar jointed multibody (docs/architecture.md says why).
 
 Model (the same as the pymunk propagator's, so a World behaves alike in both):
 

@@ -195,14 +195,8 @@ def nothing_feasible() -> NoReturn:
     raise click.exceptions.Exit(NOTHING_FEASIBLE)
 
 
-def _version() -> str:
-    from physplan import __version__
-
-    return __version__
-
-
 @click.group(cls=PhysplanGroup, context_settings={"help_option_names": ["-h", "--help"]})
-@click.version_option(version=_version(), prog_name="physplan", message="%(prog)s %(version)s")
+@click.version_option(package_name="physplan", prog_name="physplan", message="%(prog)s %(version)s")
 @click.option("--debug", is_flag=True, help="Show the traceback of an error (also PHYSPLAN_DEBUG=1).")
 def cli(debug: bool) -> None:
     """Physics-based task and motion planning: every task plan, played out in physics, ranked.

@@ -22,7 +22,6 @@ from physplan.catalog import resolve_scenario
 from physplan.errors import PhysplanError
 from physplan.models import RunOptions
 from physplan.overrides import parse_overrides
-from physplan.pipeline import run_options as validated
 
 __all__ = ["STAGES", "collect", "overrides_option", "parse_component_option", "run_options"]
 
@@ -142,7 +141,9 @@ def collect(values: dict[str, Any], *, source: str | None = None) -> RunOptions:
         with contextlib.suppress(PhysplanError):  # an unknown scenario is reported when it is read
             where = str(resolve_scenario(source))
     overrides = parse_overrides(values.get("overrides") or (), source=where)
-    return validated(None, **given, component_options=extra, overrides=overrides)
+    from physplan.pipeline import run_options
+
+    return run_options(None, **given, component_options=extra, overrides=overrides)
 
 
 def overrides_option(command: F) -> F:

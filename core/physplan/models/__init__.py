@@ -1,50 +1,186 @@
-"""The core data models: frozen pydantic models with units in every field's description."""
+"""The core data models: frozen pydantic models with units in every field's description.
 
-from physplan.models._base import Finite, FrozenModel
-from physplan.models.costs import CostBreakdown, CostComponent, CostSchema, PlanEvaluation, Ranking, Score
-from physplan.models.geometry import (
-    Box,
-    Disc,
-    Polygon,
-    Pose2D,
-    Shape,
-    bounding_radius,
-    convex_pieces,
-    footprint,
-    is_convex,
-    mean_radius,
-)
-from physplan.models.options import OptionValue, RunOptions
-from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, StepLog, Trajectory
-from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
-from physplan.models.report import REPORT_SCHEMA_VERSION, ComponentInfo, Provenance, Report, ReportFile
-from physplan.models.scenario import Override, Scenario
-from physplan.models.tasks import (
-    ActionSchema,
-    Atom,
-    Domain,
-    GroundAction,
-    MotionKind,
-    Parameter,
-    Predicate,
-    Problem,
-    RoleBinding,
-    TypeDeclaration,
-    TypedObject,
-)
-from physplan.models.world import (
-    GRAVITY,
-    OBJECT_STATE,
-    ROBOT_STATE,
-    Bounds,
-    FixedObstacle,
-    MovableObject,
-    Path,
-    Region,
-    RegionKind,
-    Robot,
-    World,
-)
+Each model is imported from its module on first use (PEP 562), so a command that
+needs only the task-level models (``physplan plans``) does not build the report's.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from physplan.models._base import Finite, FrozenModel
+    from physplan.models.costs import CostBreakdown, CostComponent, CostSchema, PlanEvaluation, Ranking, Score
+    from physplan.models.geometry import (
+        Box,
+        Disc,
+        Polygon,
+        Pose2D,
+        Shape,
+        bounding_radius,
+        convex_pieces,
+        footprint,
+        is_convex,
+        mean_radius,
+    )
+    from physplan.models.options import OptionValue, RunOptions
+    from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, StepLog, Trajectory
+    from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
+    from physplan.models.report import REPORT_SCHEMA_VERSION, ComponentInfo, Provenance, Report, ReportFile
+    from physplan.models.scenario import Override, Scenario
+    from physplan.models.tasks import (
+        ActionSchema,
+        Atom,
+        Domain,
+        GroundAction,
+        MotionKind,
+        Parameter,
+        Predicate,
+        Problem,
+        RoleBinding,
+        TypeDeclaration,
+        TypedObject,
+    )
+    from physplan.models.world import (
+        GRAVITY,
+        OBJECT_STATE,
+        ROBOT_STATE,
+        Bounds,
+        FixedObstacle,
+        MovableObject,
+        Path,
+        Region,
+        RegionKind,
+        Robot,
+        World,
+    )
+
+_LAZY: dict[str, str] = {
+    **dict.fromkeys(
+        (
+            "Finite",
+            "FrozenModel",
+        ),
+        "physplan.models._base",
+    ),
+    **dict.fromkeys(
+        (
+            "CostBreakdown",
+            "CostComponent",
+            "CostSchema",
+            "PlanEvaluation",
+            "Ranking",
+            "Score",
+        ),
+        "physplan.models.costs",
+    ),
+    **dict.fromkeys(
+        (
+            "Box",
+            "Disc",
+            "Polygon",
+            "Pose2D",
+            "Shape",
+            "bounding_radius",
+            "convex_pieces",
+            "footprint",
+            "is_convex",
+            "mean_radius",
+        ),
+        "physplan.models.geometry",
+    ),
+    **dict.fromkeys(
+        (
+            "OptionValue",
+            "RunOptions",
+        ),
+        "physplan.models.options",
+    ),
+    **dict.fromkeys(
+        (
+            "ActionOutcome",
+            "ActionStatus",
+            "Application",
+            "MotionRequest",
+            "StepLog",
+            "Trajectory",
+        ),
+        "physplan.models.outcomes",
+    ),
+    **dict.fromkeys(
+        (
+            "PlanLimits",
+            "PlanSet",
+            "PlanStatus",
+            "TaskPlan",
+        ),
+        "physplan.models.plans",
+    ),
+    **dict.fromkeys(
+        (
+            "REPORT_SCHEMA_VERSION",
+            "ComponentInfo",
+            "Provenance",
+            "Report",
+            "ReportFile",
+        ),
+        "physplan.models.report",
+    ),
+    **dict.fromkeys(
+        (
+            "Override",
+            "Scenario",
+        ),
+        "physplan.models.scenario",
+    ),
+    **dict.fromkeys(
+        (
+            "ActionSchema",
+            "Atom",
+            "Domain",
+            "GroundAction",
+            "MotionKind",
+            "Parameter",
+            "Predicate",
+            "Problem",
+            "RoleBinding",
+            "TypeDeclaration",
+            "TypedObject",
+        ),
+        "physplan.models.tasks",
+    ),
+    **dict.fromkeys(
+        (
+            "GRAVITY",
+            "OBJECT_STATE",
+            "ROBOT_STATE",
+            "Bounds",
+            "FixedObstacle",
+            "MovableObject",
+            "Path",
+            "Region",
+            "RegionKind",
+            "Robot",
+            "World",
+        ),
+        "physplan.models.world",
+    ),
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'physplan.models' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_LAZY})
+
 
 __all__ = [
     "GRAVITY",

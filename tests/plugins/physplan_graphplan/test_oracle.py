@@ -4,7 +4,7 @@ The oracle knows nothing of planning graphs: it enumerates action sequences
 (depth-first, pruned only by the Foata height bound and by actions that change
 nothing, which no perfectly justified plan contains), keeps those that reach a
 goal alternative and that no proper subsequence does, and canonicalises them to
-Foata normal form with the dependence relation of DESIGN.md. The default
+Foata normal form with the dependence relation of traces.py. The default
 horizon is checked against a breadth-first search over GraphPlan's parallel steps.
 """
 
@@ -70,7 +70,7 @@ class Task:
 
 
 def dependent(a: Op, b: Op) -> bool:
-    """DESIGN.md: equal; effects touching the other's (positive or negative) preconditions; delete vs add."""
+    """Dependent: equal; effects touching the other's (positive or negative) preconditions; delete vs add."""
     if a == b:
         return True
     eff_a, eff_b = a.add | a.delete, b.add | b.delete

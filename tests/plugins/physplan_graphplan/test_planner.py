@@ -88,7 +88,7 @@ def assert_valid(domain: Domain, problem: Problem, plan: TaskPlan) -> None:
 
 
 def linearisations(domain: Domain, plan: TaskPlan) -> int:
-    """Linear extensions of the plan's dependence order (DESIGN.md relation), by counting over ideals."""
+    """Linear extensions of the plan's dependence order (the relation of traces.py), by counting over ideals."""
     actions = plan.actions
     sets = [effects(domain, a) for a in actions]
 

@@ -170,6 +170,18 @@ def test_can_load_and_validate(tmp_path: Path) -> None:
             "line 8: action go: 'when' in the effect",
         ),
         ("problem", "(at box a) (ready)", "(at box c) (ready)", "line 3: init: unknown object c"),
+        (
+            "problem",
+            "(at box a) (ready)",
+            "(at a box) (ready)",
+            "line 3: init: (at ...) argument 1 must be of type thing, but a is a place",
+        ),
+        (
+            "problem",
+            "(:goal (at box b))",
+            "(:goal (at box box))",
+            "line 4: goal: (at ...) argument 2 must be of type place, but box is a thing",
+        ),
         ("problem", "(:domain d)", "(:domain other)", "line 1: problem is for domain other"),
         ("problem", "(:goal (at box b))", "", "line 1: problem has no (:goal ...)"),
         ("problem", "(:goal (at box b))", "(:goal (not (at box b)))", "line 4: goal: negative literals"),
@@ -203,3 +215,24 @@ def test_missing_domain_and_missing_file(tmp_path: Path) -> None:
         source().load(problem)
     with pytest.raises(PhysplanError, match="no such file"):
         load_domain_problem(tmp_path / "nope.pddl", problem)
+
+
+def test_objects_of_a_subtype_fit_an_argument_of_its_parent_type(tmp_path: Path) -> None:
+    domain = write(
+        tmp_path, "domain.pddl", DOMAIN.replace("(:types thing - object place)", "(:types crate - thing thing place)")
+    )
+    problem = write(tmp_path, "problem.pddl", PROBLEM.replace("box - thing", "box - crate"))
+    scenario = source().load_pair(domain, problem)
+    assert scenario.problem.init[0].args == ("box", "a")
+
+
+def test_an_ill_typed_init_fact_is_one_line_exit_2_and_the_file_untouched(physplan_cli, tmp_path: Path) -> None:
+    fixture = Path(__file__).parents[2] / "fixtures" / "pddl" / "two-rooms"
+    text = (fixture / "problem.pddl").read_text(encoding="utf-8").replace("(in box_a m_b1)", "(in p1 m_b1)")
+    problem = write(tmp_path, "problem.pddl", text)
+    result = physplan_cli("plans", str(fixture / "domain.pddl"), str(problem))
+    assert result.exit_code == 2
+    assert result.stderr == (
+        f"physplan: error: {problem}: line 11: init: (in ...) argument 1 must be of type box, but p1 is a path\n"
+    )
+    assert problem.read_text(encoding="utf-8") == text
