@@ -170,7 +170,9 @@ def kstar(executable: list[str], domain: Path, problem: Path, *, timeout: float)
             current.append(line.split(". ", 1)[1].strip().lower())
     if current is not None:
         plans.append(tuple(current))
-    if seconds is not None and not error:
+    if not plans and seconds is not None and seconds >= 0.9 * timeout:
+        run.seconds = None  # K* stopped at its own time limit (-t) without a plan
+    if run.seconds is not None and not error:
         run.plans = plans
         run.count = len(plans)
     return run
@@ -233,7 +235,7 @@ def main() -> None:
     header = f"{'instance':<30} {'ours s':>8} {'classes':>9} | {'K* s':>8} {'K* plans':>9} {'K*/ours':>8}  same"
     print(header)
     print("-" * len(header))
-    wins = losses = 0
+    wins = losses = stopped = 0
     for folder, (problems, counted) in INSTANCES.items():
         if args.domain and folder not in args.domain:
             continue
@@ -259,11 +261,14 @@ def main() -> None:
                     losses += 1
             elif theirs.seconds is not None:
                 losses += 1
+            elif mine.seconds is not None:
+                stopped += 1
             kplans = theirs.count if theirs.count is not None else "-"
             same = compare(domain, problem, mine, theirs)
             print(line + f" {_seconds(theirs.seconds, args.timeout):>8} {kplans:>9} {ratio:>8}  {same}", flush=True)
     if executable is not None:
         print(f"\ninstances K* solved: physplan faster on {wins}, not faster on {losses}")
+        print(f"instances only physplan solved within {args.timeout:.0f} s: {stopped}")
 
 
 if __name__ == "__main__":
