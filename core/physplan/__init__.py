@@ -13,11 +13,11 @@ The public API::
 
 from __future__ import annotations
 
-import importlib
 import importlib.metadata
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Literal, overload
 
+from physplan._lazy import lazy_attributes
 from physplan.errors import (
     CapabilityError,
     ComponentError,
@@ -152,6 +152,9 @@ _LAZY: dict[str, str] = {
 }
 
 
+_lazy_getattr, _lazy_dir = lazy_attributes(__name__, _LAZY, globals())
+
+
 def __getattr__(name: str) -> Any:
     if name == "__version__":
         try:
@@ -160,16 +163,11 @@ def __getattr__(name: str) -> Any:
             version = "0.0.0"
         globals()[name] = version
         return version
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'physplan' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
+    return _lazy_getattr(name)
 
 
 def __dir__() -> list[str]:
-    return sorted({*globals(), *_LAZY, "__version__"})
+    return sorted({*_lazy_dir(), "__version__"})
 
 
 def components(kind: ComponentKind) -> dict[str, Callable[..., Any]]:
