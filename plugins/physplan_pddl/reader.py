@@ -550,9 +550,16 @@ def parse_problem(text: str, source: str, domain: Domain) -> Problem:
         raise DomainError(f"{source}: {_first_error(exc)}") from None
 
 
+MAX_FILE_SIZE = 64 * 1024 * 1024
+"""The largest PDDL file read, in bytes (the largest IPC problems are well under 1 MiB)."""
+
+
 def read_file(path: Path) -> str:
-    """The text of ``path``; :raises ScenarioError: if it cannot be read."""
+    """The text of ``path``; :raises ScenarioError: if it cannot be read or is over :data:`MAX_FILE_SIZE`."""
     try:
+        size = path.stat().st_size
+        if size > MAX_FILE_SIZE:
+            raise ScenarioError(f"is {size} bytes, more than a PDDL file may be ({MAX_FILE_SIZE})", source=str(path))
         return path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(f"cannot read: {exc.__class__.__name__}: {exc}", source=str(path)) from None

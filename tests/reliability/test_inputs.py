@@ -39,6 +39,28 @@ def test_a_fifo_is_refused_not_read(physplan_cli: Any, tmp_path: Path, command: 
     _one_error(physplan_cli(command, str(fifo), *quiet), f"{fifo}: is not a regular file")
 
 
+@pytest.mark.parametrize("command", ["show", "plans", "validate"])
+def test_a_scenario_file_over_64_mib_is_refused_unread(physplan_cli: Any, tmp_path: Path, command: str) -> None:
+    huge = tmp_path / "world.ttl"
+    with huge.open("wb") as out:
+        out.truncate(64 * 1024 * 1024 + 1)  # sparse: no disk used, but reading it would take 64 MiB
+    result = physplan_cli(command, str(huge))
+    message = f"{huge}: is 67108865 bytes, more than a scenario file may be (67108864)"
+    if command == "validate":  # validate lists the problems on stdout, a summary on stderr
+        assert result.exit_code == 2
+        assert result.stdout == message + "\n"
+    else:
+        _one_error(result, message)
+
+
+def test_a_pddl_file_over_64_mib_is_refused_unread(physplan_cli: Any, tmp_path: Path) -> None:
+    domain, problem = tmp_path / "domain.pddl", tmp_path / "problem.pddl"
+    with domain.open("wb") as out:
+        out.truncate(64 * 1024 * 1024 + 1)
+    problem.write_text("(define (problem p) (:domain d) (:goal (and)))")
+    _one_error(physplan_cli("plans", str(domain), str(problem)), f"{domain}: is 67108865 bytes, more than a PDDL file")
+
+
 def test_a_fifo_pddl_pair_is_refused(physplan_cli: Any, tmp_path: Path) -> None:
     domain, problem = tmp_path / "domain.pddl", tmp_path / "problem.pddl"
     os.mkfifo(domain)
