@@ -2,7 +2,7 @@
 
 Usage::
 
-    /work/venv/bin/python benchmarks/motion.py [--physics pymunk --physics pybullet]
+    .venv/bin/python benchmarks/motion.py [--physics pymunk --physics pybullet]
                                                [--motion kpiece1] [--seeds 10] [--budget N]
 
 Each plan is executed action by action (``physplan.execution.execute_plan``,

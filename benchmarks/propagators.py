@@ -20,7 +20,7 @@ path, which the raw loop does not: that saving pays for part of the extra work.
 For pymunk a second raw loop (``raw-C``) makes the same C calls as physplan's
 hot path, so its ratio is the cost of physplan's extra work alone.
 
-Run: ``/work/venv/bin/python benchmarks/propagators.py [--quick]``. Rates are
+Run: ``.venv/bin/python benchmarks/propagators.py [--quick]``. Rates are
 propagates per second of process CPU time (the machine is shared, wall time is
 noisy), the best of 3 interleaved rounds.
 """

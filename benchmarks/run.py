@@ -2,7 +2,7 @@
 
 Usage::
 
-    /work/venv/bin/python benchmarks/run.py [--physics pymunk] [--seeds 1-3] [--budget N]
+    .venv/bin/python benchmarks/run.py [--physics pymunk] [--seeds 1-3] [--budget N]
                                             [--scenario two-rooms --scenario three-routes]
 
 For each scenario it runs the whole pipeline (knowledge, task planning, motion

@@ -2,7 +2,7 @@
 
 Usage::
 
-    .venv/bin/python benchmarks/sensitivity.py [--seeds 1-20] [--flip-seeds 1-10]
+    .venv/bin/python benchmarks/sensitivity.py [--seeds 1-60] [--flip-seeds 1-10]
                                                [--physics pymunk --physics pybullet]
                                                [--mass-friction 0.3] [--plot docs/img/sensitivity.png]
 
@@ -24,7 +24,7 @@ world changed only by what-if overrides of box C (``--set box_c.mass=...``):
 
 It prints the tables, says whether each engine's median c_p rises with mass (and
 where it does not), and draws the figure (``--plot``). One push costs 0.2–2 s
-and one run 1–4 s on one core; the defaults take ten to fifteen minutes for both
+and one run 1–4 s on one core; the defaults take about seven minutes for both
 engines. ``--parts mass`` (or ``friction``, ``flip``) runs only some.
 """
 
@@ -98,7 +98,10 @@ def measure_push(physics: str, mass: float, friction: float, seeds: Sequence[int
     planner = physplan.component("motion", "kpiece1").create()
     samples = PushSamples()
     for seed in seeds:
-        outcome = planner.solve(motion_request(scenario, PUSH_C, state, seed=seed), propagator)
+        request = motion_request(scenario, PUSH_C, state, seed=seed)
+        propagator.reset(request.world)  # as the core does before it hands a propagator to a planner
+        propagator.set_state(request.state)
+        outcome = planner.solve(request, propagator)
         if outcome.status is not ActionStatus.SOLVED:
             samples.failed += 1
             continue
@@ -217,7 +220,7 @@ def _plot(
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--seeds", default="1-20", help="seeds of the c_p sweeps (default 1-20)")
+    parser.add_argument("--seeds", default="1-60", help="seeds of the c_p sweeps (default 1-60)")
     parser.add_argument("--flip-seeds", default="1-10", help="seeds of the flip runs (default 1-10)")
     parser.add_argument("--mass-friction", type=float, default=0.3, help="box C's μ in the mass sweep (0.3)")
     parser.add_argument("--physics", action="append", default=None)
