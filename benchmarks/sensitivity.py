@@ -38,7 +38,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import physplan
-from physplan.execution import motion_request
+from physplan.execution import ActionTask, evaluate_action, motion_request
 from physplan.models import ActionStatus, GroundAction
 from physplan_papercost.cost import control_push_cost, push_cost
 
@@ -94,14 +94,11 @@ def measure_push(physics: str, mass: float, friction: float, seeds: Sequence[int
     state = list(world.initial_state())
     state[0], state[1] = m_c.x, m_c.y
     index = world.movable_index("box_c")
-    propagator = physplan.component("propagator", physics).create()
-    planner = physplan.component("motion", "kpiece1").create()
     samples = PushSamples()
     for seed in seeds:
-        request = motion_request(scenario, PUSH_C, state, seed=seed)
-        propagator.reset(request.world)  # as the core does before it hands a propagator to a planner
-        propagator.set_state(request.state)
-        outcome = planner.solve(request, propagator)
+        # the core's own single-action path: fresh components, reset and set to the state, outcome checked
+        task = ActionTask(request=motion_request(scenario, PUSH_C, state, seed=seed), physics=physics, motion="kpiece1")
+        outcome = evaluate_action(task)
         if outcome.status is not ActionStatus.SOLVED:
             samples.failed += 1
             continue
@@ -110,9 +107,6 @@ def measure_push(physics: str, mass: float, friction: float, seeds: Sequence[int
         samples.control.append(control_push_cost(apps, index))
         samples.work.append(sum(a.impulses[index] / a.duration * a.displacements[index] for a in apps))
         samples.distance.append(sum(a.displacements[index] for a in apps))
-    close = getattr(propagator, "close", None)
-    if callable(close):
-        close()
     return samples
 
 
