@@ -13,7 +13,6 @@ The public API::
 
 from __future__ import annotations
 
-import importlib.metadata
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Literal, overload
 
@@ -91,6 +90,7 @@ if TYPE_CHECKING:
 # The rest of the public API is imported on first use (PEP 562), so that a command
 # that only plans (``physplan plans``) never loads the physics and plotting stack.
 _LAZY: dict[str, str] = {
+    "__version__": "physplan._version",
     "bundled_scenarios": "physplan.catalog",
     "load_scenario": "physplan.catalog",
     "ProgressEvent": "physplan.execution",
@@ -152,22 +152,7 @@ _LAZY: dict[str, str] = {
 }
 
 
-_lazy_getattr, _lazy_dir = lazy_attributes(__name__, _LAZY, globals())
-
-
-def __getattr__(name: str) -> Any:
-    if name == "__version__":
-        try:
-            version = importlib.metadata.version("physplan")
-        except importlib.metadata.PackageNotFoundError:  # a source tree without metadata
-            version = "0.0.0"
-        globals()[name] = version
-        return version
-    return _lazy_getattr(name)
-
-
-def __dir__() -> list[str]:
-    return sorted({*_lazy_dir(), "__version__"})
+__getattr__, __dir__ = lazy_attributes(__name__, _LAZY, globals())
 
 
 def components(kind: ComponentKind) -> dict[str, Callable[..., Any]]:
@@ -176,7 +161,7 @@ def components(kind: ComponentKind) -> dict[str, Callable[..., Any]]:
     :param kind: one of ``knowledge``, ``planner``, ``propagator``, ``motion``, ``cost``, ``executor``.
     :raises ValueError: for an unknown kind.
     """
-    from physplan.plugins import get_plugin_manager as get_plugin_manager
+    from physplan.plugins import get_plugin_manager
     from physplan.registry import KINDS
 
     if kind not in KINDS:
@@ -204,7 +189,7 @@ def component(kind: ComponentKind, name: str) -> Component[Any]:
 
     :raises ComponentNotFound: listing what is installed.
     """
-    from physplan.plugins import get_plugin_manager as get_plugin_manager
+    from physplan.plugins import get_plugin_manager
 
     return get_plugin_manager().component(kind, name)
 
