@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from physplan.errors import ScenarioError
+from physplan.files import check_input
 from physplan.models import Override, Scenario
 from physplan.overrides import OverridesLike, parse_overrides
 from physplan.plugins import get_plugin_manager
@@ -48,12 +49,7 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
     text = str(name_or_path)
     path = Path(text)
     if path.exists():
-        if path.is_dir():
-            raise ScenarioError("is a directory, expected a scenario file", source=text)
-        if not path.is_file():  # a FIFO or a device would block or never end
-            raise ScenarioError(
-                "is not a regular file (a FIFO, a socket or a device); give a scenario file", source=text
-            )
+        check_input(path, what="scenario file", max_bytes=None)  # the reader checks the size
         return path
     bundled = bundled_scenarios()
     if text in bundled:

@@ -1,4 +1,8 @@
-"""Writing the user's output files safely: checked before the work, written whole or not at all.
+"""The user's files, safely: inputs checked before they are read, outputs written whole or not at all.
+
+Every scenario or PDDL file physplan reads goes through :func:`check_input`
+first: only an existing regular file (a FIFO or a device would block or never
+end) of at most :data:`MAX_INPUT_BYTES` is read.
 
 Every file physplan writes (``--json``, ``--plot``, ``--dot``, ``export-pddl``,
 study results) goes through :func:`check_output` before the long part of a
@@ -17,9 +21,31 @@ from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from physplan.errors import PhysplanError
+from physplan.errors import PhysplanError, ScenarioError
 
-__all__ = ["OutputError", "check_output", "output_file", "write_atomically"]
+__all__ = ["MAX_INPUT_BYTES", "OutputError", "check_input", "check_output", "output_file", "write_atomically"]
+
+MAX_INPUT_BYTES = 64 * 1024 * 1024
+"""The largest input file read, in bytes (the largest IPC problems and bundled scenarios are well under 1 MiB)."""
+
+
+def check_input(path: Path, *, what: str, max_bytes: int | None = MAX_INPUT_BYTES) -> None:
+    """Refuse ``path`` unless it is an existing regular file of at most ``max_bytes`` (None: any size).
+
+    :param what: what the file should be, for the message (``"scenario file"``).
+    :raises ScenarioError: naming the file: no such file, a directory, not a
+        regular file (a FIFO, a socket or a device), or too large.
+    """
+    if not path.exists():
+        raise ScenarioError("no such file", source=str(path))
+    if path.is_dir():
+        raise ScenarioError(f"is a directory, expected a {what}", source=str(path))
+    if not path.is_file():
+        raise ScenarioError(f"is not a regular file (a FIFO, a socket or a device); give a {what}", source=str(path))
+    if max_bytes is not None:
+        size = path.stat().st_size
+        if size > max_bytes:
+            raise ScenarioError(f"is {size} bytes, more than a {what} may be ({max_bytes})", source=str(path))
 
 
 class OutputError(PhysplanError, OSError):

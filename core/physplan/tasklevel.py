@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from physplan.errors import ComponentError, ScenarioError
+from physplan.files import check_input
 from physplan.models import PlanLimits, Scenario
 from physplan.planning import required_features
 from physplan.plugins import get_plugin_manager
@@ -31,8 +32,7 @@ def load_domain_problem(domain: str | Path, problem: str | Path, *, knowledge: s
     """
     domain, problem = Path(domain), Path(problem)
     for path in (domain, problem):
-        if not path.is_file():
-            raise ScenarioError("no such file" if not path.exists() else "not a file", source=str(path))
+        check_input(path, what="PDDL file", max_bytes=None)  # the reader checks the size
     registry = get_plugin_manager().registry("knowledge")
     if knowledge:
         candidates = [select("knowledge", knowledge, needs={"domain-problem"}, purpose="a domain + problem pair")]

@@ -19,6 +19,7 @@ from pathlib import Path
 from urllib.parse import unquote, urlparse
 
 from physplan.errors import ScenarioError
+from physplan.files import check_input
 from rdflib import OWL, RDF, Graph, Namespace, URIRef
 from rdflib.term import Node
 
@@ -130,8 +131,6 @@ def _first_bad_ntriples_line(data: bytes) -> int | None:
     return None
 
 
-MAX_FILE_SIZE = 64 * 1024 * 1024
-"""The largest scenario file read [bytes]; a scenario is a few kilobytes, an ontology a few megabytes."""
 MAX_ENTITY_LENGTH = 4096
 """The longest replacement text an RDF/XML entity may declare [characters] (Protégé's are namespace IRIs)."""
 
@@ -177,24 +176,14 @@ def _quiet_rdflib() -> Iterator[None]:
 def parse_file(path: Path, fmt: str | None = None) -> Graph:
     """Parse one RDF file.
 
-    Only regular files are read (a FIFO or a device would block or never end),
-    at most :data:`MAX_FILE_SIZE` bytes, and RDF/XML entity declarations that
-    could expand without bound are refused.
+    Only what :func:`physplan.files.check_input` lets through is read (an
+    existing regular file of at most 64 MiB), and RDF/XML entity declarations
+    that could expand without bound are refused.
 
     :raises ScenarioError: for a missing, unreadable, irregular or oversized
         file, a refused entity, or a syntax error (with its line).
     """
-    if not path.exists():
-        raise ScenarioError("no such file", source=str(path))
-    if path.is_dir():
-        raise ScenarioError("is a directory, expected a scenario file", source=str(path))
-    if not path.is_file():
-        raise ScenarioError(
-            "is not a regular file (a FIFO, a socket or a device); give a scenario file", source=str(path)
-        )
-    size = path.stat().st_size
-    if size > MAX_FILE_SIZE:
-        raise ScenarioError(f"is {size} bytes, more than a scenario file may be ({MAX_FILE_SIZE})", source=str(path))
+    check_input(path, what="scenario file")
     fmt = fmt or format_for(path)
     try:
         data = path.read_bytes()

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from physplan.errors import DomainError, ScenarioError
+from physplan.files import check_input
 from physplan.models import ActionSchema, Atom, Domain, Parameter, Problem
 from physplan.models.tasks import Predicate, TypeDeclaration, TypedObject
 from pydantic import ValidationError
@@ -550,16 +551,13 @@ def parse_problem(text: str, source: str, domain: Domain) -> Problem:
         raise DomainError(f"{source}: {_first_error(exc)}") from None
 
 
-MAX_FILE_SIZE = 64 * 1024 * 1024
-"""The largest PDDL file read, in bytes (the largest IPC problems are well under 1 MiB)."""
-
-
 def read_file(path: Path) -> str:
-    """The text of ``path``; :raises ScenarioError: if it cannot be read or is over :data:`MAX_FILE_SIZE`."""
+    """The text of ``path``, once :func:`physplan.files.check_input` lets it through (a regular file, at most 64 MiB).
+
+    :raises ScenarioError: if it is refused or cannot be read.
+    """
+    check_input(path, what="PDDL file")
     try:
-        size = path.stat().st_size
-        if size > MAX_FILE_SIZE:
-            raise ScenarioError(f"is {size} bytes, more than a PDDL file may be ({MAX_FILE_SIZE})", source=str(path))
         return path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ScenarioError(f"cannot read: {exc.__class__.__name__}: {exc}", source=str(path)) from None
