@@ -156,26 +156,18 @@ def kstar_command() -> list[str] | None:
 def kstar(executable: list[str], domain: Path, problem: Path, *, timeout: float) -> Run:
     command = [*executable, str(domain), str(problem), "-q", "1.0", "--unordered", "-t", str(int(timeout))]
     seconds, out, error = _repeat(command, timeout + 10)
-    if seconds is not None and seconds > timeout:
-        seconds = None
-    run = Run(seconds=seconds, error=error)
     plans: list[tuple[str, ...]] = []
-    current: list[str] | None = None
     for line in out.splitlines():
         if line.startswith("Plan "):
-            if current is not None:
-                plans.append(tuple(current))
-            current = []
-        elif current is not None and ". (" in line:
-            current.append(line.split(". ", 1)[1].strip().lower())
-    if current is not None:
-        plans.append(tuple(current))
-    if not plans and seconds is not None and seconds >= 0.9 * timeout:
-        run.seconds = None  # K* stopped at its own time limit (-t) without a plan
-    if run.seconds is not None and not error:
-        run.plans = plans
-        run.count = len(plans)
-    return run
+            plans.append(())
+        elif plans and ". (" in line:
+            plans[-1] += (line.split(". ", 1)[1].strip().lower(),)
+    # past the limit, or stopped by its own limit (-t) without a plan: not solved
+    if seconds is not None and (seconds > timeout or (not plans and seconds >= 0.9 * timeout)):
+        seconds = None
+    if seconds is None or error:
+        return Run(seconds=seconds, error=error)
+    return Run(seconds=seconds, plans=plans, count=len(plans))
 
 
 def compare(domain: Path, problem: Path, mine: Run, theirs: Run) -> str:
