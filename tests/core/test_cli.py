@@ -98,3 +98,17 @@ def test_usage_errors_are_one_line(physplan_cli, args: tuple[str, ...], message:
 def test_help_still_shows_help(physplan_cli) -> None:
     result = physplan_cli()
     assert "Usage:" in result.output
+
+
+def test_every_command_is_found_in_the_module_the_lazy_group_imports_for_it() -> None:
+    import importlib
+    import pkgutil
+
+    import physplan.cli as package
+    from physplan.cli import _COMMAND_MODULES
+
+    for info in pkgutil.iter_modules(package.__path__):
+        importlib.import_module(f"physplan.cli.{info.name}")  # every module that could attach a command
+    defined = {name: command.callback.__module__ for name, command in cli.commands.items() if not command.hidden}
+    expected = {name: f"physplan.cli.{module}" for name, module in _COMMAND_MODULES.items()}
+    assert defined == expected
