@@ -2,7 +2,8 @@
 
 The main protocol of each kind is what :meth:`physplan.Component.create` checks
 the built object against. The small optional protocols (:class:`PairLoader`,
-:class:`GraphPlanner`, :class:`Closeable`, :class:`SizedExecutor`) are extra
+:class:`GraphPlanner`, :class:`CountingPlanner`, :class:`Closeable`,
+:class:`SizedExecutor`) are extra
 abilities the core uses when a component has them; a component that declares
 the matching capability must implement the matching protocol.
 """

@@ -14,10 +14,10 @@ from physplan.files import check_input
 from physplan.models import PlanLimits, Scenario
 from physplan.planning import required_features
 from physplan.plugins import get_plugin_manager
-from physplan.protocols import GraphPlanner, PairLoader
+from physplan.protocols import CountingPlanner, GraphPlanner, PairLoader, PlanCount
 from physplan.selection import select
 
-__all__ = ["load_domain_problem", "planning_graph_dot"]
+__all__ = ["count_plans", "load_domain_problem", "planning_graph_dot"]
 
 
 def load_domain_problem(domain: str | Path, problem: str | Path, *, knowledge: str | None = None) -> Scenario:
@@ -75,3 +75,20 @@ def planning_graph_dot(
         raise ComponentError(f"{component.label} declares graph but has no graph_dot(...)")
     limits = PlanLimits(horizon=horizon, extra_levels=extra_levels)
     return planner_object.graph_dot(scenario.domain, scenario.problem, limits, noops=noops, mutexes=mutexes)
+
+
+def count_plans(
+    scenario: Scenario, planner: str | None = None, *, horizon: int | None = None, extra_levels: int = 0
+) -> tuple[PlanCount, str]:
+    """How many plans the planner has for ``scenario``, counted without listing them, and the planner's name.
+
+    :param planner: task planner name (default ``graphplan``); it must declare ``all-plans`` and ``count``.
+    :raises CapabilityError: if the planner cannot count or cannot handle the scenario.
+    """
+    needed = {"all-plans", "count", *required_features(scenario)}
+    component = select("planner", planner, needs=needed, purpose=f"counting the plans of scenario {scenario.id!r}")
+    planner_object = component.create()
+    if not isinstance(planner_object, CountingPlanner):
+        raise ComponentError(f"{component.label} declares count but has no count(...)")
+    limits = PlanLimits(horizon=horizon, extra_levels=extra_levels)
+    return planner_object.count(scenario.domain, scenario.problem, limits), component.name

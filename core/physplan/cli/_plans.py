@@ -10,13 +10,12 @@ import click
 from physplan.catalog import load_scenario
 from physplan.cli import cli
 from physplan.cli._options import overrides_option
-from physplan.errors import PlanningError, ScenarioError
+from physplan.errors import ScenarioError
 from physplan.files import check_output, write_atomically
-from physplan.models import PlanLimits, PlanSet, Scenario
-from physplan.planning import plan_all, required_features
-from physplan.protocols import CountingPlanner
-from physplan.selection import select
-from physplan.tasklevel import load_domain_problem, planning_graph_dot
+from physplan.models import PlanSet, Scenario
+from physplan.planning import plan_all
+from physplan.protocols import PlanCount
+from physplan.tasklevel import count_plans, load_domain_problem, planning_graph_dot
 
 
 def _scenario(files: tuple[str, ...], knowledge: str | None, overrides: tuple[str, ...] = ()) -> Scenario:
@@ -50,24 +49,13 @@ def plans_json(plans: PlanSet) -> dict[str, Any]:
     }
 
 
-def count_plans(scenario: Scenario, planner: str | None, *, horizon: int | None, extra_levels: int) -> dict[str, Any]:
-    """The documented ``plans --count --json`` form: how many plans, counted by a planner with capability ``count``.
-
-    :raises CapabilityError: if the planner cannot count or cannot handle the scenario.
-    """
-    needed = {"all-plans", "count", *required_features(scenario)}
-    component = select("planner", planner, needs=needed, purpose=f"counting the plans of scenario {scenario.id!r}")
-    limits = PlanLimits(horizon=horizon, extra_levels=extra_levels)
-    counter = component.create()
-    if not isinstance(counter, CountingPlanner):
-        raise PlanningError(f"planner {component.name!r} declares capability 'count' but has no count() method")
-    counted = counter.count(scenario.domain, scenario.problem, limits)
+def count_json(counted: PlanCount) -> dict[str, Any]:
+    """The documented ``plans --count --json`` form."""
     return {
         "horizon": counted.horizon,
         "status": str(counted.status.value),
         "classes": int(counted.classes),
         "linearisations": int(counted.linearisations),
-        "planner": component.name,
     }
 
 
@@ -122,14 +110,14 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
         raise click.UsageError("--count counts every plan: it excludes --shortest and --max-plans")
     scenario = _scenario(files, knowledge, overrides)
     if count_only:
-        counted = count_plans(scenario, planner, horizon=horizon, extra_levels=extra_levels)
+        counted, name = count_plans(scenario, planner, horizon=horizon, extra_levels=extra_levels)
         if as_json:
-            click.echo(json.dumps({key: value for key, value in counted.items() if key != "planner"}, indent=2))
+            click.echo(json.dumps(count_json(counted), indent=2))
             return
-        classes = counted["classes"]
+        classes = counted.classes
         click.echo(
-            f"{scenario.id}: {counted['status']}, horizon {counted['horizon']}, {classes} plan"
-            f"{'s' if classes != 1 else ''}, {counted['linearisations']} linearisations ({counted['planner']})"
+            f"{scenario.id}: {counted.status.value}, horizon {counted.horizon}, {classes} plan"
+            f"{'s' if classes != 1 else ''}, {counted.linearisations} linearisations ({name})"
         )
         return
     found = plan_all(
