@@ -160,11 +160,15 @@ class Solver:
         ops = self.task.ops
         return TaskPlan(steps=tuple(tuple(ops[i].action for i in step) for step in steps), goal=goal)
 
-    def _goal_reached(self, sequence: list[int]) -> int:
+    def _state_after(self, sequence: list[int]) -> int:
+        """The state the ops of ``sequence`` lead to from the initial state."""
         state = self.task.init
         for i in sequence:
             state = self.task.apply(state, self.task.ops[i])
-        reached = self.task.satisfied(state)
+        return state
+
+    def _goal_reached(self, sequence: list[int]) -> int:
+        reached = self.task.satisfied(self._state_after(sequence))
         assert reached is not None
         return reached
 
@@ -214,16 +218,13 @@ class Solver:
         if cells:
             self.search.object_index = symmetry.index
         root_goals = [root.goals for root in roots]
-        task = self.task
         classes = 0
         linear = 0
         for index, steps, weight in self.search.weighted_layouts(roots, cells, symmetry.choice_key):
             sequence = [i for step in steps for i in step]
             if not self.traces.perfectly_justified(sequence):
                 continue
-            state = task.init
-            for i in sequence:
-                state = task.apply(state, task.ops[i])
+            state = self._state_after(sequence)
             if any(not goals & ~state for goals in root_goals[:index]):
                 continue  # found under an earlier root too: counted there
             classes += weight
