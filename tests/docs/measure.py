@@ -149,7 +149,7 @@ def measure_physics_decides() -> str:
                 a, b = plans[5], plans[3]
                 a_wins += report.ranking.best == a.plan_id
                 b_wins += report.ranking.best == b.plan_id
-                pa, pb, ma, mb = a.push_cost, b.push_cost, a.move_cost, b.move_cost
+                pa, pb, ma, mb = a.total("push"), b.total("push"), a.total("move"), b.total("move")
                 if pa is not None and pb is not None and ma is not None and mb is not None:
                     lower += pa < pb and ma < mb
             n = len(seeds)
