@@ -82,7 +82,13 @@ class DaskExecutor:
         self._cluster: Any = None
         # Held while the executor lives: a worker the nanny restarts is started the same way.
         method = start_method or ("fork" if sys.platform.startswith("linux") else "spawn")
-        self._config: Any = dask.config.set({"distributed.worker.multiprocessing-method": method})
+        # The embedded scheduler hands a task to a worker only when it is free (worker
+        # saturation 1.0; dask's default 1.1 queues a second task on each single-threaded
+        # worker): physplan's runs take seconds and vary in length, so a task queued behind
+        # a long one while another worker idles costs seconds at the end of a study.
+        self._config: Any = dask.config.set(
+            {"distributed.worker.multiprocessing-method": method, "distributed.scheduler.worker-saturation": 1.0}
+        )
         try:
             if address is None:
                 self._cluster = LocalCluster(
