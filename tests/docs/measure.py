@@ -198,7 +198,11 @@ def measure_study_two_rooms() -> str:
 def measure_study_benchmark() -> str:
     """What ``benchmarks/study.py`` prints, without the load averages (they say when, not what)."""
     proc = subprocess.run(
-        [sys.executable, str(ROOT / "benchmarks" / "study.py")], cwd=ROOT, capture_output=True, text=True, check=True
+        [sys.executable, str(ROOT / "benchmarks" / "study.py"), "--repeat", "3"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
     )
     lines = [re.sub(r"; load [\d. ]+\)", ")", line) for line in proc.stdout.splitlines()]
     kept = [line for line in lines if not line.startswith("load average")]
