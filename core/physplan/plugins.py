@@ -277,16 +277,18 @@ class PluginManager:
         block = _names(os.environ.get(BLOCK_ENV)) or set()
         limit = _timeout()
         entry_points = sorted(importlib.metadata.entry_points(group=hookspecs.PROJECT), key=lambda ep: ep.name)
+        identities: dict[int, tuple[str, str]] = {}
         for ep in entry_points:
             if ep.name in block or (allow is not None and ep.name not in allow):
                 continue
             if self._pm.get_plugin(ep.name) is not None:
                 continue
-            dist = ep.dist.name if ep.dist is not None else None
+            dist = None
             if ep.dist is not None:
-                self._distributions[ep.name] = (ep.dist.name, ep.dist.version)
+                self._distributions[ep.name] = _identity(ep.dist, identities)
+                dist = self._distributions[ep.name][0]
             try:
-                plugin, printed = _import(ep, limit)
+                plugin, printed = _import(ep, dist, limit)
                 if printed:
                     first = printed.splitlines()[0][:160]
                     self._warnings.setdefault(ep.name, []).append(f"printed at import (contained): {first!r}")
@@ -399,13 +401,27 @@ class _ContainedPlugin:
         return f"<physplan plugin {self._physplan_name!r}: {self._physplan_plugin!r}>"
 
 
-def _import(ep: importlib.metadata.EntryPoint, limit: float | None) -> tuple[object, str]:
+def _identity(dist: importlib.metadata.Distribution, seen: dict[int, tuple[str, str]]) -> tuple[str, str]:
+    """A distribution's (name, version), read once per distribution.
+
+    ``Distribution.name`` and ``.version`` each parse the whole metadata file
+    again; the bundled plugins are some thirty entry points of one distribution,
+    so reading it once per distribution saves most of the plugin scan's time.
+    """
+    key = id(dist)
+    if key not in seen:
+        metadata = dist.metadata
+        seen[key] = (str(metadata["Name"] or ""), str(metadata["Version"] or ""))
+    return seen[key]
+
+
+def _import(ep: importlib.metadata.EntryPoint, dist: str | None, limit: float | None) -> tuple[object, str]:
     """``ep.load()`` with its exceptions, exits, interrupts and output contained, within ``limit`` seconds.
 
+    :param dist: the distribution's name, for the error.
     :returns: the plugin object and what its import printed.
     :raises PluginLoadError: for an import that raised, exited or did not finish in time.
     """
-    dist = ep.dist.name if ep.dist is not None else None
     result: dict[str, Any] = {}
     printed = _Printed()
 

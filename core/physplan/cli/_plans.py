@@ -49,6 +49,26 @@ def plans_json(plans: PlanSet) -> dict[str, Any]:
     }
 
 
+def dumps_plans(data: dict[str, Any]) -> str:
+    """The ``plans --json`` text: indented, with each plan on one line.
+
+    ``json.dumps(data, indent=2)`` runs the pure-Python encoder and puts every action
+    on a line of its own (12 MB and 0.34 s for the 7,560 plans of miconic s7-0); one
+    line per plan goes through the C encoder (3 MB, 0.05 s) and still reads as a list.
+    """
+    lines = ["{"]
+    lines.extend(f"  {json.dumps(key)}: {json.dumps(value)}," for key, value in data.items() if key != "plans")
+    plans = data["plans"]
+    if not plans:
+        lines.append('  "plans": []')
+    else:
+        lines.append('  "plans": [')
+        lines.append(",\n".join("    " + json.dumps(plan) for plan in plans))
+        lines.append("  ]")
+    lines.append("}")
+    return "\n".join(lines)
+
+
 def count_json(counted: PlanCount) -> dict[str, Any]:
     """The documented ``plans --count --json`` form."""
     return {
@@ -129,7 +149,7 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
         mode="shortest" if shortest else "all",
     )
     if as_json:
-        click.echo(json.dumps(plans_json(found), indent=2))
+        click.echo(dumps_plans(plans_json(found)))
         return
     count = len(found.plans)
     click.echo(

@@ -36,6 +36,17 @@ def test_two_file_form_json(physplan_cli) -> None:  # type: ignore[no-untyped-de
     assert [p["actions"] for p in data["plans"]] == [PLAN_B]
 
 
+def test_json_one_plan_per_line(physplan_cli) -> None:  # type: ignore[no-untyped-def]
+    """Each plan is one line of the indented document, in order, and the document is one JSON value."""
+    result = physplan_cli("plans", *TWO_ROOMS, "--json")
+    lines = result.stdout.splitlines()
+    assert lines[:4] == ["{", '  "horizon": 5,', '  "status": "solved",', '  "plans": [']
+    assert lines[-2:] == ["  ]", "}"]
+    plans = [json.loads(line.strip().rstrip(",")) for line in lines[4:-2]]
+    assert [p["actions"] for p in plans] == [PLAN_B, PLAN_A]
+    assert json.loads(result.stdout)["plans"] == plans
+
+
 def test_bundled_two_rooms(physplan_cli) -> None:  # type: ignore[no-untyped-def]
     data = plans_json(physplan_cli, "two-rooms")
     assert data["horizon"] == 5
