@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 
 from physplan_graphplan.extraction import Extractor
 from physplan_graphplan.graph import PlanningGraph
-from physplan_graphplan.grounding import GroundOp, bits
+from physplan_graphplan.grounding import bits
 
 __all__ = ["TOP", "FoataSearch", "Node"]
 
@@ -113,6 +113,7 @@ class FoataSearch:
         self.nodes: dict[_Key, Node | None] = {}
         self._leaves: dict[int, Node | None] = {}
         self._undoers: dict[int, int] = {}
+        self._undone_memo: dict[tuple[int, int], int] = {}
         self._level_data: dict[int, tuple[int, int, dict[int, int], dict[int, int]]] = {}
         self.choices_tried = 0
         self.walked = 0
@@ -174,7 +175,9 @@ class FoataSearch:
         add = graph.add
         pre = graph.pre
         dep_nodes = self.dep_nodes
-        ops_list = graph.task.ops
+        # an action undone by one just above that alone uses its effects is never chosen
+        if trail:
+            allowed &= ~self._undone_nodes(above, trail[0])
         achievers = {}
         for g in bits(goals):
             found = achiever_cache.get(g)
@@ -230,7 +233,7 @@ class FoataSearch:
                     continue
                 sub = needed | nooped
                 ops = chosen >> nf
-                if trail and (any(not g & ~sub for g in trail) or self._undone(above, trail[0], ops, ops_list)):
+                if trail and any(not g & ~sub for g in trail):
                     continue
                 yield ops, sub
                 continue
@@ -389,23 +392,40 @@ class FoataSearch:
             self._undoers[op] = found
         return found
 
-    def _undone(self, above: int, above_goals: int, ops: int, ops_list: list[GroundOp]) -> bool:
-        """Whether some op of ``ops`` is undone by an op of the level above that alone uses its effects."""
+    def _undone_nodes(self, above: int, above_goals: int) -> int:
+        """The action nodes undone by an op of the step ``above`` that alone uses their effects.
+
+        Op ``b`` is undone by ``a`` of ``above`` when ``a`` restores only what ``b``
+        needed and nothing that the other ops of ``above`` need, or that the goals
+        above ``above_goals`` keep, comes from ``b`` (the pair could be removed).
+        Whether ``b`` is undone does not depend on the other ops chosen with it, so
+        undone ops are left out of the choices instead of rejecting every choice
+        that holds them. Memoised per (``above``, ``above_goals``).
+        """
+        key = (above, above_goals)
+        found = self._undone_memo.get(key)
+        if found is not None:
+            return found
+        ops_list = self.graph.task.ops
+        nf = self.graph.num_facts
+        added = 0
+        for c in bits(above):
+            added |= ops_list[c].add
+        found = 0
         for a in bits(above):
-            candidates = self.undoers(a) & ops
+            candidates = self.undoers(a)
             if not candidates:
                 continue
-            added = 0
             other_pre = 0
             for c in bits(above):
-                added |= ops_list[c].add
                 if c != a:
                     other_pre |= ops_list[c].pre
             demand = other_pre | (above_goals & ~added)
             for b in bits(candidates):
                 if not ops_list[b].add & demand:
-                    return True
-        return False
+                    found |= 1 << (b + nf)
+        self._undone_memo[key] = found
+        return found
 
     def layouts(self, roots: list[Node], length: int) -> Iterator[tuple[tuple[int, ...], ...]]:
         """The layouts of ``length`` actions below ``roots``, as Foata steps (level 1 first), in order
