@@ -136,20 +136,33 @@ class Traces:
         if not sequence:
             return True
         task = self.task
-        ops = [task.ops[i] for i in sequence]
-        n = len(ops)
+        chosen = [task.ops[i] for i in sequence]
+        pres = [op.pre for op in chosen]
+        adds = [op.add for op in chosen]
+        keeps = [~op.delete for op in chosen]
+        n = len(chosen)
         goals = [g for g in task.goals if g is not None]
+        single = goals[0] if len(goals) == 1 else None
+        # what the actions from each position on can add at most (a state that cannot reach a
+        # goal even with all of it is hopeless without simulating the relaxation)
+        later = [0] * (n + 1)
+        for pos in range(n - 1, -1, -1):
+            later[pos] = later[pos + 1] | adds[pos]
         dead: set[tuple[int, int, bool]] = set()
 
         def reaches(state: int) -> bool:
-            return any(g & ~state == 0 for g in goals)
+            if single is not None:
+                return not single & ~state
+            return any(not g & ~state for g in goals)
 
         def hopeless(pos: int, state: int) -> bool:
             # delete relaxation of the remaining actions, in order: a cheap upper bound
+            if not reaches(state | later[pos]):
+                return True
             relaxed = state
-            for op in ops[pos:]:
-                if op.pre & ~relaxed == 0:
-                    relaxed |= op.add
+            for j in range(pos, n):
+                if not pres[j] & ~relaxed:
+                    relaxed |= adds[j]
             return not reaches(relaxed)
 
         # (position, state, dropped something, phase): phase 0 on arrival, 1 once the drop
@@ -168,10 +181,9 @@ class Traces:
                 stack.append((pos, state, dropped, 1))
                 stack.append((pos + 1, state, True, 0))
             elif phase == 1:
-                op = ops[pos]
                 stack.append((pos, state, dropped, 2))
-                if op.pre & ~state == 0:
-                    stack.append((pos + 1, (state & ~op.delete) | op.add, dropped, 0))
+                if not pres[pos] & ~state:
+                    stack.append((pos + 1, (state & keeps[pos]) | adds[pos], dropped, 0))
             else:
                 dead.add((pos, state, dropped))
         return True
