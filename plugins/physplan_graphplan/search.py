@@ -184,6 +184,8 @@ class FoataSearch:
             if found is None:
                 found = achiever_cache[g] = graph.adders[g] & nodes & graph.op_nodes
             achievers[g] = found & allowed
+            if not achievers[g] and not below >> g & 1:
+                return  # a goal neither an allowed action nor its no-op can give: no choice at all
         # what the actions above demand: each must depend on some action here
         demand = [] if above == TOP else [self.below_dependents[a] << nf for a in bits(above)]
         wanted = 0
@@ -224,12 +226,13 @@ class FoataSearch:
                 needed = 0
                 once = 0
                 twice = 0
-                for u in bits(chosen):
+                members = list(bits(chosen))
+                for u in members:
                     needed |= pre[u]
                     twice |= once & add[u]
                     once |= add[u]
                 useful = goals & ~needed & ~twice
-                if not all(add[u] & useful for u in bits(chosen)):
+                if not all(add[u] & useful for u in members):
                     continue
                 sub = needed | nooped
                 ops = chosen >> nf
@@ -408,22 +411,25 @@ class FoataSearch:
             return found
         ops_list = self.graph.task.ops
         nf = self.graph.num_facts
+        members = list(bits(above))
         added = 0
-        for c in bits(above):
+        for c in members:
             added |= ops_list[c].add
+        kept = above_goals & ~added
+        # the preconditions of the ops after each one, so each op's "others" is one OR
+        after = [0] * (len(members) + 1)
+        for j in range(len(members) - 1, -1, -1):
+            after[j] = after[j + 1] | ops_list[members[j]].pre
+        before = 0
         found = 0
-        for a in bits(above):
+        for j, a in enumerate(members):
             candidates = self.undoers(a)
-            if not candidates:
-                continue
-            other_pre = 0
-            for c in bits(above):
-                if c != a:
-                    other_pre |= ops_list[c].pre
-            demand = other_pre | (above_goals & ~added)
-            for b in bits(candidates):
-                if not ops_list[b].add & demand:
-                    found |= 1 << (b + nf)
+            if candidates:
+                demand = before | after[j + 1] | kept
+                for b in bits(candidates):
+                    if not ops_list[b].add & demand:
+                        found |= 1 << (b + nf)
+            before |= ops_list[a].pre
         self._undone_memo[key] = found
         return found
 
