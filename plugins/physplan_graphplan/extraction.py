@@ -104,7 +104,7 @@ class NogoodTable:
         for f in self._order:  # every fact of a nogood: the order is rebuilt when a new one appears
             if not outside >> f & 1:
                 continue
-            candidates &= ~has[f]
+            candidates ^= candidates & has[f]  # clears has[f]'s bits; ``&= ~`` takes CPython's slow negative path
             if not candidates:
                 return 0
             tried += 1
@@ -390,28 +390,25 @@ class Extractor:
             resume = False
             blocked = blocked_at[i]
             options = left[i]
-            available = options & ~blocked
+            available = options ^ (options & blocked)
             skipped = options if not available else options & blocked & ((available & -available) - 1)
             if skipped:
-                # mutex with an earlier choice: blame the earliest variable that made it
-                chosen = chosen_at[i]
+                # mutex with an earlier choice: blame, for each skipped value, the earliest variable
+                # whose choice blocks it (the first prefix whose blocked set holds it; mutexes are
+                # symmetric), one pass over the prefixes for all of them
+                blame = 0
+                p = 0
                 while skipped:
-                    s = skipped & -skipped
-                    skipped ^= s
-                    hits = mutex[s.bit_length() - 1] & chosen
-                    # the earliest variable whose node is hit: the first prefix of choices that hits
-                    low, high = 1, i
-                    while low < high:
-                        middle = (low + high) // 2
-                        if chosen_at[middle] & hits:
-                            high = middle
-                        else:
-                            low = middle + 1
-                    conf[i] |= 1 << (low - 1)
-                    inv[i] |= 1 << (low - 1)
+                    newly = blocked_at[p + 1] & skipped
+                    if newly:
+                        blame |= 1 << p
+                        skipped ^= newly
+                    p += 1
+                conf[i] |= blame
+                inv[i] |= blame
             if available:
                 low = available & -available
-                left[i] = options & ~((low << 1) - 1)
+                left[i] = options ^ (options & ((low << 1) - 1))
                 v = low.bit_length() - 1
                 node_of[i] = v
                 chosen_at[i + 1] = chosen_at[i] | low

@@ -210,9 +210,11 @@ class FoataSearch:
             if demand:
                 hopeless = False
                 for d in demand:
-                    if not d & chosen and not d & reach[i] & ~blocked:
-                        hopeless = True
-                        break
+                    if not d & chosen:
+                        open_ = d & reach[i]
+                        if open_ & blocked == open_:
+                            hopeless = True
+                            break
                 if hopeless:
                     continue
             if i == m:
