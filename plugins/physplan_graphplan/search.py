@@ -460,7 +460,7 @@ class FoataSearch:
                     last = key
                     yield steps
                 continue
-            suffix = key[len(key) - sum(len(s) for s in steps) :] if steps else ()
+            suffix = key[rest:]  # the actions placed above (key has ``length`` actions, ``rest`` of them below)
             for ops, step, child in node.children:
                 r = rest - len(step)
                 if r < 0 or not child.lengths >> r & 1:
@@ -469,7 +469,7 @@ class FoataSearch:
                 if ops:
                     child_trail = (*trail, node.goals)
                     sub = child.goals
-                    if any(not t & ~sub for t in child_trail):
+                    if any(t & sub == t for t in child_trail):
                         continue  # a goal set above is contained below: everything between is removable
                 child_steps = (step, *steps) if ops else steps
                 heapq.heappush(heap, (self.best(child, r) + step + suffix, counter, child, r, child_steps, child_trail))

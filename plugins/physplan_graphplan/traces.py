@@ -139,7 +139,7 @@ class Traces:
         chosen = [task.ops[i] for i in sequence]
         pres = [op.pre for op in chosen]
         adds = [op.add for op in chosen]
-        keeps = [~op.delete for op in chosen]
+        dels = [op.delete for op in chosen]
         n = len(chosen)
         goals = [g for g in task.goals if g is not None]
         single = goals[0] if len(goals) == 1 else None
@@ -152,8 +152,8 @@ class Traces:
 
         def reaches(state: int) -> bool:
             if single is not None:
-                return not single & ~state
-            return any(not g & ~state for g in goals)
+                return single & state == single
+            return any(g & state == g for g in goals)
 
         def hopeless(pos: int, state: int) -> bool:
             # delete relaxation of the remaining actions, in order: a cheap upper bound
@@ -161,7 +161,7 @@ class Traces:
                 return True
             relaxed = state
             for j in range(pos, n):
-                if not pres[j] & ~relaxed:
+                if pres[j] & relaxed == pres[j]:
                     relaxed |= adds[j]
             return not reaches(relaxed)
 
@@ -182,8 +182,8 @@ class Traces:
                 stack.append((pos + 1, state, True, 0))
             elif phase == 1:
                 stack.append((pos, state, dropped, 2))
-                if not pres[pos] & ~state:
-                    stack.append((pos + 1, (state & keeps[pos]) | adds[pos], dropped, 0))
+                if pres[pos] & state == pres[pos]:
+                    stack.append((pos + 1, (state ^ (state & dels[pos])) | adds[pos], dropped, 0))
             else:
                 dead.add((pos, state, dropped))
         return True
