@@ -208,6 +208,7 @@ class Extractor:
         self._hits: list[dict[int, int]] = []
         """Per level: goal sets found to contain a nogood (a nogood stays one, so hits can be cached)."""
         self._levels: dict[int, _LevelData] = {}
+        self._answers: list[dict[int, bool]] = []
         self.frames = 0
         """How many goal sets were searched (not answered from the tables)."""
 
@@ -260,8 +261,19 @@ class Extractor:
     # -- queries -------------------------------------------------------------------
 
     def solvable(self, k: int, goals: int) -> bool:
-        """Whether ``goals`` (present and pairwise non-mutex at level ``k``) can be extracted at ``k``."""
-        return self._search(k, goals) is not None
+        """Whether ``goals`` (present and pairwise non-mutex at level ``k``) can be extracted at ``k``.
+
+        Answers are kept per (level, goal set) as asked, so a goal set asked again (the
+        all-plans search asks for the same one under many different steps above) is
+        answered without mapping it into its orbit's representative again.
+        """
+        answers = self._answers
+        while len(answers) <= k:
+            answers.append({})
+        found = answers[k].get(goals)
+        if found is None:
+            found = answers[k][goals] = self._search(k, goals) is not None
+        return found
 
     def solution(self, k: int, goals: int) -> list[int] | None:
         """One extraction of ``goals`` at level ``k``: the chosen node sets of levels 1..k, or None."""

@@ -507,7 +507,7 @@ class FoataSearch:
                 if ops:
                     child_trail = (*trail, node.goals)
                     sub = child.goals
-                    if any(not t & ~sub for t in child_trail):
+                    if any(t & sub == t for t in child_trail):
                         continue
                 group_key: object = (ops,) if not node_cells or key is None or not ops else key(step, node_cells)
                 found = groups.get(group_key)
