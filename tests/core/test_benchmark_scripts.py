@@ -51,3 +51,50 @@ def test_every_instance_the_plans_benchmark_names_is_in_the_repository() -> None
     for domain, (listed, counted) in plans.INSTANCES.items():
         for name in ("domain.pddl", *listed, *counted):
             assert (plans.IPC / domain / name).is_file(), f"{domain}/{name}"
+
+
+SAS = """begin_variable
+var0
+-1
+3
+Atom lift-at(f0)
+Atom lift-at(f1)
+Atom lift-at(f2)
+end_variable
+begin_variable
+var1
+-1
+2
+Atom boarded(p0)
+NegatedAtom boarded(p0)
+end_variable
+begin_variable
+var2
+-1
+2
+Atom served(p0)
+NegatedAtom served(p0)
+end_variable
+1
+begin_mutex_group
+2
+1 0
+2 0
+end_mutex_group
+"""
+
+
+def test_the_mutex_group_benchmark_reads_variables_and_groups_and_checks_the_graph() -> None:
+    mutex_groups = _script("mutex_groups")
+    groups = mutex_groups.parse_groups(SAS)
+    assert groups == [["(lift-at f0)", "(lift-at f1)", "(lift-at f2)"], ["(boarded p0)", "(served p0)"]]
+    miconic = BENCHMARKS / "ipc" / "miconic"
+    domain, problem = miconic / "domain.pddl", miconic / "s1-0.pddl"  # floors f0 f1, p0 from f1
+
+    def check(group: list[str]) -> tuple[int, int, int]:
+        pairs, known, missing, _ = mutex_groups.missing_mutexes(domain, problem, [group])
+        return pairs, known, missing
+
+    assert check(["(lift-at f0)", "(lift-at f1)"]) == (1, 1, 0)  # one floor at a time: the graph knows
+    assert check(["(lift-at f0)", "(boarded p0)"]) == (1, 1, 1)  # both hold once p0 rides down: not mutex
+    assert check(["(lift-at f0)", "(lift-at f9)"]) == (1, 0, 0)  # f9 is not a fact of this problem
