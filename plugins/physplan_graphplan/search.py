@@ -26,10 +26,12 @@ growing horizons share them.
 Layouts are then read off the DAG in the order plans are listed — by length,
 then by the actions in execution order — with a best-first walk whose keys are
 each node's lexicographically smallest completion, so the first plans cost only
-what they need. Two filters that depend on the whole layout run during the walk:
-no goal set below may contain a goal set above it (everything in between could be
-removed), and no action may be undone by an action of the next level that alone
-uses its effects. Perfect justification is checked on each complete layout.
+what they need. Two redundancy filters prune layouts that cannot be perfectly
+justified: no action may be undone by an action of the next level that alone uses
+its effects (such actions are left out of a level's choices), and no goal set below
+may contain a goal set above it, as everything in between could be removed (checked
+against the level just above while the DAG is built, against every level above
+during the walk). Perfect justification is checked on each complete layout.
 """
 
 from __future__ import annotations

@@ -54,7 +54,7 @@ def dumps_plans(data: dict[str, Any]) -> str:
 
     ``json.dumps(data, indent=2)`` runs the pure-Python encoder and puts every action
     on a line of its own (12 MB and 0.34 s for the 7,560 plans of miconic s7-0); one
-    line per plan goes through the C encoder (3 MB, 0.05 s) and still reads as a list.
+    line per plan goes through the C encoder (6 MB, 0.08 s) and still reads as a list.
     """
     lines = ["{"]
     lines.extend(f"  {json.dumps(key)}: {json.dumps(value)}," for key, value in data.items() if key != "plans")
