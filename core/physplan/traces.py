@@ -95,7 +95,7 @@ class PlanTraces:
         )
         self._schemas = {schema.name: schema for schema in domain.actions}
         self._types = _object_types(domain, problem)
-        self._ancestors = _ancestors(domain)
+        self._supertypes = domain.supertypes(self._types.values())
         self._ground: dict[GroundAction, GroundEffects] = {}
 
     # -- single actions ------------------------------------------------------
@@ -124,7 +124,7 @@ class PlanTraces:
             kind = self._types.get(value)
             if kind is None:
                 raise DomainError(f"{action}: {value!r} is not an object of problem {self.problem.name!r}")
-            if parameter.type not in self._ancestors.get(kind, {kind, "object"}):
+            if parameter.type not in self._supertypes[kind]:
                 raise DomainError(
                     f"{action}: {value!r} is a {kind}, parameter {parameter.name} needs a {parameter.type}"
                 )
@@ -314,17 +314,3 @@ def _object_types(domain: Domain, problem: Problem) -> dict[str, str]:
     for obj in (*domain.constants, *problem.objects):
         declared.setdefault(obj.name, obj.type)
     return declared
-
-
-def _ancestors(domain: Domain) -> dict[str, set[str]]:
-    """Type → itself and every supertype (``object`` included)."""
-    parent = {t.name: t.parent or "object" for t in domain.types if t.name != "object"}
-    result: dict[str, set[str]] = {"object": {"object"}}
-    for name in parent:
-        chain = {name, "object"}
-        current = name
-        while current in parent and parent[current] not in chain:
-            current = parent[current]
-            chain.add(current)
-        result[name] = chain
-    return result

@@ -88,35 +88,16 @@ class GroundTask:
         return None
 
 
-def _subtypes(domain: Domain) -> dict[str, set[str]]:
-    """Type name → itself and every type below it (iteratively: any depth, cycles tolerated)."""
-    children: dict[str, set[str]] = {}
-    for t in domain.types:
-        children.setdefault(t.parent or "object", set()).add(t.name)
-    closure: dict[str, set[str]] = {}
-    for name in {"object", *(t.name for t in domain.types), *children}:
-        result = {name}
-        stack = [name]
-        while stack:
-            for child in children.get(stack.pop(), ()):
-                if child not in result:
-                    result.add(child)
-                    stack.append(child)
-        closure[name] = result
-    return closure
-
-
 def _objects_by_type(domain: Domain, problem: Problem) -> dict[str, list[str]]:
-    subtypes = _subtypes(domain)
+    """Type → the objects (constants included) that have it, each list sorted."""
     declared: dict[str, str] = {}
     for obj in (*domain.constants, *problem.objects):
         declared.setdefault(obj.name, obj.type)
-    by_type: dict[str, list[str]] = {}
+    supertypes = domain.supertypes(declared.values())
+    by_type: dict[str, list[str]] = {"object": []}
     for name, kind in sorted(declared.items()):
-        for super_type, subs in subtypes.items():
-            if kind in subs:
-                by_type.setdefault(super_type, []).append(name)
-    by_type.setdefault("object", sorted(declared))
+        for super_type in supertypes[kind]:
+            by_type.setdefault(super_type, []).append(name)
     return by_type
 
 

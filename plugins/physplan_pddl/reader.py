@@ -454,16 +454,8 @@ def parse_problem(text: str, source: str, domain: Domain) -> Problem:
     predicates = {p.name: p.arity for p in domain.predicates}
     signatures = {p.name: p.types for p in domain.predicates}
     objects: dict[str, str] = {c.name: c.type for c in domain.constants}
-
-    def is_a(kind: str, wanted: str) -> bool:
-        seen: set[str] = set()
-        current: str | None = kind
-        while current is not None and current not in seen:  # a cycle in the type tree cannot loop
-            if current == wanted:
-                return True
-            seen.add(current)
-            current = types.get(current)
-        return wanted == "object"
+    # every object's type is declared (checked below) or a constant's
+    supertypes = domain.supertypes(objects.values())
 
     init: list[Atom] = []
     goal: tuple[tuple[Atom, ...], ...] | None = None
@@ -488,7 +480,7 @@ def parse_problem(text: str, source: str, domain: Domain) -> Problem:
         for position, (arg, wanted) in enumerate(zip(args, signatures[pname], strict=True), start=1):
             if arg not in objects:
                 raise where.error(arg.line, f"{context}: unknown object {arg}")
-            if not is_a(objects[arg], wanted):
+            if wanted not in supertypes[objects[arg]]:
                 raise where.error(
                     arg.line,
                     f"{context}: ({pname} ...) argument {position} must be of type {wanted}, "

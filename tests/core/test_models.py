@@ -282,3 +282,26 @@ def test_step_logs_are_checked_on_request() -> None:
         StepLog(0.0, (0.0,), (math.inf,)).checked()
     with pytest.raises(dataclasses.FrozenInstanceError):
         slow.robot_distance = 2.0  # type: ignore[misc]
+
+
+def test_domain_supertypes_walk_up_to_object_through_undeclared_parents_and_cycles() -> None:
+    from physplan.models import TypeDeclaration
+
+    domain = Domain(
+        name="d",
+        types=(
+            TypeDeclaration(name="vehicle"),
+            TypeDeclaration(name="truck", parent="vehicle"),
+            TypeDeclaration(name="drone", parent="aircraft"),  # aircraft is never declared
+            TypeDeclaration(name="a", parent="b"),
+            TypeDeclaration(name="b", parent="a"),
+        ),
+    )
+    table = domain.supertypes(["unlisted"])
+    assert table["truck"] == {"truck", "vehicle", "object"}
+    assert table["vehicle"] == {"vehicle", "object"}
+    assert table["drone"] == {"drone", "aircraft", "object"}
+    assert table["a"] == {"a", "b", "object"}
+    assert table["unlisted"] == {"unlisted", "object"}
+    assert table["object"] == {"object"}
+    assert "aircraft" not in domain.supertypes()  # named only as a parent: not a key unless asked for

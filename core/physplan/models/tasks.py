@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
 from enum import StrEnum
 
 from pydantic import Field, model_validator
@@ -168,6 +169,26 @@ class Domain(FrozenModel):
         if len(set(names)) != len(names):
             raise ValueError(f"domain {self.name!r} defines an action twice: {sorted(names)}")
         return self
+
+    def supertypes(self, kinds: Iterable[str] = ()) -> dict[str, frozenset[str]]:
+        """Type → itself, every type above it and ``object``: the types an object of that type has.
+
+        Every declared type, ``object`` and each of ``kinds`` is a key; a type that is
+        not declared (given in ``kinds``, or named only as a parent) is itself and
+        ``object``. A cycle in the declarations ends the walk up.
+        """
+        parent = {t.name: t.parent or "object" for t in self.types if t.name != "object"}
+        result: dict[str, frozenset[str]] = {"object": frozenset({"object"})}
+        for name in (*parent, *kinds):
+            if name in result:
+                continue
+            chain = {name, "object"}
+            current = name
+            while current in parent and parent[current] not in chain:
+                current = parent[current]
+                chain.add(current)
+            result[name] = frozenset(chain)
+        return result
 
     def action(self, name: str) -> ActionSchema:
         """The schema called ``name``; ``KeyError`` if there is none."""

@@ -313,3 +313,34 @@ def test_planning_is_deterministic() -> None:
     first, _ = run(domain, problem, extra_levels=1)
     again, _ = run(domain, problem, extra_levels=1)
     assert first == again
+
+
+def test_objects_under_an_undeclared_parent_type_are_objects_as_in_the_reference() -> None:
+    """A type whose parent is never declared (possible in a Domain built in code) is still below ``object``."""
+    from physplan.models import ActionSchema, Atom, Parameter, Predicate, TypeDeclaration, TypedObject
+    from physplan.traces import PlanTraces
+
+    touch = ActionSchema(
+        name="touch",
+        parameters=(Parameter(name="?o", type="object"),),
+        preconditions=(Atom(predicate="free", args=("?o",)),),
+        add=(Atom(predicate="touched", args=("?o",)),),
+    )
+    domain = Domain(
+        name="d",
+        types=(TypeDeclaration(name="drone", parent="aircraft"), TypeDeclaration(name="box")),
+        predicates=(Predicate(name="free", types=("object",)), Predicate(name="touched", types=("object",))),
+        actions=(touch,),
+    )
+    problem = Problem(
+        name="p",
+        domain="d",
+        objects=(TypedObject(name="d1", type="drone"), TypedObject(name="b1", type="box")),
+        init=(Atom(predicate="free", args=("d1",)), Atom(predicate="free", args=("b1",))),
+        goal=((Atom(predicate="touched", args=("d1",)),),),
+    )
+    plans = list(GraphplanPlanner().plans(domain, problem, PlanLimits()))
+    assert [[str(a) for a in p.actions] for p in plans] == [["(touch d1)"]]
+    reference = PlanTraces(domain, problem)
+    assert reference.is_plan(plans[0].actions)
+    assert reference.perfectly_justified(plans[0].actions)
