@@ -5,7 +5,7 @@ Usage::
     .venv/bin/python benchmarks/motion.py [--physics pymunk --physics pybullet]
                                                [--motion kpiece1] [--seeds 10] [--budget N]
 
-Each plan is executed action by action (``physplan.execution.execute_plan``,
+Each plan is executed action by action (``physplan.physics.playout.execute_plan``,
 end state carried over, run seeds 1..N) and every action's outcome is tallied:
 how many seeds solved it, and the propagations and wall time it took (median,
 min, max over the seeds that attempted it). An action after a failure is
@@ -24,8 +24,8 @@ import sys
 import time
 
 import physplan
-from physplan.execution import execute_plan
 from physplan.models import ActionStatus, GroundAction, MotionRequest
+from physplan.physics.playout import execute_plan
 
 PLANS = {
     "A": (

@@ -90,8 +90,8 @@ def parse_groups(sas: str) -> list[list[str]]:
 
 def missing_mutexes(domain: Path, problem: Path, groups: list[list[str]]) -> tuple[int, int, int, int]:
     """(pairs ``groups`` make exclusive, of them among physplan's facts, not mutex in the graph, level-off level)."""
-    from physplan.tasklevel import load_domain_problem
-    from physplan_graphplan.planner import Solver
+    from physplan.knowledge.pairs import load_domain_problem
+    from physplan_graphplan.solver import Solver
 
     scenario = load_domain_problem(domain, problem)
     solver = Solver(scenario.domain, scenario.problem)

@@ -174,9 +174,9 @@ def compare(domain: Path, problem: Path, mine: Run, theirs: Run) -> str:
     """Whether the two found the same action multisets, and if not why (see the module docstring)."""
     if not mine.plans or not theirs.plans:
         return ""
+    from physplan.knowledge.pairs import load_domain_problem
     from physplan.models import PlanLimits
-    from physplan.tasklevel import load_domain_problem
-    from physplan_graphplan.planner import Solver, decide_levels
+    from physplan_graphplan.solver import Solver, decide_levels
 
     ours_sets = Counter(tuple(sorted(p)) for p in mine.plans)
     theirs_sets = {tuple(sorted(p)) for p in theirs.plans}

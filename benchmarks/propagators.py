@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 from physplan.models import Bounds, Box, Disc, MovableObject, Pose2D, Robot, World
-from physplan.plugins import get_plugin_manager
+from physplan.plugin.manager import get_plugin_manager
 
 STEP = 0.1
 SUBSTEP = 1.0 / 60.0

@@ -38,8 +38,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import physplan
-from physplan.execution import ActionTask, evaluate_action, motion_request
 from physplan.models import ActionStatus, GroundAction
+from physplan.physics.playout import ActionTask, evaluate_action, motion_request
 from physplan_papercost.cost import control_push_cost, push_cost
 
 SCENARIO = "balanced-rooms"

@@ -13,6 +13,7 @@ The public API::
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, Literal, overload
 
@@ -32,13 +33,12 @@ from physplan.errors import (
     ScenarioError,
     ScenarioValidationError,
 )
-from physplan.hookspecs import hookimpl
+from physplan.plugin.hookspecs import hookimpl
 
 if TYPE_CHECKING:
     __version__: str
 
-    from physplan.catalog import bundled_scenarios, load_scenario
-    from physplan.execution import ProgressEvent, execute_plan
+    from physplan.knowledge.load import bundled_scenarios, load_scenario
     from physplan.models import (
         ActionOutcome,
         ActionSchema,
@@ -80,31 +80,32 @@ if TYPE_CHECKING:
         Trajectory,
         World,
     )
-    from physplan.pipeline import reprice, run
-    from physplan.planning import plan_all
-    from physplan.plugins import get_plugin_manager as get_plugin_manager
-    from physplan.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
-    from physplan.registry import KINDS, Capability, Component, ComponentKind, Registry
-    from physplan.selection import select
+    from physplan.physics.playout import ProgressEvent, execute_plan
+    from physplan.pipeline.run import reprice, run
+    from physplan.planning.plans import plan_all
+    from physplan.plugin.lookup import select
+    from physplan.plugin.manager import get_plugin_manager as get_plugin_manager
+    from physplan.plugin.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
+    from physplan.plugin.registry import KINDS, Capability, Component, ComponentKind, Registry
 
 # The rest of the public API is imported on first use (PEP 562), so that a command
 # that only plans (``physplan plans``) never loads the physics and plotting stack.
 _LAZY: dict[str, str] = {
     "__version__": "physplan._version",
-    "bundled_scenarios": "physplan.catalog",
-    "load_scenario": "physplan.catalog",
-    "ProgressEvent": "physplan.execution",
-    "execute_plan": "physplan.execution",
-    "reprice": "physplan.pipeline",
-    "run": "physplan.pipeline",
-    "plan_all": "physplan.planning",
-    "get_plugin_manager": "physplan.plugins",
-    "KINDS": "physplan.registry",
-    "Capability": "physplan.registry",
-    "Component": "physplan.registry",
-    "ComponentKind": "physplan.registry",
-    "Registry": "physplan.registry",
-    "select": "physplan.selection",
+    "bundled_scenarios": "physplan.knowledge.load",
+    "load_scenario": "physplan.knowledge.load",
+    "ProgressEvent": "physplan.physics.playout",
+    "execute_plan": "physplan.physics.playout",
+    "reprice": "physplan.pipeline.run",
+    "run": "physplan.pipeline.run",
+    "plan_all": "physplan.planning.plans",
+    "get_plugin_manager": "physplan.plugin.manager",
+    "KINDS": "physplan.plugin.registry",
+    "Capability": "physplan.plugin.registry",
+    "Component": "physplan.plugin.registry",
+    "ComponentKind": "physplan.plugin.registry",
+    "Registry": "physplan.plugin.registry",
+    "select": "physplan.plugin.lookup",
     **dict.fromkeys(
         (
             "ActionOutcome",
@@ -161,8 +162,8 @@ def components(kind: ComponentKind) -> dict[str, Callable[..., Any]]:
     :param kind: one of ``knowledge``, ``planner``, ``propagator``, ``motion``, ``cost``, ``executor``.
     :raises ValueError: for an unknown kind.
     """
-    from physplan.plugins import get_plugin_manager
-    from physplan.registry import KINDS
+    from physplan.plugin.manager import get_plugin_manager
+    from physplan.plugin.registry import KINDS
 
     if kind not in KINDS:
         raise ValueError(f"unknown component kind {kind!r}; kinds: {', '.join(KINDS)}")
@@ -185,11 +186,11 @@ def component(kind: ComponentKind, name: str) -> Component[Any]:
     """The registered component of ``kind`` called ``name``; ``create(**options)`` builds one.
 
     ``component("propagator", "pymunk").create()`` is a
-    :class:`~physplan.protocols.Propagator` (checked when it is built).
+    :class:`~physplan.plugin.protocols.Propagator` (checked when it is built).
 
     :raises ComponentNotFound: listing what is installed.
     """
-    from physplan.plugins import get_plugin_manager
+    from physplan.plugin.manager import get_plugin_manager
 
     return get_plugin_manager().component(kind, name)
 
@@ -265,3 +266,34 @@ __all__ = [
     "run",
     "select",
 ]
+
+
+def _report_html(report: Report) -> str:
+    from physplan.report.html import report_fragment
+
+    return report_fragment(report)
+
+
+def _scenario_html(scenario: Scenario) -> str:
+    from physplan.report.html import scenario_fragment
+
+    return scenario_fragment(scenario)
+
+
+def _show_in_notebooks() -> None:
+    """In an IPython kernel, show reports and scenarios as HTML: plan tables, verdict and drawings (inline SVG).
+
+    The models are plain data and know nothing of HTML; the report layer draws
+    them, registered with IPython's HTML formatter by type name, so nothing is
+    imported until a notebook displays one.
+    """
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    if shell is None:
+        return
+    html = shell.display_formatter.formatters["text/html"]
+    html.for_type_by_name("physplan.models.report", "Report", _report_html)
+    html.for_type_by_name("physplan.models.scenario", "Scenario", _scenario_html)
+
+
+_show_in_notebooks()

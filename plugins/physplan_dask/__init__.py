@@ -16,7 +16,7 @@ import importlib.util
 from typing import Any, Literal
 
 from physplan import Registry, hookimpl
-from physplan.protocols import Executor
+from physplan.plugin.protocols import Executor
 from pydantic import BaseModel, ConfigDict, Field
 
 __all__ = ["DaskOptions", "physplan_register_executors"]

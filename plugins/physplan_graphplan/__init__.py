@@ -11,7 +11,7 @@ classes and of their linearisations without listing them.
 from __future__ import annotations
 
 from physplan import Registry, hookimpl
-from physplan.protocols import TaskPlanner
+from physplan.plugin.protocols import TaskPlanner
 
 __all__ = ["physplan_register_task_planners"]
 

@@ -21,7 +21,7 @@ from physplan.models import TaskPlan
 from physplan_graphplan.grounding import bits
 
 if TYPE_CHECKING:
-    from physplan_graphplan.planner import Solver
+    from physplan_graphplan.solver import Solver
 
 __all__ = ["render_dot"]
 

@@ -8,7 +8,7 @@ worker it runs them in the calling process. See :mod:`physplan_local.executor`.
 from __future__ import annotations
 
 from physplan import Registry, hookimpl
-from physplan.protocols import Executor
+from physplan.plugin.protocols import Executor
 
 __all__ = ["physplan_register_executors"]
 

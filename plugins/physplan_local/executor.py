@@ -1,7 +1,7 @@
 """The ``local`` executor: a process pool whose workers never outlive physplan.
 
 With one worker every call runs in the calling process
-(:class:`~physplan.executors.InProcessExecutor`). With more, a
+(:class:`~physplan.physics.executors.InProcessExecutor`). With more, a
 :class:`concurrent.futures.ProcessPoolExecutor` (forked on Linux, so workers
 start in milliseconds and inherit the loaded plugins; spawned elsewhere)
 whose workers
@@ -28,7 +28,7 @@ from concurrent.futures import Future, ProcessPoolExecutor
 from typing import Any, TypeVar
 
 from physplan.errors import PlanningError
-from physplan.executors import InProcessExecutor
+from physplan.physics.executors import InProcessExecutor
 
 __all__ = ["LocalExecutor"]
 

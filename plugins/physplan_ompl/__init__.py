@@ -16,7 +16,7 @@ from functools import partial
 from typing import Any
 
 from physplan import Registry, hookimpl
-from physplan.protocols import MotionPlanner
+from physplan.plugin.protocols import MotionPlanner
 from pydantic import BaseModel, ConfigDict, Field
 
 __all__ = ["OmplOptions", "physplan_register_motion_planners"]

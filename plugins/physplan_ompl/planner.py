@@ -56,7 +56,7 @@ from physplan.models import (
     Trajectory,
     World,
 )
-from physplan.protocols import Propagator
+from physplan.plugin.protocols import Propagator
 
 from physplan_ompl.goals import MoveGoal, PushGoal
 from physplan_ompl.planar import ConvexShape, disc_polygon_clearance, penetration_depth, shape_at
@@ -180,7 +180,7 @@ def _clip(fx: float, fy: float, limit: float) -> tuple[float, float]:
 
 
 class OmplMotionPlanner:
-    """A :class:`~physplan.protocols.MotionPlanner` over one OMPL control planner.
+    """A :class:`~physplan.plugin.protocols.MotionPlanner` over one OMPL control planner.
 
     :param algorithm: one of :data:`ALGORITHMS` (``kpiece1``, ``rrt``, ``sst``, ``est``, ``pdst``).
     :param goal_tolerance: goal threshold [m] on the goal distance (must be > 0).

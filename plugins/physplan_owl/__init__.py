@@ -8,7 +8,7 @@ imported only when a scenario is read, so ``physplan plugins`` stays fast.
 from __future__ import annotations
 
 from physplan import Registry, hookimpl
-from physplan.protocols import KnowledgeSource
+from physplan.plugin.protocols import KnowledgeSource
 
 __all__ = ["physplan_register_knowledge_sources"]
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from physplan.models import Box, Region, RegionKind, World
-from physplan.physics_limits import integration_problems
+from physplan.physics.limits import integration_problems
 
 from physplan_owl.geometry import outline, penetration
 from physplan_owl.issues import Issue

@@ -19,7 +19,7 @@ from __future__ import annotations
 from typing import Literal
 
 from physplan import Registry, hookimpl
-from physplan.protocols import CostModel
+from physplan.plugin.protocols import CostModel
 from pydantic import BaseModel, ConfigDict, Field
 
 __all__ = ["PaperOptions", "physplan_register_cost_models"]

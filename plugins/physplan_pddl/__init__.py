@@ -7,7 +7,7 @@ Registers the knowledge source ``pddl``. Besides ``load(problem)`` it offers
 from __future__ import annotations
 
 from physplan import Registry, hookimpl
-from physplan.protocols import KnowledgeSource
+from physplan.plugin.protocols import KnowledgeSource
 
 __all__ = ["physplan_register_knowledge_sources"]
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 from physplan import Registry, hookimpl
-from physplan.protocols import Propagator
+from physplan.plugin.protocols import Propagator
 from pydantic import BaseModel, ConfigDict, Field
 
 __all__ = ["PybulletOptions", "physplan_register_propagators"]

@@ -50,8 +50,8 @@ from physplan.models import (
     footprint,
     mean_radius,
 )
-from physplan.physics_limits import integration_problems
-from physplan.propagation import checked_state, checked_step
+from physplan.physics.checks import checked_state, checked_step
+from physplan.physics.limits import integration_problems
 
 from physplan_pybullet.engine import pybullet
 

@@ -1,4 +1,4 @@
-"""The pymunk propagator: a :class:`~physplan.protocols.Propagator` on Chipmunk2D, seen from above.
+"""The pymunk propagator: a :class:`~physplan.plugin.protocols.Propagator` on Chipmunk2D, seen from above.
 
 Model (shared with the pybullet propagator, so a World behaves alike in both):
 
@@ -69,8 +69,8 @@ import numpy.typing as npt
 import pymunk
 from physplan.errors import PhysicsError
 from physplan.models import Box, Disc, Polygon, StepLog, World, convex_pieces, mean_radius
-from physplan.physics_limits import integration_problems
-from physplan.propagation import checked_state, checked_step
+from physplan.physics.checks import checked_state, checked_step
+from physplan.physics.limits import integration_problems
 
 from physplan_pymunk import chipmunk
 

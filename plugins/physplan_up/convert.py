@@ -1,6 +1,6 @@
 """Between physplan's task level and Unified Planning's problems, both ways.
 
-- physplan → UP (:func:`to_up`): the PDDL export (``physplan.pddl_export``)
+- physplan → UP (:func:`to_up`): the PDDL export (``physplan.knowledge.pddl_export``)
   read by UP's own PDDL reader, so a UP engine sees exactly what any other
   PDDL planner would; plans come back through the export's name map.
 - UP → physplan (:func:`from_up`): a classical UP problem (boolean fluents,
@@ -21,6 +21,7 @@ from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from physplan.knowledge.pddl_export import PddlNames, domain_text, pddl_names, problem_text
 from physplan.models import (
     ActionSchema,
     Atom,
@@ -32,7 +33,6 @@ from physplan.models import (
     TypeDeclaration,
     TypedObject,
 )
-from physplan.pddl_export import PddlNames, domain_text, pddl_names, problem_text
 from unified_planning.exceptions import UPUnsupportedProblemTypeError
 from unified_planning.io import PDDLReader
 from unified_planning.model import FNode, InstantaneousAction

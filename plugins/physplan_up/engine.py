@@ -35,7 +35,7 @@ from typing import IO, Any
 
 import physplan
 from physplan.models import GroundAction, PlanLimits, TaskPlan
-from physplan.traces import PlanTraces
+from physplan.planning.traces import PlanTraces
 from unified_planning.engines import Credits, Engine, LogLevel, LogMessage, PlanGenerationResult
 from unified_planning.engines import PlanGenerationResultStatus as Status
 from unified_planning.engines.mixins import AnytimePlannerMixin, OneshotPlannerMixin

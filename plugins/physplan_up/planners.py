@@ -2,7 +2,7 @@
 
 A UP engine sees physplan's task level through the PDDL export, read by UP's
 own PDDL reader. Its plans are mapped back to physplan's ground actions and
-passed through physplan's reference semantics (:mod:`physplan.traces`): each
+passed through physplan's reference semantics (:mod:`physplan.planning.traces`): each
 plan is cut down to a perfectly justified subsequence, put in Foata normal
 form, and classes already seen are dropped; the plans are listed by
 (length, actions), as the bundled GraphPlan lists them.
@@ -28,7 +28,7 @@ from typing import Any
 
 from physplan.errors import CapabilityError, NotAvailableError, PlanningError
 from physplan.models import Domain, GroundAction, PlanLimits, PlanStatus, Problem, TaskPlan
-from physplan.traces import PlanTraces
+from physplan.planning.traces import PlanTraces
 from unified_planning.engines import PlanGenerationResultStatus as Status
 from unified_planning.environment import Environment, get_environment
 
@@ -67,7 +67,7 @@ def quiet_credits() -> Iterator[None]:
 
 
 class UpTaskPlanner:
-    """A :class:`~physplan.protocols.TaskPlanner` over the UP engine ``engine``.
+    """A :class:`~physplan.plugin.protocols.TaskPlanner` over the UP engine ``engine``.
 
     :param engine: the engine's name in UP's factory (``symk``, ``fast-downward``...).
     :param top_k: the engine enumerates every plan up to a length bound (needed for ``mode="all"``).

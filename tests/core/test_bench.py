@@ -13,7 +13,7 @@ from pathlib import Path
 import physplan
 import pytest
 from click.testing import Result
-from physplan.bench import Measure, parse_seeds, run_measures
+from physplan.pipeline.bench import Measure, parse_seeds, run_measures
 
 pytest.importorskip("ompl")
 

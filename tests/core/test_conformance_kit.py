@@ -15,14 +15,14 @@ from typing import Any
 import numpy as np
 import pytest
 from physplan.models import StepLog, World
-from physplan.protocols import Propagator
+from physplan.plugin.protocols import Propagator
 from physplan.testing.propagators import CHECKS, PropagatorConformance, conformance_tests
 
 pytest.importorskip("pymunk")
 
 
 def pymunk_factory(**options: Any) -> Any:
-    from physplan.plugins import get_plugin_manager
+    from physplan.plugin.manager import get_plugin_manager
 
     return get_plugin_manager().component("propagator", "pymunk").create(**options)
 

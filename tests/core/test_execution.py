@@ -1,4 +1,4 @@
-"""Executing task plans action by action (physplan.execution) with the bundled components."""
+"""Executing task plans action by action (physplan.physics.playout) with the bundled components."""
 
 from __future__ import annotations
 
@@ -7,16 +7,16 @@ import json
 import physplan
 import pytest
 from physplan.errors import DomainError, PlanningError
-from physplan.execution import (
+from physplan.models import ActionOutcome, ActionStatus, GroundAction, MotionKind, MotionRequest, Scenario
+from physplan.physics.playout import (
     ProgressEvent,
     action_seed,
     execute_plan,
-    execute_task_plan,
     motion_request,
     resolve_roles,
 )
-from physplan.models import ActionOutcome, ActionStatus, GroundAction, MotionKind, MotionRequest, Scenario
-from physplan.protocols import Propagator
+from physplan.pipeline.execute import execute_task_plan
+from physplan.plugin.protocols import Propagator
 
 PLAN_A = (
     "(move robot m_a p1)",

@@ -9,8 +9,8 @@ from typing import Any
 import physplan
 import pytest
 from physplan.errors import ScenarioError
+from physplan.knowledge.overrides import parse_override, parse_overrides
 from physplan.models import Override
-from physplan.overrides import parse_override, parse_overrides
 
 
 def test_the_forms_overrides_take() -> None:

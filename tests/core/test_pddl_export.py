@@ -1,4 +1,4 @@
-"""physplan.pddl_export: a Domain + Problem as PDDL text other planners accept."""
+"""physplan.knowledge.pddl_export: a Domain + Problem as PDDL text other planners accept."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ from pddl.parser.domain import DomainParser
 from pddl.parser.problem import ProblemParser
 from pddl.requirements import Requirements
 from physplan.errors import PhysplanError
+from physplan.knowledge.pddl_export import domain_text, problem_text, requirements, write_pddl
 from physplan.models import (
     ActionSchema,
     Atom,
@@ -23,7 +24,6 @@ from physplan.models import (
     TypeDeclaration,
     TypedObject,
 )
-from physplan.pddl_export import domain_text, problem_text, requirements, write_pddl
 
 
 def _atom(text: str) -> Atom:
@@ -173,7 +173,7 @@ CLASHING_PROBLEM = Problem(
 
 
 def test_names_used_twice_are_renamed_by_precedence_consistently_in_both_files() -> None:
-    from physplan.pddl_export import pddl_names
+    from physplan.knowledge.pddl_export import pddl_names
 
     names = pddl_names(CLASHING, CLASHING_PROBLEM)
     # objects keep their names, then actions, predicates, types; suffixes avoid every other name
@@ -196,7 +196,7 @@ def test_names_used_twice_are_renamed_by_precedence_consistently_in_both_files()
 
 
 def test_names_without_clashes_are_unchanged() -> None:
-    from physplan.pddl_export import pddl_names
+    from physplan.knowledge.pddl_export import pddl_names
 
     problem = _problem(((_atom("(ready)"),),))
     names = pddl_names(DOMAIN, problem)

@@ -19,7 +19,6 @@ from typing import Any
 import physplan
 import pytest
 from physplan.errors import ComponentNotFound, PlanningError, ScenarioError
-from physplan.execution import PrefixTree, ProgressEvent, action_seed
 from physplan.models import (
     ActionOutcome,
     ActionSchema,
@@ -50,6 +49,7 @@ from physplan.models import (
     TypedObject,
     World,
 )
+from physplan.physics.playout import PrefixTree, ProgressEvent, action_seed
 
 PLANS = (
     "(move robot a p1) (move robot goal p2)",

@@ -12,7 +12,7 @@ from pathlib import Path
 import physplan
 import pytest
 from physplan import ComponentNotFound, PluginLoadError, hookimpl
-from physplan.plugins import PluginManager, use_plugin_manager
+from physplan.plugin.manager import PluginManager, use_plugin_manager
 
 BUNDLED = {"owl", "pddl", "graphplan", "ompl", "pymunk", "pybullet", "papercost", "local", "dask"}
 

@@ -15,8 +15,8 @@ import physplan
 import pytest
 from physplan import hookimpl
 from physplan.cli._progress import progress_display
-from physplan.execution import ProgressEvent
 from physplan.models import ActionOutcome, ActionStatus, GroundAction, MotionKind
+from physplan.physics.playout import ProgressEvent
 from rich.console import Console
 
 MOVE = "(move robot m_a p1)"

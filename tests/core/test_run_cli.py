@@ -13,7 +13,7 @@ from typing import Any
 
 import physplan
 import pytest
-from physplan.plot import plot_report
+from physplan.report.plot import plot_report
 
 PLAN_A = (
     "(move robot m_a p1) (push robot box_a m_a m_b1 p2 p1) (move robot m_b1 p2) "

@@ -27,7 +27,7 @@ from physplan import (
     World,
     hookimpl,
 )
-from physplan.execution import execute_task_plan
+from physplan.pipeline.execute import execute_task_plan
 
 
 class Kinematic:

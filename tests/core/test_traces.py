@@ -1,4 +1,4 @@
-"""physplan.traces: the planner-agnostic reference of plans, justification and trace classes.
+"""physplan.planning.traces: the planner-agnostic reference of plans, justification and trace classes.
 
 Hand-checked cases on the paper's world, then agreement with the bundled
 GraphPlan's own bitset version (its plans, its dependence relation and its
@@ -15,7 +15,7 @@ import physplan
 import pytest
 from physplan.errors import DomainError
 from physplan.models import ActionSchema, Atom, Domain, GroundAction, Predicate, Problem, TaskPlan
-from physplan.traces import PlanTraces
+from physplan.planning.traces import PlanTraces
 
 FIXTURES = Path(__file__).parents[1] / "fixtures" / "pddl"
 

@@ -23,7 +23,7 @@ Generators (``<!-- begin: generated NAME ARGS -->``):
                         (PART: classes, object-properties, datatype-properties,
                         annotation-properties), with domain, range and QUDT unit.
 ``cli``                 ``--help`` of every ``physplan`` command.
-``hooks``               the list of hooks (names and signatures) in ``physplan.hookspecs``.
+``hooks``               the list of hooks (names and signatures) in ``physplan.plugin.hookspecs``.
 ``hookdoc NAME``        the docstring of hook NAME, as a quote block.
 ``world SCENARIO``      a bundled scenario's floor, robot and boxes with their physical numbers.
 ``environment``         the environment variables physplan reads.
@@ -337,8 +337,8 @@ def hook_signature(function: Callable[..., Any]) -> str:
 
 
 def hookspecs() -> dict[str, Callable[..., Any]]:
-    """Every hook ``physplan.hookspecs`` declares (marked with ``@hookspec``), by name."""
-    from physplan import hookspecs as module
+    """Every hook ``physplan.plugin.hookspecs`` declares (marked with ``@hookspec``), by name."""
+    from physplan.plugin import hookspecs as module
 
     return {
         name: obj
@@ -377,9 +377,9 @@ def render_components() -> str:
     that third-party plugins installed alongside do not change the page)."""
     import importlib.metadata
 
-    from physplan.hookspecs import PROJECT
-    from physplan.plugins import PluginManager
-    from physplan.registry import KINDS
+    from physplan.plugin.hookspecs import PROJECT
+    from physplan.plugin.manager import PluginManager
+    from physplan.plugin.registry import KINDS
 
     manager = PluginManager(entry_points=False)
     for ep in sorted(importlib.metadata.entry_points(group=PROJECT), key=lambda e: e.name):
@@ -398,8 +398,8 @@ def render_components() -> str:
 
 def render_environment() -> str:
     """Every environment variable physplan reads: the plugin allow/block lists and the default components."""
-    from physplan.config import DEFAULTS
-    from physplan.plugins import ALLOW_ENV, BLOCK_ENV
+    from physplan.plugin.defaults import DEFAULTS
+    from physplan.plugin.manager import ALLOW_ENV, BLOCK_ENV
 
     out = ["| variable | effect | default |", "|---|---|---|"]
     out.append(

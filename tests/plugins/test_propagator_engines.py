@@ -14,7 +14,7 @@ import physplan
 import pytest
 from physplan.errors import PhysicsError
 from physplan.models import Pose2D
-from physplan.plugins import get_plugin_manager
+from physplan.plugin.manager import get_plugin_manager
 from physplan.testing.propagators import jam_world
 
 Factory = Callable[..., Any]

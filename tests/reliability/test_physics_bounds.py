@@ -15,7 +15,7 @@ import physplan
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from physplan.physics_limits import integration_problems
+from physplan.physics.limits import integration_problems
 
 TWO_ROOMS = str(physplan.bundled_scenarios()["two-rooms"])
 

@@ -9,10 +9,17 @@ from pathlib import Path
 import click
 from rich.console import Console
 
-from physplan.bench import check_output_paths, convert_to_database, parse_names, parse_seeds, run_benchmark, write_log
-from physplan.catalog import resolve_scenario
 from physplan.cli import cli
-from physplan.config import default_component
+from physplan.knowledge.load import resolve_scenario
+from physplan.pipeline.bench import (
+    check_output_paths,
+    convert_to_database,
+    parse_names,
+    parse_seeds,
+    run_benchmark,
+    write_log,
+)
+from physplan.plugin.defaults import default_component
 
 
 def _seeds(ctx: click.Context, param: click.Parameter, value: str) -> tuple[int, ...]:

@@ -11,11 +11,12 @@ from typing import Any
 
 import click
 
-from physplan.catalog import load_scenario
 from physplan.cli import cli, nothing_feasible
 from physplan.cli._options import collect, run_options
-from physplan.execution import ProgressEvent, execute_task_plan
+from physplan.knowledge.load import load_scenario
 from physplan.models import ActionOutcome, ActionStatus
+from physplan.physics.playout import ProgressEvent
+from physplan.pipeline.execute import execute_task_plan
 
 _NOT_FOR_EXECUTE = ("cost", "mu", "workers", "executor", "max_plans")
 

@@ -8,15 +8,15 @@ import click
 from rich.console import Console
 from rich.table import Table
 
-from physplan.catalog import bundled_scenarios, load_scenario
 from physplan.cli import cli
 from physplan.errors import PhysplanError
-from physplan.plugins import get_plugin_manager
+from physplan.knowledge.load import bundled_scenarios, load_scenario
+from physplan.plugin.manager import get_plugin_manager
 
 
 def _unavailable() -> dict[str, dict[str, dict[str, str]]]:
     """plugin → kind → component name → why it cannot be created on this installation."""
-    from physplan.registry import KINDS
+    from physplan.plugin.registry import KINDS
 
     manager = get_plugin_manager()
     found: dict[str, dict[str, dict[str, str]]] = {}

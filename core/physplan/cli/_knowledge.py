@@ -10,12 +10,12 @@ import click
 from rich.console import Console
 from rich.table import Table
 
-from physplan.catalog import knowledge_source_for, load_scenario, resolve_scenario, source_validate
 from physplan.cli import cli
 from physplan.cli._options import overrides_option
+from physplan.knowledge.load import knowledge_source_for, load_scenario, resolve_scenario, source_validate
+from physplan.knowledge.pddl_export import write_pddl
 from physplan.models import ActionSchema, Scenario, World
-from physplan.pddl_export import write_pddl
-from physplan.planning import plan_all
+from physplan.planning.plans import plan_all
 
 __all__ = ["scenario_summary"]
 

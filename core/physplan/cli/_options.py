@@ -18,25 +18,16 @@ from typing import Annotated, Any, TypeVar, Union, get_args, get_origin
 import annotated_types
 import click
 
-from physplan.catalog import resolve_scenario
 from physplan.errors import PhysplanError
+from physplan.knowledge.load import resolve_scenario
+from physplan.knowledge.overrides import parse_overrides
 from physplan.models import RunOptions
-from physplan.overrides import parse_overrides
+from physplan.models.components import STAGES, component_kind
 
-__all__ = ["STAGES", "collect", "overrides_option", "parse_component_option", "run_options"]
+__all__ = ["collect", "overrides_option", "parse_component_option", "run_options"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
-STAGES = {
-    "physics": "propagator",
-    "propagator": "propagator",
-    "motion": "motion",
-    "cost": "cost",
-    "planner": "planner",
-    "executor": "executor",
-    "knowledge": "knowledge",
-}
-"""What ``-o STAGE.NAME=VALUE`` may name, and the component kind it means."""
 
 _HIDDEN = {"component_options", "overrides"}
 _METAVARS = {"seed": "N", "budget": "N", "workers": "N", "horizon": "T", "extra_levels": "K", "max_plans": "N"}
@@ -126,7 +117,9 @@ def parse_component_option(text: str) -> tuple[str, str, Any]:
         value: Any = json.loads(raw)
     except ValueError:
         value = raw
-    return STAGES[stage], option, value
+    kind = component_kind(stage)
+    assert kind is not None  # checked above
+    return kind, option, value
 
 
 def collect(values: dict[str, Any], *, source: str | None = None) -> RunOptions:
@@ -141,7 +134,7 @@ def collect(values: dict[str, Any], *, source: str | None = None) -> RunOptions:
         with contextlib.suppress(PhysplanError):  # an unknown scenario is reported when it is read
             where = str(resolve_scenario(source))
     overrides = parse_overrides(values.get("overrides") or (), source=where)
-    from physplan.pipeline import run_options
+    from physplan.pipeline.run import run_options
 
     return run_options(None, **given, component_options=extra, overrides=overrides)
 

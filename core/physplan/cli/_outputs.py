@@ -74,9 +74,9 @@ def check_drawings(
 
     :raises PhysplanError: in one line naming the file.
     """
-    from physplan.animate import check_animation_path
-    from physplan.html import check_html_path
-    from physplan.plot import check_plot_path
+    from physplan.report.animate import check_animation_path
+    from physplan.report.html import check_html_path
+    from physplan.report.plot import check_plot_path
 
     sources = list(inputs)
     plot = check_plot_path(plot_file) if plot_file is not None else None
@@ -93,9 +93,9 @@ def write_drawings(report: Report, drawings: Drawings, say: Callable[[str], None
 
     :raises PhysplanError: for an animation of a report without trajectories.
     """
-    from physplan.animate import animate_report
-    from physplan.html import write_html
-    from physplan.plot import plot_report
+    from physplan.report.animate import animate_report
+    from physplan.report.html import write_html
+    from physplan.report.plot import plot_report
 
     if drawings.plot is not None and report.world is not None and report.evaluations:
         began = time.perf_counter()

@@ -7,15 +7,15 @@ from typing import Any
 
 import click
 
-from physplan.catalog import load_scenario
 from physplan.cli import cli
 from physplan.cli._options import overrides_option
 from physplan.errors import ScenarioError
 from physplan.files import check_output, write_atomically
+from physplan.knowledge.load import load_scenario
+from physplan.knowledge.pairs import load_domain_problem
 from physplan.models import PlanSet, Scenario
-from physplan.planning import plan_all
-from physplan.protocols import PlanCount
-from physplan.tasklevel import count_plans, load_domain_problem, planning_graph_dot
+from physplan.planning.plans import count_plans, plan_all, planning_graph_dot
+from physplan.plugin.protocols import PlanCount
 
 
 def _scenario(files: tuple[str, ...], knowledge: str | None, overrides: tuple[str, ...] = ()) -> Scenario:

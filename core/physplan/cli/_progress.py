@@ -14,7 +14,7 @@ from contextlib import contextmanager
 
 from rich.console import Console
 
-from physplan.execution import Progress, ProgressEvent
+from physplan.physics.playout import Progress, ProgressEvent
 
 __all__ = ["progress_display"]
 

@@ -19,7 +19,7 @@ from physplan.cli._outputs import check_drawings, drawing_options, write_drawing
 from physplan.cli._progress import progress_display
 from physplan.cli._tables import plan_table, print_report, verdict
 from physplan.files import check_output, write_atomically
-from physplan.pipeline import run_with_scenario
+from physplan.pipeline.run import run_with_scenario
 
 __all__ = ["plan_table", "print_report", "verdict"]
 

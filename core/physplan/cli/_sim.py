@@ -14,12 +14,12 @@ from typing import Any
 
 import click
 
-from physplan.catalog import load_scenario
 from physplan.cli import cli
 from physplan.cli._options import overrides_option
 from physplan.errors import PhysicsError, ScenarioError
+from physplan.knowledge.load import load_scenario
 from physplan.models import StepLog, World
-from physplan.selection import select
+from physplan.plugin.lookup import select
 
 __all__ = ["MAX_SECONDS", "SimulationResult", "simulate"]
 

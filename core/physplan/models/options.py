@@ -12,14 +12,13 @@ from typing import Any
 from pydantic import Field, field_validator
 
 from physplan.models._base import Finite, FrozenModel
+from physplan.models.components import RUN_KINDS
 from physplan.models.scenario import Override
 
 __all__ = ["OptionValue", "RunOptions"]
 
 OptionValue = str | int | float | bool
 """A component option's value as the command line and study files give it."""
-
-_KINDS = ("knowledge", "planner", "propagator", "motion", "cost", "executor")
 
 
 class RunOptions(FrozenModel):
@@ -62,8 +61,10 @@ class RunOptions(FrozenModel):
     @classmethod
     def _known_kinds(cls, value: tuple[tuple[str, str, OptionValue], ...]) -> tuple[tuple[str, str, OptionValue], ...]:
         for kind, name, _ in value:
-            if kind not in _KINDS:
-                raise ValueError(f"component option {kind}.{name}: unknown kind {kind!r}; kinds: {', '.join(_KINDS)}")
+            if kind not in RUN_KINDS:
+                raise ValueError(
+                    f"component option {kind}.{name}: unknown kind {kind!r}; kinds: {', '.join(RUN_KINDS)}"
+                )
         return value
 
     def options_for(self, kind: str) -> dict[str, Any]:

@@ -300,12 +300,6 @@ class Report(FrozenModel):
         """The stages recorded in :attr:`components`."""
         return tuple(stage for stage, _ in self.components)
 
-    def _repr_html_(self) -> str:
-        """Jupyter's rich display: the plan tables, the verdict and the plot (inline SVG)."""
-        from physplan.html import report_fragment
-
-        return report_fragment(self)
-
 
 def _location(loc: tuple[int | str, ...]) -> str:
     """``plans[1].actions[0].status`` from a pydantic error location."""

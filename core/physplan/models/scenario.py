@@ -55,9 +55,3 @@ class Scenario(FrozenModel):
 
     def __str__(self) -> str:
         return repr(self)
-
-    def _repr_html_(self) -> str:
-        """Jupyter's rich display: what the scenario holds and a drawing of its world (inline SVG)."""
-        from physplan.html import scenario_fragment
-
-        return scenario_fragment(self)

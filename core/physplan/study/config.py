@@ -34,6 +34,7 @@ from pydantic import Field, field_validator, model_validator
 
 from physplan.errors import PhysplanError
 from physplan.models import FrozenModel, OptionValue
+from physplan.models.components import STAGES, component_kind
 from physplan.study.overrides import OVERRIDE_KEY, PERTURBABLE
 
 __all__ = [
@@ -266,14 +267,13 @@ def _file_value(key: str, value: Any, folder: Path) -> tuple[str, Any]:
     if key == "options":
         if not isinstance(value, Mapping):
             raise ValueError('expected a table, e.g. [options] "physics.substep" = 0.01')
-        from physplan.cli._options import STAGES
-
         options = []
         for name, item in value.items():
             stage, dot, option = str(name).partition(".")
-            if not dot or stage not in STAGES:
+            kind = component_kind(stage)
+            if not dot or kind is None:
                 raise ValueError(f"expected KIND.NAME keys (kinds: {', '.join(STAGES)}), got {name!r}")
-            options.append((STAGES[stage], option, item))
+            options.append((kind, option, item))
         return "component_options", tuple(options)
     return key, value
 

@@ -35,10 +35,10 @@ from pathlib import Path
 
 import numpy as np
 
-from physplan.catalog import bundled_scenarios, load_scenario, resolve_scenario
 from physplan.errors import ScenarioError
+from physplan.knowledge.load import bundled_scenarios, load_scenario, resolve_scenario
+from physplan.knowledge.overrides import parse_override as parse_core_override
 from physplan.models import Scenario, World
-from physplan.overrides import parse_override as parse_core_override
 
 __all__ = [
     "OVERRIDE_KEY",

@@ -26,10 +26,10 @@ from pydantic import Field
 
 from physplan.errors import PhysplanError, ScenarioError
 from physplan.models import FrozenModel, OptionValue, Report, RunOptions
-from physplan.pipeline import reprice, run_with_scenario
-from physplan.protocols import Closeable
-from physplan.registry import ComponentKind
-from physplan.selection import select
+from physplan.pipeline.run import reprice, run_with_scenario
+from physplan.plugin.lookup import select
+from physplan.plugin.protocols import Closeable
+from physplan.plugin.registry import ComponentKind
 from physplan.study.config import Study, StudyError
 from physplan.study.overrides import (
     is_bundled,
@@ -207,7 +207,7 @@ def plan_study(study: Study) -> StudyPlan:
 
 
 def _absolute(source: str) -> str:
-    from physplan.catalog import resolve_scenario
+    from physplan.knowledge.load import resolve_scenario
 
     return str(resolve_scenario(source).resolve())
 

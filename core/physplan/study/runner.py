@@ -19,11 +19,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from physplan.executors import shutdown_now
 from physplan.files import OutputError, write_atomically
 from physplan.models import RunOptions
-from physplan.protocols import Executor, SizedExecutor
-from physplan.selection import select
+from physplan.physics.executors import shutdown_now
+from physplan.plugin.lookup import select
+from physplan.plugin.protocols import Executor, SizedExecutor
 from physplan.study.config import Study, StudyError
 from physplan.study.journal import RUNS_FILE, Journal, read_records
 from physplan.study.plan import StudyPlan, StudyTask, plan_study, run_task

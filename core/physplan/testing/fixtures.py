@@ -7,7 +7,7 @@ from collections.abc import Callable, Iterator, Sequence
 import pytest
 from click.testing import CliRunner, Result
 
-from physplan.plugins import PluginManager, use_plugin_manager
+from physplan.plugin.manager import PluginManager, use_plugin_manager
 
 __all__ = ["PluginSandbox", "physplan_cli", "plugin_sandbox"]
 

@@ -1,4 +1,4 @@
-"""Conformance kit for :class:`~physplan.protocols.MotionPlanner` implementations.
+"""Conformance kit for :class:`~physplan.plugin.protocols.MotionPlanner` implementations.
 
 A motion planner (the bundled OMPL ones, ``kpiece1``, ``rrt``, ``est``, or a
 third party's) proves it keeps the contract of "Motion planning per action"
@@ -77,7 +77,7 @@ from physplan.models import (
     World,
     footprint,
 )
-from physplan.protocols import MotionPlanner, Propagator
+from physplan.plugin.protocols import MotionPlanner, Propagator
 from physplan.testing._kit import ConformanceKit
 
 __all__ = [
@@ -197,7 +197,7 @@ class MotionPlannerConformance(ConformanceKit):
     def _propagator(self) -> Any:
         if self.propagator is not None:
             return self.propagator()
-        from physplan.plugins import get_plugin_manager
+        from physplan.plugin.manager import get_plugin_manager
 
         try:
             return get_plugin_manager().component("propagator", REFERENCE_ENGINE).create()

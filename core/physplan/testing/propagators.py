@@ -1,4 +1,4 @@
-"""Conformance kit for :class:`~physplan.protocols.Propagator` implementations.
+"""Conformance kit for :class:`~physplan.plugin.protocols.Propagator` implementations.
 
 Any physics engine behind physplan's propagator protocol (the bundled
 ``pymunk`` and ``pybullet`` ones, or a third party's) can prove that it keeps
@@ -95,7 +95,7 @@ import numpy.typing as npt
 
 from physplan.errors import ComponentNotFound, PhysicsError
 from physplan.models import Bounds, Box, Disc, FixedObstacle, MovableObject, Pose2D, Robot, StepLog, World
-from physplan.protocols import Propagator
+from physplan.plugin.protocols import Propagator
 from physplan.testing._kit import ConformanceKit
 
 __all__ = [
@@ -542,7 +542,7 @@ class PropagatorConformance(ConformanceKit):
         """The engine and the reference engine agree on the same world and force sequence."""
         if self.name is not None and self.name == self.reference:
             raise unittest.SkipTest(f"{self.name!r} is the reference engine")
-        from physplan.plugins import get_plugin_manager
+        from physplan.plugin.manager import get_plugin_manager
 
         try:
             component = get_plugin_manager().component("propagator", self.reference)

@@ -1,11 +1,11 @@
-"""Conformance kit for :class:`~physplan.protocols.TaskPlanner` implementations.
+"""Conformance kit for :class:`~physplan.plugin.protocols.TaskPlanner` implementations.
 
 A task planner (the bundled ``graphplan``, a Unified Planning engine behind
 ``up:NAME``, or a third party's) proves it keeps the contract of "What all
 plans means" (``docs/plugins/task-planner.md``) with these checks. They need a factory
 that returns a fresh planner and the capabilities it declares; the problems
 are built here, and every plan is judged by physplan's planner-agnostic
-reference, :class:`physplan.traces.PlanTraces`.
+reference, :class:`physplan.planning.traces.PlanTraces`.
 
 Use from pytest, one test per check::
 
@@ -72,10 +72,10 @@ from physplan.models import (
     TypeDeclaration,
     TypedObject,
 )
-from physplan.protocols import TaskPlanner
-from physplan.registry import Component
+from physplan.planning.traces import PlanTraces
+from physplan.plugin.protocols import TaskPlanner
+from physplan.plugin.registry import Component
 from physplan.testing._kit import ConformanceKit
-from physplan.traces import PlanTraces
 
 __all__ = [
     "CHECKS",
@@ -397,7 +397,7 @@ class TaskPlannerConformance(ConformanceKit):
             raise unittest.SkipTest("the planner does not declare all-plans")
         if self.name is not None and self.name == self.reference:
             raise unittest.SkipTest(f"{self.name!r} is the reference planner")
-        from physplan.plugins import get_plugin_manager
+        from physplan.plugin.manager import get_plugin_manager
 
         try:
             reference = get_plugin_manager().component("planner", self.reference)

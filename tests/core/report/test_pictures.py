@@ -9,8 +9,8 @@ from typing import Any
 import physplan
 import pytest
 from matplotlib import animation
-from physplan.animate import animate_report, check_animation_path
-from physplan.plot import CAPTION, draw_report
+from physplan.report.animate import animate_report, check_animation_path
+from physplan.report.plot import CAPTION, draw_report
 from PIL import Image, ImageChops
 
 from .conftest import FRAMES, CliRun

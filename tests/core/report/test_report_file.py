@@ -23,6 +23,7 @@ from physplan.models.report import (
     report_schema_text,
     shipped_report_schema,
 )
+from physplan.report.html import report_fragment, scenario_fragment
 
 from .conftest import BUDGET, CliRun
 
@@ -138,11 +139,11 @@ def test_repr_is_short_and_notebooks_get_html(report: physplan.Report) -> None:
     scenario = physplan.load_scenario("two-rooms")
     assert len(repr(scenario)) < 200
     assert repr(scenario).startswith("<Scenario 'two-rooms': 3 boxes, 7 regions")
-    fragment = report._repr_html_()
+    fragment = report_fragment(report)
     assert fragment.count('<table class="plan"') == 2
     assert "<svg" in fragment
     assert "chosen: plan 2" in fragment
-    world = scenario._repr_html_()
+    world = scenario_fragment(scenario)
     assert "<svg" in world
     assert "box_c" in world
 

@@ -318,7 +318,7 @@ def test_planning_is_deterministic() -> None:
 def test_objects_under_an_undeclared_parent_type_are_objects_as_in_the_reference() -> None:
     """A type whose parent is never declared (possible in a Domain built in code) is still below ``object``."""
     from physplan.models import ActionSchema, Atom, Parameter, Predicate, TypeDeclaration, TypedObject
-    from physplan.traces import PlanTraces
+    from physplan.planning.traces import PlanTraces
 
     touch = ActionSchema(
         name="touch",

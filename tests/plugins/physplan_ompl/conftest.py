@@ -7,7 +7,7 @@ from collections.abc import Callable
 import physplan
 import pytest
 from physplan.models import Scenario
-from physplan.protocols import Propagator
+from physplan.plugin.protocols import Propagator
 
 PROPAGATORS = ("pymunk", "pybullet")
 

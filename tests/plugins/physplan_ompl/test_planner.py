@@ -12,7 +12,6 @@ from collections.abc import Callable, Sequence
 import physplan
 import pytest
 from physplan.errors import NotAvailableError, PlanningError
-from physplan.execution import motion_request
 from physplan.models import (
     ActionOutcome,
     ActionStatus,
@@ -23,7 +22,8 @@ from physplan.models import (
     Scenario,
     World,
 )
-from physplan.protocols import MotionPlanner, Propagator
+from physplan.physics.playout import motion_request
+from physplan.plugin.protocols import MotionPlanner, Propagator
 from physplan_ompl.planner import ALGORITHMS, OmplMotionPlanner, _constructible
 
 Factory = Callable[[], Propagator]
@@ -275,7 +275,7 @@ def test_same_seed_same_result_in_process(two_rooms: Scenario, make_propagator: 
 _CHILD = """
 import json, sys
 import physplan
-from physplan.execution import motion_request
+from physplan.physics.playout import motion_request
 from physplan.models import GroundAction
 scenario = physplan.load_scenario("two-rooms")
 state = tuple(json.loads(sys.argv[2]))

@@ -11,7 +11,7 @@ import pytest
 from pddl.parser.domain import DomainParser
 from pddl.parser.problem import ProblemParser
 from pddl.requirements import Requirements
-from physplan.pddl_export import pddl_names
+from physplan.knowledge.pddl_export import pddl_names
 
 
 def test_show_json_lists_the_papers_conditions(physplan_cli) -> None:

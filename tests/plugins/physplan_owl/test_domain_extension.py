@@ -6,9 +6,9 @@ from pathlib import Path
 
 import physplan
 import pytest
-from physplan.catalog import bundled_scenarios
+from physplan.knowledge.load import bundled_scenarios
+from physplan.knowledge.pddl_export import domain_text
 from physplan.models import MotionKind
-from physplan.pddl_export import domain_text
 
 EXTRA = """
 @prefix pd: <https://w3id.org/physplan/paper-domain#> .
@@ -77,7 +77,7 @@ def test_constants_in_schemas_become_domain_constants(tmp_path: Path) -> None:
     assert [(c.name, c.type) for c in scenario.domain.constants] == [("p1", "path")]
     text = domain_text(scenario.domain)
     assert "(:constants p1 - path)" in text
-    from physplan.pddl_export import problem_text
+    from physplan.knowledge.pddl_export import problem_text
 
     assert " p1 " not in problem_text(scenario.problem, scenario.domain).split("(:init")[0]
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import physplan
 import pytest
-from physplan.catalog import bundled_scenarios
+from physplan.knowledge.load import bundled_scenarios
 from physplan_owl.source import OwlKnowledgeSource
 from rdflib import RDF, Graph
 from rdflib.compare import isomorphic

@@ -9,8 +9,8 @@ from typing import Any
 
 import physplan
 import pytest
-from physplan.catalog import bundled_scenarios
 from physplan.errors import ScenarioError
+from physplan.knowledge.load import bundled_scenarios
 
 
 def test_overrides_change_the_world_and_nothing_else() -> None:

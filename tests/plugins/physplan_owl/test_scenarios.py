@@ -8,8 +8,8 @@ from pathlib import Path
 
 import physplan
 import pytest
-from physplan.catalog import bundled_scenarios
 from physplan.errors import ComponentNotFound
+from physplan.knowledge.load import bundled_scenarios
 from physplan.models import RegionKind
 from physplan_owl.geometry import outline, penetration
 from physplan_owl.source import OwlKnowledgeSource

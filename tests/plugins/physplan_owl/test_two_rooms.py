@@ -8,7 +8,7 @@ from pathlib import Path
 import physplan
 import pytest
 from physplan.models import MotionKind, RegionKind
-from physplan.protocols import KnowledgeSource
+from physplan.plugin.protocols import KnowledgeSource
 
 PAPER_INIT = """
 (has-access robot p1) (has-access robot p3) (in box_a m_b1) (in box_b corridor1) (in box_c corridor2)

@@ -6,6 +6,7 @@ import math
 
 import physplan
 import pytest
+from physplan.costs.pricing import price_plan
 from physplan.errors import PlanningError
 from physplan.models import (
     ActionOutcome,
@@ -16,8 +17,7 @@ from physplan.models import (
     PlanEvaluation,
     TaskPlan,
 )
-from physplan.pricing import price_plan
-from physplan.protocols import CostModel
+from physplan.plugin.protocols import CostModel
 from physplan_papercost.cost import (
     PaperCost,
     action_cost,

@@ -8,8 +8,8 @@ from pathlib import Path
 import physplan
 import pytest
 from physplan.errors import PhysplanError, ScenarioError
+from physplan.knowledge.pairs import load_domain_problem
 from physplan.models import Atom
-from physplan.tasklevel import load_domain_problem
 from physplan_pddl.reader import parse_domain, parse_problem
 from physplan_pddl.source import PddlKnowledgeSource
 

@@ -10,7 +10,7 @@ import physplan
 import pytest
 from physplan.errors import PhysicsError
 from physplan.models import Bounds, Disc, FixedObstacle, MovableObject, Polygon, Pose2D, Robot, World
-from physplan.plugins import get_plugin_manager
+from physplan.plugin.manager import get_plugin_manager
 from physplan.testing.propagators import CHECKS, PropagatorConformance, jam_world
 
 pytest.importorskip("pybullet")

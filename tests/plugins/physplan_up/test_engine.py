@@ -11,7 +11,7 @@ from typing import Any
 
 import physplan
 import pytest
-from physplan.pddl_export import domain_text, problem_text
+from physplan.knowledge.pddl_export import domain_text, problem_text
 from unified_planning.engines import PlanGenerationResultStatus as Status
 from unified_planning.engines import ValidationResultStatus
 from unified_planning.exceptions import UPUnsupportedProblemTypeError, UPUsageError

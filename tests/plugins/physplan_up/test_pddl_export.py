@@ -7,7 +7,7 @@ from typing import Any
 
 import physplan
 import pytest
-from physplan.pddl_export import domain_text, pddl_names, problem_text
+from physplan.knowledge.pddl_export import domain_text, pddl_names, problem_text
 
 
 @pytest.mark.parametrize("name", sorted(physplan.bundled_scenarios()))
@@ -34,7 +34,7 @@ def test_every_bundled_scenario_reads_back_in_up(name: str, read_up: Callable[..
 
 def test_the_unrenamed_export_is_what_up_refused(read_up: Callable[..., Any]) -> None:
     """Without the renaming UP stops at the object named like its type (what users met first)."""
-    from physplan.pddl_export import PddlNames
+    from physplan.knowledge.pddl_export import PddlNames
     from unified_planning.exceptions import UPProblemDefinitionError
 
     scenario = physplan.load_scenario("two-rooms")

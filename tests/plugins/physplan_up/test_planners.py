@@ -124,7 +124,7 @@ def test_the_cli_plans_with_up_symk(physplan_cli: Callable[..., Result]) -> None
 def test_without_unified_planning_the_plugin_loads_and_registers_nothing() -> None:
     code = (
         "import sys, json; sys.modules['unified_planning'] = None\n"  # as if it were not installed
-        "from physplan.plugins import PluginManager\n"
+        "from physplan.plugin.manager import PluginManager\n"
         "info = {i.name: i.as_dict() for i in PluginManager().plugins()}['up']\n"
         "print(json.dumps(info))"
     )

@@ -8,10 +8,10 @@ from typing import Any
 
 from physplan.errors import ScenarioError
 from physplan.files import check_input
+from physplan.knowledge.overrides import OverridesLike, parse_overrides
 from physplan.models import Override, Scenario
-from physplan.overrides import OverridesLike, parse_overrides
-from physplan.plugins import get_plugin_manager
-from physplan.protocols import KnowledgeSource
+from physplan.plugin.manager import get_plugin_manager
+from physplan.plugin.protocols import KnowledgeSource
 
 __all__ = [
     "bundled_scenarios",
@@ -136,7 +136,7 @@ def load_scenario(
     :param knowledge: force the knowledge source (default: the first that reads the file).
     :param overrides: what-if changes applied to the scenario as written, before
         it is checked: ``{"box_c.mass": 1.0}`` or ``["box_c.mass=1.0", "robot.maxForce=60"]``
-        (see :mod:`physplan.overrides`); the scenario records them.
+        (see :mod:`physplan.knowledge.overrides`); the scenario records them.
     :raises ScenarioError: naming the file and the offending element (an unknown
         entity or property, a value that is not a number or out of range included).
     :raises ComponentNotFound: for an unknown knowledge source.

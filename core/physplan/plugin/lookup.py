@@ -1,7 +1,7 @@
 """Choosing a component: the one function ``run``, ``execute``, ``plans``, ``graph`` and ``study`` use.
 
 :func:`select` looks a component up by name (or the configured default,
-:mod:`physplan.config`), refuses one that cannot be created on this
+:mod:`physplan.plugin.defaults`), refuses one that cannot be created on this
 installation, and checks the capabilities the request needs *before* anything
 is called, with an error that states the request and lists what is installed
 with what it supports.
@@ -12,13 +12,13 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any, Literal, overload
 
-from physplan.config import default_component
 from physplan.errors import CapabilityError, NotAvailableError
-from physplan.plugins import get_plugin_manager
-from physplan.registry import Capability, Component, ComponentKind
+from physplan.plugin.defaults import default_component
+from physplan.plugin.manager import get_plugin_manager
+from physplan.plugin.registry import Capability, Component, ComponentKind
 
 if TYPE_CHECKING:
-    from physplan.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
+    from physplan.plugin.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
 
 __all__ = ["select"]
 
@@ -52,7 +52,7 @@ def select(
 ) -> Component[Any]:
     """The component of ``kind`` called ``name`` (default: the configured one), checked for ``needs``.
 
-    :param needs: capabilities the request needs (:class:`~physplan.registry.Capability` values).
+    :param needs: capabilities the request needs (:class:`~physplan.plugin.registry.Capability` values).
     :param purpose: what they are needed for, for the error message ("scenario 'two-rooms'").
     :raises ComponentNotFound: for an unknown name, listing the installed ones.
     :raises NotAvailableError: for a component that is not available on this installation.

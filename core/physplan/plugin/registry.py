@@ -1,7 +1,7 @@
 """Named components by kind: what the registration hooks fill in, and how the core picks one.
 
 Each kind of component (:data:`KINDS`) has a protocol that its instances
-implement (:mod:`physplan.protocols`) and a closed set of capabilities a
+implement (:mod:`physplan.plugin.protocols`) and a closed set of capabilities a
 component may declare (:class:`Capability`). A plugin's registration hook
 hands the :class:`Registry` of that kind a name, a factory, a description, its
 capabilities and, optionally, a pydantic model of its options::
@@ -22,11 +22,12 @@ import inspect
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
-from typing import Any, Generic, Literal, TypeVar, cast, get_args
+from typing import Any, Generic, TypeVar, cast
 
 import pydantic
 
 from physplan.errors import CapabilityError, ComponentNotFound, NotAvailableError, PluginError
+from physplan.models.components import KINDS, ComponentKind
 
 __all__ = [
     "BUNDLED_DISTRIBUTION",
@@ -38,9 +39,6 @@ __all__ = [
     "Registry",
 ]
 
-ComponentKind = Literal["knowledge", "planner", "propagator", "motion", "cost", "executor"]
-KINDS: tuple[ComponentKind, ...] = get_args(ComponentKind)
-"""Every component kind, in pipeline order."""
 
 BUNDLED_DISTRIBUTION = "physplan"
 """The distribution of physplan's own plugins: their components win name clashes."""
@@ -52,13 +50,13 @@ class Capability(StrEnum):
     """Everything a component may declare, by kind (see :data:`Capability.for_kind`).
 
     Knowledge sources: ``domain-problem`` (reads a domain file and a problem
-    file, :class:`~physplan.protocols.PairLoader`), ``overrides`` (applies
+    file, :class:`~physplan.plugin.protocols.PairLoader`), ``overrides`` (applies
     what-if overrides before validation). Task planners: the PDDL features
     they take (``typing``, ``negative-preconditions``, ``disjunctive-goals``),
     what they return (``all-plans``: every plan; ``shortest``: the plans they
     return are shortest, not merely valid), ``graph`` (they draw a planning
-    graph, :class:`~physplan.protocols.GraphPlanner`) and ``count`` (they count
-    their plans without listing them, :class:`~physplan.protocols.CountingPlanner`).
+    graph, :class:`~physplan.plugin.protocols.GraphPlanner`) and ``count`` (they count
+    their plans without listing them, :class:`~physplan.plugin.protocols.CountingPlanner`).
     Propagators:
     ``2d`` (the planar model of the state vector), ``freeze`` (they can hold
     objects still), ``exact-state`` (a step depends only on the state vector,
@@ -249,7 +247,7 @@ def _option_problem(exc: pydantic.ValidationError, known: Iterable[ComponentOpti
 
 
 def _check_protocol(component: Component[Any], instance: object) -> None:
-    from physplan.protocols import protocol_for
+    from physplan.plugin.protocols import protocol_for
 
     protocol = protocol_for(component.kind)
     if not isinstance(instance, protocol):

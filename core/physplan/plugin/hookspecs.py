@@ -1,6 +1,6 @@
 """The hooks a physplan plugin implements.
 
-Every hook is a *registration* hook: it receives a :class:`~physplan.registry.Registry`
+Every hook is a *registration* hook: it receives a :class:`~physplan.plugin.registry.Registry`
 for one component kind and hands it named component factories::
 
     from physplan import hookimpl
@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 import pluggy
 
 if TYPE_CHECKING:
-    from physplan.registry import ComponentKind, Registry
+    from physplan.plugin.registry import ComponentKind, Registry
 
 __all__ = ["PROJECT", "hookimpl", "hookspec", "registration_hooks"]
 
@@ -64,9 +64,9 @@ def registration_hooks() -> dict[ComponentKind, str]:
 def physplan_register_knowledge_sources(registry: Registry[Any]) -> None:
     """Register loaders that turn scenario files into a :class:`~physplan.Scenario`.
 
-    Each factory builds a :class:`~physplan.protocols.KnowledgeSource`. Give
+    Each factory builds a :class:`~physplan.plugin.protocols.KnowledgeSource`. Give
     the file suffixes it reads with ``suffixes={".ttl", ".owl"}``; capability
-    ``domain-problem`` promises a :class:`~physplan.protocols.PairLoader`.
+    ``domain-problem`` promises a :class:`~physplan.plugin.protocols.PairLoader`.
 
     :param registry: the registry of component kind ``"knowledge"``.
 
@@ -79,12 +79,12 @@ def physplan_register_knowledge_sources(registry: Registry[Any]) -> None:
 
 @_registers("planner")
 def physplan_register_task_planners(registry: Registry[Any]) -> None:
-    """Register task planners (:class:`~physplan.protocols.TaskPlanner`).
+    """Register task planners (:class:`~physplan.plugin.protocols.TaskPlanner`).
 
     Capabilities name the PDDL features supported (``"typing"``,
     ``"negative-preconditions"``, ``"disjunctive-goals"``), what the planner
     returns (``"all-plans"``, ``"shortest"``) and ``"graph"`` for a
-    :class:`~physplan.protocols.GraphPlanner`.
+    :class:`~physplan.plugin.protocols.GraphPlanner`.
 
     :param registry: the registry of component kind ``"planner"``.
 
@@ -97,7 +97,7 @@ def physplan_register_task_planners(registry: Registry[Any]) -> None:
 
 @_registers("propagator")
 def physplan_register_propagators(registry: Registry[Any]) -> None:
-    """Register physics simulators (:class:`~physplan.protocols.Propagator`).
+    """Register physics simulators (:class:`~physplan.plugin.protocols.Propagator`).
 
     Capabilities state the dimensionality (``"2d"``) and features
     (``"freeze"``; ``"exact-state"``: a step depends on the state vector only,
@@ -115,7 +115,7 @@ def physplan_register_propagators(registry: Registry[Any]) -> None:
 
 @_registers("motion")
 def physplan_register_motion_planners(registry: Registry[Any]) -> None:
-    """Register motion planners (:class:`~physplan.protocols.MotionPlanner`).
+    """Register motion planners (:class:`~physplan.plugin.protocols.MotionPlanner`).
 
     Capabilities name the motion kinds they execute: ``"move"``, ``"push"``.
 
@@ -130,7 +130,7 @@ def physplan_register_motion_planners(registry: Registry[Any]) -> None:
 
 @_registers("cost")
 def physplan_register_cost_models(registry: Registry[Any]) -> None:
-    """Register cost models (:class:`~physplan.protocols.CostModel`) that price
+    """Register cost models (:class:`~physplan.plugin.protocols.CostModel`) that price
     actions in named cost components and rank the plans.
 
     Capabilities name the motion kinds it prices (``"move"``, ``"push"``).
@@ -149,7 +149,7 @@ def physplan_register_executors(registry: Registry[Any]) -> None:
     """Register executors: where the actions of a run and the runs of a study execute.
 
     Each factory takes ``workers`` (how many calls run at once) and its own
-    options, and builds a :class:`~physplan.protocols.Executor` (any
+    options, and builds a :class:`~physplan.plugin.protocols.Executor` (any
     :class:`concurrent.futures.Executor` is one). Work is submitted as plain,
     picklable data and module-level functions; each task builds its engines
     inside the worker. Capabilities: ``"processes"``, ``"distributed"``.

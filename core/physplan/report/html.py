@@ -7,7 +7,7 @@ provenance. It loads nothing (no script, no stylesheet, no font, no image
 from elsewhere), so it opens the same from a file, a mail or an archive.
 
 :func:`report_fragment` and :func:`scenario_fragment` are what
-``Report._repr_html_`` and ``Scenario._repr_html_`` show in Jupyter.
+reports and scenarios show in Jupyter (``physplan`` registers them with IPython's HTML formatter).
 """
 
 from __future__ import annotations
@@ -146,7 +146,7 @@ def _plot(report: Report) -> str:
     """The trajectory plot as inline SVG in a figure with its caption; a note when it cannot be drawn."""
     if report.world is None:
         return "<p class='muted'>(no plot: the report has no world)</p>"
-    from physplan.plot import draw_report, figure_svg
+    from physplan.report.plot import draw_report, figure_svg
 
     svg = figure_svg(draw_report(report.world, report))
     note = (
@@ -270,7 +270,7 @@ def scenario_fragment(scenario: Scenario, *, plot: bool = True) -> str:
         ]
         parts.append(_table("bodies", ["kind", "name", "mass", "physics"], bodies))
         if plot:
-            from physplan.plot import draw_world, figure_svg
+            from physplan.report.plot import draw_world, figure_svg
 
             parts.append(f"<figure>{figure_svg(draw_world(world, scenario.id))}</figure>")
     parts.append("</div>")

@@ -26,8 +26,8 @@ _EXTRA = re.compile(r"""extra\s*==""")
 
 def scenario_digest(source: str | Path) -> str:
     """SHA-256 (hex) of the scenario file ``source`` (a path or a bundled name); '' if it is no file."""
-    from physplan.catalog import resolve_scenario
     from physplan.errors import ScenarioError
+    from physplan.knowledge.load import resolve_scenario
 
     try:
         path = resolve_scenario(source)
@@ -78,7 +78,7 @@ def collect_provenance(
 
     :param started: when the run started (default: now), recorded in ISO 8601 with the UTC offset.
     """
-    from physplan import __version__
+    from physplan._version import __version__
 
     moment = started or datetime.datetime.now(datetime.UTC)
     distributions = ["physplan", *sorted({c.distribution for c in components if c.distribution} - {"physplan"})]

@@ -123,7 +123,7 @@ def animate_report(report: Report, path: str | Path, *, frames: int = 90, fps: i
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from physplan.plot import ROBOT_COLOURS, add_key, draw_world_background, label_world, panel_axes
+    from physplan.report.plot import ROBOT_COLOURS, add_key, draw_world_background, label_world, panel_axes
 
     count = len(report.evaluations)
     cols = min(count, 3)

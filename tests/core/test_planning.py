@@ -8,7 +8,7 @@ from typing import Any
 import physplan
 import pytest
 from physplan import ComponentError
-from physplan.tasklevel import count_plans, planning_graph_dot
+from physplan.planning.plans import count_plans, planning_graph_dot
 
 
 class _Promises:

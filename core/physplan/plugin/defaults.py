@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 
-from physplan.registry import ComponentKind
+from physplan.plugin.registry import ComponentKind
 
 __all__ = ["DEFAULTS", "default_component"]
 

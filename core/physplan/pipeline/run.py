@@ -12,10 +12,10 @@ from typing import Any
 import pydantic
 from pydantic import JsonValue
 
-from physplan.catalog import load_scenario
+from physplan.costs.pricing import price_plan, rank_plans
 from physplan.errors import ComponentError, PlanningError, ScenarioError
-from physplan.execution import PrefixTree, Progress, ProgressEvent, execute_tree, resolve_roles
-from physplan.executors import InProcessExecutor, shutdown_now
+from physplan.knowledge.load import load_scenario
+from physplan.knowledge.overrides import parse_overrides
 from physplan.models import (
     ComponentInfo,
     CostSchema,
@@ -28,13 +28,21 @@ from physplan.models import (
     RunOptions,
     Scenario,
 )
-from physplan.overrides import parse_overrides
-from physplan.planning import plan_all
-from physplan.pricing import price_plan, rank_plans
-from physplan.protocols import Closeable, CostModel, Executor, MotionPlanner, Propagator, SizedExecutor, TaskPlanner
-from physplan.provenance import collect_provenance, scenario_digest
-from physplan.registry import Component
-from physplan.selection import select
+from physplan.physics.executors import InProcessExecutor, shutdown_now
+from physplan.physics.playout import PrefixTree, Progress, ProgressEvent, execute_tree, resolve_roles
+from physplan.pipeline.provenance import collect_provenance, scenario_digest
+from physplan.planning.plans import plan_all
+from physplan.plugin.lookup import select
+from physplan.plugin.protocols import (
+    Closeable,
+    CostModel,
+    Executor,
+    MotionPlanner,
+    Propagator,
+    SizedExecutor,
+    TaskPlanner,
+)
+from physplan.plugin.registry import Component
 
 __all__ = ["DEFAULT_ACTION_TIMEOUT", "RunResult", "reprice", "run", "run_options", "run_with_scenario"]
 
@@ -98,7 +106,7 @@ def run(
         ``workers``, ``executor``, ``horizon``, ``extra_levels``, ``max_plans``,
         ``overrides`` — what-if changes applied when the scenario is read,
         ``{"box_c.mass": 1.0}`` or ``["box_c.mass=1.0"]`` — ...).
-    :param progress: called with a :class:`~physplan.execution.ProgressEvent` as the run moves on.
+    :param progress: called with a :class:`~physplan.physics.playout.ProgressEvent` as the run moves on.
     :param executor: run the actions on this executor (it is not shut down)
         instead of the ``executor`` component named in the options.
     :returns: the :class:`~physplan.Report`; everything but ``timings`` is a pure
@@ -360,7 +368,7 @@ def _info(component: Component[Any], given: Mapping[str, Any]) -> ComponentInfo:
 
 
 def _knowledge_info(scenario: Scenario) -> ComponentInfo:
-    from physplan.plugins import get_plugin_manager
+    from physplan.plugin.manager import get_plugin_manager
 
     registry = get_plugin_manager().registry("knowledge")
     if scenario.knowledge in registry:

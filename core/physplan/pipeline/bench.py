@@ -29,11 +29,11 @@ from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
 
-from physplan.catalog import load_scenario
 from physplan.errors import PhysplanError, PlanningError
+from physplan.knowledge.load import load_scenario
 from physplan.models import Report, Scenario
-from physplan.pipeline import run
-from physplan.selection import select
+from physplan.pipeline.run import run
+from physplan.plugin.lookup import select
 
 __all__ = [
     "Benchmark",
@@ -219,7 +219,7 @@ def run_benchmark(
         raise PlanningError(f"seeds must be integers ≥ 1, got {list(seeds)}")
     versions = _check_components(motion, physics)
     loaded = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
-    from physplan import __version__
+    from physplan._version import __version__
 
     properties = {
         "scenario": loaded.id,
@@ -301,7 +301,7 @@ def _cpu() -> str:
 
 def log_text(benchmark: Benchmark) -> str:
     """The benchmark as an OMPL benchmark log (the format of ``ompl::tools::Benchmark::saveResultsToStream``)."""
-    from physplan import __version__
+    from physplan._version import __version__
 
     lines = [
         f"physplan version {__version__}",

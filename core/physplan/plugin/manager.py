@@ -17,7 +17,7 @@ Containment. A plugin cannot take the others (or physplan) down:
   error; pluggy itself calls the implementations, so ``tryfirst``,
   ``trylast`` and ``wrapper=True`` hook implementations work as in pluggy;
 - a name it registers that physplan's own distribution also registers stays
-  physplan's (see :class:`~physplan.registry.Registry`).
+  physplan's (see :class:`~physplan.plugin.registry.Registry`).
 
 Environment switches:
 
@@ -47,12 +47,12 @@ from typing import TYPE_CHECKING, Any, Literal, overload
 
 import pluggy
 
-from physplan import hookspecs
 from physplan.errors import PluginError, PluginLoadError
-from physplan.registry import KINDS, Component, ComponentKind, Registry
+from physplan.plugin import hookspecs
+from physplan.plugin.registry import KINDS, Component, ComponentKind, Registry
 
 if TYPE_CHECKING:
-    from physplan.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
+    from physplan.plugin.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
 
 __all__ = [
     "ALLOW_ENV",

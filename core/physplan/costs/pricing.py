@@ -1,7 +1,7 @@
 """Pricing played-out plans with the selected cost model, and checking its verdict.
 
 The core asks the cost model for each action's costs in the components the
-model declares (:attr:`~physplan.protocols.CostModel.schema`), sums them per
+model declares (:attr:`~physplan.plugin.protocols.CostModel.schema`), sums them per
 plan, and asks the model to rank. Everything the model returns is checked at
 this boundary: a cost that is NaN or names a component the model did not
 declare, or a ranking that names a plan that was not evaluated, prefers an
@@ -16,7 +16,7 @@ from collections.abc import Mapping, Sequence
 
 from physplan.errors import ComponentError, PhysplanError
 from physplan.models import ActionOutcome, ActionStatus, CostBreakdown, CostSchema, PlanEvaluation, Ranking, TaskPlan
-from physplan.protocols import CostModel
+from physplan.plugin.protocols import CostModel
 
 __all__ = ["action_costs", "checked_ranking", "price_plan", "rank_plans"]
 

@@ -44,26 +44,24 @@ from physplan.models import (
     GroundAction,
     MotionKind,
     MotionRequest,
-    RunOptions,
     Scenario,
     TaskPlan,
     World,
 )
-from physplan.protocols import Closeable, Executor
+from physplan.plugin.protocols import Closeable, Executor
 
 __all__ = [
     "ActionTask",
-    "PlanExecution",
     "PrefixTree",
     "Progress",
     "ProgressEvent",
     "action_seed",
     "evaluate_action",
     "execute_plan",
-    "execute_task_plan",
     "execute_tree",
     "motion_request",
     "resolve_roles",
+    "scenario_world",
 ]
 
 
@@ -117,7 +115,11 @@ def resolve_roles(scenario: Scenario, action: GroundAction) -> tuple[MotionKind,
     return schema.motion, tuple((role.role, binding[role.parameter]) for role in schema.roles)
 
 
-def _world(scenario: Scenario) -> World:
+def scenario_world(scenario: Scenario) -> World:
+    """The scenario's physical world.
+
+    :raises PlanningError: for a task-level-only scenario (no world to simulate).
+    """
     if scenario.world is None:
         raise PlanningError(f"{scenario.source}: scenario {scenario.id!r} has no world to simulate (task level only)")
     return scenario.world
@@ -137,7 +139,7 @@ def motion_request(
     :raises DomainError: for an action the domain does not define.
     :raises PlanningError: for a scenario without a world or a state of the wrong length.
     """
-    world = _world(scenario)
+    world = scenario_world(scenario)
     kind, roles = resolve_roles(scenario, action)
     values = tuple(world.initial_state() if state is None else (float(v) for v in state))
     if len(values) != world.state_size:
@@ -180,7 +182,7 @@ def evaluate_action(task: ActionTask) -> ActionOutcome:
             action=request.action, kind=request.kind, status=ActionStatus.SOLVED, end_state=request.state
         )
     from physplan.errors import PhysplanError
-    from physplan.plugins import get_plugin_manager
+    from physplan.plugin.manager import get_plugin_manager
 
     manager = get_plugin_manager()
     physics = manager.component("propagator", task.physics)
@@ -364,7 +366,7 @@ def execute_tree(
         budget; an action that exceeds it raises :class:`ComponentError`.
     :raises ComponentError: for a component that raised, returned nonsense or hung.
     """
-    world = _world(scenario)
+    world = scenario_world(scenario)
     components = _Components(physics, motion, dict(physics_options or {}), dict(motion_options or {}))
     total = len(tree)
     done = 0
@@ -502,7 +504,7 @@ def execute_plan(
     ``action_seed(seed, i)``, as in ``physplan.run``, so the outcomes are those
     of the same plan in a run with the same seed.
     """
-    from physplan.executors import InProcessExecutor
+    from physplan.physics.executors import InProcessExecutor
 
     tree = PrefixTree([tuple(actions)])
     execute_tree(
@@ -519,69 +521,3 @@ def execute_plan(
         progress=progress,
     )
     return tree.outcomes(0) if actions else ()
-
-
-@dataclass(frozen=True)
-class PlanExecution:
-    """One task plan of a scenario played out with named components."""
-
-    scenario: Scenario
-    plan_id: int
-    plan: TaskPlan
-    physics: str
-    motion: str
-    seed: int
-    outcomes: tuple[ActionOutcome, ...]
-
-    @property
-    def solved(self) -> bool:
-        """Whether every action was solved."""
-        return all(o.status is ActionStatus.SOLVED for o in self.outcomes)
-
-
-def execute_task_plan(
-    scenario: Scenario,
-    plan_id: int,
-    options: RunOptions | None = None,
-    /,
-    *,
-    progress: Progress | None = None,
-    **fields: Any,
-) -> PlanExecution:
-    """Plan ``scenario`` with the task planner and play out plan ``plan_id`` (1-based, planner order).
-
-    ``options`` and ``fields`` are :class:`~physplan.RunOptions` (planner,
-    physics, motion, seed, budget, horizon, component options...); the
-    outcomes equal those of the same plan in ``physplan.run`` with the same options.
-
-    :raises PlanningError: if the scenario has no such plan or no world.
-    :raises ComponentNotFound: for an unknown propagator, motion planner or task planner.
-    :raises CapabilityError: if the motion planner cannot execute a motion kind of the plan.
-    """
-    from physplan.pipeline import run_options
-    from physplan.planning import plan_all
-    from physplan.selection import select
-
-    opts = run_options(options, **fields)
-    _world(scenario)
-    plans = plan_all(scenario, opts.planner, horizon=opts.horizon, extra_levels=opts.extra_levels).plans
-    if not 1 <= plan_id <= len(plans):
-        found = f"{len(plans)} (ids 1..{len(plans)})" if plans else "none"
-        raise PlanningError(f"{scenario.source}: there is no plan {plan_id}; the task planner found {found}")
-    plan = plans[plan_id - 1]
-    kinds = sorted({resolve_roles(scenario, a)[0].value for a in plan.actions} - {MotionKind.NONE.value})
-    physics = select("propagator", opts.physics, needs={"2d"}, purpose="executing a plan")
-    motion = select("motion", opts.motion, needs=kinds, purpose=f"plan {plan_id} (actions of kind {', '.join(kinds)})")
-    outcomes = execute_plan(
-        scenario,
-        plan.actions,
-        physics=physics.name,
-        motion=motion.name,
-        seed=opts.seed,
-        budget=opts.budget,
-        physics_options=opts.options_for("propagator"),
-        motion_options=opts.options_for("motion"),
-        guard=opts.action_timeout,
-        progress=progress,
-    )
-    return PlanExecution(scenario, plan_id, plan, physics.name, motion.name, opts.seed, outcomes)

@@ -1,0 +1,2 @@
+"""The plugin machinery: hook specifications, the plugin manager, typed registries, component lookup, defaults,
+and the protocols every kind of component implements."""
