@@ -47,14 +47,16 @@ if TYPE_CHECKING:
         Atom,
         Bounds,
         Box,
+        ControlProblem,
         CostBreakdown,
         CostComponent,
         CostSchema,
+        CostTerm,
         Disc,
         Domain,
         FixedObstacle,
         GroundAction,
-        MotionKind,
+        KindSpec,
         MotionRequest,
         MovableObject,
         Override,
@@ -68,10 +70,12 @@ if TYPE_CHECKING:
         Problem,
         Provenance,
         Ranking,
+        Refusal,
         Region,
         RegionKind,
         Report,
         Robot,
+        Role,
         RunOptions,
         Scenario,
         Score,
@@ -85,7 +89,16 @@ if TYPE_CHECKING:
     from physplan.planning.plans import plan_all
     from physplan.plugin.lookup import select
     from physplan.plugin.manager import get_plugin_manager as get_plugin_manager
-    from physplan.plugin.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
+    from physplan.plugin.protocols import (
+        ActionKind,
+        CostModel,
+        Executor,
+        KnowledgeSource,
+        MotionPlanner,
+        Propagator,
+        ScenarioFile,
+        TaskPlanner,
+    )
     from physplan.plugin.registry import KINDS, Capability, Component, ComponentKind, Registry
 
 # The rest of the public API is imported on first use (PEP 562), so that a command
@@ -115,14 +128,16 @@ _LAZY: dict[str, str] = {
             "Atom",
             "Bounds",
             "Box",
+            "ControlProblem",
             "CostBreakdown",
             "CostComponent",
             "CostSchema",
+            "CostTerm",
             "Disc",
             "Domain",
             "FixedObstacle",
             "GroundAction",
-            "MotionKind",
+            "KindSpec",
             "MotionRequest",
             "MovableObject",
             "Override",
@@ -136,10 +151,12 @@ _LAZY: dict[str, str] = {
             "Problem",
             "Provenance",
             "Ranking",
+            "Refusal",
             "Region",
             "RegionKind",
             "Report",
             "Robot",
+            "Role",
             "RunOptions",
             "Scenario",
             "Score",
@@ -159,7 +176,7 @@ __getattr__, __dir__ = lazy_attributes(__name__, _LAZY, globals())
 def components(kind: ComponentKind) -> dict[str, Callable[..., Any]]:
     """Name → factory of every installed component of ``kind``.
 
-    :param kind: one of ``knowledge``, ``planner``, ``propagator``, ``motion``, ``cost``, ``executor``.
+    :param kind: one of ``knowledge``, ``planner``, ``propagator``, ``motion``, ``cost``, ``executor``, ``action``.
     :raises ValueError: for an unknown kind.
     """
     from physplan.plugin.manager import get_plugin_manager
@@ -182,6 +199,10 @@ def component(kind: Literal["motion"], name: str) -> Component[MotionPlanner]: .
 def component(kind: Literal["cost"], name: str) -> Component[CostModel]: ...
 @overload
 def component(kind: Literal["executor"], name: str) -> Component[Executor]: ...
+@overload
+def component(kind: Literal["action"], name: str) -> Component[ActionKind]: ...
+@overload
+def component(kind: Literal["scenario"], name: str) -> Component[ScenarioFile]: ...
 def component(kind: ComponentKind, name: str) -> Component[Any]:
     """The registered component of ``kind`` called ``name``; ``create(**options)`` builds one.
 
@@ -210,15 +231,17 @@ __all__ = [
     "ComponentError",
     "ComponentKind",
     "ComponentNotFound",
+    "ControlProblem",
     "CostBreakdown",
     "CostComponent",
     "CostSchema",
+    "CostTerm",
     "Disc",
     "Domain",
     "DomainError",
     "FixedObstacle",
     "GroundAction",
-    "MotionKind",
+    "KindSpec",
     "MotionRequest",
     "MovableObject",
     "NotAvailableError",
@@ -239,12 +262,14 @@ __all__ = [
     "ProgressEvent",
     "Provenance",
     "Ranking",
+    "Refusal",
     "Region",
     "RegionKind",
     "Registry",
     "Report",
     "ReportError",
     "Robot",
+    "Role",
     "RunOptions",
     "Scenario",
     "ScenarioError",

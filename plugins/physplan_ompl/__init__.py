@@ -1,9 +1,10 @@
 """physplan plugin 'ompl' (bundled): kinodynamic motion planners from OMPL's control module.
 
 Registers the motion planners ``kpiece1`` (the default, as in the paper),
-``rrt``, ``sst``, ``est`` and ``pdst``. Each plays out ``move`` and ``push``
-actions over any registered propagator, with the options of
-:class:`OmplOptions`. A planner that the installed OMPL bindings cannot
+``rrt``, ``sst``, ``est`` and ``pdst``. Each solves *control* problems (the
+family of ``move``, ``push`` and any third-party kind that poses a
+:class:`~physplan.ControlProblem`) over any registered propagator, with the
+options of :class:`OmplOptions`. A planner that the installed OMPL bindings cannot
 construct (2.0.1's have no constructor for SST and PDST) is registered as
 unavailable, with the reason, so ``physplan plugins`` says so and nothing
 selects it. OMPL itself is imported only when the motion planners are listed
@@ -37,11 +38,11 @@ class OmplOptions(BaseModel):
 
     goal_tolerance: float = Field(1e-3, gt=0, description="goal threshold on the goal distance [m]")
     cell_size: float = Field(0.05, gt=0, description="KPIECE/EST/PDST projection cell size [m]")
-    move_projection: tuple[str, ...] = Field(
-        ("robot_x", "robot_y"), min_length=1, description="state coordinates a move's projection keeps"
-    )
-    push_projection: tuple[str, ...] = Field(
-        ("object_x", "object_y", "robot_x"), min_length=1, description="state coordinates a push's projection keeps"
+    projection: tuple[str, ...] | None = Field(
+        None,
+        min_length=1,
+        description="state coordinates every projection keeps (robot_x, robot_y, object_x, ...), instead of "
+        "those the action's kind names (a move: robot x, y; a push: object x, y, robot x); None: the kind's",
     )
     max_speed: float | None = Field(1.0, gt=0, description="robot speed limit of a valid state [m/s]; None: none")
     quiet: bool = Field(True, description="silence OMPL's informational log lines")
@@ -64,7 +65,7 @@ def physplan_register_motion_planners(registry: Registry[MotionPlanner]) -> None
             name,
             partial(_create, name),
             description=description,
-            capabilities={"move", "push"},
+            capabilities={"control"},
             options=OmplOptions,
             unavailable=unavailable_reason(name),
         )

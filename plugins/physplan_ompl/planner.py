@@ -1,13 +1,15 @@
-"""Kinodynamic planning of one move or push with OMPL's control planners over a propagator.
+"""Kinodynamic planning of one action's control problem with OMPL's control planners over a propagator.
 
-One :meth:`OmplMotionPlanner.solve` call turns a :class:`~physplan.MotionRequest`
-into an OMPL control problem, solves it under a propagation budget, and plays
-the solution back through the propagator to log the physics of every control.
+One :meth:`OmplMotionPlanner.solve` call turns the
+:class:`~physplan.ControlProblem` an action kind posed (``move``, ``push``, a
+third party's ``pull``: the planner names none of them) into an OMPL control
+problem, solves it under a propagation budget, and plays the solution back
+through the propagator to log the physics of every control.
 
 The problem (docs/architecture.md, "Motion planning per action"):
 
-* **State space**: the robot ``(x, y, vx, vy)`` plus, for a push, the pushed
-  object's ``(x, y, yaw, vx, vy, wz)``; every other movable object is frozen by
+* **State space**: the robot ``(x, y, vx, vy)`` plus each object the problem
+  moves, ``(x, y, yaw, vx, vy, wz)``; every other movable object is frozen by
   the propagator and stays an obstacle. One extra coordinate, a 0/1 *contact
   flag*, records that the propagate which produced the state touched a fixed
   obstacle: OMPL copies states freely, so the flag has to live in the state for
@@ -16,15 +18,15 @@ The problem (docs/architecture.md, "Motion planning per action"):
 * **Control space**: a planar force (fx, fy) [N], sampled in the square
   ±max_force and clipped to the disc |f| <= max_force before it is applied; the
   clipped force is what the trajectory records.
-* **Goal**: a :class:`~physplan_ompl.goals.MoveGoal` or
-  :class:`~physplan_ompl.goals.PushGoal` distance with threshold ``goal_tolerance``.
+* **Goal**: the problem's goal distance with threshold ``goal_tolerance``.
 * **Validity**: contact flag clear, robot speed at most ``max_speed``, robot
-  disc and pushed footprint inside the world bounds and clear of every fixed
-  obstacle (the propagator's ``touched_fixed`` covers the sub-steps, the
-  geometric test the state itself).
-* **Projection** (KPIECE1, EST, PDST): C++ orthogonal projection on robot
-  (x, y) for a move and (object x, object y, robot x) for a push, with cells
-  of ``cell_size`` (a Python projection would silently be replaced).
+  disc and every moving object's footprint inside the world bounds and clear
+  of every fixed obstacle (the propagator's ``touched_fixed`` covers the
+  sub-steps, the geometric test the state itself).
+* **Projection** (KPIECE1, EST, PDST): C++ orthogonal projection on the
+  coordinates the problem names (a move: robot (x, y); a push: object x,
+  object y, robot x), with cells of ``cell_size`` (a Python projection would
+  silently be replaced); the ``projection`` option overrides them.
 * **Termination**: after ``request.budget`` propagator calls (reproducible), or
   at ``request.time_limit`` seconds of wall time when one is given.
 
@@ -50,16 +52,18 @@ from physplan.models import (
     ActionOutcome,
     ActionStatus,
     Application,
-    MotionKind,
+    ControlProblem,
+    ConvexShape,
+    MotionProblem,
     MotionRequest,
     StepLog,
     Trajectory,
     World,
+    disc_polygon_clearance,
+    penetration_depth,
+    shape_at,
 )
 from physplan.plugin.protocols import Propagator
-
-from physplan_ompl.goals import MoveGoal, PushGoal
-from physplan_ompl.planar import ConvexShape, disc_polygon_clearance, penetration_depth, shape_at
 
 __all__ = ["ALGORITHMS", "COORDINATES", "OmplMotionPlanner"]
 
@@ -81,7 +85,8 @@ COORDINATES: dict[str, int] = {
     "object_y": 5,
     "object_yaw": 6,
 }
-"""Coordinates of the planner's state a projection may keep → their index in it."""
+"""Coordinates of the planner's state a projection may keep → their index in it (``object_*``: the first
+object the problem moves)."""
 
 _ROBOT_SLOTS = (0, 1, 2, 3)
 _FLAG_INVALID = 1.0
@@ -96,9 +101,9 @@ class _Obstacle:
 
 
 class _Geometry:
-    """Bounds and fixed-obstacle tests for the robot and one pushed object."""
+    """Bounds and fixed-obstacle tests for the robot and the objects the problem moves."""
 
-    def __init__(self, world: World, pushed: str | None, max_speed: float | None) -> None:
+    def __init__(self, world: World, moving: Sequence[str], max_speed: float | None) -> None:
         self.bounds = world.bounds
         self.max_speed = math.inf if max_speed is None else max_speed
         self.radius = world.robot.shape.radius
@@ -109,7 +114,7 @@ class _Geometry:
             cy = sum(p[1] for p in polygon) / len(polygon)
             radius = max(math.hypot(px - cx, py - cy) for px, py in polygon)
             self.obstacles.append(_Obstacle(polygon, cx, cy, radius))
-        self.pushed = ConvexShape(world.movable[world.movable_index(pushed)].shape) if pushed else None
+        self.moving = tuple(ConvexShape(world.movable[world.movable_index(name)].shape) for name in moving)
 
     def robot_ok(self, x: float, y: float) -> bool:
         """Robot disc at (x, y) [m] inside the bounds and clear of every fixed obstacle."""
@@ -124,15 +129,15 @@ class _Geometry:
                 return False
         return True
 
-    def object_ok(self, x: float, y: float, yaw: float) -> bool:
-        """Pushed footprint at (x, y, yaw) inside the bounds and not overlapping a fixed obstacle."""
-        assert self.pushed is not None
-        corners = self.pushed.placed(x, y, yaw)
+    def object_ok(self, k: int, x: float, y: float, yaw: float) -> bool:
+        """Moving object ``k``'s footprint at (x, y, yaw) inside the bounds and not overlapping a fixed obstacle."""
+        shape = self.moving[k]
+        corners = shape.placed(x, y, yaw)
         b = self.bounds
         for px, py in corners:
             if not (b.x_min <= px <= b.x_max and b.y_min <= py <= b.y_max):
                 return False
-        reach = self.pushed.bounding_radius
+        reach = shape.bounding_radius
         for ob in self.obstacles:
             if math.hypot(x - ob.cx, y - ob.cy) > ob.radius + reach:
                 continue
@@ -142,24 +147,33 @@ class _Geometry:
 
 
 class _Layout:
-    """Maps the planner's reduced state onto the propagator's full state vector."""
+    """Maps the planner's reduced state onto the propagator's full state vector.
 
-    def __init__(self, request: MotionRequest, pushed: str | None) -> None:
+    The reduced state is the robot's four entries, then six per moving object;
+    ``object_offsets[k]`` is where moving object ``k`` starts in it.
+    """
+
+    def __init__(self, request: MotionRequest, moving: Sequence[str]) -> None:
         world = request.world
-        self.slots: tuple[int, ...] = _ROBOT_SLOTS
-        self.object_offset: int | None = None
-        if pushed is not None:
-            offset = world.object_offset(pushed)
-            self.object_offset = 4
-            self.slots = _ROBOT_SLOTS + tuple(range(offset, offset + 6))
+        slots = list(_ROBOT_SLOTS)
+        self.object_offsets: tuple[int, ...] = ()
+        for name in moving:
+            offset = world.object_offset(name)
+            self.object_offsets = (*self.object_offsets, len(slots))
+            slots.extend(range(offset, offset + 6))
+        self.slots: tuple[int, ...] = tuple(slots)
         base = [float(v) for v in request.state]
         # Frozen bodies do not move during the action: their velocities are zero.
         for i in range(len(world.movable)):
-            if world.movable[i].name != pushed:
+            if world.movable[i].name not in moving:
                 o = world.object_offset(i)
                 base[o + 3] = base[o + 4] = base[o + 5] = 0.0
         self.base = base
         self.dim = len(self.slots)
+
+    def reduced_index(self, full: int) -> int:
+        """Where full-state entry ``full`` is in the reduced state; ``ValueError`` if it is not in it."""
+        return self.slots.index(full)
 
     def reduce(self, full: Sequence[float]) -> list[float]:
         return [float(full[i]) for i in self.slots]
@@ -185,8 +199,8 @@ class OmplMotionPlanner:
     :param algorithm: one of :data:`ALGORITHMS` (``kpiece1``, ``rrt``, ``sst``, ``est``, ``pdst``).
     :param goal_tolerance: goal threshold [m] on the goal distance (must be > 0).
     :param cell_size: KPIECE/EST/PDST projection cell size [m].
-    :param move_projection: coordinates a move's projection keeps (names of :data:`COORDINATES`).
-    :param push_projection: coordinates a push's projection keeps.
+    :param projection: coordinates every projection keeps (names of :data:`COORDINATES`), instead of those
+        the problem names; None (the default): the problem's.
     :param max_speed: robot speed limit [m/s] of a valid state, None for none.
         Without it the robot ends a move at up to its terminal speed (8 m/s in
         two-rooms) and the next action often starts too fast to avoid a wall.
@@ -206,8 +220,7 @@ class OmplMotionPlanner:
         *,
         goal_tolerance: float = 1e-3,
         cell_size: float = 0.05,
-        move_projection: Sequence[str] = ("robot_x", "robot_y"),
-        push_projection: Sequence[str] = ("object_x", "object_y", "robot_x"),
+        projection: Sequence[str] | None = None,
         max_speed: float | None = 1.0,
         quiet: bool = True,
     ) -> None:
@@ -223,47 +236,43 @@ class OmplMotionPlanner:
         self.algorithm = algorithm
         self.goal_tolerance = goal_tolerance
         self.cell_size = cell_size
-        for name in (*move_projection, *push_projection):
+        for name in projection or ():
             if name not in COORDINATES:
                 raise PlanningError(f"unknown projection coordinate {name!r}; known: {', '.join(COORDINATES)}")
-        if any(name.startswith("object") for name in move_projection):
-            raise PlanningError("a move's projection cannot use object coordinates (objects are frozen)")
-        self.move_projection = tuple(move_projection)
-        self.push_projection = tuple(push_projection)
+        self.projection = None if projection is None else tuple(projection)
         self.max_speed = max_speed
         self.quiet = quiet
 
     # -- the protocol ----------------------------------------------------------
 
-    def solve(self, request: MotionRequest, propagator: Propagator) -> ActionOutcome:
-        """Plan ``request.action`` from ``request.state`` with ``propagator``.
+    def solve(self, request: MotionRequest, problem: MotionProblem, propagator: Propagator) -> ActionOutcome:
+        """Solve ``problem`` (a :class:`~physplan.ControlProblem`) from ``request.state`` with ``propagator``.
 
-        Never raises for a failed search: too heavy, invalid start, no path and
-        timeout are statuses. :raises PlanningError: for a request that names
-        no robot role target, object or critical region, or a motion kind
-        other than move and push.
+        Never raises for a failed search: an invalid start, no path and a
+        timeout are statuses. :raises PlanningError: for a problem of another
+        family, or a projection that names an object when the problem moves none.
         """
         started = time.perf_counter()
         world = request.world
+        if not isinstance(problem, ControlProblem):
+            raise PlanningError(
+                f"{request.action}: OMPL's control planners solve control problems, not {problem.family or '?'} ones"
+            )
         if len(request.state) != world.state_size:
             raise PlanningError(
                 f"{request.action}: state has {len(request.state)} values, the world needs {world.state_size}"
             )
-        pushed, goal_distance = self._goal(request)
-        outcome = _Outcome(request, pushed, started)
+        outcome = _Outcome(request, problem.subject, started)
+        moving = tuple(problem.moving)
+        propagator.freeze([body.name for body in world.movable if body.name not in moving])
 
-        if pushed is not None:
-            needed = float(propagator.required_push_force(pushed))
-            if needed > world.robot.max_force:
-                return outcome.finish(
-                    ActionStatus.TOO_HEAVY,
-                    message=f"{pushed} needs {needed:.3g} N to slide, the robot pushes at most "
-                    f"{world.robot.max_force:.3g} N",
-                )
-        propagator.freeze([body.name for body in world.movable if body.name != pushed])
+        layout = _Layout(request, moving)
+        geometry = _Geometry(world, moving, self.max_speed)
+        projection = self._projection(request, problem, layout)
 
-        layout = _Layout(request, pushed)
-        geometry = _Geometry(world, pushed, self.max_speed)
+        def goal_distance(reduced: Sequence[float]) -> float:
+            return float(problem.distance(layout.expand(reduced)))
+
         start = layout.reduce(layout.base)
         if not _state_ok(start, geometry, layout):
             return outcome.finish(ActionStatus.INVALID, message="the start state is out of bounds or touches a wall")
@@ -275,34 +284,27 @@ class OmplMotionPlanner:
             layout=layout,
             geometry=geometry,
             goal_distance=goal_distance,
+            projection=projection,
             outcome=outcome,
         )
 
     # -- pieces ----------------------------------------------------------------
 
-    def _goal(self, request: MotionRequest) -> tuple[str | None, Callable[[Sequence[float]], float]]:
-        world = request.world
-        action = request.action
-        if request.kind == MotionKind.MOVE:
-            target = request.role("target")
-            if target is None:
-                raise PlanningError(f"{action}: a move needs a 'target' role")
-            try:
-                move = MoveGoal(world.region(target))
-            except KeyError:
-                raise PlanningError(f"{action}: target {target!r} is not a region of the world") from None
-            return None, lambda s: move.distance(s[0], s[1])
-        if request.kind == MotionKind.PUSH:
-            obj = request.role("object")
-            critical = request.roles_all("critical")
-            if obj is None or not critical:
-                raise PlanningError(f"{action}: a push needs an 'object' and at least one 'critical' role")
-            try:
-                push = PushGoal(world, obj, critical)
-            except KeyError as exc:
-                raise PlanningError(f"{action}: {exc.args[0]!r} is not an object or region of the world") from None
-            return obj, lambda s: push.distance(s[4], s[5], s[6])
-        raise PlanningError(f"{action}: motion kind {request.kind.value!r} is not supported (move, push)")
+    def _projection(self, request: MotionRequest, problem: ControlProblem, layout: _Layout) -> list[int]:
+        """The reduced-state coordinates to project on: the option's names, else the problem's entries."""
+        if self.projection is not None:
+            if not layout.object_offsets and any(name.startswith("object") for name in self.projection):
+                raise PlanningError(
+                    f"{request.action}: projection {list(self.projection)} names an object, but the problem moves none"
+                )
+            return [COORDINATES[name] for name in self.projection]
+        try:
+            return [layout.reduced_index(entry) for entry in problem.projection]
+        except ValueError:
+            raise PlanningError(
+                f"{request.action}: the problem projects on state entries {list(problem.projection)}, "
+                "some of which it does not move"
+            ) from None
 
     def _search(
         self,
@@ -312,12 +314,19 @@ class OmplMotionPlanner:
         layout: _Layout,
         geometry: _Geometry,
         goal_distance: Callable[[Sequence[float]], float],
+        projection: Sequence[int],
         outcome: _Outcome,
     ) -> ActionOutcome:
         import ompl.base as ob
 
         problem = _ControlProblem(
-            self, request, propagator=propagator, layout=layout, geometry=geometry, goal_distance=goal_distance
+            self,
+            request,
+            propagator=propagator,
+            layout=layout,
+            geometry=geometry,
+            goal_distance=goal_distance,
+            projection=projection,
         )
         budget = request.budget
         time_limit = request.time_limit
@@ -364,6 +373,7 @@ class _ControlProblem:
         layout: _Layout,
         geometry: _Geometry,
         goal_distance: Callable[[Sequence[float]], float],
+        projection: Sequence[int],
     ) -> None:
         import ompl.base as ob
         import ompl.control as oc
@@ -390,8 +400,7 @@ class _ControlProblem:
         force_bounds.setLow(-self.limit)
         force_bounds.setHigh(self.limit)
         controls.setBounds(force_bounds)
-        names = planner.move_projection if layout.object_offset is None else planner.push_projection
-        projected = [COORDINATES[name] for name in names]
+        projected = list(projection)
         space.registerDefaultProjection(
             ob.RealVectorOrthogonalProjectionEvaluator(space, [planner.cell_size] * len(projected), projected)
         )
@@ -539,9 +548,9 @@ def _state_ok(reduced: Sequence[float], geometry: _Geometry, layout: _Layout) ->
         return False
     if not geometry.robot_ok(reduced[0], reduced[1]):
         return False
-    if layout.object_offset is not None:
-        o = layout.object_offset
-        return geometry.object_ok(reduced[o], reduced[o + 1], reduced[o + 2])
+    for k, o in enumerate(layout.object_offsets):
+        if not geometry.object_ok(k, reduced[o], reduced[o + 1], reduced[o + 2]):
+            return False
     return True
 
 
@@ -556,8 +565,8 @@ def _state_bounds(ob: object, world: World, layout: _Layout, max_speed: float | 
     b = world.bounds
     low = [b.x_min, b.y_min, -robot_speed, -robot_speed]
     high = [b.x_max, b.y_max, robot_speed, robot_speed]
-    if layout.object_offset is not None:
-        yaw = layout.base[layout.slots[6]]
+    for o in layout.object_offsets:
+        yaw = layout.base[layout.slots[o + 2]]
         low += [b.x_min, b.y_min, yaw - 4 * math.pi, -speed, -speed, -50.0]
         high += [b.x_max, b.y_max, yaw + 4 * math.pi, speed, speed, 50.0]
     low.append(0.0)
@@ -572,9 +581,9 @@ def _state_bounds(ob: object, world: World, layout: _Layout, max_speed: float | 
 class _Outcome:
     """Collects what an :class:`ActionOutcome` needs while a solve goes on."""
 
-    def __init__(self, request: MotionRequest, pushed: str | None, started: float) -> None:
+    def __init__(self, request: MotionRequest, subject: str | None, started: float) -> None:
         self.request = request
-        self.pushed = pushed
+        self.subject = subject
         self.started = started
         self.propagations = 0
 
@@ -601,8 +610,8 @@ class _Outcome:
             end_state=end,
             propagations=self.propagations,
             planning_time=time.perf_counter() - self.started,
-            object=self.pushed,
-            object_index=None if self.pushed is None else request.world.movable_index(self.pushed),
+            object=self.subject,
+            object_index=None if self.subject is None else request.world.movable_index(self.subject),
             message=message,
         )
 

@@ -21,7 +21,7 @@ from physplan.models import (
     Disc,
     Domain,
     FixedObstacle,
-    MotionKind,
+    KindSpec,
     MovableObject,
     Parameter,
     Path,
@@ -40,6 +40,7 @@ from rdflib import OWL, RDF, RDFS, XSD, Graph, Literal, URIRef
 from rdflib.term import Node
 
 from physplan_owl.issues import Issue
+from physplan_owl.kinds import NO_MOTION, installed_kinds, role_names
 from physplan_owl.vocabulary import PP, local_name, qname
 
 __all__ = ["GraphReader"]
@@ -55,7 +56,6 @@ _KIND_RANK = {
     RegionKind.CRITICAL: 3,
     RegionKind.CORRIDOR: 4,
 }
-_ROLES = ("robot", "target", "path", "object", "from", "critical", "opens")
 _DECLARATIONS = (OWL.Class, RDFS.Class)
 _PROPERTY_TYPES = (
     OWL.ObjectProperty,
@@ -85,7 +85,8 @@ class GraphReader:
         self.partial_world: World | None = None
         self.constants: dict[str, str] = {}
         """World individuals that action schemas name directly (name → task type)."""
-        """When the world has problems: the part that could be read (for geometry checks only)."""
+        self.kinds: dict[str, KindSpec] = installed_kinds()
+        """The installed action kinds a schema may name (pp:motionKind)."""
 
     # -- small helpers -------------------------------------------------------
 
@@ -619,6 +620,15 @@ class GraphReader:
         params: dict[Node, Parameter] = {}
         indexed: dict[int, Node] = {}
         roles: list[RoleBinding] = []
+        kind_text = self.text(node, PP.motionKind) or NO_MOTION
+        kind: str | None = None if kind_text == NO_MOTION else kind_text
+        spec = self.kinds.get(kind_text)
+        if kind is not None and spec is None:
+            names = ", ".join(repr(name) for name in (*self.kinds, NO_MOTION))
+            self._issue(
+                element, f"pp:motionKind {kind_text!r} is not an installed action kind ({names})", "pp:motionKind"
+            )
+            ok = False
         for pnode in sorted(self.graph.objects(node, PP.parameter), key=str):
             pname = self.name(pnode)
             index = self.integer(pnode, PP.paramIndex, "1-based position of the parameter")
@@ -655,25 +665,16 @@ class GraphReader:
             params[pnode] = Parameter(name=var, type=ptype)
             role = self.text(pnode, PP.role)
             if role is not None:
-                if role not in _ROLES:
-                    self._issue(pname, f"pp:role {role!r} is not a motion role ({', '.join(_ROLES)})", "pp:role")
+                allowed = [r.name for r in spec.roles] if spec is not None else role_names(self.kinds)
+                if role not in allowed:
+                    of = f"a role of kind {kind!r}" if spec is not None else "a role of any installed kind"
+                    self._issue(pname, f"pp:role {role!r} is not {of} ({', '.join(allowed)})", "pp:role")
                     ok = False
                 else:
                     roles.append(RoleBinding(role=role, parameter=var))
         if ok and sorted(indexed) != list(range(1, len(indexed) + 1)):
             self._issue(element, f"parameter indices {sorted(indexed)} must be 1..{len(indexed)}", "pp:paramIndex")
             ok = False
-        motion_text = self.text(node, PP.motionKind) or "none"
-        try:
-            motion = MotionKind(motion_text)
-        except ValueError:
-            self._issue(
-                element,
-                f"pp:motionKind {motion_text!r} is not one of {', '.join(repr(k.value) for k in MotionKind)}",
-                "pp:motionKind",
-            )
-            ok = False
-            motion = MotionKind.NONE
         groups: dict[str, list[Atom]] = {"pre": [], "neg": [], "add": [], "del": []}
         for prop, group in ((PP.precondition, "pre"), (PP.addEffect, "add"), (PP.deleteEffect, "del")):
             for anode in sorted(self.graph.objects(node, prop), key=str):
@@ -709,7 +710,7 @@ class GraphReader:
                 negative_preconditions=tuple(groups["neg"]),
                 add=tuple(groups["add"]),
                 delete=tuple(groups["del"]),
-                motion=motion,
+                kind=kind,
                 roles=tuple(roles),
             )
         except ValueError as exc:

@@ -3,20 +3,25 @@
 pyshacl runs with inference off on the merged graph (scenario + imports + TBox),
 so ``sh:targetClass`` reaches subclass instances through the TBox's
 ``rdfs:subClassOf`` triples. About 0.1–0.3 s for a bundled scenario; only
-``physplan validate`` pays it, ``load`` does not.
+``physplan validate`` pays it, ``load`` does not. The values of ``pp:motionKind``
+and ``pp:role`` are not in the file: they come from the installed action kinds
+(:func:`shapes_graph`).
 """
 
 from __future__ import annotations
 
-from rdflib import RDF, Graph, Literal, Namespace, URIRef
+from rdflib import RDF, BNode, Graph, Literal, Namespace, URIRef
+from rdflib.collection import Collection
 from rdflib.term import Node
 
 from physplan_owl.issues import Issue
+from physplan_owl.kinds import NO_MOTION, installed_kinds, role_names
 from physplan_owl.vocabulary import LoadedGraph, bundled_graph, local_name, qname
 
-__all__ = ["shacl_issues"]
+__all__ = ["shacl_issues", "shapes_graph"]
 
 SH = Namespace("http://www.w3.org/ns/shacl#")
+PPS = Namespace("https://w3id.org/physplan/shapes#")
 
 _PROBLEM = {
     "MinCountConstraintComponent": "is missing",
@@ -36,11 +41,40 @@ def _describe(component: Node, value: Node | None) -> str:
     return f"has invalid value {shown!r}" if isinstance(value, Literal) else f"has invalid value {shown}"
 
 
+_SHAPES: dict[tuple[tuple[str, ...], tuple[str, ...]], Graph] = {}
+
+
+def shapes_graph() -> Graph:
+    """The bundled shapes with the values the registry allows: ``pp:motionKind`` one of the installed kinds
+    (or ``"none"``), ``pp:role`` one of their roles (cached per set of installed kinds)."""
+    kinds = installed_kinds()
+    names = (*kinds, NO_MOTION)
+    roles = tuple(role_names(kinds))
+    key = (names, roles)
+    if key not in _SHAPES:
+        graph = Graph()
+        for triple in bundled_graph("shapes.ttl"):
+            graph.add(triple)
+        for shape, values, message in (
+            (
+                PPS.MotionKindProperty,
+                names,
+                f"at most one of {', '.join(repr(n) for n in names)}: the installed action kind that plays "
+                "the action out in physics ('none': task level only)",
+            ),
+            (PPS.RoleProperty, roles, f"at most one role of an installed action kind: {', '.join(roles)}"),
+        ):
+            graph.add((shape, SH["in"], Collection(graph, BNode(), [Literal(v) for v in values]).uri))
+            graph.add((shape, SH.message, Literal(message)))
+        _SHAPES[key] = graph
+    return _SHAPES[key]
+
+
 def shacl_issues(loaded: LoadedGraph) -> list[Issue]:
     """Every SHACL violation of the scenario's own individuals, as issues, sorted by element."""
     import pyshacl
 
-    shapes: Graph = bundled_graph("shapes.ttl")
+    shapes = shapes_graph()
     _, report, _ = pyshacl.validate(
         loaded.merged,
         shacl_graph=shapes,

@@ -1,14 +1,18 @@
 """physplan plugin 'papercost' (bundled): the paper's physical costs and α ranking.
 
-Registers the cost model ``paper``:
+Registers the cost model ``paper``, which prices cost terms by their quantity
+(it names no kind of action):
 
-- push cost ``c_p = Σ_k |F_k|·d_k/Δt_k`` [J/s] per push action, ``F_k`` the
-  mean force the robot exerted on the pushed object (contact impulse / Δt_k),
-- move cost ``c_m = Σ_i |f_i|·Δt_i·ρ_i`` [N·m·s] per move action,
+- push cost ``C_p`` [J/s]: the terms of quantity ``object_power`` (the ``push``
+  kind's ``c_p = Σ_k |F_k|·d_k/Δt_k``, ``F_k`` the mean force the robot exerted
+  on the pushed object; a pull's rope power alike),
+- move cost ``C_m`` [N·m·s]: the terms of quantity ``drive_effort`` (the ``move``
+  kind's ``c_m = Σ_i |f_i|·Δt_i·ρ_i``),
 - task-feasibility ``α_j = μ·C_p^j/max C_p + (1−μ)·C_m^j/max C_m`` over the feasible plans;
 
-and ``paper-control``, the same with ``F_k`` read as the robot's control
-force ``f_k`` (the literal reading of the paper's eq. 1), for comparison.
+and ``paper-control``, the same with ``C_p`` from the quantity ``control_power``
+(``F_k`` read as the robot's control force ``f_k``, the literal reading of the
+paper's eq. 1), for comparison.
 
 The implementation lives in :mod:`physplan_papercost.cost` and
 :mod:`physplan_papercost.ranking`, imported when the component is created.
@@ -60,13 +64,11 @@ def physplan_register_cost_models(registry: Registry[CostModel]) -> None:
         _paper_cost,
         description="the paper's push cost Σ|F|·d/Δt (F: the force on the pushed object) and move cost "
         "Σ|f|·Δt·ρ, ranked by α (Akbari et al. 2015)",
-        capabilities={"move", "push"},
         options=PaperOptions,
     )
     registry.add(
         "paper-control",
         _paper_cost,
         description="'paper' with the push cost's force read as the robot's control force (for comparison)",
-        capabilities={"move", "push"},
         options=PaperControlOptions,
     )

@@ -1,191 +1,84 @@
-"""The paper's action costs (Akbari et al., ETFA 2015, Section IV-B, eqs. 1–2).
+"""The paper's cost model (Akbari et al., ETFA 2015, Section IV-B): its components, priced from cost terms.
 
-Push cost, per push action (eq. 1 generalised to unequal applications)::
+The model charges two components, as the paper does, each summing the cost
+terms of a *physical quantity* that the action kinds measure in their physics
+logs (:class:`physplan.CostTerm`):
 
-    c_p = Σ_k |F_k| · d_k / Δt_k        [N·m/s = J/s]
+- ``push`` [J/s], C_p: the power delivered to objects, quantity ``object_power``
+  (the ``push`` kind's ``contact_power`` = Σ_k |F_k|·d_k/Δt_k, eq. 1 with F the
+  force on the object; any other kind that measures it too, such as a pull);
+- ``move`` [N·m·s], C_m: the robot's driving effort, quantity ``drive_effort``
+  (the ``move`` kind's Σ_i |f_i|·Δt_i·ρ_i, eq. 2).
 
-Move cost, per move action (eq. 2)::
+``paper-control`` prices ``push`` from the quantity ``control_power`` instead
+(eq. 1 read with the robot's sampled control force), for comparison: measured,
+it does not follow the pushed object's mass.
 
-    c_m = Σ_i |f_i| · Δt_i · ρ_i        [N·m·s]
-
-where the sums run over the *applications* of the action: maximal runs of
-equal consecutive controls. ``d_k`` is the displacement of the pushed object
-and ``ρ_i`` the distance the robot covers during application ``k``/``i``;
-``f_i`` is the control force on the robot.
-
-Which force is "the force applied by the robot" in eq. 1? Two readings:
-
-- ``"contact"`` (the default, :func:`push_cost`): ``F_k`` is the mean force
-  the robot exerted **on the pushed object** during application ``k``, its
-  contact impulse over the duration (``Application.impulses[i] / Δt_k``).
-  It is what a push costs physically: pushing a box that needs μ·m·g to slide
-  takes at least μ·m·g, so c_p grows with the box's mass and friction.
-- ``"control"`` (:func:`control_push_cost`): ``F_k`` is the control force
-  ``f_k`` the motion planner applied to the robot, the literal reading. The
-  planner samples controls with the same distribution whatever the box
-  weighs, so this c_p does not follow the box's mass.
-
-Why applications and not raw controls: KPIECE returns one control split into
-pieces of identical value, and a cost summed over those pieces depends on how
-the planner happened to cut the path (docs/paper.md, "Segmentation into
-applications"). :func:`merge_applications` fixes one segmentation, so two outcomes
-that apply the same forces for the same times cost the same.
-
-An action that was not solved (no path, too heavy, timeout, invalid,
-skipped) costs ``math.inf``.
+The model never names a kind: a kind is priced when it measures a quantity
+the model sums, and the core checks that before a run. An action that was not
+solved costs ``math.inf`` in each component it is charged in.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from typing import Literal
 
 from physplan.errors import PlanningError
-from physplan.models import (
-    ActionOutcome,
-    ActionStatus,
-    Application,
-    CostComponent,
-    CostSchema,
-    MotionKind,
-    PlanEvaluation,
-    Ranking,
-    Score,
-)
+from physplan.models import ActionOutcome, CostComponent, CostSchema, PlanEvaluation, Ranking, Score
 
 from physplan_papercost.ranking import MOVE, PUSH, rank
 
-__all__ = [
-    "PUSH_FORCES",
-    "PaperCost",
-    "action_cost",
-    "contact_force",
-    "control_push_cost",
-    "merge_applications",
-    "move_cost",
-    "push_cost",
-]
+__all__ = ["PUSH_FORCES", "QUANTITIES", "PaperCost", "component_costs"]
 
 PushForce = Literal["contact", "control"]
 PUSH_FORCES: tuple[PushForce, ...] = ("contact", "control")
 """The readings of the force in eq. 1: on the pushed object (default), or the robot's control."""
 
+QUANTITIES: dict[PushForce, dict[str, str]] = {
+    "contact": {"object_power": PUSH, "drive_effort": MOVE},
+    "control": {"control_power": PUSH, "drive_effort": MOVE},
+}
+"""Per reading of eq. 1: cost-term quantity → the component it is summed into."""
 
-def merge_applications(applications: Iterable[Application]) -> tuple[Application, ...]:
-    """Merge consecutive applications of the same force into one.
 
-    Durations, robot distances, displacements and impulses add up. A motion
-    planner normally hands over merged applications already; merging again
-    changes nothing then, and makes the cost independent of the planner's
-    segmentation when it did not.
+def component_costs(outcome: ActionOutcome, quantities: dict[str, str]) -> dict[str, float]:
+    """Component → cost of one played-out action: the sum of its terms of each priced quantity.
+
+    A component none of the action's terms feeds is left out (a move has no
+    push cost); a term that was not measured (the action failed) makes its
+    component infinite.
     """
-    merged: list[Application] = []
-    for app in applications:
-        if merged and merged[-1].force == app.force and len(merged[-1].displacements) == len(app.displacements):
-            last = merged[-1]
-            impulses = last.impulses
-            if len(last.impulses) == len(app.impulses):
-                impulses = tuple(a + b for a, b in zip(last.impulses, app.impulses, strict=True))
-            merged[-1] = Application(
-                force=last.force,
-                duration=last.duration + app.duration,
-                robot_distance=last.robot_distance + app.robot_distance,
-                displacements=tuple(a + b for a, b in zip(last.displacements, app.displacements, strict=True)),
-                impulses=impulses,
-            )
-        else:
-            merged.append(app)
-    return tuple(merged)
+    costs: dict[str, float] = {}
+    for term in outcome.terms:
+        component = quantities.get(term.quantity)
+        if component is None:
+            continue
+        value = math.inf if term.value is None else term.value
+        costs[component] = costs.get(component, 0.0) + value
+    return costs
 
 
-def contact_force(application: Application, object_index: int) -> float:
-    """|F| [N]: the mean force the robot exerted on object ``object_index`` during ``application``
-    (its contact impulse [N·s] over the duration [s]).
-
-    :raises ValueError: if the application records no contact impulses (a
-        motion planner that does not pass the propagator's impulses on).
-    """
-    if not application.impulses:
-        raise ValueError(
-            "the push's applications record no contact impulses, so the force on the object is unknown; "
-            "price it with the control force instead (cost model 'paper-control')"
-        )
-    return application.impulses[object_index] / application.duration
-
-
-def push_cost(applications: Sequence[Application], object_index: int) -> float:
-    """c_p = Σ_k |F_k| · d_k / Δt_k [J/s] over merged applications, ``F_k`` the force on the object.
-
-    :param applications: the push's applications, in order.
-    :param object_index: position of the pushed object in each application's
-        ``displacements`` and ``impulses`` (its index in ``World.movable``).
-    :raises IndexError: if an application has no displacement or impulse at that index.
-    :raises ValueError: if the applications record no contact impulses.
-    """
-    total = 0.0
-    for app in merge_applications(applications):
-        total += contact_force(app, object_index) * app.displacements[object_index] / app.duration
-    return total
-
-
-def control_push_cost(applications: Sequence[Application], object_index: int) -> float:
-    """c_p = Σ_k |f_k| · d_k / Δt_k [J/s] over merged applications, ``f_k`` the control force on the robot.
-
-    :param applications: the push's applications, in order.
-    :param object_index: position of the pushed object in each application's ``displacements``.
-    :raises IndexError: if an application has no displacement at that index.
-    """
-    total = 0.0
-    for app in merge_applications(applications):
-        total += app.magnitude * app.displacements[object_index] / app.duration
-    return total
-
-
-def move_cost(applications: Sequence[Application]) -> float:
-    """c_m = Σ_i |f_i| · Δt_i · ρ_i [N·m·s] over merged applications."""
-    total = 0.0
-    for app in merge_applications(applications):
-        total += app.magnitude * app.duration * app.robot_distance
-    return total
-
-
-def _pushed_index(outcome: ActionOutcome) -> int:
-    if outcome.object_index is not None:
-        return outcome.object_index
-    widths = {len(app.displacements) for app in outcome.applications}
-    if widths <= {1}:
-        # A world with one movable object: nothing to choose.
-        return 0
-    raise ValueError(
-        f"{outcome.action}: push outcome does not say which object was pushed (object_index is unset); "
-        "physplan.run fills it in from the scenario"
+def _components(push_force: PushForce) -> tuple[CostComponent, ...]:
+    pushes = tuple(q for q, c in QUANTITIES[push_force].items() if c == PUSH)
+    return (
+        CostComponent(
+            name=MOVE,
+            unit="N·m·s",
+            description="c_m = Σ|f|·Δt·ρ: the robot's driving effort (eq. 2)",
+            quantities=("drive_effort",),
+        ),
+        CostComponent(
+            name=PUSH,
+            unit="J/s",
+            description="c_p = Σ|F|·d/Δt: the power spent on objects (eq. 1)"
+            + (" with F the robot's control force" if push_force == "control" else ""),
+            quantities=pushes,
+        ),
     )
 
 
-def action_cost(outcome: ActionOutcome, push_force: PushForce = "contact") -> float:
-    """The paper's cost of one executed action: c_p for a push, c_m for a move.
-
-    ``math.inf`` unless the action was solved; 0 for an action without motion.
-
-    :param push_force: the reading of eq. 1's force: ``"contact"`` (on the
-        object, :func:`push_cost`) or ``"control"`` (:func:`control_push_cost`).
-    """
-    if outcome.status is not ActionStatus.SOLVED:
-        return math.inf
-    if outcome.kind is MotionKind.PUSH:
-        if push_force == "control":
-            return control_push_cost(outcome.applications, _pushed_index(outcome))
-        return push_cost(outcome.applications, _pushed_index(outcome))
-    if outcome.kind is MotionKind.MOVE:
-        return move_cost(outcome.applications)
-    return 0.0
-
-
-_COMPONENTS = (
-    CostComponent(name=MOVE, unit="N·m·s", description="c_m = Σ|f|·Δt·ρ over a move's applications (eq. 2)"),
-    CostComponent(name=PUSH, unit="J/s", description="c_p = Σ|f|·d/Δt over a push's applications (eq. 1)"),
-)
 _ALPHA = Score(
     name="alpha",
     symbol="α",
@@ -195,7 +88,8 @@ _ALPHA = Score(
 
 
 class PaperCost:
-    """The cost models registered as ``paper`` and ``paper-control``: eqs. 1–2 per action, α (eq. 4) to rank.
+    """The cost models registered as ``paper`` and ``paper-control``: C_p and C_m from the kinds' cost terms,
+    α (eq. 4) to rank.
 
     :param mu: weight μ of the push cost in α, in [0, 1].
     :param push_force: the force of eq. 1: ``"contact"`` (``paper``: the force
@@ -212,15 +106,12 @@ class PaperCost:
             )
         self.mu = float(mu)
         self.push_force: PushForce = push_force
-        self.schema = CostSchema(components=_COMPONENTS, score=_ALPHA, parameters=(("μ", str(mu)),))
+        self.quantities = QUANTITIES[push_force]
+        self.schema = CostSchema(components=_components(push_force), score=_ALPHA, parameters=(("μ", str(mu)),))
 
     def action_cost(self, outcome: ActionOutcome) -> dict[str, float]:
-        """``{"push": c_p}`` for a push, ``{"move": c_m}`` for a move (see :func:`action_cost`), ``{}`` otherwise."""
-        if outcome.kind is MotionKind.PUSH:
-            return {PUSH: action_cost(outcome, self.push_force)}
-        if outcome.kind is MotionKind.MOVE:
-            return {MOVE: action_cost(outcome, self.push_force)}
-        return {}
+        """Component → cost from the action's measured terms (:func:`component_costs`); ``{}`` for none."""
+        return component_costs(outcome, self.quantities)
 
     def rank(self, evaluations: Sequence[PlanEvaluation]) -> Ranking:
         """Rank by the task-feasibility parameter α; see :func:`physplan_papercost.ranking.rank`."""

@@ -149,7 +149,7 @@ class PymunkPropagator:
         self._names = [obj.name for obj in world.movable]
         self._index = {name: i for i, name in enumerate(self._names)}
         self._offsets = [world.object_offset(i) for i in range(len(world.movable))]
-        self._push_force = [world.required_push_force(obj) for obj in world.movable]
+        self._push_force = [world.sliding_force(obj) for obj in world.movable]
         self._push_torque = [
             f * mean_radius(obj.shape)  # type: ignore[arg-type]
             for f, obj in zip(self._push_force, world.movable, strict=True)
@@ -748,7 +748,7 @@ class PymunkPropagator:
 
     # -- queries ------------------------------------------------------------
 
-    def required_push_force(self, name: str) -> float:
+    def sliding_force(self, name: str) -> float:
         """Force [N] needed to slide movable object ``name``: ``min_push_force`` or μ·m·g (the world's g).
 
         :raises PhysicsError: if ``name`` is not a movable object.

@@ -45,8 +45,8 @@ class Wrapper:
     def step(self, control: Sequence[float], duration: float) -> StepLog:
         return self.inner.step(control, duration)
 
-    def required_push_force(self, name: str) -> float:
-        return self.inner.required_push_force(name)
+    def sliding_force(self, name: str) -> float:
+        return self.inner.sliding_force(name)
 
     def freeze(self, names: Any) -> None:
         self.inner.freeze(names)
@@ -100,8 +100,8 @@ class AcceptsNaN(Wrapper):
 
 
 class FrictionTooWeak(Wrapper):
-    def required_push_force(self, name: str) -> float:
-        return self.inner.required_push_force(name) / 2
+    def sliding_force(self, name: str) -> float:
+        return self.inner.sliding_force(name) / 2
 
     def reset(self, world: World) -> None:
         self.inner.reset(world)
@@ -164,7 +164,7 @@ def test_a_sound_wrapper_passes_agreement() -> None:
         (NonDeterministic, "determinism", "two fresh propagators"),
         (LossyState, "round_trip", "not bit-identical"),
         (AcceptsNaN, "bad_input", "NaN robot x was accepted"),
-        (FrictionTooWeak, "push_threshold", "required_push_force"),
+        (FrictionTooWeak, "push_threshold", "sliding_force"),
         (IgnoresGravity, "push_threshold", "g = 1.62"),
         (Anisotropic, "isotropy", "not isotropic"),
         (WallsArePorous, "wall", "beyond the wall"),

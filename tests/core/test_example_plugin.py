@@ -55,11 +55,11 @@ def test_plugins_json_lists_the_example(installed_example: Path, tmp_path: Path)
 def test_example_cost_model_is_selectable_by_name(installed_example: Path, tmp_path: Path) -> None:
     code = (
         "import math, physplan\n"
-        "from physplan import ActionOutcome, ActionStatus, Application, GroundAction, MotionKind\n"
+        "from physplan import ActionOutcome, ActionStatus, Application, GroundAction\n"
         "c = physplan.component('cost', 'energy')\n"
         "model = c.create()\n"
         "app = Application(force=(3.0, 4.0), duration=1.0, robot_distance=2.0, displacements=())\n"
-        "ok = ActionOutcome(action=GroundAction(name='move'), kind=MotionKind.MOVE, status=ActionStatus.SOLVED,"
+        "ok = ActionOutcome(action=GroundAction(name='move'), kind='move', status=ActionStatus.SOLVED,"
         " applications=(app,), end_state=(0.0, 0.0, 0.0, 0.0))\n"
         "bad = ok.model_copy(update={'status': ActionStatus.NO_PATH})\n"
         "print(c.plugin, model.action_cost(ok)['work'], math.isinf(model.action_cost(bad)['work']))\n"

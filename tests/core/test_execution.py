@@ -6,15 +6,10 @@ import json
 
 import physplan
 import pytest
+from physplan.actions.requests import motion_request, resolve_roles
 from physplan.errors import DomainError, PlanningError
-from physplan.models import ActionOutcome, ActionStatus, GroundAction, MotionKind, MotionRequest, Scenario
-from physplan.physics.playout import (
-    ProgressEvent,
-    action_seed,
-    execute_plan,
-    motion_request,
-    resolve_roles,
-)
+from physplan.models import ActionOutcome, ActionStatus, GroundAction, MotionRequest, Scenario
+from physplan.physics.playout import ProgressEvent, action_seed, execute_plan, with_terms
 from physplan.pipeline.execute import execute_task_plan
 from physplan.plugin.protocols import Propagator
 
@@ -49,7 +44,7 @@ def _pymunk() -> Propagator:
 
 def test_roles_resolve_from_the_schema(two_rooms: Scenario) -> None:
     kind, roles = resolve_roles(two_rooms, GroundAction.parse("(push robot box_b m_b1 corridor1 p4 p2)"))
-    assert kind is MotionKind.PUSH
+    assert kind == "push"
     assert dict(roles) == {
         "robot": "robot",
         "object": "box_b",
@@ -59,7 +54,7 @@ def test_roles_resolve_from_the_schema(two_rooms: Scenario) -> None:
         "path": "p2",
     }
     kind, roles = resolve_roles(two_rooms, GroundAction.parse("(move robot goal p4)"))
-    assert kind is MotionKind.MOVE
+    assert kind == "move"
     assert dict(roles) == {"robot": "robot", "target": "goal", "path": "p4"}
 
 
@@ -126,7 +121,9 @@ def test_end_states_carry_over_and_prefixes_repeat(two_rooms: Scenario) -> None:
     propagator = _pymunk()
     propagator.reset(request.world)
     propagator.set_state(request.state)
-    alone = physplan.component("motion", "kpiece1").create().solve(request, propagator)
+    kind = physplan.component("action", str(request.kind)).create()
+    problem = kind.problem(request)
+    alone = with_terms(kind, physplan.component("motion", "kpiece1").create().solve(request, problem, propagator))
     assert plain(alone) == plain(prefix[0])
 
 

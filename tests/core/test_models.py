@@ -18,7 +18,6 @@ from physplan import (
     Disc,
     Domain,
     GroundAction,
-    MotionKind,
     MovableObject,
     Path,
     PlanEvaluation,
@@ -128,19 +127,19 @@ def test_world_state_layout() -> None:
     world = _world()
     assert world.state_size == 10
     assert world.initial_state() == (1.0, 1.0, 0.0, 0.0, 3.0, 3.0, 0.0, 0.0, 0.0, 0.0)
-    assert world.movable[0].required_push_force == pytest.approx(0.4 * 2 * 9.81)
+    assert world.movable[0].sliding_force == pytest.approx(0.4 * 2 * 9.81)
 
 
-def test_required_push_force_uses_the_worlds_gravity() -> None:
+def test_sliding_force_uses_the_worlds_gravity() -> None:
     world = _world()
     box = world.movable[0]
-    assert world.required_push_force(box) == pytest.approx(0.4 * 2 * 9.81)
+    assert world.sliding_force(box) == pytest.approx(0.4 * 2 * 9.81)
     moon = world.model_copy(update={"gravity": 1.62})
-    assert moon.required_push_force(box.name) == pytest.approx(0.4 * 2 * 1.62)
+    assert moon.sliding_force(box.name) == pytest.approx(0.4 * 2 * 1.62)
     given = moon.model_copy(update={"movable": (box.model_copy(update={"min_push_force": 3.0}),)})
-    assert given.required_push_force(box.name) == 3.0
+    assert given.sliding_force(box.name) == 3.0
     with pytest.raises(KeyError):
-        world.required_push_force("nothing")
+        world.sliding_force("nothing")
 
 
 def test_footprint_of_rotated_box() -> None:
@@ -154,7 +153,7 @@ def test_domain_checks_arity_and_parameters() -> None:
         name="move",
         parameters=(Parameter(name="?r", type="robot"), Parameter(name="?p", type="path")),
         preconditions=(Atom(predicate="has-access", args=("?r", "?p")),),
-        motion=MotionKind.MOVE,
+        kind="move",
     )
     Domain(name="d", predicates=(Predicate(name="has-access", types=("robot", "path")),), actions=(move,))
     with pytest.raises(pydantic.ValidationError, match="has 2 arguments, predicate 'has-access' takes 1"):
@@ -191,7 +190,7 @@ def test_report_json_is_stable_and_documented() -> None:
     action = GroundAction(name="move", args=("robot", "goal", "p1"))
     outcome = ActionOutcome(
         action=action,
-        kind=MotionKind.MOVE,
+        kind="move",
         status=ActionStatus.SOLVED,
         applications=(Application(force=(1.0, 0.0), duration=0.5, robot_distance=0.2, displacements=(0.0,)),),
         end_state=(1.0, 1.0, 0.0, 0.0),

@@ -29,55 +29,45 @@ class Wrapper:
     def __init__(self) -> None:
         self.inner = kpiece()
 
-    def solve(self, request: MotionRequest, propagator: Any) -> ActionOutcome:
-        return self.inner.solve(request, propagator)
+    def solve(self, request: MotionRequest, problem: Any, propagator: Any) -> ActionOutcome:
+        return self.inner.solve(request, problem, propagator)
 
 
 class IgnoresBudget(Wrapper):
-    def solve(self, request: MotionRequest, propagator: Any) -> ActionOutcome:
-        return super().solve(request.model_copy(update={"budget": 10_000}), propagator)
+    def solve(self, request: MotionRequest, problem: Any, propagator: Any) -> ActionOutcome:
+        return super().solve(request.model_copy(update={"budget": 10_000}), problem, propagator)
 
 
 class Unseeded(Wrapper):
-    def solve(self, request: MotionRequest, propagator: Any) -> ActionOutcome:
-        return super().solve(request.model_copy(update={"seed": 1 + os.urandom(1)[0]}), propagator)
+    def solve(self, request: MotionRequest, problem: Any, propagator: Any) -> ActionOutcome:
+        return super().solve(request.model_copy(update={"seed": 1 + os.urandom(1)[0]}), problem, propagator)
 
 
 class Overforce(Wrapper):
-    def solve(self, request: MotionRequest, propagator: Any) -> ActionOutcome:
-        outcome = super().solve(request, propagator)
+    def solve(self, request: MotionRequest, problem: Any, propagator: Any) -> ActionOutcome:
+        outcome = super().solve(request, problem, propagator)
         controls = tuple((3 * fx, 3 * fy) for fx, fy in outcome.trajectory.controls)
         return outcome.model_copy(update={"trajectory": outcome.trajectory.model_copy(update={"controls": controls})})
 
 
 class WrongEnd(Wrapper):
-    def solve(self, request: MotionRequest, propagator: Any) -> ActionOutcome:
-        return super().solve(request, propagator).model_copy(update={"end_state": request.state})
-
-
-class PushesAnyway(Wrapper):
-    """Searches for a push of a box it cannot move, and reports a failed search instead of too-heavy."""
-
-    def solve(self, request: MotionRequest, propagator: Any) -> ActionOutcome:
-        outcome = super().solve(request, propagator)
-        if outcome.status is ActionStatus.TOO_HEAVY:
-            return outcome.model_copy(update={"status": ActionStatus.NO_PATH, "propagations": request.budget})
-        return outcome
+    def solve(self, request: MotionRequest, problem: Any, propagator: Any) -> ActionOutcome:
+        return super().solve(request, problem, propagator).model_copy(update={"end_state": request.state})
 
 
 class RaisesOnFailure(Wrapper):
-    def solve(self, request: MotionRequest, propagator: Any) -> ActionOutcome:
-        outcome = super().solve(request, propagator)
+    def solve(self, request: MotionRequest, problem: Any, propagator: Any) -> ActionOutcome:
+        outcome = super().solve(request, problem, propagator)
         if outcome.status is not ActionStatus.SOLVED:
             raise RuntimeError(outcome.message)
         return outcome
 
 
 class CrashesOnBadInput(Wrapper):
-    def solve(self, request: MotionRequest, propagator: Any) -> ActionOutcome:
+    def solve(self, request: MotionRequest, problem: Any, propagator: Any) -> ActionOutcome:
         if len(request.state) != request.world.state_size:
             raise IndexError("state")
-        return super().solve(request, propagator)
+        return super().solve(request, problem, propagator)
 
 
 @pytest.mark.parametrize("name", ["kpiece1", "rrt", "est"])
@@ -103,7 +93,6 @@ def test_planners_the_bindings_cannot_build_are_skipped_cleanly(name: str) -> No
         (Unseeded, "determinism", "different outcomes"),
         (Overforce, "move", "exceeds max_force"),
         (WrongEnd, "move", "end_state is not the trajectory's last state"),
-        (PushesAnyway, "too_heavy", "not too-heavy"),
         (RaisesOnFailure, "invalid_start", "solve\\(\\) raised RuntimeError"),
         (CrashesOnBadInput, "bad_input", "raised IndexError"),
     ],

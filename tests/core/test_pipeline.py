@@ -30,7 +30,6 @@ from physplan.models import (
     Disc,
     Domain,
     GroundAction,
-    MotionKind,
     MotionRequest,
     Parameter,
     Path,
@@ -88,7 +87,7 @@ def _scenario(plans: tuple[str, ...] = PLANS) -> Scenario:
         name="move",
         parameters=(Parameter(name="?r"), Parameter(name="?g"), Parameter(name="?p")),
         add=(Atom(predicate="at", args=("?r", "?g")),),
-        motion=MotionKind.MOVE,
+        kind="move",
         roles=(
             RoleBinding(role="robot", parameter="?r"),
             RoleBinding(role="target", parameter="?g"),
@@ -180,7 +179,7 @@ class PointPropagator:
         self.state[:4] = [nx, ny, vx + ax * duration, vy + ay * duration]
         return StepLog(robot_distance=math.hypot(nx - x, ny - y), displacements=(), impulses=())
 
-    def required_push_force(self, name: str) -> float:
+    def sliding_force(self, name: str) -> float:
         return 0.0
 
     def freeze(self, names: Any) -> None:
@@ -194,7 +193,7 @@ class StraightPlanner:
     seed an action was planned with. Targets called ``blocked`` have no path.
     """
 
-    def solve(self, request: MotionRequest, propagator: PointPropagator) -> ActionOutcome:
+    def solve(self, request: MotionRequest, problem: Any, propagator: PointPropagator) -> ActionOutcome:
         SOLVES.append((str(request.action), request.seed))
         target = request.world.region(request.role("target") or "")
         if target.name == "broken":
@@ -232,6 +231,7 @@ def toy(plugin_sandbox: Any) -> Any:
     from physplan import hookimpl
     from physplan_local import physplan_register_executors
     from physplan_papercost import physplan_register_cost_models
+    from physplan_pushing import physplan_register_action_kinds
 
     class Toy:
         @hookimpl
@@ -244,15 +244,16 @@ def toy(plugin_sandbox: Any) -> Any:
 
         @hookimpl
         def physplan_register_propagators(self, registry: Any) -> None:
-            registry.add("point", PointPropagator, capabilities={"2d"})
+            registry.add("point", PointPropagator, capabilities={"planar"})
 
         @hookimpl
         def physplan_register_motion_planners(self, registry: Any) -> None:
-            registry.add("straight", StraightPlanner, capabilities={"move"})
+            registry.add("straight", StraightPlanner, kinds={"move"})
 
     sandbox = plugin_sandbox(entry_points=False)
     sandbox.register(Toy(), "toy")
     sandbox.register(SimpleNamespace(physplan_register_cost_models=physplan_register_cost_models), "papercost")
+    sandbox.register(SimpleNamespace(physplan_register_action_kinds=physplan_register_action_kinds), "pushing")
     sandbox.register(SimpleNamespace(physplan_register_executors=physplan_register_executors), "local")
     SOLVES.clear()
     return sandbox

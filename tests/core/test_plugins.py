@@ -45,7 +45,7 @@ GOOD = """
 
     @hookimpl
     def physplan_register_cost_models(registry):
-        registry.add("shout", Shout, description="test cost", capabilities={"move"})
+        registry.add("shout", Shout, description="test cost")
 """
 
 
@@ -218,7 +218,7 @@ def test_unknown_capabilities_and_bad_names_are_the_plugins_error(plugin_sandbox
     class Plugin:
         @hookimpl
         def physplan_register_propagators(self, registry):
-            registry.add("fine", object, capabilities={"2d"})
+            registry.add("fine", object, capabilities={"planar"})
             registry.add("loud", object, capabilities={"loud"})
 
         @hookimpl
@@ -248,7 +248,7 @@ def test_create_checks_the_protocol(plugin_sandbox) -> None:
     sandbox.register(Plugin(), "half")
     with pytest.raises(
         physplan.PluginError,
-        match=r"propagator 'half' \(plugin 'half'\) built a Half, which is not a Propagator; it lacks freeze, get_state, required_push_force, set_state, step",
+        match=r"propagator 'half' \(plugin 'half'\) built a Half, which is not a Propagator; it lacks freeze, get_state, sliding_force, set_state, step",
     ):
         physplan.component("propagator", "half").create()
 

@@ -15,7 +15,7 @@ import physplan
 import pytest
 from physplan import hookimpl
 from physplan.cli._progress import progress_display
-from physplan.models import ActionOutcome, ActionStatus, GroundAction, MotionKind
+from physplan.models import ActionOutcome, ActionStatus, GroundAction
 from physplan.physics.playout import ProgressEvent
 from rich.console import Console
 
@@ -26,7 +26,7 @@ PUSH = "(push robot box_a m_a m_b1 p2 p1)"
 def _solved(action: str) -> ActionOutcome:
     return ActionOutcome(
         action=GroundAction.parse(action),
-        kind=MotionKind.MOVE,
+        kind="move",
         status=ActionStatus.SOLVED,
         end_state=(0.0,),
         propagations=7,

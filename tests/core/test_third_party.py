@@ -59,9 +59,9 @@ class Kinematic:
         n = len(self.world.movable)
         return StepLog(math.hypot(vx, vy) * duration, (0.0,) * n, (0.0,) * n, False)
 
-    def required_push_force(self, name: str) -> float:
+    def sliding_force(self, name: str) -> float:
         assert self.world is not None
-        return self.world.required_push_force(name)
+        return self.world.sliding_force(name)
 
     def freeze(self, names: Any) -> None:
         return None
@@ -70,7 +70,7 @@ class Kinematic:
 class Beeline:
     """A motion planner for moves: drive at the target's centre in steps of 0.5 s."""
 
-    def solve(self, request: physplan.MotionRequest, propagator: Any) -> ActionOutcome:
+    def solve(self, request: physplan.MotionRequest, problem: Any, propagator: Any) -> ActionOutcome:
         # The guide: the propagator is reset and at request.state already.
         start = tuple(float(v) for v in propagator.get_state())
         assert start == tuple(request.state), "the core did not set the propagator to the request's state"
@@ -117,15 +117,15 @@ class Seconds:
 class ThirdParty:
     @hookimpl
     def physplan_register_propagators(self, registry: Any) -> None:
-        registry.add("kinematic", Kinematic, capabilities={"2d"})
+        registry.add("kinematic", Kinematic, capabilities={"planar"})
 
     @hookimpl
     def physplan_register_motion_planners(self, registry: Any) -> None:
-        registry.add("beeline", Beeline, capabilities={"move"})
+        registry.add("beeline", Beeline, kinds={"move"})
 
     @hookimpl
     def physplan_register_cost_models(self, registry: Any) -> None:
-        registry.add("seconds", Seconds, capabilities={"move"})
+        registry.add("seconds", Seconds)
 
 
 @pytest.fixture

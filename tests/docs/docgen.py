@@ -433,7 +433,7 @@ def render_world(scenario: str) -> str:
     for body in world.movable:
         out.append(
             f"| `{body.name}` | {body.mass:g} kg, μ = {body.friction:g}: slides under "
-            f"μ·m·g = {world.required_push_force(body):.1f} N |"
+            f"μ·m·g = {world.sliding_force(body):.1f} N |"
         )
     out.append(f"| fixed obstacles | {', '.join(f'`{f.name}`' for f in world.fixed)} |")
     return "\n".join(out) + "\n"

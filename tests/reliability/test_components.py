@@ -81,8 +81,8 @@ class _Pymunk:
         self.steps += 1
         return self.inner.step(control, duration)
 
-    def required_push_force(self, name: str) -> float:
-        return self.inner.required_push_force(name)
+    def sliding_force(self, name: str) -> float:
+        return self.inner.sliding_force(name)
 
     def freeze(self, names: Any) -> None:
         self.inner.freeze(names)
@@ -118,12 +118,12 @@ class Misbehaving:
             ("wrong-best", WrongBest),
             ("not-a-ranking", NotARanking),
         ):
-            registry.add(name, factory, capabilities={"move", "push"})
+            registry.add(name, factory)
 
     @hookimpl
     def physplan_register_propagators(self, registry: Any) -> None:
         for name, factory in (("raising", RaisingPhysics), ("nan", NanPhysics), ("sleepy", SleepyPhysics)):
-            registry.add(name, factory, capabilities={"2d", "freeze"})
+            registry.add(name, factory, capabilities={"planar", "freeze"})
 
 
 @pytest.fixture

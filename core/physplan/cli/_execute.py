@@ -25,7 +25,7 @@ def _outcome_json(position: int, outcome: ActionOutcome) -> dict[str, Any]:
     return {
         "position": position + 1,
         "action": str(outcome.action),
-        "kind": outcome.kind.value,
+        "kind": outcome.kind,
         "status": outcome.status.value,
         "object": outcome.object,
         "propagations": outcome.propagations,

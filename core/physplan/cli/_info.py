@@ -10,7 +10,7 @@ from rich.table import Table
 
 from physplan.cli import cli
 from physplan.errors import PhysplanError
-from physplan.knowledge.load import bundled_scenarios, load_scenario
+from physplan.knowledge.load import bundled_scenarios, installed_scenarios, load_scenario
 from physplan.plugin.manager import get_plugin_manager
 
 
@@ -25,6 +25,50 @@ def _unavailable() -> dict[str, dict[str, dict[str, str]]]:
             if component.unavailable:
                 found.setdefault(component.plugin, {}).setdefault(kind, {})[component.name] = component.unavailable
     return found
+
+
+def _kinds_table() -> Table | None:
+    """The installed action kinds: plugin, roles, needs, cost terms, and which components play and price them."""
+    from physplan.actions.matching import kind_spec, plays, prices
+    from physplan.models import CostSchema
+
+    manager = get_plugin_manager()
+    kinds = list(manager.registry("action"))
+    if not kinds:
+        return None
+    schemas: dict[str, CostSchema] = {}
+    for cost in manager.registry("cost"):
+        try:
+            schema = cost.create().schema
+        except PhysplanError:
+            continue
+        if isinstance(schema, CostSchema):
+            schemas[cost.name] = schema
+    table = Table(title="action kinds")
+    for column in ("kind", "plugin", "roles", "needs", "cost terms", "played by", "priced by"):
+        table.add_column(column)
+    for component in kinds:
+        try:
+            spec = kind_spec(component.name)
+        except PhysplanError as exc:
+            table.add_row(component.name, component.plugin, f"(broken: {exc})", "", "", "", "")
+            continue
+        roles = ", ".join(r.name + ("*" if r.repeated else "") + ("" if r.required else "?") for r in spec.roles)
+        motion = [m.name for m in manager.registry("motion") if not m.unavailable and plays(m, component.name, spec)]
+        priced = [name for name, schema in schemas.items() if prices(schema, spec)]
+        table.add_row(
+            component.name,
+            component.plugin,
+            roles,
+            ", ".join(spec.needs) or "-",
+            "\n".join(f"{t.name} [{t.unit}] ({t.quantity})" for t in spec.terms) or "-",
+            f"{spec.family}: {', '.join(motion) or 'none installed'}",
+            ", ".join(priced) or "none installed",
+        )
+    table.caption = (
+        "roles: * may repeat, ? optional; played by: its motion-problem family and the planners that solve it"
+    )
+    return table
 
 
 @cli.command()
@@ -58,8 +102,11 @@ def plugins(as_json: bool) -> None:
         )
     console = Console()
     console.print(table)
-    for plugin, kinds in sorted(unavailable.items()):
-        for kind, reasons in sorted(kinds.items()):
+    kinds = _kinds_table()
+    if kinds is not None:
+        console.print(kinds)
+    for plugin, kinds_ in sorted(unavailable.items()):
+        for kind, reasons in sorted(kinds_.items()):
             for name, reason in sorted(reasons.items()):
                 console.print(
                     f"unavailable: {kind} {name!r} (plugin {plugin!r}): {reason}", highlight=False, soft_wrap=True
@@ -77,18 +124,28 @@ def _description(name: str) -> str:
 @cli.command()
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
 def scenarios(as_json: bool) -> None:
-    """List the bundled scenarios with their descriptions."""
-    found = bundled_scenarios()
+    """List the scenarios physplan bundles and those installed plugins ship, with their descriptions."""
+    found = installed_scenarios()
+    own = bundled_scenarios()
+    registry = get_plugin_manager().registry("scenario")
+
+    def origin(name: str) -> str:
+        return "physplan" if name in own else f"plugin {registry.get(name).plugin}"
+
     if as_json:
-        listing = {name: {"file": str(path), "description": _description(name)} for name, path in found.items()}
+        listing = {
+            name: {"file": str(path), "description": _description(name), "from": origin(name)}
+            for name, path in found.items()
+        }
         click.echo(json.dumps(listing, indent=2, sort_keys=True))
         return
     if not found:
-        click.echo("no bundled scenarios")
+        click.echo("no installed scenarios")
         return
-    table = Table(title="bundled scenarios")
+    table = Table(title="scenarios")
     table.add_column("name")
+    table.add_column("from")
     table.add_column("description")
     for name in found:
-        table.add_row(name, _description(name))
+        table.add_row(name, origin(name), _description(name))
     Console().print(table)

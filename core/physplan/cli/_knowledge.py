@@ -23,7 +23,7 @@ __all__ = ["scenario_summary"]
 def _action_summary(action: ActionSchema) -> dict[str, Any]:
     return {
         "name": action.name,
-        "motion": action.motion.value,
+        "kind": action.kind,
         "parameters": [{"name": p.name, "type": p.type} for p in action.parameters],
         "roles": {b.role: b.parameter for b in action.roles},
         "preconditions": [str(a) for a in action.preconditions],
@@ -43,7 +43,7 @@ def _world_summary(world: World) -> dict[str, Any]:
         "gravity": world.gravity,
         "robot": body(world.robot),
         "fixed": [body(b) for b in world.fixed],
-        "movable": [dict(body(b), required_push_force=round(world.required_push_force(b), 6)) for b in world.movable],
+        "movable": [dict(body(b), sliding_force=round(world.sliding_force(b), 6)) for b in world.movable],
     }
 
 
@@ -121,7 +121,7 @@ def _print_summary(summary: dict[str, Any], console: Console) -> None:
                 size,
                 str(b["mass"]),
                 str(b["friction"]),
-                f"{b['required_push_force']:.1f}",
+                f"{b['sliding_force']:.1f}",
             )
         console.print(table)
         regions = Table(title="regions", title_justify="left")

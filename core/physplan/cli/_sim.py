@@ -168,7 +168,7 @@ def sim(
             "has no physical world (task level only); physplan sim needs geometry and masses",
             source=str(loaded.source or scenario),
         )
-    name = select("propagator", physics, needs={"2d"}, purpose="physplan sim").name
+    name = select("propagator", physics, needs={"planar"}, purpose="physplan sim").name
     options = {} if substep is None else {"substep": substep}
     result = simulate(world, name, force, seconds, options=options)
     if not all(math.isfinite(v) for v in (*result.state, result.robot_distance, *result.impulses)):

@@ -15,6 +15,7 @@ from physplan.plugin.protocols import KnowledgeSource
 
 __all__ = [
     "bundled_scenarios",
+    "installed_scenarios",
     "knowledge_source_for",
     "load_scenario",
     "resolve_scenario",
@@ -41,6 +42,28 @@ def bundled_scenarios() -> dict[str, Path]:
     return dict(sorted(found.items()))
 
 
+def installed_scenarios() -> dict[str, Path]:
+    """Name → file of every scenario a user can name: physplan's own and those plugins register.
+
+    A plugin's scenario (hook ``physplan_register_scenarios``) that takes the
+    name of one of physplan's own is not listed (physplan's keeps its name),
+    nor one whose factory fails or whose file is missing.
+    """
+    from physplan.errors import PhysplanError
+
+    found = bundled_scenarios()
+    for component in get_plugin_manager().registry("scenario"):
+        if component.name in found or component.unavailable:
+            continue
+        try:
+            path = Path(component.create())
+        except PhysplanError:
+            continue
+        if path.is_file():
+            found[component.name] = path
+    return dict(sorted(found.items()))
+
+
 def resolve_scenario(name_or_path: str | Path) -> Path:
     """A bundled name (``two-rooms``) or a path → an existing file.
 
@@ -51,13 +74,13 @@ def resolve_scenario(name_or_path: str | Path) -> Path:
     if path.exists():
         check_input(path, what="scenario file", max_bytes=None)  # the reader checks the size
         return path
-    bundled = bundled_scenarios()
-    if text in bundled:
-        return bundled[text]
+    installed = installed_scenarios()
+    if text in installed:
+        return installed[text]
     if path.suffix or "/" in text or "\\" in text:
         raise ScenarioError("no such file", source=text)
-    names = ", ".join(bundled) or "none"
-    raise ScenarioError(f"no such file or bundled scenario; bundled: {names}", source=text)
+    names = ", ".join(installed) or "none"
+    raise ScenarioError(f"no such file or installed scenario; installed: {names}", source=text)
 
 
 def knowledge_source_for(path: Path, name: str | None = None) -> tuple[str, KnowledgeSource]:

@@ -188,7 +188,7 @@ def domain_text(domain: Domain, problem: Problem | None = None, *, names: PddlNa
     for action in domain.actions:
         lines.append("")
         roles = " ".join(f"{b.role}={b.parameter}" for b in action.roles)
-        lines.append(f"  ; motion: {action.motion.value}" + (f"; roles: {roles}" if roles else ""))
+        lines.append(f"  ; kind: {action.kind or 'none'}" + (f"; roles: {roles}" if roles else ""))
         lines.append(f"  (:action {names.action(action.name)}")
         params = _typed((p.name, names.type(p.type)) for p in action.parameters)
         lines.append(f"    :parameters ({params})")

@@ -11,11 +11,11 @@ from typing import Literal, get_args
 
 __all__ = ["KINDS", "RUN_KINDS", "STAGES", "ComponentKind", "component_kind"]
 
-ComponentKind = Literal["knowledge", "planner", "propagator", "motion", "cost", "executor"]
+ComponentKind = Literal["knowledge", "planner", "propagator", "motion", "cost", "executor", "action", "scenario"]
 KINDS: tuple[ComponentKind, ...] = get_args(ComponentKind)
-"""Every component kind, in pipeline order; ``action`` (the kinds of action) last."""
+"""Every component kind, in pipeline order; then ``action`` (kinds of action) and ``scenario`` (scenario files)."""
 
-RUN_KINDS: tuple[ComponentKind, ...] = KINDS
+RUN_KINDS: tuple[ComponentKind, ...] = tuple(kind for kind in KINDS if kind not in ("action", "scenario"))
 """The kinds a run selects one component of (and may give options to)."""
 
 STAGES: dict[str, ComponentKind] = {

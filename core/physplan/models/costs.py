@@ -38,6 +38,11 @@ class CostComponent(FrozenModel):
     name: str = Field(description="key in reports and tables, e.g. 'push' (lower case, digits, '_')")
     unit: str = Field(description="unit of the values, e.g. 'J/s', 'N·m·s'; '' for dimensionless")
     description: str = Field("", description="what the cost measures, one line")
+    quantities: tuple[str, ...] = Field(
+        (),
+        description="the cost-term quantities it sums (each action kind's terms that measure them), "
+        "e.g. ('object_power',); empty for a component the model computes otherwise",
+    )
 
     @model_validator(mode="after")
     def _named(self) -> CostComponent:
@@ -80,6 +85,10 @@ class CostSchema(FrozenModel):
     def names(self) -> tuple[str, ...]:
         """The component names, in declared order."""
         return tuple(c.name for c in self.components)
+
+    def quantities(self) -> frozenset[str]:
+        """Every cost-term quantity the model prices, over all its components."""
+        return frozenset(q for c in self.components for q in c.quantities)
 
     def component(self, name: str) -> CostComponent:
         """The component called ``name``; ``KeyError`` if there is none."""

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from enum import StrEnum
 
 from pydantic import Field
 
 from physplan.models._base import Finite, FrozenModel
-from physplan.models.tasks import GroundAction, MotionKind
+from physplan.models.kinds import MeasuredTerm
+from physplan.models.tasks import GroundAction
 from physplan.models.world import World
 
 __all__ = [
@@ -19,6 +21,7 @@ __all__ = [
     "MotionRequest",
     "StepLog",
     "Trajectory",
+    "merge_applications",
 ]
 
 
@@ -111,7 +114,7 @@ class MotionRequest(FrozenModel):
     world: World = Field(description="the static world description")
     state: tuple[Finite, ...] = Field(description="current world state vector")
     action: GroundAction = Field(description="the ground action")
-    kind: MotionKind = Field(description="move or push")
+    kind: str | None = Field(description="the action kind that plays it out; None: no motion (task level only)")
     roles: tuple[tuple[str, str], ...] = Field((), description="(role, object) pairs resolved from the schema")
     seed: int = Field(1, ge=1, description="random seed of the planner and simulator")
     budget: int = Field(50000, ge=1, description="propagation budget (number of propagator calls)")
@@ -136,18 +139,52 @@ class ActionOutcome(FrozenModel):
     """The result of playing out one ground action in physics."""
 
     action: GroundAction = Field(description="the ground action")
-    kind: MotionKind = Field(description="move or push")
+    kind: str | None = Field(description="the action kind that played it out; None: no motion")
     status: ActionStatus = Field(description="how it ended")
     trajectory: Trajectory = Field(Trajectory(), description="the solution path")
     applications: tuple[Application, ...] = Field((), description="physics log per application")
     end_state: tuple[Finite, ...] = Field(description="world state after the action (start of the next)")
     propagations: int = Field(0, ge=0, description="propagator calls spent")
     planning_time: Finite = Field(0.0, ge=0, description="wall time [s] (not part of reproducible output)")
-    object: str | None = Field(None, description="for a push: the object pushed")
+    object: str | None = Field(None, description="the object the action manipulates (pushed, pulled...), if any")
     object_index: int | None = Field(
         None,
         ge=0,
-        description="for a push: position of the pushed object in World.movable, hence in each "
-        "application's displacements (the pipeline fills it in from ``object`` when a planner leaves it out)",
+        description="position of that object in World.movable, hence in each application's displacements "
+        "(the pipeline fills it in from ``object`` when a planner leaves it out)",
     )
     message: str = Field("", description="why it failed, for people")
+    terms: tuple[MeasuredTerm, ...] = Field(
+        (), description="the cost terms the action's kind measured in its physics log (None values: not solved)"
+    )
+
+    def term(self, name: str) -> float | None:
+        """The value of measured term ``name`` (None if not measured or infinite)."""
+        return next((t.value for t in self.terms if t.name == name), None)
+
+
+def merge_applications(applications: Iterable[Application]) -> tuple[Application, ...]:
+    """Merge consecutive applications of the same force into one.
+
+    Durations, robot distances, displacements and impulses add up. A motion
+    planner normally hands over merged applications already; merging again
+    changes nothing then, and makes a cost independent of the planner's
+    segmentation when it did not (docs/architecture.md, "Costs and how a path is cut").
+    """
+    merged: list[Application] = []
+    for app in applications:
+        if merged and merged[-1].force == app.force and len(merged[-1].displacements) == len(app.displacements):
+            last = merged[-1]
+            impulses = last.impulses
+            if len(last.impulses) == len(app.impulses):
+                impulses = tuple(a + b for a, b in zip(last.impulses, app.impulses, strict=True))
+            merged[-1] = Application(
+                force=last.force,
+                duration=last.duration + app.duration,
+                robot_distance=last.robot_distance + app.robot_distance,
+                displacements=tuple(a + b for a, b in zip(last.displacements, app.displacements, strict=True)),
+                impulses=impulses,
+            )
+        else:
+            merged.append(app)
+    return tuple(merged)

@@ -22,10 +22,11 @@ from pydantic import ConfigDict, Field, JsonValue, WithJsonSchema
 
 from physplan.models._base import Finite, FrozenModel
 from physplan.models.costs import CostBreakdown, CostSchema, PlanEvaluation, Ranking
+from physplan.models.kinds import MeasuredTerm
 from physplan.models.options import RunOptions
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, Trajectory
 from physplan.models.plans import TaskPlan
-from physplan.models.tasks import GroundAction, MotionKind
+from physplan.models.tasks import GroundAction
 from physplan.models.world import World
 
 __all__ = [
@@ -46,7 +47,7 @@ __all__ = [
     "shipped_report_schema",
 ]
 
-REPORT_SCHEMA_VERSION = 3
+REPORT_SCHEMA_VERSION = 4
 """Version of the JSON report's shape (``schema_version``); bumped when a key changes meaning, goes or comes."""
 
 EXECUTION_OPTIONS = ("workers", "executor", "action_timeout")
@@ -365,16 +366,19 @@ class ActionEntry(_FileModel):
     """``plans[].actions[]``: one action of a plan as it was played out."""
 
     action: str = Field(description="the ground action, PDDL style: '(move robot m_a p1)'")
-    kind: MotionKind = Field(description="the action's motion kind")
+    kind: str | None = Field(description="the action kind that played it out (a registered kind); null: no motion")
     status: ActionStatus = Field(description="how it ended")
     costs: dict[str, Finite | None] = Field(description="its costs by cost component; null where infinite")
     applications: tuple[Application, ...] = Field(description="physics log per control application")
     propagations: int = Field(ge=0, description="propagator calls the motion planner spent")
     end_state: tuple[Finite, ...] = Field(description="world state after the action, the start of the next")
-    object: str | None = Field(description="for a push: the object pushed")
-    object_index: int | None = Field(description="for a push: the object's position in world.movable")
+    object: str | None = Field(description="the object the action manipulates (pushed, pulled...); null if none")
+    object_index: int | None = Field(description="that object's position in world.movable")
     message: str = Field(description="why it failed, for people; '' when solved")
     trajectory: Trajectory | None = Field(description="the solution path; null unless the report kept trajectories")
+    terms: tuple[MeasuredTerm, ...] = Field(
+        description="the cost terms its kind measured (name, quantity, unit, value; null value: not solved)"
+    )
 
 
 class PlanEntry(_FileModel):
@@ -425,7 +429,7 @@ class ReportFile(_FileModel):
         },
     )
 
-    schema_version: Literal[3] = Field(description="version of this file's shape")
+    schema_version: Literal[4] = Field(description="version of this file's shape")
     scenario: str = Field(description="scenario id: the bundled name or the file's stem")
     scenario_sha256: str = Field(description="SHA-256 (hex) of the scenario file's bytes; '' when not from a file")
     seed: int = Field(ge=1, description="the run's one seed")
@@ -513,6 +517,7 @@ def _plan_entry(ev: PlanEvaluation, trajectories: bool) -> PlanEntry:
             object_index=outcome.object_index,
             message=outcome.message,
             trajectory=outcome.trajectory if trajectories else None,
+            terms=outcome.terms,
         )
         for outcome, costs in zip(ev.outcomes, ev.costs, strict=True)
     )
@@ -544,6 +549,7 @@ def _evaluation(plan: PlanEntry, names: tuple[str, ...]) -> PlanEvaluation:
             object=entry.object,
             object_index=entry.object_index,
             message=entry.message,
+            terms=entry.terms,
         )
         for entry in plan.actions
     )

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
-from enum import StrEnum
 
 from pydantic import Field, model_validator
 
@@ -15,7 +14,6 @@ __all__ = [
     "Atom",
     "Domain",
     "GroundAction",
-    "MotionKind",
     "Parameter",
     "Predicate",
     "Problem",
@@ -31,15 +29,6 @@ def _check_name(value: str, what: str) -> str:
     if not _NAME.match(value):
         raise ValueError(f"{what} {value!r} is not a valid name (letters, digits, '_' and '-', starting with a letter)")
     return value
-
-
-class MotionKind(StrEnum):
-    """How a ground action is played out in physics."""
-
-    MOVE = "move"
-    PUSH = "push"
-    NONE = "none"
-    """Task level only: no motion (PDDL domains without a world)."""
 
 
 class TypeDeclaration(FrozenModel):
@@ -93,11 +82,10 @@ class Atom(FrozenModel):
 
 
 class RoleBinding(FrozenModel):
-    """Tells the motion planner which parameter plays which role.
+    """Which parameter of a schema plays which role of its action kind.
 
-    Roles: ``robot``, ``target`` (region to reach), ``path`` (path taken),
-    ``object`` (object pushed), ``from`` (region pushed from),
-    ``critical`` (region the object must leave), ``opens`` (path it opens).
+    The roles are the kind's own (:attr:`physplan.KindSpec.roles`); for the
+    bundled ``push``: ``robot``, ``object``, ``from``, ``critical``, ``opens``, ``path``.
     """
 
     role: str = Field(description="role name")
@@ -105,7 +93,7 @@ class RoleBinding(FrozenModel):
 
 
 class ActionSchema(FrozenModel):
-    """A typed STRIPS action schema with its motion kind."""
+    """A typed STRIPS action schema with the kind of action that plays it out in physics."""
 
     name: str = Field(description="action name, lower case")
     parameters: tuple[Parameter, ...] = Field((), description="typed parameters")
@@ -113,11 +101,15 @@ class ActionSchema(FrozenModel):
     negative_preconditions: tuple[Atom, ...] = Field((), description="atoms that must not hold")
     add: tuple[Atom, ...] = Field((), description="atoms made true")
     delete: tuple[Atom, ...] = Field((), description="atoms made false")
-    motion: MotionKind = Field(MotionKind.NONE, description="how the action is executed in physics")
-    roles: tuple[RoleBinding, ...] = Field((), description="parameters that play motion roles")
+    kind: str | None = Field(
+        None, description="the action kind that plays it out in physics (a registered kind); None: task level only"
+    )
+    roles: tuple[RoleBinding, ...] = Field((), description="parameters that play the kind's roles")
 
     @model_validator(mode="after")
     def _parameters_used(self) -> ActionSchema:
+        if self.kind is not None:
+            _check_name(self.kind, "action kind")
         names = [p.name for p in self.parameters]
         if len(set(names)) != len(names):
             raise ValueError(f"action {self.name!r} declares a parameter twice: {names}")

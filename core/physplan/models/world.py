@@ -85,10 +85,10 @@ class MovableObject(FrozenModel):
     )
 
     @property
-    def required_push_force(self) -> float:
+    def sliding_force(self) -> float:
         """The force [N] needed to make the object slide at standard gravity: given, or μ·m·:data:`GRAVITY`.
 
-        An object does not know its world: :meth:`World.required_push_force`
+        An object does not know its world: :meth:`World.sliding_force`
         uses the world's gravity and is what physics and planning use.
         """
         if self.min_push_force is not None:
@@ -169,6 +169,11 @@ class World(FrozenModel):
         return self
 
     @property
+    def needs(self) -> tuple[str, ...]:
+        """The propagator capabilities simulating this world takes: ``("planar",)`` (bodies on a floor)."""
+        return ("planar",)
+
+    @property
     def state_size(self) -> int:
         """Length of the dynamic state vector."""
         return len(ROBOT_STATE) + len(OBJECT_STATE) * len(self.movable)
@@ -208,7 +213,7 @@ class World(FrozenModel):
                 return region
         raise KeyError(name)
 
-    def required_push_force(self, body: MovableObject | str) -> float:
+    def sliding_force(self, body: MovableObject | str) -> float:
         """The force [N] needed to make movable object ``body`` (or the one called so) slide:
         its ``min_push_force`` if given, else μ·m·g with this world's :attr:`gravity`.
 

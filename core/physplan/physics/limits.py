@@ -116,7 +116,7 @@ def integration_problems(world: World, *, substep: float = DEFAULT_SUBSTEP) -> l
             f"for {robot.mass:g} kg)",
         )
     for body in world.movable:
-        needed = world.required_push_force(body)
+        needed = world.sliding_force(body)
         if needed > LIMITS.friction_force:
             add(
                 body.name,

@@ -10,10 +10,12 @@ plan alone would. ``physplan execute`` is the same machinery on a tree of one
 plan.
 
 For every action the core resolves the schema's role bindings into a
-:class:`~physplan.MotionRequest` (:func:`motion_request`), builds a fresh
-propagator and motion planner by name, **resets the propagator with the world
-and sets it to the request's state**, and only then calls the motion planner
-(:func:`evaluate_action`). A node whose action fails is the end of its branch:
+:class:`~physplan.MotionRequest` (:func:`~physplan.actions.requests.motion_request`);
+in the worker, the action's kind poses the motion problem, the core builds a
+fresh propagator and motion planner by name, **resets the propagator with the
+world, sets it to the request's state** and makes the problem's attachments,
+and only then calls the motion planner; the kind checks the outcome and
+measures its cost terms (:func:`evaluate_action`). A node whose action fails is the end of its branch:
 every action below it is :attr:`~physplan.ActionStatus.SKIPPED`.
 
 Nodes are independent tasks of plain data once their parent is done; they go
@@ -27,6 +29,7 @@ from __future__ import annotations
 import hashlib
 import heapq
 import inspect
+import math
 import signal
 import threading
 import time
@@ -35,20 +38,26 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, wait
 from contextlib import contextmanager
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypeVar
 
-from physplan.errors import ComponentError, DomainError, PlanningError
+from physplan.actions.requests import motion_request, resolve_roles, scenario_world
+from physplan.errors import ComponentError, PhysplanError, PlanningError
 from physplan.models import (
     ActionOutcome,
     ActionStatus,
+    ControlProblem,
     GroundAction,
-    MotionKind,
+    MeasuredTerm,
+    MotionProblem,
     MotionRequest,
+    Refusal,
     Scenario,
     TaskPlan,
-    World,
 )
-from physplan.plugin.protocols import Closeable, Executor
+from physplan.plugin.protocols import ActionKind, Attaching, Closeable, Executor, MotionPlanner, Propagator
+from physplan.plugin.registry import Component
+
+T = TypeVar("T")
 
 __all__ = [
     "ActionTask",
@@ -59,9 +68,8 @@ __all__ = [
     "evaluate_action",
     "execute_plan",
     "execute_tree",
-    "motion_request",
-    "resolve_roles",
-    "scenario_world",
+    "play_action",
+    "with_terms",
 ]
 
 
@@ -99,55 +107,6 @@ def action_seed(seed: int, position: int) -> int:
     return int.from_bytes(digest, "big") % (2**31 - 2) + 1
 
 
-def resolve_roles(scenario: Scenario, action: GroundAction) -> tuple[MotionKind, tuple[tuple[str, str], ...]]:
-    """The motion kind of ``action`` and its (role, object) pairs, in schema order.
-
-    :raises DomainError: if the action names no schema of the domain or has the wrong arity.
-    """
-    try:
-        schema = scenario.domain.action(action.name)
-    except KeyError:
-        raise DomainError(f"{scenario.source}: {action}: the domain has no action {action.name!r}") from None
-    try:
-        binding = action.binding(schema)
-    except ValueError as exc:
-        raise DomainError(f"{scenario.source}: {exc}") from None
-    return schema.motion, tuple((role.role, binding[role.parameter]) for role in schema.roles)
-
-
-def scenario_world(scenario: Scenario) -> World:
-    """The scenario's physical world.
-
-    :raises PlanningError: for a task-level-only scenario (no world to simulate).
-    """
-    if scenario.world is None:
-        raise PlanningError(f"{scenario.source}: scenario {scenario.id!r} has no world to simulate (task level only)")
-    return scenario.world
-
-
-def motion_request(
-    scenario: Scenario,
-    action: GroundAction,
-    state: Sequence[float] | None = None,
-    **settings: Any,
-) -> MotionRequest:
-    """The motion request for ``action`` from ``state`` (default: the world's initial state).
-
-    :param settings: :class:`~physplan.MotionRequest` fields (``seed``,
-        ``budget``, ``time_limit``, ``step_size``, ``min_control_steps``,
-        ``max_control_steps``); ``None`` values keep the model's defaults.
-    :raises DomainError: for an action the domain does not define.
-    :raises PlanningError: for a scenario without a world or a state of the wrong length.
-    """
-    world = scenario_world(scenario)
-    kind, roles = resolve_roles(scenario, action)
-    values = tuple(world.initial_state() if state is None else (float(v) for v in state))
-    if len(values) != world.state_size:
-        raise PlanningError(f"{action}: state has {len(values)} values, the world needs {world.state_size}")
-    given = {key: value for key, value in settings.items() if value is not None}
-    return MotionRequest(world=world, state=values, action=action, kind=kind, roles=roles, **given)
-
-
 @dataclass(frozen=True)
 class ActionTask:
     """One action to play out, as plain data a worker process can rebuild everything from.
@@ -167,38 +126,61 @@ class ActionTask:
 def evaluate_action(task: ActionTask) -> ActionOutcome:
     """Play one action out with fresh components built by name (this runs in a worker).
 
-    The propagator is reset with the request's world and set to its state
-    before the motion planner sees it. An action without motion is solved
-    without simulation. The planner's outcome is checked: it must be an
-    :class:`~physplan.ActionOutcome` of the requested action with a state
-    vector of the world's size.
+    The action's kind poses the motion problem (or refuses it: too heavy); the
+    propagator is reset with the request's world, set to its state and given the
+    problem's attachments before the motion planner sees it; the kind then
+    checks a solved outcome and measures its cost terms. An action without a
+    kind (task level only) is solved without simulation. The planner's outcome
+    is checked: it must be an :class:`~physplan.ActionOutcome` of the requested
+    action with a state vector of the world's size.
 
     :raises ComponentError: naming the component that raised or returned something wrong.
     """
     request = task.request
-    if request.kind is MotionKind.NONE:
+    if request.kind is None:
         # A task-level action without motion changes nothing physical.
-        return ActionOutcome(
-            action=request.action, kind=request.kind, status=ActionStatus.SOLVED, end_state=request.state
-        )
-    from physplan.errors import PhysplanError
+        return ActionOutcome(action=request.action, kind=None, status=ActionStatus.SOLVED, end_state=request.state)
     from physplan.plugin.manager import get_plugin_manager
 
     manager = get_plugin_manager()
-    physics = manager.component("propagator", task.physics)
-    motion = manager.component("motion", task.motion)
-    propagator = physics.create(**task.physics_options)
-    planner = motion.create(**task.motion_options)
+    kind_component = manager.component("action", request.kind)
+    return play_action(
+        kind_component.create(),
+        request,
+        physics=manager.component("propagator", task.physics),
+        motion=manager.component("motion", task.motion),
+        physics_options=task.physics_options,
+        motion_options=task.motion_options,
+        kind_label=kind_component.label,
+    )
+
+
+def play_action(
+    kind: ActionKind,
+    request: MotionRequest,
+    *,
+    physics: Component[Propagator],
+    motion: Component[MotionPlanner],
+    physics_options: Mapping[str, Any] | None = None,
+    motion_options: Mapping[str, Any] | None = None,
+    kind_label: str = "the action kind",
+) -> ActionOutcome:
+    """Play ``request`` out as ``kind`` with fresh components: what :func:`evaluate_action` does once it
+    has looked the components up (the action-kind conformance kit calls it with a kind not registered).
+
+    :raises ComponentError: naming the component that raised or returned something wrong.
+    """
+    problem = _guarded(kind_label, f"posing the problem of {request.action}", lambda: kind.problem(request))
+    if isinstance(problem, Refusal):
+        return with_terms(kind, _refused(request, problem), kind_label)
+    if not isinstance(problem, MotionProblem):
+        raise ComponentError(f"{kind_label} posed a {type(problem).__name__} for {request.action}, not a MotionProblem")
+    propagator = physics.create(**dict(physics_options or {}))
+    planner = motion.create(**dict(motion_options or {}))
     try:
+        _prepare(propagator, physics.label, request, problem)
         try:
-            propagator.reset(request.world)
-            propagator.set_state(request.state)
-        except PhysplanError:
-            raise
-        except Exception as exc:
-            raise ComponentError(f"{physics.label} failed to build the world: {type(exc).__name__}: {exc}") from exc
-        try:
-            outcome = planner.solve(request, propagator)
+            outcome = planner.solve(request, problem, propagator)
         except PhysplanError:
             raise
         except Exception as exc:
@@ -210,10 +192,96 @@ def evaluate_action(task: ActionTask) -> ActionOutcome:
             raise ComponentError(
                 f"{motion.label} raised on {request.action}: {type(exc).__name__}: {exc} (physics {physics.name!r})"
             ) from exc
+        outcome = _checked_outcome(outcome, request, motion.label)
+        if outcome.status is ActionStatus.SOLVED:
+            propagator.set_state(outcome.end_state)
+            solved = outcome
+            checked = _guarded(
+                kind_label, f"checking the outcome of {request.action}", lambda: kind.check(request, solved, propagator)
+            )
+            outcome = _checked_outcome(checked, request, kind_label)
     finally:
         if isinstance(propagator, Closeable):
             propagator.close()
-    return _checked_outcome(outcome, request, motion.label)
+    return with_terms(kind, outcome, kind_label)
+
+
+def _guarded(label: str, doing: str, call: Callable[[], T]) -> T:
+    """``call()``; a component's own exception (not a physplan error) becomes a ComponentError naming it."""
+    try:
+        return call()
+    except PhysplanError:
+        raise
+    except Exception as exc:  # a third-party kind's bug, reported as such
+        raise ComponentError(f"{label} raised {doing}: {type(exc).__name__}: {exc}") from exc
+
+
+def _prepare(propagator: Propagator, label: str, request: MotionRequest, problem: MotionProblem) -> None:
+    """Reset ``propagator`` with the request's world and state, and make the problem's attachments."""
+    try:
+        propagator.reset(request.world)
+        propagator.set_state(request.state)
+    except PhysplanError:
+        raise
+    except Exception as exc:
+        raise ComponentError(f"{label} failed to build the world: {type(exc).__name__}: {exc}") from exc
+    attachments = problem.attach if isinstance(problem, ControlProblem) else ()
+    if attachments:
+        if not isinstance(propagator, Attaching):
+            raise ComponentError(f"{label} declares attach but has no attach(name, max_force)")
+        for attachment in attachments:
+            propagator.attach(attachment.object, attachment.max_force)
+
+
+def _refused(request: MotionRequest, refusal: Refusal) -> ActionOutcome:
+    """The outcome of an action its kind decided without planning."""
+    index = None
+    if refusal.subject is not None:
+        try:
+            index = request.world.movable_index(refusal.subject)
+        except KeyError:
+            index = None
+    return ActionOutcome(
+        action=request.action,
+        kind=request.kind,
+        status=refusal.status,
+        end_state=request.state,
+        object=refusal.subject,
+        object_index=index,
+        message=refusal.message,
+    )
+
+
+def with_terms(kind: ActionKind, outcome: ActionOutcome, label: str = "the action kind") -> ActionOutcome:
+    """``outcome`` with every cost term ``kind`` declares: measured when solved, None (infinite) otherwise.
+
+    What the core does with every played-out action (in the worker); a cost
+    model prices the result.
+
+    :raises ComponentError: for a kind that measures a term it does not declare, or a value that is not finite.
+    """
+    spec = kind.spec
+    values: dict[str, float] = {}
+    if outcome.status is ActionStatus.SOLVED:
+        raw = _guarded(label, f"measuring {outcome.action}", lambda: kind.measure(outcome))
+        if not isinstance(raw, Mapping):
+            raise ComponentError(f"{label} measured {outcome.action} as a {type(raw).__name__}, not a mapping")
+        declared = {term.name for term in spec.terms}
+        for name, value in raw.items():
+            if name not in declared:
+                raise ComponentError(
+                    f"{label} measured {name!r} on {outcome.action}, a term it does not declare "
+                    f"({', '.join(sorted(declared)) or 'none'})"
+                )
+            number = float(value)
+            if not math.isfinite(number):
+                raise ComponentError(f"{label} measured {name} = {value!r} on {outcome.action}, not a finite number")
+            values[name] = number
+    terms = tuple(
+        MeasuredTerm(name=term.name, quantity=term.quantity, unit=term.unit, value=values.get(term.name))
+        for term in spec.terms
+    )
+    return outcome.model_copy(update={"terms": terms})
 
 
 def _raised_in(exc: BaseException, suspect: object, other: object) -> bool:
@@ -245,11 +313,11 @@ def _checked_outcome(outcome: object, request: MotionRequest, label: str) -> Act
             f"{label} returned an end state of {len(outcome.end_state)} values for {request.action}; "
             f"the world has {request.world.state_size}"
         )
-    if outcome.kind is MotionKind.PUSH and outcome.object_index is None and outcome.object is not None:
+    if outcome.object_index is None and outcome.object is not None:
         try:
             index = request.world.movable_index(outcome.object)
         except KeyError:
-            raise ComponentError(f"{label} pushed {outcome.object!r}, which is not a movable object") from None
+            raise ComponentError(f"{label} moved {outcome.object!r}, which is not a movable object") from None
         outcome = outcome.model_copy(update={"object_index": index})
     return outcome
 
@@ -321,7 +389,7 @@ class PrefixTree:
         return tuple(o for o in found if o is not None)
 
 
-def _skipped(action: GroundAction, kind: MotionKind, state: tuple[float, ...], failed: ActionOutcome) -> ActionOutcome:
+def _skipped(action: GroundAction, kind: str | None, state: tuple[float, ...], failed: ActionOutcome) -> ActionOutcome:
     return ActionOutcome(
         action=action,
         kind=kind,
@@ -385,12 +453,23 @@ def execute_tree(
                 ProgressEvent("motion planning", done, total, running(), finished=node.outcome, position=node.position)
             )
 
+    kinds: dict[str, ActionKind] = {}
+
+    def _kind(name: str) -> ActionKind:
+        """The action kind ``name``, built once per tree (a skipped action still lists its kind's terms)."""
+        if name not in kinds:
+            from physplan.plugin.manager import get_plugin_manager
+
+            kinds[name] = get_plugin_manager().component("action", name).create()
+        return kinds[name]
+
     def skip_below(index: int, failed: ActionOutcome) -> None:
         stack = list(reversed(tree.nodes[index].children))
         while stack:
             node = tree.nodes[stack.pop()]
             kind, _ = resolve_roles(scenario, node.action)
-            node.outcome = _skipped(node.action, kind, failed.end_state, failed)
+            skipped = _skipped(node.action, kind, failed.end_state, failed)
+            node.outcome = skipped if kind is None else with_terms(_kind(kind), skipped)
             settle(node)
             stack.extend(reversed(node.children))
 

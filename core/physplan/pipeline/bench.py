@@ -188,7 +188,7 @@ def _check_components(motion: Sequence[str], physics: Sequence[str]) -> dict[str
         raise PlanningError("name at least one motion planner and one physics engine")
     versions = {}
     for name in physics:
-        versions[f"physics {name}"] = select("propagator", name, needs={"2d"}, purpose="physplan bench").version
+        versions[f"physics {name}"] = select("propagator", name).version
     for name in motion:
         planner = select("motion", name)  # an unavailable one (OMPL bindings without SST) fails here
         planner.create()

@@ -5,9 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from physplan.actions.matching import check_kinds
+from physplan.actions.requests import scenario_world
 from physplan.errors import PlanningError
-from physplan.models import ActionOutcome, ActionStatus, MotionKind, RunOptions, Scenario, TaskPlan
-from physplan.physics.playout import Progress, execute_plan, resolve_roles, scenario_world
+from physplan.models import ActionOutcome, ActionStatus, RunOptions, Scenario, TaskPlan
+from physplan.physics.playout import Progress, execute_plan
 from physplan.pipeline.run import run_options
 from physplan.planning.plans import plan_all
 from physplan.plugin.lookup import select
@@ -59,9 +61,9 @@ def execute_task_plan(
         found = f"{len(plans)} (ids 1..{len(plans)})" if plans else "none"
         raise PlanningError(f"{scenario.source}: there is no plan {plan_id}; the task planner found {found}")
     plan = plans[plan_id - 1]
-    kinds = sorted({resolve_roles(scenario, a)[0].value for a in plan.actions} - {MotionKind.NONE.value})
-    physics = select("propagator", opts.physics, needs={"2d"}, purpose="executing a plan")
-    motion = select("motion", opts.motion, needs=kinds, purpose=f"plan {plan_id} (actions of kind {', '.join(kinds)})")
+    physics = select("propagator", opts.physics)
+    motion = select("motion", opts.motion)
+    check_kinds(scenario, (plan,), physics=physics, motion=motion, purpose=f"plan {plan_id}")
     outcomes = execute_plan(
         scenario,
         plan.actions,

@@ -12,6 +12,7 @@ from typing import Any
 import pydantic
 from pydantic import JsonValue
 
+from physplan.actions.matching import check_kinds
 from physplan.costs.pricing import price_plan, rank_plans
 from physplan.errors import ComponentError, PlanningError, ScenarioError
 from physplan.knowledge.load import load_scenario
@@ -19,7 +20,6 @@ from physplan.knowledge.overrides import parse_overrides
 from physplan.models import (
     ComponentInfo,
     CostSchema,
-    MotionKind,
     PlanEvaluation,
     PlanSet,
     PlanStatus,
@@ -29,7 +29,7 @@ from physplan.models import (
     Scenario,
 )
 from physplan.physics.executors import InProcessExecutor, shutdown_now
-from physplan.physics.playout import PrefixTree, Progress, ProgressEvent, execute_tree, resolve_roles
+from physplan.physics.playout import PrefixTree, Progress, ProgressEvent, execute_tree
 from physplan.pipeline.provenance import collect_provenance, scenario_digest
 from physplan.planning.plans import plan_all
 from physplan.plugin.lookup import select
@@ -167,7 +167,7 @@ class _Components:
 def _select_components(opts: RunOptions, executor: Executor | None) -> _Components:
     """Look every component up, and build the cheap ones, so a misspelt name or a bad option fails first."""
     planner = select("planner", opts.planner)
-    physics = select("propagator", opts.physics, needs={"2d"}, purpose="physplan run")
+    physics = select("propagator", opts.physics)
     motion = select("motion", opts.motion)
     cost = select("cost", opts.cost)
     # One worker and no executor named: the actions run in this process, no executor component needed.
@@ -203,13 +203,15 @@ def _physical(scenario: Scenario | str | Path, opts: RunOptions) -> Scenario:
 
 
 def _check_kinds(scenario: Scenario, plans: PlanSet, components: _Components) -> None:
-    """The motion planner and the cost model must handle every motion kind the plans contain."""
-    kinds = sorted(
-        {resolve_roles(scenario, a)[0].value for p in plans.plans for a in p.actions} - {MotionKind.NONE.value}
+    """The propagator, the motion planner and the cost model must handle every action kind the plans use."""
+    check_kinds(
+        scenario,
+        plans.plans,
+        physics=components.physics,
+        motion=components.motion,
+        cost=components.cost,
+        cost_schema=components.schema,
     )
-    purpose = f"scenario {scenario.id!r} (actions of kind {', '.join(kinds)})"
-    select("motion", components.motion.name, needs=kinds, purpose=purpose)
-    select("cost", components.cost.name, needs=kinds, purpose=purpose)
 
 
 def _play(

@@ -99,10 +99,13 @@ def physplan_register_task_planners(registry: Registry[Any]) -> None:
 def physplan_register_propagators(registry: Registry[Any]) -> None:
     """Register physics simulators (:class:`~physplan.plugin.protocols.Propagator`).
 
-    Capabilities state the dimensionality (``"2d"``) and features
-    (``"freeze"``; ``"exact-state"``: a step depends on the state vector only,
-    which the sampling-based motion planners require; ``"reference"``: the
-    engine the conformance kit compares others with).
+    Capabilities state what the engine simulates (``"planar"``: the planar
+    state vector; ``"attach"``: joints between the robot and an object,
+    :class:`~physplan.plugin.protocols.Attaching`) and features (``"freeze"``;
+    ``"exact-state"``: a step depends on the state vector only, which the
+    sampling-based motion planners require; ``"reference"``: the engine the
+    conformance kit compares others with). Action kinds name the capabilities
+    they need; the core matches them.
 
     :param registry: the registry of component kind ``"propagator"``.
 
@@ -117,7 +120,10 @@ def physplan_register_propagators(registry: Registry[Any]) -> None:
 def physplan_register_motion_planners(registry: Registry[Any]) -> None:
     """Register motion planners (:class:`~physplan.plugin.protocols.MotionPlanner`).
 
-    Capabilities name the motion kinds they execute: ``"move"``, ``"push"``.
+    Capabilities name the families of motion problem they solve (``"control"``:
+    :class:`~physplan.models.problems.ControlProblem`, so every action kind
+    that poses one); ``kinds={"move", "push"}`` names action kinds a planner
+    plays out whatever their family (a planner that knows what they mean).
 
     :param registry: the registry of component kind ``"motion"``.
 
@@ -133,7 +139,9 @@ def physplan_register_cost_models(registry: Registry[Any]) -> None:
     """Register cost models (:class:`~physplan.plugin.protocols.CostModel`) that price
     actions in named cost components and rank the plans.
 
-    Capabilities name the motion kinds it prices (``"move"``, ``"push"``).
+    The model's :class:`~physplan.CostSchema` says which cost-term quantities
+    each component sums (``object_power`` ...); it prices every action kind
+    that measures one of them, and the core checks that before a run.
 
     :param registry: the registry of component kind ``"cost"``.
 
@@ -157,4 +165,42 @@ def physplan_register_executors(registry: Registry[Any]) -> None:
     :param registry: the registry of component kind ``"executor"``.
 
     .. versionadded:: 0.2
+    """
+
+
+# --- action kinds ----------------------------------------------------------
+
+
+@_registers("action")
+def physplan_register_action_kinds(registry: Registry[Any]) -> None:
+    """Register kinds of action (:class:`~physplan.plugin.protocols.ActionKind`): ``move``, ``push``, ``pull``...
+
+    A kind declares (:class:`~physplan.KindSpec`) the roles of its schemas'
+    parameters, the propagator capabilities it needs, the family of motion
+    problem it poses and the cost terms it measures; it turns a
+    :class:`~physplan.MotionRequest` into that problem, checks the played-out
+    outcome and measures its terms. Scenarios name kinds (``pp:motionKind``),
+    motion planners solve their families, cost models price their terms' quantities.
+
+    :param registry: the registry of component kind ``"action"``.
+
+    .. versionadded:: 0.3
+    """
+
+
+# --- scenarios ---------------------------------------------------------------
+
+
+@_registers("scenario")
+def physplan_register_scenarios(registry: Registry[Any]) -> None:
+    """Register scenario files a plugin ships, by name (``physplan run pull-world``).
+
+    Each factory returns the file's path (a :class:`pathlib.Path`; any
+    :class:`~physplan.plugin.protocols.ScenarioFile`); an installed knowledge
+    source must read its suffix. ``physplan scenarios`` lists them with the
+    bundled ones; a name physplan bundles itself is kept for physplan's file.
+
+    :param registry: the registry of component kind ``"scenario"``.
+
+    .. versionadded:: 0.3
     """

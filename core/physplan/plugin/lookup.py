@@ -15,10 +15,19 @@ from typing import TYPE_CHECKING, Any, Literal, overload
 from physplan.errors import CapabilityError, NotAvailableError
 from physplan.plugin.defaults import default_component
 from physplan.plugin.manager import get_plugin_manager
-from physplan.plugin.registry import Capability, Component, ComponentKind
+from physplan.plugin.registry import Component, ComponentKind, capability_of
 
 if TYPE_CHECKING:
-    from physplan.plugin.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
+    from physplan.plugin.protocols import (
+        ActionKind,
+        CostModel,
+        Executor,
+        KnowledgeSource,
+        MotionPlanner,
+        Propagator,
+        ScenarioFile,
+        TaskPlanner,
+    )
 
 __all__ = ["select"]
 
@@ -47,6 +56,14 @@ def select(
 def select(
     kind: Literal["executor"], name: str | None = None, *, needs: Iterable[str] = (), purpose: str = ""
 ) -> Component[Executor]: ...
+@overload
+def select(
+    kind: Literal["action"], name: str | None = None, *, needs: Iterable[str] = (), purpose: str = ""
+) -> Component[ActionKind]: ...
+@overload
+def select(
+    kind: Literal["scenario"], name: str | None = None, *, needs: Iterable[str] = (), purpose: str = ""
+) -> Component[ScenarioFile]: ...
 def select(
     kind: ComponentKind, name: str | None = None, *, needs: Iterable[str] = (), purpose: str = ""
 ) -> Component[Any]:
@@ -66,7 +83,7 @@ def select(
         raise NotAvailableError(
             f"{component.label} is not available here: {component.unavailable}; available: {working}"
         )
-    wanted = sorted({Capability(c) for c in needs})
+    wanted = sorted({capability_of(c) for c in needs})
     missing = [c for c in wanted if c not in component.capabilities]
     if missing:
         fitting = [c.name for c in registry if not c.unavailable and all(w in c.capabilities for w in wanted)]

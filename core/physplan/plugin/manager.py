@@ -52,7 +52,16 @@ from physplan.plugin import hookspecs
 from physplan.plugin.registry import KINDS, Component, ComponentKind, Registry
 
 if TYPE_CHECKING:
-    from physplan.plugin.protocols import CostModel, Executor, KnowledgeSource, MotionPlanner, Propagator, TaskPlanner
+    from physplan.plugin.protocols import (
+        ActionKind,
+        CostModel,
+        Executor,
+        KnowledgeSource,
+        MotionPlanner,
+        Propagator,
+        ScenarioFile,
+        TaskPlanner,
+    )
 
 __all__ = [
     "ALLOW_ENV",
@@ -314,6 +323,10 @@ class PluginManager:
     @overload
     def registry(self, kind: Literal["executor"]) -> Registry[Executor]: ...
     @overload
+    def registry(self, kind: Literal["action"]) -> Registry[ActionKind]: ...
+    @overload
+    def registry(self, kind: Literal["scenario"]) -> Registry[ScenarioFile]: ...
+    @overload
     def registry(self, kind: ComponentKind) -> Registry[Any]: ...
     def registry(self, kind: ComponentKind) -> Registry[Any]:
         """Every component of ``kind``, registered by every loaded plugin (through pluggy's hook call)."""
@@ -350,6 +363,10 @@ class PluginManager:
     def component(self, kind: Literal["cost"], name: str) -> Component[CostModel]: ...
     @overload
     def component(self, kind: Literal["executor"], name: str) -> Component[Executor]: ...
+    @overload
+    def component(self, kind: Literal["action"], name: str) -> Component[ActionKind]: ...
+    @overload
+    def component(self, kind: Literal["scenario"], name: str) -> Component[ScenarioFile]: ...
     @overload
     def component(self, kind: ComponentKind, name: str) -> Component[Any]: ...
     def component(self, kind: ComponentKind, name: str) -> Component[Any]:

@@ -23,6 +23,7 @@ if TYPE_CHECKING:
         ActionOutcome,
         CostSchema,
         Domain,
+        KindSpec,
         MotionRequest,
         Override,
         PlanEvaluation,
@@ -35,8 +36,11 @@ if TYPE_CHECKING:
         TaskPlan,
         World,
     )
+    from physplan.models.problems import MotionProblem, Refusal
 
 __all__ = [
+    "ActionKind",
+    "Attaching",
     "Closeable",
     "CostModel",
     "CountingPlanner",
@@ -48,6 +52,7 @@ __all__ = [
     "PlanCount",
     "PlanStream",
     "Propagator",
+    "ScenarioFile",
     "SizedExecutor",
     "TaskPlanner",
     "protocol_for",
@@ -155,11 +160,25 @@ class Propagator(Protocol):
     def step(self, control: Sequence[float], duration: float) -> StepLog:
         """Apply force ``control`` = (fx, fy) [N] to the robot for ``duration`` [s]."""
 
-    def required_push_force(self, name: str) -> float:
-        """Force [N] needed to slide movable object ``name`` (μ·m·g with the world's g)."""
-
     def freeze(self, names: Iterable[str]) -> None:
         """Hold the named movable objects still (they cost nothing to simulate); others move."""
+
+
+@runtime_checkable
+class Attaching(Protocol):
+    """A propagator that holds joints between the robot and objects (capability ``attach``).
+
+    A joint keeps the distance between the robot's centre and the object's
+    centre it had when attached (a tow bar), transmits at most ``max_force``,
+    and lasts until :meth:`detach` or :meth:`Propagator.reset`. The force it
+    transmits counts in the step logs' ``impulses``, as contact does.
+    """
+
+    def attach(self, name: str, max_force: float) -> None:
+        """Join movable object ``name`` to the robot, as they stand now, with a force limit [N]."""
+
+    def detach(self, name: str) -> None:
+        """Remove the joint to ``name`` (nothing if there is none)."""
 
 
 @runtime_checkable
@@ -172,13 +191,44 @@ class Closeable(Protocol):
 
 @runtime_checkable
 class MotionPlanner(Protocol):
-    """Plays out one ground action in physics."""
+    """Plays out one ground action in physics: solves the motion problem its kind posed."""
 
-    def solve(self, request: MotionRequest, propagator: Propagator) -> ActionOutcome:
+    def solve(self, request: MotionRequest, problem: MotionProblem, propagator: Propagator) -> ActionOutcome:
         """Plan the action from ``request.state``; never raises for a failed search (that is a status).
 
-        The caller has reset ``propagator`` with ``request.world`` and set it to ``request.state``.
+        ``problem`` is what the action's kind asks (a family the planner
+        declared, or a kind it declared by name). The caller has reset
+        ``propagator`` with ``request.world``, set it to ``request.state`` and
+        made the problem's attachments.
         """
+
+
+@runtime_checkable
+class ActionKind(Protocol):
+    """A kind of action: what a ground action of it means in physics, and what it costs.
+
+    ``spec`` declares its roles, needs, problem family and cost terms
+    (:class:`~physplan.KindSpec`). The core calls :meth:`problem` in the worker
+    that plays the action out, hands the problem to the motion planner, then
+    :meth:`check` on a solved outcome and :meth:`measure` on a checked solved one.
+    """
+
+    @property
+    def spec(self) -> KindSpec:
+        """What the kind declares."""
+
+    def problem(self, request: MotionRequest) -> MotionProblem | Refusal:
+        """The motion problem of ``request``, or why the action is decided without planning (too heavy).
+
+        :raises PlanningError: for roles the request does not bind as the kind needs.
+        """
+
+    def check(self, request: MotionRequest, outcome: ActionOutcome, propagator: Propagator) -> ActionOutcome:
+        """``outcome`` (solved), or the same with a failure status and a message when physics did not do
+        what the kind means. ``propagator`` stands at the outcome's end state."""
+
+    def measure(self, outcome: ActionOutcome) -> dict[str, float]:
+        """Each declared cost term's value for a solved ``outcome`` (term name → value in its unit)."""
 
 
 @runtime_checkable
@@ -228,6 +278,14 @@ class SizedExecutor(Protocol):
         """Number of calls that run in parallel."""
 
 
+@runtime_checkable
+class ScenarioFile(Protocol):
+    """A scenario file a plugin ships (component kind ``scenario``): anything with a file-system path."""
+
+    def __fspath__(self) -> str:
+        """The file's path, read by the knowledge source for its suffix."""
+
+
 _PROTOCOLS: dict[str, type] = {
     "knowledge": KnowledgeSource,
     "planner": TaskPlanner,
@@ -235,6 +293,8 @@ _PROTOCOLS: dict[str, type] = {
     "motion": MotionPlanner,
     "cost": CostModel,
     "executor": Executor,
+    "action": ActionKind,
+    "scenario": ScenarioFile,
 }
 
 

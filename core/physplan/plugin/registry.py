@@ -6,7 +6,7 @@ component may declare (:class:`Capability`). A plugin's registration hook
 hands the :class:`Registry` of that kind a name, a factory, a description, its
 capabilities and, optionally, a pydantic model of its options::
 
-    registry.add("pymunk", PymunkPropagator, capabilities={"2d", "freeze"},
+    registry.add("pymunk", PymunkPropagator, capabilities={"planar", "freeze"},
                  options=PymunkOptions, description="pymunk 2-D physics")
 
 The core looks components up through :func:`physplan.select` (by name, with
@@ -37,6 +37,7 @@ __all__ = [
     "ComponentKind",
     "ComponentOption",
     "Registry",
+    "capability_of",
 ]
 
 
@@ -57,14 +58,20 @@ class Capability(StrEnum):
     return are shortest, not merely valid), ``graph`` (they draw a planning
     graph, :class:`~physplan.plugin.protocols.GraphPlanner`) and ``count`` (they count
     their plans without listing them, :class:`~physplan.plugin.protocols.CountingPlanner`).
-    Propagators:
-    ``2d`` (the planar model of the state vector), ``freeze`` (they can hold
-    objects still), ``exact-state`` (a step depends only on the state vector,
-    which sampling-based motion planners need), ``reference`` (the engine the
-    conformance kit compares others with). Motion planners and cost models:
-    the motion kinds they execute or price (``move``, ``push``). Executors:
+    Propagators: what they simulate, matched against what worlds and action
+    kinds need: ``planar`` (the planar model of the state vector; ``2d`` is
+    read as it), ``3d`` (bodies in space), ``articulated`` (arms from URDF
+    files), ``attach`` (joints between the robot and an object,
+    :class:`~physplan.plugin.protocols.Attaching`), ``grasp`` (a gripper that
+    holds objects); and ``freeze`` (they can hold objects still),
+    ``exact-state`` (a step depends only on the state vector, which
+    sampling-based motion planners need), ``reference`` (the engine the
+    conformance kit compares others with). Motion planners: the families of
+    motion problem they solve (``control``, ``manipulation``); the action kinds
+    they play out by name are given apart (``kinds=``). Executors:
     ``processes`` (work runs in other processes of this machine),
-    ``distributed`` (work may run on other machines).
+    ``distributed`` (work may run on other machines). Cost models and action
+    kinds declare none: pricing is matched through cost-term quantities.
     """
 
     DOMAIN_PROBLEM = "domain-problem"
@@ -76,12 +83,16 @@ class Capability(StrEnum):
     SHORTEST = "shortest"
     GRAPH = "graph"
     COUNT = "count"
-    PLANAR = "2d"
+    PLANAR = "planar"
+    SPATIAL = "3d"
+    ARTICULATED = "articulated"
+    ATTACH = "attach"
+    GRASP = "grasp"
     FREEZE = "freeze"
     EXACT_STATE = "exact-state"
     REFERENCE = "reference"
-    MOVE = "move"
-    PUSH = "push"
+    CONTROL = "control"
+    MANIPULATION = "manipulation"
     PROCESSES = "processes"
     DISTRIBUTED = "distributed"
 
@@ -104,11 +115,27 @@ _KIND_CAPABILITIES: dict[ComponentKind, frozenset[Capability]] = {
             Capability.COUNT,
         }
     ),
-    "propagator": frozenset({Capability.PLANAR, Capability.FREEZE, Capability.EXACT_STATE, Capability.REFERENCE}),
-    "motion": frozenset({Capability.MOVE, Capability.PUSH}),
-    "cost": frozenset({Capability.MOVE, Capability.PUSH}),
+    "propagator": frozenset(
+        {
+            Capability.PLANAR,
+            Capability.SPATIAL,
+            Capability.ARTICULATED,
+            Capability.ATTACH,
+            Capability.GRASP,
+            Capability.FREEZE,
+            Capability.EXACT_STATE,
+            Capability.REFERENCE,
+        }
+    ),
+    "motion": frozenset({Capability.CONTROL, Capability.MANIPULATION}),
+    "cost": frozenset(),
     "executor": frozenset({Capability.PROCESSES, Capability.DISTRIBUTED}),
+    "action": frozenset(),
+    "scenario": frozenset(),
 }
+
+_ALIASES = {"2d": Capability.PLANAR}
+"""Capability names of earlier releases, read as today's."""
 
 
 @dataclass(frozen=True)
@@ -146,6 +173,8 @@ class Component(Generic[T]):
     options_model: type[pydantic.BaseModel] | None = None
     suffixes: frozenset[str] = field(default_factory=frozenset)
     """For a knowledge source: the file suffixes it reads (lower case, with the dot)."""
+    kinds: frozenset[str] = field(default_factory=frozenset)
+    """For a motion planner: the action kinds it plays out by name, whatever their problem's family."""
     unavailable: str = ""
     """Why this component cannot be created on this installation ('' when it can)."""
 
@@ -212,14 +241,19 @@ class Component(Generic[T]):
 
     def require(self, *needed: str | Capability) -> None:
         """Raise :class:`CapabilityError` unless every capability in ``needed`` is declared."""
-        missing = [str(c) for c in needed if Capability(c) not in self.capabilities]
+        missing = [str(c) for c in needed if capability_of(c) not in self.capabilities]
         if missing:
             have = ", ".join(sorted(self.capabilities)) or "nothing"
             raise CapabilityError(f"{self.label} does not support {', '.join(missing)}; it supports: {have}")
 
     def supports(self, *needed: str | Capability) -> bool:
         """Whether every capability in ``needed`` is declared."""
-        return all(Capability(c) in self.capabilities for c in needed)
+        return all(capability_of(c) in self.capabilities for c in needed)
+
+
+def capability_of(name: str | Capability) -> Capability:
+    """``name`` as a :class:`Capability` (aliases of earlier releases included); ``ValueError`` if unknown."""
+    return _ALIASES.get(str(name)) or Capability(name)
 
 
 def _annotation(annotation: Any) -> str:
@@ -295,6 +329,7 @@ class Registry(Generic[T]):
         capabilities: Iterable[str | Capability] = (),
         options: type[pydantic.BaseModel] | None = None,
         suffixes: Iterable[str] = (),
+        kinds: Iterable[str] = (),
         unavailable: str = "",
     ) -> None:
         """Register ``factory`` under ``name``.
@@ -308,6 +343,8 @@ class Registry(Generic[T]):
         :param options: a pydantic model of the factory's keyword options: they are
             validated before the factory is called, and documented by ``physplan plugins``.
         :param suffixes: for a knowledge source, the file suffixes it reads (``".ttl"``).
+        :param kinds: for a motion planner, the action kinds it plays out by name
+            (beyond the kinds whose problem family its capabilities name).
         :param unavailable: why the component cannot be created here (listed, never a default).
         :raises PluginError: for a bad name, a non-callable factory, a capability
             this kind does not have, or suffixes on another kind.
@@ -321,7 +358,7 @@ class Registry(Generic[T]):
         declared: set[Capability] = set()
         for capability in capabilities:
             try:
-                value = Capability(capability)
+                value = _ALIASES.get(str(capability)) or Capability(capability)
             except ValueError:
                 value = None
             if value is None or value not in allowed:
@@ -334,6 +371,14 @@ class Registry(Generic[T]):
         suffix_set = frozenset(s.lower() for s in suffixes)
         if suffix_set and self.kind != "knowledge":
             raise PluginError(f"{where}: only knowledge sources declare file suffixes ({self.kind} {name!r})")
+        kind_set = frozenset(kinds)
+        if kind_set and self.kind != "motion":
+            raise PluginError(
+                f"{where}: only motion planners declare the action kinds they play ({self.kind} {name!r})"
+            )
+        for kind in kind_set:
+            if not isinstance(kind, str) or not kind or kind != kind.lower() or " " in kind:
+                raise PluginError(f"{where}: motion planner {name!r} declares an invalid action kind {kind!r}")
         if options is not None and not (isinstance(options, type) and issubclass(options, pydantic.BaseModel)):
             raise PluginError(f"{where}: {self.kind} {name!r} options must be a pydantic model class")
         component: Component[T] = Component(
@@ -347,6 +392,7 @@ class Registry(Generic[T]):
             distribution=self._distribution,
             options_model=options,
             suffixes=suffix_set,
+            kinds=kind_set,
             unavailable=unavailable,
         )
         self._settle(component)

@@ -264,7 +264,7 @@ def scenario_fragment(scenario: Scenario, *, plot: bool = True) -> str:
                 "box",
                 body.name,
                 f"{body.mass:g} kg",
-                f"μ = {body.friction:g}, slides at {body.required_push_force:.3g} N",
+                f"μ = {body.friction:g}, slides at {body.sliding_force:.3g} N",
             )
             for body in world.movable
         ]

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 from physplan.errors import PhysplanError
 from physplan.files import output_file
-from physplan.models import ActionStatus, MotionKind, PlanEvaluation, Report, World, footprint
+from physplan.models import ActionStatus, PlanEvaluation, Report, World, footprint
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -262,7 +262,7 @@ def _draw_plan(ax: Axes, world: World, evaluation: PlanEvaluation, *, score: str
             zorder=4,
             label=f"{position + 1} {outcome.action}",
         )
-        if outcome.kind is MotionKind.PUSH and outcome.object_index is not None:
+        if outcome.object_index is not None:
             o = world.object_offset(outcome.object_index)
             ax.plot([s[o] for s in states], [s[o + 1] for s in states], color="tab:red", lw=1.0, ls="--", zorder=4)
             moved.add(outcome.object_index)

@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from physplan.errors import ScenarioError
-from physplan.knowledge.load import bundled_scenarios, load_scenario, resolve_scenario
+from physplan.knowledge.load import installed_scenarios, load_scenario, resolve_scenario
 from physplan.knowledge.overrides import parse_override as parse_core_override
 from physplan.models import Scenario, World
 
@@ -145,4 +145,4 @@ def perturbations(world: World, spreads: Sequence[tuple[str, float]], *, seed: i
 
 def is_bundled(source: str) -> bool:
     """Whether ``source`` is the name of a bundled scenario (and not a file of that name)."""
-    return not Path(source).exists() and source in bundled_scenarios()
+    return not Path(source).exists() and source in installed_scenarios()

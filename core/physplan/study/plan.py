@@ -139,7 +139,7 @@ def plan_study(study: Study) -> StudyPlan:
     :raises StudyError: for μ values given to a cost model without a μ.
     """
     planner = select("planner", study.planner).name
-    physics = _resolve("propagator", study.physics, needs={"2d"}, purpose="physplan study")
+    physics = _resolve("propagator", study.physics)
     motion = _resolve("motion", study.motion)
     costs = _resolve("cost", study.cost)
     given = RunOptions(component_options=study.component_options)

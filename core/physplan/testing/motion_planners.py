@@ -3,9 +3,10 @@
 A motion planner (the bundled OMPL ones, ``kpiece1``, ``rrt``, ``est``, or a
 third party's) proves it keeps the contract of "Motion planning per action"
 (``docs/plugins/motion-planner.md``) with these checks. They need a factory that returns
-a fresh planner; the worlds and requests are built here, and the physics is
-the reference propagator (``pymunk``, looked up by name) unless another
-propagator factory is given.
+a fresh planner; the worlds and requests are built here, their motion problems
+are posed by the installed action kinds ``move`` and ``push`` (looked up by
+name, as the core does), and the physics is the reference propagator
+(``pymunk``, looked up by name) unless another propagator factory is given.
 
 Use from pytest, one test per check::
 
@@ -34,9 +35,6 @@ The checks:
 ``push``
     The push is solved; the box's footprint ends outside the critical region;
     the outcome names the object and its index.
-``too_heavy``
-    A box with μ·m·g above the robot's force gives ``too-heavy`` without
-    searching (no propagations, the state unchanged).
 ``invalid_start``
     A start state with the robot inside a wall gives ``invalid``, not an error.
 ``determinism``
@@ -47,8 +45,8 @@ The checks:
     and no outcome spends more than its budget plus one control's steps
     (``max_control_steps``: a planner checks its budget between propagations).
 ``bad_input``
-    A state of the wrong length, a push without a critical region and a move
-    to an unknown region raise a one-line :class:`~physplan.PhysplanError`.
+    A state of the wrong length and a problem of a family the planner does not
+    solve raise a one-line :class:`~physplan.PhysplanError`.
 """
 
 from __future__ import annotations
@@ -67,7 +65,7 @@ from physplan.models import (
     Disc,
     FixedObstacle,
     GroundAction,
-    MotionKind,
+    MotionProblem,
     MotionRequest,
     MovableObject,
     Pose2D,
@@ -94,7 +92,7 @@ __all__ = [
 REFERENCE_ENGINE = "pymunk"
 """The propagator the checks simulate with when none is given."""
 
-CHECKS: tuple[str, ...] = ("move", "push", "too_heavy", "invalid_start", "determinism", "budget", "bad_input")
+CHECKS: tuple[str, ...] = ("move", "push", "invalid_start", "determinism", "budget", "bad_input")
 """Every check :meth:`MotionPlannerConformance.run` knows."""
 
 BUDGET = 10000
@@ -146,7 +144,7 @@ def move_request(world: World | None = None, **settings: Any) -> MotionRequest:
         world=world,
         state=world.initial_state(),
         action=GroundAction.parse("(move robot target p1)"),
-        kind=MotionKind.MOVE,
+        kind="move",
         roles=(("robot", "robot"), ("target", "target"), ("path", "p1")),
         **settings,
     )
@@ -159,7 +157,7 @@ def push_request(world: World | None = None, **settings: Any) -> MotionRequest:
         world=world,
         state=world.initial_state(),
         action=GroundAction.parse("(push robot crate lane)"),
-        kind=MotionKind.PUSH,
+        kind="push",
         roles=(("robot", "robot"), ("object", "crate"), ("critical", "lane")),
         **settings,
     )
@@ -212,11 +210,25 @@ class MotionPlannerConformance(ConformanceKit):
             propagator.set_state(request.state)
         return propagator
 
+    def _problem(self, request: MotionRequest) -> MotionProblem:
+        """The request's motion problem, posed by its installed kind as the core poses it."""
+        from physplan.plugin.manager import get_plugin_manager
+
+        try:
+            kind = get_plugin_manager().component("action", str(request.kind)).create()
+        except ComponentNotFound as exc:
+            raise unittest.SkipTest(f"action kind {request.kind!r} is not installed: {exc}") from None
+        problem = kind.problem(request)
+        if not isinstance(problem, MotionProblem):
+            raise unittest.SkipTest(f"kind {request.kind!r} decided {request.action} without planning")
+        return problem
+
     def _solve(self, request: MotionRequest) -> ActionOutcome:
         planner = self._planner()
+        problem = self._problem(request)
         propagator = self._ready(request)
         try:
-            outcome = planner.solve(request, propagator)
+            outcome = planner.solve(request, problem, propagator)
         except Exception as exc:
             raise AssertionError(
                 f"{request.action}: solve() raised {type(exc).__name__}: {exc} (a failed search is a status)"
@@ -261,18 +273,6 @@ class MotionPlannerConformance(ConformanceKit):
         if _overlap(box, lane):
             raise AssertionError(f"after the push the box at ({x:.3f}, {y:.3f}) m still overlaps the critical region")
 
-    def check_too_heavy(self) -> None:
-        """A box too heavy to slide is decided without searching."""
-        request = push_request(push_world(mass=100.0), seed=self.seed, budget=BUDGET)
-        outcome = self._solve(request)
-        if outcome.status is not ActionStatus.TOO_HEAVY:
-            raise AssertionError(f"a 100 kg box (μ·m·g = 294 N > 100 N) gave {outcome.status.value}, not too-heavy")
-        if outcome.propagations or outcome.end_state != request.state:
-            raise AssertionError(
-                f"too-heavy must be decided before planning: {outcome.propagations} propagations, state changed: "
-                f"{outcome.end_state != request.state}"
-            )
-
     def check_invalid_start(self) -> None:
         """A start inside a wall is an invalid outcome, not an error."""
         world = move_world()
@@ -303,15 +303,15 @@ class MotionPlannerConformance(ConformanceKit):
 
     def check_bad_input(self) -> None:
         """Impossible requests raise one-line PhysplanErrors."""
-        move, push = move_request(), push_request()
+        move = move_request()
+        problem = self._problem(move)
         cases = [
-            ("a state one entry short", move.model_copy(update={"state": move.state[:-1]})),
-            ("a push without a critical region", push.model_copy(update={"roles": (("object", "crate"),)})),
-            ("a move to an unknown region", move.model_copy(update={"roles": (("target", "nowhere"),)})),
+            ("a state one entry short", move.model_copy(update={"state": move.state[:-1]}), problem),
+            ("a problem of no family (MotionProblem itself)", move, MotionProblem()),
         ]
-        for label, request in cases:
+        for label, request, posed in cases:
             try:
-                self._planner().solve(request, self._ready(request))
+                self._planner().solve(request, posed, self._ready(request))
             except PhysplanError as exc:
                 if "\n" in str(exc) or not str(exc):
                     raise AssertionError(f"the error for {label} is not one line: {exc!r}") from exc

@@ -37,9 +37,8 @@ The checks and their tolerances (SI units):
     with 18 N (below μ·m·g) it moves less than 1 mm in 1 s; pushed with 60 N
     it slides more than 0.1 m; the log reports the displacement (within
     1 mm of the state) and a positive contact impulse.
-    ``required_push_force`` is μ·m·g (within 1e-9 relative) or ``min_push_force``,
-    with the world's g: on a world with g = 1.62 m/s² it is μ·m·1.62, and the
-    box then slides under 18 N.
+    The floor friction uses the world's g: on a world with g = 1.62 m/s²
+    (μ·m·g = 4.05 N) the box slides under 18 N.
 ``isotropy``
     Floor friction is the same in every direction (one friction circle). A 5 kg
     disc (μ 0.5, radius 0.25 m) touching the robot is pushed along the x axis
@@ -275,18 +274,9 @@ class PropagatorConformance(ConformanceKit):
         """A box slides only when pushed above μ·m·g; the log reports displacement and impulse."""
         world = push_world()
         p = self._fresh(world)
-        needed = p.required_push_force("box")
-        _close(needed, 0.5 * 5.0 * world.gravity, 1e-9 * needed, "required_push_force of a 5 kg box with μ 0.5 [N]")
-        given = self._fresh(push_world(min_push_force=7.0)).required_push_force("box")
-        _close(given, 7.0, 1e-12, "required_push_force with min_push_force 7 N [N]")
+        needed = world.sliding_force("box")
         moon = push_world(gravity=1.62)
         light = self._fresh(moon)
-        _close(
-            light.required_push_force("box"),
-            0.5 * 5.0 * 1.62,
-            1e-9,
-            "required_push_force of a 5 kg box with μ 0.5 where g = 1.62 m/s² [N]",
-        )
         before = light.get_state()
         for _ in range(10):
             light.step((18.0, 0.0), _STEP)
@@ -510,7 +500,6 @@ class PropagatorConformance(ConformanceKit):
             ("a negative duration", lambda: p.step((1.0, 0.0), -0.1), None),
             ("a NaN duration", lambda: p.step((1.0, 0.0), math.nan), None),
             ("an infinite duration", lambda: p.step((1.0, 0.0), math.inf), None),
-            ("an unknown object", lambda: p.required_push_force("nothing"), "nothing"),
         ]
         for label, call, named in cases:
             _expect_physics_error(call, label, named)

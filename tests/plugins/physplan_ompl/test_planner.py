@@ -11,18 +11,18 @@ from collections.abc import Callable, Sequence
 
 import physplan
 import pytest
+from physplan.actions.requests import motion_request
 from physplan.errors import NotAvailableError, PlanningError
 from physplan.models import (
     ActionOutcome,
     ActionStatus,
     FixedObstacle,
     GroundAction,
-    MotionKind,
+    MotionProblem,
     MotionRequest,
     Scenario,
     World,
 )
-from physplan.physics.playout import motion_request
 from physplan.plugin.protocols import MotionPlanner, Propagator
 from physplan_ompl.planner import ALGORITHMS, OmplMotionPlanner, _constructible
 
@@ -36,6 +36,13 @@ PUSH_C = "(push robot box_c m_c corridor2 p5 p3)"
 
 def _planner(name: str = "kpiece1") -> MotionPlanner:
     return physplan.component("motion", name).create()
+
+
+def _solve(planner: MotionPlanner, request: MotionRequest, propagator: Propagator) -> ActionOutcome:
+    """``planner`` solving the problem the request's installed kind poses, as the core has it solve it."""
+    problem = physplan.component("action", str(request.kind)).create().problem(request)
+    assert isinstance(problem, MotionProblem), problem
+    return planner.solve(request, problem, propagator)
 
 
 def _ready(propagator: Propagator, request: MotionRequest) -> Propagator:
@@ -161,18 +168,24 @@ def assert_consistent(outcome: ActionOutcome, request: MotionRequest) -> None:
 # -- the tests ---------------------------------------------------------------------------------
 
 
-def test_every_planner_is_registered_with_move_and_push() -> None:
+def test_every_planner_solves_control_problems_so_plays_move_and_push() -> None:
+    from physplan.actions.matching import kind_spec, plays
+
     components = physplan.components("motion")
     for name in ALGORITHMS:
         assert name in components
-        physplan.component("motion", name).require("move", "push")
+        component = physplan.component("motion", name)
+        component.require("control")
+        assert component.kinds == frozenset()  # no kind is named: move and push pose control problems
+        assert plays(component, "move", kind_spec("move"))
+        assert plays(component, "push", kind_spec("push"))
 
 
 def test_move_across_a_room(two_rooms: Scenario, make_propagator: Factory) -> None:
     request = _request(two_rooms, MOVE_ACROSS, seed=3, budget=20000)
-    outcome = _planner().solve(request, _ready(make_propagator(), request))
+    outcome = _solve(_planner(), request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.SOLVED, outcome.message
-    assert outcome.kind is MotionKind.MOVE
+    assert outcome.kind == "move"
     assert 0 < outcome.propagations <= 20000 + request.max_control_steps
     target = two_rooms.world.region("m_c")  # type: ignore[union-attr]
     x, y = outcome.end_state[:2]
@@ -186,7 +199,7 @@ def test_move_across_a_room(two_rooms: Scenario, make_propagator: Factory) -> No
 
 def test_move_through_a_corridor(two_rooms: Scenario, make_propagator: Factory) -> None:
     request = _request(two_rooms, MOVE_CORRIDOR, _corridor_state(two_rooms), seed=2, budget=30000)
-    outcome = _planner().solve(request, _ready(make_propagator(), request))
+    outcome = _solve(_planner(), request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.SOLVED, outcome.message
     goal = request.world.region("goal")
     x, y = outcome.end_state[:2]
@@ -198,14 +211,14 @@ def test_move_through_a_corridor(two_rooms: Scenario, make_propagator: Factory) 
 
 
 def test_push_box_b_out_of_corridor1(two_rooms: Scenario, make_propagator: Factory) -> None:
-    from physplan_ompl.planar import penetration_depth, shape_at
+    from physplan.models import penetration_depth, shape_at
 
     world = two_rooms.world
     assert world is not None
     request = _request(two_rooms, PUSH_B, _push_b_state(two_rooms), seed=1, budget=30000)
-    outcome = _planner().solve(request, _ready(make_propagator(), request))
+    outcome = _solve(_planner(), request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.SOLVED, outcome.message
-    assert outcome.kind is MotionKind.PUSH
+    assert outcome.kind == "push"
     assert outcome.object == "box_b"
     assert outcome.object_index == world.movable_index("box_b")
     o = 4 + 6 * world.movable_index("box_b")
@@ -223,33 +236,17 @@ def test_push_box_b_out_of_corridor1(two_rooms: Scenario, make_propagator: Facto
     assert_never_touches_a_wall(outcome, request.world)
 
 
-def test_too_heavy_is_decided_without_planning(too_heavy: Scenario, make_propagator: Factory) -> None:
-    world = too_heavy.world
-    assert world is not None
-    m_c = world.region("m_c").pose
-    state = _placed(world, world.initial_state(), robot=(m_c.x, m_c.y))
-    request = _request(too_heavy, PUSH_C, state)
-    outcome = _planner().solve(request, _ready(make_propagator(), request))
-    assert outcome.status is ActionStatus.TOO_HEAVY
-    assert outcome.propagations == 0
-    assert outcome.trajectory.states == ()
-    assert outcome.applications == ()
-    assert outcome.end_state == request.state
-    assert outcome.object == "box_c"
-    assert "N" in outcome.message
-
-
 def test_too_heavy_follows_the_worlds_gravity(too_heavy: Scenario, make_propagator: Factory) -> None:
     """box_c needs μ·m·g = 98 N on Earth; where g = 3 m/s² it needs 30 N, within the robot's 40 N."""
     world = too_heavy.world
     assert world is not None
     light = too_heavy.model_copy(update={"world": world.model_copy(update={"gravity": 3.0})})
     assert light.world is not None
-    assert light.world.required_push_force("box_c") < world.robot.max_force < world.required_push_force("box_c")
+    assert light.world.sliding_force("box_c") < world.robot.max_force < world.sliding_force("box_c")
     m_c = world.region("m_c").pose
     state = _placed(world, world.initial_state(), robot=(m_c.x, m_c.y))
     request = _request(light, PUSH_C, state, budget=200)
-    outcome = _planner().solve(request, _ready(make_propagator(), request))
+    outcome = _solve(_planner(), request, _ready(make_propagator(), request))
     assert outcome.status is not ActionStatus.TOO_HEAVY, outcome.message
     assert outcome.propagations > 0
 
@@ -258,24 +255,24 @@ def test_same_seed_same_result_in_process(two_rooms: Scenario, make_propagator: 
     request = _request(two_rooms, PUSH_B, _push_b_state(two_rooms), seed=1, budget=30000)
     planner = _planner()
     shared = make_propagator()
-    first = planner.solve(request, _ready(shared, request))
+    first = _solve(planner, request, _ready(shared, request))
     # something else in between, on the same propagator
     between = _request(two_rooms, MOVE_ACROSS, seed=5, budget=2000)
-    planner.solve(between, _ready(shared, between))
-    again = planner.solve(request, _ready(shared, request))
-    fresh = _planner().solve(request, _ready(make_propagator(), request))
+    _solve(planner, between, _ready(shared, between))
+    again = _solve(planner, request, _ready(shared, request))
+    fresh = _solve(_planner(), request, _ready(make_propagator(), request))
     dump = first.model_dump(exclude={"planning_time"})
     assert again.model_dump(exclude={"planning_time"}) == dump
     assert fresh.model_dump(exclude={"planning_time"}) == dump
     reseeded = request.model_copy(update={"seed": 4})
-    other = planner.solve(reseeded, _ready(shared, reseeded))
+    other = _solve(planner, reseeded, _ready(shared, reseeded))
     assert other.trajectory != first.trajectory
 
 
 _CHILD = """
 import json, sys
 import physplan
-from physplan.physics.playout import motion_request
+from physplan.actions.requests import motion_request
 from physplan.models import GroundAction
 scenario = physplan.load_scenario("two-rooms")
 state = tuple(json.loads(sys.argv[2]))
@@ -283,7 +280,8 @@ request = motion_request(scenario, GroundAction.parse(sys.argv[3]), state, seed=
 propagator = physplan.component("propagator", sys.argv[1]).create()
 propagator.reset(request.world)
 propagator.set_state(request.state)
-outcome = physplan.component("motion", "kpiece1").create().solve(request, propagator)
+problem = physplan.component("action", request.kind).create().problem(request)
+outcome = physplan.component("motion", "kpiece1").create().solve(request, problem, propagator)
 sys.stdout.write(outcome.model_dump_json(exclude={"planning_time"}))
 sys.stdout.flush()
 import os
@@ -294,7 +292,7 @@ os._exit(0)  # skip nanobind's leak report at interpreter exit
 def test_same_seed_same_result_in_a_fresh_process(two_rooms: Scenario, physics: str) -> None:
     state = _push_b_state(two_rooms)
     request = _request(two_rooms, PUSH_B, state, seed=1, budget=30000)
-    here = _planner().solve(request, _ready(physplan.component("propagator", physics).create(), request))
+    here = _solve(_planner(), request, _ready(physplan.component("propagator", physics).create(), request))
     child = subprocess.run(
         [sys.executable, "-c", _CHILD, physics, json.dumps(list(state)), PUSH_B],
         capture_output=True,
@@ -308,7 +306,7 @@ def test_same_seed_same_result_in_a_fresh_process(two_rooms: Scenario, physics: 
 
 def test_budget_exhausted_is_no_path(two_rooms: Scenario, make_propagator: Factory) -> None:
     request = _request(two_rooms, MOVE_ACROSS, seed=1, budget=30)
-    outcome = _planner().solve(request, _ready(make_propagator(), request))
+    outcome = _solve(_planner(), request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.NO_PATH
     assert 30 <= outcome.propagations <= 30 + request.max_control_steps
     assert outcome.end_state == request.state
@@ -318,7 +316,7 @@ def test_budget_exhausted_is_no_path(two_rooms: Scenario, make_propagator: Facto
 def test_wall_clock_cap_is_timeout(two_rooms: Scenario, make_propagator: Factory) -> None:
     # a cap far below one planner iteration: the outcome does not depend on the machine
     request = _request(two_rooms, MOVE_ACROSS, seed=1, budget=10**9, time_limit=1e-9)
-    outcome = _planner().solve(request, _ready(make_propagator(), request))
+    outcome = _solve(_planner(), request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.TIMEOUT
     assert outcome.end_state == request.state
 
@@ -328,7 +326,7 @@ def test_start_inside_a_wall_is_invalid(two_rooms: Scenario, make_propagator: Fa
     assert world is not None
     state = _placed(world, world.initial_state(), robot=(5.0, 4.0))  # inside wall_middle
     request = _request(two_rooms, MOVE_ACROSS, state)
-    outcome = _planner().solve(request, _ready(make_propagator(), request))
+    outcome = _solve(_planner(), request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.INVALID
     assert outcome.propagations == 0
 
@@ -339,7 +337,7 @@ def test_goal_already_reached_costs_nothing(two_rooms: Scenario, make_propagator
     m_c = world.region("m_c").pose
     state = _placed(world, world.initial_state(), robot=(m_c.x, m_c.y - 0.1))  # inside m_c
     request = _request(two_rooms, MOVE_ACROSS, state)
-    outcome = _planner().solve(request, _ready(make_propagator(), request))
+    outcome = _solve(_planner(), request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.SOLVED
     assert outcome.propagations == 0
     assert outcome.applications == ()
@@ -349,7 +347,7 @@ def test_goal_already_reached_costs_nothing(two_rooms: Scenario, make_propagator
 @pytest.mark.parametrize("name", ["rrt", "est"])
 def test_other_planners_solve_a_short_move(two_rooms: Scenario, name: str) -> None:
     request = _request(two_rooms, "(move robot m_a p1)", seed=1)  # default budget: EST needs ~20k here
-    outcome = _planner(name).solve(request, _ready(physplan.component("propagator", "pymunk").create(), request))
+    outcome = _solve(_planner(name), request, _ready(physplan.component("propagator", "pymunk").create(), request))
     assert outcome.status is ActionStatus.SOLVED, outcome.message
     assert_consistent(outcome, request)
     assert_never_touches_a_wall(outcome, request.world)
@@ -376,13 +374,13 @@ def test_planners_the_bindings_lack_say_so(name: str) -> None:
 def test_bad_requests_raise_planning_errors(two_rooms: Scenario) -> None:
     propagator = physplan.component("propagator", "pymunk").create()
     request = _request(two_rooms, MOVE_ACROSS)
-    with pytest.raises(PlanningError, match="target"):
-        _planner().solve(request.model_copy(update={"roles": (("robot", "robot"),)}), propagator)
-    push = _request(two_rooms, PUSH_B, _push_b_state(two_rooms))
-    with pytest.raises(PlanningError, match="critical"):
-        _planner().solve(push.model_copy(update={"roles": (("object", "box_b"),)}), propagator)
+    problem = physplan.component("action", "move").create().problem(request)
     with pytest.raises(PlanningError, match="values"):
-        _planner().solve(request.model_copy(update={"state": (0.0, 0.0)}), propagator)
+        _planner().solve(request.model_copy(update={"state": (0.0, 0.0)}), problem, propagator)
+    with pytest.raises(PlanningError, match="control problems"):
+        _planner().solve(request, MotionProblem(), propagator)
+    with pytest.raises(PlanningError, match="names an object"):
+        OmplMotionPlanner(projection=("object_x", "robot_x")).solve(request, problem, _ready(propagator, request))
     with pytest.raises(PlanningError, match="unknown OMPL planner"):
         OmplMotionPlanner("prm")
 
@@ -404,7 +402,7 @@ def test_the_wall_check_catches_contact(two_rooms: Scenario) -> None:
     for state, obj in ((touching, None), (box_in_wall, "box_b")):
         outcome = ActionOutcome(
             action=GroundAction.parse(PUSH_B),
-            kind=MotionKind.PUSH,
+            kind="push",
             status=ActionStatus.SOLVED,
             trajectory={"states": (start, state), "controls": ((0.0, 0.0),), "durations": (0.1,)},
             end_state=state,
@@ -416,7 +414,7 @@ def test_the_wall_check_catches_contact(two_rooms: Scenario) -> None:
 
 def test_no_path_message_states_the_budget_given(two_rooms: Scenario, make_propagator: Factory) -> None:
     request = _request(two_rooms, MOVE_ACROSS, seed=1, budget=50)
-    outcome = _planner().solve(request, _ready(make_propagator(), request))
+    outcome = _solve(_planner(), request, _ready(make_propagator(), request))
     assert outcome.status is ActionStatus.NO_PATH
     assert outcome.message == "no path within the budget of 50 propagations"
     assert outcome.propagations >= 50  # the search may overshoot the budget by a few calls; the message does not

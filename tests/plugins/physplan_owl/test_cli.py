@@ -46,7 +46,7 @@ def test_show_json_lists_the_papers_conditions(physplan_cli) -> None:
     assert actions["push"]["delete"] == ["(in ?o ?c)"]
     assert data["world"]["robot"]["max_force"] == 40.0
     box_c = physplan.load_scenario("two-rooms").world.movable[2]  # type: ignore[union-attr]
-    assert data["world"]["movable"][2]["required_push_force"] == pytest.approx(box_c.required_push_force)
+    assert data["world"]["movable"][2]["sliding_force"] == pytest.approx(box_c.sliding_force)
 
 
 def test_show_text(physplan_cli) -> None:

@@ -8,7 +8,6 @@ import physplan
 import pytest
 from physplan.knowledge.load import bundled_scenarios
 from physplan.knowledge.pddl_export import domain_text
-from physplan.models import MotionKind
 
 EXTRA = """
 @prefix pd: <https://w3id.org/physplan/paper-domain#> .
@@ -50,7 +49,7 @@ def test_new_action_and_predicates_appear_in_the_domain(tmp_path: Path) -> None:
     assert [str(a) for a in inspect.preconditions] == ["(at ?r ?g ?p)", "(worth ?g)"]
     assert [str(a) for a in inspect.negative_preconditions] == ["(inspected ?g)"]
     assert [str(a) for a in inspect.add] == ["(inspected ?g)"]
-    assert inspect.motion is MotionKind.NONE
+    assert inspect.kind is None
     assert {p.name: p.types for p in scenario.domain.predicates}["worth"] == ("region",)
     assert "(worth goal)" in [str(a) for a in scenario.problem.init]
     assert ":negative-preconditions" in domain_text(scenario.domain)

@@ -33,7 +33,7 @@ def test_overrides_change_the_world_and_nothing_else() -> None:
     assert (changed.world.robot.max_force, changed.world.robot.drag) == (60.0, 4.0)
     assert changed.world.movable[0].pose.x == 4.3
     assert changed.world.gravity == 1.62
-    assert changed.world.required_push_force("box_c") == pytest.approx(0.3 * 1.0 * 1.62)
+    assert changed.world.sliding_force("box_c") == pytest.approx(0.3 * 1.0 * 1.62)
     # Everything not overridden is as written; the task level is the same.
     assert changed.world.movable[1] == plain.world.movable[1]
     assert changed.problem == plain.problem
@@ -43,7 +43,7 @@ def test_overrides_change_the_world_and_nothing_else() -> None:
 def test_a_property_the_individual_does_not_state_can_be_set_within_its_domain() -> None:
     scenario = physplan.load_scenario("two-rooms", overrides={"box_c.minPushForce": 12.5})
     assert scenario.world is not None
-    assert scenario.world.required_push_force("box_c") == 12.5
+    assert scenario.world.sliding_force("box_c") == 12.5
 
 
 @pytest.mark.parametrize(

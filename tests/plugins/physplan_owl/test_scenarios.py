@@ -56,7 +56,7 @@ def test_start_clearances(name: str) -> None:
 def test_too_heavy_box_c_exceeds_the_robot() -> None:
     world = physplan.load_scenario("too-heavy").world
     assert world is not None
-    forces = {b.name: b.required_push_force for b in world.movable}
+    forces = {b.name: b.sliding_force for b in world.movable}
     assert forces["box_c"] > world.robot.max_force
     assert forces["box_a"] < world.robot.max_force
     assert forces["box_b"] < world.robot.max_force
@@ -127,7 +127,7 @@ def test_two_rooms_has_figure_one_proportions() -> None:
     assert height <= world.bounds.x_max - world.bounds.x_min
     plan_a, plan_b = _route_lengths("two-rooms")
     assert plan_a < plan_b <= 1.5 * plan_a
-    forces = {b.name: world.required_push_force(b) for b in world.movable}
+    forces = {b.name: world.sliding_force(b) for b in world.movable}
     assert forces["box_a"] == forces["box_b"] < forces["box_c"] / 5 < forces["box_c"] < world.robot.max_force
 
 

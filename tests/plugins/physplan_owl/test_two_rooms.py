@@ -7,7 +7,7 @@ from pathlib import Path
 
 import physplan
 import pytest
-from physplan.models import MotionKind, RegionKind
+from physplan.models import RegionKind
 from physplan.plugin.protocols import KnowledgeSource
 
 PAPER_INIT = """
@@ -64,7 +64,7 @@ def test_move_schema(scenario: physplan.Scenario) -> None:
     assert [str(a) for a in move.preconditions] == ["(has-access ?r ?p)", "(leads-to ?p ?g)"]
     assert [str(a) for a in move.add] == ["(at ?r ?g ?p)"]
     assert move.delete == ()
-    assert move.motion is MotionKind.MOVE
+    assert move.kind == "move"
     assert {b.role: b.parameter for b in move.roles} == {"robot": "?r", "target": "?g", "path": "?p"}
 
 
@@ -87,7 +87,7 @@ def test_push_schema(scenario: physplan.Scenario) -> None:
     ]
     assert [str(a) for a in push.add] == ["(has-access ?r ?pa)"]
     assert [str(a) for a in push.delete] == ["(in ?o ?c)"]
-    assert push.motion is MotionKind.PUSH
+    assert push.kind == "push"
     assert {b.role: b.parameter for b in push.roles} == {
         "robot": "?r",
         "object": "?o",
@@ -124,8 +124,8 @@ def test_every_box_is_pushable(scenario: physplan.Scenario) -> None:
     world = scenario.world
     assert world is not None
     for box in world.movable:
-        assert box.required_push_force == pytest.approx(box.friction * box.mass * 9.81)
-        assert box.required_push_force < world.robot.max_force, box.name
+        assert box.sliding_force == pytest.approx(box.friction * box.mass * 9.81)
+        assert box.sliding_force < world.robot.max_force, box.name
 
 
 def test_plan_b_route_is_longer(scenario: physplan.Scenario) -> None:

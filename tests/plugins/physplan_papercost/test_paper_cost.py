@@ -13,20 +13,12 @@ from physplan.models import (
     ActionStatus,
     Application,
     GroundAction,
-    MotionKind,
     PlanEvaluation,
     TaskPlan,
 )
+from physplan.physics.playout import with_terms
 from physplan.plugin.protocols import CostModel
-from physplan_papercost.cost import (
-    PaperCost,
-    action_cost,
-    contact_force,
-    control_push_cost,
-    merge_applications,
-    move_cost,
-    push_cost,
-)
+from physplan_papercost.cost import PaperCost
 from physplan_papercost.ranking import rank, task_feasibility
 
 PLAN_A = (
@@ -49,7 +41,7 @@ TABLE_B = (0.05736, 17.73759, 0.09372)
 def _outcome(text: str, cost: float | None, status: ActionStatus = ActionStatus.SOLVED) -> ActionOutcome:
     """An outcome whose one application costs exactly ``cost`` under the paper's formulas."""
     action = GroundAction.parse(text)
-    kind = MotionKind(action.name)
+    kind = action.name
     apps: tuple[Application, ...] = ()
     if status is ActionStatus.SOLVED:
         assert cost is not None
@@ -57,15 +49,21 @@ def _outcome(text: str, cost: float | None, status: ActionStatus = ActionStatus.
         apps = (
             Application(force=(cost, 0.0), duration=1.0, robot_distance=1.0, displacements=(1.0,), impulses=(cost,)),
         )
-    return ActionOutcome(
+    outcome = ActionOutcome(
         action=action,
         kind=kind,
         status=status,
         applications=apps,
         end_state=(0.0, 0.0, 0.0, 0.0),
-        object=action.args[1] if kind is MotionKind.PUSH else None,
-        object_index=0 if kind is MotionKind.PUSH else None,
+        object=action.args[1] if kind == "push" else None,
+        object_index=0 if kind == "push" else None,
     )
+    return _measured(outcome)
+
+
+def _measured(outcome: ActionOutcome) -> ActionOutcome:
+    """``outcome`` with the cost terms its installed kind measures, as the core adds them."""
+    return with_terms(physplan.component("action", str(outcome.kind)).create(), outcome)
 
 
 def _evaluation(plan_id: int, outcomes: list[ActionOutcome], model: PaperCost) -> PlanEvaluation:
@@ -86,7 +84,9 @@ def model() -> PaperCost:
 def test_registered_component_is_a_cost_model(model: PaperCost) -> None:
     assert isinstance(model, PaperCost)
     assert isinstance(model, CostModel)
-    assert {"move", "push"} <= physplan.component("cost", "paper").capabilities
+    # It prices cost-term quantities, not named kinds: move's drive_effort and push's object_power.
+    assert model.schema.quantities() == {"drive_effort", "object_power"}
+    assert PaperCost(push_force="control").schema.quantities() == {"drive_effort", "control_power"}
     assert [c.heading for c in model.schema.components] == ["move (N·m·s)", "push (J/s)"]
     assert model.schema.score is not None
     assert model.schema.score.label == "task-feasibility α"
@@ -143,9 +143,9 @@ def test_zero_maximum_contributes_nothing(model: PaperCost) -> None:
     "status",
     [ActionStatus.NO_PATH, ActionStatus.TOO_HEAVY, ActionStatus.TIMEOUT, ActionStatus.INVALID, ActionStatus.SKIPPED],
 )
-def test_unsolved_actions_cost_infinity(status: ActionStatus) -> None:
-    assert action_cost(_outcome("(push robot box_c m_c corridor2 p5 p3)", None, status)) == math.inf
-    assert action_cost(_outcome("(move robot m_c p3)", None, status)) == math.inf
+def test_unsolved_actions_cost_infinity(status: ActionStatus, model: PaperCost) -> None:
+    assert model.action_cost(_outcome("(push robot box_c m_c corridor2 p5 p3)", None, status)) == {"push": math.inf}
+    assert model.action_cost(_outcome("(move robot m_c p3)", None, status)) == {"move": math.inf}
 
 
 def test_infeasible_plan_is_last_and_explained(model: PaperCost) -> None:
@@ -204,49 +204,19 @@ def test_mu_outside_unit_interval_is_an_error(model: PaperCost, mu: float) -> No
         PaperCost(mu=mu).rank([_plan(1, PLAN_B, TABLE_B, model)])
 
 
-def test_cost_does_not_depend_on_how_the_path_is_cut() -> None:
-    whole = Application(
-        force=(3.0, 4.0), duration=0.6, robot_distance=0.9, displacements=(0.0, 0.3), impulses=(0.0, 1.2)
-    )
-    pieces = [
-        Application(force=(3.0, 4.0), duration=0.2, robot_distance=0.3, displacements=(0.0, 0.1), impulses=(0.0, 0.4))
-        for _ in range(3)
-    ]
-    merged = merge_applications(pieces)
-    assert len(merged) == 1
-    assert merged[0].duration == pytest.approx(0.6)
-    assert merged[0].impulses == pytest.approx((0.0, 1.2))
-    assert move_cost(pieces) == pytest.approx(move_cost([whole])) == pytest.approx(5.0 * 0.6 * 0.9)
-    # The force on the object: 1.2 N·s over 0.6 s = 2 N.
-    assert push_cost(pieces, 1) == pytest.approx(push_cost([whole], 1)) == pytest.approx(2.0 * 0.3 / 0.6)
-    assert (
-        control_push_cost(pieces, 1) == pytest.approx(control_push_cost([whole], 1)) == pytest.approx(5.0 * 0.3 / 0.6)
-    )
-    # Different forces stay separate applications: n·f·d/Δt for n equal ones, eq. (1).
-    alternating = [
-        Application(force=(f, 0.0), duration=0.5, robot_distance=0.1, displacements=(0.2,), impulses=(f / 4,))
-        for f in (2.0, 1.0, 2.0)
-    ]
-    assert len(merge_applications(alternating)) == 3
-    assert control_push_cost(alternating, 0) == pytest.approx((2.0 + 1.0 + 2.0) * 0.2 / 0.5)
-    assert push_cost(alternating, 0) == pytest.approx((1.0 + 0.5 + 1.0) * 0.2 / 0.5)
-
-
 def test_push_cost_reads_the_force_on_the_object_or_the_control() -> None:
     """c_p = Σ|F|·d/Δt with F the contact impulse over Δt ('paper'), or the control force ('paper-control')."""
     app = Application(force=(6.0, 8.0), duration=2.0, robot_distance=1.5, displacements=(0.5, 1.0), impulses=(3.0, 8.0))
-    assert contact_force(app, 1) == pytest.approx(4.0)
-    assert push_cost([app], 1) == pytest.approx(4.0 * 1.0 / 2.0)
-    assert control_push_cost([app], 1) == pytest.approx(10.0 * 1.0 / 2.0)
     outcome = ActionOutcome(
         action=GroundAction.parse("(push robot box_b m_b1 corridor1 p4 p2)"),
-        kind=MotionKind.PUSH,
+        kind="push",
         status=ActionStatus.SOLVED,
         applications=(app,),
         end_state=(0.0,) * 16,
         object="box_b",
         object_index=1,
     )
+    outcome = _measured(outcome)
     paper = physplan.component("cost", "paper").create()
     control = physplan.component("cost", "paper-control").create()
     assert paper.push_force == "contact"
@@ -255,35 +225,12 @@ def test_push_cost_reads_the_force_on_the_object_or_the_control() -> None:
     assert control.action_cost(outcome) == {"push": pytest.approx(5.0)}
     assert PaperCost(push_force="control").action_cost(outcome) == {"push": pytest.approx(5.0)}
     # The move cost is the same in both readings.
-    move = outcome.model_copy(update={"action": GroundAction.parse("(move robot goal p4)"), "kind": MotionKind.MOVE})
+    move = _measured(
+        outcome.model_copy(update={"action": GroundAction.parse("(move robot goal p4)"), "kind": "move", "terms": ()})
+    )
     assert paper.action_cost(move) == control.action_cost(move) == {"move": pytest.approx(10.0 * 2.0 * 1.5)}
-
-
-def test_a_push_without_contact_impulses_cannot_be_priced_by_contact() -> None:
-    app = Application(force=(1.0, 0.0), duration=1.0, robot_distance=1.0, displacements=(1.0,))
-    with pytest.raises(ValueError, match="no contact impulses.*paper-control"):
-        push_cost([app], 0)
-    assert control_push_cost([app], 0) == pytest.approx(1.0)
 
 
 def test_unknown_push_force_reading_is_refused() -> None:
     with pytest.raises(PlanningError, match="push_force must be one of contact, control"):
         PaperCost(push_force="robot")  # type: ignore[arg-type]
-
-
-def test_push_cost_uses_the_pushed_object_displacement() -> None:
-    app = Application(
-        force=(10.0, 0.0), duration=1.0, robot_distance=1.0, displacements=(0.5, 2.0, 0.0), impulses=(0.0, 10.0, 0.0)
-    )
-    outcome = ActionOutcome(
-        action=GroundAction.parse("(push robot box_b m_b1 corridor1 p4 p2)"),
-        kind=MotionKind.PUSH,
-        status=ActionStatus.SOLVED,
-        applications=(app,),
-        end_state=(0.0,) * 22,
-        object="box_b",
-        object_index=1,
-    )
-    assert action_cost(outcome) == pytest.approx(20.0)
-    with pytest.raises(ValueError, match="object_index"):
-        action_cost(outcome.model_copy(update={"object_index": None}))

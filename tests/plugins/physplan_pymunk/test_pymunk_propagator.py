@@ -138,7 +138,7 @@ def test_min_push_force_sets_the_friction() -> None:
     world = push_world(mass=5.0, friction=0.5, min_push_force=5.0)
     p = make()
     p.reset(world)
-    assert p.required_push_force("box") == 5.0
+    assert p.sliding_force("box") == 5.0
     for _ in range(10):
         p.step((12.0, 0.0), 0.1)  # below μ·m·g = 24.5 N, above the 5 N given
     assert p.get_state()[4] - 0.45 > 0.05
@@ -175,6 +175,6 @@ def test_two_rooms_scenario_builds() -> None:
     s = p.get_state()
     assert np.array_equal(s, np.array(scenario.world.initial_state()))
     for body in scenario.world.movable:
-        assert p.required_push_force(body.name) == pytest.approx(body.required_push_force)
+        assert p.sliding_force(body.name) == pytest.approx(body.sliding_force)
     log = p.step((10.0, 0.0), 0.5)
     assert log.robot_distance > 0

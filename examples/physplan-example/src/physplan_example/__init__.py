@@ -1,9 +1,21 @@
-"""An example physplan plugin: the ``energy`` cost model (mechanical work Σ|f|·ρ)."""
+"""An example third-party physplan plugin: a kind of action, a scenario that needs it, and a cost model.
+
+- the action kind ``pull`` (:mod:`physplan_example.pull`): the robot hooks an
+  object and drags it out of the regions it blocks;
+- the scenario ``pull-world``: a box in a dead-end corridor that can be pulled
+  out but not pushed out;
+- the cost model ``energy``: the mechanical work Σ|f|·ρ of the robot.
+
+Nothing in physplan's core names any of them: they reach it through the
+``physplan`` entry point of this package.
+"""
 
 from __future__ import annotations
 
+import importlib.resources
 import math
 from collections.abc import Sequence
+from pathlib import Path
 
 from physplan import (
     ActionOutcome,
@@ -15,6 +27,7 @@ from physplan import (
     Registry,
     hookimpl,
 )
+from physplan.plugin.protocols import ActionKind
 
 
 class EnergyCost:
@@ -48,6 +61,27 @@ class EnergyCost:
 @hookimpl
 def physplan_register_cost_models(registry: Registry[EnergyCost]) -> None:
     """Register the ``energy`` cost model."""
+    registry.add("energy", EnergyCost, description="mechanical work Σ|f|·ρ of the robot [J]")
+
+
+def _pull() -> ActionKind:
+    from physplan_example.pull import PullKind
+
+    return PullKind()
+
+
+@hookimpl
+def physplan_register_action_kinds(registry: Registry[ActionKind]) -> None:
+    """Register the kind of action ``pull``."""
+    registry.add("pull", _pull, description="the robot hooks an object and drags it out of the regions it blocks")
+
+
+@hookimpl
+def physplan_register_scenarios(registry: Registry[Path]) -> None:
+    """Register the scenario ``pull-world`` (a file shipped in this package)."""
+    folder = importlib.resources.files("physplan_example").joinpath("scenarios")
     registry.add(
-        "energy", EnergyCost, description="mechanical work Σ|f|·ρ of the robot [J]", capabilities={"move", "push"}
+        "pull-world",
+        lambda: Path(str(folder.joinpath("pull-world.ttl"))),
+        description="a box in a dead-end corridor: pulled out, it opens the way; pushed, it cannot leave",
     )

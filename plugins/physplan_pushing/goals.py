@@ -1,8 +1,8 @@
 """What it means for a move or a push to be done, as a distance to go [m].
 
-Both goals are real distances (0 exactly when reached), so KPIECE1 can rank
-its closest samples and OMPL's goal region test ``d < threshold`` with a small
-positive threshold decides success.
+Both goals are real distances (0 exactly when reached), so a control planner
+(KPIECE1) can rank its closest samples and OMPL's goal region test
+``d < threshold`` with a small positive threshold decides success.
 """
 
 from __future__ import annotations
@@ -10,9 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from physplan.models import Disc, Region, World
-
-from physplan_ompl.planar import ConvexShape, penetration_depth, point_polygon_distance, shape_at
+from physplan.models import ConvexShape, Disc, Region, World, penetration_depth, point_polygon_distance, shape_at
 
 __all__ = ["MoveGoal", "PushGoal"]
 

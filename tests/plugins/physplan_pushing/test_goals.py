@@ -5,15 +5,23 @@ from __future__ import annotations
 import math
 
 import pytest
-from physplan.models import Bounds, Box, Disc, MovableObject, Pose2D, Region, RegionKind, Robot, World
-from physplan_ompl.goals import MoveGoal, PushGoal
-from physplan_ompl.planar import (
+from physplan.models import (
+    Bounds,
+    Box,
+    Disc,
+    MovableObject,
+    Pose2D,
+    Region,
+    RegionKind,
+    Robot,
+    World,
     convex_hull,
     disc_polygon_clearance,
     penetration_depth,
     point_polygon_distance,
     shape_at,
 )
+from physplan_pushing.goals import MoveGoal, PushGoal
 
 UNIT = ((0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0))
 

@@ -1,0 +1,89 @@
+"""The motion problems an action kind poses, and the refusal of one it cannot pose.
+
+:meth:`ActionKind.problem <physplan.plugin.protocols.ActionKind.problem>` turns
+a :class:`~physplan.MotionRequest` into a problem of the kind's *family*; motion
+planners declare the families they solve (capability ``control``), so a
+third-party kind whose problem is a :class:`ControlProblem` is played out by
+every control planner without either naming the other.
+
+These are built inside the worker that plays the action out (they hold
+functions), never sent between processes: the request is what travels.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import ClassVar
+
+from physplan.models.outcomes import ActionStatus
+
+__all__ = ["Attachment", "ControlProblem", "MotionProblem", "Refusal"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class Attachment:
+    """A joint the propagator holds between the robot and an object while the action is played out.
+
+    :param object: the movable object attached.
+    :param max_force: the joint's force limit [N]: a pull beyond it is not transmitted.
+    """
+
+    object: str
+    max_force: float
+
+
+@dataclass(frozen=True, kw_only=True)
+class MotionProblem:
+    """What a kind asks of a motion planner; subclasses are the families (:attr:`family`).
+
+    :param subject: the object the action manipulates, if any (the outcome's ``object``).
+    """
+
+    family: ClassVar[str] = ""
+    subject: str | None = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class ControlProblem(MotionProblem):
+    """Family ``control``: bring the world into a goal set by forces on a mobile robot, over a propagator.
+
+    :param distance: the goal distance [m] of a full state vector (the world's
+        layout, :meth:`physplan.World.object_slice`): 0 exactly when the goal
+        is reached, a real distance elsewhere, so a planner can rank its states.
+    :param moving: the movable objects the action may move, simulated; every
+        other movable object is frozen (an obstacle). Each must stay inside the
+        world's bounds and clear of fixed obstacles, as the robot must.
+    :param projection: full-state indices a projection-based planner (KPIECE1)
+        should project on, most significant first; the default is the robot's (x, y).
+    :param attach: joints the propagator holds between the robot and objects
+        during the action (a tow hook); the propagator must offer ``attach``.
+    """
+
+    family: ClassVar[str] = "control"
+    distance: Callable[[Sequence[float]], float]
+    moving: tuple[str, ...] = ()
+    projection: tuple[int, ...] = (0, 1)
+    attach: tuple[Attachment, ...] = ()
+
+
+@dataclass(frozen=True, kw_only=True)
+class Refusal:
+    """A problem the kind will not pose: the action's outcome is decided before any planning.
+
+    For instance ``too-heavy``: an object that needs more force to slide than
+    the robot has (impacts could still nudge it in a simulation, which must not
+    count as a push).
+
+    :param status: the outcome's status (not ``solved``).
+    :param message: why, for people, with the numbers and units.
+    :param subject: the object concerned, if any.
+    """
+
+    status: ActionStatus
+    message: str
+    subject: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.status is ActionStatus.SOLVED:
+            raise ValueError("a refusal cannot be 'solved'")
