@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
-import pybullet_data
+import pybullet_data  # type: ignore[import-untyped]
 from physplan.errors import PhysicsError
 from physplan_pybullet.engine import pybullet
 
@@ -145,9 +145,7 @@ class PandaArm:
         self.urdf = panda_urdf(scene.cache_dir, finger_travel)
         c = scene.client
         self.uid = int(
-            pybullet.loadURDF(
-                str(self.urdf), base.position, base.orientation, useFixedBase=True, physicsClientId=c
-            )
+            pybullet.loadURDF(str(self.urdf), base.position, base.orientation, useFixedBase=True, physicsClientId=c)
         )
         if self.uid < 0:
             raise PhysicsError(f"pybullet could not load {self.urdf}")
@@ -274,7 +272,10 @@ class PandaArm:
         fingers = list(self.finger_positions())
         first = tuple(start) if start is not None else self.configuration()
         c = self.scene.client
+        # The reason reported is that of the attempt that came closest: a collision of a pose that
+        # was reached says more than a random restart that went nowhere.
         reason = "no attempt"
+        best = (math.inf, math.inf)
         error = (math.inf, math.inf)
         attempts = 0
         for attempt in range(1 + max(0, restarts)):
@@ -284,7 +285,7 @@ class PandaArm:
             # Bullet's solver starts from the body's joint state (its currentPositions argument gave
             # answers 5-40 cm off when it differed from that state), so the start is set first.
             self.set_configuration(q)
-            for _ in range(3):  # Bullet's solver stops early on some targets; a restart from its answer finishes
+            for _ in range(3):
                 answer = pybullet.calculateInverseKinematics(
                     self.uid,
                     self.tool_link,
@@ -303,19 +304,31 @@ class PandaArm:
                 error = self.tool_pose().distance(target)
                 if error[0] <= position_tolerance and error[1] <= orientation_tolerance:
                     break
-            solution = tuple(q)
-            if error[0] > position_tolerance or error[1] > orientation_tolerance:
-                reason = f"tool {error[0] * 1000:.1f} mm / {math.degrees(error[1]):.1f}° from the target"
-                continue
-            if not self.limits.contains(solution):
-                reason = "a joint beyond its limit"
-                continue
-            why = accept(solution) if accept is not None else ""
-            if why:
-                reason = why
-                continue
-            return IkSolution(solution, attempts, error[0], error[1])
-        return IkSolution(None, attempts, error[0], error[1], reason)
+            solution = self._wrapped(q)
+            reached = error[0] <= position_tolerance and error[1] <= orientation_tolerance
+            if not reached:
+                why = f"tool {error[0] * 1000:.1f} mm / {math.degrees(error[1]):.1f}° from the target"
+            elif not self.limits.contains(solution):
+                why = "a joint beyond its limit"
+            else:
+                why = accept(solution) if accept is not None else ""
+                if not why:
+                    return IkSolution(solution, attempts, error[0], error[1])
+            if error < best or reason == "no attempt":
+                best, reason = error, why
+        return IkSolution(None, attempts, best[0], best[1], reason)
+
+    def _wrapped(self, q: Sequence[float]) -> tuple[float, ...]:
+        """``q`` with each angle beyond its limits replaced by the same angle ± 2π where that is within them."""
+        out = []
+        for v, lo, hi in zip(q, self.limits.lower, self.limits.upper, strict=True):
+            value = float(v)
+            if not lo <= value <= hi:
+                value = next(
+                    (value + turn for turn in (-2.0 * math.pi, 2.0 * math.pi) if lo <= value + turn <= hi), value
+                )
+            out.append(value)
+        return tuple(out)
 
     # -- statics --------------------------------------------------------------------
 

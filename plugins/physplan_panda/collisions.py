@@ -70,10 +70,15 @@ class CollisionChecker:
         scene = self.scene
         c = scene.client
         skip = set(ignore)
-        held = attached.body if attached is not None else None
-        self._held_uid = scene.body_id(held) if held is not None else -1
-        if held is not None:
-            skip.add(held)
+        self._held_uid = scene.body_id(attached.body) if attached is not None else -1
+        self._held_home: tuple[Sequence[float], Sequence[float]] = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+        self._held_com_in_tool: tuple[Sequence[float], Sequence[float]] = self._held_home
+        if attached is not None:
+            skip.add(attached.body)
+            home = scene.com_pose(attached.body)
+            self._held_home = (home.position, home.orientation)
+            com = attached.object_in_tool @ scene.com_offset(attached.body)
+            self._held_com_in_tool = (com.position, com.orientation)
         self._obstacles = [(scene.body_id(name), name) for name in scene.names if name not in skip]
         held_skip = set(attached_ignore) | skip
         self._held_obstacles = [(scene.body_id(name), name) for name in scene.names if name not in held_skip]
@@ -105,16 +110,34 @@ class CollisionChecker:
         arm = self.arm
         arm.set_configuration(q, self.fingers)
         if self.attached is not None:
-            self.scene.set_pose(self.attached.body, arm.tool_pose() @ self.attached.object_in_tool)
+            # Raw transforms: this runs for every check, and Pose objects validate themselves.
+            c = self.scene.client
+            tool = pybullet.getLinkState(arm.uid, arm.tool_link, computeForwardKinematics=True, physicsClientId=c)
+            position, orientation = pybullet.multiplyTransforms(tool[4], tool[5], *self._held_com_in_tool)
+            pybullet.resetBasePositionAndOrientation(self._held_uid, position, orientation, physicsClientId=c)
 
     def __call__(self, q: Sequence[float]) -> bool:
         """Whether configuration ``q`` [rad] (7) is free."""
         return not self.collision(q)
 
     def collision(self, q: Sequence[float]) -> str:
-        """'' when ``q`` is free, otherwise the first collision found, named ("panda_hand within 4.1 mm of 'table'")."""
+        """'' when ``q`` is free, otherwise the first collision found, named ("panda_hand within 4.1 mm of 'table'").
+
+        The held body is put back where it was when the checker was made, so
+        that checkers sharing a scene never see each other's teleports.
+        """
         self.checks += 1
         self._set(q)
+        if self.attached is None:
+            return self._collision()
+        try:
+            return self._collision()
+        finally:
+            pybullet.resetBasePositionAndOrientation(
+                self._held_uid, *self._held_home, physicsClientId=self.scene.client
+            )
+
+    def _collision(self) -> str:
         c = self.scene.client
         uid = self.arm.uid
         closest = pybullet.getClosestPoints
@@ -125,7 +148,8 @@ class CollisionChecker:
         near = np.nonzero(((self._low <= high) & (self._high >= low)).all(axis=1))[0]
         for k in near.tolist():
             body, name = self._obstacles[k]
-            points = closest(uid, body, self.margin, physicsClientId=c)
+            # The base link never moves: whatever it stands on or touches is not a collision of the motion.
+            points = [p for p in closest(uid, body, self.margin, physicsClientId=c) if p[3] != -1]
             if points:
                 point = min(points, key=lambda p: p[8])
                 return f"{self.arm.link_names[point[3]]} within {point[8] * 1000:.1f} mm of {name!r}"

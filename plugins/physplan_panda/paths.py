@@ -31,11 +31,12 @@ seconds.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from enum import Enum
+from enum import StrEnum
 
 import numpy as np
 import numpy.typing as npt
@@ -60,7 +61,7 @@ Configuration = tuple[float, ...]
 Checker = Callable[[Sequence[float]], bool]
 
 
-class PathStatus(str, Enum):
+class PathStatus(StrEnum):
     """How a path query ended."""
 
     SOLVED = "solved"
@@ -116,10 +117,12 @@ class PathResult:
     @property
     def length(self) -> float:
         """Joint-space length of the path [rad] (Euclidean)."""
-        return float(sum(math.dist(a, b) for a, b in zip(self.waypoints, self.waypoints[1:], strict=False)))
+        return float(sum(math.dist(a, b) for a, b in itertools.pairwise(self.waypoints)))
 
 
-def segment_states(a: Sequence[float], b: Sequence[float], resolution: float) -> npt.NDArray[np.float64]:
+def segment_states(
+    a: Sequence[float] | npt.NDArray[np.float64], b: Sequence[float] | npt.NDArray[np.float64], resolution: float
+) -> npt.NDArray[np.float64]:
     """States on the segment a→b at most ``resolution`` [rad] apart, end points included, in bisection order.
 
     Bisection order (the middle first, then the quarters...) finds a
@@ -156,9 +159,7 @@ def _bisection_order(pieces: int) -> list[int]:
     return _ORDERS[pieces]
 
 
-def first_collision(
-    checker: Checker, waypoints: Sequence[Sequence[float]], resolution: float
-) -> int | None:
+def first_collision(checker: Checker, waypoints: Sequence[Sequence[float]], resolution: float) -> int | None:
     """Index ``k`` of the first segment waypoints[k]→waypoints[k+1] with a state in collision, None if all are free."""
     for k in range(len(waypoints) - 1):
         if not _segment_free(checker, waypoints[k], waypoints[k + 1], resolution):
@@ -168,7 +169,12 @@ def first_collision(
     return None
 
 
-def _segment_free(checker: Checker, a: Sequence[float], b: Sequence[float], resolution: float) -> bool:
+def _segment_free(
+    checker: Checker,
+    a: Sequence[float] | npt.NDArray[np.float64],
+    b: Sequence[float] | npt.NDArray[np.float64],
+    resolution: float,
+) -> bool:
     return all(checker(q) for q in segment_states(a, b, resolution).tolist())
 
 
@@ -234,9 +240,7 @@ def plan_path(
     # Re-check each edge finely; replace an edge that fails by a fine-resolution query between its ends.
     repairs = 0
     while path is not None:
-        before = count.calls
         bad = first_collision(count, path, fine_resolution)
-        search.verify += count.calls - before
         if bad is None:
             break
         repairs += 1
@@ -274,7 +278,9 @@ def plan_path(
 class _Search:
     """OMPL queries sharing one budget of collision checks."""
 
-    def __init__(self, count: _Counter, limits: JointLimits, rng: np.random.Generator, planner: str, budget: int) -> None:
+    def __init__(
+        self, count: _Counter, limits: JointLimits, rng: np.random.Generator, planner: str, budget: int
+    ) -> None:
         self.count = count
         self.limits = limits
         self.rng = rng
@@ -282,7 +288,6 @@ class _Search:
         self.budget = budget
         self.calls = 0
         self.planner_checks = 0
-        self.verify = 0
 
     def solve(self, a: Sequence[float], b: Sequence[float], resolution: float) -> list[Configuration] | None:
         """A path a→b (its ends included) from one OMPL query, or None when the budget ran out first."""
@@ -355,7 +360,7 @@ def _shortcut(
     for _ in range(budget.shortcut_attempts):
         if counter.calls - start_calls >= budget.simplify_checks or len(points) < 3:
             break
-        lengths = np.array([np.linalg.norm(b - a) for a, b in zip(points, points[1:], strict=False)])
+        lengths = np.array([np.linalg.norm(b - a) for a, b in itertools.pairwise(points)])
         total = float(lengths.sum())
         s, t = sorted(rng.uniform(0.0, total, size=2).tolist())
         first, second = _locate(lengths, s), _locate(lengths, t)

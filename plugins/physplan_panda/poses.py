@@ -128,7 +128,11 @@ class Pose:
     def translated(self, offset: Sequence[float]) -> Pose:
         """This pose moved by ``offset`` [m] given in the *parent* frame."""
         return Pose(
-            (self.position[0] + float(offset[0]), self.position[1] + float(offset[1]), self.position[2] + float(offset[2])),
+            (
+                self.position[0] + float(offset[0]),
+                self.position[1] + float(offset[1]),
+                self.position[2] + float(offset[2]),
+            ),
             self.orientation,
         )
 

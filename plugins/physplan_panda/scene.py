@@ -393,7 +393,9 @@ class Scene:
 
     def com_pose(self, name: str) -> Pose:
         """The centre-of-mass frame of body ``name`` now (what Bullet reports)."""
-        position, orientation = pybullet.getBasePositionAndOrientation(self._body(name).uid, physicsClientId=self.client)
+        position, orientation = pybullet.getBasePositionAndOrientation(
+            self._body(name).uid, physicsClientId=self.client
+        )
         return Pose.of(position, orientation)
 
     def com_offset(self, name: str) -> Pose:
@@ -440,7 +442,7 @@ class Scene:
         return float(-z.min())
 
     def footprint(self, name: str, orientation: Sequence[float]) -> tuple[float, float, float, float]:
-        """The xy extent (x_min, x_max, y_min, y_max) [m] of body ``name`` around its link-frame origin when oriented so."""
+        """The xy extent (x_min, x_max, y_min, y_max) [m] of body ``name`` about its link-frame origin, oriented so."""
         body = self._body(name)
         if body.sphere > 0:
             r = body.sphere
@@ -483,7 +485,9 @@ class Scene:
         other_uid = self._body(other).uid if isinstance(other, str) else other
         return list(pybullet.getContactPoints(bodyA=uid, bodyB=other_uid, physicsClientId=c))
 
-    def ray_down(self, x: float, y: float, top: float, bottom: float, skip: Iterable[int] = ()) -> tuple[float, int] | None:
+    def ray_down(
+        self, x: float, y: float, top: float, bottom: float, skip: Iterable[int] = ()
+    ) -> tuple[float, int] | None:
         """The first surface below (x, y) between heights ``top`` and ``bottom`` [m], skipping Bullet ids in ``skip``.
 
         :returns: (height of the hit [m], Bullet id of the body hit), or None if nothing is there.
@@ -534,5 +538,8 @@ def _points(shape: Box | Cylinder | Sphere) -> npt.NDArray[np.float64]:
         h = shape.height / 2.0
         return np.vstack([np.hstack([rim, np.full((48, 1), -h)]), np.hstack([rim, np.full((48, 1), h)])])
     r = shape.radius
-    directions = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1) if (i, j, k) != (0, 0, 0)])
-    return r * directions / np.linalg.norm(directions, axis=1, keepdims=True)
+    directions: npt.NDArray[np.float64] = np.array(
+        [(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1) if (i, j, k) != (0, 0, 0)]
+    )
+    unit: npt.NDArray[np.float64] = directions / np.linalg.norm(directions, axis=1, keepdims=True)
+    return r * unit
