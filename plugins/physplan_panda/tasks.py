@@ -253,7 +253,7 @@ class _Run:
         self.recorder = Recorder(cell.scene.timestep)
         self.start_com_z = cell.scene.com_pose(body).position[2]
         self.began = time.perf_counter()
-        self.path: tuple[tuple[float, ...], ...] = ()
+        self.planned: tuple[tuple[float, ...], ...] = ()
         self.candidates = 0
         self.ik_calls = 0
         self.ik_attempts = 0
@@ -302,7 +302,7 @@ class _Run:
             object_pose=cell.scene.pose(body),
             grasp=grasp,
             placement=placement,
-            path=self.path,
+            path=self.planned,
             counts=Counts(
                 candidates=self.candidates,
                 ik_calls=self.ik_calls,
@@ -455,7 +455,7 @@ def pick(
         return run.finish(failures.status, failures.message("grasps", run.candidates))
 
     recorder, motion, grasp = run.recorder, settings.motion, plan.grasp
-    run.path = plan.transit
+    run.planned = plan.transit
     if max(abs(f - plan.opening) for f in arm.finger_positions()) > 1e-3:
         move_fingers(cell, plan.opening, recorder)
     outcome = follow(cell, plan.transit, recorder, motion)
@@ -706,7 +706,7 @@ def place(
         return run.finish(failures.status, failures.message("placements", run.candidates), grasp=grasp)
 
     recorder, motion, placement = run.recorder, settings.motion, plan.placement
-    run.path = plan.transit
+    run.planned = plan.transit
     outcome = follow(cell, plan.transit, recorder, motion)
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "transfer", grasp=grasp, placement=placement)
