@@ -55,8 +55,6 @@ class MotionSettings:
 
     :ivar speed_scale: fraction of the URDF velocity limits the timing may use (0, 1].
     :ivar acceleration: joint acceleration limit of the timing [rad/s²].
-    :ivar position_gain: Bullet's position gain of the joint motors (0, 1].
-    :ivar velocity_gain: Bullet's velocity gain of the joint motors.
     :ivar tracking_tolerance: largest |q − q_ref| [rad] of any joint before the
         arm counts as not following its path.
     :ivar saturation: fraction of the effort limit at which a joint counts as saturated.
@@ -68,8 +66,6 @@ class MotionSettings:
 
     speed_scale: float = 0.5
     acceleration: float = 2.0
-    position_gain: float = 0.3
-    velocity_gain: float = 1.0
     tracking_tolerance: float = 0.1
     saturation: float = 0.99
     slip_distance: float = 0.01
@@ -256,10 +252,6 @@ def follow(
     limits = [v * scale for v in arm.limits.velocity]
     q_ref, qd_ref = time_parameterize(waypoints, limits, settings.acceleration, scene.timestep)
     effort = np.array(arm.limits.effort)
-    forces = list(arm.limits.effort)
-    joints = list(arm.joints)
-    gains_p = [settings.position_gain] * ARM_JOINTS
-    gains_v = [settings.velocity_gain] * ARM_JOINTS
     goal = np.asarray(waypoints[-1], dtype=np.float64)
     zero = [0.0] * ARM_JOINTS
     saturated = np.zeros(ARM_JOINTS, dtype=np.int64)
@@ -272,17 +264,7 @@ def follow(
     for k in range(total):
         holding = k >= len(q_ref)
         target = goal.tolist() if holding else q_ref[k].tolist()
-        pybullet.setJointMotorControlArray(
-            arm.uid,
-            joints,
-            pybullet.POSITION_CONTROL,
-            targetPositions=target,
-            targetVelocities=zero if holding else qd_ref[k].tolist(),
-            forces=forces,
-            positionGains=gains_p,
-            velocityGains=gains_v,
-            physicsClientId=c,
-        )
+        cell.command_arm(target, zero if holding else qd_ref[k].tolist())
         pybullet.stepSimulation(physicsClientId=c)
         scene.steps += 1
         steps += 1
@@ -350,35 +332,17 @@ def move_fingers(
     still_steps: int = 12,
 ) -> tuple[float, float]:
     """Drive both fingers towards ``opening`` [m each] (force [N] each: the cell's finger force),
-    holding the arm where it is, until they arrive or stall; returns the finger openings reached [m]."""
+    holding the arm at its last reference, until they arrive or stall; returns the finger openings reached [m]."""
     arm, scene = cell.arm, cell.scene
     c = scene.client
     target = min(max(opening, 0.0), arm.finger_travel)
-    push = cell.finger_force if force is None else force
     hold = recorder.last_reference(cell)
-    pybullet.setJointMotorControlArray(
-        arm.uid,
-        list(arm.fingers),
-        pybullet.POSITION_CONTROL,
-        targetPositions=[target, target],
-        forces=[push, push],
-        positionGains=[0.3, 0.3],
-        physicsClientId=c,
-    )
+    cell.command_fingers(target, force)
     began = time.perf_counter()
     last = arm.finger_positions()
     still = 0
     for _ in range(max_steps):
-        pybullet.setJointMotorControlArray(
-            arm.uid,
-            list(arm.joints),
-            pybullet.POSITION_CONTROL,
-            targetPositions=hold,
-            targetVelocities=[0.0] * ARM_JOINTS,
-            forces=list(arm.limits.effort),
-            positionGains=[0.3] * ARM_JOINTS,
-            physicsClientId=c,
-        )
+        cell.command_arm(hold)
         pybullet.stepSimulation(physicsClientId=c)
         scene.steps += 1
         recorder.log(cell, hold)
@@ -421,7 +385,7 @@ def settle(
 ) -> SettleOutcome:
     """Step, the arm holding still, until every dynamic body moves slower than ``linear`` [m/s] and
     ``angular`` [rad/s] for ``quiet_steps`` steps in a row, or ``max_steps`` have passed."""
-    scene, arm = cell.scene, cell.arm
+    scene = cell.scene
     c = scene.client
     hold = recorder.last_reference(cell)
     names = scene.dynamic_names
@@ -430,16 +394,7 @@ def settle(
     began = time.perf_counter()
     steps = 0
     for _ in range(max_steps):
-        pybullet.setJointMotorControlArray(
-            arm.uid,
-            list(arm.joints),
-            pybullet.POSITION_CONTROL,
-            targetPositions=hold,
-            targetVelocities=[0.0] * ARM_JOINTS,
-            forces=list(arm.limits.effort),
-            positionGains=[0.3] * ARM_JOINTS,
-            physicsClientId=c,
-        )
+        cell.command_arm(hold)
         pybullet.stepSimulation(physicsClientId=c)
         scene.steps += 1
         steps += 1

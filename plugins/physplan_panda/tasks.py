@@ -494,18 +494,7 @@ def _up_in_object(pose: Pose) -> Vector:
 
 def _hold_fingers(cell: Workcell) -> None:
     """Keep the fingers where they are (they no longer touch the held object, which they would close through)."""
-    from physplan_pybullet.engine import pybullet
-
-    arm = cell.arm
-    now = list(arm.finger_positions())
-    pybullet.setJointMotorControlArray(
-        arm.uid,
-        list(arm.fingers),
-        pybullet.POSITION_CONTROL,
-        targetPositions=now,
-        forces=[cell.finger_force] * 2,
-        physicsClientId=cell.scene.client,
-    )
+    cell.command_fingers(max(cell.arm.finger_positions()))
 
 
 def _plan_pick(

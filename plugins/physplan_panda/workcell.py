@@ -13,6 +13,7 @@ Bullet's snapshots do not include constraints: :meth:`Workcell.save` and
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from physplan.errors import PhysicsError
@@ -49,10 +50,12 @@ class Held:
 
 @dataclass(frozen=True)
 class WorkcellState:
-    """A snapshot of the world and of the grasp (see :meth:`Workcell.save`)."""
+    """A snapshot of the world, of the grasp and of the motor commands (see :meth:`Workcell.save`)."""
 
     scene: SceneState
     held: Held | None
+    arm_command: tuple[tuple[float, ...], tuple[float, ...]] | None
+    finger_command: tuple[float, float] | None
 
 
 class Workcell:
@@ -65,6 +68,12 @@ class Workcell:
         the Panda hand's two fingers hold by friction (70 N continuous grip
         force each, friction coefficient 0.7).
     :param finger_force: the force [N] each finger closes with.
+    :param position_gain: Bullet's position gain of the joint motors (0, 1].
+    :param velocity_gain: Bullet's velocity gain of the joint motors.
+
+    Motor commands go through :meth:`command_arm` and :meth:`command_fingers`:
+    Bullet keeps a motor's last command across snapshots, so the cell
+    remembers them and :meth:`restore` sends them again.
     """
 
     def __init__(
@@ -74,6 +83,8 @@ class Workcell:
         *,
         grip_force_limit: float = 100.0,
         finger_force: float = 20.0,
+        position_gain: float = 0.3,
+        velocity_gain: float = 1.0,
     ) -> None:
         if arm.scene is not scene:
             raise PhysicsError("the arm belongs to another scene")
@@ -83,7 +94,49 @@ class Workcell:
         self.arm = arm
         self.grip_force_limit = float(grip_force_limit)
         self.finger_force = float(finger_force)
+        self.position_gain = float(position_gain)
+        self.velocity_gain = float(velocity_gain)
         self.held: Held | None = None
+        self._arm_command: tuple[tuple[float, ...], tuple[float, ...]] | None = None
+        self._finger_command: tuple[float, float] | None = None
+
+    # -- motors -----------------------------------------------------------------
+
+    def command_arm(self, positions: Sequence[float], velocities: Sequence[float] | None = None) -> None:
+        """Position-control the arm's joints towards ``positions`` [rad] at ``velocities`` [rad/s] (0 when None),
+        each motor's torque capped at the joint's effort limit."""
+        arm = self.arm
+        target = tuple(float(v) for v in positions)
+        speed = tuple(float(v) for v in velocities) if velocities is not None else (0.0,) * len(target)
+        pybullet.setJointMotorControlArray(
+            arm.uid,
+            arm.joints,
+            pybullet.POSITION_CONTROL,
+            targetPositions=target,
+            targetVelocities=speed,
+            forces=arm.limits.effort,
+            positionGains=(self.position_gain,) * len(target),
+            velocityGains=(self.velocity_gain,) * len(target),
+            physicsClientId=self.scene.client,
+        )
+        self._arm_command = (target, speed)
+
+    def command_fingers(self, opening: float, force: float | None = None) -> None:
+        """Position-control both fingers towards ``opening`` [m each] with at most ``force`` [N each]
+        (the cell's finger force when None)."""
+        arm = self.arm
+        push = self.finger_force if force is None else float(force)
+        target = min(max(float(opening), 0.0), arm.finger_travel)
+        pybullet.setJointMotorControlArray(
+            arm.uid,
+            arm.fingers,
+            pybullet.POSITION_CONTROL,
+            targetPositions=(target, target),
+            forces=(push, push),
+            positionGains=(self.position_gain, self.position_gain),
+            physicsClientId=self.scene.client,
+        )
+        self._finger_command = (target, push)
 
     # -- grasping -------------------------------------------------------------
 
@@ -154,11 +207,14 @@ class Workcell:
     # -- snapshots ------------------------------------------------------------------
 
     def save(self) -> WorkcellState:
-        """Snapshot the world and the grasp."""
-        return WorkcellState(self.scene.save(), self.held)
+        """Snapshot the world, the grasp and the motor commands."""
+        return WorkcellState(self.scene.save(), self.held, self._arm_command, self._finger_command)
 
     def restore(self, state: WorkcellState) -> None:
-        """Return to ``state``: bodies, joints, contacts and the grasp constraint."""
+        """Return to ``state``: bodies, joints, contacts, the grasp constraint and the motor commands.
+
+        A state saved before any command leaves the motors as they are.
+        """
         if self.held is not None:
             self.detach()
         self.scene.restore(state.scene)
@@ -167,3 +223,7 @@ class Workcell:
             self.held = Held(
                 held.body, held.grasp, held.object_in_tool, held.up, held.picked_from, self._constrain(held)
             )
+        if state.arm_command is not None:
+            self.command_arm(*state.arm_command)
+        if state.finger_command is not None:
+            self.command_fingers(*state.finger_command)
