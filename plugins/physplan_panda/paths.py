@@ -100,8 +100,9 @@ class PathResult:
     :ivar planner_checks: collision checks made by OMPL.
     :ivar verify_checks: checks made re-checking edges at the fine resolution (straight line included).
     :ivar simplify_checks: checks made by the shortcut phase.
-    :ivar planning_time: wall time of the OMPL calls and the re-checks [s] (reported, never a limit).
-    :ivar simplification_time: wall time of the shortcut phase [s].
+    :ivar planning_time: process CPU time of the straight-line check, the OMPL calls and the re-checks [s]
+        (reported, never a limit).
+    :ivar simplification_time: process CPU time of the shortcut phase [s].
     """
 
     status: PathStatus
@@ -221,7 +222,7 @@ def plan_path(
     for label, q in (("start", q0), ("goal", q1)):
         if len(q) != ARM_JOINTS or not limits.contains(q):
             raise PlanningError(f"the {label} configuration {q!r} is not 7 angles within the joint limits [rad]")
-    began = time.perf_counter()
+    began = time.process_time()
     count = _Counter(checker)
     if not count(q0):
         return PathResult(PathStatus.START_IN_COLLISION, (), "the start configuration is in collision", verify_checks=1)
@@ -233,7 +234,7 @@ def plan_path(
             (q0, q1),
             "the straight line is free",
             verify_checks=count.calls,
-            planning_time=time.perf_counter() - began,
+            planning_time=time.process_time() - began,
         )
     search = _Search(count, limits, rng, planner, budget.planner_checks)
     path = search.solve(q0, q1, coarse_resolution)
@@ -246,7 +247,7 @@ def plan_path(
         repairs += 1
         piece = search.solve(path[bad], path[bad + 1], fine_resolution)
         path = None if piece is None else path[:bad] + piece + path[bad + 2 :]
-    planning_time = time.perf_counter() - began
+    planning_time = time.process_time() - began
     if path is None:
         return PathResult(
             PathStatus.NO_PATH,
@@ -258,7 +259,7 @@ def plan_path(
             verify_checks=count.calls - search.planner_checks,
             planning_time=planning_time,
         )
-    began = time.perf_counter()
+    began = time.process_time()
     before = count.calls
     path = _shortcut(count, path, rng, fine_resolution, budget)
     simplify_checks = count.calls - before
@@ -271,7 +272,7 @@ def plan_path(
         verify_checks=before - search.planner_checks,
         simplify_checks=simplify_checks,
         planning_time=planning_time,
-        simplification_time=time.perf_counter() - began,
+        simplification_time=time.process_time() - began,
     )
 
 

@@ -127,7 +127,7 @@ class Recorder:
         self._tau: list[Sequence[float]] = []
         self._ref: list[Sequence[float]] = []
         self.physics_time = 0.0
-        """Wall time spent stepping and logging [s] (reported, never a limit)."""
+        """Process CPU time spent stepping and logging [s] (reported, never a limit)."""
 
     def log(self, cell: Workcell, reference: Sequence[float]) -> tuple[list[float], list[float], list[float]]:
         """Record the arm's state after a step, commanded ``reference``; returns (q, q̇, τ)."""
@@ -259,7 +259,7 @@ def follow(
     worst_error = 0.0
     peak = 0.0
     steps = 0
-    began = time.perf_counter()
+    began = time.process_time()
     total = len(q_ref) + settings.hold_steps
     for k in range(total):
         holding = k >= len(q_ref)
@@ -280,7 +280,7 @@ def follow(
         if cell.held is not None:
             distance, angle = cell.drift()
             if distance > settings.slip_distance or angle > settings.slip_angle:
-                recorder.physics_time += time.perf_counter() - began
+                recorder.physics_time += time.process_time() - began
                 return MotionOutcome(
                     MotionStatus.SLIPPED,
                     f"{cell.held.body!r} slipped {distance * 1000:.0f} mm / {math.degrees(angle):.0f}° in the hand "
@@ -292,7 +292,7 @@ def follow(
                     peak,
                 )
         if error > settings.tracking_tolerance:
-            recorder.physics_time += time.perf_counter() - began
+            recorder.physics_time += time.process_time() - began
             joint = int(np.argmax(np.abs(np.array(q) - np.array(target))))
             return MotionOutcome(
                 MotionStatus.NOT_FOLLOWING,
@@ -306,7 +306,7 @@ def follow(
             )
         if holding and float(np.abs(np.array(q) - goal).max()) < settings.arrival_tolerance:
             break
-    recorder.physics_time += time.perf_counter() - began
+    recorder.physics_time += time.process_time() - began
     return MotionOutcome(
         MotionStatus.DONE,
         "",
@@ -338,7 +338,7 @@ def move_fingers(
     target = min(max(opening, 0.0), arm.finger_travel)
     hold = recorder.last_reference(cell)
     cell.command_fingers(target, force)
-    began = time.perf_counter()
+    began = time.process_time()
     last = arm.finger_positions()
     still = 0
     for _ in range(max_steps):
@@ -354,7 +354,7 @@ def move_fingers(
         still = still + 1 if moved < 1e-5 else 0
         if still >= still_steps:
             break
-    recorder.physics_time += time.perf_counter() - began
+    recorder.physics_time += time.process_time() - began
     return last
 
 
@@ -391,7 +391,7 @@ def settle(
     names = scene.dynamic_names
     quiet = 0
     fastest, speed = "", 0.0
-    began = time.perf_counter()
+    began = time.process_time()
     steps = 0
     for _ in range(max_steps):
         cell.command_arm(hold)
@@ -410,7 +410,7 @@ def settle(
                 moving = True
         quiet = 0 if moving else quiet + 1
         if quiet >= quiet_steps:
-            recorder.physics_time += time.perf_counter() - began
+            recorder.physics_time += time.process_time() - began
             return SettleOutcome(True, steps, fastest if speed > 0 else "", speed)
-    recorder.physics_time += time.perf_counter() - began
+    recorder.physics_time += time.process_time() - began
     return SettleOutcome(False, steps, fastest, speed)

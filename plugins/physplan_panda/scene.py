@@ -12,10 +12,11 @@ convex decomposition (:func:`physplan_panda.meshes.convex_decomposition`).
 Static meshes keep their exact, possibly concave, triangles.
 
 The scene talks to pybullet through its functional API with an explicit
-client id, not through ``pybullet_utils.bullet_client.BulletClient``: that
-wrapper builds a ``functools.partial`` on every call, which made a
-collision check of the arm about twice as slow (the planners call it tens of
-thousands of times).
+client id (:attr:`Scene.client`), not through
+``pybullet_utils.bullet_client.BulletClient``: that wrapper builds a
+``functools.partial`` on every call, measured at 2.8 µs instead of 1.1 µs for
+``getAABB``; a collision check of the arm makes 15 to 25 such calls and the
+planners make tens of thousands of checks per query.
 """
 
 from __future__ import annotations

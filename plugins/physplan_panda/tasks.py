@@ -76,6 +76,8 @@ class Status(StrEnum):
     """No spot in the target has a support under the object."""
     NO_IK = "no-ik"
     NO_PATH = "no-path"
+    MISSED_GRASP = "missed-grasp"
+    """The fingers closed without both touching the object."""
     NOT_FOLLOWING = "not-following"
     """The arm fell behind its path in physics (blocked, or overloaded within the grip's limit)."""
     SLIPPED = "slipped"
@@ -192,13 +194,17 @@ class Counts:
 
 @dataclass(frozen=True)
 class Timing:
-    """Where the wall time went [s] (measured, never a limit).
+    """Where the time went [s], measured, never a limit.
+
+    Process CPU time (``time.process_time``), which a busy machine does not
+    inflate the way it inflates wall time; :attr:`wall` is the call's wall time.
 
     :ivar ik: inverse kinematics (its collision checks included).
     :ivar planning: path planning: straight-line checks, OMPL and the fine re-checks.
     :ivar simplification: shortcutting paths.
     :ivar physics: stepping the simulation and logging it.
-    :ivar total: the whole call.
+    :ivar total: the whole call (also the approach and lift line checks, grasp sampling, snapshots).
+    :ivar wall: the whole call's wall time.
     """
 
     ik: float = 0.0
@@ -206,6 +212,7 @@ class Timing:
     simplification: float = 0.0
     physics: float = 0.0
     total: float = 0.0
+    wall: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -252,7 +259,8 @@ class _Run:
         self.body = body
         self.recorder = Recorder(cell.scene.timestep)
         self.start_com_z = cell.scene.com_pose(body).position[2]
-        self.began = time.perf_counter()
+        self.began = time.process_time()
+        self.began_wall = time.perf_counter()
         self.planned: tuple[tuple[float, ...], ...] = ()
         self.candidates = 0
         self.ik_calls = 0
@@ -271,7 +279,7 @@ class _Run:
     def ik(self, solution: IkSolution, began: float) -> IkSolution:
         self.ik_calls += 1
         self.ik_attempts += solution.attempts
-        self.ik_time += time.perf_counter() - began
+        self.ik_time += time.process_time() - began
         return solution
 
     def path(self, result: PathResult) -> PathResult:
@@ -317,7 +325,8 @@ class _Run:
                 planning=self.planning_time,
                 simplification=self.simplification_time,
                 physics=recorder.physics_time,
-                total=time.perf_counter() - self.began,
+                total=time.process_time() - self.began,
+                wall=time.perf_counter() - self.began_wall,
             ),
         )
 
@@ -398,7 +407,7 @@ def _ik(
     restarts: int,
     checker: CollisionChecker,
 ) -> IkSolution:
-    began = time.perf_counter()
+    began = time.process_time()
     solution = run.cell.arm.inverse_kinematics(target, rng, start=start, restarts=restarts, accept=checker.collision)
     return run.ik(solution, began)
 
@@ -417,13 +426,15 @@ def pick(
     The seed drives every random choice (grasps, IK restarts, planners): the
     same call on the same world gives the same result.
 
-    :raises PlanningError: when the hand already holds something.
+    :raises PlanningError: when the hand already holds something or ``body`` is static.
     """
     budget = budget or Budget()
     settings = settings or TaskSettings()
     if cell.held is not None:
         raise PlanningError(f"cannot pick {body!r}: the hand already holds {cell.held.body!r}")
     scene, arm = cell.scene, cell.arm
+    if scene.spec(body).is_static:
+        raise PlanningError(f"cannot pick {body!r}: it is static (mass 0)")
     run = _Run(cell, body)
     rng = np.random.default_rng(seed)
     start_pose = scene.pose(body)
@@ -464,7 +475,14 @@ def pick(
     outcome = follow(cell, [plan.near, plan.at], recorder, motion, speed_scale=settings.approach_speed)
     if outcome.status is not MotionStatus.DONE:
         return run.finish(Status.NOT_FOLLOWING, f"approach: {outcome.message}", grasp=grasp)
-    move_fingers(cell, 0.0, recorder)
+    reached = move_fingers(cell, 0.0, recorder)
+    touching = {point[4] for point in scene.contacts(body, arm.uid) if point[8] < 1e-3}
+    if not set(arm.finger_links) <= touching:
+        return run.finish(
+            Status.MISSED_GRASP,
+            f"the fingers closed to {2 * min(reached) * 1000:.0f} mm without both touching {body!r}",
+            grasp=grasp,
+        )
     cell.attach(body, grasp, up=_up_in_object(start_pose), picked_from=start_pose)
     _hold_fingers(cell)
     z_before = scene.pose(body).position[2]

@@ -33,6 +33,7 @@ from physplan_panda import (
     Scene,
     Sphere,
     Status,
+    Surface,
     Workcell,
     convex_decomposition,
     pick,
@@ -108,6 +109,19 @@ def test_a_light_cube_is_picked_and_placed_upright_inside_the_tray(cache: Path) 
         assert result.work == pytest.approx(float(np.abs(trajectory.tau * trajectory.qd).sum()) / 240.0)
         assert result.counts.ik_calls >= 3
         assert result.timing.physics > 0
+
+
+def test_a_cube_is_placed_on_a_surface_within_its_extent(cache: Path) -> None:
+    cell = tabletop(cache)
+    assert pick(cell, "cube", seed=2).solved
+    extent = (0.3, 0.45, -0.45, -0.3)
+    result = place(cell, "cube", Surface("table", extent), seed=2)
+    assert result.status is Status.SOLVED, result.message
+    x, y, z = cell.scene.com_pose("cube").position
+    assert extent[0] <= x <= extent[1]
+    assert extent[2] <= y <= extent[3]
+    assert z == pytest.approx(0.025, abs=2e-3)
+    assert cell.scene.contacts("cube", "table")
 
 
 def test_a_cube_too_heavy_for_the_arm_fails_naming_the_payload_and_the_limit(cache: Path) -> None:
