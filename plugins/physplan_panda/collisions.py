@@ -42,7 +42,9 @@ class CollisionChecker:
 
     :param arm: the arm; its scene holds the obstacles.
     :param margin: clearance [m] required between the arm (and held body) and the scene.
-    :param ignore: scene bodies the arm may touch (the object it is about to grasp).
+    :param ignore: scene bodies the arm may touch.
+    :param touch: scene bodies only the fingers may touch (the object about to be grasped or just released:
+        the palm and the rest of the arm keep the margin from it).
     :param attached: a body moving with the hand, or None.
     :param attached_ignore: scene bodies the held body may touch (its support while it is lifted off).
     :param fingers: finger openings [m] during the motion (the fingers' state now when None).
@@ -55,6 +57,7 @@ class CollisionChecker:
         *,
         margin: float = 0.01,
         ignore: Iterable[str] = (),
+        touch: Iterable[str] = (),
         attached: Attachment | None = None,
         attached_ignore: Iterable[str] = (),
         fingers: Sequence[float] | None = None,
@@ -80,6 +83,11 @@ class CollisionChecker:
             com = attached.object_in_tool @ scene.com_offset(attached.body)
             self._held_com_in_tool = (com.position, com.orientation)
         self._obstacles = [(scene.body_id(name), name) for name in scene.names if name not in skip]
+        touched = set(touch)
+        # Per obstacle, the arm links whose closeness to it does not count: always the base (it never
+        # moves, so whatever it stands on is not a collision of the motion), the fingers for ``touch``.
+        hand_tips = {-1, *arm.finger_links}
+        self._exempt = [hand_tips if name in touched else {-1} for _, name in self._obstacles]
         held_skip = set(attached_ignore) | skip
         self._held_obstacles = [(scene.body_id(name), name) for name in scene.names if name not in held_skip]
         # Obstacles do not move during a query: their boxes are read once.
@@ -148,8 +156,8 @@ class CollisionChecker:
         near = np.nonzero(((self._low <= high) & (self._high >= low)).all(axis=1))[0]
         for k in near.tolist():
             body, name = self._obstacles[k]
-            # The base link never moves: whatever it stands on or touches is not a collision of the motion.
-            points = [p for p in closest(uid, body, self.margin, physicsClientId=c) if p[3] != -1]
+            exempt = self._exempt[k]
+            points = [p for p in closest(uid, body, self.margin, physicsClientId=c) if p[3] not in exempt]
             if points:
                 point = min(points, key=lambda p: p[8])
                 return f"{self.arm.link_names[point[3]]} within {point[8] * 1000:.1f} mm of {name!r}"

@@ -35,6 +35,10 @@ _DOWN = quaternion_about((1.0, 0.0, 0.0), math.pi)
 """Tool z pointing down the object's −z, tool y along the object's −y."""
 _FINGERTIP_BELOW_TOOL = 0.011
 """The fingertips reach this far [m] past the tool frame along its z axis (measured on the URDF's finger mesh)."""
+_PALM_ABOVE_TOOL = 0.037
+"""Between the fingers, the hand's collision hull comes down to this far [m] above the tool frame (measured)."""
+_PALM_CLEARANCE = 0.012
+"""Gap [m] kept between the palm and the top of an object grasped from above."""
 
 
 @dataclass(frozen=True)
@@ -131,7 +135,8 @@ def top_grasps(shape: Shape, *, max_width: float = 0.1, approach: float = 0.08) 
 
     The tool frame sits on the object's vertical axis, its z axis down, at a
     depth below the top that keeps the fingertips about 2 cm above the
-    support for objects of 5 cm and more (half the height for taller objects).
+    support and the palm 12 mm above the object's top: 20 mm for a 5 cm
+    cube, 25 mm for anything taller than 5.5 cm.
     A box gets one family per pair of opposite faces whose distance fits
     between the fingers (``max_width`` [m]), each with the two angles that
     keep the fingers on those faces; cylinders and spheres get any angle.
@@ -169,4 +174,5 @@ def top_grasps(shape: Shape, *, max_width: float = 0.1, approach: float = 0.08) 
 
 def _depth(height: float) -> float:
     """Depth [m] of the tool frame below the object's top."""
-    return min(height / 2.0, max(height - 0.019 - _FINGERTIP_BELOW_TOOL, 0.01))
+    clear_of_support = max(height - 0.019 - _FINGERTIP_BELOW_TOOL, 0.01)
+    return min(height / 2.0, clear_of_support, _PALM_ABOVE_TOOL - _PALM_CLEARANCE)

@@ -31,6 +31,7 @@ from typing import ClassVar
 
 import numpy as np
 from physplan.errors import PlanningError
+from physplan_pybullet.engine import pybullet
 
 from physplan_panda.arm import IkSolution
 from physplan_panda.collisions import Attachment, CollisionChecker
@@ -364,17 +365,19 @@ class _Failures:
         return f"none of {tried} {what} worked: {shown}" if shown else f"no {what} to try"
 
 
-def _support_bodies(cell: Workcell, body: str) -> tuple[str, ...]:
-    """Scene bodies touching ``body`` now (what it rests on)."""
+def _support_bodies(cell: Workcell, body: str, within: float = 2e-3) -> tuple[str, ...]:
+    """Scene bodies within ``within`` [m] of ``body`` now (what it rests on or leans against).
+
+    Measured by distance, not by Bullet's contact points, which exist only after a step.
+    """
     scene = cell.scene
     uid = scene.body_id(body)
-    names = set()
-    for point in scene.contacts(body):
-        other = point[2] if point[1] == uid else point[1]
-        name = scene.name_of(other)
-        if name is not None and name != body and point[8] < 1e-3:
-            names.add(name)
-    return tuple(sorted(names))
+    names = [
+        name
+        for name in scene.names
+        if name != body and pybullet.getClosestPoints(uid, scene.body_id(name), within, physicsClientId=scene.client)
+    ]
+    return tuple(names)
 
 
 def _line_ok(
@@ -538,7 +541,7 @@ def _plan_pick(
         if opening not in checkers:
             checkers[opening] = (
                 run.checker(CollisionChecker(arm, margin=settings.margin, fingers=open_fingers)),
-                run.checker(CollisionChecker(arm, margin=settings.margin, ignore=(body,), fingers=open_fingers)),
+                run.checker(CollisionChecker(arm, margin=settings.margin, touch=(body,), fingers=open_fingers)),
             )
         transit, approach = checkers[opening]
         lifting = run.checker(
@@ -808,7 +811,7 @@ def _plan_place(
     carried = Attachment(body, held.object_in_tool)
     tool_in_object = held.object_in_tool.inverse()
     transfer = run.checker(CollisionChecker(arm, margin=settings.margin, attached=carried, fingers=fingers))
-    retreat = run.checker(CollisionChecker(arm, margin=settings.margin, ignore=(body,), fingers=open_fingers))
+    retreat = run.checker(CollisionChecker(arm, margin=settings.margin, touch=(body,), fingers=open_fingers))
     upright = held.picked_from.orientation
     skip = {arm.uid, scene.body_id(body)}
     spots = 0

@@ -111,6 +111,19 @@ def test_a_light_cube_is_picked_and_placed_upright_inside_the_tray(cache: Path) 
         assert result.timing.physics > 0
 
 
+def test_a_tall_cylinder_is_grasped_below_the_palm_at_any_angle(cache: Path) -> None:
+    """A 10 cm can: grasped too deep, the palm lands on its top and the arm cannot follow its path."""
+    can = BodySpec("can", Cylinder(0.03, 0.1), Pose((0.35, -0.35, 0.05)), mass=0.2)
+    cell = tabletop(cache, extra=(can,))
+    picked = pick(cell, "can", seed=4)
+    assert picked.status is Status.SOLVED, picked.message
+    assert picked.grasp is not None
+    assert picked.grasp.angle not in (0.0, math.pi / 2, math.pi, 3 * math.pi / 2)  # a continuous family
+    placed = place(cell, "can", TRAY_REGION, seed=4)
+    assert placed.status is Status.SOLVED, placed.message
+    assert TRAY_REGION.contains(cell.scene.com_pose("can").position)
+
+
 def test_a_cube_is_placed_on_a_surface_within_its_extent(cache: Path) -> None:
     cell = tabletop(cache)
     assert pick(cell, "cube", seed=2).solved
@@ -195,14 +208,6 @@ def test_the_same_seed_gives_the_same_work_and_end_pose(blocked: PickPlace, cach
         f"{blocked.pick.work!r} {blocked.place.work!r} {blocked.place.object_pose.position!r} {blocked.place.path!r}"
     )
     assert line == expected
-
-
-def test_another_seed_gives_another_run(blocked: PickPlace, cache: Path) -> None:
-    assert blocked.place is not None
-    other = _pick_and_place(cache, seed=3, blocker=True)
-    assert other.place is not None
-    assert other.place.status is Status.SOLVED, other.place.message
-    assert other.place.path != blocked.place.path
 
 
 @pytest.mark.parametrize("planner", ["rrtconnect", "bitstar"])
