@@ -627,12 +627,19 @@ class _Payload:
         if self.weight > self.grip_limit:
             parts.append(f"its weight {self.weight:.0f} N exceeds the grip's force limit of {self.grip_limit:.0f} N")
         ratios = [abs(t) / lim for t, lim in zip(self.torques, self.limits, strict=True)]
-        worst = int(np.argmax(ratios))
-        verb = "above" if ratios[worst] > 1 else "within"
-        parts.append(
-            f"holding it at the lift pose needs {abs(self.torques[worst]):.1f} N·m at {self.names[worst]}, "
-            f"{verb} its effort limit of {self.limits[worst]:.0f} N·m"
-        )
+        over = [k for k in np.argsort(ratios)[::-1].tolist() if ratios[k] > 1.0]
+        if over:
+            needs = ", ".join(
+                f"{abs(self.torques[k]):.1f} N·m at {self.names[k]} (effort limit {self.limits[k]:.0f} N·m)"
+                for k in over
+            )
+            parts.append(f"holding it at the lift pose needs {needs}")
+        else:
+            k = int(np.argmax(ratios))
+            parts.append(
+                f"holding it at the lift pose needs {abs(self.torques[k]):.1f} N·m at {self.names[k]}, "
+                f"within its effort limit of {self.limits[k]:.0f} N·m"
+            )
         return f"payload {self.mass:g} kg: " + "; ".join(parts)
 
 

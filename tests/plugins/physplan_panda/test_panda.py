@@ -6,6 +6,7 @@ Fixed seeds and budgets (collision-check counts), never wall-clock limits.
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
 import textwrap
@@ -143,12 +144,23 @@ def test_a_cube_too_heavy_for_the_arm_fails_naming_the_payload_and_the_limit(cac
     assert result.status is Status.TOO_HEAVY, result.message
     assert "payload 20 kg" in result.message
     assert "grip's force limit of 100 N" in result.message
-    assert "effort limit" in result.message
+    assert "effort limit 87 N·m" in result.message
     # What physics did: the cube came out of the hand during the lift and lies near where it was.
     assert "lift:" in result.message
     assert "slipped" in result.message
     assert run.cell.held is None
     assert result.object_pose.position[2] < 0.05
+
+
+def test_with_a_grip_that_holds_the_joints_give_way(cache: Path) -> None:
+    cell = tabletop(cache, cube_mass=20.0, grip_force_limit=2000.0)
+    result = pick(cell, "cube", seed=SEED)
+    assert result.status is Status.TOO_HEAVY, result.message
+    assert re.search(r"needs .*\d+\.\d N·m at panda_joint2 \(effort limit 87 N·m\)", result.message)
+    assert "fell 0.10 rad behind its reference" in result.message
+    assert "at its torque limit" in result.message
+    # The motors never exceed their limits: the arm sags instead.
+    assert np.all(np.abs(result.trajectory.tau) <= np.array(cell.arm.limits.effort) * 1.0001)
 
 
 def test_a_blocked_transfer_gets_a_path_free_at_one_hundredth_of_a_radian(blocked: PickPlace) -> None:
