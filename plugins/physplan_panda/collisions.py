@@ -1,10 +1,12 @@
 """Collision queries of the arm (and what it holds) against a scene, with a clearance margin.
 
-A configuration is *free* when every arm link, and the held object, stays at
-least ``margin`` [m] away from every scene body that is not ignored, and no
-two arm links more than two links apart along the chain come within
-``self_margin``. Closer pairs (a link and its neighbours) always touch in
-Panda's meshes and are never checked.
+A configuration is *free* when every moving arm link, and the held object,
+stays at least ``margin`` [m] away from every scene body that is not
+ignored, and no two arm links more than two links apart along the chain come
+within ``self_margin``. Closer pairs (a link and its neighbours) always touch
+in Panda's meshes and are never checked; nor is the base link, which never
+moves (whatever it stands on is not a collision of a motion). Bodies in
+``touch`` may be touched by the fingers only.
 
 A query teleports the arm and the held object: run queries inside a scene
 snapshot (:meth:`~physplan_panda.scene.Scene.save` / ``restore``).

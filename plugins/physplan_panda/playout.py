@@ -11,8 +11,10 @@ counts as work too.
 
 A path (straight lines between waypoints in joint space) is timed
 rest-to-rest per segment with a trapezoidal speed profile within a fraction of
-the URDF's velocity limits and an acceleration limit: the arm stops at every
-waypoint, which keeps it exactly on the checked segments.
+the URDF's velocity limits and an acceleration limit: the reference stops at
+every waypoint, so it never leaves the checked segments (corners are not
+rounded off); the arm follows it within the tracking error reported
+(about 5 mrad in the tabletop scene).
 
 While an object is held, every step compares its pose in the hand with the
 pose at grasp time: a drift beyond the slip thresholds ends the motion as a

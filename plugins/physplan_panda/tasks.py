@@ -2,8 +2,9 @@
 
 :func:`pick` — for grasp candidates drawn from the seed: IK for the
 pre-grasp, grasp and lift poses, a transit path to the pre-grasp; then in
-physics: transit, approach, close the fingers, attach, lift, and check that
-the object rose with the hand.
+physics: transit, approach, close the fingers (both must touch the object),
+attach it to the hand with a constraint whose force limit is the grip's,
+lift, and check that the object rose with the hand without slipping.
 
 :func:`place` — for placements drawn from the seed inside the target: IK for
 the pre-place, place and retreat poses, a transfer path carrying the object;
@@ -17,7 +18,10 @@ no path) leaves the world as it was; a failure in physics (slip, drop, the
 arm unable to follow) leaves it as physics left it.
 
 Both return a :class:`Result`; they raise only for requests that make no
-sense (picking while holding, placing what is not held).
+sense (picking while holding or picking a static body, placing what is not
+held). Candidates are tried in order and the first one whose IK and paths
+are all found is played out: there is no second attempt after a failure in
+physics.
 """
 
 from __future__ import annotations
