@@ -99,6 +99,10 @@ class Workcell:
         self.held: Held | None = None
         self._arm_command: tuple[tuple[float, ...], tuple[float, ...]] | None = None
         self._finger_command: tuple[float, float] | None = None
+        # Hold everything where it is, so that every snapshot carries a motor command to restore
+        # (Bullet's default motors would otherwise drive the arm until the first command).
+        self.command_arm(arm.configuration())
+        self.command_fingers(max(arm.finger_positions()))
 
     # -- motors -----------------------------------------------------------------
 
@@ -211,10 +215,7 @@ class Workcell:
         return WorkcellState(self.scene.save(), self.held, self._arm_command, self._finger_command)
 
     def restore(self, state: WorkcellState) -> None:
-        """Return to ``state``: bodies, joints, contacts, the grasp constraint and the motor commands.
-
-        A state saved before any command leaves the motors as they are.
-        """
+        """Return to ``state``: bodies, joints, contacts, the grasp constraint and the motor commands."""
         if self.held is not None:
             self.detach()
         self.scene.restore(state.scene)

@@ -222,6 +222,18 @@ def test_the_same_seed_gives_the_same_work_and_end_pose(blocked: PickPlace, cach
     assert line == expected
 
 
+def test_a_snapshot_of_the_start_repeats_a_pick_exactly(cache: Path) -> None:
+    cell = tabletop(cache)
+    start = cell.save()
+    first = pick(cell, "cube", seed=3)
+    cell.restore(start)
+    second = pick(cell, "cube", seed=3)
+    fresh = pick(tabletop(cache), "cube", seed=3)
+    assert first.solved
+    assert first.work == second.work == fresh.work
+    assert first.object_pose == second.object_pose == fresh.object_pose
+
+
 @pytest.mark.parametrize("planner", ["rrtconnect", "bitstar"])
 def test_ompl_queries_repeat_after_queries_with_other_seeds(cache: Path, planner: str) -> None:
     cell = tabletop(cache, blocker=True)
