@@ -16,6 +16,15 @@ m·g·Δz, collision checks and OMPL calls. Then per scene and task the success
 rate and medians.
 
 The exit status is 1 when a task failed for some seed.
+
+Measured (2 shared cores, load 12-15, so wall is 3x CPU): seeds 1-20 solved
+20/20 in both scenes, seeds 1-5 also with BITstar. Medians over seeds 1-5 in
+CPU seconds: pick 0.20-0.25 (physics 0.15, planning 0.04, IK 0.01; about
+1,000 steps, 40-50 J); place into the open tray 0.24-0.31 (physics 0.2;
+900 steps, 21 J); place over the wall 0.77-1.1 (shortcuts 0.45-0.54,
+OMPL and re-checks 0.13-0.19, physics 0.24-0.28; 1,300 steps, 47 J). Without
+shortcuts the transfer over the wall costs 139-155 J of joint work instead
+of 47-60 J.
 """
 
 from __future__ import annotations
