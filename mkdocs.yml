@@ -42,6 +42,7 @@ nav:
   - Plugin author guide:
       - Overview and packaging: plugins/index.md
       - "Worked example: a cost model": plugins/cost-model.md
+      - "Worked example: a kind of action": plugins/action-kind.md
       - A propagator: plugins/propagator.md
       - A task planner: plugins/task-planner.md
       - A motion planner: plugins/motion-planner.md
