@@ -1,0 +1,16 @@
+(define (problem pb4)
+   (:domain blocksworld)
+   (:objects 
+     table red-tray blue-tray - surface
+     a b c d e - objs )
+   (:init 
+          (on-surface a blue-tray) (on-surface b table) (on-surface c table)
+	  (on d b) (on e c)
+          (clear a) (clear e) (clear d)
+          (arm-empty) )
+   (:goal (or
+    (and (on-surface a table) (on e d) (on d c) (on c b) (on b a))
+    (and (on-surface a blue-tray) (on e d) (on d c) (on c b) (on b a))
+    (and (on-surface a red-tray) (on e d) (on d c) (on c b) (on b a))
+))
+
