@@ -38,9 +38,10 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import physplan
+from physplan.actions.requests import motion_request
 from physplan.models import ActionStatus, GroundAction
-from physplan.physics.playout import ActionTask, evaluate_action, motion_request
-from physplan_papercost.cost import control_push_cost, push_cost
+from physplan.physics.playout import ActionTask, evaluate_action
+from physplan_pushing.terms import contact_power, control_power
 
 SCENARIO = "balanced-rooms"
 PUSH_C = GroundAction.parse("(push robot box_c m_c corridor2 p5 p3)")
@@ -103,8 +104,8 @@ def measure_push(physics: str, mass: float, friction: float, seeds: Sequence[int
             samples.failed += 1
             continue
         apps = outcome.applications
-        samples.contact.append(push_cost(apps, index))
-        samples.control.append(control_push_cost(apps, index))
+        samples.contact.append(contact_power(apps, index))
+        samples.control.append(control_power(apps, index))
         samples.work.append(sum(a.impulses[index] / a.duration * a.displacements[index] for a in apps))
         samples.distance.append(sum(a.displacements[index] for a in apps))
     return samples

@@ -67,7 +67,7 @@ def test_console_script_error_has_no_traceback(tmp_path) -> None:
 
 
 def test_unknown_scenario_is_a_scenario_error() -> None:
-    with pytest.raises(ScenarioError, match="no-such-world: no such file or bundled scenario; bundled:"):
+    with pytest.raises(ScenarioError, match="no-such-world: no such file or installed scenario; installed:"):
         physplan.load_scenario("no-such-world")
     with pytest.raises(ScenarioError, match="missing.ttl: no such file"):
         physplan.load_scenario("missing.ttl")

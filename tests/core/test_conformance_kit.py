@@ -100,9 +100,6 @@ class AcceptsNaN(Wrapper):
 
 
 class FrictionTooWeak(Wrapper):
-    def sliding_force(self, name: str) -> float:
-        return self.inner.sliding_force(name) / 2
-
     def reset(self, world: World) -> None:
         self.inner.reset(world)
         for pivot in self.inner._pivots:
@@ -164,7 +161,7 @@ def test_a_sound_wrapper_passes_agreement() -> None:
         (NonDeterministic, "determinism", "two fresh propagators"),
         (LossyState, "round_trip", "not bit-identical"),
         (AcceptsNaN, "bad_input", "NaN robot x was accepted"),
-        (FrictionTooWeak, "push_threshold", "sliding_force"),
+        (FrictionTooWeak, "push_threshold", r"0.75·μ·m·g moved .* \(expected < 1 mm\)"),
         (IgnoresGravity, "push_threshold", "g = 1.62"),
         (Anisotropic, "isotropy", "not isotropic"),
         (WallsArePorous, "wall", "beyond the wall"),

@@ -45,11 +45,11 @@ def test_plugins_json_lists_the_example(installed_example: Path, tmp_path: Path)
     proc = _run(installed_example, "-m", "physplan", "plugins", "--json", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     infos = {info["name"]: info for info in json.loads(proc.stdout)}
-    energy = infos["energy"]
-    assert energy["distribution"] == "physplan-example"
-    assert energy["version"] == "0.1.0"
-    assert energy["components"] == {"cost": ["energy"]}
-    assert energy["errors"] == []
+    example = infos["example"]
+    assert example["distribution"] == "physplan-example"
+    assert example["version"] == "0.1.0"
+    assert example["components"] == {"action": ["pull"], "cost": ["energy"], "scenario": ["pull-world"]}
+    assert example["errors"] == []
 
 
 def test_example_cost_model_is_selectable_by_name(installed_example: Path, tmp_path: Path) -> None:
@@ -66,7 +66,7 @@ def test_example_cost_model_is_selectable_by_name(installed_example: Path, tmp_p
     )
     proc = _run(installed_example, "-c", code, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.split() == ["energy", "10.0", "True"]
+    assert proc.stdout.split() == ["example", "10.0", "True"]
 
 
 def test_run_prints_the_example_models_own_units_and_no_alpha(installed_example: Path, tmp_path: Path) -> None:

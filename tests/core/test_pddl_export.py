@@ -117,7 +117,7 @@ def test_domain_text_details() -> None:
     assert ":effect (on ?l))" in text
     assert ":effect (not (ready)))" in text
     assert "(:action noop\n    :parameters ()\n    :precondition (and)\n    :effect (and))" in text
-    assert "; motion: none; roles: object=?l" in text
+    assert "; kind: none; roles: object=?l" in text
     assert requirements(DOMAIN) == (":strips", ":typing", ":negative-preconditions")
 
 

@@ -229,7 +229,10 @@ def test_unknown_capabilities_and_bad_names_are_the_plugins_error(plugin_sandbox
     assert set(physplan.components("propagator")) == {"fine"}
     assert physplan.components("cost") == {}
     reasons = " | ".join(e.reason for e in sandbox.manager.errors)
-    assert "declares unknown capability 'loud'; a propagator may declare: 2d, exact-state, freeze, reference" in reasons
+    assert (
+        "declares unknown capability 'loud'; a propagator may declare: 3d, articulated, attach, exact-state, "
+        "freeze, grasp, planar, reference" in reasons
+    )
     assert "invalid cost name 'Shouty Name'" in reasons
 
 
@@ -248,7 +251,7 @@ def test_create_checks_the_protocol(plugin_sandbox) -> None:
     sandbox.register(Plugin(), "half")
     with pytest.raises(
         physplan.PluginError,
-        match=r"propagator 'half' \(plugin 'half'\) built a Half, which is not a Propagator; it lacks freeze, get_state, sliding_force, set_state, step",
+        match=r"propagator 'half' \(plugin 'half'\) built a Half, which is not a Propagator; it lacks freeze, get_state, set_state, step",
     ):
         physplan.component("propagator", "half").create()
 

@@ -70,7 +70,7 @@ def test_bad_options_are_one_line_exit_2(
 def test_unknown_scenario(physplan_cli: Any) -> None:
     line = _one_error_line(physplan_cli("run", "four-rooms", "--quiet"))
     assert "four-rooms" in line
-    assert "bundled: " in line
+    assert "installed: " in line
 
 
 def test_scenario_without_a_plan_exits_1(physplan_cli: Any) -> None:

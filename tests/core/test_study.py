@@ -48,7 +48,7 @@ def test_each_run_is_one_line_with_its_report_configuration_and_a_ranking_per_mu
         assert record["error"] is None
         assert record["configuration"]["physics"] == "pymunk"
         assert record["configuration"]["scenario"] == "two-rooms"
-        assert record["report"]["schema_version"] == 3
+        assert record["report"]["schema_version"] == 4
         assert record["report"]["seed"] == seed
         assert [r["mu"] for r in record["rankings"]] == [0.0, 0.5, 1.0]
         assert record["execution"]["executor"] == "local"
@@ -244,7 +244,7 @@ def test_bad_studies_are_one_line_exit_2_and_write_nothing(
     [
         (("two-rooms",), "give --out DIR"),
         (("--out", "s"), "give a SCENARIO"),
-        (("four-rooms", "--out", "s"), "four-rooms: no such file or bundled scenario"),
+        (("four-rooms", "--out", "s"), "four-rooms: no such file or installed scenario"),
         (("two-rooms", "--out", "file.txt"), "file.txt: is a file; give a folder for the study's results"),
         (("two-rooms", "--out", "missing/s"), "missing/s: the folder missing does not exist"),
         (("-f", "none.toml", "--out", "s"), "none.toml: cannot read the study file"),

@@ -140,7 +140,7 @@ def test_run_and_execute_agree_with_a_third_party_planner(plugin_sandbox: Any, m
     options = {"physics": "kinematic", "motion": "beeline", "cost": "seconds", "max_plans": 1}
     report = physplan.run(moves_only, **options)
     (evaluation,) = report.evaluations
-    assert [o.kind.value for o in evaluation.outcomes] == ["move"]
+    assert [o.kind for o in evaluation.outcomes] == ["move"]
     assert evaluation.feasible
     assert [c.heading for c in report.cost.components] == ["time (s)"]
     assert report.cost.score is None

@@ -152,7 +152,7 @@ def _print_summary(summary: dict[str, Any], console: Console) -> None:
     for action in summary["actions"]:
         params = " ".join(f"{p['name']} - {p['type']}" for p in action["parameters"])
         console.print(f"  ({action['name']} {params})", markup=False)
-        console.print(f"      motion: {action['motion']}", markup=False)
+        console.print(f"      kind: {action['kind'] or 'none'}", markup=False)
         if action["roles"]:
             roles = " ".join(f"{role}={param}" for role, param in action["roles"].items())
             console.print(f"      roles: {roles}", markup=False)

@@ -155,7 +155,7 @@ def test_repr_is_short_and_notebooks_get_html(report: physplan.Report) -> None:
         ("{ not json", r"not JSON: .* at line 1, column 3"),
         ("[1, 2]", r"not a physplan report \(a JSON list, not an object\)"),
         ('{"plans": []}', r"not a physplan report \(no 'schema_version'\)"),
-        ('{"schema_version": 2}', r"report schema version 2; this physplan reads version 3"),
+        ('{"schema_version": 2}', r"report schema version 2; this physplan reads version 4"),
     ],
 )
 def test_a_file_that_is_no_report_is_one_clear_error(tmp_path: Path, content: str | None, message: str) -> None:

@@ -68,7 +68,7 @@ def test_show_text(physplan_cli) -> None:
 def test_show_unknown_scenario(physplan_cli) -> None:
     result = physplan_cli("show", "four-rooms")
     assert result.exit_code == 2
-    assert result.stderr.startswith("physplan: error: four-rooms: no such file or bundled scenario; bundled: ")
+    assert result.stderr.startswith("physplan: error: four-rooms: no such file or installed scenario; installed: ")
     assert "two-rooms" in result.stderr
 
 

@@ -49,6 +49,4 @@ class Duration:
 @hookimpl
 def physplan_register_cost_models(registry: Registry[Duration]) -> None:
     """Register the ``duration`` cost model."""
-    registry.add(
-        "duration", Duration, description="time the robot pushes and drives [s]", capabilities={"move", "push"}
-    )
+    registry.add("duration", Duration, description="time the robot pushes and drives [s]")
