@@ -39,7 +39,10 @@ class TrackingOptions(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     nominal_speed: float = Field(
-        0.5, gt=0, le=5, description="cruising speed of the robot's free travel [m/s] (part of the move cost's definition)"
+        0.5,
+        gt=0,
+        le=5,
+        description="cruising speed of the robot's free travel [m/s] (part of the move cost's definition)",
     )
     push_speed: float = Field(
         0.3, gt=0, le=5, description="speed the robot pushes an object at [m/s] (part of the push cost's definition)"
@@ -64,9 +67,7 @@ class TrackingOptions(BaseModel):
     push_margin: float = Field(
         0.05, ge=0, le=1, description="how far the pushed footprint must end clear of its critical regions [m]"
     )
-    goal_depth: float = Field(
-        0.1, ge=0, le=5, description="how far inside its target region a move aims to stop [m]"
-    )
+    goal_depth: float = Field(0.1, ge=0, le=5, description="how far inside its target region a move aims to stop [m]")
     fallback: Literal["kpiece1", "none"] = Field(
         "kpiece1", description="motion planner used when tracking fails ('none': report the failure)"
     )

@@ -46,6 +46,7 @@ a status, it never leaves ``solve``.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -149,12 +150,11 @@ class Dynamics:
         a, b, c, d = self.response(period)
         return c - d * a / b, d / b
 
-    def force(
-        self, period: float, x0: float, v0: float, x_goal: float, v_goal: float, velocity_weight: float = 1.0
-    ) -> float:
-        """The constant force [N] that brings one axis, after ``period`` [s], closest to position ``x_goal``
-        [m] and velocity ``v_goal`` [m/s]: least squares on the position error and ``velocity_weight``
-        times the velocity error times the period."""
+    def force(self, period: float, start: Point, goal: Point, *, velocity_weight: float = 1.0) -> float:
+        """The constant force [N] that brings one axis from ``start`` = (position [m], velocity [m/s]),
+        after ``period`` [s], closest to ``goal`` = (position, velocity): least squares on the position
+        error and ``velocity_weight`` times the velocity error times the period."""
+        (x0, v0), (x_goal, v_goal) = start, goal
         a, b, c, d = self.response(period)
         w = velocity_weight * period * period
         return (d * (x_goal - x0 - c * v0) + w * b * (v_goal - a * v0)) / (d * d + w * b * b)
@@ -220,9 +220,7 @@ class Driver:
             force = (math.nextafter(force[0], 0.0 if force[0] else 1.0), force[1])
         for _ in range(steps):
             if self.used >= self.budget:
-                raise TrackingFailure(
-                    f"the propagation budget of {self.budget} ran out while tracking", exhausted=True
-                )
+                raise TrackingFailure(f"the propagation budget of {self.budget} ran out while tracking", exhausted=True)
             if self.deadline is not None and time.perf_counter() >= self.deadline:
                 raise TrackingFailure("the time limit ran out while tracking", timed_out=True)
             try:
@@ -260,7 +258,7 @@ class Polyline:
                 kept.append((float(p[0]), float(p[1])))
         self.points: tuple[Point, ...] = tuple(kept)
         arcs = [0.0]
-        for a, b in zip(kept, kept[1:], strict=False):
+        for a, b in itertools.pairwise(kept):
             arcs.append(arcs[-1] + math.hypot(b[0] - a[0], b[1] - a[1]))
         self.arcs = tuple(arcs)
         self.length = arcs[-1]
@@ -338,6 +336,7 @@ def _speed_profile(path: Polyline, speed: float, deceleration: float) -> Callabl
 def follow(
     driver: Driver,
     path: Polyline,
+    *,
     settings: Settings,
     robot: Dynamics,
     max_force: float,
@@ -396,8 +395,8 @@ def follow(
         weight = FINAL_VELOCITY_WEIGHT if u <= 0.0 else 1.0
         force = clip(
             (
-                robot.force(period, p[0], v[0], goal[0], velocity[0], weight),
-                robot.force(period, p[1], v[1], goal[1], velocity[1], weight),
+                robot.force(period, (p[0], v[0]), (goal[0], velocity[0]), velocity_weight=weight),
+                robot.force(period, (p[1], v[1]), (goal[1], velocity[1]), velocity_weight=weight),
             ),
             max_force,
         )
@@ -414,7 +413,9 @@ def follow(
         if settled >= 3:
             raise TrackingFailure(f"stopped at the end of its path without reaching {what}")
         if stalled >= STALL_PERIODS and s < path.length - 0.01:
-            raise TrackingFailure(f"made no progress towards {what} for {stalled} periods at ({p[0]:.3f}, {p[1]:.3f}) m")
+            raise TrackingFailure(
+                f"made no progress towards {what} for {stalled} periods at ({p[0]:.3f}, {p[1]:.3f}) m"
+            )
     if done(driver.state):
         return
     raise TrackingFailure(f"did not reach {what} within {limit} control periods")
@@ -453,7 +454,7 @@ def push(
     start = driver.state
     yaw0 = start[offset + 2]
     reach = body(start[offset], start[offset + 1], yaw0)
-    half_width = (reach.support((nx, ny)) - reach.support((-nx, -ny))) / 2
+    half_width = (reach.support((nx, ny)) + reach.support((-nx, -ny))) / 2
     limit = 3 * math.ceil(distance / (speed * period)) + 10
     history: list[Point] = []
     for _ in range(limit):
@@ -489,13 +490,13 @@ def push(
             # Reach the speed u from which a uniform stop over one period (u·T/2) ends at the goal.
             u = min(speed, max(0.0, (goal - stop_gain * v0) / (speed_gain + period / 2)))
             advance = stop_gain * v0 + speed_gain * u
-            f_along = model.force(period, along, v_along, along + advance, u) + (sliding_force if touching else 0.0)
+            f_along = model.force(period, (along, v_along), (along + advance, u)) + (sliding_force if touching else 0.0)
         # Across the push: stay on the line through the object's centre, shifted to turn it back.
         turned = math.remainder(yaw - yaw0, 2 * math.pi)
         shift = max(-0.4 * half_width, min(0.4 * half_width, YAW_GAIN * turned))
         b_side = bx * nx + by * ny
         v_side = bvx * nx + bvy * ny
-        f_side = robot.force(period, px * nx + py * ny, vx * nx + vy * ny, b_side + shift + v_side * period, v_side)
+        f_side = robot.force(period, (px * nx + py * ny, vx * nx + vy * ny), (b_side + shift + v_side * period, v_side))
         driver.apply(clip((f_along * dx + f_side * nx, f_along * dy + f_side * ny), max_force), settings.period_steps)
     raise TrackingFailure(f"the push did not clear the critical regions within {limit} control periods")
 

@@ -36,7 +36,10 @@ def _region_polygon(region: Region) -> ConvexPolygon:
         n = 16
         return ConvexPolygon(
             [
-                (pose.x + shape.radius * math.cos(2 * math.pi * k / n), pose.y + shape.radius * math.sin(2 * math.pi * k / n))
+                (
+                    pose.x + shape.radius * math.cos(2 * math.pi * k / n),
+                    pose.y + shape.radius * math.sin(2 * math.pi * k / n),
+                )
                 for k in range(n)
             ]
         )
@@ -87,8 +90,10 @@ class MoveGoal:
             n = len(inner.vertices)
             points = [inner.centroid(), *inner.vertices]
             points += [
-                ((inner.vertices[i][0] + inner.vertices[(i + 1) % n][0]) / 2,
-                 (inner.vertices[i][1] + inner.vertices[(i + 1) % n][1]) / 2)
+                (
+                    (inner.vertices[i][0] + inner.vertices[(i + 1) % n][0]) / 2,
+                    (inner.vertices[i][1] + inner.vertices[(i + 1) % n][1]) / 2,
+                )
                 for i in range(n)
             ]
             points += [inner.closest_point(p) for p in towards]
@@ -134,7 +139,9 @@ class PushGoal:
         """
         blocked: list[tuple[float, float]] = []
         for region in self.regions:
-            difference = ConvexPolygon.hull([(rx - bx, ry - by) for rx, ry in region.vertices for bx, by in body.vertices])
+            difference = ConvexPolygon.hull(
+                [(rx - bx, ry - by) for rx, ry in region.vertices for bx, by in body.vertices]
+            )
             interval = difference.ray_interval((0.0, 0.0), direction)
             if interval is not None:
                 blocked.append(interval)

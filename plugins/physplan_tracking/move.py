@@ -85,9 +85,9 @@ def track_move(driver: Driver, world: World, goal: MoveGoal, route: Route, setti
     follow(
         driver,
         Polyline(route.points),
-        settings,
-        Dynamics(robot.mass, robot.drag),
-        robot.max_force,
-        done,
-        f"region {goal.region.name!r}",
+        settings=settings,
+        robot=Dynamics(robot.mass, robot.drag),
+        max_force=robot.max_force,
+        done=done,
+        what=f"region {goal.region.name!r}",
     )

@@ -153,7 +153,11 @@ class TrackingPlanner:
         problem = _start_problem(world, start, pushed)
         if problem:
             return result.finish(ActionStatus.INVALID, message=problem)
-        if move_goal is not None and move_goal.reached(start[0], start[1]) and math.hypot(start[2], start[3]) <= STOP_SPEED:
+        if (
+            move_goal is not None
+            and move_goal.reached(start[0], start[1])
+            and math.hypot(start[2], start[3]) <= STOP_SPEED
+        ):
             return result.finish(ActionStatus.SOLVED, states=[start], message="already satisfied at the start")
         if push_goal is not None and push_goal.clear(*_pose(world, start, pushed)):
             return result.finish(ActionStatus.SOLVED, states=[start], message="already satisfied at the start")
@@ -163,8 +167,9 @@ class TrackingPlanner:
             if move_goal is not None:
                 self._move(driver, world, start, move_goal, settings)
             else:
-                assert pushed is not None and push_goal is not None
-                self._push(driver, world, start, pushed, push_goal, settings, sliding)
+                assert pushed is not None
+                assert push_goal is not None
+                self._push(driver, world, start, obj=pushed, goal=push_goal, settings=settings, sliding=sliding)
         except TrackingFailure as failure:
             result.propagations = driver.used
             return self._failed(request, propagator, result, failure)
@@ -190,6 +195,7 @@ class TrackingPlanner:
         driver: Driver,
         world: World,
         start: Sequence[float],
+        *,
         obj: str,
         goal: PushGoal,
         settings: Settings,
@@ -198,7 +204,7 @@ class TrackingPlanner:
         plan = plan_push(world, start, obj, goal, margin=self.inflation_margin, push_margin=self.push_margin)
         if plan is None:
             raise TrackingFailure(f"no face of {obj} can be reached and pushed out of the critical regions")
-        track_push(driver, world, obj, goal, plan, settings, sliding)
+        track_push(driver, world, obj=obj, goal=goal, plan=plan, settings=settings, sliding_force=sliding)
 
     # -- pieces ------------------------------------------------------------------
 

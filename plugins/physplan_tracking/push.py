@@ -130,9 +130,7 @@ def plan_push(
     for m in margins(margin):
         graph = obstacle_graph(world, state, everything, radius + m)
         # The pre-contact point: the margin further out along the face normal, on the inflated boundary.
-        pre = [
-            (c.contact[0] - m * c.direction[0], c.contact[1] - m * c.direction[1]) for c in candidates
-        ]
+        pre = [(c.contact[0] - m * c.direction[0], c.contact[1] - m * c.direction[1]) for c in candidates]
         routes = graph.routes(start, pre)
         reachable = [(c, r) for c, r in zip(candidates, routes, strict=True) if r is not None]
         if not reachable:
@@ -150,7 +148,14 @@ def plan_push(
 
 
 def track_push(
-    driver: Driver, world: World, obj: str, goal: PushGoal, plan: PushPlan, settings: Settings, sliding_force: float
+    driver: Driver,
+    world: World,
+    *,
+    obj: str,
+    goal: PushGoal,
+    plan: PushPlan,
+    settings: Settings,
+    sliding_force: float,
 ) -> None:
     """Travel to the contact point, push until the object is clear by the push margin, stop.
 
@@ -181,7 +186,15 @@ def track_push(
         placed = goal.footprint(state[offset], state[offset + 1], state[offset + 2], grown)
         return goal.clearing_distance(placed, plan.direction)
 
-    follow(driver, Polyline(plan.approach), settings, dynamics, robot.max_force, arrived, f"the contact point of {obj}")
+    follow(
+        driver,
+        Polyline(plan.approach),
+        settings=settings,
+        robot=dynamics,
+        max_force=robot.max_force,
+        done=arrived,
+        what=f"the contact point of {obj}",
+    )
     push(
         driver,
         settings,

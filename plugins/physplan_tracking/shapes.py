@@ -280,7 +280,10 @@ def footprint(shape: Box | Disc | Polygon, x: float, y: float, yaw: float) -> Co
     elif isinstance(shape, Disc):
         reach = shape.radius / math.cos(math.pi / _DISC_SIDES)
         local = [
-            (reach * math.cos(2 * math.pi * (k + 0.5) / _DISC_SIDES), reach * math.sin(2 * math.pi * (k + 0.5) / _DISC_SIDES))
+            (
+                reach * math.cos(2 * math.pi * (k + 0.5) / _DISC_SIDES),
+                reach * math.sin(2 * math.pi * (k + 0.5) / _DISC_SIDES),
+            )
             for k in range(_DISC_SIDES)
         ]
     else:
