@@ -69,21 +69,17 @@ class MoveGoal:
         return _inside_polygon((lx, ly), shape.points)
 
     def stopping_points(self, depth: float, towards: Sequence[Point]) -> list[Point]:
-        """Candidate points to stop at, at least ``depth`` [m] inside the region where it is that wide.
+        """Candidate points to stop at, at least ``depth`` [m] inside the region; none when it is not that wide.
 
-        The region shrunk by ``depth`` (or by less, down to its centre, for a
-        narrow region) gives its centre, its corners, its edge midpoints and
-        the point of it nearest to each of ``towards`` (the graph's nodes and
-        the start: the nearest point from the last waypoint ends the shortest
-        route into the region). Only points that lie in the region itself are kept.
+        The region shrunk by ``depth`` gives its centre, its corners, its edge
+        midpoints and the point of it nearest to each of ``towards`` (the
+        graph's nodes and the start: the nearest point from the last waypoint
+        ends the shortest route into the region). Only points that lie in the
+        region itself are kept (a polygon region is shrunk as its convex hull).
         """
-        inner: ConvexPolygon | Point | None = None
-        for scale in (1.0, 0.5, 0.25, 0.0):
-            inner = self._outline.inset(depth * scale)
-            if inner is not None:
-                break
-        if inner is None:  # unreachable: a zero inset is the outline itself
-            inner = self._outline
+        inner = self._outline.inset(depth)
+        if inner is None:
+            return []
         if isinstance(inner, tuple):
             points: list[Point] = [inner]
         else:

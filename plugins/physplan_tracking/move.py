@@ -50,19 +50,22 @@ def obstacle_graph(world: World, state: Sequence[float], movable: Sequence[str],
 
 
 def route_move(world: World, state: Sequence[float], goal: MoveGoal, *, margin: float, depth: float) -> Route | None:
-    """The shortest route from the robot into the target region, or None.
+    """The shortest route from the robot to a point ``depth`` [m] inside the target region, or None.
 
-    Tried at each of :func:`margins`; the first margin with a route wins.
+    Tried at each of :func:`margins` and, for each, at the depth, half and a
+    quarter of it (a region an obstacle half fills has free points only near
+    its edges); the first with a route wins.
     """
     radius = world.robot.shape.radius
     everything = [body.name for body in world.movable]
     start = (float(state[0]), float(state[1]))
     for m in margins(margin):
         graph = obstacle_graph(world, state, everything, radius + m)
-        targets = goal.stopping_points(depth, [start, *graph.nodes])
-        route = graph.route(start, targets)
-        if route is not None:
-            return route
+        for deep in (depth, depth / 2, depth / 4) if depth > 0 else (0.0,):
+            targets = goal.stopping_points(deep, [start, *graph.nodes])
+            route = graph.route(start, targets)
+            if route is not None:
+                return route
     return None
 
 

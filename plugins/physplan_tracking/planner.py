@@ -40,7 +40,7 @@ from physplan.models import (
 )
 from physplan.protocols import Propagator
 
-from physplan_tracking.controller import STOP_SPEED, Driver, Settings, TrackingFailure
+from physplan_tracking.controller import STOP_SPEED, Driver, Dynamics, Settings, TrackingFailure, release
 from physplan_tracking.goals import MoveGoal, PushGoal
 from physplan_tracking.move import route_move, track_move
 from physplan_tracking.push import plan_push, track_push
@@ -164,12 +164,15 @@ class TrackingPlanner:
 
         driver = Driver(propagator, request, start, offsets)
         try:
+            # A robot still moving (after a fallback's action, say) is stopped first, and the route
+            # planned from where it stopped: a route from a moving start may be impossible to follow.
+            release(driver, Dynamics(world.robot.mass, world.robot.drag), world.robot.max_force)
             if move_goal is not None:
-                self._move(driver, world, start, move_goal, settings)
+                self._move(driver, world, driver.state, move_goal, settings)
             else:
                 assert pushed is not None
                 assert push_goal is not None
-                self._push(driver, world, start, obj=pushed, goal=push_goal, settings=settings, sliding=sliding)
+                self._push(driver, world, driver.state, obj=pushed, goal=push_goal, settings=settings, sliding=sliding)
         except TrackingFailure as failure:
             result.propagations = driver.used
             return self._failed(request, propagator, result, failure)
