@@ -45,6 +45,7 @@ nav:
       - A propagator: plugins/propagator.md
       - A task planner: plugins/task-planner.md
       - A motion planner: plugins/motion-planner.md
+      - "The tracking motion planner: track": plugins/tracking.md
       - A knowledge source: plugins/knowledge-source.md
   - Reference:
       - Hooks: reference/hooks.md
