@@ -13,23 +13,29 @@ period that gives ``v(T) = A·v0 + B·f`` and ``x(T) = x0 + C·v0 + D·f``
 **Following a path** (:func:`follow`). At the start of every period the
 robot's position is projected onto the path (arc length s, never backwards).
 The *speed profile* allows the nominal speed, less before a corner (the
-nominal speed times max(0.2, cos θ) at a turn of θ) and down to zero at the
-end, with a deceleration of one nominal speed per period. The period's force
-is the one that brings the robot, by the period's end, closest (least squares,
-position and velocity·T weighted alike) to the path point one period's travel
-ahead at the profile's speed, moving towards the *look-ahead point* a further
-``look_ahead`` metres along the path. It saturates at the robot's
+nominal speed times max(0.2, cos θ) at a turn of θ, with a deceleration of
+one nominal speed per period), and towards the end the speed after which one
+braking period ends exactly there (``u = (L − K·v0)/(G + K)`` for L still to
+go, :meth:`Dynamics.gains`). The period's force is the one that brings the
+robot, by the period's end, closest (least squares on the position and the
+velocity·T) to the path point that far ahead, moving at that speed towards the
+*look-ahead point* a further ``look_ahead`` metres along the path; in the last
+period the position counts ten times more than the speed, so the robot does
+not bump into the face it stops at. It saturates at the robot's
 ``max_force``. The end-of-period position is on the path, so lateral errors
 are corrected every period; the profile keeps corners slow, so the curve
 between two period ends cuts a corner by a few centimetres only.
 
-**Pushing** (:func:`push`). Along the push direction the same least-squares
-law, with the robot and the object as one mass while they touch and the
-object's sliding force μ·m·g added as feed-forward; across it, the robot's
-own model holds it on the line through the object's centre, shifted towards
-the side that turns a rotated object back. The push ends at the first
-propagation step after which the object's footprint, grown by the push margin,
-is clear of every critical region. Then :func:`release` stops the robot.
+**Pushing** (:func:`push`). Along the push direction the same law, with the
+robot and the object as one mass while they touch and the object's sliding
+force μ·m·g added as feed-forward, up to the push speed and then down so
+that a uniform stop over one period ends 1 cm past the clearing point; that
+last period decelerates the pair uniformly to rest there (Coulomb friction then
+holds the object, which a linear model cannot express). Across the push, the
+robot's own model holds it on the line through the object's centre, shifted
+towards the side that turns a rotated object back. The push is done at the end
+of the first period after which the object's footprint, grown by the push
+margin, is clear of every critical region.
 
 **Applications.** Each control period is one application (one force held
 for one period), so an action's costs sum over its periods. The cost models
@@ -38,6 +44,10 @@ push cost c_p = Σ F·d/Δt by the number merged (a saturated push can repeat
 its force exactly): :meth:`Driver.apply` moves the second of two equal
 consecutive forces by one unit in the last place of its x component, which is
 no physical change.
+
+Every action ends at the end of a control period, so every application lasts
+one whole period; the only exception is :func:`release`, one-step brakes that
+stop a robot still moving when an action starts.
 
 Failures (a fixed obstacle touched, no progress, the budget or the time limit
 spent) raise :class:`TrackingFailure`; the planner turns it into a fallback or
@@ -92,13 +102,12 @@ class TrackingFailure(Exception):
     """Tracking cannot go on (internal: :class:`~physplan_tracking.planner.TrackingPlanner` catches it).
 
     :param reason: a sentence for the outcome's message.
-    :param exhausted: True when the propagation budget was spent (rather than the robot blocked).
+    :param timed_out: True when the request's wall-clock time limit ran out (a ``timeout`` status).
     """
 
-    def __init__(self, reason: str, *, exhausted: bool = False, timed_out: bool = False) -> None:
+    def __init__(self, reason: str, *, timed_out: bool = False) -> None:
         super().__init__(reason)
         self.reason = reason
-        self.exhausted = exhausted
         self.timed_out = timed_out
 
 
@@ -180,19 +189,17 @@ class Driver:
     :param request: the motion request (its budget, step size and time limit).
     :param start: the state to start from (the request's, frozen velocities zeroed).
     :param frozen: state offsets of the frozen objects.
-    :param used: propagations already spent by this solve.
     """
 
-    def __init__(
-        self, propagator: Propagator, request: MotionRequest, start: State, frozen: Sequence[int], used: int = 0
-    ) -> None:
+    def __init__(self, propagator: Propagator, request: MotionRequest, start: State, frozen: Sequence[int]) -> None:
         self.propagator = propagator
         self.world = request.world
         self.budget = request.budget
         self.step = request.step_size
         self.deadline = None if request.time_limit is None else time.perf_counter() + request.time_limit
         self.frozen = tuple(frozen)
-        self.used = used
+        self.used = 0
+        """Propagator steps taken so far."""
         self.states: list[State] = [list(start)]
         self.controls: list[Force] = []
         self.logs: list[StepLog] = []
@@ -208,9 +215,8 @@ class Driver:
         s = self.states[-1]
         return (s[0], s[1]), (s[2], s[3])
 
-    def apply(self, force: Force, steps: int, until: Callable[[State], bool] | None = None) -> bool:
-        """Apply ``force`` [N] for up to ``steps`` propagation steps; stop early, returning True, at the
-        first step after which ``until(state)`` holds.
+    def apply(self, force: Force, steps: int) -> None:
+        """Apply ``force`` [N] for ``steps`` propagation steps, recording each.
 
         :raises TrackingFailure: when a fixed obstacle is touched, the engine fails, or the budget or the
             time limit is spent.
@@ -220,7 +226,7 @@ class Driver:
             force = (math.nextafter(force[0], 0.0 if force[0] else 1.0), force[1])
         for _ in range(steps):
             if self.used >= self.budget:
-                raise TrackingFailure(f"the propagation budget of {self.budget} ran out while tracking", exhausted=True)
+                raise TrackingFailure(f"the propagation budget of {self.budget} ran out while tracking")
             if self.deadline is not None and time.perf_counter() >= self.deadline:
                 raise TrackingFailure("the time limit ran out while tracking", timed_out=True)
             try:
@@ -240,9 +246,6 @@ class Driver:
             if log.touched_fixed:
                 x, y = state[0], state[1]
                 raise TrackingFailure(f"touched a fixed obstacle with the robot at ({x:.3f}, {y:.3f}) m")
-            if until is not None and until(state):
-                return True
-        return False
 
 
 class Polyline:

@@ -132,7 +132,7 @@ class TrackingPlanner:
         elif request.kind == MotionKind.PUSH:
             pushed, push_goal = _push_goal(request)
         else:
-            raise PlanningError(f"{action}: motion kind {request.kind.value!r} is not supported (move, push)")
+            raise PlanningError(f"{action}: motion kind {str(request.kind)!r} is not supported (move, push)")
         result = _Result(request, pushed, started)
 
         sliding = 0.0
