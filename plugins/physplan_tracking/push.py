@@ -18,12 +18,15 @@ then the shorter approach wins, then the face's order.
 **The contact point** is the robot's centre touching the face, on the line
 through the object's centre along d. The approach route ends with the
 straight step from the pre-contact point to it, so the robot arrives head-on
-and stopped (free travel: it touches nothing, and costs nothing in c_p).
+and (nearly) stopped: within :data:`ARRIVAL_GAP` of the contact point or
+touching the face, slower than :data:`ARRIVAL_SPEED`. That travel touches
+nothing, so it costs nothing in c_p.
 
-**The push** then holds the nominal push speed with μ·m·g feed-forward
-(:func:`~physplan_tracking.controller.push`) and ends when the footprint grown
-by the push margin is clear; the robot is then stopped
-(:func:`~physplan_tracking.controller.release`).
+**The push** then holds the push speed with μ·m·g feed-forward and brings the
+object to rest just past the point where its footprint grown by the push
+margin is clear, at the end of a control period
+(:func:`~physplan_tracking.controller.push`); a robot still moving after that
+is stopped (:func:`~physplan_tracking.controller.release`).
 """
 
 from __future__ import annotations
