@@ -269,3 +269,20 @@ test_track_conformance_pymunk = conformance_tests(_planner)
 test_track_conformance_pybullet = conformance_tests(
     _planner, propagator=lambda: physplan.component("propagator", "pybullet").create()
 )
+
+
+def test_a_move_already_done_takes_no_step(two_rooms: Scenario) -> None:
+    world = _world(two_rooms)
+    request = _request(two_rooms, MOVE_TO_C, _placed(world, world.initial_state(), robot=(4.1, 2.0)))
+    outcome = _solve("pymunk", request)
+    assert outcome.status is ActionStatus.SOLVED
+    assert outcome.propagations == 0
+    assert outcome.trajectory.states == (request.state,)
+    assert outcome.message == "already satisfied at the start"
+
+
+def test_a_spent_time_limit_is_a_timeout(two_rooms: Scenario) -> None:
+    request = _request(two_rooms, MOVE_TO_C, time_limit=1e-6)
+    outcome = _solve("pymunk", request)
+    assert outcome.status is ActionStatus.TIMEOUT
+    assert outcome.end_state == request.state
