@@ -8,6 +8,14 @@ through their vertices, so the graph's nodes are the inflated vertices that
 lie in free space, and two points are joined when the segment between them
 crosses no inflated interior (running along an inflated edge is allowed).
 
+Only *tangent* edges are tried: a shortest path bends at an obstacle's vertex
+only by wrapping around it, so an edge that leaves a vertex with the
+obstacle's two neighbouring vertices on opposite sides of it can be no part
+of one, and is skipped before the (expensive) crossing test. The other
+obstacles' vertices inside an obstacle are no nodes: the path never bends at
+them, nor where two inflated obstacles' edges cross (those are concave
+corners of the free space).
+
 Everything is deterministic: nodes are numbered in obstacle order, then
 vertex order; Dijkstra's queue orders equal distances by node number; so the
 same obstacles, start and targets always give the same path, bit for bit.
@@ -61,9 +69,16 @@ class VisibilityGraph:
             raise ValueError(f"the free rectangle {free_box!r} [m] is empty")
         self.obstacles: tuple[ConvexPolygon, ...] = tuple(obstacles)
         self.free_box = free_box
-        self.nodes: tuple[Point, ...] = tuple(
-            vertex for polygon in self.obstacles for vertex in polygon.vertices if self.free(vertex)
-        )
+        nodes: list[Point] = []
+        sides: list[tuple[Point, Point]] = []
+        for polygon in self.obstacles:
+            ring = polygon.vertices
+            for k, vertex in enumerate(ring):
+                if self.free(vertex):
+                    nodes.append(vertex)
+                    sides.append((ring[k - 1], ring[(k + 1) % len(ring)]))
+        self.nodes: tuple[Point, ...] = tuple(nodes)
+        self._neighbours: tuple[tuple[Point, Point], ...] = tuple(sides)
 
     # -- tests -------------------------------------------------------------
 
@@ -112,6 +127,17 @@ class VisibilityGraph:
                     best, best_d = r, d
         return best
 
+    def _tangent(self, node: int, towards: Point) -> bool:
+        """Whether the line from graph node ``node`` (0-based in :attr:`nodes`) to ``towards`` leaves both
+        of its obstacle's neighbouring vertices on one side (or on the line)."""
+        x, y = self.nodes[node]
+        (ax, ay), (bx, by) = self._neighbours[node]
+        wx, wy = towards[0] - x, towards[1] - y
+        first = wx * (ay - y) - wy * (ax - x)
+        second = wx * (by - y) - wy * (bx - x)
+        scale = math.hypot(wx, wy) * TOLERANCE
+        return not ((first > scale and second < -scale) or (first < -scale and second > scale))
+
     # -- search ------------------------------------------------------------
 
     def routes(self, start: Point, targets: Sequence[Point]) -> list[Route | None]:
@@ -141,6 +167,7 @@ class VisibilityGraph:
         if not target_of:
             return result
         count = len(points)
+        node_count = len(self.nodes)  # points[1 : node_count + 1] are the graph's nodes
         dist = [math.inf] * count
         previous = [-1] * count
         done = [False] * count
@@ -169,7 +196,13 @@ class VisibilityGraph:
                     continue
                 pv = points[v]
                 nd = d + math.hypot(pv[0] - pu[0], pv[1] - pu[1])
-                if nd < dist[v] - 1e-12 and self.visible(pu, pv):
+                if nd >= dist[v] - 1e-12:
+                    continue
+                if 1 <= u <= node_count and not self._tangent(u - 1, pv):
+                    continue
+                if 1 <= v <= node_count and not self._tangent(v - 1, pu):
+                    continue
+                if self.visible(pu, pv):
                     dist[v] = nd
                     previous[v] = u
                     heapq.heappush(queue, (nd, v))
