@@ -36,7 +36,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 import physplan
-from physplan.models import ActionStatus, MotionKind, Report, Scenario
+from physplan.models import ActionStatus, Report, Scenario
 
 
 @dataclass(frozen=True)
@@ -96,14 +96,14 @@ def _pushes(report: Report) -> tuple[Push, ...]:
     out = []
     for ev in report.evaluations:
         for outcome in ev.outcomes:
-            if outcome.kind is not MotionKind.PUSH or outcome.status is not ActionStatus.SOLVED:
+            if outcome.kind != "push" or outcome.status is not ActionStatus.SOLVED:
                 continue
             i = outcome.object_index
             if i is None or not outcome.applications:
                 continue
             work = sum(a.impulses[i] / a.duration * a.displacements[i] for a in outcome.applications)
             distance = sum(a.displacements[i] for a in outcome.applications)
-            out.append(Push(world.movable[i].name, work, world.required_push_force(world.movable[i]) * distance))
+            out.append(Push(world.movable[i].name, work, world.sliding_force(world.movable[i]) * distance))
     return tuple(out)
 
 

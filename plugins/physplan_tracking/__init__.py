@@ -23,7 +23,7 @@ from __future__ import annotations
 from typing import Any, Literal
 
 from physplan import Registry, hookimpl
-from physplan.protocols import MotionPlanner
+from physplan.plugin.protocols import MotionPlanner
 from pydantic import BaseModel, ConfigDict, Field
 
 __all__ = ["TrackingOptions", "physplan_register_motion_planners"]
@@ -88,6 +88,6 @@ def physplan_register_motion_planners(registry: Registry[MotionPlanner]) -> None
         _create,
         description="deterministic tracking: visibility-graph path, constant force per control period; "
         "kpiece1 as fallback",
-        capabilities={"move", "push"},
+        capabilities={"control"},
         options=TrackingOptions,
     )

@@ -64,7 +64,7 @@ from dataclasses import dataclass
 
 from physplan.errors import PhysicsError
 from physplan.models import MotionRequest, StepLog
-from physplan.protocols import Propagator
+from physplan.plugin.protocols import Propagator
 
 from physplan_tracking.shapes import ConvexPolygon, Point
 

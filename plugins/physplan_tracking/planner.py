@@ -32,13 +32,14 @@ from physplan.models import (
     ActionOutcome,
     ActionStatus,
     Application,
-    MotionKind,
+    ControlProblem,
+    MotionProblem,
     MotionRequest,
     StepLog,
     Trajectory,
     World,
 )
-from physplan.protocols import Propagator
+from physplan.plugin.protocols import Propagator
 
 from physplan_tracking.controller import STOP_SPEED, Driver, Dynamics, Settings, TrackingFailure, release
 from physplan_tracking.goals import MoveGoal, PushGoal
@@ -53,7 +54,7 @@ FALLBACKS = ("kpiece1", "none")
 
 
 class TrackingPlanner:
-    """A :class:`~physplan.protocols.MotionPlanner` that tracks a visibility-graph path with constant
+    """A :class:`~physplan.plugin.protocols.MotionPlanner` that tracks a visibility-graph path with constant
     forces per control period (the options are :class:`~physplan_tracking.TrackingOptions`' fields).
 
     :param nominal_speed: cruising speed of free travel [m/s].
@@ -109,50 +110,48 @@ class TrackingPlanner:
 
     # -- the protocol ----------------------------------------------------------
 
-    def solve(self, request: MotionRequest, propagator: Propagator) -> ActionOutcome:
+    def solve(self, request: MotionRequest, problem: MotionProblem, propagator: Propagator) -> ActionOutcome:
         """Play ``request.action`` out from ``request.state`` by tracking, falling back if that fails.
 
-        Never raises for a failed motion: too heavy, invalid start, no path and
-        timeout are statuses. :raises PlanningError: for a state of the wrong
-        length, a move without a known ``target`` region, a push without a
-        known ``object`` and ``critical`` region, another motion kind, or a
-        control period that is not a whole number of propagation steps.
+        ``move`` and ``push`` actions are tracked (the planner knows what they
+        mean: their roles say where to go and what to push); any other kind's
+        control problem goes to the fallback planner whole. Never raises for a
+        failed motion: invalid start, no path and timeout are statuses.
+        :raises PlanningError: for a state of the wrong length, a move without a
+        known ``target`` region, a push without a known ``object`` and
+        ``critical`` region, another kind with no fallback, or a control period
+        that is not a whole number of propagation steps.
         """
         started = time.perf_counter()
         world = request.world
         action = request.action
         if len(request.state) != world.state_size:
             raise PlanningError(f"{action}: state has {len(request.state)} values, the world needs {world.state_size}")
+        if not isinstance(problem, ControlProblem):
+            raise PlanningError(f"{action}: 'track' solves control problems, not {problem.family or '?'} ones")
         settings = self._settings(request)
         move_goal: MoveGoal | None = None
         push_goal: PushGoal | None = None
         pushed: str | None = None
-        if request.kind == MotionKind.MOVE:
+        if request.kind == "move":
             move_goal = _move_goal(request)
-        elif request.kind == MotionKind.PUSH:
+        elif request.kind == "push":
             pushed, push_goal = _push_goal(request)
         else:
-            raise PlanningError(f"{action}: motion kind {str(request.kind)!r} is not supported (move, push)")
+            return self._delegate(request, problem, propagator, started)
         result = _Result(request, pushed, started)
 
-        sliding = 0.0
-        if pushed is not None:
-            sliding = float(propagator.required_push_force(pushed))
-            if sliding > world.robot.max_force:
-                return result.finish(
-                    ActionStatus.TOO_HEAVY,
-                    message=f"{pushed} needs {sliding:.3g} N to slide, the robot pushes at most "
-                    f"{world.robot.max_force:.3g} N",
-                )
+        # The push kind refused a box too heavy to slide before this planner was called.
+        sliding = 0.0 if pushed is None else world.sliding_force(pushed)
         frozen = [body.name for body in world.movable if body.name != pushed]
         propagator.freeze(frozen)
         start = list(map(float, request.state))
         offsets = [world.object_offset(name) for name in frozen]
         for o in offsets:
             start[o + 3] = start[o + 4] = start[o + 5] = 0.0
-        problem = _start_problem(world, start, pushed)
-        if problem:
-            return result.finish(ActionStatus.INVALID, message=problem)
+        trouble = _start_problem(world, start, pushed)
+        if trouble:
+            return result.finish(ActionStatus.INVALID, message=trouble)
         if (
             move_goal is not None
             and move_goal.reached(start[0], start[1])
@@ -175,7 +174,7 @@ class TrackingPlanner:
                 self._push(driver, world, driver.state, obj=pushed, goal=push_goal, settings=settings, sliding=sliding)
         except TrackingFailure as failure:
             result.propagations = driver.used
-            return self._failed(request, propagator, result, failure)
+            return self._failed(request, problem, propagator, result, failure)
         result.propagations = driver.used
         return result.finish(
             ActionStatus.SOLVED,
@@ -227,8 +226,26 @@ class TrackingPlanner:
             push_margin=self.push_margin,
         )
 
+    def _delegate(
+        self, request: MotionRequest, problem: MotionProblem, propagator: Propagator, started: float
+    ) -> ActionOutcome:
+        """Another kind's problem, solved by the fallback planner with the whole budget."""
+        if self.fallback == "none":
+            raise PlanningError(
+                f"{request.action}: 'track' tracks move and push; kind {request.kind!r} needs a fallback planner"
+            )
+        import physplan
+
+        outcome = physplan.component("motion", self.fallback).create().solve(request, problem, propagator)
+        return outcome.model_copy(update={"planning_time": time.perf_counter() - started})
+
     def _failed(
-        self, request: MotionRequest, propagator: Propagator, result: _Result, failure: TrackingFailure
+        self,
+        request: MotionRequest,
+        problem: MotionProblem,
+        propagator: Propagator,
+        result: _Result,
+        failure: TrackingFailure,
     ) -> ActionOutcome:
         """The fallback's outcome, or the failure as a status when there is no fallback or no budget left."""
         used = result.propagations
@@ -242,7 +259,7 @@ class TrackingPlanner:
 
         planner = physplan.component("motion", self.fallback).create()
         propagator.set_state(request.state)
-        outcome = planner.solve(request.model_copy(update={"budget": remaining}), propagator)
+        outcome = planner.solve(request.model_copy(update={"budget": remaining}), problem, propagator)
         said = f": {outcome.message}" if outcome.message else ""
         return outcome.model_copy(
             update={

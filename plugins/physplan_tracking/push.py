@@ -162,7 +162,7 @@ def track_push(
 ) -> None:
     """Travel to the contact point, push until the object is clear by the push margin, stop.
 
-    :param sliding_force: μ·m·g of the object [N] (the propagator's ``required_push_force``).
+    :param sliding_force: μ·m·g of the object [N] (``World.sliding_force``).
     :raises TrackingFailure: when any phase fails.
     """
     robot = world.robot

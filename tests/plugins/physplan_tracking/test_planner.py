@@ -5,11 +5,12 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import physplan
 import pytest
+from physplan.actions.requests import motion_request
 from physplan.errors import PlanningError, PluginError
-from physplan.execution import motion_request
 from physplan.models import (
     ActionOutcome,
     ActionStatus,
@@ -18,10 +19,11 @@ from physplan.models import (
     GroundAction,
     MotionRequest,
     Pose2D,
+    Refusal,
     Scenario,
     World,
 )
-from physplan.protocols import MotionPlanner, Propagator
+from physplan.plugin.protocols import MotionPlanner, Propagator
 from physplan.testing.motion_planners import conformance_tests
 from physplan_tracking.goals import MoveGoal, PushGoal
 
@@ -30,6 +32,17 @@ PUSH_B = "(push robot box_b m_b1 corridor1 p4 p2)"
 PUSH_C = "(push robot box_c m_c corridor2 p5 p3)"
 PERIOD = 1.0
 PUSH_MARGIN = 0.05
+
+
+def _posed(planner: Any, request: MotionRequest, propagator: Any) -> ActionOutcome:
+    """``planner`` solving the problem the request's kind poses, its terms measured: what the core does."""
+    from physplan.physics.playout import with_terms
+
+    kind = physplan.component("action", str(request.kind)).create()
+    problem = kind.problem(request)
+    if isinstance(problem, Refusal):
+        raise AssertionError(f"the kind refused {request.action}: {problem.message}")
+    return with_terms(kind, planner.solve(request, problem, propagator))
 
 
 def _planner(**options: object) -> MotionPlanner:
@@ -46,7 +59,7 @@ def _propagator(physics: str, world: World, state: Sequence[float]) -> Propagato
 
 
 def _solve(physics: str, request: MotionRequest, **options: object) -> ActionOutcome:
-    return _planner(**options).solve(request, _propagator(physics, request.world, request.state))
+    return _posed(_planner(**options), request, _propagator(physics, request.world, request.state))
 
 
 def _placed(world: World, state: Sequence[float], **bodies: tuple[float, float]) -> tuple[float, ...]:
@@ -158,7 +171,7 @@ def test_a_push_is_physical_and_priced_by_the_paper_model(two_rooms: Scenario, p
     assert i is not None
     work = sum(a.impulses[i] / a.duration * a.displacements[i] for a in outcome.applications)
     pushed = sum(a.displacements[i] for a in outcome.applications)
-    needed = request.world.required_push_force("box_c")
+    needed = request.world.sliding_force("box_c")
     assert work == pytest.approx(needed * pushed, rel=0.05)
     assert 0.95 <= pushed <= 1.2  # 0.95 m out of the corridor, the push margin, a little overshoot
     cost = physplan.component("cost", "paper").create()
@@ -178,8 +191,16 @@ def test_the_engines_agree_on_the_push_of_box_c(two_rooms: Scenario) -> None:
 
 
 def test_too_heavy_is_decided_before_moving(too_heavy: Scenario, physics: str) -> None:
+    """The push kind refuses box_c before 'track' is called; the core's play-out reports it."""
+    from physplan.physics.playout import play_action
+
     request = _push_c_request(too_heavy)
-    outcome = _solve(physics, request)
+    outcome = play_action(
+        physplan.component("action", "push").create(),
+        request,
+        physics=physplan.component("propagator", physics),
+        motion=physplan.component("motion", "track"),
+    )
     assert outcome.status is ActionStatus.TOO_HEAVY
     assert outcome.propagations == 0
     assert outcome.end_state == request.state
@@ -211,7 +232,7 @@ def _hidden_wall(world: World) -> World:
 def test_the_fallback_takes_over_when_something_unmodelled_blocks_the_path(two_rooms: Scenario, physics: str) -> None:
     request = _request(two_rooms, MOVE_TO_C, budget=20000)
     propagator = _propagator(physics, _hidden_wall(request.world), request.state)
-    outcome = _planner().solve(request, propagator)
+    outcome = _posed(_planner(), request, propagator)
     assert outcome.status is ActionStatus.SOLVED, outcome.message
     assert "touched a fixed obstacle" in outcome.message
     assert "fell back to kpiece1" in outcome.message
@@ -223,7 +244,7 @@ def test_the_fallback_takes_over_when_something_unmodelled_blocks_the_path(two_r
 def test_without_a_fallback_the_failure_is_a_status(two_rooms: Scenario, physics: str) -> None:
     request = _request(two_rooms, MOVE_TO_C)
     propagator = _propagator(physics, _hidden_wall(request.world), request.state)
-    outcome = _planner(fallback="none").solve(request, propagator)
+    outcome = _posed(_planner(fallback="none"), request, propagator)
     assert outcome.status is ActionStatus.NO_PATH
     assert outcome.message.startswith("tracking: touched a fixed obstacle")
     assert outcome.end_state == request.state
@@ -244,7 +265,7 @@ def test_a_spent_budget_leaves_nothing_for_the_fallback(two_rooms: Scenario) -> 
 def test_the_control_period_must_be_whole_steps(two_rooms: Scenario) -> None:
     request = _request(two_rooms, MOVE_TO_C)
     with pytest.raises(PlanningError, match="whole number of propagation steps"):
-        _planner(control_period=0.25).solve(request, _propagator("pymunk", request.world, request.state))
+        _posed(_planner(control_period=0.25), request, _propagator("pymunk", request.world, request.state))
 
 
 def test_options_are_validated_with_units() -> None:
