@@ -93,7 +93,7 @@ def test_run_prints_the_example_models_own_units_and_no_alpha(installed_example:
     assert "(seed 1)" in out
     report = json.loads((tmp_path / "r.json").read_text())
     assert report["cost"]["components"] == [
-        {"name": "work", "unit": "J", "description": "Σ|f|·ρ over the action's applications"}
+        {"name": "work", "unit": "J", "description": "Σ|f|·ρ over the action's applications", "quantities": []}
     ]
     assert report["cost"]["score"] is None
     assert all(set(plan["costs"]) == {"work"} and plan["score"] is None for plan in report["plans"])

@@ -132,7 +132,7 @@ def test_execute_task_plan_by_id(two_rooms: Scenario) -> None:
     result = execute_task_plan(two_rooms, 1, seed=1, budget=20000)
     assert result.plan == plans[0]
     assert len(result.outcomes) == len(plans[0].actions)
-    assert (result.physics, result.motion) == ("pymunk", "kpiece1")
+    assert (result.physics, result.motion) == ("pymunk", "track")
     with pytest.raises(PlanningError, match="no plan 9"):
         execute_task_plan(two_rooms, 9)
 

@@ -237,6 +237,7 @@ def test_report_json_is_stable_and_documented() -> None:
         "object_index": None,
         "message": "",
         "trajectory": None,
+        "terms": [],
     }
     assert data["plans"][0]["feasible"] is True
     assert data["plans"][0]["score"] == 0.5

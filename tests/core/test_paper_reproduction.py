@@ -44,10 +44,10 @@ def _choices(scenario: physplan.Scenario, physics: str, seeds: range) -> tuple[l
 @pytest.mark.slow
 @pytest.mark.parametrize("physics", ENGINES)
 def test_two_rooms_plan_a_wins_with_table_one_shape(physics: str) -> None:
-    """Seeds 1-10: plan A chosen in at least 9, with both its totals lower than plan B's in at least 8."""
+    """Seeds 1-10: plan A chosen in at least 9, with both its totals lower than plan B's (Table I) in at least 9."""
     chosen, table_one = _choices(physplan.load_scenario("two-rooms"), physics, range(1, 11))
     assert chosen.count("A") >= 9, chosen
-    assert table_one >= 8
+    assert table_one >= 9
 
 
 @pytest.mark.slow

@@ -59,7 +59,7 @@ def test_the_ranking_at_each_mu_is_that_of_a_run_with_that_mu(finished: tuple[Pa
     record = read_records(out / "runs.jsonl")[0]
     for mu in (0.0, 1.0):
         report = physplan.run(
-            "two-rooms", seed=1, mu=mu, planner="graphplan", physics="pymunk", motion="kpiece1", cost="paper"
+            "two-rooms", seed=1, mu=mu, planner="graphplan", physics="pymunk", cost="paper"
         )
         ranking = next(r for r in record["rankings"] if r["mu"] == mu)
         assert ranking["best"] == report.ranking.best
@@ -179,7 +179,7 @@ def test_the_command_prints_shares_with_intervals_and_the_flip(
     assert result.exit_code == 0, result.stderr
     assert result.stderr == ""  # not a terminal: no progress bar
     text = result.stdout
-    assert "two-rooms · pymunk · kpiece1 · paper (2 of 2 runs)" in text
+    assert "two-rooms · pymunk · track · paper (2 of 2 runs)" in text
     assert "chosen [95 % CI]" in text
     assert "100% [34%–100%]" in text  # 2 of 2 runs: the Wilson interval of 2/2
     records = read_records(copy / "runs.jsonl")
@@ -221,7 +221,7 @@ def test_a_study_file_and_flags_over_it(physplan_cli: Any, finished: tuple[Path,
         (("--seeds", "x"), "Invalid value for '--seeds': expected seeds like 1-20"),
         (("--seeds", "0-2"), "seeds: seed 0: seeds are ≥ 1"),
         (("--workers", "0"), "Invalid value for '--workers': 0 is not in the range x>=1"),
-        (("-o", "motion.cells=2"), "motion 'kpiece1' (plugin 'ompl'): no option 'cells'"),
+        (("-o", "motion.cells=2"), "motion 'track' (plugin 'tracking'): no option 'cells'"),
         (("--executor", "dask", "-o", "executor.timeout=-1"), "executor 'dask' (plugin 'dask'): option timeout"),
         (("--cost", "paper", "-o", "cost.mu=3"), "option mu"),
     ],

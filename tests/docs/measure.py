@@ -15,7 +15,7 @@ in the pages of ``docs/`` and in ``README.md``, and this script re-measures them
 
 Measurements:
 
-``two-rooms``        ``physplan run two-rooms`` (pymunk, KPIECE1, seed 1, μ = 0.5) in the layout of
+``two-rooms``        ``physplan run two-rooms`` (pymunk, track, seed 1, μ = 0.5) in the layout of
                      the paper's Table I, and which plan won; redraws ``docs/img/two-rooms.png``.
 ``two-rooms-cli``    what ``physplan run two-rooms`` prints.
 ``two-rooms-readme`` the same, as the README shows it.
@@ -63,7 +63,7 @@ def measure_two_rooms() -> str:
     """The two-rooms run as a Table I layout: per-action costs, totals, α, the winner."""
     import physplan
 
-    report = physplan.run("two-rooms", physics="pymunk", motion="kpiece1", cost="paper", mu=0.5, seed=1)
+    report = physplan.run("two-rooms", physics="pymunk", cost="paper", mu=0.5, seed=1)
     by_length = {len(ev.plan.actions): ev for ev in report.evaluations}
     named = [("A", by_length[5]), ("B", by_length[3])]
     width = max(len(ev.outcomes) for _, ev in named)
@@ -91,7 +91,7 @@ def measure_two_rooms() -> str:
     }[winner]
     version = physplan.__version__
     return (
-        f"Measured with physplan {version}: `physplan run two-rooms` (pymunk, KPIECE1, seed 1, μ = 0.5).\n\n"
+        f"Measured with physplan {version}: `physplan run two-rooms` (pymunk, motion `track`, seed 1, μ = 0.5).\n\n"
         + "\n".join(rows)
         + f"\n\n{verdict}\n"
     )
@@ -156,7 +156,7 @@ def measure_physics_decides() -> str:
             rows.append(f"| `{name}` | {label} | `{cost}` | {physics} | {a_wins}/{n} | {b_wins}/{n} | {lower}/{n} |")
     version = physplan.__version__
     return (
-        f"Measured with physplan {version} (KPIECE1, μ = 0.5, the default budget; seeds 1-10 on two-rooms, "
+        f"Measured with physplan {version} (the default motion planner `track`, μ = 0.5; seeds 1-10 on two-rooms, "
         "1-5 on balanced-rooms; `python benchmarks/two_rooms_seeds.py --scenario NAME [--set ...] [--cost ...]` "
         "prints every run):\n\n" + "\n".join(rows) + "\n"
     )

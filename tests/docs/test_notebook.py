@@ -81,7 +81,7 @@ def test_a_report_shows_its_tables_and_plot(executed: nbformat.NotebookNode) -> 
     for last in ("report", "loaded"):
         shown = _displays(executed, last)
         assert re.fullmatch(
-            r"<Report 'two-rooms': 2 plans, chosen plan 2 \(α = 0\.\d{5}\), seed 1, pymunk/kpiece1/paper>",
+            r"<Report 'two-rooms': 2 plans, chosen plan 2 \(α = 0\.\d{5}\), seed 1, pymunk/track/paper>",
             shown["text/plain"],
         ), shown["text/plain"]
         html = shown["text/html"]

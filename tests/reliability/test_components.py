@@ -18,7 +18,7 @@ import pytest
 from physplan import CostSchema, Ranking, hookimpl
 from physplan.errors import ComponentError
 
-FAST = {"budget": 400, "max_plans": 1, "seed": 1}  # one short plan, few propagations
+FAST = {"budget": 400, "max_plans": 1, "seed": 1, "motion": "kpiece1"}  # one short plan, few propagations
 
 
 class _Paper:

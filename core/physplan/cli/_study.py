@@ -237,7 +237,9 @@ def _progress_bar(*, quiet: bool) -> Iterator[Callable[[StudyProgress], None] | 
 def _quartiles(value: Mapping[str, Any] | None) -> str:
     if value is None:
         return "–"
-    return f"{value['median']:.4g} [{value['q1']:.4g}–{value['q3']:.4g}]"
+    text = f"{value['median']:.4g} [{value['q1']:.4g}–{value['q3']:.4g}]"
+    cv = value.get("cv")
+    return text if cv is None else f"{text} cv {100 * cv:.1f} %"
 
 
 def _share(plan: Mapping[str, Any]) -> str:
@@ -274,7 +276,7 @@ def configuration_table(configuration: Mapping[str, Any]) -> Table:
         table.add_column(f"{score['symbol']} median [IQR]", justify="right")
     for component in schema["components"]:
         unit = f" ({component['unit']})" if component["unit"] else ""
-        table.add_column(f"{component['name']}{unit} median [IQR]", justify="right")
+        table.add_column(f"{component['name']}{unit} median [IQR], cv", justify="right")
     table.add_column("failed")
     for plan in configuration["plans"]:
         for index, entry in enumerate(configuration["by_mu"]):

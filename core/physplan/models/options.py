@@ -32,7 +32,9 @@ class RunOptions(FrozenModel):
 
     planner: str | None = Field(None, description="task planner (default: graphplan)")
     physics: str | None = Field(None, description="propagator (default: pymunk)")
-    motion: str | None = Field(None, description="motion planner (default: kpiece1)")
+    motion: str | None = Field(
+        None, description="motion planner (default: track, the repeatable one; kpiece1 is the paper's)"
+    )
     cost: str | None = Field(None, description="cost model (default: paper)")
     executor: str | None = Field(None, description="where actions run (default: local)")
     mu: Finite | None = Field(

@@ -15,7 +15,7 @@ __all__ = ["DEFAULTS", "default_component"]
 DEFAULTS: dict[ComponentKind, str] = {
     "planner": "graphplan",
     "propagator": "pymunk",
-    "motion": "kpiece1",
+    "motion": "track",
     "cost": "paper",
     "executor": "local",
 }

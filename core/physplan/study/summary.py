@@ -8,7 +8,7 @@ For each one and each μ:
 
 - each plan's *share*: the fraction of runs (with a report) in which it was
   chosen, with the 95 % Wilson score interval of that proportion;
-- the median and interquartile range (numpy's linear percentiles) of each plan's
+- the median, interquartile range (numpy's linear percentiles) and coefficient of variation of each plan's
   cost components (the paper's C_p and C_m) over the runs in which it was
   feasible, and of its score (α) at that μ;
 - failures: for each plan, how many runs it was infeasible in, by the status
@@ -58,13 +58,21 @@ def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float,
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
-def quartiles(values: Iterable[float]) -> dict[str, float | int] | None:
-    """``{"n", "median", "q1", "q3", "iqr"}`` of ``values`` (linear percentiles); None when there are none."""
-    data = np.asarray(sorted(values), dtype=float)
+def quartiles(values: Iterable[float]) -> dict[str, float | int | None] | None:
+    """``{"n", "median", "q1", "q3", "iqr", "mean", "cv"}`` of ``values``; None when there are none.
+
+    Linear percentiles; ``cv`` is the coefficient of variation, the sample
+    standard deviation over the mean (None for fewer than two values or a zero
+    mean): how far one run's cost may be from another's, the figure that says
+    whether a single run can be quoted.
+    """
+    data = np.asarray(list(values), dtype=float)
     if data.size == 0:
         return None
     q1, median, q3 = (float(q) for q in np.percentile(data, [25, 50, 75]))
-    return {"n": int(data.size), "median": median, "q1": q1, "q3": q3, "iqr": q3 - q1}
+    mean = float(data.mean())
+    cv = float(data.std(ddof=1) / abs(mean)) if data.size > 1 and mean != 0 else None
+    return {"n": int(data.size), "median": median, "q1": q1, "q3": q3, "iqr": q3 - q1, "mean": mean, "cv": cv}
 
 
 def _plan_text(plan: Mapping[str, Any]) -> str:

@@ -127,15 +127,17 @@ def test_a_report_read_back_reprices_like_the_run(report: physplan.Report) -> No
     same = physplan.reprice(report, mu=0.5)
     assert same.evaluations == report.evaluations
     assert same.ranking == report.ranking
-    pushes = physplan.reprice(report, mu=1.0)
-    assert pushes.ranking.best != report.ranking.best  # plan 2 pushes twice: with μ = 1 the one-push plan wins
+    pushes = physplan.reprice(report, mu=1.0)  # α is then C_p / max C_p: only the push costs rank
+    largest = max(ev.total("push") or 0.0 for ev in report.evaluations)
+    for ev in report.evaluations:
+        assert pushes.ranking.score(ev.plan_id) == pytest.approx((ev.total("push") or 0.0) / largest)
     assert pushes.cost_option("mu") == 1.0
 
 
 def test_repr_is_short_and_notebooks_get_html(report: physplan.Report) -> None:
     text = repr(report)
     alpha = report.ranking.score(2)
-    assert text == f"<Report 'two-rooms': 2 plans, chosen plan 2 (α = {alpha:.5f}), seed 1, pymunk/kpiece1/paper>"
+    assert text == f"<Report 'two-rooms': 2 plans, chosen plan 2 (α = {alpha:.5f}), seed 1, pymunk/track/paper>"
     scenario = physplan.load_scenario("two-rooms")
     assert len(repr(scenario)) < 200
     assert repr(scenario).startswith("<Scenario 'two-rooms': 3 boxes, 7 regions")

@@ -118,9 +118,20 @@ def test_plans_and_run_take_overrides(physplan_cli: Any, tmp_path: Path) -> None
     assert "2 plans" in plans.stdout
     report = tmp_path / "report.json"
     run = physplan_cli(
-        "run", "two-rooms", "--budget", "300", "--max-plans", "1", "--set", "box_c.mass=1.0", "--json", str(report)
+        "run",
+        "two-rooms",
+        "--motion",
+        "kpiece1",
+        "--budget",
+        "300",
+        "--max-plans",
+        "1",
+        "--set",
+        "box_c.mass=1.0",
+        "--json",
+        str(report),
     )
-    assert run.exit_code == 1, run.output  # 300 propagations find no path: read fine, nothing feasible
+    assert run.exit_code == 1, run.output  # 300 KPIECE propagations find no path: read fine, nothing feasible
     written = json.loads(report.read_text())["options"]["overrides"]
     assert written == [{"entity": "box_c", "prop": "mass", "value": 1.0}]
 
