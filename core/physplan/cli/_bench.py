@@ -59,7 +59,7 @@ def _runs_bar(console: Console) -> Iterator[Callable[[int, int, str], None] | No
 
 @cli.command("bench")
 @click.argument("scenario")
-@click.option("--motion", callback=_names, help="Motion planners, comma-separated (default: the configured one, track).")
+@click.option("--motion", callback=_names, help="Motion planners, comma-separated (default: track).")
 @click.option("--physics", callback=_names, help="Physics engines, comma-separated (default: pymunk).")
 @click.option("--seeds", default="1-10", show_default=True, callback=_seeds, help="Seeds: 1-20, 1,4,9 or 1-3,7.")
 @click.option("--out", "out", required=True, type=click.Path(path_type=Path), help="The OMPL benchmark log to write.")
