@@ -58,9 +58,7 @@ def test_the_ranking_at_each_mu_is_that_of_a_run_with_that_mu(finished: tuple[Pa
     out, _ = finished
     record = read_records(out / "runs.jsonl")[0]
     for mu in (0.0, 1.0):
-        report = physplan.run(
-            "two-rooms", seed=1, mu=mu, planner="graphplan", physics="pymunk", cost="paper"
-        )
+        report = physplan.run("two-rooms", seed=1, mu=mu, planner="graphplan", physics="pymunk", cost="paper")
         ranking = next(r for r in record["rankings"] if r["mu"] == mu)
         assert ranking["best"] == report.ranking.best
         assert ranking["order"] == list(report.ranking.order)

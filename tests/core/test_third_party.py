@@ -151,6 +151,9 @@ def test_run_and_execute_agree_with_a_third_party_planner(plugin_sandbox: Any, m
         o.model_dump(exclude=drop) for o in evaluation.outcomes
     ]
     # The capability check comes first: the plan with a push is refused with the reason before any physics.
-    with pytest.raises(physplan.CapabilityError, match=r"action kind 'push' poses control problems; motion 'beeline' .* plays kinds move; motion planners "
-        r"that play 'push': est, kpiece1, rrt, track"):
+    with pytest.raises(
+        physplan.CapabilityError,
+        match=r"action kind 'push' poses control problems; motion 'beeline' .* plays kinds move; motion planners "
+        r"that play 'push': est, kpiece1, rrt, track",
+    ):
         physplan.run(moves_only, physics="kinematic", motion="beeline", cost="seconds")

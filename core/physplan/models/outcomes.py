@@ -18,6 +18,7 @@ __all__ = [
     "ActionOutcome",
     "ActionStatus",
     "Application",
+    "Grip",
     "MotionRequest",
     "StepLog",
     "Trajectory",
@@ -106,6 +107,25 @@ class ActionStatus(StrEnum):
     INVALID = "invalid"
     SKIPPED = "skipped"
     """Not attempted because an earlier action of the plan failed."""
+    SLIPPED = "slipped"
+    """An object held by the robot slipped out of the grip."""
+    UNSTABLE = "unstable"
+    """A placed object did not come to rest where it was put (it toppled, slid off or fell)."""
+    MISSED = "missed"
+    """The grip did not close on the object."""
+
+
+class Grip(FrozenModel):
+    """An object the robot holds, carried from one action to the next.
+
+    ``offset`` is where the object's centre was, relative to the robot's, when
+    it was grasped; a held object more than ``tolerance`` from there has slipped.
+    """
+
+    object: str = Field(min_length=1, description="the movable object held")
+    max_force: Finite = Field(gt=0, description="the most force the grip's friction holds [N]")
+    offset: tuple[Finite, ...] = Field(description="the object's centre relative to the robot's at the grasp [m]")
+    tolerance: Finite = Field(0.02, gt=0, description="how far from the offset it may drift before it slipped [m]")
 
 
 class MotionRequest(FrozenModel):
@@ -122,6 +142,7 @@ class MotionRequest(FrozenModel):
     step_size: Finite = Field(0.1, gt=0, description="propagation step size [s]")
     min_control_steps: int = Field(1, ge=1, description="shortest control duration, in steps")
     max_control_steps: int = Field(20, ge=1, description="longest control duration, in steps")
+    held: tuple[Grip, ...] = Field((), description="the objects the robot holds at the start (from earlier actions)")
 
     def role(self, role: str) -> str | None:
         """The object bound to ``role``, or None."""
@@ -157,6 +178,7 @@ class ActionOutcome(FrozenModel):
     terms: tuple[MeasuredTerm, ...] = Field(
         (), description="the cost terms the action's kind measured in its physics log (None values: not solved)"
     )
+    held: tuple[Grip, ...] = Field((), description="the objects the robot holds at the end (the next action's start)")
 
     def term(self, name: str) -> float | None:
         """The value of measured term ``name`` (None if not measured or infinite)."""

@@ -18,7 +18,7 @@ from typing import ClassVar
 
 from physplan.models.outcomes import ActionStatus
 
-__all__ = ["Attachment", "ControlProblem", "MotionProblem", "Refusal"]
+__all__ = ["Attachment", "Constraint", "ControlProblem", "MotionProblem", "Refusal"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -31,6 +31,20 @@ class Attachment:
 
     object: str
     max_force: float
+
+
+@dataclass(frozen=True, kw_only=True)
+class Constraint:
+    """A condition every state of a motion must keep (an object must stay in the grip).
+
+    :param name: what breaking it means, for people ("crate slipped out of the grip").
+    :param valid: whether a full state vector keeps it.
+    :param status: the outcome's status when breaking it is what kept the search from the goal.
+    """
+
+    name: str
+    valid: Callable[[Sequence[float]], bool]
+    status: ActionStatus = ActionStatus.NO_PATH
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -58,6 +72,8 @@ class ControlProblem(MotionProblem):
         should project on, most significant first; the default is the robot's (x, y).
     :param attach: joints the propagator holds between the robot and objects
         during the action (a tow hook); the propagator must offer ``attach``.
+    :param constraints: conditions every state must keep besides bounds and
+        walls (the core adds one per object the robot holds: it must stay in the grip).
     """
 
     family: ClassVar[str] = "control"
@@ -65,6 +81,7 @@ class ControlProblem(MotionProblem):
     moving: tuple[str, ...] = ()
     projection: tuple[int, ...] = (0, 1)
     attach: tuple[Attachment, ...] = ()
+    constraints: tuple[Constraint, ...] = ()
 
 
 @dataclass(frozen=True, kw_only=True)

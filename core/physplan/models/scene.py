@@ -122,9 +122,7 @@ class Pose3D(FrozenModel):
     @property
     def yaw(self) -> float:
         """The heading about the vertical axis [rad] (of the orientation's x axis projected on the floor)."""
-        return math.atan2(
-            2 * (self.qw * self.qz + self.qx * self.qy), 1 - 2 * (self.qy * self.qy + self.qz * self.qz)
-        )
+        return math.atan2(2 * (self.qw * self.qz + self.qx * self.qy), 1 - 2 * (self.qy * self.qy + self.qz * self.qz))
 
     def matrix(self) -> tuple[tuple[float, float, float, float], ...]:
         """The 4×4 row-major transform."""

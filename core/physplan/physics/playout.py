@@ -26,6 +26,7 @@ ran what, nor in which order.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import heapq
 import inspect
@@ -45,7 +46,9 @@ from physplan.errors import ComponentError, PhysplanError, PlanningError
 from physplan.models import (
     ActionOutcome,
     ActionStatus,
+    Constraint,
     ControlProblem,
+    Grip,
     GroundAction,
     MeasuredTerm,
     MotionProblem,
@@ -54,7 +57,7 @@ from physplan.models import (
     Scenario,
     TaskPlan,
 )
-from physplan.plugin.protocols import ActionKind, Attaching, Closeable, Executor, MotionPlanner, Propagator
+from physplan.plugin.protocols import ActionKind, Attaching, Closeable, Executor, Grasping, MotionPlanner, Propagator
 from physplan.plugin.registry import Component
 
 T = TypeVar("T")
@@ -175,6 +178,7 @@ def play_action(
         return with_terms(kind, _refused(request, problem), kind_label)
     if not isinstance(problem, MotionProblem):
         raise ComponentError(f"{kind_label} posed a {type(problem).__name__} for {request.action}, not a MotionProblem")
+    problem = _with_held(request, problem)
     propagator = physics.create(**dict(physics_options or {}))
     planner = motion.create(**dict(motion_options or {}))
     try:
@@ -192,7 +196,9 @@ def play_action(
             raise ComponentError(
                 f"{motion.label} raised on {request.action}: {type(exc).__name__}: {exc} (physics {physics.name!r})"
             ) from exc
-        outcome = _checked_outcome(outcome, request, motion.label)
+        outcome = _slip(
+            request, _checked_outcome(outcome, request, motion.label).model_copy(update={"held": request.held})
+        )
         if outcome.status is ActionStatus.SOLVED:
             propagator.set_state(outcome.end_state)
             solved = outcome
@@ -231,6 +237,54 @@ def _prepare(propagator: Propagator, label: str, request: MotionRequest, problem
             raise ComponentError(f"{label} declares attach but has no attach(name, max_force)")
         for attachment in attachments:
             propagator.attach(attachment.object, attachment.max_force)
+    if request.held:
+        if not isinstance(propagator, Grasping):
+            raise ComponentError(f"{label} was given held objects but has no grasp(name, max_force)")
+        for grip in request.held:
+            propagator.grasp(grip.object, grip.max_force)
+
+
+def _with_held(request: MotionRequest, problem: MotionProblem) -> MotionProblem:
+    """``problem`` with the objects the robot holds moving, each constrained to stay in the grip."""
+    if not request.held or not isinstance(problem, ControlProblem):
+        return problem
+    moving = problem.moving + tuple(g.object for g in request.held if g.object not in problem.moving)
+    constraints = problem.constraints + tuple(
+        Constraint(name=f"{g.object} slipped out of the grip", valid=_in_grip(request, g), status=ActionStatus.SLIPPED)
+        for g in request.held
+    )
+    return dataclasses.replace(problem, moving=moving, constraints=constraints)
+
+
+def _in_grip(request: MotionRequest, grip: Grip) -> Callable[[Sequence[float]], bool]:
+    """Whether a state has the held object within ``grip.tolerance`` of where it was grasped, relative to the robot."""
+    offset = request.world.object_offset(grip.object)
+    dx, dy = grip.offset[0], grip.offset[1]
+    limit = grip.tolerance
+
+    def valid(state: Sequence[float]) -> bool:
+        return math.hypot(state[offset] - state[0] - dx, state[offset + 1] - state[1] - dy) <= limit
+
+    return valid
+
+
+def _slip(request: MotionRequest, outcome: ActionOutcome) -> ActionOutcome:
+    """``outcome`` failed as slipped when a held object left the grip in any of its states (whatever the planner)."""
+    if not request.held or outcome.status is not ActionStatus.SOLVED:
+        return outcome
+    states = outcome.trajectory.states or (outcome.end_state,)
+    for grip in request.held:
+        valid = _in_grip(request, grip)
+        for k, state in enumerate(states):
+            if not valid(state):
+                return outcome.model_copy(
+                    update={
+                        "status": ActionStatus.SLIPPED,
+                        "message": f"{grip.object} slipped out of the grip ({grip.max_force:g} N) while carried, "
+                        f"at state {k} of {len(states)}",
+                    }
+                )
+    return outcome
 
 
 def _refused(request: MotionRequest, refusal: Refusal) -> ActionOutcome:
@@ -249,6 +303,7 @@ def _refused(request: MotionRequest, refusal: Refusal) -> ActionOutcome:
         object=refusal.subject,
         object_index=index,
         message=refusal.message,
+        held=request.held,
     )
 
 
@@ -395,6 +450,7 @@ def _skipped(action: GroundAction, kind: str | None, state: tuple[float, ...], f
         kind=kind,
         status=ActionStatus.SKIPPED,
         end_state=state,
+        held=failed.held,
         message=f"not attempted: {failed.action} ended {failed.status.value}",
     )
 
@@ -440,7 +496,7 @@ def execute_tree(
     done = 0
     pending: dict[Future[ActionOutcome], tuple[int, float]] = {}
     ready: list[tuple[int, int]] = []  # heap of (-height, node index)
-    starts: dict[int, tuple[float, ...]] = {}
+    starts: dict[int, tuple[tuple[float, ...], tuple[Grip, ...]]] = {}
 
     def running() -> tuple[str, ...]:
         return tuple(str(tree.nodes[i].action) for i, _ in sorted(pending.values()))
@@ -473,17 +529,18 @@ def execute_tree(
             settle(node)
             stack.extend(reversed(node.children))
 
-    def make_ready(indices: Sequence[int], state: tuple[float, ...]) -> None:
+    def make_ready(indices: Sequence[int], state: tuple[float, ...], held: tuple[Grip, ...] = ()) -> None:
         for index in indices:
-            starts[index] = state
+            starts[index] = (state, held)
             heapq.heappush(ready, (-tree.nodes[index].height, index))
 
     def fill_slots() -> None:
         while ready and len(pending) < max(1, slots):
             _, index = heapq.heappop(ready)
             node = tree.nodes[index]
+            state, held = starts.pop(index)
             request = motion_request(
-                scenario, node.action, starts.pop(index), seed=action_seed(seed, node.position), budget=budget
+                scenario, node.action, state, seed=action_seed(seed, node.position), budget=budget, held=held
             )
             task = ActionTask(
                 request, components.physics, components.motion, components.physics_options, components.motion_options
@@ -511,7 +568,7 @@ def execute_tree(
             node.outcome = _result(future, node.action)
             settle(node)
             if node.outcome.status is ActionStatus.SOLVED:
-                make_ready(node.children, node.outcome.end_state)
+                make_ready(node.children, node.outcome.end_state, node.outcome.held)
             else:
                 skip_below(index, node.outcome)
         fill_slots()

@@ -46,6 +46,7 @@ __all__ = [
     "CountingPlanner",
     "Executor",
     "GraphPlanner",
+    "Grasping",
     "KnowledgeSource",
     "MotionPlanner",
     "PairLoader",
@@ -179,6 +180,25 @@ class Attaching(Protocol):
 
     def detach(self, name: str) -> None:
         """Remove the joint to ``name`` (nothing if there is none)."""
+
+
+@runtime_checkable
+class Grasping(Protocol):
+    """A propagator whose robot holds objects in a grip (capability ``grasp``).
+
+    A held object is carried with the robot: in the plane it is lifted off the
+    floor (no floor friction) and joined to the robot by a joint that transmits
+    what the grip's friction holds, ``max_force`` less the share the object's
+    weight takes; an object too heavy for the grip stays on the floor. The
+    grip lasts until :meth:`release` or :meth:`Propagator.reset`, survives
+    ``set_state``, and its force counts in the step logs' ``impulses``.
+    """
+
+    def grasp(self, name: str, max_force: float) -> None:
+        """Take movable object ``name`` into the robot's grip, as they stand now, with a force limit [N]."""
+
+    def release(self, name: str) -> None:
+        """Put object ``name`` down where it is (floor friction back); nothing if it is not held."""
 
 
 @runtime_checkable
