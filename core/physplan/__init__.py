@@ -96,6 +96,7 @@ if TYPE_CHECKING:
         KnowledgeSource,
         MotionPlanner,
         Propagator,
+        ScenarioFamily,
         ScenarioFile,
         TaskPlanner,
     )
@@ -203,6 +204,8 @@ def component(kind: Literal["executor"], name: str) -> Component[Executor]: ...
 def component(kind: Literal["action"], name: str) -> Component[ActionKind]: ...
 @overload
 def component(kind: Literal["scenario"], name: str) -> Component[ScenarioFile]: ...
+@overload
+def component(kind: Literal["family"], name: str) -> Component[ScenarioFamily]: ...
 def component(kind: ComponentKind, name: str) -> Component[Any]:
     """The registered component of ``kind`` called ``name``; ``create(**options)`` builds one.
 

@@ -21,7 +21,7 @@ from collections.abc import Iterator
 from physplan.errors import PlanningError
 from physplan.models import Domain, PlanLimits, PlanStatus, Problem, TaskPlan
 
-from physplan_graphplan.solver import PlanCount, Solver, decide_levels
+from physplan_graphplan.solver import PlanCount, Solver, decide_horizon, decide_levels
 
 __all__ = ["GraphplanPlanner", "GraphplanStream"]
 
@@ -43,6 +43,8 @@ class GraphplanStream:
         self.horizon: int | None = None
         self.status: PlanStatus = PlanStatus.UNSOLVABLE
         self.solver: Solver | None = None
+        self.note = ""
+        """Which plans the horizon covers and which it (or ``max_plans``) cut, once the stream is exhausted."""
 
     def _shortest_levels(self, solver: Solver) -> int:
         limits = self.limits
@@ -56,7 +58,7 @@ class GraphplanStream:
         return int(limits.horizon)
 
     def _all(self, solver: Solver) -> Iterator[TaskPlan]:
-        levels, possible = decide_levels(solver, self.limits)
+        levels, possible, self.note = decide_horizon(solver, self.limits)
         self.horizon = levels
         if possible:
             yield from solver.all_plans(levels)
@@ -72,6 +74,10 @@ class GraphplanStream:
             self.status = PlanStatus.SOLVED
             yield plan
             if self.limits.max_plans is not None and count >= self.limits.max_plans:
+                if self.limits.mode == "all" and self.horizon is not None:
+                    total = solver.count(self.horizon)[0]
+                    if total > count:
+                        self.note += f"; --max-plans {count} kept the first {count} of {total} plans"
                 return
 
 

@@ -252,16 +252,57 @@ def decide_levels(solver: Solver, limits: PlanLimits) -> tuple[int, bool]:
 
     Without a plan (no goal alternative can ever be reached) T is the level at which that was proved.
     """
+    levels, possible, _ = decide_horizon(solver, limits)
+    return levels, possible
+
+
+def decide_horizon(solver: Solver, limits: PlanLimits) -> tuple[int, bool, str]:
+    """:func:`decide_levels` and a sentence saying which plans the horizon covers and which it cut.
+
+    The paper's rule stops at the first level where every goal alternative can
+    be extracted, which drops the longer plans to an alternative a shorter
+    plan already reaches (a corridor with two boxes behind one with one). So
+    the default horizon then grows by ``limits.probe`` levels at a time while
+    that brings new plans: it stops at a level T where ALL(T + probe) = ALL(T).
+    A given horizon is probed the same way, to say how many plans it cut.
+    """
     if limits.horizon is not None:
-        return limits.horizon, True
+        levels = limits.horizon
+        note = f"horizon {levels} (given)"
+        if limits.probe and solver.has_plan(levels + limits.probe):
+            have, more = solver.count(levels)[0], solver.count(levels + limits.probe)[0]
+            if more > have:
+                note += (
+                    f": it cuts at least {more - have} plan{'s' if more - have > 1 else ''} of height up to "
+                    f"{levels + limits.probe} (--horizon {levels + limits.probe} or more to get them)"
+                )
+        return levels, True, note
     found = solver.horizon()
     levels = found.levels
     if not found.first:
-        return levels, False
+        return levels, False, f"no plan: no goal alternative can be reached (proved at level {levels})"
     # GraphPlan may place a producer in the same level as a consumer whose
     # precondition already held; such a plan's Foata form is one step higher,
     # so ALL(T) can be empty at the paper's T. Then T is the first level with
     # a plan (at most the length of a shortest plan, so this ends).
     while not solver.has_plan(levels):
         levels += 1
-    return levels + limits.extra_levels, True
+    paper = levels
+    note = f"horizon {levels} (the paper's rule)"
+    if limits.probe:
+        have = solver.count(levels)[0]
+        first = have
+        while True:
+            more = solver.count(levels + limits.probe)[0]
+            if more == have:
+                break
+            levels, have = levels + limits.probe, more
+        if levels > paper:
+            note = (
+                f"horizon {levels}: the paper's rule gave {paper} ({first} plans); longer plans to the same "
+                f"goals made it grow to {levels} ({have} plans)"
+            )
+        note += f"; no more plans up to height {levels + limits.probe} (probed)"
+    if limits.extra_levels:
+        note += f", plus {limits.extra_levels} extra level{'s' if limits.extra_levels > 1 else ''}"
+    return levels + limits.extra_levels, True, note

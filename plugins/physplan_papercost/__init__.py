@@ -40,6 +40,12 @@ class PaperOptions(BaseModel):
         description="the force of eq. 1: 'contact' (the mean force on the pushed object) or 'control' "
         "(the robot's sampled control force)",
     )
+    normaliser: Literal["max", "floor"] = Field(
+        "max",
+        description="what α divides C_p and C_m by: 'max' (the feasible plans' largest costs, the paper's) or "
+        "'floor' (the largest of every plan's floor, known before any physics: a ranking the best-first search "
+        "can prune exactly by)",
+    )
 
 
 class PaperControlOptions(PaperOptions):
@@ -50,10 +56,12 @@ class PaperControlOptions(PaperOptions):
     )
 
 
-def _paper_cost(*, mu: float, push_force: Literal["contact", "control"]) -> CostModel:
+def _paper_cost(
+    *, mu: float, push_force: Literal["contact", "control"], normaliser: Literal["max", "floor"] = "max"
+) -> CostModel:
     from physplan_papercost.cost import PaperCost
 
-    return PaperCost(mu=mu, push_force=push_force)
+    return PaperCost(mu=mu, push_force=push_force, normaliser=normaliser)
 
 
 @hookimpl

@@ -26,9 +26,18 @@ from collections.abc import Sequence
 from typing import Literal
 
 from physplan.errors import PlanningError
-from physplan.models import ActionOutcome, CostComponent, CostSchema, PlanEvaluation, Ranking, Score
+from physplan.models import (
+    ActionOutcome,
+    CostBreakdown,
+    CostComponent,
+    CostSchema,
+    LinearScore,
+    PlanEvaluation,
+    Ranking,
+    Score,
+)
 
-from physplan_papercost.ranking import MOVE, PUSH, rank
+from physplan_papercost.ranking import _TIE, MOVE, NORMALISERS, PUSH, Normaliser, rank
 
 __all__ = ["PUSH_FORCES", "QUANTITIES", "PaperCost", "component_costs"]
 
@@ -85,6 +94,12 @@ _ALPHA = Score(
     label="task-feasibility α",
     description="μ·C_p/max C_p + (1−μ)·C_m/max C_m over the feasible plans (eq. 4); lowest wins",
 )
+_ALPHA_FLOOR = Score(
+    name="alpha",
+    symbol="α",
+    label="task-feasibility α (floor-normalised)",
+    description="μ·C_p/max floor C_p + (1−μ)·C_m/max floor C_m, the maxima over every plan's floor; lowest wins",
+)
 
 
 class PaperCost:
@@ -95,19 +110,31 @@ class PaperCost:
     :param push_force: the force of eq. 1: ``"contact"`` (``paper``: the force
         on the pushed object) or ``"control"`` (``paper-control``: the robot's
         control force).
-    :raises PlanningError: for another push force.
+    :param normaliser: ``"max"`` (the paper's α: normalised by the feasible
+        plans' largest costs; no search can skip a plan and stay exact) or
+        ``"floor"`` (normalised by the largest of every plan's floor: a
+        :class:`~physplan.plugin.protocols.BoundedRanking`, which the
+        best-first search prunes by).
+    :raises PlanningError: for another push force or normaliser.
     """
 
-    def __init__(self, mu: float = 0.5, push_force: PushForce = "contact") -> None:
+    def __init__(self, mu: float = 0.5, push_force: PushForce = "contact", normaliser: Normaliser = "max") -> None:
         if push_force not in PUSH_FORCES:
             raise PlanningError(
                 f"push_force must be one of {', '.join(PUSH_FORCES)} (the force of the paper's eq. 1), "
                 f"got {push_force!r}"
             )
+        if normaliser not in NORMALISERS:
+            raise PlanningError(f"normaliser must be one of {', '.join(NORMALISERS)}, got {normaliser!r}")
         self.mu = float(mu)
         self.push_force: PushForce = push_force
+        self.normaliser: Normaliser = normaliser
         self.quantities = QUANTITIES[push_force]
-        self.schema = CostSchema(components=_components(push_force), score=_ALPHA, parameters=(("μ", str(mu)),))
+        parameters: tuple[tuple[str, str], ...] = (("μ", str(mu)),)
+        if normaliser != "max":
+            parameters += (("normaliser", normaliser),)
+        score = _ALPHA if normaliser == "max" else _ALPHA_FLOOR
+        self.schema = CostSchema(components=_components(push_force), score=score, parameters=parameters)
 
     def action_cost(self, outcome: ActionOutcome) -> dict[str, float]:
         """Component → cost from the action's measured terms (:func:`component_costs`); ``{}`` for none."""
@@ -115,4 +142,21 @@ class PaperCost:
 
     def rank(self, evaluations: Sequence[PlanEvaluation]) -> Ranking:
         """Rank by the task-feasibility parameter α; see :func:`physplan_papercost.ranking.rank`."""
-        return rank(evaluations, self.mu)
+        return rank(evaluations, self.mu, self.normaliser)
+
+    def linear_score(self, floors: Sequence[CostBreakdown]) -> LinearScore | None:
+        """α as a weighted sum of C_p and C_m when normalised by the plans' floors; None for the paper's α,
+        whose maxima depend on every plan's played-out costs
+        (:class:`~physplan.plugin.protocols.BoundedRanking`)."""
+        if self.normaliser == "max":
+            return None
+        max_push = max((floor.get(PUSH) or 0.0 for floor in floors), default=0.0)
+        max_move = max((floor.get(MOVE) or 0.0 for floor in floors), default=0.0)
+        return LinearScore(
+            weights=(
+                (PUSH, self.mu / max_push if max_push > 0 else 0.0),
+                (MOVE, (1.0 - self.mu) / max_move if max_move > 0 else 0.0),
+            ),
+            tie=_TIE,
+            normalisers=((PUSH, max_push), (MOVE, max_move)),
+        )

@@ -2,27 +2,37 @@
 
 For the feasible plans j (every action solved)::
 
-    α_j = μ · C_p^j / max_k C_p^k  +  (1 − μ) · C_m^j / max_k C_m^k
+    α_j = μ · C_p^j / N_p  +  (1 − μ) · C_m^j / N_m
 
-where the maxima run over the feasible plans and a zero maximum contributes
-0 (no plan pushes, or no plan moves). The lowest α wins; ties go to the plan
-with fewer actions, then to the one whose actions read first. Infeasible
-plans have no α and come last, in plan-id order.
+where, with the paper's normaliser (``max``), N_p = max_k C_p^k and N_m =
+max_k C_m^k over the feasible plans, and a zero maximum contributes 0 (no plan
+pushes, or no plan moves). With the normaliser ``floor``, N_p and N_m are the
+maxima over *all* plans of their floors (what each plan costs at least, known
+before any physics): then no plan's played-out cost changes another plan's α,
+and a search can bound α exactly (docs/performance.md). The lowest α wins;
+ties go to the plan with fewer actions, then to the one whose actions read
+first. Infeasible plans have no α and come last, in plan-id order.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Literal
 
 from physplan.errors import PlanningError
 from physplan.models import ActionStatus, PlanEvaluation, Ranking
+
+Normaliser = Literal["max", "floor"]
+NORMALISERS: tuple[Normaliser, ...] = ("max", "floor")
+"""How α's components are normalised: by the maxima over the feasible plans' costs (the paper's) or over
+every plan's floor."""
 
 MOVE = "move"
 """The move cost component (c_m, N·m·s)."""
 PUSH = "push"
 """The push cost component (c_p, J/s)."""
 
-__all__ = ["MOVE", "PUSH", "rank", "task_feasibility"]
+__all__ = ["MOVE", "NORMALISERS", "PUSH", "floor_normalisers", "rank", "task_feasibility"]
 
 # α values closer than this are ties: sums of the same costs in another order
 # may differ in the last bits, and that must not decide a ranking.
@@ -42,16 +52,39 @@ def _move(ev: PlanEvaluation) -> float | None:
     return ev.total(MOVE)
 
 
-def task_feasibility(evaluations: Sequence[PlanEvaluation], mu: float) -> dict[int, float | None]:
+def floor_normalisers(evaluations: Sequence[PlanEvaluation]) -> tuple[float, float]:
+    """(N_p, N_m): the largest push and move floors over every plan (0 where no plan has one).
+
+    :raises PlanningError: for a plan without a floor (a run computes every plan's).
+    """
+    pushes, moves = [0.0], [0.0]
+    for ev in evaluations:
+        if ev.floor is None:
+            raise PlanningError(
+                f"plan {ev.plan_id} has no floor: α normalised by the floors needs every plan's "
+                "(physplan.run computes them)"
+            )
+        pushes.append(ev.floor.get(PUSH) or 0.0)
+        moves.append(ev.floor.get(MOVE) or 0.0)
+    return max(pushes), max(moves)
+
+
+def task_feasibility(
+    evaluations: Sequence[PlanEvaluation], mu: float, normaliser: Normaliser = "max"
+) -> dict[int, float | None]:
     """α of every plan (``None`` for an infeasible one), keyed by plan id.
 
     :param mu: weight of the push cost, in [0, 1].
-    :raises PlanningError: if ``mu`` is outside [0, 1].
+    :param normaliser: ``max`` (the paper's: the feasible plans' largest costs) or ``floor``.
+    :raises PlanningError: if ``mu`` is outside [0, 1], or for ``floor`` a plan has no floor.
     """
     _check_mu(mu)
     feasible = [ev for ev in evaluations if ev.feasible]
-    max_push = max((_push(ev) or 0.0 for ev in feasible), default=0.0)
-    max_move = max((_move(ev) or 0.0 for ev in feasible), default=0.0)
+    if normaliser == "floor":
+        max_push, max_move = floor_normalisers(evaluations)
+    else:
+        max_push = max((_push(ev) or 0.0 for ev in feasible), default=0.0)
+        max_move = max((_move(ev) or 0.0 for ev in feasible), default=0.0)
     alphas: dict[int, float | None] = {}
     for ev in evaluations:
         if not ev.feasible:
@@ -98,17 +131,18 @@ def _lost(ev: PlanEvaluation, alpha: float, best: PlanEvaluation, best_alpha: fl
     return f"α {alpha:.5f} and {mine} actions tie with plan {best.plan_id}, whose actions come first"
 
 
-def rank(evaluations: Sequence[PlanEvaluation], mu: float) -> Ranking:
+def rank(evaluations: Sequence[PlanEvaluation], mu: float, normaliser: Normaliser = "max") -> Ranking:
     """Order the plans by α (best first) and explain why each other plan lost or failed.
 
     :param evaluations: priced plans (their ``alpha`` field is ignored and recomputed).
     :param mu: weight of the push cost, in [0, 1].
+    :param normaliser: ``max`` (the paper's) or ``floor``.
     :raises PlanningError: if ``mu`` is outside [0, 1] or plan ids repeat.
     """
     ids = [ev.plan_id for ev in evaluations]
     if len(set(ids)) != len(ids):
         raise PlanningError(f"plan ids must be unique, got {ids}")
-    alphas = task_feasibility(evaluations, mu)
+    alphas = task_feasibility(evaluations, mu, normaliser)
 
     def key(ev: PlanEvaluation) -> tuple[float, int, tuple[str, ...]]:
         alpha = alphas[ev.plan_id]

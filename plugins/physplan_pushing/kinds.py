@@ -34,7 +34,7 @@ MOVE_SPEC = KindSpec(
     roles=(
         _ROBOT,
         Role(name="target", entity="region", description="the region the robot's centre must enter"),
-        Role(name="path", entity="path", required=False, description="the abstract path taken (task level)"),
+        Role(name="path", entity="path", required=False, task_level=True, description="the abstract path taken"),
     ),
     family="control",
     needs=("planar",),
@@ -60,8 +60,8 @@ PUSH_SPEC = KindSpec(
             repeated=True,
             description="a region the object must leave (it blocks a path)",
         ),
-        Role(name="opens", entity="path", required=False, description="the path clearing it opens (task level)"),
-        Role(name="path", entity="path", required=False, description="the path the robot came by (task level)"),
+        Role(name="opens", entity="path", required=False, task_level=True, description="the path clearing it opens"),
+        Role(name="path", entity="path", required=False, task_level=True, description="the path the robot came by"),
     ),
     family="control",
     needs=("planar",),
@@ -152,6 +152,7 @@ class PushKind:
                 status=ActionStatus.TOO_HEAVY,
                 message=f"{obj} needs {needed:.3g} N to slide, the robot pushes at most {world.robot.max_force:.3g} N",
                 subject=obj,
+                static=True,  # μ·m·g against the robot's force: the same from every state
             )
         offset = world.object_offset(obj)
 

@@ -33,8 +33,10 @@ from physplan.models import (
     ActionStatus,
     Application,
     ControlProblem,
+    Floor,
     MotionProblem,
     MotionRequest,
+    StartEstimate,
     StepLog,
     Trajectory,
     World,
@@ -183,6 +185,24 @@ class TrackingPlanner:
             logs=driver.logs,
             step=request.step_size,
         )
+
+    def floor(self, request: MotionRequest, start: StartEstimate) -> Floor:
+        """What ``request``'s action costs at least from any state ``start`` allows, and where it ends
+        (:class:`~physplan.plugin.protocols.CostFloors`; the bounds are :mod:`physplan_tracking.floors`').
+
+        Only ``move`` and ``push`` have floors (their terms at the nominal speeds and control period);
+        any other kind's action is the fallback's, with floor 0 and nothing known of its end.
+        """
+        from physplan_tracking.floors import move_floor, push_floor
+
+        if request.kind == "move":
+            return move_floor(request, start, speed=self.nominal_speed, period=self.control_period)
+        if request.kind == "push":
+            critical = request.roles_all("critical")
+            return push_floor(
+                request, start, period=self.control_period, push_margin=self.push_margin, critical=critical
+            )
+        return Floor({}, StartEstimate(state=start.state, exact=False, robot=(), moved=None))
 
     # -- the two kinds -----------------------------------------------------------
 

@@ -98,6 +98,7 @@ _COMMAND_MODULES = {
     "bench": "_bench",
     "execute": "_execute",
     "export-pddl": "_knowledge",
+    "generate": "_generate",
     "graph": "_plans",
     "plans": "_plans",
     "plugins": "_info",

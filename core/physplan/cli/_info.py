@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from typing import Any
 
 import click
 from rich.console import Console
@@ -121,10 +122,43 @@ def _description(name: str) -> str:
         return f"(unreadable: {exc})"
 
 
+def _families(as_json: bool) -> None:
+    """The installed scenario families with their parameters (``physplan scenarios --families``)."""
+    registry = get_plugin_manager().registry("family")
+    listing: dict[str, dict[str, Any]] = {
+        component.name: {
+            "from": f"plugin {component.plugin}",
+            "description": component.description,
+            "parameters": {o.name: {"default": o.default, "description": o.description} for o in component.options()},
+        }
+        for component in registry
+    }
+    if as_json:
+        click.echo(json.dumps(listing, indent=2, sort_keys=True))
+        return
+    if not listing:
+        click.echo("no installed scenario families")
+        return
+    table = Table(title="scenario families (physplan generate FAMILY --PARAMETER VALUE --seed S --out FILE)")
+    for column in ("family", "from", "parameters", "description"):
+        table.add_column(column)
+    for name, entry in listing.items():
+        parameters = "\n".join(
+            f"--{p.replace('_', '-')} (default {v['default']}): {v['description']}"
+            for p, v in entry["parameters"].items()
+        )
+        table.add_row(name, entry["from"], parameters, entry["description"])
+    Console().print(table)
+
+
 @cli.command()
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
-def scenarios(as_json: bool) -> None:
+@click.option("--families", is_flag=True, help="List the scenario families ('physplan generate') instead.")
+def scenarios(as_json: bool, families: bool) -> None:
     """List the scenarios physplan bundles and those installed plugins ship, with their descriptions."""
+    if families:
+        _families(as_json)
+        return
     found = installed_scenarios()
     own = bundled_scenarios()
     registry = get_plugin_manager().registry("scenario")

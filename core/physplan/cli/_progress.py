@@ -28,7 +28,19 @@ _STAGES = {
 }
 
 
+def _search(event: ProgressEvent) -> str:
+    """``search: 12/64 plans decided, best plan 4 (0.8934), open bound 0.8712``: the anytime state."""
+    text = f"search: {event.done}/{event.total} plans decided"
+    if event.best is not None:
+        text += f", best plan {event.best}" + (f" ({event.score:.5g})" if event.score is not None else "")
+    if event.bound is not None:
+        text += f", open bound {event.bound:.5g}"
+    return text
+
+
 def _describe(event: ProgressEvent) -> str:
+    if event.stage == "search":
+        return _search(event)
     if event.stage != "motion planning" or not event.running:
         return _STAGES.get(event.stage, event.stage)
     more = f" (+{len(event.running) - 1} more)" if len(event.running) > 1 else ""
@@ -68,7 +80,9 @@ def progress_display(*, quiet: bool = False, console: Console | None = None) -> 
         task = bar.add_task(_STAGES["setup"], total=None)
 
         def update(event: ProgressEvent) -> None:
-            if event.stage == "motion planning":
+            if event.stage == "search":
+                bar.update(task, description=_describe(event))
+            elif event.stage == "motion planning":
                 bar.update(task, completed=event.done, total=event.total, description=_describe(event))
             else:  # stages outside motion planning carry no count: keep the actions' count as it stands
                 bar.update(task, description=_describe(event))
@@ -79,10 +93,16 @@ def progress_display(*, quiet: bool = False, console: Console | None = None) -> 
 def _log_lines(console: Console) -> Progress:
     began = time.perf_counter()
     motion: list[float] = []  # when motion planning began
+    best: list[int | None] = [None]  # the best plan the search last reported
 
     def log(event: ProgressEvent) -> None:
         now = time.perf_counter()
         elapsed = now - began
+        if event.stage == "search":
+            if event.best != best[0] or event.done == event.total:
+                best[0] = event.best
+                console.print(f"physplan: {_search(event)} ({elapsed:.1f} s)", highlight=False)
+            return
         if event.stage == "motion planning" and not motion:
             motion.append(now)
         if event.finished is not None:

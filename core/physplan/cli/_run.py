@@ -19,7 +19,7 @@ from physplan.cli._outputs import check_drawings, drawing_options, write_drawing
 from physplan.cli._progress import progress_display
 from physplan.cli._tables import plan_table, print_report, verdict
 from physplan.files import check_output, write_atomically
-from physplan.pipeline.run import run_with_scenario
+from physplan.pipeline.run import RunResult, run_with_scenario
 
 __all__ = ["plan_table", "print_report", "verdict"]
 
@@ -33,6 +33,12 @@ __all__ = ["plan_table", "print_report", "verdict"]
     is_flag=True,
     help="Keep every action's trajectory in the JSON report (to draw or animate it later; larger file).",
 )
+@click.option(
+    "--details",
+    is_flag=True,
+    help="Keep every action's applications and end state in the JSON report (by default only the chosen "
+    "plan's, so the file grows with the plans, not plans x steps x objects).",
+)
 @drawing_options
 @click.option("-q", "--quiet", is_flag=True, help="No progress display or log lines.")
 def run_command(
@@ -40,6 +46,7 @@ def run_command(
     *,
     json_file: str | None,
     keep_trajectories: bool,
+    details: bool,
     plot_file: str | None,
     html_file: str | None,
     animate_file: str | None,
@@ -60,15 +67,22 @@ def run_command(
     console = Console()
     if not console.is_terminal:
         console = Console(width=120)  # wide enough for a table of push actions in files and pipes
+
+    def stopped(partial: RunResult) -> None:
+        """Ctrl-C or SIGTERM: write what was finished (the report says it is incomplete), then stop."""
+        if json_path is not None:
+            write_atomically(json_path, partial.report.to_json(trajectories=keep_trajectories, details=details))
+            click.echo(f"physplan: wrote the incomplete report to {json_path}", err=True)
+
     with progress_display(quiet=quiet) as progress:
-        result = run_with_scenario(scenario, options, progress=progress)
+        result = run_with_scenario(scenario, options, progress=progress, on_stop=stopped)
     report = result.report
     if json_file == "-":
-        click.echo(report.to_json(trajectories=keep_trajectories), nl=False)
+        click.echo(report.to_json(trajectories=keep_trajectories, details=details), nl=False)
     else:
         print_report(report, console)
     if json_path is not None:
-        write_atomically(json_path, report.to_json(trajectories=keep_trajectories))
+        write_atomically(json_path, report.to_json(trajectories=keep_trajectories, details=details))
 
     def say(line: str) -> None:
         if json_file != "-":

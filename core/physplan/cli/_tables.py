@@ -56,11 +56,42 @@ def verdict(report: Report) -> str:
     return f"[bold]chosen: plan {best.plan_id}[/bold] ({', '.join(settings)}): {best.plan}"
 
 
+TABLES = 12
+"""With more plans than this, only the chosen plan's table is printed (the JSON report has them all)."""
+
+
+def search_line(report: Report) -> str:
+    """``search: best-first, 64 plans: 2 evaluated, 47 pruned by bounds, ...; proven`` (one line)."""
+    s = report.search
+    parts = [f"{s.evaluated} evaluated"]
+    for count, what in (
+        (s.infeasible, "infeasible"),
+        (s.nogood, "pruned by nogoods"),
+        (s.bound, "pruned by bounds"),
+        (s.not_reached, "not decided"),
+    ):
+        if count:
+            parts.append(f"{count} {what}")
+    work = f"{s.played} of {s.actions} actions played, {s.shared} shared, {s.propagations} propagations"
+    verdict_text = "proven" if s.proven else "not proven"
+    line = f"search: {s.mode}, {s.plans} plans: {', '.join(parts)}; {work}; {verdict_text}"
+    return line + (f" ({s.note})" if s.note else "")
+
+
 def print_report(report: Report, console: Console) -> None:
-    """The tables of every plan, then the verdict and why each other plan lost or failed."""
+    """The tables of the plans (only the chosen one's when there are many), the verdict, and why each other
+    plan lost, failed or was pruned."""
+    many = len(report.evaluations) > TABLES
     for evaluation in report.evaluations:
+        if many and evaluation.plan_id != report.ranking.best:
+            continue
         console.print(plan_table(report, evaluation))
         console.print()
+    if many:
+        console.print(f"({len(report.evaluations) - 1} other plans: their tables are in the JSON report)")
     console.print(verdict(report), soft_wrap=True)
+    s = report.search
+    if s.mode != "exhaustive" or not s.complete or many:
+        console.print(search_line(report), soft_wrap=True, highlight=False)
     for plan_id, why in report.ranking.reasons:
         console.print(f"plan {plan_id}: {why}", soft_wrap=True, highlight=False)

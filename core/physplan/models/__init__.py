@@ -12,7 +12,16 @@ from physplan._lazy import lazy_attributes
 
 if TYPE_CHECKING:
     from physplan.models._base import Finite, FrozenModel
-    from physplan.models.costs import CostBreakdown, CostComponent, CostSchema, PlanEvaluation, Ranking, Score
+    from physplan.models.costs import (
+        CostBreakdown,
+        CostComponent,
+        CostSchema,
+        LinearScore,
+        PlanEvaluation,
+        Ranking,
+        Score,
+    )
+    from physplan.models.floors import Floor, StartEstimate, polygon_distance
     from physplan.models.geometry import (
         Box,
         ConvexShape,
@@ -62,6 +71,7 @@ if TYPE_CHECKING:
         Solid,
         Sphere,
     )
+    from physplan.models.search import SEARCH_MODES, SearchMode, SearchPoint, SearchSummary
     from physplan.models.tasks import (
         ActionSchema,
         Atom,
@@ -101,11 +111,20 @@ _LAZY: dict[str, str] = {
             "CostBreakdown",
             "CostComponent",
             "CostSchema",
+            "LinearScore",
             "PlanEvaluation",
             "Ranking",
             "Score",
         ),
         "physplan.models.costs",
+    ),
+    **dict.fromkeys(
+        (
+            "Floor",
+            "StartEstimate",
+            "polygon_distance",
+        ),
+        "physplan.models.floors",
     ),
     **dict.fromkeys(
         (
@@ -195,6 +214,15 @@ _LAZY: dict[str, str] = {
     ),
     **dict.fromkeys(
         (
+            "SEARCH_MODES",
+            "SearchMode",
+            "SearchPoint",
+            "SearchSummary",
+        ),
+        "physplan.models.search",
+    ),
+    **dict.fromkeys(
+        (
             "BODY_STATE",
             "Area",
             "Arm",
@@ -253,6 +281,7 @@ __all__ = [
     "OBJECT_STATE",
     "REPORT_SCHEMA_VERSION",
     "ROBOT_STATE",
+    "SEARCH_MODES",
     "ActionOutcome",
     "ActionSchema",
     "ActionStatus",
@@ -277,12 +306,14 @@ __all__ = [
     "Domain",
     "Finite",
     "FixedObstacle",
+    "Floor",
     "FrozenModel",
     "GraspFamily",
     "Grip",
     "Gripper",
     "GroundAction",
     "KindSpec",
+    "LinearScore",
     "MeasuredTerm",
     "Mesh",
     "MotionProblem",
@@ -316,9 +347,13 @@ __all__ = [
     "Scenario",
     "Scene",
     "Score",
+    "SearchMode",
+    "SearchPoint",
+    "SearchSummary",
     "Shape",
     "Solid",
     "Sphere",
+    "StartEstimate",
     "StepLog",
     "TaskPlan",
     "Trajectory",
@@ -335,5 +370,6 @@ __all__ = [
     "merge_applications",
     "penetration_depth",
     "point_polygon_distance",
+    "polygon_distance",
     "shape_at",
 ]

@@ -11,11 +11,14 @@ from typing import Literal, get_args
 
 __all__ = ["KINDS", "RUN_KINDS", "STAGES", "ComponentKind", "component_kind"]
 
-ComponentKind = Literal["knowledge", "planner", "propagator", "motion", "cost", "executor", "action", "scenario"]
+ComponentKind = Literal[
+    "knowledge", "planner", "propagator", "motion", "cost", "executor", "action", "scenario", "family"
+]
 KINDS: tuple[ComponentKind, ...] = get_args(ComponentKind)
-"""Every component kind, in pipeline order; then ``action`` (kinds of action) and ``scenario`` (scenario files)."""
+"""Every component kind, in pipeline order; then ``action`` (kinds of action), ``scenario`` (scenario files)
+and ``family`` (families of generated scenarios)."""
 
-RUN_KINDS: tuple[ComponentKind, ...] = tuple(kind for kind in KINDS if kind not in ("action", "scenario"))
+RUN_KINDS: tuple[ComponentKind, ...] = tuple(kind for kind in KINDS if kind not in ("action", "scenario", "family"))
 """The kinds a run selects one component of (and may give options to)."""
 
 STAGES: dict[str, ComponentKind] = {

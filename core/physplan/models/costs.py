@@ -24,6 +24,7 @@ __all__ = [
     "CostBreakdown",
     "CostComponent",
     "CostSchema",
+    "LinearScore",
     "PlanEvaluation",
     "Ranking",
     "Score",
@@ -144,11 +145,25 @@ class PlanEvaluation(FrozenModel):
     costs: tuple[CostBreakdown, ...] = Field(description="each action's costs, by component")
     totals: CostBreakdown = Field(description="each component summed over the plan; None where infinite")
     score: Finite | None = Field(None, description="the ranking score (the paper's α); None for infeasible plans")
+    floor: CostBreakdown | None = Field(
+        None,
+        description="each component's floor: a lower bound on its total known before any physics, from the "
+        "initial state (None when the run computed none)",
+    )
+    pruned: str | None = Field(
+        None,
+        description="why the plan was not played out to its end: the nogood that makes it infeasible or the "
+        "bound by which it cannot win (``outcomes`` then holds the actions played before); None otherwise",
+    )
 
     @property
     def feasible(self) -> bool:
-        """Whether every action was solved."""
-        return all(o.status is ActionStatus.SOLVED for o in self.outcomes)
+        """Whether every action was played out and solved (a pruned plan is not feasible)."""
+        return (
+            self.pruned is None
+            and len(self.outcomes) == len(self.plan.actions)
+            and all(o.status is ActionStatus.SOLVED for o in self.outcomes)
+        )
 
     def total(self, name: str) -> float | None:
         """The plan's total of component ``name`` (``None`` if infinite)."""
@@ -168,3 +183,40 @@ class Ranking(FrozenModel):
     def score(self, plan_id: int) -> float | None:
         """The score of plan ``plan_id`` (``None`` if infeasible or the model has no score)."""
         return dict(self.scores).get(plan_id)
+
+
+class LinearScore(FrozenModel):
+    """A ranking score that is a weighted sum of a plan's component totals (what a search can bound).
+
+    ``score = Σ weight_c · total_c`` with every weight ≥ 0, so a lower bound on
+    each total bounds the score; scores closer than ``tie`` are equal.
+    """
+
+    weights: tuple[tuple[str, Finite], ...] = Field(description="(component, weight ≥ 0 [1/unit of the component])")
+    tie: Finite = Field(1e-12, gt=0, description="scores closer than this tie (then fewer actions win)")
+    normalisers: tuple[tuple[str, Finite], ...] = Field(
+        (), description="(component, value) the weights were normalised by, for the report"
+    )
+
+    @model_validator(mode="after")
+    def _non_negative(self) -> LinearScore:
+        for name, weight in self.weights:
+            if weight < 0:
+                raise ValueError(f"weight of {name!r} is {weight}: a linear score's weights must be >= 0")
+        return self
+
+    def __call__(self, totals: Mapping[str, float | None]) -> float:
+        """The score of a plan with these component totals (a missing total counts 0, None is infinite)."""
+        score = 0.0
+        for name, weight in self.weights:
+            value = totals.get(name, 0.0)
+            if value is None:
+                return math.inf
+            if weight:
+                score += weight * value
+        return score
+
+    def key(self, score: float, plan: TaskPlan) -> tuple[float, int, tuple[str, ...]]:
+        """The ranking key: the score on the tie grid, then fewer actions, then the actions in order."""
+        grid = math.inf if math.isinf(score) else round(score / self.tie)
+        return (grid, *plan.sort_key())

@@ -54,6 +54,11 @@ class Role(FrozenModel):
     required: bool = Field(True, description="every schema of the kind binds it")
     repeated: bool = Field(False, description="it may be bound to several parameters (several critical regions)")
     description: str = Field("", description="what the role means, one line")
+    task_level: bool = Field(
+        False,
+        description="the physics never reads it (neither the kind nor a motion planner may): two actions "
+        "that differ only in task-level roles play out alike from the same state, so their outcome is shared",
+    )
 
     @model_validator(mode="after")
     def _named(self) -> Role:

@@ -14,6 +14,7 @@ from pydantic import Field, field_validator
 from physplan.models._base import Finite, FrozenModel
 from physplan.models.components import RUN_KINDS
 from physplan.models.scenario import Override
+from physplan.models.search import SearchMode
 
 __all__ = ["OptionValue", "RunOptions"]
 
@@ -46,6 +47,30 @@ class RunOptions(FrozenModel):
     horizon: int | None = Field(None, ge=0, description="task-planning horizon T in levels (default: planner's rule)")
     extra_levels: int = Field(0, ge=0, description="levels added to the default horizon")
     max_plans: int | None = Field(None, ge=1, description="evaluate at most this many plans (the first in order)")
+    search: SearchMode = Field(
+        "exhaustive",
+        description="how plans are evaluated: 'exhaustive' plays every plan out (the paper's); 'best-first' "
+        "plays the most promising first and prunes plans that cannot win (docs/performance.md)",
+    )
+    search_width: int = Field(
+        2,
+        ge=1,
+        le=64,
+        description="best-first: actions played at a time, the next ones of the best open plans "
+        "(part of the result, so the same with any number of workers)",
+    )
+    search_budget: int | None = Field(
+        None,
+        ge=1,
+        description="stop the search after this many propagations in all, with the best plan so far "
+        "(reproducible, unlike --time-limit); the report says it is not proven",
+    )
+    time_limit: Finite | None = Field(
+        None,
+        gt=0,
+        description="stop the search after this wall-clock time [s], with the best plan so far; "
+        "the report says it is not proven",
+    )
     action_timeout: Finite | None = Field(
         None,
         gt=0,

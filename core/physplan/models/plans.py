@@ -48,6 +48,12 @@ class PlanLimits(FrozenModel):
     extra_levels: int = Field(0, ge=0, description="levels added to the default horizon")
     max_plans: int | None = Field(None, ge=1, description="stop after this many plans")
     mode: str = Field("all", description="'all' plans or the 'shortest' one only")
+    probe: int = Field(
+        2,
+        ge=0,
+        description="levels the default horizon looks beyond itself for longer plans: it grows while they "
+        "bring new plans, so none is dropped silently (0: the paper's rule alone)",
+    )
 
 
 class PlanStatus(StrEnum):
@@ -64,3 +70,4 @@ class PlanSet(FrozenModel):
     horizon: int | None = Field(description="levels searched (T); None if never decided")
     plans: tuple[TaskPlan, ...] = Field((), description="plans, ordered by (length, actions)")
     planner: str = Field("", description="name of the task planner used")
+    note: str = Field("", description="which plans the horizon covers, and how many it or max_plans cut, for people")

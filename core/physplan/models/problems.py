@@ -95,11 +95,15 @@ class Refusal:
     :param status: the outcome's status (not ``solved``).
     :param message: why, for people, with the numbers and units.
     :param subject: the object concerned, if any.
+    :param static: the refusal depends only on the world and the action's roles, never on the state
+        (too heavy: μ·m·g against the robot's force), so the same action is refused from every state;
+        a search may then prune every plan that contains it without playing any of them.
     """
 
     status: ActionStatus
     message: str
     subject: str | None = None
+    static: bool = False
 
     def __post_init__(self) -> None:
         if self.status is ActionStatus.SOLVED:

@@ -26,6 +26,7 @@ from physplan.models.kinds import MeasuredTerm
 from physplan.models.options import RunOptions
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, Trajectory
 from physplan.models.plans import TaskPlan
+from physplan.models.search import SearchSummary
 from physplan.models.tasks import GroundAction
 from physplan.models.world import World
 
@@ -47,10 +48,10 @@ __all__ = [
     "shipped_report_schema",
 ]
 
-REPORT_SCHEMA_VERSION = 4
+REPORT_SCHEMA_VERSION = 5
 """Version of the JSON report's shape (``schema_version``); bumped when a key changes meaning, goes or comes."""
 
-EXECUTION_OPTIONS = ("workers", "executor", "action_timeout")
+EXECUTION_OPTIONS = ("workers", "executor", "action_timeout", "time_limit")
 """Run options that say where and how a run executed, not what it computed: the JSON report keeps them
 under ``execution``, beside ``timings``, outside the part that is a pure function of the inputs and the seed."""
 
@@ -118,6 +119,9 @@ class Report(FrozenModel):
     timings: tuple[tuple[str, Finite], ...] = Field((), description="(phase, wall time [s])")
     message: str = Field("", description="why no plan was evaluated (no task plan reaches the goal), for people")
     provenance: Provenance = Field(Provenance(), description="machine, software and start time of the run")
+    search: SearchSummary = Field(
+        SearchSummary(), description="how the plans were searched: mode, work spent, pruned plans, proven or not"
+    )
 
     @property
     def feasible(self) -> bool:
@@ -167,13 +171,18 @@ class Report(FrozenModel):
 
     # --- the file -------------------------------------------------------------------------------
 
-    def to_file(self, *, trajectories: bool = False) -> ReportFile:
+    def to_file(self, *, trajectories: bool = False, details: bool = False) -> ReportFile:
         """The report in the file's shape (:class:`ReportFile`).
 
         :param trajectories: keep every action's trajectory (states, controls,
             durations); without, ``trajectory`` is ``null`` and the file is much smaller.
+        :param details: keep every action's per-application log and end state; without (the default),
+            only the chosen plan's actions keep them (what drawing the report needs) and the other
+            plans' are ``null``, so the file grows with the number of plans, not plans × steps × objects.
+            ``trajectories`` implies it.
         """
         stages = dict(self.components)
+        details = details or trajectories
         return ReportFile(
             schema_version=REPORT_SCHEMA_VERSION,
             scenario=self.scenario,
@@ -195,7 +204,9 @@ class Report(FrozenModel):
             },
             cost=self.cost,
             world=self.world,
-            plans=tuple(_plan_entry(ev, trajectories) for ev in self.evaluations),
+            plans=tuple(
+                _plan_entry(ev, trajectories, details or ev.plan_id == self.ranking.best) for ev in self.evaluations
+            ),
             best=self.ranking.best,
             order=self.ranking.order,
             scores={str(plan_id): score for plan_id, score in self.ranking.scores},
@@ -203,20 +214,22 @@ class Report(FrozenModel):
             message=self.message,
             timings=dict(self.timings),
             provenance=ProvenanceEntry(**{**dict(self.provenance), "libraries": dict(self.provenance.libraries)}),
+            search=self.search,
         )
 
-    def to_dict(self, *, trajectories: bool = False) -> dict[str, Any]:
+    def to_dict(self, *, trajectories: bool = False, details: bool = False) -> dict[str, Any]:
         """The documented JSON form (``docs/report.md``), valid against :func:`report_json_schema`.
 
         Costs are keyed by the cost model's component names; infinite costs are
         ``None`` (JSON ``null``) next to a non-"solved" status. Everything but
         :data:`NOT_REPRODUCIBLE` is a pure function of the inputs and the seed.
         """
-        return self.to_file(trajectories=trajectories).model_dump(mode="json")
+        return self.to_file(trajectories=trajectories, details=details).model_dump(mode="json")
 
-    def to_json(self, *, trajectories: bool = False) -> str:
+    def to_json(self, *, trajectories: bool = False, details: bool = False) -> str:
         """Stable JSON text (sorted keys, 2-space indent, trailing newline); see :meth:`to_dict`."""
-        return json.dumps(self.to_dict(trajectories=trajectories), indent=2, sort_keys=True, allow_nan=False) + "\n"
+        data = self.to_dict(trajectories=trajectories, details=details)
+        return json.dumps(data, indent=2, sort_keys=True, allow_nan=False) + "\n"
 
     def reproducible_dict(self) -> dict[str, Any]:
         """:meth:`to_dict` without :data:`NOT_REPRODUCIBLE`: what the same inputs and seed always give."""
@@ -369,9 +382,15 @@ class ActionEntry(_FileModel):
     kind: str | None = Field(description="the action kind that played it out (a registered kind); null: no motion")
     status: ActionStatus = Field(description="how it ended")
     costs: dict[str, Finite | None] = Field(description="its costs by cost component; null where infinite")
-    applications: tuple[Application, ...] = Field(description="physics log per control application")
+    applications: tuple[Application, ...] | None = Field(
+        description="physics log per control application; null unless the report kept details "
+        "(the chosen plan always keeps them)"
+    )
     propagations: int = Field(ge=0, description="propagator calls the motion planner spent")
-    end_state: tuple[Finite, ...] = Field(description="world state after the action, the start of the next")
+    end_state: tuple[Finite, ...] | None = Field(
+        description="world state after the action, the start of the next; null unless the report kept details "
+        "(the chosen plan always keeps it)"
+    )
     object: str | None = Field(description="the object the action manipulates (pushed, pulled...); null if none")
     object_index: int | None = Field(description="that object's position in world.movable")
     message: str = Field(description="why it failed, for people; '' when solved")
@@ -389,8 +408,16 @@ class PlanEntry(_FileModel):
     steps: tuple[tuple[str, ...], ...] = Field(description="the plan's Foata steps, each a sorted list of actions")
     actions: tuple[ActionEntry, ...] = Field(description="its actions in execution order (the steps concatenated)")
     costs: dict[str, Finite | None] = Field(description="each cost component summed over the plan; null if infinite")
-    feasible: bool = Field(description="every action solved")
+    feasible: bool = Field(description="every action played out and solved")
     score: Finite | None = Field(description="the ranking score (the paper's α); null if infeasible or none")
+    floor: dict[str, Finite | None] | None = Field(
+        description="each cost component's floor from the initial state (a lower bound known before any "
+        "physics); null when the run computed none"
+    )
+    pruned: str | None = Field(
+        description="why the plan was not played to its end (a nogood or a bound); its 'actions' are those "
+        "played before; null when it was played out"
+    )
 
 
 class ProvenanceEntry(_FileModel):
@@ -429,7 +456,7 @@ class ReportFile(_FileModel):
         },
     )
 
-    schema_version: Literal[4] = Field(description="version of this file's shape")
+    schema_version: Literal[5] = Field(description="version of this file's shape")
     scenario: str = Field(description="scenario id: the bundled name or the file's stem")
     scenario_sha256: str = Field(description="SHA-256 (hex) of the scenario file's bytes; '' when not from a file")
     seed: int = Field(ge=1, description="the run's one seed")
@@ -450,6 +477,10 @@ class ReportFile(_FileModel):
     message: str = Field(description="why no plan was evaluated; '' otherwise")
     timings: dict[str, Finite] = Field(description="wall time per phase [s]")
     provenance: ProvenanceEntry = Field(description="machine, software versions and start time")
+    search: SearchSummary = Field(
+        description="how the plans were searched: the mode, the actions played and reused, the plans pruned "
+        "and why, whether the verdict is proven"
+    )
 
     def to_report(self) -> Report:
         """The :class:`Report` this file describes.
@@ -494,6 +525,7 @@ class ReportFile(_FileModel):
             timings=tuple(self.timings.items()),
             message=self.message,
             provenance=Provenance(**{**dict(self.provenance), "libraries": tuple(self.provenance.libraries.items())}),
+            search=self.search,
         )
 
 
@@ -503,16 +535,16 @@ def _costs(values: dict[str, float | None], names: tuple[str, ...]) -> CostBreak
     return CostBreakdown(values=tuple((name, values[name]) for name in ordered))
 
 
-def _plan_entry(ev: PlanEvaluation, trajectories: bool) -> PlanEntry:
+def _plan_entry(ev: PlanEvaluation, trajectories: bool, details: bool) -> PlanEntry:
     actions = tuple(
         ActionEntry(
             action=str(outcome.action),
             kind=outcome.kind,
             status=outcome.status,
             costs=costs.as_dict(),
-            applications=outcome.applications,
+            applications=outcome.applications if details else None,
             propagations=outcome.propagations,
-            end_state=outcome.end_state,
+            end_state=outcome.end_state if details else None,
             object=outcome.object,
             object_index=outcome.object_index,
             message=outcome.message,
@@ -529,6 +561,8 @@ def _plan_entry(ev: PlanEvaluation, trajectories: bool) -> PlanEntry:
         costs=ev.totals.as_dict(),
         feasible=ev.feasible,
         score=ev.score,
+        floor=None if ev.floor is None else ev.floor.as_dict(),
+        pruned=ev.pruned,
     )
 
 
@@ -543,8 +577,8 @@ def _evaluation(plan: PlanEntry, names: tuple[str, ...]) -> PlanEvaluation:
             kind=entry.kind,
             status=entry.status,
             trajectory=entry.trajectory or Trajectory(),
-            applications=entry.applications,
-            end_state=entry.end_state,
+            applications=entry.applications or (),
+            end_state=entry.end_state or (),
             propagations=entry.propagations,
             object=entry.object,
             object_index=entry.object_index,
@@ -553,7 +587,9 @@ def _evaluation(plan: PlanEntry, names: tuple[str, ...]) -> PlanEvaluation:
         )
         for entry in plan.actions
     )
-    if tuple(str(o.action) for o in outcomes) != tuple(str(a) for a in task_plan.actions):
+    played = tuple(str(o.action) for o in outcomes)
+    expected = tuple(str(a) for a in task_plan.actions)
+    if played != (expected[: len(played)] if plan.pruned is not None else expected):
         raise ValueError(f"plan {plan.id}: its actions are not its steps concatenated")
     return PlanEvaluation(
         plan_id=plan.id,
@@ -562,6 +598,8 @@ def _evaluation(plan: PlanEntry, names: tuple[str, ...]) -> PlanEvaluation:
         costs=tuple(_costs(entry.costs, names) for entry in plan.actions),
         totals=_costs(plan.costs, names),
         score=plan.score,
+        floor=None if plan.floor is None else _costs(plan.floor, names),
+        pruned=plan.pruned,
     )
 
 

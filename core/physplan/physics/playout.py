@@ -85,6 +85,9 @@ class ProgressEvent:
     ``total`` actions (over all plans' distinct prefixes) are settled,
     ``running`` names the actions being simulated now, and ``finished`` is the
     action that settled with this event (``position`` its 0-based place in its plan).
+    A best-first search also reports ``"search"`` events: ``done`` of ``total``
+    plans decided, the best complete plan so far (``best``, its ``score``) and
+    the lowest ``bound`` of the plans still open (anytime).
     """
 
     stage: str
@@ -93,6 +96,9 @@ class ProgressEvent:
     running: tuple[str, ...] = ()
     finished: ActionOutcome | None = None
     position: int | None = None
+    best: int | None = None
+    score: float | None = None
+    bound: float | None = None
 
 
 Progress = Callable[[ProgressEvent], None]

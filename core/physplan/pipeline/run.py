@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import datetime
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -27,10 +27,14 @@ from physplan.models import (
     Report,
     RunOptions,
     Scenario,
+    SearchSummary,
 )
 from physplan.physics.executors import InProcessExecutor, shutdown_now
-from physplan.physics.playout import PrefixTree, Progress, ProgressEvent, execute_tree
+from physplan.physics.floors import FloorChains
+from physplan.physics.lazy import LazyTree
+from physplan.physics.playout import PrefixTree, Progress, ProgressEvent
 from physplan.pipeline.provenance import collect_provenance, scenario_digest
+from physplan.pipeline.search import SearchOutcome, evaluate_plans
 from physplan.planning.plans import plan_all
 from physplan.plugin.lookup import select
 from physplan.plugin.protocols import (
@@ -152,6 +156,8 @@ class _Components:
     executor: Component[Executor] | None
     cost_model: CostModel
     schema: CostSchema
+    motion_planner: MotionPlanner
+    """Built in this process: the source of the actions' cost floors."""
 
     def infos(self, scenario: Scenario, opts: RunOptions) -> tuple[tuple[str, ComponentInfo], ...]:
         """(stage, component) as the report records them."""
@@ -179,8 +185,10 @@ def _select_components(opts: RunOptions, executor: Executor | None) -> _Componen
     probe = physics.create(**opts.options_for("propagator"))
     if isinstance(probe, Closeable):
         probe.close()
-    motion.create(**opts.options_for("motion"))
-    return _Components(planner, physics, motion, cost, executor_c, cost_model, _schema(cost, cost_model))
+    planner_object = motion.create(**opts.options_for("motion"))
+    return _Components(
+        planner, physics, motion, cost, executor_c, cost_model, _schema(cost, cost_model), planner_object
+    )
 
 
 def _physical(scenario: Scenario | str | Path, opts: RunOptions) -> Scenario:
@@ -214,7 +222,7 @@ def _check_kinds(scenario: Scenario, plans: PlanSet, components: _Components) ->
     )
 
 
-def _play(
+def _evaluate(
     scenario: Scenario,
     plans: PlanSet,
     components: _Components,
@@ -222,8 +230,8 @@ def _play(
     *,
     executor: Executor | None,
     progress: Progress | None,
-) -> PrefixTree:
-    """Every distinct prefix of the plans simulated once, on ``executor`` or one built for the run."""
+) -> tuple[SearchOutcome, LazyTree]:
+    """The plans evaluated in the run's search mode, on ``executor`` or one built for the run."""
     tree = PrefixTree(plans.plans)
     owned = executor is None
     if executor is None:
@@ -233,29 +241,110 @@ def _play(
     guard = opts.action_timeout
     if guard is None and not isinstance(executor, InProcessExecutor):
         guard = DEFAULT_ACTION_TIMEOUT
+    lazy = LazyTree(
+        scenario,
+        tree,
+        physics=components.physics.name,
+        motion=components.motion.name,
+        seed=opts.seed,
+        budget=opts.budget,
+        executor=executor,
+        slots=slots,
+        physics_options=opts.options_for("propagator"),
+        motion_options=opts.options_for("motion"),
+        guard=guard,
+        progress=progress,
+    )
+    floors = FloorChains(lazy, components.motion_planner, components.motion.label)
     try:
-        execute_tree(
-            scenario,
-            tree,
-            physics=components.physics.name,
-            motion=components.motion.name,
-            seed=opts.seed,
-            budget=opts.budget,
-            executor=executor,
-            slots=slots,
-            physics_options=opts.options_for("propagator"),
-            motion_options=opts.options_for("motion"),
-            guard=guard,
+        outcome = evaluate_plans(
+            plans.plans,
+            lazy,
+            floors,
+            model=components.cost_model,
+            schema=components.schema,
+            opts=opts,
+            label=components.cost.label,
             progress=progress,
         )
     except BaseException:
-        # An error or Ctrl-C: stop the workers instead of finishing the queue.
+        # An error: stop the workers instead of finishing the queue.
         if owned:
             shutdown_now(executor)
         raise
     if owned:
-        executor.shutdown(wait=True)
-    return tree
+        if outcome.interrupt is not None:
+            shutdown_now(executor)
+        else:
+            executor.shutdown(wait=True)
+    return outcome, lazy
+
+
+def _summary(
+    opts: RunOptions, outcome: SearchOutcome, lazy: LazyTree, ranking: Ranking, *, schema: CostSchema, horizon: str
+) -> SearchSummary:
+    """What the search did and what its verdict is worth."""
+    counts = outcome.counts
+    complete = not outcome.stopped
+    bounded = outcome.score is not None
+    best_first = opts.search == "best-first"
+    proven = complete and (not best_first or not bounded or not outcome.violations)
+    notes: list[str] = []
+    symbol = schema.score.symbol if schema.score is not None else "score"
+    if outcome.stopped:
+        open_plans = counts.get("not_reached", 0)
+        chosen = f"plan {ranking.best} is the best found so far" if ranking.best is not None else "no plan was found"
+        notes.append(
+            f"stopped: {outcome.stopped}; {chosen}, not proven: {open_plans} plan"
+            f"{'' if open_plans == 1 else 's'} were not decided"
+        )
+    if best_first and not bounded:
+        notes.append(
+            f"the cost model's {symbol} depends on every plan's played-out costs, so no bound prunes: "
+            "best-first played every plan that no nogood prunes (a cost model with a bounded ranking, "
+            "e.g. -o cost.normaliser=floor, lets it prune)"
+        )
+    if best_first and bounded and outcome.violations:
+        notes.append(
+            f"not proven: {len(outcome.violations)} action(s) measured below the floor the search assumed "
+            f"(first: {outcome.violations[0]})"
+        )
+    return SearchSummary(
+        mode=opts.search,
+        complete=complete,
+        proven=proven,
+        stopped=outcome.stopped,
+        note="; ".join(notes),
+        ranking="bounded" if bounded else "all plans",
+        plans=len(outcome.evaluations),
+        evaluated=counts.get("feasible", 0),
+        infeasible=counts.get("infeasible", 0),
+        nogood=counts.get("nogood", 0),
+        bound=counts.get("bound", 0),
+        not_reached=counts.get("not_reached", 0),
+        actions=len(lazy.tree),
+        played=lazy.played,
+        shared=lazy.shared,
+        propagations=lazy.propagations,
+        floor_violations=tuple(outcome.violations),
+        horizon=horizon,
+        record=tuple(outcome.record),
+        normalisers=() if outcome.score is None else outcome.score.normalisers,
+    )
+
+
+def _with_pruning(ranking: Ranking, evaluations: tuple[PlanEvaluation, ...]) -> Ranking:
+    """``ranking`` with each pruned plan's reason its pruning (the model saw it only as not feasible)."""
+    pruned = {ev.plan_id: ev.pruned for ev in evaluations if ev.pruned is not None}
+    if not pruned:
+        return ranking
+    reasons = tuple(
+        sorted(
+            [(plan_id, why) for plan_id, why in ranking.reasons if plan_id not in pruned]
+            + [(plan_id, why) for plan_id, why in pruned.items() if why is not None]
+        )
+    )
+    return ranking.model_copy(update={"reasons": reasons})
 
 
 def run_with_scenario(
@@ -265,9 +354,15 @@ def run_with_scenario(
     *,
     progress: Progress | None = None,
     executor: Executor | None = None,
+    on_stop: Callable[[RunResult], None] | None = None,
     **fields: Any,
 ) -> RunResult:
-    """:func:`run`, also handing back the loaded scenario."""
+    """:func:`run`, also handing back the loaded scenario.
+
+    :param on_stop: when Ctrl-C or a signal stops the evaluation, called with the result of what was
+        finished (its report marked incomplete, ``search.stopped`` saying why) before the interruption
+        is raised again: the command line writes that report.
+    """
     opts = run_options(options, **fields)
     started = datetime.datetime.now(datetime.UTC)
     clock = _Clock(progress)
@@ -307,18 +402,32 @@ def run_with_scenario(
         return RunResult(scenario, report.model_copy(update={"timings": timings, "message": message}))
     _check_kinds(scenario, plans, components)
     clock.enter("motion planning")
-    tree = _play(scenario, plans, components, opts, executor=executor, progress=progress)
+    outcome, lazy = _evaluate(scenario, plans, components, opts, executor=executor, progress=progress)
     clock.enter("costs")
     label = components.cost.label
-    evaluations = [
-        price_plan(plan_id, plan, tree.outcomes(i), components.cost_model, components.schema, label=label)
-        for i, (plan_id, plan) in enumerate(enumerate(plans.plans, start=1))
-    ]
-    ranking, scored = rank_plans(components.cost_model, components.schema, evaluations, label=label)
+    ranking, scored = rank_plans(components.cost_model, components.schema, outcome.evaluations, label=label)
+    ranking = _with_pruning(ranking, scored)
+    if (
+        opts.search == "best-first"
+        and outcome.score is not None
+        and not outcome.stopped
+        and ranking.best != outcome.incumbent
+    ):
+        raise ComponentError(
+            f"{label} chose plan {ranking.best}, but its own linear score makes plan {outcome.incumbent} the best "
+            "(a BoundedRanking must rank by the score it declares)"
+        )
+    summary = _summary(opts, outcome, lazy, ranking, schema=components.schema, horizon=plans.note)
     timings = tuple(clock.total().items())
-    return RunResult(
-        scenario, report.model_copy(update={"evaluations": scored, "ranking": ranking, "timings": timings})
+    result = RunResult(
+        scenario,
+        report.model_copy(update={"evaluations": scored, "ranking": ranking, "timings": timings, "search": summary}),
     )
+    if outcome.interrupt is not None:
+        if on_stop is not None:
+            on_stop(result)
+        raise outcome.interrupt
+    return result
 
 
 def reprice(report: Report, *, cost: str | None = None, **cost_options: Any) -> Report:

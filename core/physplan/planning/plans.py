@@ -52,7 +52,14 @@ def plan_all(
     stream = component.create().plans(scenario.domain, scenario.problem, limits)
     plans: list[TaskPlan] = list(stream)
     status = PlanStatus.SOLVED if plans else PlanStatus.UNSOLVABLE
-    return PlanSet(status=status, horizon=stream.horizon, plans=tuple(plans), planner=component.name)
+    note = getattr(stream, "note", "")  # a planner may say which plans its horizon covers
+    return PlanSet(
+        status=status,
+        horizon=stream.horizon,
+        plans=tuple(plans),
+        planner=component.name,
+        note=note if isinstance(note, str) else "",
+    )
 
 
 def planning_graph_dot(

@@ -204,3 +204,23 @@ def physplan_register_scenarios(registry: Registry[Any]) -> None:
 
     .. versionadded:: 0.3
     """
+
+
+# --- scenario families -------------------------------------------------------
+
+
+@_registers("family")
+def physplan_register_scenario_families(registry: Registry[Any]) -> None:
+    """Register families of scenarios that grow with their parameters (``physplan generate corridors``).
+
+    Each factory takes the family's parameters as keyword arguments (give
+    their pydantic model with ``options=``, so ``physplan generate NAME
+    --PARAMETER VALUE`` and ``physplan scenarios --families`` know them) and
+    builds a :class:`~physplan.plugin.protocols.ScenarioFamily`, whose
+    ``generate(seed)`` writes one scenario file's text. An installed knowledge
+    source must read its ``suffix``.
+
+    :param registry: the registry of component kind ``"family"``.
+
+    .. versionadded:: 0.3
+    """

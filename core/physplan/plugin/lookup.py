@@ -25,6 +25,7 @@ if TYPE_CHECKING:
         KnowledgeSource,
         MotionPlanner,
         Propagator,
+        ScenarioFamily,
         ScenarioFile,
         TaskPlanner,
     )
@@ -64,6 +65,10 @@ def select(
 def select(
     kind: Literal["scenario"], name: str | None = None, *, needs: Iterable[str] = (), purpose: str = ""
 ) -> Component[ScenarioFile]: ...
+@overload
+def select(
+    kind: Literal["family"], name: str | None = None, *, needs: Iterable[str] = (), purpose: str = ""
+) -> Component[ScenarioFamily]: ...
 def select(
     kind: ComponentKind, name: str | None = None, *, needs: Iterable[str] = (), purpose: str = ""
 ) -> Component[Any]:

@@ -59,6 +59,7 @@ if TYPE_CHECKING:
         KnowledgeSource,
         MotionPlanner,
         Propagator,
+        ScenarioFamily,
         ScenarioFile,
         TaskPlanner,
     )
@@ -327,6 +328,8 @@ class PluginManager:
     @overload
     def registry(self, kind: Literal["scenario"]) -> Registry[ScenarioFile]: ...
     @overload
+    def registry(self, kind: Literal["family"]) -> Registry[ScenarioFamily]: ...
+    @overload
     def registry(self, kind: ComponentKind) -> Registry[Any]: ...
     def registry(self, kind: ComponentKind) -> Registry[Any]:
         """Every component of ``kind``, registered by every loaded plugin (through pluggy's hook call)."""
@@ -367,6 +370,8 @@ class PluginManager:
     def component(self, kind: Literal["action"], name: str) -> Component[ActionKind]: ...
     @overload
     def component(self, kind: Literal["scenario"], name: str) -> Component[ScenarioFile]: ...
+    @overload
+    def component(self, kind: Literal["family"], name: str) -> Component[ScenarioFamily]: ...
     @overload
     def component(self, kind: ComponentKind, name: str) -> Component[Any]: ...
     def component(self, kind: ComponentKind, name: str) -> Component[Any]:

@@ -36,12 +36,16 @@ if TYPE_CHECKING:
         TaskPlan,
         World,
     )
+    from physplan.models.costs import CostBreakdown, LinearScore
+    from physplan.models.floors import Floor, StartEstimate
     from physplan.models.problems import MotionProblem, Refusal
 
 __all__ = [
     "ActionKind",
     "Attaching",
+    "BoundedRanking",
     "Closeable",
+    "CostFloors",
     "CostModel",
     "CountingPlanner",
     "Executor",
@@ -53,6 +57,7 @@ __all__ = [
     "PlanCount",
     "PlanStream",
     "Propagator",
+    "ScenarioFamily",
     "ScenarioFile",
     "SizedExecutor",
     "TaskPlanner",
@@ -224,6 +229,23 @@ class MotionPlanner(Protocol):
 
 
 @runtime_checkable
+class CostFloors(Protocol):
+    """A motion planner that bounds what its actions cost before it plays them (used by the best-first search).
+
+    Its floors must be *admissible*: for every state ``start`` allows, the
+    outcome it would give measures each term at least at its floor; and the
+    end estimate must allow the state the action ends in. The core checks both
+    on every action it plays and reports a violation (the verdict is then not
+    proven). A planner without this protocol has floor 0 for every term and
+    says nothing about the end state.
+    """
+
+    def floor(self, request: MotionRequest, start: StartEstimate) -> Floor:
+        """The floor of ``request``'s action from any state ``start`` allows (``request.state`` is
+        ``start.state``); terms of its kind not named have floor 0."""
+
+
+@runtime_checkable
 class ActionKind(Protocol):
     """A kind of action: what a ground action of it means in physics, and what it costs.
 
@@ -271,7 +293,31 @@ class CostModel(Protocol):
         """
 
     def rank(self, evaluations: Sequence[PlanEvaluation]) -> Ranking:
-        """Order the plans (best first), score them if the model has a score, and say why each other one lost."""
+        """Order the plans (best first), score them if the model has a score, and say why each other one lost.
+
+        ``evaluations`` holds every plan of the run: those the search pruned
+        too (``pruned`` set; not feasible), so that a score normalised over the
+        plans sees all of them.
+        """
+
+
+@runtime_checkable
+class BoundedRanking(Protocol):
+    """A cost model whose ranking a search can bound (the best-first search prunes by it).
+
+    The model promises: :meth:`CostModel.action_cost` is non-decreasing in the
+    value of every cost term it prices, every term it prices is never negative,
+    and :meth:`CostModel.rank` chooses, among the feasible plans, the one with
+    the lowest ``(round(score / tie), len(plan.actions), plan's actions)``
+    where ``score`` is the :class:`~physplan.LinearScore` returned here. The
+    score may depend on the plans' floors (known before any physics), never on
+    their played-out costs; so a plan whose bound already loses cannot win.
+    """
+
+    def linear_score(self, floors: Sequence[CostBreakdown]) -> LinearScore | None:
+        """The score the ranking orders by, given every plan's floor (a lower bound on its totals before
+        any physics); None when this model's ranking cannot be bounded (it depends on the other plans'
+        played-out costs, as the paper's α does through its maxima)."""
 
 
 @runtime_checkable
@@ -306,6 +352,23 @@ class ScenarioFile(Protocol):
         """The file's path, read by the knowledge source for its suffix."""
 
 
+@runtime_checkable
+class ScenarioFamily(Protocol):
+    """A family of scenarios with parameters (component kind ``family``): ``generate(seed)`` writes one file.
+
+    The component's options model holds the parameters (``--rooms 3
+    --corridors 8`` are the ``corridors`` family's); the factory builds the
+    family with them.
+    """
+
+    @property
+    def suffix(self) -> str:
+        """The suffix of the files it writes, e.g. ``.ttl`` (a knowledge source reads it)."""
+
+    def generate(self, seed: int) -> str:
+        """The scenario file's text for ``seed`` (≥ 1): a pure function of the parameters and the seed."""
+
+
 _PROTOCOLS: dict[str, type] = {
     "knowledge": KnowledgeSource,
     "planner": TaskPlanner,
@@ -315,6 +378,7 @@ _PROTOCOLS: dict[str, type] = {
     "executor": Executor,
     "action": ActionKind,
     "scenario": ScenarioFile,
+    "family": ScenarioFamily,
 }
 
 

@@ -132,6 +132,7 @@ _KIND_CAPABILITIES: dict[ComponentKind, frozenset[Capability]] = {
     "executor": frozenset({Capability.PROCESSES, Capability.DISTRIBUTED}),
     "action": frozenset(),
     "scenario": frozenset(),
+    "family": frozenset(),
 }
 
 _ALIASES = {"2d": Capability.PLANAR}
