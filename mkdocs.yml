@@ -55,4 +55,5 @@ nav:
       - Command line: reference/cli.md
       - Report JSON Schema: reference/report-schema.md
   - Paper reproduction: paper.md
+  - "Performance: physics inside the search": performance.md
   - Writing docs: contributing-docs.md

@@ -85,6 +85,20 @@ class Solver:
                 k += 1
         return _Horizon(levels=max(first.values()) if first else k, first=first)
 
+    @property
+    def monotone(self) -> bool:
+        """Whether no action deletes a fact any action adds (the paper's domain: a push deletes only ``in``).
+
+        Then every action of a perfectly justified plan adds a fact that was
+        never true before it (one adding only what already holds could be
+        dropped, and nothing added is ever deleted), so plans are no longer
+        than the facts that can be added, and the number of plans is finite.
+        """
+        added = 0
+        for op in self.task.ops:
+            added |= op.add
+        return all(not op.delete & added for op in self.task.ops)
+
     def _never(self, n: int, goals: int) -> bool:
         """Whether the nogoods of levels ≥ ``n`` (the graph levelled off at ``n``) prove ``goals`` unreachable.
 
@@ -261,15 +275,18 @@ def decide_horizon(solver: Solver, limits: PlanLimits) -> tuple[int, bool, str]:
 
     The paper's rule stops at the first level where every goal alternative can
     be extracted, which drops the longer plans to an alternative a shorter
-    plan already reaches (a corridor with two boxes behind one with one). So
-    the default horizon then grows by ``limits.probe`` levels at a time while
-    that brings new plans: it stops at a level T where ALL(T + probe) = ALL(T).
-    A given horizon is probed the same way, to say how many plans it cut.
+    plan already reaches (a corridor with two boxes behind one with one). So,
+    in a *monotone* domain (:attr:`Solver.monotone`: finitely many plans), the
+    default horizon then grows by ``limits.probe`` levels at a time while that
+    brings new plans: it stops at a level T where ALL(T + probe) = ALL(T). A
+    domain that deletes what it adds can have longer and longer plans (pick,
+    drop, pick again): its horizon stays the paper's and the note says so. A
+    given horizon is probed once, to say how many plans it cut.
     """
     if limits.horizon is not None:
         levels = limits.horizon
         note = f"horizon {levels} (given)"
-        if limits.probe and solver.has_plan(levels + limits.probe):
+        if limits.probe and solver.monotone and solver.has_plan(levels + limits.probe):
             have, more = solver.count(levels)[0], solver.count(levels + limits.probe)[0]
             if more > have:
                 note += (
@@ -289,7 +306,9 @@ def decide_horizon(solver: Solver, limits: PlanLimits) -> tuple[int, bool, str]:
         levels += 1
     paper = levels
     note = f"horizon {levels} (the paper's rule)"
-    if limits.probe:
+    if limits.probe and not solver.monotone:
+        note += "; actions delete what others add, so longer plans may exist (--extra-levels K searches K more levels)"
+    elif limits.probe:
         have = solver.count(levels)[0]
         first = have
         while True:

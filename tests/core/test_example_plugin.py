@@ -104,4 +104,4 @@ def test_run_prints_the_example_models_own_units_and_no_alpha(installed_example:
         installed_example, "-m", "physplan", "run", "two-rooms", "--cost", "energy", "--mu", "0.3", cwd=tmp_path
     )
     assert refused.returncode == 2
-    assert "cost 'energy' (plugin 'energy') has no option 'mu'" in refused.stderr
+    assert "cost 'energy' (plugin 'example') has no option 'mu'" in refused.stderr

@@ -222,7 +222,7 @@ def test_report_json_is_stable_and_documented() -> None:
     )
     data = json.loads(report.to_json())
     assert data["best"] == 1
-    assert data["schema_version"] == 4
+    assert data["schema_version"] == 5
     assert data["plans"][0]["actions"][0] == {
         "action": "(move robot goal p1)",
         "kind": "move",

@@ -341,6 +341,7 @@ def test_report_layout(toy: Any) -> None:
         "message",
         "execution",
         "timings",
+        "search",
     }
     assert set(data["components"]) == {"knowledge", "planner", "physics", "motion", "cost"}
     assert data["components"]["physics"]["name"] == "point"

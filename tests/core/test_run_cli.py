@@ -126,12 +126,16 @@ def _check_two_rooms(plans: dict[int, dict[str, Any]], best: int | None) -> None
     feasible = {pid: p for pid, p in plans.items() if p["feasible"]}
     assert feasible, "no plan of two-rooms solved"
     assert best == min(feasible, key=lambda pid: feasible[pid]["score"])
-    for plan in feasible.values():
+    for pid, plan in feasible.items():
         assert 0.0 <= plan["score"] <= 1.0
         for action in plan["actions"]:
             assert action["status"] == "solved"
             assert all(value >= 0.0 for value in action["costs"].values())
-            assert all(app["duration"] > 0 for app in action["applications"])
+            if pid == best:  # the file keeps the chosen plan's per-step details (--details keeps all)
+                assert all(app["duration"] > 0 for app in action["applications"])
+            else:
+                assert action["applications"] is None
+                assert action["end_state"] is None
 
 
 @pytest.mark.slow

@@ -48,7 +48,7 @@ def test_each_run_is_one_line_with_its_report_configuration_and_a_ranking_per_mu
         assert record["error"] is None
         assert record["configuration"]["physics"] == "pymunk"
         assert record["configuration"]["scenario"] == "two-rooms"
-        assert record["report"]["schema_version"] == 4
+        assert record["report"]["schema_version"] == 5
         assert record["report"]["seed"] == seed
         assert [r["mu"] for r in record["rankings"]] == [0.0, 0.5, 1.0]
         assert record["execution"]["executor"] == "local"

@@ -93,5 +93,7 @@ def print_report(report: Report, console: Console) -> None:
     s = report.search
     if s.mode != "exhaustive" or not s.complete or many:
         console.print(search_line(report), soft_wrap=True, highlight=False)
+    if any(word in s.horizon for word in ("cut", "grow", "may exist")):
+        console.print(f"{s.horizon}", soft_wrap=True, highlight=False)
     for plan_id, why in report.ranking.reasons:
         console.print(f"plan {plan_id}: {why}", soft_wrap=True, highlight=False)

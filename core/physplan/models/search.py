@@ -81,6 +81,11 @@ class SearchSummary(FrozenModel):
     floor_violations: tuple[str, ...] = Field(
         (), description="actions whose measured cost fell below the floor the search assumed (then not proven)"
     )
+    floor_margins: tuple[tuple[str, Finite], ...] = Field(
+        (),
+        description="(cost term, the smallest measured value over its floor among the actions played): how much "
+        "room the floors left (below 1 is a violation)",
+    )
     horizon: str = Field("", description="which plans the task-planning horizon covers, and any it cut")
     record: tuple[SearchPoint, ...] = Field((), description="each new best plan as the search went (anytime)")
     normalisers: tuple[tuple[str, Finite], ...] = Field(

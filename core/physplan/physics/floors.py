@@ -99,6 +99,18 @@ class FloorChains:
                 raise ComponentError(f"{self.label} gave {node.action} the floor {name} = {value!r}; floors are >= 0")
         return found
 
+    def margins(self, index: int, outcome: ActionOutcome) -> dict[str, float]:
+        """Term → measured value over its floor from the exact start, for the terms with a positive floor."""
+        if outcome.status is not ActionStatus.SOLVED or self.planner is None:
+            return {}
+        floor = self.exact(index)
+        found: dict[str, float] = {}
+        for term in outcome.terms:
+            bound = floor.terms.get(term.name)
+            if bound and term.value is not None:
+                found[term.name] = term.value / bound
+        return found
+
     def violations(self, index: int, outcome: ActionOutcome) -> list[str]:
         """What ``outcome`` (node ``index`` played) measured below its floor, or where it ended outside it."""
         if outcome.status is not ActionStatus.SOLVED or self.planner is None:

@@ -327,6 +327,7 @@ def _summary(
         shared=lazy.shared,
         propagations=lazy.propagations,
         floor_violations=tuple(outcome.violations),
+        floor_margins=tuple(sorted(outcome.margins.items())),
         horizon=horizon,
         record=tuple(outcome.record),
         normalisers=() if outcome.score is None else outcome.score.normalisers,
@@ -435,6 +436,9 @@ def reprice(report: Report, *, cost: str | None = None, **cost_options: Any) -> 
 
     For instance every μ of a study from one run: ``reprice(report, mu=0.8)``.
     The new options are merged over the report's; ``cost`` picks another cost model.
+    Plans a best-first run pruned stay pruned (with their reasons): their bounds
+    were taken under the report's own ranking, so a re-priced best-first report
+    ranks only the plans it played out; run again for an exact verdict.
     """
     cost_c = select("cost", cost or report.component("cost").name)
     merged = dict(report.component("cost").options) if cost is None else {}
@@ -443,9 +447,13 @@ def reprice(report: Report, *, cost: str | None = None, **cost_options: Any) -> 
     model = cost_c.create(**merged)
     schema = _schema(cost_c, model)
     evaluations: list[PlanEvaluation] = [
-        price_plan(ev.plan_id, ev.plan, ev.outcomes, model, schema, label=cost_c.label) for ev in report.evaluations
+        price_plan(ev.plan_id, ev.plan, ev.outcomes, model, schema, label=cost_c.label).model_copy(
+            update={"floor": ev.floor, "pruned": ev.pruned}
+        )
+        for ev in report.evaluations
     ]
     ranking, scored = rank_plans(model, schema, evaluations, label=cost_c.label)
+    ranking = _with_pruning(ranking, scored)
     components = tuple((stage, _info(cost_c, merged) if stage == "cost" else info) for stage, info in report.components)
     return report.model_copy(
         update={"options": opts, "components": components, "cost": schema, "evaluations": scored, "ranking": ranking}

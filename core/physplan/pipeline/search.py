@@ -67,6 +67,7 @@ class SearchOutcome:
     """Ctrl-C or a signal that stopped the run (the caller re-raises it after reporting)."""
     record: list[SearchPoint] = field(default_factory=list)
     violations: list[str] = field(default_factory=list)
+    margins: dict[str, float] = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
 
 
@@ -124,6 +125,8 @@ class _Evaluator:
         self._costs: dict[int, CostBreakdown] = {}
         self._floor_costs: dict[tuple[int | None, int], CostBreakdown] = {}
         self.violations: list[str] = []
+        self.margins: dict[str, float] = {}
+        """Term → the smallest measured value over its floor among the actions played."""
         self._checked: set[int] = set()
         lazy.on_settle = self._settled
         self.plans = [
@@ -138,6 +141,8 @@ class _Evaluator:
         if outcome is None or outcome.status is not ActionStatus.SOLVED or index in self._checked:
             return
         self._checked.add(index)
+        for term, ratio in self.floors.margins(index, outcome).items():
+            self.margins[term] = min(ratio, self.margins.get(term, ratio))
         for problem in self.floors.violations(index, outcome):
             if problem not in self.violations:
                 self.violations.append(problem)
@@ -265,6 +270,7 @@ def evaluate_plans(
             )
     result.evaluations = [evaluator.evaluation(record) for record in evaluator.plans]
     result.violations = evaluator.violations
+    result.margins = evaluator.margins
     result.counts = {
         verdict: sum(1 for p in evaluator.plans if p.verdict == verdict)
         for verdict in ("feasible", "infeasible", "nogood", "bound", "not_reached")

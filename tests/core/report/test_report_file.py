@@ -51,7 +51,7 @@ def test_the_schema_follows_run_options() -> None:
     pure = set(schema["properties"]["options"]["properties"])
     execution = set(schema["properties"]["execution"]["properties"])
     assert pure | execution == set(RunOptions.model_fields)
-    assert execution == {"workers", "executor", "action_timeout"}
+    assert execution == {"workers", "executor", "action_timeout", "time_limit"}
 
 
 def test_real_reports_validate_against_the_shipped_schema(cli_run: CliRun, report: physplan.Report) -> None:
@@ -157,7 +157,7 @@ def test_repr_is_short_and_notebooks_get_html(report: physplan.Report) -> None:
         ("{ not json", r"not JSON: .* at line 1, column 3"),
         ("[1, 2]", r"not a physplan report \(a JSON list, not an object\)"),
         ('{"plans": []}', r"not a physplan report \(no 'schema_version'\)"),
-        ('{"schema_version": 2}', r"report schema version 2; this physplan reads version 4"),
+        ('{"schema_version": 2}', r"report schema version 2; this physplan reads version 5"),
     ],
 )
 def test_a_file_that_is_no_report_is_one_clear_error(tmp_path: Path, content: str | None, message: str) -> None:

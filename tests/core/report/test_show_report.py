@@ -68,7 +68,7 @@ def test_show_report_errors_are_one_line(physplan_cli: Any, tmp_path: Path, cli_
     old.write_text(json.dumps({"schema_version": 2, "plans": []}))
     result = physplan_cli("show-report", str(old))
     assert result.exit_code == 2
-    assert result.stderr == f"physplan: error: {old}: report schema version 2; this physplan reads version 4\n"
+    assert result.stderr == f"physplan: error: {old}: report schema version 2; this physplan reads version 5\n"
     # An output that would overwrite the input is refused before anything is read or written.
     before = cli_run.json.read_bytes()
     result = physplan_cli("show-report", str(cli_run.json), "--html", str(tmp_path / "page.txt"))
