@@ -27,8 +27,11 @@ corridor's position along its wall (the routes differ in length), which
 corridors are two-way, and which are *blocked*: a pillar stands just past the
 corridor's far end, so its box cannot be pushed out and every plan through it
 fails in physics, though the task level cannot tell (the motion planner
-searches its whole budget before it gives up). The same parameters and seed
-give the same file, byte for byte.
+searches its whole budget before it gives up). Traps stand behind the first
+wall unless ``first_wall_traps``: plans reach those from many states, and
+each state is a new failure for a search that plays every plan; a trap in the
+first wall is met from the initial state only, once in either search mode.
+The same parameters and seed give the same file, byte for byte.
 
 Units are SI (m, kg, N, N·s/m); numbers are written as ``xsd:decimal``.
 """
@@ -74,6 +77,11 @@ class CorridorsOptions(BaseModel):
         le=1,
         description="probability that a pillar past a corridor's far end keeps its box from being pushed out "
         "(a wall always keeps one corridor unblocked) [-]",
+    )
+    first_wall_traps: bool = Field(
+        False,
+        description="let corridors of the first wall be blocked too (by default only those behind it are: a "
+        "trap in the first wall is met from the initial state alone, once, whatever the search)",
     )
 
     @model_validator(mode="after")
@@ -138,7 +146,7 @@ class Corridors:
                 y = round(0.5 + pitch * (i - 0.5) + jitter, 2)
                 boxes = rng.randint(1, opts.boxes) if opts.mixed else opts.boxes
                 two_way = boxes == 2 and rng.random() < opts.two_way
-                blocked = rng.random() < opts.blocked
+                blocked = rng.random() < opts.blocked and (w > 1 or opts.first_wall_traps)
                 row.append(_Corridor(w, i, y, boxes, two_way, blocked))
             corridors.append(row)
         # Keep one way through every wall open: a blocked corridor is a trap, not a wall.

@@ -152,6 +152,11 @@ class PaperCost:
             return None
         max_push = max((floor.get(PUSH) or 0.0 for floor in floors), default=0.0)
         max_move = max((floor.get(MOVE) or 0.0 for floor in floors), default=0.0)
+        if floors and max_push == 0 and max_move == 0:
+            raise PlanningError(
+                "α normalised by the floors needs plans with a positive floor, and every plan's is 0: the motion "
+                "planner gives no cost floors (the tracker 'track' does); use the paper's normaliser 'max'"
+            )
         return LinearScore(
             weights=(
                 (PUSH, self.mu / max_push if max_push > 0 else 0.0),

@@ -66,6 +66,11 @@ def floor_normalisers(evaluations: Sequence[PlanEvaluation]) -> tuple[float, flo
             )
         pushes.append(ev.floor.get(PUSH) or 0.0)
         moves.append(ev.floor.get(MOVE) or 0.0)
+    if evaluations and max(pushes) == 0 and max(moves) == 0:
+        raise PlanningError(
+            "α normalised by the floors needs plans with a positive floor, and every plan's is 0: the motion "
+            "planner gives no cost floors (the tracker 'track' does); use the paper's normaliser 'max'"
+        )
     return max(pushes), max(moves)
 
 

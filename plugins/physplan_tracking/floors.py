@@ -28,6 +28,14 @@ the objects still where they were). The floor is
 ``PUSH_FACTOR·μ·m·g·d_min/T``; ``PUSH_FACTOR`` absorbs that F_k is a mean
 over the period (measured ratio to the true μ·m·g·d: 0.986–0.998).
 
+**Knowing the tracker's choice.** From an exact start with the robot at
+rest, the face the tracker pushes and how far is known before any physics
+(its :func:`~physplan_tracking.push.plan_push` is geometry alone): the floor
+then uses that distance. When no face can be reached the tracker will hand
+the push to KPIECE1 with its whole budget: the floor is then that of a push
+whose controls last up to ``max_control_steps`` steps, and the floor says the
+action is *costly* (the search plays it last).
+
 **End states.** After a move the robot's centre is in the target region.
 After a push it is behind the object where that face's push ends (within
 :data:`END_SLACK`), for one of the candidate faces; the object itself is then
@@ -45,7 +53,9 @@ from collections.abc import Sequence
 
 from physplan.models import Disc, Floor, MotionRequest, StartEstimate, World, shape_at
 
+from physplan_tracking.controller import STOP_SPEED
 from physplan_tracking.goals import PushGoal
+from physplan_tracking.push import plan_push
 from physplan_tracking.shapes import ConvexPolygon, footprint, overlap
 
 __all__ = ["END_SLACK", "MOVE_FACTOR", "MOVE_MEASURED", "PUSH_FACTOR", "move_floor", "push_floor"]
@@ -128,9 +138,22 @@ def _free_pushes(
 
 
 def push_floor(
-    request: MotionRequest, start: StartEstimate, *, period: float, push_margin: float, critical: Sequence[str]
+    request: MotionRequest,
+    start: StartEstimate,
+    *,
+    period: float,
+    push_margin: float,
+    margin: float,
+    critical: Sequence[str],
 ) -> Floor:
-    """The floor of a tracked push (see the module docs)."""
+    """The floor of a tracked push (see the module docs).
+
+    From an exact start with the robot at rest the tracker's choice is known
+    before any physics (:func:`~physplan_tracking.push.plan_push` is geometry
+    alone, and the tracker makes it from that very state): the floor then uses
+    the face it will push and how far, and says ``costly`` when no face can be
+    reached (the tracker will fall back to KPIECE1 with its whole budget).
+    """
     world = request.world
     obj = request.role("object")
     if obj is None or not critical or not start.knows_pose(obj):
@@ -142,11 +165,27 @@ def push_floor(
     sliding = world.sliding_force(obj)
     if sliding > world.robot.max_force:
         return Floor({}, _unknown(start, obj))  # the kind refuses it: infeasible, whatever its floor
+    moved = None if start.moved is None else start.moved | {obj}
+    state = start.state
+    if start.exact and math.hypot(state[2], state[3]) <= STOP_SPEED:
+        plan = plan_push(world, state, obj, goal, margin=margin, push_margin=push_margin)
+        if plan is None:
+            # No face the robot reaches: KPIECE1 takes over with the whole budget. Its controls last at most
+            # max_control_steps steps, so its contact power is floored like a push at that period.
+            pushes = _free_pushes(world, start, obj, goal, push_margin)
+            longest = max(period, request.max_control_steps * request.step_size)
+            shortest = min((distance for distance, _ in pushes), default=0.0)
+            terms = {"contact_power": PUSH_FACTOR * sliding * shortest / longest} if shortest > 0 else {}
+            return Floor(terms, _unknown(start, obj), costly=True)
+        x = plan.contact[0] + plan.distance * plan.direction[0]
+        y = plan.contact[1] + plan.distance * plan.direction[1]
+        power = PUSH_FACTOR * sliding * plan.distance / period
+        end = StartEstimate(state=state, exact=False, robot=(_square(x, y, END_SLACK),), moved=moved)
+        return Floor({"contact_power": power}, end)
     pushes = _free_pushes(world, start, obj, goal, push_margin)
     if not pushes:
         return Floor({}, _unknown(start, obj))  # the tracker falls back to KPIECE1: no floor
     shortest = min(distance for distance, _ in pushes)
     power = PUSH_FACTOR * sliding * shortest / period
-    moved = None if start.moved is None else start.moved | {obj}
     ends = tuple(_square(x, y, END_SLACK) for _, (x, y) in pushes)
-    return Floor({"contact_power": power}, StartEstimate(state=start.state, exact=False, robot=ends, moved=moved))
+    return Floor({"contact_power": power}, StartEstimate(state=state, exact=False, robot=ends, moved=moved))

@@ -200,7 +200,12 @@ class TrackingPlanner:
         if request.kind == "push":
             critical = request.roles_all("critical")
             return push_floor(
-                request, start, period=self.control_period, push_margin=self.push_margin, critical=critical
+                request,
+                start,
+                period=self.control_period,
+                push_margin=self.push_margin,
+                margin=self.inflation_margin,
+                critical=critical,
             )
         return Floor({}, StartEstimate(state=start.state, exact=False, robot=(), moved=None))
 

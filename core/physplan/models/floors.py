@@ -71,10 +71,14 @@ class Floor:
 
     :param terms: term name → lower bound (in the term's unit); a term not named has floor 0.
     :param end: what is known of the state the action ends in (the next action's start).
+    :param costly: the planner expects to search its whole budget on this action (it cannot track it and
+        falls back to a sampling planner): a search plays such actions last, so a plan that loses anyway
+        is pruned before it costs that much. Never part of a bound.
     """
 
     terms: Mapping[str, float]
     end: StartEstimate
+    costly: bool = False
 
 
 def _segment_distance(p: Point, a: Point, b: Point) -> float:

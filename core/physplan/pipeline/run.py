@@ -334,6 +334,28 @@ def _summary(
     )
 
 
+def _check_incumbent(
+    opts: RunOptions, outcome: SearchOutcome, ranking: Ranking, scored: tuple[PlanEvaluation, ...], label: str
+) -> None:
+    """A bounded ranking must choose the plan its own linear score makes the best (up to rounding).
+
+    :raises ComponentError: when the model's choice scores clearly worse than the search's incumbent.
+    """
+    score = outcome.score
+    if opts.search != "best-first" or score is None or outcome.stopped or ranking.best == outcome.incumbent:
+        return
+    by_id = {ev.plan_id: ev for ev in scored}
+    if ranking.best is None or outcome.incumbent is None:
+        raise ComponentError(f"{label} chose plan {ranking.best}; the search's best plan is {outcome.incumbent}")
+    chosen = score(by_id[ranking.best].totals.as_dict())
+    best = score(by_id[outcome.incumbent].totals.as_dict())
+    if chosen > best + 1e-9 * max(1.0, abs(best)):
+        raise ComponentError(
+            f"{label} chose plan {ranking.best} (score {chosen:.6g}), but its own linear score makes plan "
+            f"{outcome.incumbent} the best ({best:.6g}): a BoundedRanking must rank by the score it declares"
+        )
+
+
 def _with_pruning(ranking: Ranking, evaluations: tuple[PlanEvaluation, ...]) -> Ranking:
     """``ranking`` with each pruned plan's reason its pruning (the model saw it only as not feasible)."""
     pruned = {ev.plan_id: ev.pruned for ev in evaluations if ev.pruned is not None}
@@ -408,16 +430,7 @@ def run_with_scenario(
     label = components.cost.label
     ranking, scored = rank_plans(components.cost_model, components.schema, outcome.evaluations, label=label)
     ranking = _with_pruning(ranking, scored)
-    if (
-        opts.search == "best-first"
-        and outcome.score is not None
-        and not outcome.stopped
-        and ranking.best != outcome.incumbent
-    ):
-        raise ComponentError(
-            f"{label} chose plan {ranking.best}, but its own linear score makes plan {outcome.incumbent} the best "
-            "(a BoundedRanking must rank by the score it declares)"
-        )
+    _check_incumbent(opts, outcome, ranking, scored, label)
     summary = _summary(opts, outcome, lazy, ranking, schema=components.schema, horizon=plans.note)
     timings = tuple(clock.total().items())
     result = RunResult(

@@ -287,10 +287,17 @@ def _best_first(
     result: SearchOutcome,
     progress: Progress | None,
 ) -> None:
-    """The best-first loop (see the module docs); fills the plans' verdicts and ``result``."""
+    """The best-first loop (see the module docs); fills the plans' verdicts and ``result``.
+
+    The queue holds (deferred, bound key, plan): a plan whose next action the
+    motion planner expects to cost its whole budget (``Floor.costly``) waits
+    until every other open plan has been played or pruned, so that a plan
+    which loses anyway is pruned before it costs that much. The order never
+    changes what is pruned wrongly: a plan is pruned only by its own bound.
+    """
     lazy = evaluator.lazy
     nogoods = lazy.static_nogoods()
-    heap: list[tuple[Key, int]] = []
+    heap: list[tuple[bool, Key, int]] = []
     incumbent: tuple[Key, _Plan] | None = None
     symbol = evaluator.schema.score.symbol if evaluator.schema.score is not None else "score"
 
@@ -300,6 +307,9 @@ def _best_first(
         record.score = score(totals)
         return score.key(record.score, record.plan)
 
+    def deferred(record: _Plan, played: int, frontier: int | None) -> bool:
+        return evaluator.floors.floor(frontier, record.path[played]).costly
+
     for record in evaluator.plans:
         for index in record.path:
             if index in nogoods:
@@ -307,7 +317,7 @@ def _best_first(
                 break
         else:
             record.bound = evaluator.bound_totals(record, None)
-            heapq.heappush(heap, (key_of(record, record.bound), record.index))
+            heapq.heappush(heap, (deferred(record, 0, None), key_of(record, record.bound), record.index))
 
     def bound_reason(record: _Plan, played: int) -> str:
         assert incumbent is not None
@@ -316,6 +326,12 @@ def _best_first(
             f"pruned by its bound: {symbol} ≥ {record.score:.5f} > {best.score:.5f} of plan {best.plan_id} "
             f"after {played} of {len(record.path)} actions ({_units(evaluator.schema, record.bound)})"
         )
+
+    def lowest() -> float | None:
+        """The lowest bound score of the open plans."""
+        scores = [evaluator.plans[index].score for _, _, index in heap]
+        known = [value for value in scores if value is not None]
+        return min(known) if known and score is not None else None
 
     def complete(record: _Plan, feasible: bool, best: tuple[Key, _Plan] | None) -> tuple[Key, _Plan] | None:
         """Record a plan played to its end; the (possibly new) incumbent."""
@@ -329,14 +345,13 @@ def _best_first(
         result.incumbent = record.plan_id
         if score is None:
             return (exact, record)  # without a score, "best so far" means nothing yet
-        lowest = evaluator.plans[heap[0][1]].score if heap else None
         result.record.append(
             SearchPoint(
                 propagations=lazy.propagations,
                 actions=lazy.played,
                 plan=record.plan_id,
                 score=record.score,
-                bound=lowest,
+                bound=lowest(),
             )
         )
         return (exact, record)
@@ -345,9 +360,6 @@ def _best_first(
         if progress is None:
             return
         decided = sum(1 for p in evaluator.plans if p.verdict != "open")
-        bound = None
-        if heap and score is not None:
-            bound = evaluator.plans[heap[0][1]].score
         best = incumbent[1] if incumbent is not None else None
         progress(
             ProgressEvent(
@@ -356,7 +368,7 @@ def _best_first(
                 len(evaluator.plans),
                 best=best.plan_id if best else None,
                 score=best.score if best else None,
-                bound=bound,
+                bound=lowest(),
             )
         )
 
@@ -366,14 +378,14 @@ def _best_first(
             result.stopped = why
             break
         batch: list[int] = []
-        popped: list[tuple[Key, int]] = []
-        exhausted = False
+        popped: list[tuple[bool, Key, int]] = []
+        exhausted: bool | None = None  # when set: every open plan of that class (deferred or not) loses
         while heap and len(batch) < opts.search_width:
-            stored, index = heapq.heappop(heap)
+            late, stored, index = heapq.heappop(heap)
             record = evaluator.plans[index]
             if incumbent is not None and score is not None and stored > incumbent[0]:
-                heapq.heappush(heap, (stored, index))
-                exhausted = True  # every open plan's bound is at least this: they all lose
+                heapq.heappush(heap, (late, stored, index))
+                exhausted = late  # the heap's order within the class: all of it loses
                 break
             played, frontier, feasible = evaluator.progress_of(record)
             if feasible is not None:
@@ -384,19 +396,25 @@ def _best_first(
             if incumbent is not None and score is not None and current > incumbent[0]:
                 record.verdict, record.reason = "bound", bound_reason(record, played)
                 continue
-            if current > stored:
-                heapq.heappush(heap, (current, index))  # its bound grew: back in line
+            costly = deferred(record, played, frontier)
+            if (costly, current) > (late, stored):
+                heapq.heappush(heap, (costly, current, index))  # its bound grew, or it must wait: back in line
                 continue
             node = record.path[played]
             if node not in batch:
                 batch.append(node)
-            popped.append((current, index))
+            popped.append((costly, current, index))
         if batch:
             lazy.play(batch)
             for entry in popped:
                 heapq.heappush(heap, entry)
-        elif exhausted:
-            for _, index in heap:
+        elif exhausted is not None:
+            kept = []
+            for entry in heap:
+                late, _, index = entry
+                if late != exhausted:
+                    kept.append(entry)
+                    continue
                 record = evaluator.plans[index]
                 played, frontier, feasible = evaluator.progress_of(record)
                 if feasible is not None:
@@ -405,6 +423,7 @@ def _best_first(
                 record.bound = evaluator.bound_totals(record, frontier)
                 key_of(record, record.bound)
                 record.verdict, record.reason = "bound", bound_reason(record, played)
-            heap.clear()
+            heap[:] = kept
+            heapq.heapify(heap)
         report()
     report()
