@@ -9,6 +9,7 @@ The public API::
     report = physplan.run(scenario, physplan.RunOptions(seed=2, mu=0.8))
     physplan.component("propagator", "pymunk").create()     # a Propagator
     physplan.components("propagator")
+    physplan.write_scenario("corridors", "world.ttl", seed=1, rooms=3, corridors=8)  # a generated world
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ from physplan.plugin.hookspecs import hookimpl
 if TYPE_CHECKING:
     __version__: str
 
+    from physplan.knowledge.families import generate_scenario, write_scenario
     from physplan.knowledge.load import bundled_scenarios, load_scenario
     from physplan.models import (
         ActionOutcome,
@@ -108,6 +110,8 @@ _LAZY: dict[str, str] = {
     "__version__": "physplan._version",
     "bundled_scenarios": "physplan.knowledge.load",
     "load_scenario": "physplan.knowledge.load",
+    "generate_scenario": "physplan.knowledge.families",
+    "write_scenario": "physplan.knowledge.families",
     "ProgressEvent": "physplan.physics.playout",
     "execute_plan": "physplan.physics.playout",
     "reprice": "physplan.pipeline.run",
@@ -287,12 +291,14 @@ __all__ = [
     "component",
     "components",
     "execute_plan",
+    "generate_scenario",
     "hookimpl",
     "load_scenario",
     "plan_all",
     "reprice",
     "run",
     "select",
+    "write_scenario",
 ]
 
 

@@ -207,3 +207,36 @@ def test_generated_scenarios_are_a_pure_function_of_parameters_and_seed(tmp_path
     path = write_scenario("corridors", tmp_path / "w", 3, rooms=3, corridors=4, boxes=2)
     assert path.suffix == ".ttl"
     assert physplan.load_scenario(str(path)).world is not None
+
+
+@pytest.mark.parametrize("seed", [1, pytest.param(3, marks=pytest.mark.slow)])
+def test_best_first_agrees_where_traps_cost_a_whole_budget(tmp_path: Path, seed: int) -> None:
+    # Blocked corridors behind the first wall: their pushes search the whole budget and fail (the tracker
+    # hands them to KPIECE1; best-first plays those costly actions last). The choice must not change.
+    world = _world(tmp_path, seed=seed, blocked=0.5)
+    exhaustive = _run(world, "exhaustive", budget=5000)
+    best_first = _run(world, "best-first", budget=5000)
+    assert any(o.status is ActionStatus.NO_PATH for ev in exhaustive.evaluations for o in ev.outcomes)
+    assert best_first.ranking.best == exhaustive.ranking.best is not None
+    assert best_first.search.proven
+    assert best_first.search.propagations <= exhaustive.search.propagations
+
+
+def test_progress_shows_the_best_plan_and_the_open_bound_once_per_change(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    world = _world(tmp_path, seed=2, rooms=2, corridors=4)
+    proc = subprocess.run(
+        [sys.executable, "-m", "physplan", "run", str(world), "--search", "best-first", "-o", "cost.normaliser=floor"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    lines = [line for line in proc.stderr.splitlines() if line.startswith("physplan: search:")]
+    assert lines, proc.stderr
+    assert all(line.endswith(" s)") for line in lines)  # one line each, never wrapped
+    assert len(lines) == len(set(lines))
+    assert lines[-1].startswith("physplan: search: 4/4 plans decided, best plan ")
+    assert sum(1 for line in lines if "4/4 plans decided" in line) == 1

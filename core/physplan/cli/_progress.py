@@ -93,15 +93,17 @@ def progress_display(*, quiet: bool = False, console: Console | None = None) -> 
 def _log_lines(console: Console) -> Progress:
     began = time.perf_counter()
     motion: list[float] = []  # when motion planning began
-    best: list[int | None] = [None]  # the best plan the search last reported
+    shown: list[tuple[int | None, bool] | None] = [None]  # (best plan, all decided) last printed
 
     def log(event: ProgressEvent) -> None:
         now = time.perf_counter()
         elapsed = now - began
         if event.stage == "search":
-            if event.best != best[0] or event.done == event.total:
-                best[0] = event.best
-                console.print(f"physplan: {_search(event)} ({elapsed:.1f} s)", highlight=False)
+            # A line when the best plan changes and one when every plan is decided, each once.
+            state = (event.best, event.done == event.total)
+            if state != shown[0]:
+                shown[0] = state
+                console.print(f"physplan: {_search(event)} ({elapsed:.1f} s)", highlight=False, soft_wrap=True)
             return
         if event.stage == "motion planning" and not motion:
             motion.append(now)

@@ -13,6 +13,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import pydantic
+
 from physplan.errors import ComponentError, PlanningError
 from physplan.files import write_atomically
 from physplan.knowledge.load import knowledge_source_for, source_validate
@@ -30,7 +32,26 @@ def scenario_family(name: str, **parameters: Any) -> tuple[Component[ScenarioFam
     :raises PluginError: for an unknown parameter or a value out of range, in one line naming the family.
     """
     component = select("family", name)
+    model = component.options_model
+    if model is not None:
+        try:
+            model.model_validate(parameters)
+        except pydantic.ValidationError as exc:
+            raise PlanningError(f"{component.label}: {_parameter_problem(exc, parameters)}") from None
     return component, component.create(**parameters)
+
+
+def _parameter_problem(exc: pydantic.ValidationError, given: dict[str, Any]) -> str:
+    """The first problem of a family's parameters, naming them as ``physplan generate`` takes them."""
+    first = exc.errors()[0]
+    names = [str(part) for part in first["loc"] if isinstance(part, str)]
+    message = str(first["msg"]).removeprefix("Value error, ")
+    if first["type"] == "extra_forbidden":
+        return f"no parameter --{names[0].replace('_', '-')}" if names else message
+    if names:
+        return f"parameter --{names[0].replace('_', '-')}: {message} (got {first.get('input')!r})"
+    shown = " ".join(f"--{key.replace('_', '-')} {value!r}" for key, value in given.items()) or "the defaults"
+    return f"{message} (got {shown})"
 
 
 def family_parameters(name: str) -> dict[str, tuple[Any, str]]:
@@ -59,8 +80,8 @@ def generate_scenario(name: str, seed: int = 1, **parameters: Any) -> str:
 def write_scenario(name: str, path: str | Path, seed: int = 1, *, check: bool = True, **parameters: Any) -> Path:
     """Write the scenario of family ``name`` (see :func:`generate_scenario`) to ``path``, atomically.
 
-    :param check: validate the written file with the knowledge source that reads it; a problem is the
-        family's fault (:class:`ComponentError` naming it), and the file is removed.
+    :param check: validate the file with the knowledge source that reads it before it is put in place; a
+        problem is the family's fault (:class:`ComponentError` naming it), and ``path`` is left as it was.
     :returns: the path written (with the family's suffix when ``path`` has none).
     """
     component, family = scenario_family(name, **parameters)
@@ -68,14 +89,21 @@ def write_scenario(name: str, path: str | Path, seed: int = 1, *, check: bool = 
     if not target.suffix:
         target = target.with_suffix(family.suffix)
     text = generate_scenario(name, seed, **parameters)
-    write_atomically(target, text)
-    if check:
-        source_name, source = knowledge_source_for(target)
-        problems = source_validate(source_name, source, target)
+
+    def write_checked(temporary: Path) -> None:
+        temporary.write_text(text, encoding="utf-8")
+        if not check:
+            return
+        source_name, source = knowledge_source_for(temporary)
+        problems = [
+            str(p).replace(str(temporary), str(target)) for p in source_validate(source_name, source, temporary)
+        ]
         if problems:
-            target.unlink(missing_ok=True)
             raise ComponentError(
                 f"{component.label} wrote a scenario that {source_name!r} rejects: {problems[0]}"
                 + (f" (and {len(problems) - 1} more)" if len(problems) > 1 else "")
             )
+
+    # Checked before it replaces anything: a family's bad file never takes the place of the user's.
+    write_atomically(target, write_checked)
     return target

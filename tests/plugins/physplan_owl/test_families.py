@@ -55,3 +55,20 @@ def test_the_families_are_listed_with_their_parameters() -> None:
     assert {"rooms", "corridors", "boxes", "mixed", "heavy", "two_way", "blocked"} <= set(
         listing["corridors"]["parameters"]
     )
+
+
+def test_bad_parameters_name_them_and_leave_an_existing_file_untouched(tmp_path: Path) -> None:
+    out = tmp_path / "world.ttl"
+    out.write_text("the user's file\n")
+    runner = CliRunner()
+    for args, named in (
+        (["--rooms", "1"], "parameter --rooms"),
+        (["--heavy", "2"], "parameter --heavy"),
+        (["--mixed"], "--mixed True"),
+    ):
+        result = runner.invoke(cli, ["generate", "corridors", *args, "--out", str(out)])
+        assert result.exit_code == 2, result.output
+        assert named in result.output
+        assert "Traceback" not in result.output
+        assert len(result.output.strip().splitlines()) == 1
+    assert out.read_text() == "the user's file\n"
