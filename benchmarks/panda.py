@@ -5,7 +5,7 @@ Usage::
     .venv/bin/python benchmarks/panda.py [--seeds 5] [--scene open --scene blocked]
                                          [--planner rrtconnect] [--mass 0.1] [--cache DIR]
 
-The scene is ``physplan_panda.tabletop``: a 5 cm cube on a table picked and
+The scene is ``physplan_pybullet.arm.tabletop``: a 5 cm cube on a table picked and
 placed into a tray, optionally (``blocked``) with a 30 cm wall between them.
 Each seed builds the scene afresh and runs ``pick`` then ``place``. One line
 per task: status, wall time split into IK, planning (straight-line checks,
@@ -35,8 +35,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-from physplan_panda import Budget, Result, pick, place
-from physplan_panda.tabletop import TRAY_REGION, tabletop
+from physplan_pybullet.arm import Budget, Result, pick, place
+from physplan_pybullet.arm.tabletop import TRAY_REGION, tabletop
 
 
 def _line(scene: str, seed: int, task: str, result: Result) -> str:

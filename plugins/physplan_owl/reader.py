@@ -25,6 +25,7 @@ from physplan.models import (
     MovableObject,
     Parameter,
     Path,
+    PlanarGripper,
     Pose2D,
     Predicate,
     Region,
@@ -55,6 +56,7 @@ _KIND_RANK = {
     RegionKind.MANIPULATABLE: 2,
     RegionKind.CRITICAL: 3,
     RegionKind.CORRIDOR: 4,
+    RegionKind.PLACEMENT: 5,
 }
 _DECLARATIONS = (OWL.Class, RDFS.Class)
 _PROPERTY_TYPES = (
@@ -427,9 +429,20 @@ class GraphReader:
                 "pp:radius",
             )
             return None
+        grip = self.number(node, PP.gripForce, "force the gripper holds [N], positive", required=False, positive=True)
+        lift = self.number(node, PP.liftHeight, "lift height [m], positive", required=False, positive=True)
+        speed = self.number(node, PP.liftSpeed, "lift speed [m/s], positive", required=False, positive=True)
         if pose is None or shape is None or mass is None or force is None:
             return None
-        return Robot(name=self.name(node), shape=shape, pose=pose, mass=mass, max_force=force, drag=drag or 0.0)
+        gripper = None
+        if grip is not None:
+            gripper = PlanarGripper(grip_force=grip, lift_height=lift or 0.1, lift_speed=speed or 0.1)
+        elif lift is not None or speed is not None:
+            self._issue(self.name(node), "pp:liftHeight and pp:liftSpeed describe a gripper: give pp:gripForce [N]")
+            return None
+        return Robot(
+            name=self.name(node), shape=shape, pose=pose, mass=mass, max_force=force, drag=drag or 0.0, gripper=gripper
+        )
 
     def _movable(self, node: URIRef) -> MovableObject | None:
         pose, shape = self.pose(node), self.shape(node)

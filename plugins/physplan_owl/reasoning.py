@@ -6,7 +6,9 @@ From the world (Akbari et al., Section III-C):
 - ``(in o c)`` for every movable object ``o`` whose footprint overlaps a critical region ``c``;
 - static facts from the graph: ``(manip-region o m)`` from region owners,
   ``(opens c p)`` when path ``p`` goes through critical region ``c`` or ends in it,
-  ``(starts-at p m)`` and ``(leads-to p g)`` from path ends;
+  ``(starts-at p m)`` and ``(leads-to p g)`` from path ends,
+  ``(placement s)`` for every placement region ``s`` (where a held object may be set down);
+- ``(hand-empty robot)`` for a robot with a gripper: it holds nothing at the start;
 - goal alternatives ``(at robot g p)`` for every path ``p`` into a goal region ``g``.
 
 A fact is produced only when the domain declares its predicate, so a domain
@@ -54,6 +56,10 @@ def initial_facts(world: World, declared: set[str]) -> list[Atom]:
         facts += [Atom(predicate="opens", args=(c, path.name)) for c in dict.fromkeys(opened)]
     facts += [Atom(predicate="starts-at", args=(p.name, p.source)) for p in paths]
     facts += [Atom(predicate="leads-to", args=(p.name, p.target)) for p in paths]
+    placements = sorted(r.name for r in world.regions if r.has(RegionKind.PLACEMENT))
+    facts += [Atom(predicate="placement", args=(name,)) for name in placements]
+    if world.robot.gripper is not None:
+        facts.append(Atom(predicate="hand-empty", args=(robot,)))
     return [fact for fact in facts if fact.predicate in declared]
 
 

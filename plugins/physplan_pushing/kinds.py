@@ -120,7 +120,7 @@ class MoveKind:
         """A solved move needs no further check: the planner reached the goal region."""
         return outcome
 
-    def measure(self, outcome: ActionOutcome) -> dict[str, float]:
+    def measure(self, request: MotionRequest | None, outcome: ActionOutcome) -> dict[str, float]:
         """``drive_effort`` of the move's applications."""
         return {"drive_effort": drive_effort(outcome.applications)}
 
@@ -164,7 +164,7 @@ class PushKind:
         """A solved push needs no further check: the planner's goal is the object out of the regions."""
         return outcome
 
-    def measure(self, outcome: ActionOutcome) -> dict[str, float]:
+    def measure(self, request: MotionRequest | None, outcome: ActionOutcome) -> dict[str, float]:
         """``contact_power`` and ``control_power`` of the push's applications."""
         count = len(outcome.applications[0].displacements) if outcome.applications else 0
         index = _object_index(outcome, count)

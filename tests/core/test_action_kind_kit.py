@@ -36,8 +36,8 @@ class Wrapped:
     def check(self, request: MotionRequest, outcome: ActionOutcome, propagator: Propagator) -> ActionOutcome:
         return self.inner.check(request, outcome, propagator)
 
-    def measure(self, outcome: ActionOutcome) -> dict[str, float]:
-        return self.inner.measure(outcome)
+    def measure(self, request: MotionRequest | None, outcome: ActionOutcome) -> dict[str, float]:
+        return self.inner.measure(request, outcome)
 
 
 class NoTerms(Wrapped):
@@ -59,7 +59,7 @@ class CrashesWithoutRoles(Wrapped):
 
 
 class MeasuresTooLittle(Wrapped):
-    def measure(self, outcome: ActionOutcome) -> dict[str, float]:
+    def measure(self, request: MotionRequest | None, outcome: ActionOutcome) -> dict[str, float]:
         return {"contact_power": 1.0}
 
 

@@ -17,6 +17,7 @@ __all__ = [
     "FixedObstacle",
     "MovableObject",
     "Path",
+    "PlanarGripper",
     "Region",
     "RegionKind",
     "Robot",
@@ -53,8 +54,21 @@ class Bounds(FrozenModel):
         return self.x_min + margin <= x <= self.x_max - margin and self.y_min + margin <= y <= self.y_max - margin
 
 
+class PlanarGripper(FrozenModel):
+    """A mobile robot's gripper: it lifts an object it touches off the floor and carries it.
+
+    The fingers' friction holds at most ``grip_force``; the object's weight
+    takes its share of that, the rest holds it in the plane (a friction cone:
+    an object whose weight alone exceeds it cannot be lifted, and slips).
+    """
+
+    grip_force: Finite = Field(gt=0, description="the most force the grip's friction holds [N]")
+    lift_height: Finite = Field(0.1, gt=0, description="how high it lifts an object off the floor [m]")
+    lift_speed: Finite = Field(0.1, gt=0, description="how fast it lifts [m/s]")
+
+
 class Robot(FrozenModel):
-    """The mobile robot: a disc driven by a bounded planar force."""
+    """The mobile robot: a disc driven by a bounded planar force, with an optional gripper."""
 
     name: str = Field(min_length=1, description="identifier used in task-level facts")
     shape: Disc = Field(description="footprint of the robot (a disc)")
@@ -62,6 +76,7 @@ class Robot(FrozenModel):
     mass: Finite = Field(gt=0, description="mass [kg]")
     max_force: Finite = Field(gt=0, description="largest planar force the robot can apply [N]")
     drag: Finite = Field(0.0, ge=0, description="viscous floor drag coefficient [N·s/m]")
+    gripper: PlanarGripper | None = Field(None, description="its gripper, if it has one")
 
 
 class FixedObstacle(FrozenModel):
@@ -104,6 +119,8 @@ class RegionKind(StrEnum):
     MANIPULATABLE = "manipulatable"
     CRITICAL = "critical"
     CORRIDOR = "corridor"
+    PLACEMENT = "placement"
+    """Where the robot may set a held object down (a shelf)."""
 
 
 class Region(FrozenModel):

@@ -175,7 +175,7 @@ def play_action(
     """
     problem = _guarded(kind_label, f"posing the problem of {request.action}", lambda: kind.problem(request))
     if isinstance(problem, Refusal):
-        return with_terms(kind, _refused(request, problem), kind_label)
+        return with_terms(kind, _refused(request, problem), request, kind_label)
     if not isinstance(problem, MotionProblem):
         raise ComponentError(f"{kind_label} posed a {type(problem).__name__} for {request.action}, not a MotionProblem")
     problem = _with_held(request, problem)
@@ -209,7 +209,7 @@ def play_action(
     finally:
         if isinstance(propagator, Closeable):
             propagator.close()
-    return with_terms(kind, outcome, kind_label)
+    return with_terms(kind, outcome, request, kind_label)
 
 
 def _guarded(label: str, doing: str, call: Callable[[], T]) -> T:
@@ -307,7 +307,9 @@ def _refused(request: MotionRequest, refusal: Refusal) -> ActionOutcome:
     )
 
 
-def with_terms(kind: ActionKind, outcome: ActionOutcome, label: str = "the action kind") -> ActionOutcome:
+def with_terms(
+    kind: ActionKind, outcome: ActionOutcome, request: MotionRequest | None = None, label: str = "the action kind"
+) -> ActionOutcome:
     """``outcome`` with every cost term ``kind`` declares: measured when solved, None (infinite) otherwise.
 
     What the core does with every played-out action (in the worker); a cost
@@ -318,7 +320,7 @@ def with_terms(kind: ActionKind, outcome: ActionOutcome, label: str = "the actio
     spec = kind.spec
     values: dict[str, float] = {}
     if outcome.status is ActionStatus.SOLVED:
-        raw = _guarded(label, f"measuring {outcome.action}", lambda: kind.measure(outcome))
+        raw = _guarded(label, f"measuring {outcome.action}", lambda: kind.measure(request, outcome))
         if not isinstance(raw, Mapping):
             raise ComponentError(f"{label} measured {outcome.action} as a {type(raw).__name__}, not a mapping")
         declared = {term.name for term in spec.terms}

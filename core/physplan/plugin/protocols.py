@@ -247,8 +247,13 @@ class ActionKind(Protocol):
         """``outcome`` (solved), or the same with a failure status and a message when physics did not do
         what the kind means. ``propagator`` stands at the outcome's end state."""
 
-    def measure(self, outcome: ActionOutcome) -> dict[str, float]:
-        """Each declared cost term's value for a solved ``outcome`` (term name → value in its unit)."""
+    def measure(self, request: MotionRequest | None, outcome: ActionOutcome) -> dict[str, float]:
+        """Each declared cost term's value for a solved ``outcome`` (term name → value in its unit).
+
+        ``request`` is the request it played out (its world holds masses and
+        grippers); ``None`` when an outcome is measured without one (a report
+        read back): a kind whose terms need the world raises then.
+        """
 
 
 @runtime_checkable

@@ -146,7 +146,7 @@ def test_push_terms_use_the_pushed_object_displacement() -> None:
     assert measured.term("contact_power") == pytest.approx(20.0)
     assert measured.term("control_power") == pytest.approx(20.0)
     with pytest.raises(PlanningError, match="object_index"):
-        push.measure(_push_outcome(object_index=None))
+        push.measure(None, _push_outcome(object_index=None))
 
 
 def test_unsolved_actions_get_every_declared_term_unmeasured() -> None:

@@ -145,7 +145,7 @@ class PullKind:
         """A solved pull needs no further check: the planner's goal is the object out of the regions."""
         return outcome
 
-    def measure(self, outcome: ActionOutcome) -> dict[str, float]:
+    def measure(self, request: MotionRequest | None, outcome: ActionOutcome) -> dict[str, float]:
         """``rope_power`` of the pull's applications."""
         if outcome.object_index is None:
             raise PlanningError(f"{outcome.action}: the outcome does not say which object was pulled")

@@ -17,12 +17,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from physplan.errors import PhysicsError
-from physplan_pybullet.engine import pybullet
 
-from physplan_panda.arm import PandaArm
-from physplan_panda.grasps import Grasp
-from physplan_panda.poses import Pose, Vector
-from physplan_panda.scene import Scene, SceneState
+from physplan_pybullet.arm.arm import PandaArm
+from physplan_pybullet.arm.grasps import Grasp
+from physplan_pybullet.arm.poses import Pose, Vector
+from physplan_pybullet.arm.scene import Scene, SceneState
+from physplan_pybullet.engine import pybullet
 
 __all__ = ["Held", "Workcell", "WorkcellState"]
 

@@ -10,16 +10,27 @@ the time went. SI units throughout.
 
 from __future__ import annotations
 
-from physplan_panda.arm import HOME, IkSolution, JointLimits, PandaArm, panda_urdf
-from physplan_panda.collisions import Attachment, CollisionChecker
-from physplan_panda.grasps import PANDA_FROM_PR2, Grasp, GraspFamily, sample_grasps, top_grasps
-from physplan_panda.meshes import DecompositionSettings, convex_decomposition
-from physplan_panda.paths import PLANNERS, PathBudget, PathResult, PathStatus, plan_path
-from physplan_panda.playout import JointTrajectory, MotionSettings
-from physplan_panda.poses import Pose, quaternion_about
-from physplan_panda.scene import BodySpec, Box, Compound, Cylinder, Mesh, Part, Scene, SceneState, Sphere
-from physplan_panda.tasks import Budget, Counts, Region, Result, Status, Surface, TaskSettings, Timing, pick, place
-from physplan_panda.workcell import Held, Workcell, WorkcellState
+from physplan_pybullet.arm.arm import HOME, IkSolution, JointLimits, PandaArm, panda_urdf
+from physplan_pybullet.arm.collisions import Attachment, CollisionChecker
+from physplan_pybullet.arm.grasps import PANDA_FROM_PR2, Grasp, GraspFamily, sample_grasps, top_grasps
+from physplan_pybullet.arm.meshes import DecompositionSettings, convex_decomposition
+from physplan_pybullet.arm.paths import PLANNERS, PathBudget, PathResult, PathStatus, plan_path
+from physplan_pybullet.arm.playout import JointTrajectory, MotionSettings
+from physplan_pybullet.arm.poses import Pose, quaternion_about
+from physplan_pybullet.arm.scene import BodySpec, Box, Compound, Cylinder, Mesh, Part, Scene, SceneState, Sphere
+from physplan_pybullet.arm.tasks import (
+    Budget,
+    Counts,
+    Region,
+    Result,
+    Status,
+    Surface,
+    TaskSettings,
+    Timing,
+    pick,
+    place,
+)
+from physplan_pybullet.arm.workcell import Held, Workcell, WorkcellState
 
 __all__ = [
     "HOME",

@@ -1,4 +1,4 @@
-"""physplan_panda against real pybullet and OMPL: pick and place played out in physics, no mocks.
+"""physplan_pybullet.arm against real pybullet and OMPL: pick and place played out in physics, no mocks.
 
 Fixed seeds and budgets (collision-check counts), never wall-clock limits.
 """
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from physplan_panda import (
+from physplan_pybullet.arm import (
     PANDA_FROM_PR2,
     Attachment,
     BodySpec,
@@ -43,9 +43,9 @@ from physplan_panda import (
     quaternion_about,
     top_grasps,
 )
-from physplan_panda.paths import first_collision
-from physplan_panda.playout import Recorder, settle
-from physplan_panda.tabletop import TRAY_REGION, tabletop
+from physplan_pybullet.arm.paths import first_collision
+from physplan_pybullet.arm.playout import Recorder, settle
+from physplan_pybullet.arm.tabletop import TRAY_REGION, tabletop
 
 SEED = 1
 
@@ -186,8 +186,8 @@ def test_a_blocked_transfer_gets_a_path_free_at_one_hundredth_of_a_radian(blocke
 _SUBPROCESS = """
 import sys
 from pathlib import Path
-from physplan_panda import pick, place
-from physplan_panda.tabletop import TRAY_REGION, tabletop
+from physplan_pybullet.arm import pick, place
+from physplan_pybullet.arm.tabletop import TRAY_REGION, tabletop
 cell = tabletop(Path(sys.argv[1]), blocker=True)
 picked = pick(cell, "cube", seed={seed})
 placed = place(cell, "cube", TRAY_REGION, seed={seed})
@@ -411,7 +411,7 @@ def test_poses_are_link_frames_even_when_the_centre_of_mass_is_elsewhere(cache: 
 @pytest.mark.slow
 def test_a_dynamic_concave_mesh_is_decomposed_not_hulled(request: pytest.FixtureRequest, tmp_path: Path) -> None:
     # V-HACD takes many seconds per mesh: the decomposition is kept in pytest's cache between runs.
-    cache = Path(request.config.cache.mkdir("physplan_panda"))
+    cache = Path(request.config.cache.mkdir("physplan_pybullet.arm"))
     cup = _write_cup(cache / "cup.obj")
     pieces = convex_decomposition(cup, cache)
     assert convex_decomposition(cup, cache) == pieces  # cached by content hash

@@ -32,10 +32,10 @@ from enum import StrEnum
 
 import numpy as np
 import numpy.typing as npt
-from physplan_pybullet.engine import pybullet
 
-from physplan_panda.arm import ARM_JOINTS
-from physplan_panda.workcell import Workcell
+from physplan_pybullet.arm.arm import ARM_JOINTS
+from physplan_pybullet.arm.workcell import Workcell
+from physplan_pybullet.engine import pybullet
 
 __all__ = [
     "JointTrajectory",

@@ -23,8 +23,8 @@ from typing import Literal
 import numpy as np
 from physplan.errors import PlanningError
 
-from physplan_panda.poses import Pose, Vector, quaternion_about
-from physplan_panda.scene import Box, Cylinder, Shape, Sphere
+from physplan_pybullet.arm.poses import Pose, Vector, quaternion_about
+from physplan_pybullet.arm.scene import Box, Cylinder, Shape, Sphere
 
 __all__ = ["PANDA_FROM_PR2", "Grasp", "GraspFamily", "sample_grasps", "top_grasps"]
 

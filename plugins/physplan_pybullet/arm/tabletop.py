@@ -11,11 +11,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from physplan_panda.arm import PandaArm
-from physplan_panda.poses import Pose
-from physplan_panda.scene import BodySpec, Box, Compound, Part, Scene
-from physplan_panda.tasks import Region
-from physplan_panda.workcell import Workcell
+from physplan_pybullet.arm.arm import PandaArm
+from physplan_pybullet.arm.poses import Pose
+from physplan_pybullet.arm.scene import BodySpec, Box, Compound, Part, Scene
+from physplan_pybullet.arm.tasks import Region
+from physplan_pybullet.arm.workcell import Workcell
 
 __all__ = ["TRAY_REGION", "tabletop", "tray"]
 

@@ -35,13 +35,12 @@ from typing import ClassVar
 
 import numpy as np
 from physplan.errors import PlanningError
-from physplan_pybullet.engine import pybullet
 
-from physplan_panda.arm import IkSolution
-from physplan_panda.collisions import Attachment, CollisionChecker
-from physplan_panda.grasps import Grasp, GraspFamily, sample_grasps, top_grasps
-from physplan_panda.paths import PathBudget, PathResult, PathStatus, first_collision, plan_path, segment_states
-from physplan_panda.playout import (
+from physplan_pybullet.arm.arm import IkSolution
+from physplan_pybullet.arm.collisions import Attachment, CollisionChecker
+from physplan_pybullet.arm.grasps import Grasp, GraspFamily, sample_grasps, top_grasps
+from physplan_pybullet.arm.paths import PathBudget, PathResult, PathStatus, first_collision, plan_path, segment_states
+from physplan_pybullet.arm.playout import (
     JointTrajectory,
     MotionOutcome,
     MotionSettings,
@@ -51,8 +50,9 @@ from physplan_panda.playout import (
     move_fingers,
     settle,
 )
-from physplan_panda.poses import Pose, Vector, quaternion_about
-from physplan_panda.workcell import Workcell
+from physplan_pybullet.arm.poses import Pose, Vector, quaternion_about
+from physplan_pybullet.arm.workcell import Workcell
+from physplan_pybullet.engine import pybullet
 
 __all__ = [
     "Budget",

@@ -42,7 +42,7 @@ import numpy as np
 import numpy.typing as npt
 from physplan.errors import PlanningError
 
-from physplan_panda.arm import ARM_JOINTS, JointLimits
+from physplan_pybullet.arm.arm import ARM_JOINTS, JointLimits
 
 __all__ = [
     "PLANNERS",
@@ -55,7 +55,7 @@ __all__ = [
 ]
 
 PLANNERS = {"rrtconnect": "RRTConnect", "bitstar": "BITstar"}
-"""physplan_panda planner name → OMPL geometric planner class."""
+"""physplan_pybullet.arm planner name → OMPL geometric planner class."""
 
 Configuration = tuple[float, ...]
 Checker = Callable[[Sequence[float]], bool]
@@ -206,7 +206,7 @@ def plan_path(
     """A collision-free path from ``start`` to ``goal`` (7 joint positions each [rad]) within ``limits``.
 
     :param checker: ``checker(q)`` is True when configuration ``q`` is free
-        (a :class:`~physplan_panda.collisions.CollisionChecker`).
+        (a :class:`~physplan_pybullet.arm.collisions.CollisionChecker`).
     :param rng: the only source of randomness (shortcuts and OMPL's seeds).
     :param planner: a key of :data:`PLANNERS`.
     :raises PlanningError: for an unknown planner, configurations of the wrong

@@ -8,7 +8,7 @@ off by the centroid.
 
 Shapes of dynamic bodies are convex or compounds of convex pieces: boxes,
 cylinders, spheres, compounds of those, and triangle meshes through a cached
-convex decomposition (:func:`physplan_panda.meshes.convex_decomposition`).
+convex decomposition (:func:`physplan_pybullet.arm.meshes.convex_decomposition`).
 Static meshes keep their exact, possibly concave, triangles.
 
 The scene talks to pybullet through its functional API with an explicit
@@ -31,10 +31,10 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 from physplan.errors import PhysicsError
-from physplan_pybullet.engine import pybullet
 
-from physplan_panda.meshes import DecompositionSettings, MeshData, convex_decomposition, read_obj
-from physplan_panda.poses import IDENTITY, Pose, Vector
+from physplan_pybullet.arm.meshes import DecompositionSettings, MeshData, convex_decomposition, read_obj
+from physplan_pybullet.arm.poses import IDENTITY, Pose, Vector
+from physplan_pybullet.engine import pybullet
 
 __all__ = [
     "DEFAULT_TIMESTEP",

@@ -22,10 +22,10 @@ import numpy as np
 import numpy.typing as npt
 import pybullet_data  # type: ignore[import-untyped]
 from physplan.errors import PhysicsError
-from physplan_pybullet.engine import pybullet
 
-from physplan_panda.poses import IDENTITY, Pose
-from physplan_panda.scene import Scene
+from physplan_pybullet.arm.poses import IDENTITY, Pose
+from physplan_pybullet.arm.scene import Scene
+from physplan_pybullet.engine import pybullet
 
 __all__ = [
     "ARM_JOINTS",
@@ -124,7 +124,7 @@ class IkSolution:
 
 
 class PandaArm:
-    """The Panda in a :class:`~physplan_panda.scene.Scene`, fixed at ``base``.
+    """The Panda in a :class:`~physplan_pybullet.arm.scene.Scene`, fixed at ``base``.
 
     :param scene: the scene to load it into (the arm shares its physics client).
     :param base: pose of the arm's base link in the world.

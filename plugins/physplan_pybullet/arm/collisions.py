@@ -9,7 +9,7 @@ moves (whatever it stands on is not a collision of a motion). Bodies in
 ``touch`` may be touched by the fingers only.
 
 A query teleports the arm and the held object: run queries inside a scene
-snapshot (:meth:`~physplan_panda.scene.Scene.save` / ``restore``).
+snapshot (:meth:`~physplan_pybullet.arm.scene.Scene.save` / ``restore``).
 """
 
 from __future__ import annotations
@@ -19,10 +19,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from physplan_pybullet.engine import pybullet
 
-from physplan_panda.arm import PandaArm
-from physplan_panda.poses import Pose
+from physplan_pybullet.arm.arm import PandaArm
+from physplan_pybullet.arm.poses import Pose
+from physplan_pybullet.engine import pybullet
 
 __all__ = ["Attachment", "CollisionChecker"]
 
