@@ -1,28 +1,32 @@
 """Propagates per second of the bundled propagators against a raw loop of the same engine.
 
 One *propagate* is what the motion planner asks for, hundreds of thousands of
-times per plan: write a state, then apply one control for 0.1 s (6 physics
-sub-steps of 1/60 s). The world has N boxes (1, 3, 10, 30) on a grid, all
-dynamic, and the robot touching the first one and pushing it, so every
-propagate has a contact.
+times per plan: write a state (a list of floats, as the planner passes it),
+apply one control for 0.1 s (6 physics sub-steps of 1/60 s), read the state
+back. The world has N boxes (1, 3, 10, 30) on a grid, all dynamic, and the
+robot touching the first one and pushing it, so every propagate has a contact.
 
 The raw loop drives the *same bodies* (a second propagator's pymunk space or
-pybullet client, built by ``reset``, with physplan's contact callbacks removed)
-with each engine's documented Python API only: write every body's position and velocity, then for each sub-step set the
-robot's force (control minus drag, as the model requires) and step the engine.
-It has none of physplan's work: input checks, force clipping, the robot's path
-length, displacements, contact impulses, fixed-contact detection, and the
-resets that make a step independent of history (pymunk: joint and contact
-caches, position corrections; pybullet: contact manifolds). physplan's pymunk
-propagator calls Chipmunk's C functions through pymunk's cffi module on its hot
-path, which the raw loop does not: that saving pays for part of the extra work.
+pybullet client, built by ``reset``: the same floor-friction joints or motors,
+with physplan's contact callbacks removed) with each engine's documented Python
+API only: write every body's position and velocity, then for each sub-step set
+the robot's force (control minus drag, as the model requires) and step the
+engine, then read every body's position and velocity back. It has none of
+physplan's work: input checks, force clipping, the robot's path length,
+displacements, contact impulses, fixed-contact detection, the resets that make
+a step independent of history (pymunk: joint and contact caches, position
+corrections; pybullet: contact manifolds), and pybullet's friction circle (the
+split of each object's friction between its x and y motors at every sub-step).
+physplan's pymunk propagator calls Chipmunk's C functions through pymunk's cffi
+module on its hot path, which the raw loop does not: that saving pays for part
+of the extra work.
 
 For pymunk a second raw loop (``raw-C``) makes the same C calls as physplan's
 hot path, so its ratio is the cost of physplan's extra work alone.
 
 Run: ``.venv/bin/python benchmarks/propagators.py [--quick]``. Rates are
 propagates per second of process CPU time (the machine is shared, wall time is
-noisy), the best of 3 interleaved rounds.
+noisy), the best of 5 interleaved rounds (``--rounds``).
 """
 
 from __future__ import annotations
@@ -65,10 +69,13 @@ def world_with_boxes(n: int) -> World:
 
 
 def physplan_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
+    values = state.tolist()
+
     def run(count: int) -> None:
         for _ in range(count):
-            p.set_state(state)
+            p.set_state(values)
             p.step(FORCE, STEP)
+            p.get_state()
 
     return run
 
@@ -102,6 +109,11 @@ def raw_pymunk_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
                 v = robot.velocity
                 robot.force = (fx - drag * v.x, fy - drag * v.y)
                 space.step(SUBSTEP)
+            q, u = robot.position, robot.velocity
+            out = [q.x, q.y, u.x, u.y]
+            for body in bodies:
+                q, u = body.position, body.velocity
+                out.extend((q.x, q.y, body.angle, u.x, u.y, body.angular_velocity))
 
     return run
 
@@ -120,7 +132,9 @@ def raw_pymunk_c_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
     n = round(STEP / SUBSTEP)
     set_position, set_velocity = lib.cpBodySetPosition, lib.cpBodySetVelocity
     set_angle, set_spin = lib.cpBodySetAngle, lib.cpBodySetAngularVelocity
-    get_velocity, set_force, step = lib.cpBodyGetVelocity, lib.cpBodySetForce, lib.cpSpaceStep
+    get_position, get_velocity = lib.cpBodyGetPosition, lib.cpBodyGetVelocity
+    get_angle, get_spin = lib.cpBodyGetAngle, lib.cpBodyGetAngularVelocity
+    set_force, step = lib.cpBodySetForce, lib.cpSpaceStep
 
     def run(count: int) -> None:
         for _ in range(count):
@@ -135,6 +149,11 @@ def raw_pymunk_c_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
                 v = get_velocity(robot)
                 set_force(robot, (fx - drag * v.x, fy - drag * v.y))
                 step(space, SUBSTEP)
+            q, u = get_position(robot), get_velocity(robot)
+            out = [q.x, q.y, u.x, u.y]
+            for body in bodies:
+                q, u = get_position(body), get_velocity(body)
+                out.extend((q.x, q.y, get_angle(body), u.x, u.y, get_spin(body)))
 
     return run
 
@@ -165,6 +184,11 @@ def raw_pybullet_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
                 (_, vx, *_), (_, vy, *_) = get(robot, (0, 1), physicsClientId=c)
                 control(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
                 step(physicsClientId=c)
+            (x, vx, *_), (y, vy, *_) = get(robot, (0, 1), physicsClientId=c)
+            out = [x, y, vx, vy]
+            for body, _ in rows:
+                (x, vx, *_), (y, vy, *_), (a, w, *_) = get(body, (0, 1, 2), physicsClientId=c)
+                out.extend((x, y, a, vx, vy, w))
 
     return run
 
@@ -180,6 +204,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="fewer propagates (a smoke run)")
     parser.add_argument("--engines", default="pymunk,pybullet")
     parser.add_argument("--boxes", default="1,3,10,30")
+    parser.add_argument("--rounds", type=int, default=5, help="interleaved rounds; the best of each loop counts")
     args = parser.parse_args()
     manager = get_plugin_manager()
     raw = {"pymunk": raw_pymunk_loop, "pybullet": raw_pybullet_loop}
@@ -207,7 +232,7 @@ def main() -> None:
             best = dict.fromkeys(loops, 0.0)
             for loop in loops.values():
                 loop(5)
-            for _ in range(3):
+            for _ in range(args.rounds):
                 for name, loop in loops.items():
                     best[name] = max(best[name], rate(loop, count))
             line = f"{engine:9} {n:5d} {best['physplan']:11.0f} {best['raw']:9.0f} {best['raw'] / best['physplan'] - 1:9.1%}"

@@ -59,8 +59,8 @@ installed pymunk's version.
 
 from __future__ import annotations
 
-import itertools
 import math
+import struct
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -268,11 +268,7 @@ class PymunkPropagator:
         """Bookkeeping of the moving objects: their ids, floor joints, last motion and contacts."""
         space = self._space
         rshape = self._robot_shape
-        self._dynamic_shapes = [rshape] + [self._shapes[i] for i in self._moving]
-        self._moving_bodies = [chipmunk.body(self._bodies[i]) for i in self._moving]
-        # Each moving object's (x, y, yaw, vx, vy, wz) at the start of the next step,
-        # and whether its last step may have left an impulse in its floor joints.
-        self._motion = {i: tuple(values[self._offsets[i] : self._offsets[i] + 6]) for i in self._moving}
+        # Whether each moving object's last step may have left an impulse in its floor joints.
         self._stirred = dict.fromkeys(self._moving, False)
         # A *quiet* object is exactly at rest, untouched, with idle floor joints and
         # no contacts: a step cannot change it unless something touches it, so
@@ -282,12 +278,19 @@ class PymunkPropagator:
         }
         self._touched_now: set[int] = set()
         # _clear_caches re-adds moving shapes with these ids, so the broad phase
-        # keeps finding contacts in the same order.
-        self._shape_ids = [chipmunk.shape_id(shape) for shape in self._dynamic_shapes]
-        self._robot_shape_id = chipmunk.shape_id(rshape)
-        self._object_shape_ids = {i: chipmunk.shape_id(self._shapes[i]) for i in self._moving}
+        # keeps finding contacts in the same order: (shape, body, id) pointers, robot first.
+        self._robot_reset = (chipmunk.shape(rshape), chipmunk.body(self._robot), chipmunk.shape_id(rshape))
+        self._object_resets = {
+            i: (chipmunk.shape(self._shapes[i]), chipmunk.body(self._bodies[i]), chipmunk.shape_id(self._shapes[i]))
+            for i in self._moving
+        }
         self._next_shape_id = chipmunk.shape_id_counter(space)
-        self._joint_resets: dict[int, tuple[chipmunk.JointReset, chipmunk.JointReset]] = {}
+        self._space_pointer = chipmunk.space(space)
+        self._robot_pointer = chipmunk.body(self._robot)
+        self._robot_memory = chipmunk.floats(self._robot_pointer)
+        self._robot_mass = self._robot.mass
+        # Each moving object's floor joints: (pivot, gear) C pointers and their memory (see _clear_caches).
+        self._joints: dict[int, tuple[Any, Any, Any, Any]] = {}
         self._pivots: list[pymunk.Constraint | None] = [None] * len(self._bodies)
         self._gears: list[pymunk.Constraint | None] = [None] * len(self._bodies)
         for i in self._moving:
@@ -296,12 +299,73 @@ class PymunkPropagator:
         self._fixed_contacts = 0
         self._touched_fixed = False
         self._impulses = [0.0] * len(self._bodies)
+        self._no_impulses = [0.0] * len(self._bodies)
         self._robot_hits: set[int] = set()
         # The momentum shortcut needs every contact to begin anew in each step, as
         # it does when exact mode clears the caches (and pymunk's handler objects).
         self._momentum = self.exact
-        self._pending: list[float] | None = None
         self._install_handlers()
+        self._index_states()
+
+    def _index_states(self) -> None:
+        """Where each entry of the state vector lives among the space's body records (one C call reads them all).
+
+        Reading the state is one batch read and one gather; writing it, one
+        scatter into the records and one batch write (the static bodies' records
+        keep the values read here, so writing them changes nothing).
+        """
+        world = self._require_world()
+        size = world.state_size
+        states = chipmunk.BodyStates(self._space)
+        record = {body_id: 6 * k for k, body_id in enumerate(states.ids)}
+        field = chipmunk.FIELDS
+        names = ("x", "y", "angle", "vx", "vy", "w")
+        robot = record[self._robot.id]
+        read = [robot + field[name] for name in ("x", "y", "vx", "vy")]
+        # The robot never spins: its angle and spin are written from the constant
+        # 0.0 at the end of the scratch vector (index ``size``).
+        write_to = [robot + field[name] for name in names]
+        write_from = [0, 1, size, 2, 3, size]
+        frozen: list[int] = []
+        for i, body in enumerate(self._bodies):
+            k = self._offsets[i]
+            if i in self._frozen:
+                read.extend([0] * 6)  # taken from the frozen state instead (see _read)
+                frozen.extend(range(k, k + 6))
+                continue
+            base = record[body.id]
+            read.extend(base + field[name] for name in names)
+            write_to.extend(base + field[name] for name in names)
+            write_from.extend(range(k, k + 6))
+        states.records[:] = states.read()
+        self._states = states
+        self._read_index = np.array(read, dtype=np.intp)
+        self._write_to = np.array(write_to, dtype=np.intp)
+        self._write_from = np.array(write_from, dtype=np.intp)
+        self._frozen_index = np.array(frozen, dtype=np.intp) if frozen else None
+        self._refresh_frozen()
+        # set_state packs the vector here (one C-level conversion of the floats)
+        # and checks it with one dot product: 0·x is NaN exactly for a non-finite x.
+        self._pack = struct.Struct(f"{size}d")
+        self._scratch = np.zeros(size + 1)
+        self._scratch_memory = self._scratch.data
+        self._scratch_state = self._scratch[:size]
+        self._zeros = np.zeros(size + 1)
+        # The state at the start of the next step, and the engine's state as last read.
+        self._current: npt.NDArray[np.float64] | None = self._read()
+        self._start: npt.NDArray[np.float64] = self._current
+
+    def _refresh_frozen(self) -> None:
+        """The frozen objects' slices of the state vector, in the order of ``_frozen_index``."""
+        if self._frozen_state:
+            self._frozen_values = np.concatenate([self._frozen_state[i] for i in sorted(self._frozen_state)])
+
+    def _read(self) -> npt.NDArray[np.float64]:
+        """The state vector as the engine holds it now (frozen objects from their kept slices)."""
+        state = self._states.read()[self._read_index]
+        if self._frozen_index is not None:
+            state[self._frozen_index] = self._frozen_values
+        return state
 
     def _add_joints(self, i: int) -> None:
         """Fresh floor-friction joints (no cached impulse) for movable object ``i``."""
@@ -316,10 +380,8 @@ class PymunkPropagator:
         self._space.add(pivot, gear)
         self._pivots[i] = pivot
         self._gears[i] = gear
-        self._joint_resets[i] = (
-            chipmunk.JointReset(pivot, self._push_force[i]),
-            chipmunk.JointReset(gear, self._push_torque[i]),
-        )
+        pivot_pointer, gear_pointer = chipmunk.constraint(pivot), chipmunk.constraint(gear)
+        self._joints[i] = (pivot_pointer, chipmunk.floats(pivot_pointer), gear_pointer, chipmunk.floats(gear_pointer))
 
     @staticmethod
     def _static_shapes(body: pymunk.Body, shape: Box | Disc | Polygon, name: str) -> list[pymunk.Shape]:
@@ -491,21 +553,9 @@ class PymunkPropagator:
     def get_state(self) -> npt.NDArray[np.float64]:
         """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
         self._require_world()
-        cp = chipmunk.lib
-        get_position, get_velocity = cp.cpBodyGetPosition, cp.cpBodyGetVelocity
-        get_angle, get_spin = cp.cpBodyGetAngle, cp.cpBodyGetAngularVelocity
-        r = chipmunk.body(self._robot)
-        p, v = get_position(r), get_velocity(r)
-        out = [p.x, p.y, v.x, v.y]
-        frozen = self._frozen_state
-        for i, body in enumerate(self._bodies):
-            if i in frozen:
-                out.extend(frozen[i].tolist())
-                continue
-            b = chipmunk.body(body)
-            p, v = get_position(b), get_velocity(b)
-            out.extend((p.x, p.y, get_angle(b), v.x, v.y, get_spin(b)))
-        return np.array(out, dtype=np.float64)
+        if self._current is None:
+            self._current = self._read()
+        return self._current.copy()
 
     def set_state(self, state: Sequence[float] | npt.NDArray[np.float64]) -> None:
         """Write a state vector (layout of :meth:`get_state`).
@@ -515,26 +565,34 @@ class PymunkPropagator:
 
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
-        values = checked_state(self._require_world(), state)
-        self._pending = values
-        cp = chipmunk.lib
-        set_position, set_velocity = cp.cpBodySetPosition, cp.cpBodySetVelocity
-        set_angle, set_spin = cp.cpBodySetAngle, cp.cpBodySetAngularVelocity
-        r = chipmunk.body(self._robot)
-        set_position(r, (values[0], values[1]))
-        set_velocity(r, (values[2], values[3]))
-        motion, quiet = self._motion, self._quiet
-        for i, b in zip(self._moving, self._moving_bodies, strict=True):
-            k = self._offsets[i]
-            motion[i] = tuple(values[k : k + 6])
-            if quiet[i] and (values[k + 3] or values[k + 4] or values[k + 5]):
-                quiet[i] = False
-            set_position(b, (values[k], values[k + 1]))
-            set_angle(b, values[k + 2])
-            set_velocity(b, (values[k + 3], values[k + 4]))
-            set_spin(b, values[k + 5])
+        world = self._require_world()
+        scratch, memory = self._scratch, self._scratch_memory
+        values = state.tolist() if isinstance(state, np.ndarray) and state.ndim == 1 else state
+        try:
+            if not isinstance(values, list | tuple):
+                raise TypeError
+            self._pack.pack_into(memory, 0, *values)
+            good = math.isfinite(scratch.dot(self._zeros))
+        except (struct.error, TypeError):
+            good = False
+        if not good:
+            # Not a vector of finite numbers of the right length: the shared check
+            # says what is wrong (or, for numbers it accepts, converts them).
+            values = checked_state(world, state)
+            self._pack.pack_into(memory, 0, *values)
+        states = self._states
+        states.records[self._write_to] = scratch[self._write_from]
+        states.write()
+        self._start = self._scratch_state
+        self._current = None
+        quiet, offsets = self._quiet, self._offsets
+        for i in self._moving:
+            if quiet[i]:
+                k = offsets[i]
+                if values[k + 3] or values[k + 4] or values[k + 5]:
+                    quiet[i] = False
         if self._frozen:
-            self._set_frozen(values)
+            self._set_frozen(self._scratch_state.tolist())
 
     def _set_frozen(self, values: list[float]) -> None:
         moved = False
@@ -544,6 +602,7 @@ class PymunkPropagator:
             if new[:3] != old.tolist()[:3]:
                 moved = True
             self._frozen_state[i] = np.array(new, dtype=np.float64)
+        self._refresh_frozen()
         if moved:
             # A frozen object is part of the static scenery: rebuild, so the space's
             # structure stays a function of the state (see _build).
@@ -587,44 +646,45 @@ class PymunkPropagator:
 
     # -- stepping -----------------------------------------------------------
 
-    def _clear_caches(self) -> None:
-        """Drop every solver cache of the moving bodies (see the module docs).
+    def _clear_caches(self, awake: list[int]) -> None:
+        """Drop every solver cache of the robot and the ``awake`` objects (see the module docs).
 
-        Each moving shape is taken out of the space (which drops its contacts and
-        their cached impulses) and put back under its old id; each body's pending
-        position correction is cleared; a floor joint that carries an impulse is
-        re-initialised. Done with Chipmunk's C API (through pymunk's cffi module)
-        because pymunk's wrappers cost several microseconds each.
+        Each of their shapes is taken out of the space (which drops its contacts
+        and their cached impulses) and put back under its old id; each body's
+        pending position correction is cleared; a floor joint that carries an
+        impulse is re-initialised. Done with Chipmunk's C API (through pymunk's
+        cffi module) because pymunk's wrappers cost several microseconds each.
         """
         cp = chipmunk.lib
-        space = chipmunk.space(self._space)
-        quiet = self._quiet
-        moving = [i for i in self._moving if not quiet[i]]
-        shapes = [self._robot_shape] + [self._shapes[i] for i in moving]
-        ids = [self._robot_shape_id] + [self._object_shape_ids[i] for i in moving]
-        for shape in shapes:
-            cp.cpSpaceRemoveShape(space, chipmunk.shape(shape))
+        space = self._space_pointer
+        remove, add, set_id = cp.cpSpaceRemoveShape, cp.cpSpaceAddShape, cp.cpSpaceSetShapeIDCounter
+        update = cp.cpBodyUpdatePosition
+        resets = [self._robot_reset]
+        resets.extend(self._object_resets[i] for i in awake)
+        for shape, body, _ in resets:
+            remove(space, shape)
             # Contacts leave a position-correction velocity that Chipmunk applies
             # at the start of the next step; integrating over dt = 0 clears it.
-            owner = shape.body
-            assert owner is not None  # every moving shape is attached to its body
-            cp.cpBodyUpdatePosition(chipmunk.body(owner), 0.0)
-        for shape, shape_id in zip(shapes, ids, strict=True):
-            cp.cpSpaceSetShapeIDCounter(space, shape_id)
-            cp.cpSpaceAddShape(space, chipmunk.shape(shape))
-        cp.cpSpaceSetShapeIDCounter(space, self._next_shape_id)
-        # A joint's impulse is reset when it may be non-zero: when Chipmunk reports
+            update(body, 0.0)
+        for shape, _, shape_id in resets:
+            set_id(space, shape_id)
+            add(space, shape)
+        set_id(space, self._next_shape_id)
+        # A joint's impulse is zeroed when it may be non-zero: when Chipmunk reports
         # one, or when the object moved at all in its last step (an impulse below
-        # ~1e-154 N·s reads as 0: Chipmunk squares it to get its length).
+        # ~1e-154 N·s reads as 0: Chipmunk squares it to get its length). Zeroing
+        # it in place steps exactly like a re-initialised joint (checked at import).
         impulse = cp.cpConstraintGetImpulse
         stirred = self._stirred
-        resets = self._joint_resets
-        for i in moving:
-            pivot, gear = resets[i]
-            if stirred[i] or impulse(pivot.constraint) != 0.0:
-                pivot.pivot(space)
-            if stirred[i] or impulse(gear.constraint) != 0.0:
-                gear.gear(space)
+        joints = self._joints
+        layout = chipmunk.LAYOUT
+        at_pivot, at_gear = layout.pivot_impulse, layout.gear_impulse
+        for i in awake:
+            pivot, pivot_memory, gear, gear_memory = joints[i]
+            if stirred[i] or impulse(pivot) != 0.0:
+                pivot_memory[at_pivot] = pivot_memory[at_pivot + 1] = 0.0
+            if stirred[i] or impulse(gear) != 0.0:
+                gear_memory[at_gear] = 0.0
             stirred[i] = False
 
     def step(self, control: Sequence[float], duration: float) -> StepLog:
@@ -642,109 +702,101 @@ class PymunkPropagator:
         if self._world is None:
             self._require_world()
         fx, fy, n, dt = checked_step(control, duration, self._max_force, self.substep)
+        quiet = self._quiet
+        awake = [i for i in self._moving if not quiet[i]]
         if not self.exact:
-            return self._run(fx, fy, n, dt, momentum=False)
-        start = self._pending if self._pending is not None else None
-        self._pending = None
-        self._clear_caches()
+            return self._run(fx, fy, n, dt, awake, momentum=False)
+        start = self._start
+        self._clear_caches(awake)
         if not self._momentum:
-            return self._run(fx, fy, n, dt, momentum=False)
-        if start is None:
-            start = self.get_state().tolist()
-        log = self._run(fx, fy, n, dt, momentum=True)
+            return self._run(fx, fy, n, dt, awake, momentum=False)
+        log = self._run(fx, fy, n, dt, awake, momentum=True)
         hits = self._robot_hits
         if len(hits) > 1 and any(h >= 0 for h in hits):
             # The robot touched an object and something else: split its impulse
-            # contact by contact.
-            # Rerun the very same step (from the same canonical start) with the callbacks.
+            # contact by contact. Rerun the very same step (from the same start)
+            # with the callbacks.
             self.set_state(start)
-            self._pending = None
-            self._clear_caches()
+            awake = [i for i in self._moving if not quiet[i]]
+            self._clear_caches(awake)
             self._use_callbacks(True)
             try:
-                log = self._run(fx, fy, n, dt, momentum=False)
+                log = self._run(fx, fy, n, dt, awake, momentum=False)
             finally:
                 self._use_callbacks(False)
         return log
 
-    def _run(self, fx: float, fy: float, n: int, dt: float, *, momentum: bool) -> StepLog:
+    def _run(self, fx: float, fy: float, n: int, dt: float, awake: list[int], *, momentum: bool) -> StepLog:
         """Run ``n`` sub-steps of ``dt`` [s] with the robot force (fx, fy) [N].
 
         With ``momentum``, the robot's contact impulse in each sub-step is read off
         its momentum balance, ``m·Δv − f·dt`` (the robot feels only the control,
         the drag and its contacts), and summed for the one object it touched;
-        otherwise the contact callbacks add it up contact by contact.
+        otherwise the contact callbacks add it up contact by contact. Afterwards
+        the ``awake`` objects and those anything touched are compared with their
+        start (one batch read of every body).
         """
-        # The hot loop calls Chipmunk's C functions directly (through pymunk's cffi
-        # module): pymunk's property wrappers cost about as much as the physics.
-        cp = chipmunk.lib
+        # The hot loop reads and writes the robot's body in place (see
+        # chipmunk.LAYOUT): pymunk's property wrappers cost about as much as the
+        # physics, and even a C call per access several times the arithmetic here.
         impulses = self._impulses
-        for i in range(len(impulses)):
-            impulses[i] = 0.0
-        self._robot_hits.clear()
+        impulses[:] = self._no_impulses
+        hits = self._robot_hits
+        hits.clear()
         touched_now = self._touched_now
         touched_now.clear()
         self._touched_fixed = self._fixed_contacts > 0
-        get_position, get_velocity = cp.cpBodyGetPosition, cp.cpBodyGetVelocity
-        set_force, space_step = cp.cpBodySetForce, cp.cpSpaceStep
-        moving_bodies = self._moving_bodies
-        robot = chipmunk.body(self._robot)
-        space = chipmunk.space(self._space)
+        space_step = chipmunk.lib.cpSpaceStep
+        layout = chipmunk.LAYOUT
+        at_p, at_v, at_f = layout.body_position, layout.body_velocity, layout.body_force
+        robot = self._robot_memory
+        space = self._space_pointer
         drag = self._drag
-        mass = self._robot.mass
-        p = get_position(robot)
-        px, py = p.x, p.y
-        v = get_velocity(robot)
-        vx, vy = v.x, v.y
+        mass = self._robot_mass
+        px, py = robot[at_p], robot[at_p + 1]
+        vx, vy = robot[at_v], robot[at_v + 1]
         distance = 0.0
+        pushed = 0.0
         hypot = math.hypot
-        trace = [(vx, vy, 0.0, 0.0)]  # robot velocity after each sub-step, and the force that led there
         for _ in range(n):
-            ax, ay = fx - drag * vx, fy - drag * vy
-            set_force(robot, (ax, ay))
+            # Chipmunk clears the force after every step.
+            robot[at_f] = ax = fx - drag * vx
+            robot[at_f + 1] = ay = fy - drag * vy
             space_step(space, dt)
-            p = get_position(robot)
-            distance += hypot(p.x - px, p.y - py)
-            px, py = p.x, p.y
-            v = get_velocity(robot)
-            vx, vy = v.x, v.y
-            trace.append((vx, vy, ax, ay))
-        hits = self._robot_hits
+            x, y = robot[at_p], robot[at_p + 1]
+            distance += hypot(x - px, y - py)
+            px, py = x, y
+            wx, wy = robot[at_v], robot[at_v + 1]
+            if momentum:
+                # Chipmunk adds f/m·dt to the velocity, then the contact impulses over m.
+                j = hypot(mass * (wx - vx - ax / mass * dt), mass * (wy - vy - ay / mass * dt))
+                if j > _IMPULSE_FLOOR:
+                    pushed += j
+            vx, vy = wx, wy
         if momentum and len(hits) == 1:
             (touched,) = hits
             if touched >= 0:
-                # Chipmunk adds f/m·dt to the velocity, then the contact impulses over m.
-                pushed = 0.0
-                for (ux, uy, _, _), (wx, wy, ax, ay) in itertools.pairwise(trace):
-                    j = hypot(mass * (wx - ux - ax / mass * dt), mass * (wy - uy - ay / mass * dt))
-                    if j > _IMPULSE_FLOOR:
-                        pushed += j
                 impulses[touched] = pushed
+        state = self._read()
+        start = self._start
         displacements = [0.0] * len(impulses)
-        motion, stirred, quiet = self._motion, self._stirred, self._quiet
-        get_angle, get_spin = cp.cpBodyGetAngle, cp.cpBodyGetAngularVelocity
-        for i, body in zip(self._moving, moving_bodies, strict=True):
-            touched = i in touched_now
-            if quiet[i] and not touched:
-                continue  # nothing acted on it: it is where it was, at rest
-            q, u = get_position(body), get_velocity(body)
-            end = (q.x, q.y, get_angle(body), u.x, u.y, get_spin(body))
-            start = motion[i]
-            displacements[i] = hypot(end[0] - start[0], end[1] - start[1])
-            if end != start or start[3] or start[4] or start[5]:
+        stirred, quiet, offsets = self._stirred, self._quiet, self._offsets
+        exact = self.exact
+        # Quiet objects nothing touched are where they were, at rest: skipped.
+        for i in [*awake, *(i for i in touched_now if quiet.get(i, False))]:
+            k = offsets[i]
+            end = state[k : k + 6].tolist()
+            begin = start[k : k + 6].tolist()
+            displacements[i] = hypot(end[0] - begin[0], end[1] - begin[1])
+            if end != begin or begin[3] or begin[4] or begin[5]:
                 stirred[i] = True
             # (Without the exact mode's cache resets a lasting contact begins only once.)
-            quiet[i] = self.exact and not (stirred[i] or touched)
-            motion[i] = end
+            quiet[i] = exact and not (stirred[i] or i in touched_now)
+        self._start = self._current = state
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
-        # Values are finite floats computed here: skip pydantic validation on the hot path.
-        return StepLog.unchecked(
-            robot_distance=distance,
-            displacements=tuple(displacements),
-            impulses=tuple(impulses),
-            touched_fixed=self._touched_fixed,
-        )
+        # Values are finite floats computed here: a StepLog is not validated on construction.
+        return StepLog(distance, tuple(displacements), tuple(impulses), self._touched_fixed)
 
     # -- queries ------------------------------------------------------------
 
