@@ -45,6 +45,7 @@ __all__ = [
     "Layout",
     "arbiter",
     "body",
+    "body_fields",
     "constraint",
     "ffi",
     "floats",
@@ -167,6 +168,12 @@ def handler(value: pymunk.Space, first: int, second: int) -> Any:
 def floats(pointer: Any) -> Any:
     """A Chipmunk struct's memory as an array of ``cpFloat``, indexed by the offsets of :data:`LAYOUT`."""
     return ffi.cast("cpFloat *", pointer)
+
+
+def body_fields(value: pymunk.Body) -> memoryview[float]:
+    """The fields of a body that :data:`LAYOUT` locates, as a memoryview of floats (faster to index than cffi's)."""
+    words = max(LAYOUT.body_position, LAYOUT.body_velocity, LAYOUT.body_force) + 2
+    return memoryview(ffi.buffer(body(value), 8 * words)).cast("d")
 
 
 @dataclass(frozen=True)

@@ -60,8 +60,9 @@ installed pymunk's version.
 from __future__ import annotations
 
 import math
+import operator
 import struct
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 import numpy as np
@@ -82,6 +83,8 @@ _IMPULSE_FLOOR = 1e-9
 """Robot momentum changes below this [N·s] are rounding, not contact."""
 _OVERLAP_TOLERANCE = 1e-4
 """Penetration [m] tolerated between bodies at reset (touching is fine)."""
+_PLANS_KEPT = 256
+"""Cache resets planned for this many sets of awake objects at most (see _clear_caches)."""
 
 
 class PymunkPropagator:
@@ -286,9 +289,30 @@ class PymunkPropagator:
         }
         self._next_shape_id = chipmunk.shape_id_counter(space)
         self._space_pointer = chipmunk.space(space)
-        self._robot_pointer = chipmunk.body(self._robot)
-        self._robot_memory = chipmunk.floats(self._robot_pointer)
-        self._robot_mass = self._robot.mass
+        layout = chipmunk.LAYOUT
+        self._joint_fields = (layout.pivot_impulse, layout.gear_impulse)
+        # What the sub-step loop needs, in one attribute: the step function, the
+        # space, the robot's fields (see chipmunk.LAYOUT) and where x, y, vx, vy,
+        # fx and fy sit among them.
+        p, v, f = layout.body_position, layout.body_velocity, layout.body_force
+        self._loop = (
+            chipmunk.lib.cpSpaceStep,
+            self._space_pointer,
+            chipmunk.body_fields(self._robot),
+            self._drag,
+            self._robot.mass,
+            p,
+            p + 1,
+            v,
+            v + 1,
+            f,
+            f + 1,
+        )
+        self._reset_plans: dict[tuple[int, ...], list[tuple[Any, Any, Any]]] = {}
+        # The moving objects that are not quiet, in index order (None: to be listed again; see _awake_objects).
+        self._awake: list[int] | None = None
+        self._awake_set: frozenset[int] = frozenset()
+        self._resting_speeds: Callable[[Sequence[float]], tuple[float, ...]] | None = None
         # Each moving object's floor joints: (pivot, gear) C pointers and their memory (see _clear_caches).
         self._joints: dict[int, tuple[Any, Any, Any, Any]] = {}
         self._pivots: list[pymunk.Constraint | None] = [None] * len(self._bodies)
@@ -310,50 +334,51 @@ class PymunkPropagator:
     def _index_states(self) -> None:
         """Where each entry of the state vector lives among the space's body records (one C call reads them all).
 
-        Reading the state is one batch read and one gather; writing it, one
-        scatter into the records and one batch write (the static bodies' records
-        keep the values read here, so writing them changes nothing).
+        Reading the state is one batch read and one gather. Writing it is one
+        gather of the entries in record order (``operator.itemgetter``), one
+        ``struct`` pack into the records of the dynamic bodies (which come first,
+        robot and moving objects) and one batch write: the static bodies' records
+        keep the values read here, so writing them changes nothing.
         """
         world = self._require_world()
         size = world.state_size
         states = chipmunk.BodyStates(self._space)
-        record = {body_id: 6 * k for k, body_id in enumerate(states.ids)}
+        dynamic = [self._robot, *(self._bodies[i] for i in self._moving)]
+        if {body.id for body in dynamic} != set(states.ids[: len(dynamic)]):
+            raise PhysicsError(f"pymunk {pymunk.version} lists the space's bodies in an unexpected order")
         field = chipmunk.FIELDS
-        names = ("x", "y", "angle", "vx", "vy", "w")
-        robot = record[self._robot.id]
-        read = [robot + field[name] for name in ("x", "y", "vx", "vy")]
-        # The robot never spins: its angle and spin are written from the constant
-        # 0.0 at the end of the scratch vector (index ``size``).
-        write_to = [robot + field[name] for name in names]
-        write_from = [0, 1, size, 2, 3, size]
-        frozen: list[int] = []
-        for i, body in enumerate(self._bodies):
+        by_offset = sorted(field, key=field.__getitem__)
+        entries = {self._robot.id: {"x": 0, "y": 1, "vx": 2, "vy": 3}}
+        for i in self._moving:
             k = self._offsets[i]
-            if i in self._frozen:
-                read.extend([0] * 6)  # taken from the frozen state instead (see _read)
-                frozen.extend(range(k, k + 6))
-                continue
-            base = record[body.id]
-            read.extend(base + field[name] for name in names)
-            write_to.extend(base + field[name] for name in names)
-            write_from.extend(range(k, k + 6))
+            entries[self._bodies[i].id] = {name: k + j for j, name in enumerate(("x", "y", "angle", "vx", "vy", "w"))}
+        # The robot never spins: its angle and spin are written as zero bytes (0.0).
+        pack, source = ["="], []
+        for body_id in states.ids[: len(dynamic)]:
+            for name in by_offset:
+                entry = entries[body_id].get(name)
+                pack.append("8x" if entry is None else "d")
+                if entry is not None:
+                    source.append(entry)
+        self._size = size
+        self._pack = struct.Struct("".join(pack))
+        self._gather = operator.itemgetter(*source)
+        self._records = states.records.data
+        record = {body_id: 6 * k for k, body_id in enumerate(states.ids)}
+        read = [0] * size  # a frozen object's entries are taken from its kept slice instead (see _read)
+        for body_id, names in entries.items():
+            for name, entry in names.items():
+                read[entry] = record[body_id] + field[name]
+        frozen = [k for i in sorted(self._frozen) for k in range(self._offsets[i], self._offsets[i] + 6)]
         states.records[:] = states.read()
         self._states = states
         self._read_index = np.array(read, dtype=np.intp)
-        self._write_to = np.array(write_to, dtype=np.intp)
-        self._write_from = np.array(write_from, dtype=np.intp)
         self._frozen_index = np.array(frozen, dtype=np.intp) if frozen else None
         self._refresh_frozen()
-        # set_state packs the vector here (one C-level conversion of the floats)
-        # and checks it with one dot product: 0·x is NaN exactly for a non-finite x.
-        self._pack = struct.Struct(f"{size}d")
-        self._scratch = np.zeros(size + 1)
-        self._scratch_memory = self._scratch.data
-        self._scratch_state = self._scratch[:size]
-        self._zeros = np.zeros(size + 1)
-        # The state at the start of the next step, and the engine's state as last read.
+        # The state at the start of the next step (a list after set_state, the
+        # engine's vector after a step), and the engine's state as last read.
         self._current: npt.NDArray[np.float64] | None = self._read()
-        self._start: npt.NDArray[np.float64] = self._current
+        self._start: list[float] | npt.NDArray[np.float64] = self._current
 
     def _refresh_frozen(self) -> None:
         """The frozen objects' slices of the state vector, in the order of ``_frozen_index``."""
@@ -552,7 +577,8 @@ class PymunkPropagator:
 
     def get_state(self) -> npt.NDArray[np.float64]:
         """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
-        self._require_world()
+        if self._world is None:
+            self._require_world()
         if self._current is None:
             self._current = self._read()
         return self._current.copy()
@@ -565,34 +591,38 @@ class PymunkPropagator:
 
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
-        world = self._require_world()
-        scratch, memory = self._scratch, self._scratch_memory
-        values = state.tolist() if isinstance(state, np.ndarray) and state.ndim == 1 else state
+        world = self._require_world() if self._world is None else self._world
+        values: Any = state
+        if type(values) is not list:  # a motion planner's vectors are lists
+            values = state.tolist() if isinstance(state, np.ndarray) and state.ndim == 1 else state
         try:
-            if not isinstance(values, list | tuple):
+            # The common case in one pass of C: numbers, packed into the body
+            # records in their order (struct refuses what is not a number).
+            if len(values) != self._size or not isinstance(values, list | tuple):
                 raise TypeError
-            self._pack.pack_into(memory, 0, *values)
-            good = math.isfinite(scratch.dot(self._zeros))
+            self._pack.pack_into(self._records, 0, *self._gather(values))
+            good = math.isfinite(sum(values))
         except (struct.error, TypeError):
             good = False
         if not good:
-            # Not a vector of finite numbers of the right length: the shared check
-            # says what is wrong (or, for numbers it accepts, converts them).
+            # The shared check says what is wrong (or converts what it accepts).
             values = checked_state(world, state)
-            self._pack.pack_into(memory, 0, *values)
-        states = self._states
-        states.records[self._write_to] = scratch[self._write_from]
-        states.write()
-        self._start = self._scratch_state
+            self._pack.pack_into(self._records, 0, *self._gather(values))
+        self._states.write()
+        self._start = values = list(values)
         self._current = None
-        quiet, offsets = self._quiet, self._offsets
-        for i in self._moving:
-            if quiet[i]:
+        if self._awake is None:
+            self._awake_objects()
+        # A quiet object given a velocity is not quiet any more.
+        if self._resting_speeds is not None and any(self._resting_speeds(values)):
+            quiet, offsets = self._quiet, self._offsets
+            for i in self._moving:
                 k = offsets[i]
-                if values[k + 3] or values[k + 4] or values[k + 5]:
+                if quiet[i] and (values[k + 3] or values[k + 4] or values[k + 5]):
                     quiet[i] = False
+            self._awake = None
         if self._frozen:
-            self._set_frozen(self._scratch_state.tolist())
+            self._set_frozen(values)
 
     def _set_frozen(self, values: list[float]) -> None:
         moved = False
@@ -649,36 +679,33 @@ class PymunkPropagator:
     def _clear_caches(self, awake: list[int]) -> None:
         """Drop every solver cache of the robot and the ``awake`` objects (see the module docs).
 
-        Each of their shapes is taken out of the space (which drops its contacts
-        and their cached impulses) and put back under its old id; each body's
-        pending position correction is cleared; a floor joint that carries an
-        impulse is re-initialised. Done with Chipmunk's C API (through pymunk's
-        cffi module) because pymunk's wrappers cost several microseconds each.
+        Each of their shapes with contacts is taken out of the space (which
+        drops its contacts and their cached impulses) and put back under its old
+        id; each body's pending position correction is cleared; a floor joint
+        that carries an impulse is reset. Done with Chipmunk's C API (through
+        pymunk's cffi module) because pymunk's wrappers cost several
+        microseconds each.
         """
-        cp = chipmunk.lib
-        space = self._space_pointer
-        remove, add, set_id = cp.cpSpaceRemoveShape, cp.cpSpaceAddShape, cp.cpSpaceSetShapeIDCounter
-        update = cp.cpBodyUpdatePosition
-        resets = [self._robot_reset]
-        resets.extend(self._object_resets[i] for i in awake)
-        for shape, body, _ in resets:
-            remove(space, shape)
-            # Contacts leave a position-correction velocity that Chipmunk applies
-            # at the start of the next step; integrating over dt = 0 clears it.
-            update(body, 0.0)
-        for shape, _, shape_id in resets:
-            set_id(space, shape_id)
-            add(space, shape)
-        set_id(space, self._next_shape_id)
+        # Every contact now began in the last step (whose begin handlers noted
+        # it): the robot's contacts all go with the awake objects' shapes unless
+        # it also touched something else.
+        robot_too = not self._robot_hits.issubset(awake)
+        key = (robot_too, *awake)
+        plan = self._reset_plans.get(key)
+        if plan is None:
+            if len(self._reset_plans) >= _PLANS_KEPT:
+                self._reset_plans.clear()
+            plan = self._reset_plans[key] = self._reset_plan(robot_too, awake)
+        for call, first, second in plan:
+            call(first, second)
         # A joint's impulse is zeroed when it may be non-zero: when Chipmunk reports
         # one, or when the object moved at all in its last step (an impulse below
         # ~1e-154 N·s reads as 0: Chipmunk squares it to get its length). Zeroing
         # it in place steps exactly like a re-initialised joint (checked at import).
-        impulse = cp.cpConstraintGetImpulse
+        impulse = chipmunk.lib.cpConstraintGetImpulse
         stirred = self._stirred
         joints = self._joints
-        layout = chipmunk.LAYOUT
-        at_pivot, at_gear = layout.pivot_impulse, layout.gear_impulse
+        at_pivot, at_gear = self._joint_fields
         for i in awake:
             pivot, pivot_memory, gear, gear_memory = joints[i]
             if stirred[i] or impulse(pivot) != 0.0:
@@ -686,6 +713,37 @@ class PymunkPropagator:
             if stirred[i] or impulse(gear) != 0.0:
                 gear_memory[at_gear] = 0.0
             stirred[i] = False
+
+    def _reset_plan(self, robot_too: bool, awake: list[int]) -> list[tuple[Any, Any, Any]]:
+        """The C calls of _clear_caches's shape resets, as ``(function, argument, argument)``.
+
+        The robot's shape goes out and back in only with ``robot_too``; the
+        awake objects' always; the robot's and their bodies lose their position
+        correction. Chipmunk gives a re-added shape the id counter's value and
+        increments it: the counter is set only where it does not already hold
+        the value wanted, and put back to the next free id. Removing the shapes
+        first and re-adding them in index order keeps the broad phase's order
+        of contacts (see the module docs); leaving out a shape without contacts
+        changes nothing there, as every moving shape has a bucket of its own in
+        Chipmunk's shape set (consecutive ids, fewer than its size).
+        """
+        cp = chipmunk.lib
+        space = self._space_pointer
+        objects = [self._object_resets[i] for i in awake]
+        resets = [self._robot_reset, *objects] if robot_too else objects
+        calls: list[tuple[Any, Any, Any]] = [(cp.cpSpaceRemoveShape, space, shape) for shape, _, _ in resets]
+        # Contacts leave a position-correction velocity that Chipmunk applies at
+        # the start of the next step; integrating over dt = 0 clears it.
+        calls += [(cp.cpBodyUpdatePosition, body, 0.0) for _, body, _ in [self._robot_reset, *objects]]
+        counter = self._next_shape_id
+        for shape, _, shape_id in resets:
+            if shape_id != counter:
+                calls.append((cp.cpSpaceSetShapeIDCounter, space, shape_id))
+            calls.append((cp.cpSpaceAddShape, space, shape))
+            counter = shape_id + 1
+        if counter != self._next_shape_id:
+            calls.append((cp.cpSpaceSetShapeIDCounter, space, self._next_shape_id))
+        return calls
 
     def step(self, control: Sequence[float], duration: float) -> StepLog:
         """Push the robot with ``control`` = (fx, fy) [N] for ``duration`` [s].
@@ -702,8 +760,7 @@ class PymunkPropagator:
         if self._world is None:
             self._require_world()
         fx, fy, n, dt = checked_step(control, duration, self._max_force, self.substep)
-        quiet = self._quiet
-        awake = [i for i in self._moving if not quiet[i]]
+        awake = self._awake_objects()
         if not self.exact:
             return self._run(fx, fy, n, dt, awake, momentum=False)
         start = self._start
@@ -717,7 +774,7 @@ class PymunkPropagator:
             # contact by contact. Rerun the very same step (from the same start)
             # with the callbacks.
             self.set_state(start)
-            awake = [i for i in self._moving if not quiet[i]]
+            awake = self._awake_objects()
             self._clear_caches(awake)
             self._use_callbacks(True)
             try:
@@ -725,6 +782,17 @@ class PymunkPropagator:
             finally:
                 self._use_callbacks(False)
         return log
+
+    def _awake_objects(self) -> list[int]:
+        """The moving objects that are not quiet, in index order (listed again after a quiet object woke up)."""
+        if self._awake is None:
+            quiet = self._quiet
+            self._awake = [i for i in self._moving if not quiet[i]]
+            self._awake_set = frozenset(self._awake)
+            # The velocity entries of the quiet objects (set_state checks them at once).
+            speeds = [k for i in self._moving if quiet[i] for k in range(self._offsets[i] + 3, self._offsets[i] + 6)]
+            self._resting_speeds = operator.itemgetter(*speeds) if speeds else None
+        return self._awake
 
     def _run(self, fx: float, fy: float, n: int, dt: float, awake: list[int], *, momentum: bool) -> StepLog:
         """Run ``n`` sub-steps of ``dt`` [s] with the robot force (fx, fy) [N].
@@ -736,9 +804,6 @@ class PymunkPropagator:
         the ``awake`` objects and those anything touched are compared with their
         start (one batch read of every body).
         """
-        # The hot loop reads and writes the robot's body in place (see
-        # chipmunk.LAYOUT): pymunk's property wrappers cost about as much as the
-        # physics, and even a C call per access several times the arithmetic here.
         impulses = self._impulses
         impulses[:] = self._no_impulses
         hits = self._robot_hits
@@ -746,52 +811,63 @@ class PymunkPropagator:
         touched_now = self._touched_now
         touched_now.clear()
         self._touched_fixed = self._fixed_contacts > 0
-        space_step = chipmunk.lib.cpSpaceStep
-        layout = chipmunk.LAYOUT
-        at_p, at_v, at_f = layout.body_position, layout.body_velocity, layout.body_force
-        robot = self._robot_memory
-        space = self._space_pointer
-        drag = self._drag
-        mass = self._robot_mass
-        px, py = robot[at_p], robot[at_p + 1]
-        vx, vy = robot[at_v], robot[at_v + 1]
+        # The hot loop reads and writes the robot's body in place (see
+        # chipmunk.LAYOUT): pymunk's property wrappers cost about as much as the
+        # physics, and even a C call per access several times the arithmetic here.
+        space_step, space, robot, drag, mass, at_x, at_y, at_vx, at_vy, at_fx, at_fy = self._loop
+        # Chipmunk's position of a body is its transform's translation: the same
+        # value up to the sign of a zero, which a path length does not see.
+        px, py = robot[at_x], robot[at_y]
+        vx, vy = robot[at_vx], robot[at_vy]
         distance = 0.0
         pushed = 0.0
+        floor = _IMPULSE_FLOOR
         hypot = math.hypot
         for _ in range(n):
             # Chipmunk clears the force after every step.
-            robot[at_f] = ax = fx - drag * vx
-            robot[at_f + 1] = ay = fy - drag * vy
+            robot[at_fx] = ax = fx - drag * vx
+            robot[at_fy] = ay = fy - drag * vy
             space_step(space, dt)
-            x, y = robot[at_p], robot[at_p + 1]
+            x, y = robot[at_x], robot[at_y]
             distance += hypot(x - px, y - py)
             px, py = x, y
-            wx, wy = robot[at_v], robot[at_v + 1]
+            wx, wy = robot[at_vx], robot[at_vy]
             if momentum:
                 # Chipmunk adds f/m·dt to the velocity, then the contact impulses over m.
                 j = hypot(mass * (wx - vx - ax / mass * dt), mass * (wy - vy - ay / mass * dt))
-                if j > _IMPULSE_FLOOR:
+                if j > floor:
                     pushed += j
             vx, vy = wx, wy
         if momentum and len(hits) == 1:
             (touched,) = hits
             if touched >= 0:
                 impulses[touched] = pushed
-        state = self._read()
+        state = self._states.read()[self._read_index]
+        if self._frozen_index is not None:
+            state[self._frozen_index] = self._frozen_values
         start = self._start
         displacements = [0.0] * len(impulses)
         stirred, quiet, offsets = self._stirred, self._quiet, self._offsets
         exact = self.exact
         # Quiet objects nothing touched are where they were, at rest: skipped.
-        for i in [*awake, *(i for i in touched_now if quiet.get(i, False))]:
+        if touched_now <= self._awake_set:
+            objects = awake
+        else:
+            objects = [*awake, *(i for i in touched_now if quiet.get(i, False))]
+        for i in objects:
             k = offsets[i]
             end = state[k : k + 6].tolist()
-            begin = start[k : k + 6].tolist()
+            begin = start[k : k + 6]
+            if not isinstance(begin, list):
+                begin = begin.tolist()
             displacements[i] = hypot(end[0] - begin[0], end[1] - begin[1])
             if end != begin or begin[3] or begin[4] or begin[5]:
                 stirred[i] = True
             # (Without the exact mode's cache resets a lasting contact begins only once.)
-            quiet[i] = exact and not (stirred[i] or i in touched_now)
+            still = exact and not (stirred[i] or i in touched_now)
+            if still != quiet[i]:
+                quiet[i] = still
+                self._awake = None
         self._start = self._current = state
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
