@@ -15,11 +15,15 @@ engine, then read every body's position and velocity back. It has none of
 physplan's work: input checks, force clipping, the robot's path length,
 displacements, contact impulses, fixed-contact detection, the resets that make
 a step independent of history (pymunk: joint and contact caches, position
-corrections; pybullet: contact manifolds), and pybullet's friction circle (the
-split of each object's friction between its x and y motors at every sub-step).
-physplan's pymunk propagator calls Chipmunk's C functions through pymunk's cffi
-module on its hot path, which the raw loop does not: that saving pays for part
-of the extra work.
+corrections; pybullet: contact manifolds). The floor friction is part of the
+model, not of physplan's work, so both loops have the same friction joints:
+pymunk's pivot and gear joints need nothing per sub-step, while pybullet's
+motors need their limits split along a sliding object's velocity at every
+sub-step (the friction circle, see :func:`raw_pybullet_loop`). physplan's
+pymunk propagator reaches below pymunk's API on its hot path (Chipmunk's C
+functions through pymunk's cffi module, a few struct fields in place, batch
+reads and writes of all bodies), which the raw loops do not: those savings pay
+for part of the extra work.
 
 For pymunk a second raw loop (``raw-C``) makes the same C calls as physplan's
 hot path, so its ratio is the cost of physplan's extra work alone.
@@ -159,6 +163,15 @@ def raw_pymunk_c_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
 
 
 def raw_pybullet_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
+    """The raw pybullet loop, with the model's friction circle kept as physplan keeps it for a sliding object.
+
+    Each object's floor friction is a pair of x and y velocity motors; the
+    circle (at most F in all, against the motion) needs their limits split
+    along the object's velocity at every sub-step, so the loop reads each
+    sliding object's velocity after every sub-step and updates its motors when
+    the split changes, as physplan does. Objects at rest keep F on each axis
+    (the benchmark never touches them, so the raw loop never checks them).
+    """
     import pybullet
 
     c = p._client
@@ -166,11 +179,17 @@ def raw_pybullet_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
     ids = p._ids
     values = state.tolist()
     rows = [(ids[i], values[4 + 6 * i : 10 + 6 * i]) for i in p._moving]
+    sliding = [
+        (ids[i], p._push_force[i], p._push_torque[i], p._mass[i], i)
+        for i in p._moving
+        if any(values[7 + 6 * i : 10 + 6 * i])
+    ]
     drag = p.world.robot.drag
     fx, fy = FORCE
     n = round(STEP / SUBSTEP)
     reset, get, control = pybullet.resetJointState, pybullet.getJointStates, pybullet.setJointMotorControlArray
-    torque, step = pybullet.TORQUE_CONTROL, pybullet.stepSimulation
+    torque, velocity, step = pybullet.TORQUE_CONTROL, pybullet.VELOCITY_CONTROL, pybullet.stepSimulation
+    split = dict.fromkeys(range(len(ids)), (1.0, 1.0))  # the motors' limits as built: F on each axis
 
     def run(count: int) -> None:
         for _ in range(count):
@@ -180,10 +199,28 @@ def raw_pybullet_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
                 reset(body, 0, x, vx, physicsClientId=c)
                 reset(body, 1, y, vy, physicsClientId=c)
                 reset(body, 2, a, w, physicsClientId=c)
+            speeds = {i: (values[7 + 6 * i], values[8 + 6 * i]) for *_, i in sliding}
             for _ in range(n):
+                for body, force, spin, mass, i in sliding:
+                    ux, uy = speeds[i]
+                    speed = math.hypot(ux, uy)
+                    new = (abs(ux) / speed, abs(uy) / speed) if speed * mass > force * SUBSTEP else (1.0, 1.0)
+                    if new != split[i]:
+                        split[i] = new
+                        control(
+                            body,
+                            [0, 1, 2],
+                            velocity,
+                            targetVelocities=[0.0, 0.0, 0.0],
+                            forces=[force * new[0], force * new[1], spin],
+                            physicsClientId=c,
+                        )
                 (_, vx, *_), (_, vy, *_) = get(robot, (0, 1), physicsClientId=c)
                 control(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
                 step(physicsClientId=c)
+                for body, *_rest, i in sliding:
+                    (_, ux, *_), (_, uy, *_), _ = get(body, (0, 1, 2), physicsClientId=c)
+                    speeds[i] = (ux, uy)
             (x, vx, *_), (y, vy, *_) = get(robot, (0, 1), physicsClientId=c)
             out = [x, y, vx, vy]
             for body, _ in rows:

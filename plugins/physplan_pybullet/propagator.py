@@ -375,16 +375,16 @@ class PybulletPropagator:
     def get_state(self) -> npt.NDArray[np.float64]:
         """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
         self._require_world()
-        c = self._client
-        get = pybullet.getJointStates
-        (x, vx, *_), (y, vy, *_) = get(self._robot, (0, 1), physicsClientId=c)
+        # The joint states as Bullet holds them (see _write_state and step): asking
+        # Bullet costs a state query per body.
+        x, vx, y, vy = self._robot_now
         out = [x, y, vx, vy]
-        frozen = self._frozen_state
-        for i, body in enumerate(self._ids):
+        frozen, joints = self._frozen_state, self._joints_now
+        for i in range(len(self._ids)):
             if i in frozen:
                 out.extend(frozen[i].tolist())
                 continue
-            (x, vx, *_), (y, vy, *_), (a, w, *_) = get(body, (0, 1, 2), physicsClientId=c)
+            (x, vx, *_), (y, vy, *_), (a, w, *_) = joints[i]
             out.extend((x, y, a, vx, vy, w))
         return np.array(out, dtype=np.float64)
 
@@ -416,17 +416,17 @@ class PybulletPropagator:
         reset(robot, 1, values[1], values[3], physicsClientId=c)
         ids = self._ids
         # What Bullet now holds (it gives back exactly what was written): step()
-        # starts from these instead of asking again.
+        # and get_state() start from these instead of asking again.
         self._robot_now = (values[0], values[2], values[1], values[3])
-        now: dict[int, tuple[float, float, float, float]] = {}
-        self._moving_now = now
+        now: dict[int, Any] = {}
+        self._joints_now = now
         for i in self._moving:
             k = 4 + 6 * i
             body = ids[i]
             reset(body, 0, values[k], values[k + 3], physicsClientId=c)
             reset(body, 1, values[k + 1], values[k + 4], physicsClientId=c)
             reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
-            now[i] = (values[k], values[k + 3], values[k + 1], values[k + 4])
+            now[i] = ((values[k], values[k + 3]), (values[k + 1], values[k + 4]), (values[k + 2], values[k + 5]))
 
     def _split_friction(self, i: int, vx: float, vy: float, dt: float) -> bool:
         """Split object ``i``'s floor friction between its x and y motors for the next sub-step.
@@ -531,7 +531,7 @@ class PybulletPropagator:
         reach = world.robot.shape.radius + math.hypot(vx, vy) * duration
         reach += force * duration * duration / (2 * world.robot.mass) + pad
         bodies = [(self._robot, x, y, reach)]
-        for i, (bx, bvx, by, bvy) in self._moving_now.items():
+        for i, ((bx, bvx, *_), (by, bvy, *_), _) in self._joints_now.items():
             bodies.append((self._ids[i], bx, by, self._reach[i] + math.hypot(bvx, bvy) * duration + pad))
         ignore = self._bound_ids
         for body, bx, by, r in bodies:
@@ -580,7 +580,6 @@ class PybulletPropagator:
         hypot = math.hypot
         robot = self._robot
         ids = self._ids
-        moving = self._moving
         id_index = self._id_index
         fixed = self._fixed_ids
         drag = self._drag
@@ -588,9 +587,22 @@ class PybulletPropagator:
             self._clear_caches()
         impulses = [0.0] * len(ids)
         touched_fixed = False
-        starts = self._moving_now
-        # Each moving object's joints (x, y, yaw): position, velocity, reaction, motor force.
-        joints = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
+        # Each moving object's joints (x, y, yaw): position, velocity (and, once
+        # read after a sub-step, reaction and motor force), as Bullet holds them.
+        starts = self._joints_now
+        joints = dict(starts)
+        # An object at rest, with its friction split for rest, that no contact
+        # touches stays exactly as it is (its motors exert nothing): it is not read
+        # until a contact point names it. The others are *active*.
+        split = self._friction_split
+        active: list[int] = []
+        dormant: set[int] = set()  # the others' body ids
+        for i in self._moving:
+            (_, vx, *_), (_, vy, *_), (_, w, *_) = joints[i]
+            if vx or vy or w or split[i] != _AT_REST:
+                active.append(i)
+            else:
+                dormant.add(ids[i])
         px, vx, py, vy = self._robot_now
         # Asking Bullet for contacts after every sub-step costs more than the rest
         # of our work: skip it when no moving body can reach anything this step.
@@ -599,22 +611,31 @@ class PybulletPropagator:
         distance = 0.0
         split_friction = self._split_friction
         for _ in range(n):
-            resting = [i for i in moving if split_friction(i, joints[i][0][1], joints[i][1][1], dt)]
+            resting = [i for i in active if split_friction(i, joints[i][0][1], joints[i][1][1], dt)]
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
             step_simulation(physicsClientId=c)
-            after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
+            after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in active}
+            points = contact_points(physicsClientId=c) if query else ()
+            # Objects at rest that a contact touched in this sub-step are active from
+            # now on; for this sub-step they are at rest, to be checked as such.
+            woken = self._woken(points, after, dormant)
+            if woken:
+                resting += woken
+                active += woken
             # An object at rest can only be set sliding by a contact: without one in reach
             # its friction stays within the circle.
             if resting and query and self._project_friction(resting, after):
                 self._joint_restore((px, vx, py, vy), joints)
                 control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
                 step_simulation(physicsClientId=c)
-                after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
-            joints = after
+                after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in active}
+                points = contact_points(physicsClientId=c) if query else ()
+                active += self._woken(points, after, dormant)
+            joints.update(after)
             (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
             distance += hypot(x - px, y - py)
             px, py = x, y
-            for point in contact_points(physicsClientId=c) if query else ():
+            for point in points:
                 touching = True
                 if point[8] > _TOUCH_DISTANCE:
                     continue
@@ -626,23 +647,32 @@ class PybulletPropagator:
                 elif b == robot and a in id_index:
                     impulses[id_index[a]] += hypot(point[9], point[10], point[12]) * dt
         displacements = [0.0] * len(ids)
-        now = {}
-        for i in moving:
-            (x, wx, *_), (y, wy, *_), _ = joints[i]
-            x0, _, y0, _ = starts[i]
+        for i in active:
+            (x, *_), (y, *_), _ = joints[i]
+            (x0, *_), (y0, *_), _ = starts[i]
             displacements[i] = hypot(x - x0, y - y0)
-            now[i] = (x, wx, y, wy)
-        self._moving_now = now
+        self._joints_now = joints
         self._robot_now = (px, vx, py, vy)
         self._touching = touching
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
-        return StepLog.unchecked(
-            robot_distance=distance,
-            displacements=tuple(displacements),
-            impulses=tuple(impulses),
-            touched_fixed=touched_fixed,
-        )
+        return StepLog(distance, tuple(displacements), tuple(impulses), touched_fixed)
+
+    def _woken(self, points: Sequence[Any], after: dict[int, Any], dormant: set[int]) -> list[int]:
+        """The ``dormant`` objects (body ids) the contact ``points`` name, read into ``after`` and woken (sorted)."""
+        if not dormant:
+            return []
+        named = {point[1] for point in points if point[1] in dormant} | {
+            point[2] for point in points if point[2] in dormant
+        }
+        if not named:
+            return []
+        dormant -= named
+        woken = sorted(self._id_index[body] for body in named)
+        c = self._client
+        for i in woken:
+            after[i] = pybullet.getJointStates(self._ids[i], (0, 1, 2), physicsClientId=c)
+        return woken
 
     # -- queries ------------------------------------------------------------
 
