@@ -436,11 +436,13 @@ class PybulletPropagator:
         to be checked by :meth:`_project_friction`. Returns whether it is the latter.
         """
         speed = math.hypot(vx, vy)
-        if speed * self._mass[i] > self._push_force[i] * dt:
-            self._set_split(i, (abs(vx) / speed, abs(vy) / speed))
-            return False
-        self._set_split(i, _AT_REST)
-        return True
+        force = self._push_force[i]
+        sliding = speed * self._mass[i] > force * dt
+        new = (abs(vx) / speed, abs(vy) / speed) if sliding else _AT_REST
+        if new != self._friction_split[i]:
+            self._friction_split[i] = new
+            self._set_joint_friction(self._ids[i], force * new[0], force * new[1], self._push_torque[i])
+        return not sliding
 
     def _set_split(self, i: int, new: tuple[float, float]) -> None:
         if new != self._friction_split[i]:
@@ -618,7 +620,7 @@ class PybulletPropagator:
             points = contact_points(physicsClientId=c) if query else ()
             # Objects at rest that a contact touched in this sub-step are active from
             # now on; for this sub-step they are at rest, to be checked as such.
-            woken = self._woken(points, after, dormant)
+            woken = self._woken(points, after, dormant) if dormant else None
             if woken:
                 resting += woken
                 active += woken
@@ -630,7 +632,8 @@ class PybulletPropagator:
                 step_simulation(physicsClientId=c)
                 after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in active}
                 points = contact_points(physicsClientId=c) if query else ()
-                active += self._woken(points, after, dormant)
+                if dormant:
+                    active += self._woken(points, after, dormant)
             joints.update(after)
             (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
             distance += hypot(x - px, y - py)
@@ -660,15 +663,16 @@ class PybulletPropagator:
 
     def _woken(self, points: Sequence[Any], after: dict[int, Any], dormant: set[int]) -> list[int]:
         """The ``dormant`` objects (body ids) the contact ``points`` name, read into ``after`` and woken (sorted)."""
-        if not dormant:
-            return []
-        named = {point[1] for point in points if point[1] in dormant} | {
-            point[2] for point in points if point[2] in dormant
-        }
+        named = []
+        for point in points:
+            if point[1] in dormant:
+                named.append(point[1])
+            if point[2] in dormant:
+                named.append(point[2])
         if not named:
             return []
-        dormant -= named
-        woken = sorted(self._id_index[body] for body in named)
+        dormant.difference_update(named)
+        woken = sorted({self._id_index[body] for body in named})
         c = self._client
         for i in woken:
             after[i] = pybullet.getJointStates(self._ids[i], (0, 1, 2), physicsClientId=c)
