@@ -28,6 +28,7 @@ Nothing else in physplan names a private pymunk attribute.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -47,6 +48,7 @@ __all__ = [
     "body",
     "body_fields",
     "constraint",
+    "direct_begin",
     "ffi",
     "floats",
     "handler",
@@ -163,6 +165,21 @@ def shape_id_counter(value: pymunk.Space) -> int:
 def handler(value: pymunk.Space, first: int, second: int) -> Any:
     """The collision handler object pymunk keeps for the pair of collision types (after ``on_collision``)."""
     return value._handlers[(first, second)]
+
+
+def direct_begin(value: pymunk.Space, first: int, second: int, begin: Callable[[Any, Any, Any], None]) -> Any:
+    """Have Chipmunk call ``begin(arbiter, space, data)`` (C pointers) straight for the pair of collision types.
+
+    pymunk's handler (after ``on_collision``) would wrap every call in Python
+    objects first. Returns the cffi callback, to be kept alive as long as the
+    space, or None where cffi cannot make one (then pymunk's handler stays).
+    """
+    try:
+        callback = ffi.callback("cpCollisionBeginFunc", begin)
+    except MemoryError:  # no executable memory for callbacks on this system
+        return None
+    handler(value, first, second)._handler.beginFunc = callback
+    return callback
 
 
 def floats(pointer: Any) -> Any:
@@ -414,6 +431,9 @@ def _check() -> str:
             return f"pymunk {pymunk.version}'s {kind} has no {attribute}; needs {SUPPORTED}"
     if not hasattr(probe_shape, "_hashid") or not hasattr(probe_space, "_handlers"):
         return f"pymunk {pymunk.version}'s shapes or spaces lack _hashid/_handlers; needs {SUPPORTED}"
+    probe_space.on_collision(1, 2)
+    if not hasattr(getattr(handler(probe_space, 1, 2), "_handler", None), "beginFunc"):
+        return f"pymunk {pymunk.version}'s collision handlers lack _handler.beginFunc; needs {SUPPORTED}"
     try:
         position, velocity, force = _probe_body()
         pivot, gear = _probe_joints()

@@ -83,8 +83,6 @@ _IMPULSE_FLOOR = 1e-9
 """Robot momentum changes below this [N·s] are rounding, not contact."""
 _OVERLAP_TOLERANCE = 1e-4
 """Penetration [m] tolerated between bodies at reset (touching is fine)."""
-_PLANS_KEPT = 256
-"""Cache resets planned for this many sets of awake objects at most (see _clear_caches)."""
 
 
 class PymunkPropagator:
@@ -308,7 +306,6 @@ class PymunkPropagator:
             f,
             f + 1,
         )
-        self._reset_plans: dict[tuple[int, ...], list[tuple[Any, Any, Any]]] = {}
         # The moving objects that are not quiet, in index order (None: to be listed again; see _awake_objects).
         self._awake: list[int] | None = None
         self._awake_set: frozenset[int] = frozenset()
@@ -471,7 +468,8 @@ class PymunkPropagator:
         touched_now = self._touched_now
 
         def toucher(i: int) -> Any:
-            def begin(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
+            # Called by pymunk or straight from Chipmunk (see chipmunk.direct_begin).
+            def begin(_arbiter: Any, _space: Any, _data: Any) -> None:
                 hits.add(i)
                 touched_now.add(i)
 
@@ -502,9 +500,12 @@ class PymunkPropagator:
         n = len(self._bodies)
         self._pushers = [pusher(i) for i in range(n)]
         self._push_handlers = []
+        self._direct: list[Any] = []
         for i in range(n):
             if self._momentum:
+                # This begin runs at every push: straight from Chipmunk.
                 space.on_collision(_MOVABLE + i, _ROBOT, begin=toucher(i))
+                self._direct.append(chipmunk.direct_begin(space, _MOVABLE + i, _ROBOT, toucher(i)))
             else:
                 space.on_collision(_MOVABLE + i, _ROBOT, begin=toucher(i), post_solve=self._pushers[i])
             space.on_collision(_MOVABLE + i, _FIXED, begin=wall_toucher(i), separate=separate_fixed)
@@ -689,13 +690,10 @@ class PymunkPropagator:
         # Every contact now began in the last step (whose begin handlers noted
         # it): the robot's contacts all go with the awake objects' shapes unless
         # it also touched something else.
-        robot_too = not self._robot_hits.issubset(awake)
-        key = (robot_too, *awake)
-        plan = self._reset_plans.get(key)
+        robot_too = not self._robot_hits <= self._awake_set
+        plan = self._reset_plans[robot_too]
         if plan is None:
-            if len(self._reset_plans) >= _PLANS_KEPT:
-                self._reset_plans.clear()
-            plan = self._reset_plans[key] = self._reset_plan(robot_too, awake)
+            plan = self._reset_plans[robot_too] = self._reset_plan(robot_too, awake)
         for call, first, second in plan:
             call(first, second)
         # A joint's impulse is zeroed when it may be non-zero: when Chipmunk reports
@@ -789,6 +787,8 @@ class PymunkPropagator:
             quiet = self._quiet
             self._awake = [i for i in self._moving if not quiet[i]]
             self._awake_set = frozenset(self._awake)
+            # _clear_caches's C calls for these objects, without and with the robot's shape.
+            self._reset_plans: list[list[tuple[Any, Any, Any]] | None] = [None, None]
             # The velocity entries of the quiet objects (set_state checks them at once).
             speeds = [k for i in self._moving if quiet[i] for k in range(self._offsets[i] + 3, self._offsets[i] + 6)]
             self._resting_speeds = operator.itemgetter(*speeds) if speeds else None
