@@ -596,15 +596,14 @@ class PybulletPropagator:
         # An object at rest, with its friction split for rest, that no contact
         # touches stays exactly as it is (its motors exert nothing): it is not read
         # until a contact point names it. The others are *active*.
-        split = self._friction_split
         active: list[int] = []
         dormant: set[int] = set()  # the others' body ids
+        at_rest = self._at_rest
         for i in self._moving:
-            (_, vx, *_), (_, vy, *_), (_, w, *_) = joints[i]
-            if vx or vy or w or split[i] != _AT_REST:
-                active.append(i)
-            else:
+            if at_rest(i, joints[i]):
                 dormant.add(ids[i])
+            else:
+                active.append(i)
         px, vx, py, vy = self._robot_now
         # Asking Bullet for contacts after every sub-step costs more than the rest
         # of our work: skip it when no moving body can reach anything this step.
@@ -660,6 +659,11 @@ class PybulletPropagator:
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
         return StepLog(distance, tuple(displacements), tuple(impulses), touched_fixed)
+
+    def _at_rest(self, i: int, joints: Any) -> bool:
+        """Whether moving object ``i`` with ``joints`` (x, y, yaw states) is still, with its friction split for rest."""
+        (_, vx, *_), (_, vy, *_), (_, w, *_) = joints
+        return not (vx or vy or w) and self._friction_split[i] == _AT_REST
 
     def _woken(self, points: Sequence[Any], after: dict[int, Any], dormant: set[int]) -> list[int]:
         """The ``dormant`` objects (body ids) the contact ``points`` name, read into ``after`` and woken (sorted)."""

@@ -290,14 +290,13 @@ class PymunkPropagator:
         layout = chipmunk.LAYOUT
         self._joint_fields = (layout.pivot_impulse, layout.gear_impulse)
         # What the sub-step loop needs, in one attribute: the step function, the
-        # space, the robot's fields (see chipmunk.LAYOUT) and where x, y, vx, vy,
-        # fx and fy sit among them.
+        # space, the robot's fields (see chipmunk.LAYOUT), its mass and where x,
+        # y, vx, vy, fx and fy sit among its fields.
         p, v, f = layout.body_position, layout.body_velocity, layout.body_force
         self._loop = (
             chipmunk.lib.cpSpaceStep,
             self._space_pointer,
             chipmunk.body_fields(self._robot),
-            self._drag,
             self._robot.mass,
             p,
             p + 1,
@@ -814,7 +813,8 @@ class PymunkPropagator:
         # The hot loop reads and writes the robot's body in place (see
         # chipmunk.LAYOUT): pymunk's property wrappers cost about as much as the
         # physics, and even a C call per access several times the arithmetic here.
-        space_step, space, robot, drag, mass, at_x, at_y, at_vx, at_vy, at_fx, at_fy = self._loop
+        space_step, space, robot, mass, at_x, at_y, at_vx, at_vy, at_fx, at_fy = self._loop
+        drag = self._drag
         # Chipmunk's position of a body is its transform's translation: the same
         # value up to the sign of a zero, which a path length does not see.
         px, py = robot[at_x], robot[at_y]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from typing import Any
 
 import numpy as np
 import physplan
@@ -136,3 +137,68 @@ def test_skipping_contact_queries_never_changes_a_log() -> None:
             assert fast.step(control, duration) == slow.step(control, duration)
             assert np.array_equal(fast.get_state(), slow.get_state())
     assert skipped > 20
+
+
+def _random_walk(p: Any, world: World, seed: int, steps: int, check: Any = None) -> list[tuple[Any, np.ndarray]]:
+    """Logs and states of a random walk that mostly pushes towards +x (set_state back to earlier states,
+    objects frozen and thawed); ``check(p, state)`` after every step."""
+    rng = np.random.default_rng(seed)
+    names = [body.name for body in world.movable]
+    seen = [p.get_state()]
+    out = []
+    for _ in range(steps):
+        if rng.random() < 0.05:
+            p.freeze([name for name in names if rng.random() < 0.3])
+        if rng.random() < 0.2:
+            p.set_state(seen[int(rng.integers(len(seen)))])
+        control = (float(rng.uniform(-20, 100)), float(rng.uniform(-40, 40)))
+        log = p.step(control, float(rng.choice([0.05, 0.1, 0.3])))
+        seen.append(p.get_state())
+        out.append((log, seen[-1]))
+        if check is not None:
+            check(p, seen[-1])
+    return out
+
+
+def test_the_state_is_what_bullet_holds() -> None:
+    # get_state answers from what was written and read (Bullet gives back exactly what it was given).
+    from physplan_pybullet.engine import pybullet
+
+    def held(p: Any, state: np.ndarray) -> None:
+        c = p._client
+        robot = [v for joint in pybullet.getJointStates(p._robot, (0, 1), physicsClientId=c) for v in joint[:2]]
+        assert state[[0, 2, 1, 3]].tolist() == robot
+        for i in p._moving:
+            (x, vx, *_), (y, vy, *_), (a, w, *_) = pybullet.getJointStates(p._ids[i], (0, 1, 2), physicsClientId=c)
+            assert state[4 + 6 * i : 10 + 6 * i].tolist() == [x, y, a, vx, vy, w]
+
+    world = jam_world()
+    p: Any = make()
+    p.reset(world)
+    _random_walk(p, world, 11, 80, held)
+
+
+def test_skipping_objects_at_rest_never_changes_a_log() -> None:
+    # Objects at rest are read only once a contact names them: the very logs of reading every object always.
+    woken_counts: list[int] = []
+    for world in (jam_world(), physplan.load_scenario("two-rooms").world):
+        lazy: Any = make()
+        eager: Any = make()
+        eager._at_rest = lambda *_args: False
+        lazy._woken = _counting(lazy._woken, woken_counts)
+        for p in (lazy, eager):
+            p.reset(world)
+        walks = [_random_walk(p, world, 5, 150) for p in (lazy, eager)]
+        for (log, state), (eager_log, eager_state) in zip(*walks, strict=True):
+            assert log == eager_log
+            assert np.array_equal(state, eager_state)
+    assert sum(woken_counts) > 5  # objects at rest were struck
+
+
+def _counting(wake: Any, counts: list[int]) -> Any:
+    def counted(*args: Any) -> list[int]:
+        found: list[int] = wake(*args)
+        counts.append(len(found))
+        return found
+
+    return counted

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import subprocess
 import sys
+from typing import Any
 
 import numpy as np
 import physplan
@@ -178,3 +180,78 @@ def test_two_rooms_scenario_builds() -> None:
         assert p.required_push_force(body.name) == pytest.approx(body.required_push_force)
     log = p.step((10.0, 0.0), 0.5)
     assert log.robot_distance > 0
+
+
+def test_the_internals_the_propagator_reaches_were_found() -> None:
+    from physplan_pymunk import chipmunk
+
+    assert chipmunk.problem() == ""
+    assert min(dataclasses.astuple(chipmunk.LAYOUT)) >= 0
+    assert sorted(chipmunk.FIELDS) == ["angle", "vx", "vy", "w", "x", "y"]
+
+
+def _random_walk(p: Any, world: World, seed: int, steps: int, check: Any = None) -> list[tuple[Any, np.ndarray]]:
+    """Logs and states of a random walk that mostly pushes towards +x (set_state back to earlier states,
+    objects frozen and thawed); ``check(p, state)`` after every step."""
+    rng = np.random.default_rng(seed)
+    names = [body.name for body in world.movable]
+    seen = [p.get_state()]
+    out = []
+    for _ in range(steps):
+        if rng.random() < 0.05:
+            p.freeze([name for name in names if rng.random() < 0.3])
+        if rng.random() < 0.2:
+            p.set_state(seen[int(rng.integers(len(seen)))])
+        control = (float(rng.uniform(-20, 100)), float(rng.uniform(-40, 40)))
+        log = p.step(control, float(rng.choice([0.05, 0.1, 0.3])))
+        seen.append(p.get_state())
+        out.append((log, seen[-1]))
+        if check is not None:
+            check(p, seen[-1])
+    return out
+
+
+def test_the_state_is_what_the_bodies_hold() -> None:
+    # get_state answers from one batch read after a step: the same as pymunk's own properties.
+    def held(p: Any, state: np.ndarray) -> None:
+        robot = p._robot
+        assert state[:4].tolist() == [*robot.position, *robot.velocity]
+        for i in p._moving:
+            body = p._bodies[i]
+            assert state[4 + 6 * i : 10 + 6 * i].tolist() == [
+                *body.position,
+                body.angle,
+                *body.velocity,
+                body.angular_velocity,
+            ]
+
+    world = jam_world()
+    p: Any = make()
+    p.reset(world)
+    _random_walk(p, world, 11, 80, held)
+
+
+@pytest.mark.parametrize("variant", ["pymunk's begin handler", "robot shape always re-added"])
+def test_shortcuts_never_change_a_log(monkeypatch: pytest.MonkeyPatch, variant: str) -> None:
+    # The begin handler Chipmunk calls straight, and leaving the robot's shape in place when all its
+    # contacts go with the objects' shapes, give the very logs of doing without them.
+    from physplan_pymunk import chipmunk
+
+    for world in (jam_world(), physplan.load_scenario("two-rooms").world):
+        fast: Any = make()
+        fast.reset(world)
+        with monkeypatch.context() as patch:
+            plain: Any = make()
+            if variant == "pymunk's begin handler":
+                patch.setattr(chipmunk, "direct_begin", lambda *_args: None)
+            else:
+                patch.setattr(plain, "_reset_plan", _with_robot(plain._reset_plan))
+            plain.reset(world)
+            walks = [_random_walk(p, world, 5, 150) for p in (fast, plain)]
+        for (log, state), (plain_log, plain_state) in zip(*walks, strict=True):
+            assert log == plain_log
+            assert np.array_equal(state, plain_state)
+
+
+def _with_robot(plan: Any) -> Any:
+    return lambda _robot_too, awake: plan(True, awake)
