@@ -27,6 +27,13 @@ Model (the same as the pymunk propagator's, so a World behaves alike in both):
   that model the world bounds are static bodies; touching a bound wall is *not*
   reported as a fixed-obstacle contact.
 - A frozen object is rebuilt as a static body (no joints to solve).
+
+Each Bullet query costs a few microseconds (it copies the server's state), so
+a step asks only for what can change: an object at rest, with its friction
+split for rest, that no contact point names cannot move and its motors exert
+nothing, so it is read only once a contact names it; and the joint states
+written and read are kept, so ``get_state`` asks Bullet nothing (it gives back
+exactly what it was given).
 """
 
 from __future__ import annotations

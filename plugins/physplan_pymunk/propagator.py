@@ -36,9 +36,12 @@ neutralised:
 
 - warm-started joint impulses: a floor joint that carries an impulse, or whose
   object moved at all in its last step (Chipmunk reports an impulse below
-  ~1e-154 N·s as 0), is re-initialised in place before the step;
-- cached contacts and their impulses: every moving shape is taken out of the
-  space and put back (contacts are dropped with the shape);
+  ~1e-154 N·s as 0), has its accumulated impulse zeroed in place before the
+  step (which steps exactly like a re-initialised joint: checked at import);
+- cached contacts and their impulses: every moving shape with contacts is
+  taken out of the space and put back (contacts are dropped with the shape);
+  the robot's is left in place when all its contacts were with objects whose
+  shapes go out anyway;
 - pending position corrections (``v_bias``, applied at the start of the next
   sub-step): integrated away over a zero time step;
 - the order in which the broad phase reports contacts (which decides the
@@ -51,10 +54,13 @@ nothing touches during a step, cannot change in it: it is neither reset nor
 read (contact ``begin`` handlers tell which objects were touched), so idle
 objects cost next to nothing even when they are not frozen.
 
-Those resets go through Chipmunk's C functions, as does the per-sub-step loop
-(pymunk's Python wrappers cost about as much as the physics itself); every
-such access lives in :mod:`physplan_pymunk.chipmunk`, checked against the
-installed pymunk's version.
+pymunk's Python wrappers cost about as much as the physics itself, so the hot
+path goes below them: Chipmunk's C functions for the resets, one batch call to
+write or read every body's state (a step's final read also answers the
+``get_state`` that follows it), the robot's position, velocity and force read
+and written in place in the sub-step loop, and the begin handler of robot-object
+contacts called straight from C. Every such access lives in
+:mod:`physplan_pymunk.chipmunk`, checked against the installed pymunk.
 """
 
 from __future__ import annotations
