@@ -27,6 +27,13 @@ Model (the same as the pymunk propagator's, so a World behaves alike in both):
   that model the world bounds are static bodies; touching a bound wall is *not*
   reported as a fixed-obstacle contact.
 - A frozen object is rebuilt as a static body (no joints to solve).
+
+Each Bullet query costs a few microseconds (it copies the server's state), so
+a step asks only for what can change: an object at rest, with its friction
+split for rest, that no contact point names cannot move and its motors exert
+nothing, so it is read only once a contact names it; and the joint states
+written and read are kept, so ``get_state`` asks Bullet nothing (it gives back
+exactly what it was given).
 """
 
 from __future__ import annotations
@@ -375,16 +382,16 @@ class PybulletPropagator:
     def get_state(self) -> npt.NDArray[np.float64]:
         """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
         self._require_world()
-        c = self._client
-        get = pybullet.getJointStates
-        (x, vx, *_), (y, vy, *_) = get(self._robot, (0, 1), physicsClientId=c)
+        # The joint states as Bullet holds them (see _write_state and step): asking
+        # Bullet costs a state query per body.
+        x, vx, y, vy = self._robot_now
         out = [x, y, vx, vy]
-        frozen = self._frozen_state
-        for i, body in enumerate(self._ids):
+        frozen, joints = self._frozen_state, self._joints_now
+        for i in range(len(self._ids)):
             if i in frozen:
                 out.extend(frozen[i].tolist())
                 continue
-            (x, vx, *_), (y, vy, *_), (a, w, *_) = get(body, (0, 1, 2), physicsClientId=c)
+            (x, vx, *_), (y, vy, *_), (a, w, *_) = joints[i]
             out.extend((x, y, a, vx, vy, w))
         return np.array(out, dtype=np.float64)
 
@@ -416,17 +423,17 @@ class PybulletPropagator:
         reset(robot, 1, values[1], values[3], physicsClientId=c)
         ids = self._ids
         # What Bullet now holds (it gives back exactly what was written): step()
-        # starts from these instead of asking again.
+        # and get_state() start from these instead of asking again.
         self._robot_now = (values[0], values[2], values[1], values[3])
-        now: dict[int, tuple[float, float, float, float]] = {}
-        self._moving_now = now
+        now: dict[int, Any] = {}
+        self._joints_now = now
         for i in self._moving:
             k = 4 + 6 * i
             body = ids[i]
             reset(body, 0, values[k], values[k + 3], physicsClientId=c)
             reset(body, 1, values[k + 1], values[k + 4], physicsClientId=c)
             reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
-            now[i] = (values[k], values[k + 3], values[k + 1], values[k + 4])
+            now[i] = ((values[k], values[k + 3]), (values[k + 1], values[k + 4]), (values[k + 2], values[k + 5]))
 
     def _split_friction(self, i: int, vx: float, vy: float, dt: float) -> bool:
         """Split object ``i``'s floor friction between its x and y motors for the next sub-step.
@@ -436,11 +443,13 @@ class PybulletPropagator:
         to be checked by :meth:`_project_friction`. Returns whether it is the latter.
         """
         speed = math.hypot(vx, vy)
-        if speed * self._mass[i] > self._push_force[i] * dt:
-            self._set_split(i, (abs(vx) / speed, abs(vy) / speed))
-            return False
-        self._set_split(i, _AT_REST)
-        return True
+        force = self._push_force[i]
+        sliding = speed * self._mass[i] > force * dt
+        new = (abs(vx) / speed, abs(vy) / speed) if sliding else _AT_REST
+        if new != self._friction_split[i]:
+            self._friction_split[i] = new
+            self._set_joint_friction(self._ids[i], force * new[0], force * new[1], self._push_torque[i])
+        return not sliding
 
     def _set_split(self, i: int, new: tuple[float, float]) -> None:
         if new != self._friction_split[i]:
@@ -531,7 +540,7 @@ class PybulletPropagator:
         reach = world.robot.shape.radius + math.hypot(vx, vy) * duration
         reach += force * duration * duration / (2 * world.robot.mass) + pad
         bodies = [(self._robot, x, y, reach)]
-        for i, (bx, bvx, by, bvy) in self._moving_now.items():
+        for i, ((bx, bvx, *_), (by, bvy, *_), _) in self._joints_now.items():
             bodies.append((self._ids[i], bx, by, self._reach[i] + math.hypot(bvx, bvy) * duration + pad))
         ignore = self._bound_ids
         for body, bx, by, r in bodies:
@@ -580,7 +589,6 @@ class PybulletPropagator:
         hypot = math.hypot
         robot = self._robot
         ids = self._ids
-        moving = self._moving
         id_index = self._id_index
         fixed = self._fixed_ids
         drag = self._drag
@@ -588,9 +596,21 @@ class PybulletPropagator:
             self._clear_caches()
         impulses = [0.0] * len(ids)
         touched_fixed = False
-        starts = self._moving_now
-        # Each moving object's joints (x, y, yaw): position, velocity, reaction, motor force.
-        joints = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
+        # Each moving object's joints (x, y, yaw): position, velocity (and, once
+        # read after a sub-step, reaction and motor force), as Bullet holds them.
+        starts = self._joints_now
+        joints = dict(starts)
+        # An object at rest, with its friction split for rest, that no contact
+        # touches stays exactly as it is (its motors exert nothing): it is not read
+        # until a contact point names it. The others are *active*.
+        active: list[int] = []
+        dormant: set[int] = set()  # the others' body ids
+        at_rest = self._at_rest
+        for i in self._moving:
+            if at_rest(i, joints[i]):
+                dormant.add(ids[i])
+            else:
+                active.append(i)
         px, vx, py, vy = self._robot_now
         # Asking Bullet for contacts after every sub-step costs more than the rest
         # of our work: skip it when no moving body can reach anything this step.
@@ -599,22 +619,32 @@ class PybulletPropagator:
         distance = 0.0
         split_friction = self._split_friction
         for _ in range(n):
-            resting = [i for i in moving if split_friction(i, joints[i][0][1], joints[i][1][1], dt)]
+            resting = [i for i in active if split_friction(i, joints[i][0][1], joints[i][1][1], dt)]
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
             step_simulation(physicsClientId=c)
-            after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
+            after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in active}
+            points = contact_points(physicsClientId=c) if query else ()
+            # Objects at rest that a contact touched in this sub-step are active from
+            # now on; for this sub-step they are at rest, to be checked as such.
+            woken = self._woken(points, after, dormant) if dormant else None
+            if woken:
+                resting += woken
+                active += woken
             # An object at rest can only be set sliding by a contact: without one in reach
             # its friction stays within the circle.
             if resting and query and self._project_friction(resting, after):
                 self._joint_restore((px, vx, py, vy), joints)
                 control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
                 step_simulation(physicsClientId=c)
-                after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
-            joints = after
+                after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in active}
+                points = contact_points(physicsClientId=c) if query else ()
+                if dormant:
+                    active += self._woken(points, after, dormant)
+            joints.update(after)
             (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
             distance += hypot(x - px, y - py)
             px, py = x, y
-            for point in contact_points(physicsClientId=c) if query else ():
+            for point in points:
                 touching = True
                 if point[8] > _TOUCH_DISTANCE:
                     continue
@@ -626,23 +656,38 @@ class PybulletPropagator:
                 elif b == robot and a in id_index:
                     impulses[id_index[a]] += hypot(point[9], point[10], point[12]) * dt
         displacements = [0.0] * len(ids)
-        now = {}
-        for i in moving:
-            (x, wx, *_), (y, wy, *_), _ = joints[i]
-            x0, _, y0, _ = starts[i]
+        for i in active:
+            (x, *_), (y, *_), _ = joints[i]
+            (x0, *_), (y0, *_), _ = starts[i]
             displacements[i] = hypot(x - x0, y - y0)
-            now[i] = (x, wx, y, wy)
-        self._moving_now = now
+        self._joints_now = joints
         self._robot_now = (px, vx, py, vy)
         self._touching = touching
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
-        return StepLog.unchecked(
-            robot_distance=distance,
-            displacements=tuple(displacements),
-            impulses=tuple(impulses),
-            touched_fixed=touched_fixed,
-        )
+        return StepLog(distance, tuple(displacements), tuple(impulses), touched_fixed)
+
+    def _at_rest(self, i: int, joints: Any) -> bool:
+        """Whether moving object ``i`` with ``joints`` (x, y, yaw states) is still, with its friction split for rest."""
+        (_, vx, *_), (_, vy, *_), (_, w, *_) = joints
+        return not (vx or vy or w) and self._friction_split[i] == _AT_REST
+
+    def _woken(self, points: Sequence[Any], after: dict[int, Any], dormant: set[int]) -> list[int]:
+        """The ``dormant`` objects (body ids) the contact ``points`` name, read into ``after`` and woken (sorted)."""
+        named = []
+        for point in points:
+            if point[1] in dormant:
+                named.append(point[1])
+            if point[2] in dormant:
+                named.append(point[2])
+        if not named:
+            return []
+        dormant.difference_update(named)
+        woken = sorted({self._id_index[body] for body in named})
+        c = self._client
+        for i in woken:
+            after[i] = pybullet.getJointStates(self._ids[i], (0, 1, 2), physicsClientId=c)
+        return woken
 
     # -- queries ------------------------------------------------------------
 

@@ -36,9 +36,12 @@ neutralised:
 
 - warm-started joint impulses: a floor joint that carries an impulse, or whose
   object moved at all in its last step (Chipmunk reports an impulse below
-  ~1e-154 N·s as 0), is re-initialised in place before the step;
-- cached contacts and their impulses: every moving shape is taken out of the
-  space and put back (contacts are dropped with the shape);
+  ~1e-154 N·s as 0), has its accumulated impulse zeroed in place before the
+  step (which steps exactly like a re-initialised joint: checked at import);
+- cached contacts and their impulses: every moving shape with contacts is
+  taken out of the space and put back (contacts are dropped with the shape);
+  the robot's is left in place when all its contacts were with objects whose
+  shapes go out anyway;
 - pending position corrections (``v_bias``, applied at the start of the next
   sub-step): integrated away over a zero time step;
 - the order in which the broad phase reports contacts (which decides the
@@ -51,17 +54,21 @@ nothing touches during a step, cannot change in it: it is neither reset nor
 read (contact ``begin`` handlers tell which objects were touched), so idle
 objects cost next to nothing even when they are not frozen.
 
-Those resets go through Chipmunk's C functions, as does the per-sub-step loop
-(pymunk's Python wrappers cost about as much as the physics itself); every
-such access lives in :mod:`physplan_pymunk.chipmunk`, checked against the
-installed pymunk's version.
+pymunk's Python wrappers cost about as much as the physics itself, so the hot
+path goes below them: Chipmunk's C functions for the resets, one batch call to
+write or read every body's state (a step's final read also answers the
+``get_state`` that follows it), the robot's position, velocity and force read
+and written in place in the sub-step loop, and the begin handler of robot-object
+contacts called straight from C. Every such access lives in
+:mod:`physplan_pymunk.chipmunk`, checked against the installed pymunk.
 """
 
 from __future__ import annotations
 
-import itertools
 import math
-from collections.abc import Iterable, Sequence
+import operator
+import struct
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 import numpy as np
@@ -268,11 +275,7 @@ class PymunkPropagator:
         """Bookkeeping of the moving objects: their ids, floor joints, last motion and contacts."""
         space = self._space
         rshape = self._robot_shape
-        self._dynamic_shapes = [rshape] + [self._shapes[i] for i in self._moving]
-        self._moving_bodies = [chipmunk.body(self._bodies[i]) for i in self._moving]
-        # Each moving object's (x, y, yaw, vx, vy, wz) at the start of the next step,
-        # and whether its last step may have left an impulse in its floor joints.
-        self._motion = {i: tuple(values[self._offsets[i] : self._offsets[i] + 6]) for i in self._moving}
+        # Whether each moving object's last step may have left an impulse in its floor joints.
         self._stirred = dict.fromkeys(self._moving, False)
         # A *quiet* object is exactly at rest, untouched, with idle floor joints and
         # no contacts: a step cannot change it unless something touches it, so
@@ -282,12 +285,38 @@ class PymunkPropagator:
         }
         self._touched_now: set[int] = set()
         # _clear_caches re-adds moving shapes with these ids, so the broad phase
-        # keeps finding contacts in the same order.
-        self._shape_ids = [chipmunk.shape_id(shape) for shape in self._dynamic_shapes]
-        self._robot_shape_id = chipmunk.shape_id(rshape)
-        self._object_shape_ids = {i: chipmunk.shape_id(self._shapes[i]) for i in self._moving}
+        # keeps finding contacts in the same order: (shape, body, id) pointers, robot first.
+        self._robot_reset = (chipmunk.shape(rshape), chipmunk.body(self._robot), chipmunk.shape_id(rshape))
+        self._object_resets = {
+            i: (chipmunk.shape(self._shapes[i]), chipmunk.body(self._bodies[i]), chipmunk.shape_id(self._shapes[i]))
+            for i in self._moving
+        }
         self._next_shape_id = chipmunk.shape_id_counter(space)
-        self._joint_resets: dict[int, tuple[chipmunk.JointReset, chipmunk.JointReset]] = {}
+        self._space_pointer = chipmunk.space(space)
+        layout = chipmunk.LAYOUT
+        self._joint_fields = (layout.pivot_impulse, layout.gear_impulse)
+        # What the sub-step loop needs, in one attribute: the step function, the
+        # space, the robot's fields (see chipmunk.LAYOUT), its mass and where x,
+        # y, vx, vy, fx and fy sit among its fields.
+        p, v, f = layout.body_position, layout.body_velocity, layout.body_force
+        self._loop = (
+            chipmunk.lib.cpSpaceStep,
+            self._space_pointer,
+            chipmunk.body_fields(self._robot),
+            self._robot.mass,
+            p,
+            p + 1,
+            v,
+            v + 1,
+            f,
+            f + 1,
+        )
+        # The moving objects that are not quiet, in index order (None: to be listed again; see _awake_objects).
+        self._awake: list[int] | None = None
+        self._awake_set: frozenset[int] = frozenset()
+        self._resting_speeds: Callable[[Sequence[float]], tuple[float, ...]] | None = None
+        # Each moving object's floor joints: (pivot, gear) C pointers and their memory (see _clear_caches).
+        self._joints: dict[int, tuple[Any, Any, Any, Any]] = {}
         self._pivots: list[pymunk.Constraint | None] = [None] * len(self._bodies)
         self._gears: list[pymunk.Constraint | None] = [None] * len(self._bodies)
         for i in self._moving:
@@ -296,12 +325,74 @@ class PymunkPropagator:
         self._fixed_contacts = 0
         self._touched_fixed = False
         self._impulses = [0.0] * len(self._bodies)
+        self._no_impulses = [0.0] * len(self._bodies)
         self._robot_hits: set[int] = set()
         # The momentum shortcut needs every contact to begin anew in each step, as
         # it does when exact mode clears the caches (and pymunk's handler objects).
         self._momentum = self.exact
-        self._pending: list[float] | None = None
         self._install_handlers()
+        self._index_states()
+
+    def _index_states(self) -> None:
+        """Where each entry of the state vector lives among the space's body records (one C call reads them all).
+
+        Reading the state is one batch read and one gather. Writing it is one
+        gather of the entries in record order (``operator.itemgetter``), one
+        ``struct`` pack into the records of the dynamic bodies (which come first,
+        robot and moving objects) and one batch write: the static bodies' records
+        keep the values read here, so writing them changes nothing.
+        """
+        world = self._require_world()
+        size = world.state_size
+        states = chipmunk.BodyStates(self._space)
+        dynamic = [self._robot, *(self._bodies[i] for i in self._moving)]
+        if {body.id for body in dynamic} != set(states.ids[: len(dynamic)]):
+            raise PhysicsError(f"pymunk {pymunk.version} lists the space's bodies in an unexpected order")
+        field = chipmunk.FIELDS
+        by_offset = sorted(field, key=field.__getitem__)
+        entries = {self._robot.id: {"x": 0, "y": 1, "vx": 2, "vy": 3}}
+        for i in self._moving:
+            k = self._offsets[i]
+            entries[self._bodies[i].id] = {name: k + j for j, name in enumerate(("x", "y", "angle", "vx", "vy", "w"))}
+        # The robot never spins: its angle and spin are written as zero bytes (0.0).
+        pack, source = ["="], []
+        for body_id in states.ids[: len(dynamic)]:
+            for name in by_offset:
+                entry = entries[body_id].get(name)
+                pack.append("8x" if entry is None else "d")
+                if entry is not None:
+                    source.append(entry)
+        self._size = size
+        self._pack = struct.Struct("".join(pack))
+        self._gather = operator.itemgetter(*source)
+        self._records = states.records.data
+        record = {body_id: 6 * k for k, body_id in enumerate(states.ids)}
+        read = [0] * size  # a frozen object's entries are taken from its kept slice instead (see _read)
+        for body_id, names in entries.items():
+            for name, entry in names.items():
+                read[entry] = record[body_id] + field[name]
+        frozen = [k for i in sorted(self._frozen) for k in range(self._offsets[i], self._offsets[i] + 6)]
+        states.records[:] = states.read()
+        self._states = states
+        self._read_index = np.array(read, dtype=np.intp)
+        self._frozen_index = np.array(frozen, dtype=np.intp) if frozen else None
+        self._refresh_frozen()
+        # The state at the start of the next step (a list after set_state, the
+        # engine's vector after a step), and the engine's state as last read.
+        self._current: npt.NDArray[np.float64] | None = self._read()
+        self._start: list[float] | npt.NDArray[np.float64] = self._current
+
+    def _refresh_frozen(self) -> None:
+        """The frozen objects' slices of the state vector, in the order of ``_frozen_index``."""
+        if self._frozen_state:
+            self._frozen_values = np.concatenate([self._frozen_state[i] for i in sorted(self._frozen_state)])
+
+    def _read(self) -> npt.NDArray[np.float64]:
+        """The state vector as the engine holds it now (frozen objects from their kept slices)."""
+        state = self._states.read()[self._read_index]
+        if self._frozen_index is not None:
+            state[self._frozen_index] = self._frozen_values
+        return state
 
     def _add_joints(self, i: int) -> None:
         """Fresh floor-friction joints (no cached impulse) for movable object ``i``."""
@@ -316,10 +407,8 @@ class PymunkPropagator:
         self._space.add(pivot, gear)
         self._pivots[i] = pivot
         self._gears[i] = gear
-        self._joint_resets[i] = (
-            chipmunk.JointReset(pivot, self._push_force[i]),
-            chipmunk.JointReset(gear, self._push_torque[i]),
-        )
+        pivot_pointer, gear_pointer = chipmunk.constraint(pivot), chipmunk.constraint(gear)
+        self._joints[i] = (pivot_pointer, chipmunk.floats(pivot_pointer), gear_pointer, chipmunk.floats(gear_pointer))
 
     @staticmethod
     def _static_shapes(body: pymunk.Body, shape: Box | Disc | Polygon, name: str) -> list[pymunk.Shape]:
@@ -384,7 +473,8 @@ class PymunkPropagator:
         touched_now = self._touched_now
 
         def toucher(i: int) -> Any:
-            def begin(_arbiter: pymunk.Arbiter, _space: Any, _data: Any) -> None:
+            # Called by pymunk or straight from Chipmunk (see chipmunk.direct_begin).
+            def begin(_arbiter: Any, _space: Any, _data: Any) -> None:
                 hits.add(i)
                 touched_now.add(i)
 
@@ -415,9 +505,12 @@ class PymunkPropagator:
         n = len(self._bodies)
         self._pushers = [pusher(i) for i in range(n)]
         self._push_handlers = []
+        self._direct: list[Any] = []
         for i in range(n):
             if self._momentum:
+                # This begin runs at every push: straight from Chipmunk.
                 space.on_collision(_MOVABLE + i, _ROBOT, begin=toucher(i))
+                self._direct.append(chipmunk.direct_begin(space, _MOVABLE + i, _ROBOT, toucher(i)))
             else:
                 space.on_collision(_MOVABLE + i, _ROBOT, begin=toucher(i), post_solve=self._pushers[i])
             space.on_collision(_MOVABLE + i, _FIXED, begin=wall_toucher(i), separate=separate_fixed)
@@ -490,22 +583,11 @@ class PymunkPropagator:
 
     def get_state(self) -> npt.NDArray[np.float64]:
         """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
-        self._require_world()
-        cp = chipmunk.lib
-        get_position, get_velocity = cp.cpBodyGetPosition, cp.cpBodyGetVelocity
-        get_angle, get_spin = cp.cpBodyGetAngle, cp.cpBodyGetAngularVelocity
-        r = chipmunk.body(self._robot)
-        p, v = get_position(r), get_velocity(r)
-        out = [p.x, p.y, v.x, v.y]
-        frozen = self._frozen_state
-        for i, body in enumerate(self._bodies):
-            if i in frozen:
-                out.extend(frozen[i].tolist())
-                continue
-            b = chipmunk.body(body)
-            p, v = get_position(b), get_velocity(b)
-            out.extend((p.x, p.y, get_angle(b), v.x, v.y, get_spin(b)))
-        return np.array(out, dtype=np.float64)
+        if self._world is None:
+            self._require_world()
+        if self._current is None:
+            self._current = self._read()
+        return self._current.copy()
 
     def set_state(self, state: Sequence[float] | npt.NDArray[np.float64]) -> None:
         """Write a state vector (layout of :meth:`get_state`).
@@ -515,24 +597,36 @@ class PymunkPropagator:
 
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
-        values = checked_state(self._require_world(), state)
-        self._pending = values
-        cp = chipmunk.lib
-        set_position, set_velocity = cp.cpBodySetPosition, cp.cpBodySetVelocity
-        set_angle, set_spin = cp.cpBodySetAngle, cp.cpBodySetAngularVelocity
-        r = chipmunk.body(self._robot)
-        set_position(r, (values[0], values[1]))
-        set_velocity(r, (values[2], values[3]))
-        motion, quiet = self._motion, self._quiet
-        for i, b in zip(self._moving, self._moving_bodies, strict=True):
-            k = self._offsets[i]
-            motion[i] = tuple(values[k : k + 6])
-            if quiet[i] and (values[k + 3] or values[k + 4] or values[k + 5]):
-                quiet[i] = False
-            set_position(b, (values[k], values[k + 1]))
-            set_angle(b, values[k + 2])
-            set_velocity(b, (values[k + 3], values[k + 4]))
-            set_spin(b, values[k + 5])
+        world = self._require_world() if self._world is None else self._world
+        values: Any = state
+        if type(values) is not list:  # a motion planner's vectors are lists
+            values = state.tolist() if isinstance(state, np.ndarray) and state.ndim == 1 else state
+        try:
+            # The common case in one pass of C: numbers, packed into the body
+            # records in their order (struct refuses what is not a number).
+            if len(values) != self._size or not isinstance(values, list | tuple):
+                raise TypeError
+            self._pack.pack_into(self._records, 0, *self._gather(values))
+            good = math.isfinite(sum(values))
+        except (struct.error, TypeError):
+            good = False
+        if not good:
+            # The shared check says what is wrong (or converts what it accepts).
+            values = checked_state(world, state)
+            self._pack.pack_into(self._records, 0, *self._gather(values))
+        self._states.write()
+        self._start = values = list(values)
+        self._current = None
+        if self._awake is None:
+            self._awake_objects()
+        # A quiet object given a velocity is not quiet any more.
+        if self._resting_speeds is not None and any(self._resting_speeds(values)):
+            quiet, offsets = self._quiet, self._offsets
+            for i in self._moving:
+                k = offsets[i]
+                if quiet[i] and (values[k + 3] or values[k + 4] or values[k + 5]):
+                    quiet[i] = False
+            self._awake = None
         if self._frozen:
             self._set_frozen(values)
 
@@ -544,6 +638,7 @@ class PymunkPropagator:
             if new[:3] != old.tolist()[:3]:
                 moved = True
             self._frozen_state[i] = np.array(new, dtype=np.float64)
+        self._refresh_frozen()
         if moved:
             # A frozen object is part of the static scenery: rebuild, so the space's
             # structure stays a function of the state (see _build).
@@ -587,45 +682,71 @@ class PymunkPropagator:
 
     # -- stepping -----------------------------------------------------------
 
-    def _clear_caches(self) -> None:
-        """Drop every solver cache of the moving bodies (see the module docs).
+    def _clear_caches(self, awake: list[int]) -> None:
+        """Drop every solver cache of the robot and the ``awake`` objects (see the module docs).
 
-        Each moving shape is taken out of the space (which drops its contacts and
-        their cached impulses) and put back under its old id; each body's pending
-        position correction is cleared; a floor joint that carries an impulse is
-        re-initialised. Done with Chipmunk's C API (through pymunk's cffi module)
-        because pymunk's wrappers cost several microseconds each.
+        Each of their shapes with contacts is taken out of the space (which
+        drops its contacts and their cached impulses) and put back under its old
+        id; each body's pending position correction is cleared; a floor joint
+        that carries an impulse is reset. Done with Chipmunk's C API (through
+        pymunk's cffi module) because pymunk's wrappers cost several
+        microseconds each.
+        """
+        # Every contact now began in the last step (whose begin handlers noted
+        # it): the robot's contacts all go with the awake objects' shapes unless
+        # it also touched something else.
+        robot_too = not self._robot_hits <= self._awake_set
+        plan = self._reset_plans[robot_too]
+        if plan is None:
+            plan = self._reset_plans[robot_too] = self._reset_plan(robot_too, awake)
+        for call, first, second in plan:
+            call(first, second)
+        # A joint's impulse is zeroed when it may be non-zero: when Chipmunk reports
+        # one, or when the object moved at all in its last step (an impulse below
+        # ~1e-154 N·s reads as 0: Chipmunk squares it to get its length). Zeroing
+        # it in place steps exactly like a re-initialised joint (checked at import).
+        impulse = chipmunk.lib.cpConstraintGetImpulse
+        stirred = self._stirred
+        joints = self._joints
+        at_pivot, at_gear = self._joint_fields
+        for i in awake:
+            pivot, pivot_memory, gear, gear_memory = joints[i]
+            if stirred[i] or impulse(pivot) != 0.0:
+                pivot_memory[at_pivot] = pivot_memory[at_pivot + 1] = 0.0
+            if stirred[i] or impulse(gear) != 0.0:
+                gear_memory[at_gear] = 0.0
+            stirred[i] = False
+
+    def _reset_plan(self, robot_too: bool, awake: list[int]) -> list[tuple[Any, Any, Any]]:
+        """The C calls of _clear_caches's shape resets, as ``(function, argument, argument)``.
+
+        The robot's shape goes out and back in only with ``robot_too``; the
+        awake objects' always; the robot's and their bodies lose their position
+        correction. Chipmunk gives a re-added shape the id counter's value and
+        increments it: the counter is set only where it does not already hold
+        the value wanted, and put back to the next free id. Removing the shapes
+        first and re-adding them in index order keeps the broad phase's order
+        of contacts (see the module docs); leaving out a shape without contacts
+        changes nothing there, as every moving shape has a bucket of its own in
+        Chipmunk's shape set (consecutive ids, fewer than its size).
         """
         cp = chipmunk.lib
-        space = chipmunk.space(self._space)
-        quiet = self._quiet
-        moving = [i for i in self._moving if not quiet[i]]
-        shapes = [self._robot_shape] + [self._shapes[i] for i in moving]
-        ids = [self._robot_shape_id] + [self._object_shape_ids[i] for i in moving]
-        for shape in shapes:
-            cp.cpSpaceRemoveShape(space, chipmunk.shape(shape))
-            # Contacts leave a position-correction velocity that Chipmunk applies
-            # at the start of the next step; integrating over dt = 0 clears it.
-            owner = shape.body
-            assert owner is not None  # every moving shape is attached to its body
-            cp.cpBodyUpdatePosition(chipmunk.body(owner), 0.0)
-        for shape, shape_id in zip(shapes, ids, strict=True):
-            cp.cpSpaceSetShapeIDCounter(space, shape_id)
-            cp.cpSpaceAddShape(space, chipmunk.shape(shape))
-        cp.cpSpaceSetShapeIDCounter(space, self._next_shape_id)
-        # A joint's impulse is reset when it may be non-zero: when Chipmunk reports
-        # one, or when the object moved at all in its last step (an impulse below
-        # ~1e-154 N·s reads as 0: Chipmunk squares it to get its length).
-        impulse = cp.cpConstraintGetImpulse
-        stirred = self._stirred
-        resets = self._joint_resets
-        for i in moving:
-            pivot, gear = resets[i]
-            if stirred[i] or impulse(pivot.constraint) != 0.0:
-                pivot.pivot(space)
-            if stirred[i] or impulse(gear.constraint) != 0.0:
-                gear.gear(space)
-            stirred[i] = False
+        space = self._space_pointer
+        objects = [self._object_resets[i] for i in awake]
+        resets = [self._robot_reset, *objects] if robot_too else objects
+        calls: list[tuple[Any, Any, Any]] = [(cp.cpSpaceRemoveShape, space, shape) for shape, _, _ in resets]
+        # Contacts leave a position-correction velocity that Chipmunk applies at
+        # the start of the next step; integrating over dt = 0 clears it.
+        calls += [(cp.cpBodyUpdatePosition, body, 0.0) for _, body, _ in [self._robot_reset, *objects]]
+        counter = self._next_shape_id
+        for shape, _, shape_id in resets:
+            if shape_id != counter:
+                calls.append((cp.cpSpaceSetShapeIDCounter, space, shape_id))
+            calls.append((cp.cpSpaceAddShape, space, shape))
+            counter = shape_id + 1
+        if counter != self._next_shape_id:
+            calls.append((cp.cpSpaceSetShapeIDCounter, space, self._next_shape_id))
+        return calls
 
     def step(self, control: Sequence[float], duration: float) -> StepLog:
         """Push the robot with ``control`` = (fx, fy) [N] for ``duration`` [s].
@@ -642,109 +763,122 @@ class PymunkPropagator:
         if self._world is None:
             self._require_world()
         fx, fy, n, dt = checked_step(control, duration, self._max_force, self.substep)
+        awake = self._awake_objects()
         if not self.exact:
-            return self._run(fx, fy, n, dt, momentum=False)
-        start = self._pending if self._pending is not None else None
-        self._pending = None
-        self._clear_caches()
+            return self._run(fx, fy, n, dt, awake, momentum=False)
+        start = self._start
+        self._clear_caches(awake)
         if not self._momentum:
-            return self._run(fx, fy, n, dt, momentum=False)
-        if start is None:
-            start = self.get_state().tolist()
-        log = self._run(fx, fy, n, dt, momentum=True)
+            return self._run(fx, fy, n, dt, awake, momentum=False)
+        log = self._run(fx, fy, n, dt, awake, momentum=True)
         hits = self._robot_hits
         if len(hits) > 1 and any(h >= 0 for h in hits):
             # The robot touched an object and something else: split its impulse
-            # contact by contact.
-            # Rerun the very same step (from the same canonical start) with the callbacks.
+            # contact by contact. Rerun the very same step (from the same start)
+            # with the callbacks.
             self.set_state(start)
-            self._pending = None
-            self._clear_caches()
+            awake = self._awake_objects()
+            self._clear_caches(awake)
             self._use_callbacks(True)
             try:
-                log = self._run(fx, fy, n, dt, momentum=False)
+                log = self._run(fx, fy, n, dt, awake, momentum=False)
             finally:
                 self._use_callbacks(False)
         return log
 
-    def _run(self, fx: float, fy: float, n: int, dt: float, *, momentum: bool) -> StepLog:
+    def _awake_objects(self) -> list[int]:
+        """The moving objects that are not quiet, in index order (listed again after a quiet object woke up)."""
+        if self._awake is None:
+            quiet = self._quiet
+            self._awake = [i for i in self._moving if not quiet[i]]
+            self._awake_set = frozenset(self._awake)
+            # _clear_caches's C calls for these objects, without and with the robot's shape.
+            self._reset_plans: list[list[tuple[Any, Any, Any]] | None] = [None, None]
+            # The velocity entries of the quiet objects (set_state checks them at once).
+            speeds = [k for i in self._moving if quiet[i] for k in range(self._offsets[i] + 3, self._offsets[i] + 6)]
+            self._resting_speeds = operator.itemgetter(*speeds) if speeds else None
+        return self._awake
+
+    def _run(self, fx: float, fy: float, n: int, dt: float, awake: list[int], *, momentum: bool) -> StepLog:
         """Run ``n`` sub-steps of ``dt`` [s] with the robot force (fx, fy) [N].
 
         With ``momentum``, the robot's contact impulse in each sub-step is read off
         its momentum balance, ``m·Δv − f·dt`` (the robot feels only the control,
         the drag and its contacts), and summed for the one object it touched;
-        otherwise the contact callbacks add it up contact by contact.
+        otherwise the contact callbacks add it up contact by contact. Afterwards
+        the ``awake`` objects and those anything touched are compared with their
+        start (one batch read of every body).
         """
-        # The hot loop calls Chipmunk's C functions directly (through pymunk's cffi
-        # module): pymunk's property wrappers cost about as much as the physics.
-        cp = chipmunk.lib
         impulses = self._impulses
-        for i in range(len(impulses)):
-            impulses[i] = 0.0
-        self._robot_hits.clear()
+        impulses[:] = self._no_impulses
+        hits = self._robot_hits
+        hits.clear()
         touched_now = self._touched_now
         touched_now.clear()
         self._touched_fixed = self._fixed_contacts > 0
-        get_position, get_velocity = cp.cpBodyGetPosition, cp.cpBodyGetVelocity
-        set_force, space_step = cp.cpBodySetForce, cp.cpSpaceStep
-        moving_bodies = self._moving_bodies
-        robot = chipmunk.body(self._robot)
-        space = chipmunk.space(self._space)
+        # The hot loop reads and writes the robot's body in place (see
+        # chipmunk.LAYOUT): pymunk's property wrappers cost about as much as the
+        # physics, and even a C call per access several times the arithmetic here.
+        space_step, space, robot, mass, at_x, at_y, at_vx, at_vy, at_fx, at_fy = self._loop
         drag = self._drag
-        mass = self._robot.mass
-        p = get_position(robot)
-        px, py = p.x, p.y
-        v = get_velocity(robot)
-        vx, vy = v.x, v.y
+        # Chipmunk's position of a body is its transform's translation: the same
+        # value up to the sign of a zero, which a path length does not see.
+        px, py = robot[at_x], robot[at_y]
+        vx, vy = robot[at_vx], robot[at_vy]
         distance = 0.0
+        pushed = 0.0
+        floor = _IMPULSE_FLOOR
         hypot = math.hypot
-        trace = [(vx, vy, 0.0, 0.0)]  # robot velocity after each sub-step, and the force that led there
         for _ in range(n):
-            ax, ay = fx - drag * vx, fy - drag * vy
-            set_force(robot, (ax, ay))
+            # Chipmunk clears the force after every step.
+            robot[at_fx] = ax = fx - drag * vx
+            robot[at_fy] = ay = fy - drag * vy
             space_step(space, dt)
-            p = get_position(robot)
-            distance += hypot(p.x - px, p.y - py)
-            px, py = p.x, p.y
-            v = get_velocity(robot)
-            vx, vy = v.x, v.y
-            trace.append((vx, vy, ax, ay))
-        hits = self._robot_hits
+            x, y = robot[at_x], robot[at_y]
+            distance += hypot(x - px, y - py)
+            px, py = x, y
+            wx, wy = robot[at_vx], robot[at_vy]
+            if momentum:
+                # Chipmunk adds f/m·dt to the velocity, then the contact impulses over m.
+                j = hypot(mass * (wx - vx - ax / mass * dt), mass * (wy - vy - ay / mass * dt))
+                if j > floor:
+                    pushed += j
+            vx, vy = wx, wy
         if momentum and len(hits) == 1:
             (touched,) = hits
             if touched >= 0:
-                # Chipmunk adds f/m·dt to the velocity, then the contact impulses over m.
-                pushed = 0.0
-                for (ux, uy, _, _), (wx, wy, ax, ay) in itertools.pairwise(trace):
-                    j = hypot(mass * (wx - ux - ax / mass * dt), mass * (wy - uy - ay / mass * dt))
-                    if j > _IMPULSE_FLOOR:
-                        pushed += j
                 impulses[touched] = pushed
+        state = self._states.read()[self._read_index]
+        if self._frozen_index is not None:
+            state[self._frozen_index] = self._frozen_values
+        start = self._start
         displacements = [0.0] * len(impulses)
-        motion, stirred, quiet = self._motion, self._stirred, self._quiet
-        get_angle, get_spin = cp.cpBodyGetAngle, cp.cpBodyGetAngularVelocity
-        for i, body in zip(self._moving, moving_bodies, strict=True):
-            touched = i in touched_now
-            if quiet[i] and not touched:
-                continue  # nothing acted on it: it is where it was, at rest
-            q, u = get_position(body), get_velocity(body)
-            end = (q.x, q.y, get_angle(body), u.x, u.y, get_spin(body))
-            start = motion[i]
-            displacements[i] = hypot(end[0] - start[0], end[1] - start[1])
-            if end != start or start[3] or start[4] or start[5]:
+        stirred, quiet, offsets = self._stirred, self._quiet, self._offsets
+        exact = self.exact
+        # Quiet objects nothing touched are where they were, at rest: skipped.
+        if touched_now <= self._awake_set:
+            objects = awake
+        else:
+            objects = [*awake, *(i for i in touched_now if quiet.get(i, False))]
+        for i in objects:
+            k = offsets[i]
+            end = state[k : k + 6].tolist()
+            begin = start[k : k + 6]
+            if not isinstance(begin, list):
+                begin = begin.tolist()
+            displacements[i] = hypot(end[0] - begin[0], end[1] - begin[1])
+            if end != begin or begin[3] or begin[4] or begin[5]:
                 stirred[i] = True
             # (Without the exact mode's cache resets a lasting contact begins only once.)
-            quiet[i] = self.exact and not (stirred[i] or touched)
-            motion[i] = end
+            still = exact and not (stirred[i] or i in touched_now)
+            if still != quiet[i]:
+                quiet[i] = still
+                self._awake = None
+        self._start = self._current = state
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
-        # Values are finite floats computed here: skip pydantic validation on the hot path.
-        return StepLog.unchecked(
-            robot_distance=distance,
-            displacements=tuple(displacements),
-            impulses=tuple(impulses),
-            touched_fixed=self._touched_fixed,
-        )
+        # Values are finite floats computed here: a StepLog is not validated on construction.
+        return StepLog(distance, tuple(displacements), tuple(impulses), self._touched_fixed)
 
     # -- queries ------------------------------------------------------------
 
