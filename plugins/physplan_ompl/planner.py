@@ -52,6 +52,7 @@ from physplan.models import (
     ActionOutcome,
     ActionStatus,
     Application,
+    Constraint,
     ControlProblem,
     ConvexShape,
     MotionProblem,
@@ -61,11 +62,18 @@ from physplan.models import (
     World,
     disc_polygon_clearance,
     penetration_depth,
+    planar,
     shape_at,
 )
 from physplan.plugin.protocols import Propagator
 
 __all__ = ["ALGORITHMS", "COORDINATES", "OmplMotionPlanner"]
+
+
+def _planar(request: MotionRequest) -> World:
+    """The request's world, which must be planar."""
+    return planar(request.world, f"{request.action}: OMPL's control planners")
+
 
 ALGORITHMS: dict[str, str] = {
     "kpiece1": "KPIECE1",
@@ -154,7 +162,7 @@ class _Layout:
     """
 
     def __init__(self, request: MotionRequest, moving: Sequence[str]) -> None:
-        world = request.world
+        world = _planar(request)
         slots = list(_ROBOT_SLOTS)
         self.object_offsets: tuple[int, ...] = ()
         for name in moving:
@@ -253,7 +261,7 @@ class OmplMotionPlanner:
         family, or a projection that names an object when the problem moves none.
         """
         started = time.perf_counter()
-        world = request.world
+        world = _planar(request)
         if not isinstance(problem, ControlProblem):
             raise PlanningError(
                 f"{request.action}: OMPL's control planners solve control problems, not {problem.family or '?'} ones"
@@ -285,6 +293,7 @@ class OmplMotionPlanner:
             geometry=geometry,
             goal_distance=goal_distance,
             projection=projection,
+            constraints=problem.constraints,
             outcome=outcome,
         )
 
@@ -315,6 +324,7 @@ class OmplMotionPlanner:
         geometry: _Geometry,
         goal_distance: Callable[[Sequence[float]], float],
         projection: Sequence[int],
+        constraints: Sequence[Constraint],
         outcome: _Outcome,
     ) -> ActionOutcome:
         import ompl.base as ob
@@ -327,6 +337,7 @@ class OmplMotionPlanner:
             geometry=geometry,
             goal_distance=goal_distance,
             projection=projection,
+            constraints=constraints,
         )
         budget = request.budget
         time_limit = request.time_limit
@@ -349,8 +360,9 @@ class OmplMotionPlanner:
             if timed_out:
                 message = f"no path within {time_limit:g} s ({problem.calls} propagations){problem.diverged()}"
                 return outcome.finish(ActionStatus.TIMEOUT, message=message)
-            message = f"no path within the budget of {budget} propagations{problem.diverged()}"
-            return outcome.finish(ActionStatus.NO_PATH, message=message)
+            failed, why = problem.blame()
+            message = f"no path within the budget of {budget} propagations{problem.diverged()}{why}"
+            return outcome.finish(failed, message=message)
         states, pieces = problem.solution()
         if goal_distance(states[-1]) >= self.goal_tolerance:  # defensive: OMPL said exact
             return outcome.finish(ActionStatus.NO_PATH, message="the planner's path does not reach the goal")
@@ -374,10 +386,17 @@ class _ControlProblem:
         geometry: _Geometry,
         goal_distance: Callable[[Sequence[float]], float],
         projection: Sequence[int],
+        constraints: Sequence[Constraint] = (),
     ) -> None:
         import ompl.base as ob
         import ompl.control as oc
         import ompl.util as ou
+
+        self.constraints = tuple(constraints)
+        self.rejected = 0
+        """States the validity checker refused, for any reason."""
+        self.broken = [0] * len(self.constraints)
+        """States each constraint refused."""
 
         if planner.quiet:
             ou.setLogLevel(ou.LOG_ERROR)
@@ -391,10 +410,10 @@ class _ControlProblem:
         self.calls = 0
         self.non_finite = 0
         self.first_non_finite = ""
-        self.limit = request.world.robot.max_force
+        self.limit = _planar(request).robot.max_force
         dim = self.dim = layout.dim
         space = ob.RealVectorStateSpace(dim + 1)
-        space.setBounds(_state_bounds(ob, request.world, layout, planner.max_speed))
+        space.setBounds(_state_bounds(ob, _planar(request), layout, planner.max_speed))
         controls = oc.RealVectorControlSpace(space, 2)
         force_bounds = ob.RealVectorBounds(2)
         force_bounds.setLow(-self.limit)
@@ -468,7 +487,7 @@ class _ControlProblem:
             return
         k = next(i for i, v in enumerate(values) if not math.isfinite(v))
         entry = layout.slots[k]
-        self.first_non_finite = f"entry {entry} ({self.request.world.state_owner(entry)}) = {values[k]!r}"
+        self.first_non_finite = f"entry {entry} ({_planar(self.request).state_owner(entry)}) = {values[k]!r}"
 
     def diverged(self) -> str:
         """A sentence for a failure message when the propagator produced non-finite states ('' if it never did)."""
@@ -481,9 +500,30 @@ class _ControlProblem:
 
     def _valid(self, state: object, geometry: _Geometry, layout: _Layout) -> bool:
         dim = self.dim
-        if state[dim] > 0.5:  # type: ignore[index]
+        reduced = [state[i] for i in range(dim)]  # type: ignore[index]
+        if state[dim] > 0.5 or not _state_ok(reduced, geometry, layout):  # type: ignore[index]
+            self.rejected += 1
             return False
-        return _state_ok([state[i] for i in range(dim)], geometry, layout)  # type: ignore[index]
+        if self.constraints:
+            full = layout.expand(reduced)
+            for k, constraint in enumerate(self.constraints):
+                if not constraint.valid(full):
+                    self.broken[k] += 1
+                    self.rejected += 1
+                    return False
+        return True
+
+    def blame(self) -> tuple[ActionStatus, str]:
+        """The status of a failed search and a sentence for its message: a constraint that refused at least half
+        the states the search refused is what kept it from the goal (a held object slipped)."""
+        if not self.rejected or not self.constraints:
+            return ActionStatus.NO_PATH, ""
+        k = max(range(len(self.constraints)), key=self.broken.__getitem__)
+        if 2 * self.broken[k] < self.rejected:
+            return ActionStatus.NO_PATH, ""
+        constraint = self.constraints[k]
+        share = 100 * self.broken[k] / self.rejected
+        return constraint.status, f"; {constraint.name} in {share:.0f} % of the states the search refused"
 
     def solution(self) -> tuple[list[list[float]], list[tuple[tuple[float, float], int]]]:
         """The solution path's states (reduced) and its pieces: (clipped force, number of steps)."""
@@ -611,7 +651,7 @@ class _Outcome:
             propagations=self.propagations,
             planning_time=time.perf_counter() - self.started,
             object=self.subject,
-            object_index=None if self.subject is None else request.world.movable_index(self.subject),
+            object_index=None if self.subject is None else _planar(request).movable_index(self.subject),
             message=message,
         )
 
@@ -644,7 +684,7 @@ def _play_back(
             else:
                 full_states.append(layout.expand(layout.reduce(propagator.get_state().tolist())))
             controls.append(force)
-    applications = _applications(request.world, full_states, controls, logs, step)
+    applications = _applications(_planar(request), full_states, controls, logs, step)
     return outcome.finish(
         ActionStatus.SOLVED,
         states=full_states,

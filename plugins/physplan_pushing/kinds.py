@@ -20,6 +20,7 @@ from physplan.models import (
     MotionRequest,
     Refusal,
     Role,
+    planar,
 )
 from physplan.plugin.protocols import Propagator
 
@@ -106,8 +107,9 @@ class MoveKind:
     def problem(self, request: MotionRequest) -> ControlProblem:
         """The goal distance to the target region; no object moves (every box is an obstacle)."""
         target = _role(request, "target")
+        world = planar(request.world, f"{request.action}: a move")
         try:
-            goal = MoveGoal(request.world.region(target))
+            goal = MoveGoal(world.region(target))
         except KeyError:
             raise PlanningError(f"{request.action}: target {target!r} is not a region of the world") from None
 
@@ -137,7 +139,7 @@ class PushKind:
         the world's g, or its given minimum push force) is refused as too heavy:
         impacts could still nudge it in a simulation, which is not a push.
         """
-        world = request.world
+        world = planar(request.world, f"{request.action}: a push")
         obj = _role(request, "object")
         critical = request.roles_all("critical")
         if not critical:

@@ -50,12 +50,14 @@ from physplan.models import (
     Box,
     Disc,
     Polygon,
+    Scene,
     StepLog,
     World,
     bounding_radius,
     convex_pieces,
     footprint,
     mean_radius,
+    planar,
 )
 from physplan.physics.checks import checked_state, checked_step
 from physplan.physics.limits import integration_problems
@@ -129,12 +131,13 @@ class PybulletPropagator:
 
     # -- building -----------------------------------------------------------
 
-    def reset(self, world: World) -> None:
+    def reset(self, world: World | Scene) -> None:
         """Build the simulation of ``world`` at its start state; nothing is frozen.
 
         :raises PhysicsError: for an unsupported shape, a body outside the bounds,
             or bodies that overlap, naming the body.
         """
+        world = planar(world, f"propagator {type(self).__name__}")
         problems = integration_problems(world, substep=self.substep)
         if problems:
             raise PhysicsError(str(problems[0]))

@@ -46,5 +46,5 @@ def physplan_register_propagators(registry: Registry[Propagator]) -> None:
         unavailable=problem(),
         options=PymunkOptions,
         description="pymunk 2-D top-down physics (floor friction by pivot/gear joints)",
-        capabilities={"2d", "freeze", "exact-state", "reference"},
+        capabilities={"planar", "attach", "grasp", "freeze", "exact-state", "reference"},
     )

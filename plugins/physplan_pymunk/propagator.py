@@ -23,6 +23,17 @@ Model (shared with the pybullet propagator, so a World behaves alike in both):
 
 - A frozen object is rebuilt as a static body: no joints, no integration, still
   an obstacle. :meth:`PymunkPropagator.freeze` rebuilds the space.
+- Links (capabilities ``attach`` and ``grasp``): a pivot joint between the
+  robot and an object holds the object's centre at its offset from the
+  robot's centre (the robot never turns, so the offset is fixed), free to turn
+  about it, up to a force limit; robot and object do not collide while linked.
+  ``attach`` (a tow hook) leaves the object on the floor, with its friction;
+  ``grasp`` lifts it: its floor joints go slack and the joint holds what the
+  grip's friction leaves once the weight is held, √(F² − (m·g)²) (a friction
+  cone; an object whose weight exceeds F is not lifted and gets no joint: it
+  stays on the floor, and the grip has slipped). A linked object is never
+  quiet; its joint's impulse counts in the step log's ``impulses`` and its
+  accumulated impulse is zeroed before each step (history independence).
 - The contact impulse the robot gives an object is, sub-step by sub-step, the
   robot's own momentum balance ``|m·Δv − f·dt|`` when the robot touched that one
   object and nothing else during the step; when it touched an object and any
@@ -75,7 +86,7 @@ import numpy as np
 import numpy.typing as npt
 import pymunk
 from physplan.errors import PhysicsError
-from physplan.models import Box, Disc, Polygon, StepLog, World, convex_pieces, mean_radius
+from physplan.models import Box, Disc, Polygon, Scene, StepLog, World, convex_pieces, mean_radius, planar
 from physplan.physics.checks import checked_state, checked_step
 from physplan.physics.limits import integration_problems
 
@@ -134,12 +145,13 @@ class PymunkPropagator:
 
     # -- building -----------------------------------------------------------
 
-    def reset(self, world: World) -> None:
+    def reset(self, world: World | Scene) -> None:
         """Build the simulation of ``world`` at its start state; nothing is frozen.
 
         :raises PhysicsError: for an unsupported shape, a body outside the bounds,
             or bodies that overlap, naming the body.
         """
+        world = planar(world, f"propagator {type(self).__name__}")
         problems = integration_problems(world, substep=self.substep)
         if problems:
             raise PhysicsError(str(problems[0]))
@@ -163,6 +175,8 @@ class PymunkPropagator:
         ]
         self._frozen: set[int] = set()
         self._frozen_state: dict[int, npt.NDArray[np.float64]] = {}
+        # Links to the robot: object index -> (kind, joint force limit or None when not lifted, offset).
+        self._link_specs: dict[int, tuple[str, float | None, tuple[float, float]]] = {}
         try:
             self._build(np.array(world.initial_state(), dtype=np.float64))
             self._check_placement(world)
@@ -198,6 +212,9 @@ class PymunkPropagator:
         self._add_movables(world, values, friction)
         self._add_robot(world, values, friction)
         self._track_moving(values)
+        self._links: dict[int, tuple[pymunk.Constraint, Any, Any]] = {}
+        for i in sorted(self._link_specs):
+            self._make_link(i)
 
     def _add_fixed_obstacles(self, world: World, friction: float) -> None:
         """Fixed obstacles and the bound walls: static shapes, added first and in a fixed order."""
@@ -665,6 +682,9 @@ class PymunkPropagator:
                 raise PhysicsError(
                     f"cannot freeze {name!r}: not a movable object (movable: {', '.join(self._names) or 'none'})"
                 ) from None
+        linked = sorted(self._names[i] for i in wanted & set(self._link_specs))
+        if linked:
+            raise PhysicsError(f"cannot freeze {', '.join(linked)}: joined to the robot")
         if wanted == self._frozen:
             return
         state = self.get_state()
@@ -679,6 +699,89 @@ class PymunkPropagator:
     def frozen(self) -> frozenset[str]:
         """Names of the frozen objects."""
         return frozenset(self._names[i] for i in self._frozen)
+
+    # -- links to the robot -------------------------------------------------
+
+    def attach(self, name: str, max_force: float) -> None:
+        """Join object ``name`` to the robot as they stand now (a tow hook), transmitting at most ``max_force`` [N].
+
+        :raises PhysicsError: for an unknown or frozen object, a non-positive force, or an object already linked.
+        """
+        self._link(name, "attach", max_force)
+
+    def detach(self, name: str) -> None:
+        """Remove the tow hook to ``name`` (nothing if there is none)."""
+        self._unlink(name, "attach")
+
+    def grasp(self, name: str, max_force: float) -> None:
+        """Take object ``name`` into the robot's grip, as they stand now, the grip's friction holding ``max_force`` [N].
+
+        The object is lifted off the floor (its floor friction goes slack) and
+        held with what the grip leaves once its weight is held,
+        √(F² − (m·g)²); an object whose weight exceeds ``max_force`` is not
+        lifted and stays where it is, on the floor.
+
+        :raises PhysicsError: for an unknown or frozen object, a non-positive force, or an object already linked.
+        """
+        self._link(name, "grasp", max_force)
+
+    def release(self, name: str) -> None:
+        """Put object ``name`` down where it is (its floor friction back); nothing if it is not held."""
+        self._unlink(name, "grasp")
+
+    def _link(self, name: str, kind: str, max_force: float) -> None:
+        world = self._require_world()
+        i = self._index.get(name)
+        if i is None:
+            raise PhysicsError(f"cannot {kind} {name!r}: not a movable object (movable: {', '.join(self._names)})")
+        if i in self._frozen:
+            raise PhysicsError(f"cannot {kind} {name!r}: it is frozen")
+        if not (math.isfinite(max_force) and max_force > 0):
+            raise PhysicsError(f"cannot {kind} {name!r}: the force limit must be a positive number of newtons")
+        if i in self._link_specs:
+            raise PhysicsError(f"cannot {kind} {name!r}: it is already joined to the robot")
+        state = self.get_state()
+        k = self._offsets[i]
+        offset = (float(state[k] - state[0]), float(state[k + 1] - state[1]))
+        limit: float | None = max_force
+        if kind == "grasp":
+            weight = world.movable[i].mass * world.gravity
+            limit = math.sqrt(max_force * max_force - weight * weight) if max_force > weight else None
+        self._link_specs[i] = (kind, limit, offset)
+        self._make_link(i)
+
+    def _make_link(self, i: int) -> None:
+        """The joint of link ``i`` in the current space (a lifted object's floor joints go slack)."""
+        kind, limit, offset = self._link_specs[i]
+        lifted = kind == "grasp" and limit is not None
+        pivot, gear = self._pivots[i], self._gears[i]
+        if pivot is not None and gear is not None:
+            pivot.max_force = 0.0 if lifted else self._push_force[i]
+            gear.max_force = 0.0 if lifted else self._push_torque[i]
+        self._quiet[i] = False
+        self._awake = None
+        if limit is None:
+            return  # too heavy to lift: the grip holds nothing, the object stays on the floor
+        joint = pymunk.PivotJoint(self._robot, self._bodies[i], offset, (0.0, 0.0))
+        joint.max_force = limit
+        joint.collide_bodies = False
+        self._space.add(joint)
+        pointer = chipmunk.constraint(joint)
+        self._links[i] = (joint, pointer, chipmunk.floats(pointer))
+
+    def _unlink(self, name: str, kind: str) -> None:
+        self._require_world()
+        i = self._index.get(name)
+        if i is None or i not in self._link_specs or self._link_specs[i][0] != kind:
+            return
+        del self._link_specs[i]
+        link = self._links.pop(i, None)
+        if link is not None:
+            self._space.remove(link[0])
+        pivot, gear = self._pivots[i], self._gears[i]
+        if pivot is not None and gear is not None:
+            pivot.max_force = self._push_force[i]
+            gear.max_force = self._push_torque[i]
 
     # -- stepping -----------------------------------------------------------
 
@@ -764,6 +867,8 @@ class PymunkPropagator:
             self._require_world()
         fx, fy, n, dt = checked_step(control, duration, self._max_force, self.substep)
         awake = self._awake_objects()
+        if self._links:
+            return self._linked_step(fx, fy, n, dt, awake)
         if not self.exact:
             return self._run(fx, fy, n, dt, awake, momentum=False)
         start = self._start
@@ -785,6 +890,21 @@ class PymunkPropagator:
             finally:
                 self._use_callbacks(False)
         return log
+
+    def _linked_step(self, fx: float, fy: float, n: int, dt: float, awake: list[int]) -> StepLog:
+        """A step with links to the robot: contact impulses by callback, the joints' read after each sub-step."""
+        if self.exact:
+            self._clear_caches(awake)
+        at_pivot = self._joint_fields[0]
+        for _, _, memory in self._links.values():
+            memory[at_pivot] = memory[at_pivot + 1] = 0.0
+        if self._momentum:
+            self._use_callbacks(True)
+        try:
+            return self._run(fx, fy, n, dt, awake, momentum=False)
+        finally:
+            if self._momentum:
+                self._use_callbacks(False)
 
     def _awake_objects(self) -> list[int]:
         """The moving objects that are not quiet, in index order (listed again after a quiet object woke up)."""
@@ -829,11 +949,15 @@ class PymunkPropagator:
         pushed = 0.0
         floor = _IMPULSE_FLOOR
         hypot = math.hypot
+        links = [(i, pointer) for i, (_, pointer, _) in self._links.items()]
+        joint_impulse = chipmunk.lib.cpConstraintGetImpulse
         for _ in range(n):
             # Chipmunk clears the force after every step.
             robot[at_fx] = ax = fx - drag * vx
             robot[at_fy] = ay = fy - drag * vy
             space_step(space, dt)
+            for i, pointer in links:
+                impulses[i] += joint_impulse(pointer)
             x, y = robot[at_x], robot[at_y]
             distance += hypot(x - px, y - py)
             px, py = x, y
@@ -870,7 +994,7 @@ class PymunkPropagator:
             if end != begin or begin[3] or begin[4] or begin[5]:
                 stirred[i] = True
             # (Without the exact mode's cache resets a lasting contact begins only once.)
-            still = exact and not (stirred[i] or i in touched_now)
+            still = exact and not (stirred[i] or i in touched_now or i in self._link_specs)
             if still != quiet[i]:
                 quiet[i] = still
                 self._awake = None

@@ -38,6 +38,7 @@ from physplan.models import (
     StepLog,
     Trajectory,
     World,
+    planar,
 )
 from physplan.plugin.protocols import Propagator
 
@@ -48,6 +49,12 @@ from physplan_tracking.push import plan_push, track_push
 from physplan_tracking.shapes import footprint, overlap
 
 __all__ = ["FALLBACKS", "TrackingPlanner"]
+
+
+def _planar(request: MotionRequest) -> World:
+    """The request's world, which must be planar."""
+    return planar(request.world, f"{request.action}: 'track'")
+
 
 FALLBACKS = ("kpiece1", "none")
 """What a failed tracking falls back to: the ``kpiece1`` motion planner, or nothing."""
@@ -123,7 +130,7 @@ class TrackingPlanner:
         that is not a whole number of propagation steps.
         """
         started = time.perf_counter()
-        world = request.world
+        world = _planar(request)
         action = request.action
         if len(request.state) != world.state_size:
             raise PlanningError(f"{action}: state has {len(request.state)} values, the world needs {world.state_size}")
@@ -275,7 +282,7 @@ def _move_goal(request: MotionRequest) -> MoveGoal:
     if target is None:
         raise PlanningError(f"{request.action}: a move needs a 'target' role")
     try:
-        return MoveGoal(request.world.region(target))
+        return MoveGoal(_planar(request).region(target))
     except KeyError:
         raise PlanningError(f"{request.action}: target {target!r} is not a region of the world") from None
 
@@ -286,7 +293,7 @@ def _push_goal(request: MotionRequest) -> tuple[str, PushGoal]:
     if obj is None or not critical:
         raise PlanningError(f"{request.action}: a push needs an 'object' and at least one 'critical' role")
     try:
-        return obj, PushGoal(request.world, obj, critical)
+        return obj, PushGoal(_planar(request), obj, critical)
     except KeyError as exc:
         raise PlanningError(f"{request.action}: {exc.args[0]!r} is not an object or region of the world") from None
 
@@ -348,12 +355,12 @@ class _Result:
                 controls=tuple(controls),
                 durations=(step,) * len(controls),
             ),
-            applications=_applications(request.world, states, controls, logs, step),
+            applications=_applications(_planar(request), states, controls, logs, step),
             end_state=end,
             propagations=self.propagations,
             planning_time=time.perf_counter() - self.started,
             object=self.pushed,
-            object_index=None if self.pushed is None else request.world.movable_index(self.pushed),
+            object_index=None if self.pushed is None else _planar(request).movable_index(self.pushed),
             message=message,
         )
 

@@ -21,7 +21,7 @@ from collections.abc import Iterable, Sequence
 from typing import Any
 
 from physplan.errors import CapabilityError, DomainError
-from physplan.models import ActionSchema, CostSchema, KindSpec, Scenario, TaskPlan, World
+from physplan.models import ActionSchema, CostSchema, KindSpec, Scenario, Scene, TaskPlan, World
 from physplan.plugin.manager import get_plugin_manager
 from physplan.plugin.registry import Component, capability_of
 
@@ -109,7 +109,7 @@ def _check_roles(schema: ActionSchema, spec: KindSpec, where: str) -> None:
             raise DomainError(f"{where} binds role {role.name!r} {bound} times; kind {schema.kind!r} takes one")
 
 
-def _entity_problem(world: World, entity: str, value: str) -> str:
+def _entity_problem(world: World | Scene, entity: str, value: str) -> str:
     """Why ``value`` is not a ``entity`` of ``world`` ('' when it is)."""
     if entity == "robot":
         return "" if value == world.robot.name else f"it is not the robot ({world.robot.name!r})"
@@ -151,8 +151,8 @@ def _check_values(scenario: Scenario, plans: Sequence[TaskPlan], specs: dict[str
                     )
 
 
-def world_needs(world: World) -> frozenset[str]:
-    """The propagator capabilities a world needs to be simulated at all (``planar`` for today's worlds)."""
+def world_needs(world: World | Scene) -> frozenset[str]:
+    """The propagator capabilities a world needs to be simulated at all (``planar``; a scene: ``3d``, ...)."""
     return frozenset(world.needs)
 
 

@@ -6,7 +6,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from physplan.errors import DomainError, PlanningError
-from physplan.models import GroundAction, MotionRequest, Scenario, World
+from physplan.models import GroundAction, MotionRequest, Scenario, Scene, World
 
 __all__ = ["motion_request", "resolve_roles", "scenario_world"]
 
@@ -27,7 +27,7 @@ def resolve_roles(scenario: Scenario, action: GroundAction) -> tuple[str | None,
     return schema.kind, tuple((role.role, binding[role.parameter]) for role in schema.roles)
 
 
-def scenario_world(scenario: Scenario) -> World:
+def scenario_world(scenario: Scenario) -> World | Scene:
     """The scenario's physical world.
 
     :raises PlanningError: for a task-level-only scenario (no world to simulate).

@@ -67,7 +67,9 @@ def scenario_summary(scenario: Scenario) -> dict[str, Any]:
         "actions": [_action_summary(a) for a in domain.actions],
         "world": None,
     }
-    if world is not None:
+    if world is not None and not isinstance(world, World):
+        summary["world"] = world.model_dump(mode="json")  # a scene in space: its model as it is
+    elif world is not None:
         summary["regions"] = [
             {
                 "name": r.name,

@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 import click
 
 from physplan.files import check_output
-from physplan.models import Report
+from physplan.models import Report, World
 
 __all__ = ["Drawings", "check_drawings", "drawing_options", "write_drawings"]
 
@@ -97,7 +97,7 @@ def write_drawings(report: Report, drawings: Drawings, say: Callable[[str], None
     from physplan.report.html import write_html
     from physplan.report.plot import plot_report
 
-    if drawings.plot is not None and report.world is not None and report.evaluations:
+    if drawings.plot is not None and isinstance(report.world, World) and report.evaluations:
         began = time.perf_counter()
         plot_report(report.world, report, drawings.plot)
         say(f"plot written to {drawings.plot} ({time.perf_counter() - began:.1f} s)")

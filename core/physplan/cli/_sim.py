@@ -18,7 +18,7 @@ from physplan.cli import cli
 from physplan.cli._options import overrides_option
 from physplan.errors import PhysicsError, ScenarioError
 from physplan.knowledge.load import load_scenario
-from physplan.models import StepLog, World
+from physplan.models import StepLog, World, planar
 from physplan.plugin.lookup import select
 
 __all__ = ["MAX_SECONDS", "SimulationResult", "simulate"]
@@ -168,6 +168,7 @@ def sim(
             "has no physical world (task level only); physplan sim needs geometry and masses",
             source=str(loaded.source or scenario),
         )
+    world = planar(world, f"{loaded.source}: physplan sim")
     name = select("propagator", physics, needs={"planar"}, purpose="physplan sim").name
     options = {} if substep is None else {"substep": substep}
     result = simulate(world, name, force, seconds, options=options)

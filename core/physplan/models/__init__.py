@@ -87,6 +87,7 @@ if TYPE_CHECKING:
         RegionKind,
         Robot,
         World,
+        planar,
     )
 
 _LAZY: dict[str, str] = {
@@ -241,6 +242,7 @@ _LAZY: dict[str, str] = {
             "RegionKind",
             "Robot",
             "World",
+            "planar",
         ),
         "physplan.models.world",
     ),
@@ -337,6 +339,7 @@ __all__ = [
     "mean_radius",
     "merge_applications",
     "penetration_depth",
+    "planar",
     "point_polygon_distance",
     "shape_at",
 ]

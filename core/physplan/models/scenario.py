@@ -5,6 +5,7 @@ from __future__ import annotations
 from pydantic import Field
 
 from physplan.models._base import Finite, FrozenModel
+from physplan.models.scene import Scene
 from physplan.models.tasks import Domain, Problem
 from physplan.models.world import World
 
@@ -37,7 +38,9 @@ class Scenario(FrozenModel):
     id: str = Field(description="bundled name or file stem")
     source: str = Field(description="where it was read from (path or bundled name)")
     knowledge: str = Field("", description="name of the knowledge source that read it")
-    world: World | None = Field(None, description="geometry and physics; None for task-level-only input")
+    world: World | Scene | None = Field(
+        None, description="geometry and physics (planar, or a scene in space); None for task-level-only input"
+    )
     domain: Domain = Field(description="action schemas")
     problem: Problem = Field(description="objects, initial facts, goal alternatives")
     description: str = Field("", description="one-line human description")

@@ -22,6 +22,7 @@ __all__ = [
     "RegionKind",
     "Robot",
     "World",
+    "planar",
 ]
 
 GRAVITY = 9.81
@@ -254,3 +255,15 @@ class World(FrozenModel):
             if path.name == name:
                 return path
         raise KeyError(name)
+
+
+def planar(world: object, what: str = "this") -> World:
+    """``world`` if it is a planar :class:`World` (a scene in space is not).
+
+    :raises PlanningError: naming ``what`` needs the plane.
+    """
+    if isinstance(world, World):
+        return world
+    from physplan.errors import PlanningError
+
+    raise PlanningError(f"{what} needs a planar world, not a {type(world).__name__}")

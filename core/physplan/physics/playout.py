@@ -200,6 +200,8 @@ def play_action(
             request, _checked_outcome(outcome, request, motion.label).model_copy(update={"held": request.held})
         )
         if outcome.status is ActionStatus.SOLVED:
+            # The kind checks the outcome in the world as it is: nothing frozen, at the end state.
+            propagator.freeze([])
             propagator.set_state(outcome.end_state)
             solved = outcome
             checked = _guarded(

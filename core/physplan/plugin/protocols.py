@@ -32,6 +32,7 @@ if TYPE_CHECKING:
         Problem,
         Ranking,
         Scenario,
+        Scene,
         StepLog,
         TaskPlan,
         World,
@@ -149,8 +150,8 @@ class Propagator(Protocol):
     :meth:`set_state` before it hands a propagator to a motion planner.
     """
 
-    def reset(self, world: World) -> None:
-        """Build the simulation of ``world`` at its start state."""
+    def reset(self, world: World | Scene) -> None:
+        """Build the simulation of ``world`` at its start state (a propagator that cannot simulate it raises)."""
 
     def get_state(self) -> npt.NDArray[np.float64]:
         """The current state vector."""

@@ -112,6 +112,11 @@ def animate_report(report: Report, path: str | Path, *, frames: int = 90, fps: i
     world = report.world
     if world is None:
         raise PhysplanError(f"{path}: the report of {report.scenario!r} has no world to animate")
+    if not isinstance(world, World):
+        raise PhysplanError(
+            f"{path}: the report of {report.scenario!r} is of a scene in space; its pictures are the propagator's "
+            "renders (the pybullet arm propagator's `render`), not a planar animation"
+        )
     if not report.evaluations:
         raise PhysplanError(f"{path}: the report of {report.scenario!r} has no plan to animate ({report.message})")
     if not report.has_trajectories:

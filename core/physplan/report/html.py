@@ -17,7 +17,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 from physplan.files import write_atomically
-from physplan.models import PlanEvaluation, Report, Scenario
+from physplan.models import PlanEvaluation, Report, Scenario, World
 
 __all__ = ["check_html_path", "report_fragment", "report_page", "scenario_fragment", "write_html"]
 
@@ -146,6 +146,8 @@ def _plot(report: Report) -> str:
     """The trajectory plot as inline SVG in a figure with its caption; a note when it cannot be drawn."""
     if report.world is None:
         return "<p class='muted'>(no plot: the report has no world)</p>"
+    if not isinstance(report.world, World):
+        return "<p class='muted'>(no plot: the report is of a scene in space)</p>"
     from physplan.report.plot import draw_report, figure_svg
 
     svg = figure_svg(draw_report(report.world, report))
@@ -257,7 +259,7 @@ def scenario_fragment(scenario: Scenario, *, plot: bool = True) -> str:
         f"<style>{_STYLE}</style><div class='physplan'>",
         _table(f"scenario {scenario.id}", ["what", "value"], rows),
     ]
-    if world is not None:
+    if isinstance(world, World):
         bodies = [("robot", world.robot.name, f"{world.robot.mass:g} kg", f"max force {world.robot.max_force:g} N")]
         bodies += [
             (

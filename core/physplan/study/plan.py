@@ -25,7 +25,7 @@ from typing import Any
 from pydantic import Field
 
 from physplan.errors import PhysplanError, ScenarioError
-from physplan.models import FrozenModel, OptionValue, Report, RunOptions
+from physplan.models import FrozenModel, OptionValue, Report, RunOptions, planar
 from physplan.pipeline.run import reprice, run_with_scenario
 from physplan.plugin.lookup import select
 from physplan.plugin.protocols import Closeable
@@ -171,11 +171,13 @@ def plan_study(study: Study) -> StudyPlan:
             point = tuple(f"{key}={value!r}" for key, value in zip(keys, values, strict=True))
             at_point = load_with_overrides(where, point)
             assert at_point.world is not None
+            world = planar(at_point.world, f"{where}: perturbed studies") if study.perturb else None
             samples: list[tuple[int | None, tuple[str, ...]]] = [(None, point)]
             if study.perturb:
                 samples = []
                 for index in range(1, study.samples + 1):
-                    drawn = perturbations(at_point.world, study.perturb, seed=study.perturb_seed, sample=index)
+                    assert world is not None
+                    drawn = perturbations(world, study.perturb, seed=study.perturb_seed, sample=index)
                     overrides = merge_overrides(point, drawn)
                     load_with_overrides(where, overrides)  # a draw out of a property's range fails now
                     samples.append((index, overrides))

@@ -74,6 +74,7 @@ from physplan.models import (
     Robot,
     World,
     footprint,
+    planar,
 )
 from physplan.plugin.protocols import MotionPlanner, Propagator
 from physplan.testing._kit import ConformanceKit
@@ -205,8 +206,8 @@ class MotionPlannerConformance(ConformanceKit):
     def _ready(self, request: MotionRequest) -> Any:
         """A fresh propagator as the core hands it over: reset with the world, set to the request's state."""
         propagator = self._propagator()
-        propagator.reset(request.world)
-        if len(request.state) == request.world.state_size:
+        propagator.reset(planar(request.world))
+        if len(request.state) == planar(request.world).state_size:
             propagator.set_state(request.state)
         return propagator
 
@@ -252,7 +253,7 @@ class MotionPlannerConformance(ConformanceKit):
             raise AssertionError(f"a 1 m free move was not solved within {BUDGET} propagations: {outcome.message}")
         _consistent(outcome, request)
         x, y = outcome.end_state[:2]
-        target = request.world.region("target").pose
+        target = planar(request.world).region("target").pose
         if not (abs(x - target.x) <= 0.5 + 1e-3 and abs(y - target.y) <= 0.5 + 1e-3):
             raise AssertionError(f"the move ended with the robot at ({x:.3f}, {y:.3f}) m, outside the target")
         if outcome.end_state[4:6] != request.state[4:6]:
@@ -333,10 +334,12 @@ def _consistent(outcome: ActionOutcome, request: MotionRequest) -> None:
         raise AssertionError("end_state is not the trajectory's last state")
     if not len(trajectory.controls) == len(trajectory.durations) == len(trajectory.states) - 1:
         raise AssertionError("a trajectory needs one control and one duration per step between states")
-    limit = request.world.robot.max_force * (1 + 1e-9)
+    limit = planar(request.world).robot.max_force * (1 + 1e-9)
     for fx, fy in trajectory.controls:
         if math.hypot(fx, fy) > limit:
-            raise AssertionError(f"control ({fx:.3g}, {fy:.3g}) N exceeds max_force {request.world.robot.max_force} N")
+            raise AssertionError(
+                f"control ({fx:.3g}, {fy:.3g}) N exceeds max_force {planar(request.world).robot.max_force} N"
+            )
     if any(d <= 0 for d in trajectory.durations):
         raise AssertionError("a control duration is not positive")
     applied = sum(a.duration for a in outcome.applications)
