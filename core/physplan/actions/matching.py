@@ -18,7 +18,7 @@ components that would do.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
-from typing import Any
+from typing import Any, Literal
 
 from physplan.errors import CapabilityError, DomainError
 from physplan.models import ActionSchema, CostSchema, KindSpec, Scenario, Scene, TaskPlan, World
@@ -28,6 +28,7 @@ from physplan.plugin.registry import Component, capability_of
 __all__ = [
     "check_kinds",
     "check_schemas",
+    "default_that_plays",
     "installed_kinds",
     "kind_spec",
     "kinds_of",
@@ -75,16 +76,29 @@ def kinds_of(scenario: Scenario, plans: Iterable[TaskPlan] | None = None) -> lis
 def check_schemas(scenario: Scenario, schemas: Iterable[ActionSchema] | None = None) -> dict[str, KindSpec]:
     """Check that every schema with a kind (or those given) binds its kind's roles as declared.
 
-    :returns: kind name → its declaration, for the kinds checked.
-    :raises DomainError: for a kind that is not installed or a binding that does not fit, naming the schema.
+    The declaration that applies is the kind's for the scenario's world: in the
+    plane, or in space (:meth:`KindSpec.for_world`).
+
+    :returns: kind name → its declaration for this world, for the kinds checked.
+    :raises DomainError: for a kind that is not installed, not played in this
+        kind of world, or a binding that does not fit, naming the schema.
     """
+    spatial = isinstance(scenario.world, Scene)
     specs: dict[str, KindSpec] = {}
     for schema in scenario.domain.actions if schemas is None else schemas:
         if schema.kind is None:
             continue
         where = f"{scenario.source}: action {schema.name!r}"
-        spec = specs.get(schema.kind) or kind_spec(schema.kind, where=where)
-        specs[schema.kind] = spec
+        spec = specs.get(schema.kind)
+        if spec is None:
+            declared = kind_spec(schema.kind, where=where)
+            effective = declared.for_world(spatial)
+            if effective is None:
+                raise DomainError(
+                    f"{where} is of kind {schema.kind!r}, which is played in the plane only; "
+                    f"scenario {scenario.id!r} is a scene in space"
+                )
+            spec = specs[schema.kind] = effective
         _check_roles(schema, spec, where)
     return specs
 
@@ -235,6 +249,38 @@ def check_kinds(
                 f"{purpose}: action kind {name!r} measures {measures}; {cost.label} prices {priced}; "
                 + (f"cost models that price {name!r}: {', '.join(fitting)}" if fitting else "no installed one does")
             )
+
+
+def default_that_plays(
+    scenario: Scenario,
+    plans: Sequence[TaskPlan],
+    kind: Literal["propagator", "motion"],
+    chosen: Component[Any],
+    *,
+    physics: Component[Any] | None = None,
+    motion: Component[Any] | None = None,
+) -> Component[Any]:
+    """``chosen`` (a default component) if it can do what the plans need, else the first installed one, by name,
+    that can; ``chosen`` again when none can (the check then explains why)."""
+    names = kinds_of(scenario, plans)
+    try:
+        specs = check_schemas(scenario, [a for a in scenario.domain.actions if a.kind in names])
+    except DomainError:
+        return chosen
+
+    def fits(component: Component[Any]) -> bool:
+        if component.unavailable:
+            return False
+        if kind == "propagator":
+            needs = set(world_needs(scenario.world)) if scenario.world is not None else set()
+            needs |= {need for spec in specs.values() for need in spec.needs}
+            return component.supports(*needs)
+        return all(plays(component, name, spec) for name, spec in specs.items())
+
+    if fits(chosen):
+        return chosen
+    registry = get_plugin_manager().registry(kind)
+    return next((c for c in registry if fits(c)), chosen)
 
 
 def _pricing(name: str, spec: KindSpec) -> list[str]:

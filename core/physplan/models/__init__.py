@@ -44,7 +44,14 @@ if TYPE_CHECKING:
         merge_applications,
     )
     from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
-    from physplan.models.problems import Attachment, Constraint, ControlProblem, MotionProblem, Refusal
+    from physplan.models.problems import (
+        Attachment,
+        Constraint,
+        ControlProblem,
+        ManipulationProblem,
+        MotionProblem,
+        Refusal,
+    )
     from physplan.models.report import REPORT_SCHEMA_VERSION, ComponentInfo, Provenance, Report, ReportFile
     from physplan.models.scenario import Override, Scenario
     from physplan.models.scene import (
@@ -151,6 +158,7 @@ _LAZY: dict[str, str] = {
             "Attachment",
             "Constraint",
             "ControlProblem",
+            "ManipulationProblem",
             "MotionProblem",
             "Refusal",
         ),
@@ -287,6 +295,7 @@ __all__ = [
     "Gripper",
     "GroundAction",
     "KindSpec",
+    "ManipulationProblem",
     "MeasuredTerm",
     "Mesh",
     "MotionProblem",

@@ -88,6 +88,11 @@ class KindSpec(FrozenModel):
     family: str = Field(description="the family of motion problem it poses, e.g. 'control'")
     needs: tuple[str, ...] = Field((), description="propagator capabilities its physics requires, e.g. ('planar',)")
     terms: tuple[CostTerm, ...] = Field((), description="the cost terms it measures, in report order")
+    in_space: KindSpec | None = Field(
+        None,
+        description="what the kind declares in a scene in space (an arm), when it differs from the plane's "
+        "(another problem family, other needs and terms); None: it is played in the plane only",
+    )
 
     @model_validator(mode="after")
     def _unique(self) -> KindSpec:
@@ -96,6 +101,12 @@ class KindSpec(FrozenModel):
                 raise ValueError(f"{what} names repeat: {names}")
         _snake(self.family.replace("-", "_"), "motion-problem family")
         return self
+
+    def for_world(self, spatial: bool) -> KindSpec | None:
+        """The declaration that applies in a world in space (``spatial``) or in the plane; None if it does not apply."""
+        if not spatial:
+            return self
+        return self.in_space
 
     def role(self, name: str) -> Role | None:
         """The role called ``name``, or None."""
@@ -113,3 +124,6 @@ class MeasuredTerm(FrozenModel):
     quantity: str = Field(description="the physical quantity it measures, e.g. 'object_power'")
     unit: str = Field(description="unit of the value, e.g. 'J/s'")
     value: Finite | None = Field(description="the measured value; None when the action was not solved (infinite)")
+
+
+KindSpec.model_rebuild()

@@ -14,11 +14,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import ClassVar, Literal
 
 from physplan.models.outcomes import ActionStatus
+from physplan.models.scene import Area, GraspFamily, Placement
 
-__all__ = ["Attachment", "Constraint", "ControlProblem", "MotionProblem", "Refusal"]
+__all__ = ["Attachment", "Constraint", "ControlProblem", "ManipulationProblem", "MotionProblem", "Refusal"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -82,6 +83,36 @@ class ControlProblem(MotionProblem):
     projection: tuple[int, ...] = (0, 1)
     attach: tuple[Attachment, ...] = ()
     constraints: tuple[Constraint, ...] = ()
+
+
+@dataclass(frozen=True, kw_only=True)
+class ManipulationProblem(MotionProblem):
+    """Family ``manipulation``: an arm takes an object into its hand, or sets the object it holds down.
+
+    :param operation: ``"pick"`` (reach a grasp of one of ``grasps``, close the
+        hand on the object, lift it clear of its support) or ``"place"`` (carry
+        the held object until it rests, upright, inside ``area`` or on
+        ``surface``'s ``placement``, and let go).
+    :param object: the dynamic body.
+    :param grasps: the grasp families a pick may use (empty: the planner's own, e.g. top grasps).
+    :param area: for a place: the box of space the object must end in.
+    :param surface: for a place: the body whose ``placement`` region the object must rest on.
+    :param placement: for a place on a surface: which of the surface's placement regions.
+    :param lift: how far a pick lifts the object above where it rested [m].
+    """
+
+    family: ClassVar[str] = "manipulation"
+    operation: Literal["pick", "place"]
+    object: str
+    grasps: tuple[GraspFamily, ...] = ()
+    area: Area | None = None
+    surface: str | None = None
+    placement: Placement | None = None
+    lift: float = 0.05
+
+    def __post_init__(self) -> None:
+        if self.operation == "place" and self.area is None and self.placement is None:
+            raise ValueError("a place needs an area or a surface's placement region")
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import datetime
 import time
 from collections.abc import Mapping
@@ -12,7 +13,7 @@ from typing import Any
 import pydantic
 from pydantic import JsonValue
 
-from physplan.actions.matching import check_kinds
+from physplan.actions.matching import check_kinds, default_that_plays
 from physplan.costs.pricing import price_plan, rank_plans
 from physplan.errors import ComponentError, PlanningError, ScenarioError
 from physplan.knowledge.load import load_scenario
@@ -202,8 +203,21 @@ def _physical(scenario: Scenario | str | Path, opts: RunOptions) -> Scenario:
     return loaded
 
 
-def _check_kinds(scenario: Scenario, plans: PlanSet, components: _Components) -> None:
-    """The propagator, the motion planner and the cost model must handle every action kind the plans use."""
+def _check_kinds(scenario: Scenario, plans: PlanSet, components: _Components, opts: RunOptions) -> _Components:
+    """The propagator, the motion planner and the cost model must handle every action kind the plans use.
+
+    A propagator or motion planner the user did not name (the configured
+    default) that cannot is replaced by the first installed one, by name, that
+    can (a scene in space needs an arm's propagator and planner); one the user
+    named is an error.
+    """
+    physics, motion = components.physics, components.motion
+    if opts.physics is None:
+        physics = default_that_plays(scenario, plans.plans, "propagator", physics, motion=motion)
+    if opts.motion is None:
+        motion = default_that_plays(scenario, plans.plans, "motion", motion, physics=physics)
+    if physics is not components.physics or motion is not components.motion:
+        components = dataclasses.replace(components, physics=physics, motion=motion)
     check_kinds(
         scenario,
         plans.plans,
@@ -212,6 +226,7 @@ def _check_kinds(scenario: Scenario, plans: PlanSet, components: _Components) ->
         cost=components.cost,
         cost_schema=components.schema,
     )
+    return components
 
 
 def _play(
@@ -285,6 +300,8 @@ def run_with_scenario(
         extra_levels=opts.extra_levels,
         max_plans=opts.max_plans,
     )
+    if plans.status is PlanStatus.SOLVED and plans.plans:
+        components = _check_kinds(scenario, plans, components, opts)
     infos = components.infos(scenario, opts)
     report = Report(
         scenario=scenario.id,
@@ -305,7 +322,6 @@ def run_with_scenario(
         message = f"no task plan reaches the goal{searched}"
         timings = tuple(clock.total().items())
         return RunResult(scenario, report.model_copy(update={"timings": timings, "message": message}))
-    _check_kinds(scenario, plans, components)
     clock.enter("motion planning")
     tree = _play(scenario, plans, components, opts, executor=executor, progress=progress)
     clock.enter("costs")
