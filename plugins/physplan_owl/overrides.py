@@ -80,12 +80,12 @@ def _property(loaded: LoadedGraph, override: Override, entity: URIRef, source: s
     known = overridable_properties(loaded)
     where = f"pp:{override.prop}"
     if override.prop not in known:
-        close = difflib.get_close_matches(override.prop, list(known), n=3)
-        hint = f"did you mean {', '.join('pp:' + c for c in close)}?" if close else ""
+        lowered = {name.lower(): name for name in known}
+        close = [lowered[c] for c in difflib.get_close_matches(override.prop.lower(), list(lowered), n=3, cutoff=0.75)]
+        hint = f"did you mean {', '.join('pp:' + c for c in close)}? " if close else ""
         listing = ", ".join("pp:" + name for name in known)
         raise ScenarioError(
-            f"{where}: --set {override}: not a numeric property of the physplan ontology; "
-            + (hint or f"overridable: {listing}"),
+            f"{where}: --set {override}: not a numeric property of the physplan ontology; {hint}overridable: {listing}",
             source=source,
             element=override.entity,
         )

@@ -104,4 +104,67 @@ def test_run_prints_the_example_models_own_units_and_no_alpha(installed_example:
         installed_example, "-m", "physplan", "run", "two-rooms", "--cost", "energy", "--mu", "0.3", cwd=tmp_path
     )
     assert refused.returncode == 2
-    assert "cost 'energy' (plugin 'energy') has no option 'mu'" in refused.stderr
+    assert "cost 'energy' (plugin 'example') has no option 'mu'" in refused.stderr
+
+
+def test_pull_world_plays_the_pull_out_after_a_pip_install_of_the_example(
+    installed_example: Path, tmp_path: Path
+) -> None:
+    """The third party's kind, scenario and physics, with no core file naming 'pull'."""
+    proc = _run(
+        installed_example,
+        "-m",
+        "physplan",
+        "run",
+        "pull-world",
+        "--budget",
+        "8000",
+        "--json",
+        "pull.json",
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    report = json.loads((tmp_path / "pull.json").read_text())
+    best = next(p for p in report["plans"] if p["id"] == report["best"])
+    assert [a["kind"] for a in best["actions"]] == ["move", "pull", "move"]
+    pull = best["actions"][1]
+    assert pull["status"] == "solved"
+    assert [(t["name"], t["quantity"], t["unit"]) for t in pull["terms"]] == [("rope_power", "object_power", "J/s")]
+    assert pull["costs"]["push"] == pytest.approx(pull["terms"][0]["value"])  # priced as the paper's push cost
+    assert report["components"]["physics"]["name"] == "pymunk"
+    pushed = next(p for p in report["plans"] if p["id"] != report["best"])
+    assert not pushed["feasible"]  # pushed, the box can only go deeper into the dead end
+
+
+def _pull_request(physics: str) -> object:
+    """The pull of pull-world with the robot standing in m_box, as the run's first move leaves it."""
+    from physplan.actions.requests import motion_request
+    from physplan.models import GroundAction
+
+    scenario = physplan_load(EXAMPLE / "src" / "physplan_example" / "scenarios" / "pull-world.ttl")
+    world = scenario.world
+    state = list(world.initial_state())
+    m_box = world.region("m_box").pose
+    state[0], state[1] = m_box.x, m_box.y
+    return motion_request(scenario, GroundAction.parse("(pull robot box m_box alcove p2 p1)"), state, budget=8000)
+
+
+def physplan_load(path: Path) -> object:
+    import physplan
+
+    return physplan.load_scenario(path)
+
+
+@pytest.mark.parametrize("check", ["declaration", "problem", "missing_roles", "play_out", "determinism"])
+def test_the_pull_kind_passes_the_action_kind_kit(plugin_sandbox: object, check: str) -> None:
+    sys.path.insert(0, str(EXAMPLE / "src"))
+    try:
+        import physplan_example
+        from physplan.testing.action_kinds import ActionKindConformance
+        from physplan_example.pull import PullKind
+
+        sandbox = plugin_sandbox(entry_points=True)  # type: ignore[operator]
+        sandbox.register(physplan_example, "example")
+        ActionKindConformance(PullKind, request=lambda: _pull_request("pymunk"), physics="pymunk").run(check)
+    finally:
+        sys.path.remove(str(EXAMPLE / "src"))

@@ -17,6 +17,7 @@ from typing import Any
 import physplan
 import pytest
 from physplan.models.report import NOT_REPRODUCIBLE
+from physplan.plugin.defaults import default_component
 from physplan.study import Study, StudyOutcome, plan_study, read_records, reproducible_record, run_study
 from physplan.study.overrides import parse_override
 
@@ -58,7 +59,9 @@ def test_the_ranking_at_each_mu_is_that_of_a_run_with_that_mu(finished: tuple[Pa
     out, _ = finished
     record = read_records(out / "runs.jsonl")[0]
     for mu in (0.0, 1.0):
-        report = physplan.run("two-rooms", seed=1, mu=mu, planner="graphplan", physics="pymunk", cost="paper")
+        # a study names every component it runs (the default motion planner too)
+        motion = default_component("motion")
+        report = physplan.run("two-rooms", seed=1, mu=mu, planner="graphplan", physics="pymunk", motion=motion, cost="paper")
         ranking = next(r for r in record["rankings"] if r["mu"] == mu)
         assert ranking["best"] == report.ranking.best
         assert ranking["order"] == list(report.ranking.order)

@@ -47,8 +47,8 @@ def test_wilson_interval_without_trials_and_bad_counts() -> None:
 
 def test_quartiles_are_numpy_linear_percentiles() -> None:
     assert quartiles([]) is None
-    assert quartiles([4.0, 1.0, 3.0, 2.0]) == {"n": 4, "median": 2.5, "q1": 1.75, "q3": 3.25, "iqr": 1.5}
-    assert quartiles([7.0]) == {"n": 1, "median": 7.0, "q1": 7.0, "q3": 7.0, "iqr": 0.0}
+    assert quartiles([4.0, 1.0, 3.0, 2.0]) == {"n": 4, "median": 2.5, "q1": 1.75, "q3": 3.25, "iqr": 1.5, "mean": 2.5, "cv": pytest.approx(0.5163977794943222)}
+    assert quartiles([7.0]) == {"n": 1, "median": 7.0, "q1": 7.0, "q3": 7.0, "iqr": 0.0, "mean": 7.0, "cv": None}
 
 
 def _entry(mu: float, shares: dict[int, float]) -> dict[str, object]:

@@ -89,5 +89,5 @@ def test_a_report_shows_its_tables_and_plot(executed: nbformat.NotebookNode) -> 
         assert "chosen: plan 2" in html
         assert "<svg" in html
     repriced = _displays(executed, "heavy_pushes")
-    assert "chosen: plan 1" in repriced["text/html"]
+    assert "chosen: plan 2" in repriced["text/html"]  # cheaper in both costs: chosen at every μ
     assert "μ = 0.9" in repriced["text/html"]

@@ -11,9 +11,8 @@ from pydantic import Field
 
 from physplan.models._base import Finite, FrozenModel
 from physplan.models.kinds import MeasuredTerm
-from physplan.models.scene import Scene
+from physplan.models.scene import AnyWorld
 from physplan.models.tasks import GroundAction
-from physplan.models.world import World
 
 __all__ = [
     "ActionOutcome",
@@ -132,7 +131,7 @@ class Grip(FrozenModel):
 class MotionRequest(FrozenModel):
     """Everything a motion planner needs to play out one ground action."""
 
-    world: World | Scene = Field(description="the static world: planar, or a scene in space")
+    world: AnyWorld = Field(description="the static world: planar, or a scene in space")
     state: tuple[Finite, ...] = Field(description="current world state vector")
     action: GroundAction = Field(description="the ground action")
     kind: str | None = Field(description="the action kind that plays it out; None: no motion (task level only)")

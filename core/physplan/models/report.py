@@ -26,9 +26,8 @@ from physplan.models.kinds import MeasuredTerm
 from physplan.models.options import RunOptions
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, Trajectory
 from physplan.models.plans import TaskPlan
-from physplan.models.scene import Scene
+from physplan.models.scene import AnyWorld
 from physplan.models.tasks import GroundAction
-from physplan.models.world import World
 
 __all__ = [
     "EXECUTION_OPTIONS",
@@ -113,7 +112,7 @@ class Report(FrozenModel):
     components: tuple[tuple[str, ComponentInfo], ...] = Field(description="(stage, component)")
     cost: CostSchema = Field(description="what the cost model charges and how it ranks")
     horizon: int | None = Field(None, description="task-planning horizon used")
-    world: World | Scene | None = Field(None, description="the physical world the plans were played out in")
+    world: AnyWorld | None = Field(None, description="the physical world the plans were played out in")
     evaluations: tuple[PlanEvaluation, ...] = Field(description="every plan with its evaluation")
     ranking: Ranking = Field(description="the order of the plans and the chosen one")
     timings: tuple[tuple[str, Finite], ...] = Field((), description="(phase, wall time [s])")
@@ -442,7 +441,7 @@ class ReportFile(_FileModel):
         description="the component of each stage: knowledge, planner, physics, motion, cost"
     )
     cost: CostSchema = Field(description="what the cost model declares: its components with units, its score")
-    world: World | Scene | None = Field(
+    world: AnyWorld | None = Field(
         description="the physical world the plans were played out in (SI units): planar, or a scene in space"
     )
     plans: tuple[PlanEntry, ...] = Field(description="every task plan, in the task planner's order")

@@ -5,9 +5,8 @@ from __future__ import annotations
 from pydantic import Field
 
 from physplan.models._base import Finite, FrozenModel
-from physplan.models.scene import Scene
+from physplan.models.scene import AnyWorld
 from physplan.models.tasks import Domain, Problem
-from physplan.models.world import World
 
 __all__ = ["Override", "Scenario"]
 
@@ -38,7 +37,7 @@ class Scenario(FrozenModel):
     id: str = Field(description="bundled name or file stem")
     source: str = Field(description="where it was read from (path or bundled name)")
     knowledge: str = Field("", description="name of the knowledge source that read it")
-    world: World | Scene | None = Field(
+    world: AnyWorld | None = Field(
         None, description="geometry and physics (planar, or a scene in space); None for task-level-only input"
     )
     domain: Domain = Field(description="action schemas")

@@ -20,10 +20,11 @@ import math
 from collections.abc import Sequence
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, ValidatorFunctionWrapHandler, WrapValidator, model_validator
 
 from physplan.models._base import Finite, FrozenModel
 from physplan.models.geometry import Box
+from physplan.models.world import World
 
 __all__ = [
     "BODY_STATE",
@@ -386,3 +387,18 @@ class Scene(FrozenModel):
             if area.name == name:
                 return area
         raise KeyError(name)
+
+
+def _world_by_kind(value: object, handler: ValidatorFunctionWrapHandler) -> object:
+    # A plain `World | Scene` union would try both models and report the errors of both,
+    # under locations naming the models ("world.function-after[...].movable.0.mass").
+    # A file says which one it holds (a scene has kind "scene"): validate that one only,
+    # so an error's location is the path in the file ("world.movable.0.mass").
+    if isinstance(value, dict):
+        model: type[World] | type[Scene] = Scene if value.get("kind") == "scene" else World
+        return model.model_validate(value)
+    return handler(value)
+
+
+AnyWorld = Annotated[World | Scene, WrapValidator(_world_by_kind)]
+"""A planar world or a scene, validated as the one its data says it is."""

@@ -51,6 +51,7 @@ def test_a_property_the_individual_does_not_state_can_be_set_within_its_domain()
     [
         ("box_z.mass=1", r"two-rooms\.ttl: box_z: pp:mass: .*no individual called 'box_z'; did you mean box_"),
         ("box_c.weight=1", r"two-rooms\.ttl: box_c: pp:weight: .*not a numeric property .*overridable: pp:drag"),
+        ("box_c.Mass=1", r"box_c: pp:Mass: .*not a numeric property .*did you mean pp:mass\? overridable: pp:drag"),
         ("box_c.arity=2", r"box_c: pp:arity: .*not a numeric property"),
         ("box_c.maxForce=60", r"box_c: pp:maxForce: .*box_c has no pp:maxForce to override \(it states pp:friction"),
         ("robot.friction=0.2", r"robot: pp:friction: .*robot has no pp:friction"),

@@ -411,7 +411,10 @@ def test_poses_are_link_frames_even_when_the_centre_of_mass_is_elsewhere(cache: 
 @pytest.mark.slow
 def test_a_dynamic_concave_mesh_is_decomposed_not_hulled(request: pytest.FixtureRequest, tmp_path: Path) -> None:
     # V-HACD takes many seconds per mesh: the decomposition is kept in pytest's cache between runs.
-    cache = Path(request.config.cache.mkdir("physplan_pybullet.arm"))
+    # (without the cache plugin, -p no:cacheprovider, a temporary folder: decomposed again)
+    store = getattr(request.config, "cache", None)
+    cache = Path(store.mkdir("physplan_pybullet.arm")) if store is not None else tmp_path / "cache"
+    cache.mkdir(exist_ok=True)
     cup = _write_cup(cache / "cup.obj")
     pieces = convex_decomposition(cup, cache)
     assert convex_decomposition(cup, cache) == pieces  # cached by content hash

@@ -24,8 +24,11 @@ def test_every_bundled_scenario_reads_back_in_up(name: str, read_up: Callable[..
     assert up.object("robot").type.name == "robot-type"
     assert len(up.explicit_initial_values) == len(problem.init)
     (goal,) = up.goals
-    assert goal.is_or()
-    assert len(goal.args) == len(problem.goal)
+    if len(problem.goal) > 1:  # any of the goal atoms: a disjunction
+        assert goal.is_or()
+        assert len(goal.args) == len(problem.goal)
+    else:  # one path reaches the goal: the atom itself
+        assert goal.is_fluent_exp()
     for schema in domain.actions:
         action = up.action(schema.name)
         assert [p.name for p in action.parameters] == [p.name.lstrip("?") for p in schema.parameters]
