@@ -70,6 +70,10 @@ _TOUCH_DISTANCE = 1e-3
 """Contact points farther apart than this [m] are Bullet's look-ahead, not touching."""
 _AT_REST = (1.0, 1.0)
 """Friction split of an object at rest: each of its x and y motors may first use all of ``F``."""
+_OBJECT_JOINTS = (0, 1, 2)
+"""An object's joints: prismatic x, prismatic y, revolute z."""
+_STILL = (0.0, 0.0, 0.0)
+"""Target velocities of an object's friction motors."""
 _CIRCLE_TOLERANCE = 1e-6
 """Relative excess over ``F`` the x and y friction motors may use together before a sub-step is redone."""
 
@@ -145,6 +149,7 @@ class PybulletPropagator:
             if not isinstance(obj.shape, Box | Disc):
                 raise PhysicsError(f"movable object {obj.name!r}: only box and disc shapes can move, got a polygon")
         self._world = world
+        self._size = world.state_size
         self._robot_name = robot.name
         self._max_force = robot.max_force
         self._drag = robot.drag
@@ -282,10 +287,10 @@ class PybulletPropagator:
     def _set_joint_friction(self, body: int, fx: float, fy: float, torque: float) -> None:
         pybullet.setJointMotorControlArray(
             body,
-            [0, 1, 2],
+            _OBJECT_JOINTS,
             pybullet.VELOCITY_CONTROL,
-            targetVelocities=[0.0, 0.0, 0.0],
-            forces=[fx, fy, torque],
+            targetVelocities=_STILL,
+            forces=(fx, fy, torque),
             physicsClientId=self._client,
         )
 
@@ -403,7 +408,19 @@ class PybulletPropagator:
 
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
-        values = checked_state(self._require_world(), state)
+        world = self._require_world() if self._world is None else self._world
+        values: list[float] | None = None
+        if type(state) is list and len(state) == self._size:
+            # A motion planner's vectors: the shared check's own conversion, and its
+            # check only when the numbers are not all finite (it then says which).
+            try:
+                values = [*map(float, state)]
+            except (TypeError, ValueError):
+                values = None
+            if values is not None and not math.isfinite(sum(values)):
+                values = None
+        if values is None:
+            values = checked_state(world, state)
         moved = False
         for i, old in self._frozen_state.items():
             k = 4 + 6 * i
@@ -435,21 +452,28 @@ class PybulletPropagator:
             reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
             now[i] = ((values[k], values[k + 3]), (values[k + 1], values[k + 4]), (values[k + 2], values[k + 5]))
 
-    def _split_friction(self, i: int, vx: float, vy: float, dt: float) -> bool:
-        """Split object ``i``'s floor friction between its x and y motors for the next sub-step.
+    def _split_friction(self, active: list[int], joints: dict[int, Any], dt: float) -> list[int]:
+        """Split each ``active`` object's floor friction between its x and y motors for the next sub-step.
 
-        Along the velocity (vx, vy) [m/s] when the object slides faster than
+        Along its velocity (from ``joints``) when the object slides faster than
         friction alone stops in ``dt`` [s]; otherwise all of ``F`` on each axis,
-        to be checked by :meth:`_project_friction`. Returns whether it is the latter.
+        to be checked by :meth:`_project_friction`. Returns the objects of the latter kind.
         """
-        speed = math.hypot(vx, vy)
-        force = self._push_force[i]
-        sliding = speed * self._mass[i] > force * dt
-        new = (abs(vx) / speed, abs(vy) / speed) if sliding else _AT_REST
-        if new != self._friction_split[i]:
-            self._friction_split[i] = new
-            self._set_joint_friction(self._ids[i], force * new[0], force * new[1], self._push_torque[i])
-        return not sliding
+        hypot, split, mass, push = math.hypot, self._friction_split, self._mass, self._push_force
+        resting = []
+        for i in active:
+            x, y, _ = joints[i]
+            vx, vy = x[1], y[1]
+            speed = hypot(vx, vy)
+            if speed * mass[i] > push[i] * dt:
+                new = (abs(vx) / speed, abs(vy) / speed)
+            else:
+                new = _AT_REST
+                resting.append(i)
+            if new != split[i]:
+                split[i] = new
+                self._set_joint_friction(self._ids[i], push[i] * new[0], push[i] * new[1], self._push_torque[i])
+        return resting
 
     def _set_split(self, i: int, new: tuple[float, float]) -> None:
         if new != self._friction_split[i]:
@@ -618,8 +642,9 @@ class PybulletPropagator:
         touching = False
         distance = 0.0
         split_friction = self._split_friction
+        touch = _TOUCH_DISTANCE
         for _ in range(n):
-            resting = [i for i in active if split_friction(i, joints[i][0][1], joints[i][1][1], dt)]
+            resting = split_friction(active, joints, dt)
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
             step_simulation(physicsClientId=c)
             after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in active}
@@ -644,17 +669,17 @@ class PybulletPropagator:
             (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
             distance += hypot(x - px, y - py)
             px, py = x, y
-            for point in points:
+            if points:
                 touching = True
-                if point[8] > _TOUCH_DISTANCE:
+            for _, a, b, _, _, _, _, _, gap, normal, lateral, _, crosswise, _ in points:
+                if gap > touch:
                     continue
-                a, b = point[1], point[2]
                 if a in fixed or b in fixed:
                     touched_fixed = True
                 elif a == robot and b in id_index:
-                    impulses[id_index[b]] += hypot(point[9], point[10], point[12]) * dt
+                    impulses[id_index[b]] += hypot(normal, lateral, crosswise) * dt
                 elif b == robot and a in id_index:
-                    impulses[id_index[a]] += hypot(point[9], point[10], point[12]) * dt
+                    impulses[id_index[a]] += hypot(normal, lateral, crosswise) * dt
         displacements = [0.0] * len(ids)
         for i in active:
             (x, *_), (y, *_), _ = joints[i]
