@@ -25,12 +25,15 @@ functions through pymunk's cffi module, a few struct fields in place, batch
 reads and writes of all bodies), which the raw loops do not: those savings pay
 for part of the extra work.
 
-For pymunk a second raw loop (``raw-C``) makes the same C calls as physplan's
-hot path, so its ratio is the cost of physplan's extra work alone.
+For pymunk a second raw loop (``raw-C``) drives the same bodies through
+Chipmunk's C functions (pymunk's cffi module) instead of pymunk's properties:
+the fastest loop pymunk's interfaces allow, and the one physplan's overhead is
+judged against.
 
 Run: ``.venv/bin/python benchmarks/propagators.py [--quick]``. Rates are
 propagates per second of process CPU time (the machine is shared, wall time is
-noisy), the best of 5 interleaved rounds (``--rounds``).
+noisy), the best of 9 short interleaved rounds (``--rounds``): other work on a
+shared machine slows some rounds by tens of percent.
 """
 
 from __future__ import annotations
@@ -241,7 +244,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="fewer propagates (a smoke run)")
     parser.add_argument("--engines", default="pymunk,pybullet")
     parser.add_argument("--boxes", default="1,3,10,30")
-    parser.add_argument("--rounds", type=int, default=5, help="interleaved rounds; the best of each loop counts")
+    parser.add_argument("--rounds", type=int, default=9, help="interleaved rounds; the best of each loop counts")
     args = parser.parse_args()
     manager = get_plugin_manager()
     raw = {"pymunk": raw_pymunk_loop, "pybullet": raw_pybullet_loop}
@@ -256,7 +259,7 @@ def main() -> None:
             p.reset(world)
             p.step(FORCE, STEP)  # into contact
             state = p.get_state()
-            count = max(30, int((60 if args.quick else 600) / math.sqrt(n) * (4 if engine == "pymunk" else 1)))
+            count = max(30, int((30 if args.quick else 300) / math.sqrt(n) * (4 if engine == "pymunk" else 1)))
             # The raw loops get their own copy of the bodies, without physplan's
             # contact callbacks (pymunk would run them inside its step).
             q = manager.component("propagator", engine).create(substep=SUBSTEP)
