@@ -452,29 +452,6 @@ class PybulletPropagator:
             reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
             now[i] = ((values[k], values[k + 3]), (values[k + 1], values[k + 4]), (values[k + 2], values[k + 5]))
 
-    def _split_friction(self, active: list[int], joints: dict[int, Any], dt: float) -> list[int]:
-        """Split each ``active`` object's floor friction between its x and y motors for the next sub-step.
-
-        Along its velocity (from ``joints``) when the object slides faster than
-        friction alone stops in ``dt`` [s]; otherwise all of ``F`` on each axis,
-        to be checked by :meth:`_project_friction`. Returns the objects of the latter kind.
-        """
-        hypot, split, mass, push = math.hypot, self._friction_split, self._mass, self._push_force
-        resting = []
-        for i in active:
-            x, y, _ = joints[i]
-            vx, vy = x[1], y[1]
-            speed = hypot(vx, vy)
-            if speed * mass[i] > push[i] * dt:
-                new = (abs(vx) / speed, abs(vy) / speed)
-            else:
-                new = _AT_REST
-                resting.append(i)
-            if new != split[i]:
-                split[i] = new
-                self._set_joint_friction(self._ids[i], push[i] * new[0], push[i] * new[1], self._push_torque[i])
-        return resting
-
     def _set_split(self, i: int, new: tuple[float, float]) -> None:
         if new != self._friction_split[i]:
             self._friction_split[i] = new
@@ -624,30 +601,39 @@ class PybulletPropagator:
         # read after a sub-step, reaction and motor force), as Bullet holds them.
         starts = self._joints_now
         joints = dict(starts)
-        # An object at rest, with its friction split for rest, that no contact
-        # touches stays exactly as it is (its motors exert nothing): it is not read
-        # until a contact point names it. The others are *active*.
-        active: list[int] = []
-        dormant: set[int] = set()  # the others' body ids
-        at_rest = self._at_rest
-        for i in self._moving:
-            if at_rest(i, joints[i]):
-                dormant.add(ids[i])
-            else:
-                active.append(i)
+        active, dormant = self._sort_out(joints)
         px, vx, py, vy = self._robot_now
         # Asking Bullet for contacts after every sub-step costs more than the rest
         # of our work: skip it when no moving body can reach anything this step.
         query = self._touching or self._anything_within_reach(duration, hypot(fx, fy))
         touching = False
         distance = 0.0
-        split_friction = self._split_friction
+        split, mass, push, spin = self._friction_split, self._mass, self._push_force, self._push_torque
+        set_friction = self._set_joint_friction
         touch = _TOUCH_DISTANCE
         for _ in range(n):
-            resting = split_friction(active, joints, dt)
+            # The friction circle: each active object's friction is split between its
+            # x and y motors along its velocity while it slides faster than friction
+            # alone stops in dt; otherwise each axis first gets all of F, checked after
+            # the sub-step (_project_friction): the object is *resting*.
+            resting = []
+            for i in active:
+                along_x, along_y, _ = joints[i]
+                ux, uy = along_x[1], along_y[1]
+                speed = hypot(ux, uy)
+                if speed * mass[i] > push[i] * dt:
+                    new = (abs(ux) / speed, abs(uy) / speed)
+                else:
+                    new = _AT_REST
+                    resting.append(i)
+                if new != split[i]:
+                    split[i] = new
+                    set_friction(ids[i], push[i] * new[0], push[i] * new[1], spin[i])
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
             step_simulation(physicsClientId=c)
-            after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in active}
+            after = {}
+            for i in active:
+                after[i] = get_states(ids[i], _OBJECT_JOINTS, physicsClientId=c)
             points = contact_points(physicsClientId=c) if query else ()
             # Objects at rest that a contact touched in this sub-step are active from
             # now on; for this sub-step they are at rest, to be checked as such.
@@ -661,12 +647,13 @@ class PybulletPropagator:
                 self._joint_restore((px, vx, py, vy), joints)
                 control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
                 step_simulation(physicsClientId=c)
-                after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in active}
+                after = {i: get_states(ids[i], _OBJECT_JOINTS, physicsClientId=c) for i in active}
                 points = contact_points(physicsClientId=c) if query else ()
                 if dormant:
                     active += self._woken(points, after, dormant)
             joints.update(after)
-            (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
+            along_x, along_y = get_states(robot, (0, 1), physicsClientId=c)
+            x, vx, y, vy = along_x[0], along_x[1], along_y[0], along_y[1]
             distance += hypot(x - px, y - py)
             px, py = x, y
             if points:
@@ -692,10 +679,23 @@ class PybulletPropagator:
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
         return StepLog(distance, tuple(displacements), tuple(impulses), touched_fixed)
 
-    def _at_rest(self, i: int, joints: Any) -> bool:
-        """Whether moving object ``i`` with ``joints`` (x, y, yaw states) is still, with its friction split for rest."""
-        (_, vx, *_), (_, vy, *_), (_, w, *_) = joints
-        return not (vx or vy or w) and self._friction_split[i] == _AT_REST
+    def _sort_out(self, joints: dict[int, Any]) -> tuple[list[int], set[int]]:
+        """The moving objects a step reads after every sub-step (*active*), and the body ids of the others.
+
+        An object at rest, with its friction split for rest, that no contact
+        touches stays exactly as it is (its motors exert nothing): it is not read
+        until a contact point names it (see :meth:`_woken`).
+        """
+        active: list[int] = []
+        dormant: set[int] = set()
+        split, ids = self._friction_split, self._ids
+        for i in self._moving:
+            along_x, along_y, around_z = joints[i]
+            if along_x[1] or along_y[1] or around_z[1] or split[i] != _AT_REST:
+                active.append(i)
+            else:
+                dormant.add(ids[i])
+        return active, dormant
 
     def _woken(self, points: Sequence[Any], after: dict[int, Any], dormant: set[int]) -> list[int]:
         """The ``dormant`` objects (body ids) the contact ``points`` name, read into ``after`` and woken (sorted)."""

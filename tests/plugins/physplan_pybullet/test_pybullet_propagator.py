@@ -184,7 +184,7 @@ def test_skipping_objects_at_rest_never_changes_a_log() -> None:
     for world in (jam_world(), physplan.load_scenario("two-rooms").world):
         lazy: Any = make()
         eager: Any = make()
-        eager._at_rest = lambda *_args: False
+        eager._sort_out = _all_active(eager)
         lazy._woken = _counting(lazy._woken, woken_counts)
         for p in (lazy, eager):
             p.reset(world)
@@ -193,6 +193,10 @@ def test_skipping_objects_at_rest_never_changes_a_log() -> None:
             assert log == eager_log
             assert np.array_equal(state, eager_state)
     assert sum(woken_counts) > 5  # objects at rest were struck
+
+
+def _all_active(p: Any) -> Any:
+    return lambda _joints: (list(p._moving), set())
 
 
 def _counting(wake: Any, counts: list[int]) -> Any:
