@@ -32,8 +32,10 @@ judged against.
 
 Run: ``.venv/bin/python benchmarks/propagators.py [--quick]``. Rates are
 propagates per second of process CPU time (the machine is shared, wall time is
-noisy), the best of 9 short interleaved rounds (``--rounds``): other work on a
-shared machine slows some rounds by tens of percent.
+noisy), the best of 15 short rounds (``--rounds``) in which the loops take turns
+(in alternating order). Other work on a shared machine slows some rounds by tens
+of percent, so an overhead is the median, over the rounds, of physplan's time
+over the other loop's in the same round.
 """
 
 from __future__ import annotations
@@ -233,10 +235,16 @@ def raw_pybullet_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
     return run
 
 
-def rate(run: Callable[[int], None], count: int) -> float:
+def seconds(run: Callable[[int], None], count: int) -> float:
+    """CPU time [s] of ``count`` propagates."""
     start = time.process_time()
     run(count)
-    return count / (time.process_time() - start)
+    return time.process_time() - start
+
+
+def overhead(times: dict[str, list[float]], name: str) -> float:
+    """physplan's time over loop ``name``'s, paired round by round: the median of the ratios, minus one."""
+    return float(np.median([a / b for a, b in zip(times["physplan"], times[name], strict=True)])) - 1
 
 
 def main() -> None:
@@ -244,7 +252,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="fewer propagates (a smoke run)")
     parser.add_argument("--engines", default="pymunk,pybullet")
     parser.add_argument("--boxes", default="1,3,10,30")
-    parser.add_argument("--rounds", type=int, default=9, help="interleaved rounds; the best of each loop counts")
+    parser.add_argument("--rounds", type=int, default=15, help="interleaved rounds of every loop")
     args = parser.parse_args()
     manager = get_plugin_manager()
     raw = {"pymunk": raw_pymunk_loop, "pybullet": raw_pybullet_loop}
@@ -259,7 +267,7 @@ def main() -> None:
             p.reset(world)
             p.step(FORCE, STEP)  # into contact
             state = p.get_state()
-            count = max(30, int((30 if args.quick else 300) / math.sqrt(n) * (4 if engine == "pymunk" else 1)))
+            count = max(20, int((20 if args.quick else 200) / math.sqrt(n) * (4 if engine == "pymunk" else 1)))
             # The raw loops get their own copy of the bodies, without physplan's
             # contact callbacks (pymunk would run them inside its step).
             q = manager.component("propagator", engine).create(substep=SUBSTEP)
@@ -269,15 +277,17 @@ def main() -> None:
             loops = {"physplan": physplan_loop(p, state), "raw": raw[engine](q, state)}
             if engine == "pymunk":
                 loops["raw-C"] = raw_pymunk_c_loop(q, state)
-            best = dict.fromkeys(loops, 0.0)
             for loop in loops.values():
                 loop(5)
-            for _ in range(args.rounds):
-                for name, loop in loops.items():
-                    best[name] = max(best[name], rate(loop, count))
-            line = f"{engine:9} {n:5d} {best['physplan']:11.0f} {best['raw']:9.0f} {best['raw'] / best['physplan'] - 1:9.1%}"
-            if "raw-C" in best:
-                line += f" {best['raw-C']:9.0f} {best['raw-C'] / best['physplan'] - 1:9.1%}"
+            times: dict[str, list[float]] = {name: [] for name in loops}
+            for r in range(args.rounds):
+                # Alternate the order, so that a slow spell of the machine hits every loop alike.
+                for name, loop in list(loops.items())[:: 1 if r % 2 == 0 else -1]:
+                    times[name].append(seconds(loop, count))
+            rates = {name: count / min(spent) for name, spent in times.items()}
+            line = f"{engine:9} {n:5d} {rates['physplan']:11.0f} {rates['raw']:9.0f} {overhead(times, 'raw'):9.1%}"
+            if "raw-C" in rates:
+                line += f" {rates['raw-C']:9.0f} {overhead(times, 'raw-C'):9.1%}"
             print(line)
 
 
