@@ -72,6 +72,10 @@ _AT_REST = (1.0, 1.0)
 """Friction split of an object at rest: each of its x and y motors may first use all of ``F``."""
 _OBJECT_JOINTS = (0, 1, 2)
 """An object's joints: prismatic x, prismatic y, revolute z."""
+_ROBOT_JOINTS = (0, 1)
+"""The robot's joints: prismatic x, prismatic y."""
+_ALL_CONTACTS = (-1, -1, -2, -2)
+"""getContactPoints's bodyA, bodyB, linkIndexA, linkIndexB for every contact (its defaults)."""
 _STILL = (0.0, 0.0, 0.0)
 """Target velocities of an object's friction motors."""
 _CIRCLE_TOLERANCE = 1e-6
@@ -436,8 +440,8 @@ class PybulletPropagator:
         c = self._client
         reset = pybullet.resetJointState
         robot = self._robot
-        reset(robot, 0, values[0], values[2], physicsClientId=c)
-        reset(robot, 1, values[1], values[3], physicsClientId=c)
+        reset(robot, 0, values[0], values[2], c)
+        reset(robot, 1, values[1], values[3], c)
         ids = self._ids
         # What Bullet now holds (it gives back exactly what was written): step()
         # and get_state() start from these instead of asking again.
@@ -447,9 +451,9 @@ class PybulletPropagator:
         for i in self._moving:
             k = 4 + 6 * i
             body = ids[i]
-            reset(body, 0, values[k], values[k + 3], physicsClientId=c)
-            reset(body, 1, values[k + 1], values[k + 4], physicsClientId=c)
-            reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
+            reset(body, 0, values[k], values[k + 3], c)
+            reset(body, 1, values[k + 1], values[k + 4], c)
+            reset(body, 2, values[k + 2], values[k + 5], c)
             now[i] = ((values[k], values[k + 3]), (values[k + 1], values[k + 4]), (values[k + 2], values[k + 5]))
 
     def _set_split(self, i: int, new: tuple[float, float]) -> None:
@@ -558,9 +562,9 @@ class PybulletPropagator:
         """
         c = self._client
         mask = pybullet.setCollisionFilterGroupMask
-        mask(self._robot, 1, 1, -1, physicsClientId=c)
+        mask(self._robot, 1, 1, -1, c)
         for body in self._moving_ids:
-            mask(body, 2, 1, -1, physicsClientId=c)
+            mask(body, 2, 1, -1, c)
 
     def step(self, control: Sequence[float], duration: float) -> StepLog:
         """Push the robot with ``control`` = (fx, fy) [N] for ``duration`` [s].
@@ -582,6 +586,8 @@ class PybulletPropagator:
             pybullet.setPhysicsEngineParameter(fixedTimeStep=dt, physicsClientId=c)
             self._dt_set = dt
 
+        # Bullet queries take the client id positionally on the hot path: pybullet
+        # parses keyword arguments more slowly than some of its queries run.
         get_states = pybullet.getJointStates
         control_array = pybullet.setJointMotorControlArray
         torque = pybullet.TORQUE_CONTROL
@@ -611,6 +617,7 @@ class PybulletPropagator:
         split, mass, push, spin = self._friction_split, self._mass, self._push_force, self._push_torque
         set_friction = self._set_joint_friction
         touch = _TOUCH_DISTANCE
+        every_contact = (*_ALL_CONTACTS, c)
         for _ in range(n):
             # The friction circle: each active object's friction is split between its
             # x and y motors along its velocity while it slides faster than friction
@@ -630,11 +637,11 @@ class PybulletPropagator:
                     split[i] = new
                     set_friction(ids[i], push[i] * new[0], push[i] * new[1], spin[i])
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
-            step_simulation(physicsClientId=c)
+            step_simulation(c)
             after = {}
             for i in active:
-                after[i] = get_states(ids[i], _OBJECT_JOINTS, physicsClientId=c)
-            points = contact_points(physicsClientId=c) if query else ()
+                after[i] = get_states(ids[i], _OBJECT_JOINTS, c)
+            points = contact_points(*every_contact) if query else ()
             # Objects at rest that a contact touched in this sub-step are active from
             # now on; for this sub-step they are at rest, to be checked as such.
             woken = self._woken(points, after, dormant) if dormant else None
@@ -646,13 +653,13 @@ class PybulletPropagator:
             if resting and query and self._project_friction(resting, after):
                 self._joint_restore((px, vx, py, vy), joints)
                 control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
-                step_simulation(physicsClientId=c)
-                after = {i: get_states(ids[i], _OBJECT_JOINTS, physicsClientId=c) for i in active}
-                points = contact_points(physicsClientId=c) if query else ()
+                step_simulation(c)
+                after = {i: get_states(ids[i], _OBJECT_JOINTS, c) for i in active}
+                points = contact_points(*every_contact) if query else ()
                 if dormant:
                     active += self._woken(points, after, dormant)
             joints.update(after)
-            along_x, along_y = get_states(robot, (0, 1), physicsClientId=c)
+            along_x, along_y = get_states(robot, _ROBOT_JOINTS, c)
             x, vx, y, vy = along_x[0], along_x[1], along_y[0], along_y[1]
             distance += hypot(x - px, y - py)
             px, py = x, y
@@ -711,7 +718,7 @@ class PybulletPropagator:
         woken = sorted({self._id_index[body] for body in named})
         c = self._client
         for i in woken:
-            after[i] = pybullet.getJointStates(self._ids[i], (0, 1, 2), physicsClientId=c)
+            after[i] = pybullet.getJointStates(self._ids[i], _OBJECT_JOINTS, c)
         return woken
 
     # -- queries ------------------------------------------------------------
