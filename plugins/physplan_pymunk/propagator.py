@@ -763,7 +763,7 @@ class PymunkPropagator:
         if self._world is None:
             self._require_world()
         fx, fy, n, dt = checked_step(control, duration, self._max_force, self.substep)
-        awake = self._awake_objects()
+        awake = self._awake if self._awake is not None else self._awake_objects()
         if not self.exact:
             return self._run(fx, fy, n, dt, awake, momentum=False)
         start = self._start
