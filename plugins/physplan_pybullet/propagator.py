@@ -72,6 +72,14 @@ _TOUCH_DISTANCE = 1e-3
 """Contact points farther apart than this [m] are Bullet's look-ahead, not touching."""
 _AT_REST = (1.0, 1.0)
 """Friction split of an object at rest: each of its x and y motors may first use all of ``F``."""
+_OBJECT_JOINTS = (0, 1, 2)
+"""An object's joints: prismatic x, prismatic y, revolute z."""
+_ROBOT_JOINTS = (0, 1)
+"""The robot's joints: prismatic x, prismatic y."""
+_ALL_CONTACTS = (-1, -1, -2, -2)
+"""getContactPoints's bodyA, bodyB, linkIndexA, linkIndexB for every contact (its defaults)."""
+_STILL = (0.0, 0.0, 0.0)
+"""Target velocities of an object's friction motors."""
 _CIRCLE_TOLERANCE = 1e-6
 """Relative excess over ``F`` the x and y friction motors may use together before a sub-step is redone."""
 
@@ -148,6 +156,7 @@ class PybulletPropagator:
             if not isinstance(obj.shape, Box | Disc):
                 raise PhysicsError(f"movable object {obj.name!r}: only box and disc shapes can move, got a polygon")
         self._world = world
+        self._size = world.state_size
         self._robot_name = robot.name
         self._max_force = robot.max_force
         self._drag = robot.drag
@@ -285,10 +294,10 @@ class PybulletPropagator:
     def _set_joint_friction(self, body: int, fx: float, fy: float, torque: float) -> None:
         pybullet.setJointMotorControlArray(
             body,
-            [0, 1, 2],
+            _OBJECT_JOINTS,
             pybullet.VELOCITY_CONTROL,
-            targetVelocities=[0.0, 0.0, 0.0],
-            forces=[fx, fy, torque],
+            targetVelocities=_STILL,
+            forces=(fx, fy, torque),
             physicsClientId=self._client,
         )
 
@@ -406,7 +415,19 @@ class PybulletPropagator:
 
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
-        values = checked_state(self._require_world(), state)
+        world = self._require_world() if self._world is None else self._world
+        values: list[float] | None = None
+        if type(state) is list and len(state) == self._size:
+            # A motion planner's vectors: the shared check's own conversion, and its
+            # check only when the numbers are not all finite (it then says which).
+            try:
+                values = [*map(float, state)]
+            except (TypeError, ValueError):
+                values = None
+            if values is not None and not math.isfinite(sum(values)):
+                values = None
+        if values is None:
+            values = checked_state(world, state)
         moved = False
         for i, old in self._frozen_state.items():
             k = 4 + 6 * i
@@ -422,8 +443,8 @@ class PybulletPropagator:
         c = self._client
         reset = pybullet.resetJointState
         robot = self._robot
-        reset(robot, 0, values[0], values[2], physicsClientId=c)
-        reset(robot, 1, values[1], values[3], physicsClientId=c)
+        reset(robot, 0, values[0], values[2], c)
+        reset(robot, 1, values[1], values[3], c)
         ids = self._ids
         # What Bullet now holds (it gives back exactly what was written): step()
         # and get_state() start from these instead of asking again.
@@ -433,26 +454,10 @@ class PybulletPropagator:
         for i in self._moving:
             k = 4 + 6 * i
             body = ids[i]
-            reset(body, 0, values[k], values[k + 3], physicsClientId=c)
-            reset(body, 1, values[k + 1], values[k + 4], physicsClientId=c)
-            reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
+            reset(body, 0, values[k], values[k + 3], c)
+            reset(body, 1, values[k + 1], values[k + 4], c)
+            reset(body, 2, values[k + 2], values[k + 5], c)
             now[i] = ((values[k], values[k + 3]), (values[k + 1], values[k + 4]), (values[k + 2], values[k + 5]))
-
-    def _split_friction(self, i: int, vx: float, vy: float, dt: float) -> bool:
-        """Split object ``i``'s floor friction between its x and y motors for the next sub-step.
-
-        Along the velocity (vx, vy) [m/s] when the object slides faster than
-        friction alone stops in ``dt`` [s]; otherwise all of ``F`` on each axis,
-        to be checked by :meth:`_project_friction`. Returns whether it is the latter.
-        """
-        speed = math.hypot(vx, vy)
-        force = self._push_force[i]
-        sliding = speed * self._mass[i] > force * dt
-        new = (abs(vx) / speed, abs(vy) / speed) if sliding else _AT_REST
-        if new != self._friction_split[i]:
-            self._friction_split[i] = new
-            self._set_joint_friction(self._ids[i], force * new[0], force * new[1], self._push_torque[i])
-        return not sliding
 
     def _set_split(self, i: int, new: tuple[float, float]) -> None:
         if new != self._friction_split[i]:
@@ -560,9 +565,9 @@ class PybulletPropagator:
         """
         c = self._client
         mask = pybullet.setCollisionFilterGroupMask
-        mask(self._robot, 1, 1, -1, physicsClientId=c)
+        mask(self._robot, 1, 1, -1, c)
         for body in self._moving_ids:
-            mask(body, 2, 1, -1, physicsClientId=c)
+            mask(body, 2, 1, -1, c)
 
     def step(self, control: Sequence[float], duration: float) -> StepLog:
         """Push the robot with ``control`` = (fx, fy) [N] for ``duration`` [s].
@@ -584,6 +589,8 @@ class PybulletPropagator:
             pybullet.setPhysicsEngineParameter(fixedTimeStep=dt, physicsClientId=c)
             self._dt_set = dt
 
+        # Bullet queries take the client id positionally on the hot path: pybullet
+        # parses keyword arguments more slowly than some of its queries run.
         get_states = pybullet.getJointStates
         control_array = pybullet.setJointMotorControlArray
         torque = pybullet.TORQUE_CONTROL
@@ -603,30 +610,41 @@ class PybulletPropagator:
         # read after a sub-step, reaction and motor force), as Bullet holds them.
         starts = self._joints_now
         joints = dict(starts)
-        # An object at rest, with its friction split for rest, that no contact
-        # touches stays exactly as it is (its motors exert nothing): it is not read
-        # until a contact point names it. The others are *active*.
-        active: list[int] = []
-        dormant: set[int] = set()  # the others' body ids
-        at_rest = self._at_rest
-        for i in self._moving:
-            if at_rest(i, joints[i]):
-                dormant.add(ids[i])
-            else:
-                active.append(i)
+        active, dormant = self._sort_out(joints)
         px, vx, py, vy = self._robot_now
         # Asking Bullet for contacts after every sub-step costs more than the rest
         # of our work: skip it when no moving body can reach anything this step.
         query = self._touching or self._anything_within_reach(duration, hypot(fx, fy))
         touching = False
         distance = 0.0
-        split_friction = self._split_friction
+        split, mass, push, spin = self._friction_split, self._mass, self._push_force, self._push_torque
+        set_friction = self._set_joint_friction
+        touch = _TOUCH_DISTANCE
+        every_contact = (*_ALL_CONTACTS, c)
         for _ in range(n):
-            resting = [i for i in active if split_friction(i, joints[i][0][1], joints[i][1][1], dt)]
+            # The friction circle: each active object's friction is split between its
+            # x and y motors along its velocity while it slides faster than friction
+            # alone stops in dt; otherwise each axis first gets all of F, checked after
+            # the sub-step (_project_friction): the object is *resting*.
+            resting = []
+            for i in active:
+                along_x, along_y, _ = joints[i]
+                ux, uy = along_x[1], along_y[1]
+                speed = hypot(ux, uy)
+                if speed * mass[i] > push[i] * dt:
+                    new = (abs(ux) / speed, abs(uy) / speed)
+                else:
+                    new = _AT_REST
+                    resting.append(i)
+                if new != split[i]:
+                    split[i] = new
+                    set_friction(ids[i], push[i] * new[0], push[i] * new[1], spin[i])
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
-            step_simulation(physicsClientId=c)
-            after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in active}
-            points = contact_points(physicsClientId=c) if query else ()
+            step_simulation(c)
+            after = {}
+            for i in active:
+                after[i] = get_states(ids[i], _OBJECT_JOINTS, c)
+            points = contact_points(*every_contact) if query else ()
             # Objects at rest that a contact touched in this sub-step are active from
             # now on; for this sub-step they are at rest, to be checked as such.
             woken = self._woken(points, after, dormant) if dormant else None
@@ -638,26 +656,27 @@ class PybulletPropagator:
             if resting and query and self._project_friction(resting, after):
                 self._joint_restore((px, vx, py, vy), joints)
                 control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
-                step_simulation(physicsClientId=c)
-                after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in active}
-                points = contact_points(physicsClientId=c) if query else ()
+                step_simulation(c)
+                after = {i: get_states(ids[i], _OBJECT_JOINTS, c) for i in active}
+                points = contact_points(*every_contact) if query else ()
                 if dormant:
                     active += self._woken(points, after, dormant)
             joints.update(after)
-            (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
+            along_x, along_y = get_states(robot, _ROBOT_JOINTS, c)
+            x, vx, y, vy = along_x[0], along_x[1], along_y[0], along_y[1]
             distance += hypot(x - px, y - py)
             px, py = x, y
-            for point in points:
+            if points:
                 touching = True
-                if point[8] > _TOUCH_DISTANCE:
+            for _, a, b, _, _, _, _, _, gap, normal, lateral, _, crosswise, _ in points:
+                if gap > touch:
                     continue
-                a, b = point[1], point[2]
                 if a in fixed or b in fixed:
                     touched_fixed = True
                 elif a == robot and b in id_index:
-                    impulses[id_index[b]] += hypot(point[9], point[10], point[12]) * dt
+                    impulses[id_index[b]] += hypot(normal, lateral, crosswise) * dt
                 elif b == robot and a in id_index:
-                    impulses[id_index[a]] += hypot(point[9], point[10], point[12]) * dt
+                    impulses[id_index[a]] += hypot(normal, lateral, crosswise) * dt
         displacements = [0.0] * len(ids)
         for i in active:
             (x, *_), (y, *_), _ = joints[i]
@@ -670,10 +689,23 @@ class PybulletPropagator:
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
         return StepLog(distance, tuple(displacements), tuple(impulses), touched_fixed)
 
-    def _at_rest(self, i: int, joints: Any) -> bool:
-        """Whether moving object ``i`` with ``joints`` (x, y, yaw states) is still, with its friction split for rest."""
-        (_, vx, *_), (_, vy, *_), (_, w, *_) = joints
-        return not (vx or vy or w) and self._friction_split[i] == _AT_REST
+    def _sort_out(self, joints: dict[int, Any]) -> tuple[list[int], set[int]]:
+        """The moving objects a step reads after every sub-step (*active*), and the body ids of the others.
+
+        An object at rest, with its friction split for rest, that no contact
+        touches stays exactly as it is (its motors exert nothing): it is not read
+        until a contact point names it (see :meth:`_woken`).
+        """
+        active: list[int] = []
+        dormant: set[int] = set()
+        split, ids = self._friction_split, self._ids
+        for i in self._moving:
+            along_x, along_y, around_z = joints[i]
+            if along_x[1] or along_y[1] or around_z[1] or split[i] != _AT_REST:
+                active.append(i)
+            else:
+                dormant.add(ids[i])
+        return active, dormant
 
     def _woken(self, points: Sequence[Any], after: dict[int, Any], dormant: set[int]) -> list[int]:
         """The ``dormant`` objects (body ids) the contact ``points`` name, read into ``after`` and woken (sorted)."""
@@ -689,7 +721,7 @@ class PybulletPropagator:
         woken = sorted({self._id_index[body] for body in named})
         c = self._client
         for i in woken:
-            after[i] = pybullet.getJointStates(self._ids[i], (0, 1, 2), physicsClientId=c)
+            after[i] = pybullet.getJointStates(self._ids[i], _OBJECT_JOINTS, c)
         return woken
 
     # -- queries ------------------------------------------------------------
