@@ -56,6 +56,7 @@ a status, it never leaves ``solve``.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import time
@@ -63,18 +64,21 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from physplan.errors import PhysicsError
-from physplan.models import MotionRequest, StepLog
+from physplan.models import Constraint, MotionRequest, StepLog
 from physplan.plugin.protocols import Propagator
 
+from physplan_tracking.carrier import Clearance
 from physplan_tracking.shapes import ConvexPolygon, Point
 
 __all__ = [
+    "ConstraintBroken",
     "Driver",
     "Dynamics",
     "Polyline",
     "Settings",
     "TrackingFailure",
     "follow",
+    "predicted_gap",
     "push",
     "release",
 ]
@@ -96,6 +100,12 @@ FINAL_VELOCITY_WEIGHT = 0.1
 """Weight of the velocity error in a path's last period (1 elsewhere)."""
 PUSH_OVERSHOOT = 0.01
 """How far beyond the clearing point a push aims [m]."""
+SLOWER = (0.5, 0.25, 0.0)
+"""Fractions of the profile's speed tried, in turn, for a period whose nominal motion would cut into the
+clearance; before the last (0: brake to rest on the path), stopping at the path's next vertex is tried, and
+after it stopping on the path where the robot is (:func:`follow`)."""
+CLEARANCE_SLACK = 1e-4
+"""How much [m] a predicted motion may lose against the clearance it must keep (rounding, not physics)."""
 
 
 class TrackingFailure(Exception):
@@ -103,12 +113,28 @@ class TrackingFailure(Exception):
 
     :param reason: a sentence for the outcome's message.
     :param timed_out: True when the request's wall-clock time limit ran out (a ``timeout`` status).
+    :param touched: True when a body touched a fixed obstacle (the planner retries with a larger margin).
     """
 
-    def __init__(self, reason: str, *, timed_out: bool = False) -> None:
+    def __init__(self, reason: str, *, timed_out: bool = False, touched: bool = False) -> None:
         super().__init__(reason)
         self.reason = reason
         self.timed_out = timed_out
+        self.touched = touched
+
+
+class ConstraintBroken(TrackingFailure):
+    """A state broke one of the problem's constraints (a held object slipped out of the grip): physics, not
+    a tracking error, so the planner reports it with the constraint's status instead of falling back.
+
+    :param constraint: the constraint broken.
+    :param index: the index of the first state that broke it, in the driver's states.
+    """
+
+    def __init__(self, constraint: Constraint, index: int) -> None:
+        super().__init__(f"{constraint.name} (state {index})")
+        self.constraint = constraint
+        self.index = index
 
 
 @dataclass(frozen=True)
@@ -189,15 +215,33 @@ class Driver:
     :param request: the motion request (its budget, step size and time limit).
     :param start: the state to start from (the request's, frozen velocities zeroed).
     :param frozen: state offsets of the frozen objects.
+    :param budget: the propagations this driver may spend (default: the request's budget).
+    :param deadline: the ``time.perf_counter()`` value at which tracking gives up (default: the request's
+        time limit from now, if it has one).
+    :param constraints: conditions every state must keep (the problem's: held objects in the grip), checked
+        after every step.
     """
 
-    def __init__(self, propagator: Propagator, request: MotionRequest, start: State, frozen: Sequence[int]) -> None:
+    def __init__(
+        self,
+        propagator: Propagator,
+        request: MotionRequest,
+        start: State,
+        frozen: Sequence[int],
+        *,
+        budget: int | None = None,
+        deadline: float | None = None,
+        constraints: Sequence[Constraint] = (),
+    ) -> None:
         self.propagator = propagator
         self.world = request.world
-        self.budget = request.budget
+        self.budget = request.budget if budget is None else budget
         self.step = request.step_size
-        self.deadline = None if request.time_limit is None else time.perf_counter() + request.time_limit
+        if deadline is None and request.time_limit is not None:
+            deadline = time.perf_counter() + request.time_limit
+        self.deadline = deadline
         self.frozen = tuple(frozen)
+        self.constraints = tuple(constraints)
         self.used = 0
         """Propagator steps taken so far."""
         self.states: list[State] = [list(start)]
@@ -218,6 +262,7 @@ class Driver:
     def apply(self, force: Force, steps: int) -> None:
         """Apply ``force`` [N] for ``steps`` propagation steps, recording each.
 
+        :raises ConstraintBroken: when a state breaks one of the constraints.
         :raises TrackingFailure: when a fixed obstacle is touched, the engine fails, or the budget or the
             time limit is spent.
         """
@@ -243,9 +288,12 @@ class Driver:
             self.states.append(state)
             self.controls.append(force)
             self.logs.append(log)
+            for constraint in self.constraints:
+                if not constraint.valid(state):
+                    raise ConstraintBroken(constraint, len(self.states) - 1)
             if log.touched_fixed:
                 x, y = state[0], state[1]
-                raise TrackingFailure(f"touched a fixed obstacle with the robot at ({x:.3f}, {y:.3f}) m")
+                raise TrackingFailure(f"touched a fixed obstacle with the robot at ({x:.3f}, {y:.3f}) m", touched=True)
 
 
 class Polyline:
@@ -310,6 +358,13 @@ class Polyline:
                 best_s, best_d = s, d
         return best_s
 
+    def next_vertex(self, s: float) -> float | None:
+        """The arc length [m] of the first interior vertex beyond ``s`` [m]; None past the last one."""
+        for at in self.arcs[1:-1]:
+            if at > s + 1e-9:
+                return at
+        return None
+
     def corners(self, speed: float) -> list[tuple[float, float]]:
         """(arc length [m], speed limit [m/s]) at each interior vertex: ``speed``·max(0.2, cos θ) for a turn θ."""
         out: list[tuple[float, float]] = []
@@ -345,6 +400,7 @@ def follow(
     max_force: float,
     done: Callable[[State], bool],
     what: str,
+    clearance: Clearance | None = None,
 ) -> None:
     """Drive the robot along ``path`` at the nominal speed and stop at its end, until ``done(state)``
     holds at the end of a control period (so every application lasts one whole period).
@@ -353,6 +409,19 @@ def follow(
     the one after which braking to rest in one period ends exactly there:
     ``u = (L − K·v0)/(G + K)`` for L still to go (:meth:`Dynamics.gains`).
 
+    With a ``clearance``, each period's force is first played out on the
+    robot's model (:func:`predicted_gap`, every half propagation step): when
+    the body would come closer to a fixed obstacle or the bounds than
+    ``clearance.required`` (or than it is now, if that is closer), the period
+    aims at a lower speed instead — u times 1/2, 1/4 (:data:`SLOWER`), then
+    stopping at the path's next vertex (from rest that is a straight run along
+    the path's own segment, so tight corners are rounded vertex by vertex),
+    then braking to rest on the path, then stopping on the path where the
+    robot is — and the first that keeps the clearance is applied (the one that
+    keeps the most when none does). A force that keeps it is applied
+    unchanged, so the check changes nothing where the nominal motion is clear.
+    A stop does not end the motion: the next period starts from rest.
+
     :param what: what the path leads to, for failure messages.
     :raises TrackingFailure: when the robot stops making progress, or stops at the path's end without
         ``done`` holding, or tracking outlasts three times the nominal time plus ten periods.
@@ -360,9 +429,10 @@ def follow(
     period = settings.period
     speed = settings.nominal_speed
     allowed = _speed_profile(path, speed, speed / period)
-    stop_gain, speed_gain = robot.gains(period)
     window = max(0.5, 2 * speed * period)
     limit = 3 * math.ceil(path.length / (speed * period)) + 10
+    samples = 2 * settings.period_steps
+    responses = [robot.response(period * j / samples) for j in range(1, samples + 1)] if clearance else []
     s = 0.0
     best = 0.0
     stalled = 0
@@ -374,35 +444,37 @@ def follow(
         s = path.project(p, s, window)
         tangent = path.tangent(s)
         along = v[0] * tangent[0] + v[1] * tangent[1]
-        left = path.length - s
-        if left <= stop_gain * along + 1e-9:
-            u, advance = 0.0, left
-        else:
-            u = min(allowed(s), max(0.0, (left - stop_gain * along) / (speed_gain + stop_gain)))
-            for _ in range(3):  # the corner limits ahead depend on how far the period goes
-                advance = stop_gain * along + speed_gain * u
-                u = min(u, allowed(min(s + advance, path.length)))
-            advance = min(stop_gain * along + speed_gain * u, left)
-        target_s = s + advance
-        goal = path.point(target_s)
-        if u <= 0.0:
-            velocity: Point = (0.0, 0.0)
-        else:
-            ahead = path.point(min(target_s + settings.look_ahead, path.length))
-            dx, dy = ahead[0] - goal[0], ahead[1] - goal[1]
-            norm = math.hypot(dx, dy)
-            direction = (dx / norm, dy / norm) if norm > 1e-9 else path.tangent(target_s)
-            velocity = (u * direction[0], u * direction[1])
-        # The last period favours where the robot stops over how still it is: an overshoot would
-        # bump into what the path ends at (a pushed face); a small speed left is braked next period.
-        weight = FINAL_VELOCITY_WEIGHT if u <= 0.0 else 1.0
-        force = clip(
-            (
-                robot.force(period, (p[0], v[0]), (goal[0], velocity[0]), velocity_weight=weight),
-                robot.force(period, (p[1], v[1]), (goal[1], velocity[1]), velocity_weight=weight),
-            ),
-            max_force,
+
+        aim = functools.partial(
+            _aim,
+            path=path,
+            settings=settings,
+            robot=robot,
+            allowed=allowed,
+            max_force=max_force,
+            position=p,
+            velocity=v,
+            s=s,
+            along=along,
         )
+        force = aim(1.0)
+        if clearance is not None:
+            needed = min(clearance.required, clearance.gap(p)) - CLEARANCE_SLACK
+            kept = predicted_gap(clearance, responses, p, v, force)
+            if kept < needed:
+                safest = (kept, force)
+                vertex = path.next_vertex(s)
+                at_vertex = () if vertex is None else (aim(1.0, stop_at=vertex),)
+                for candidate in itertools.chain(
+                    (aim(scale) for scale in SLOWER[:-1]), at_vertex, (aim(SLOWER[-1]), aim(0.0, stop_at=s))
+                ):
+                    kept = predicted_gap(clearance, responses, p, v, candidate)
+                    if kept >= needed:
+                        safest = (kept, candidate)
+                        break
+                    if kept > safest[0]:
+                        safest = (kept, candidate)
+                force = safest[1]
         driver.apply(force, settings.period_steps)
         if s > best + 0.01:
             best, stalled = s, 0
@@ -422,6 +494,77 @@ def follow(
     if done(driver.state):
         return
     raise TrackingFailure(f"did not reach {what} within {limit} control periods")
+
+
+def _aim(
+    scale: float,
+    *,
+    path: Polyline,
+    settings: Settings,
+    robot: Dynamics,
+    allowed: Callable[[float], float],
+    max_force: float,
+    position: Point,
+    velocity: Point,
+    s: float,
+    along: float,
+    stop_at: float | None = None,
+) -> Force:
+    """A period's force [N] in :func:`follow`: towards the path point the profile's speed (times ``scale``)
+    reaches by the period's end, from ``position`` [m] at ``velocity`` [m/s], projected at arc length ``s``
+    [m] with ``along`` [m/s] of the velocity along the path; with ``stop_at`` (an arc length [m]), to rest at
+    that point of the path instead, if it comes first."""
+    period = settings.period
+    stop_gain, speed_gain = robot.gains(period)
+    left = path.length - s
+    if left <= stop_gain * along + 1e-9:
+        u, advance = 0.0, left
+    else:
+        u = min(allowed(s), max(0.0, (left - stop_gain * along) / (speed_gain + stop_gain)))
+        for _ in range(3):  # the corner limits ahead depend on how far the period goes
+            advance = stop_gain * along + speed_gain * u
+            u = min(u, allowed(min(s + advance, path.length)))
+        u *= scale
+        advance = min(stop_gain * along + speed_gain * u, left)
+    if stop_at is not None and s + advance > stop_at:
+        u, advance = 0.0, stop_at - s
+    target_s = s + advance
+    goal = path.point(target_s)
+    if u <= 0.0:
+        aimed: Point = (0.0, 0.0)
+    else:
+        ahead = path.point(min(target_s + settings.look_ahead, path.length))
+        dx, dy = ahead[0] - goal[0], ahead[1] - goal[1]
+        norm = math.hypot(dx, dy)
+        direction = (dx / norm, dy / norm) if norm > 1e-9 else path.tangent(target_s)
+        aimed = (u * direction[0], u * direction[1])
+    # The last period favours where the robot stops over how still it is: an overshoot would
+    # bump into what the path ends at (a pushed face); a small speed left is braked next period.
+    weight = FINAL_VELOCITY_WEIGHT if u <= 0.0 else 1.0
+    return clip(
+        (
+            robot.force(period, (position[0], velocity[0]), (goal[0], aimed[0]), velocity_weight=weight),
+            robot.force(period, (position[1], velocity[1]), (goal[1], aimed[1]), velocity_weight=weight),
+        ),
+        max_force,
+    )
+
+
+def predicted_gap(
+    clearance: Clearance,
+    responses: Sequence[tuple[float, float, float, float]],
+    p: Point,
+    v: Point,
+    force: Force,
+) -> float:
+    """The least clearance [m] along the motion the robot's model predicts from position ``p`` [m] and
+    velocity ``v`` [m/s] under the constant ``force`` [N], at the times whose
+    :meth:`Dynamics.response` values ``responses`` holds."""
+    fx, fy = force
+    worst = math.inf
+    for _, _, c, d in responses:
+        worst = min(worst, clearance.gap((p[0] + c * v[0] + d * fx, p[1] + c * v[1] + d * fy)))
+    return worst
 
 
 def push(

@@ -1,15 +1,20 @@
-"""When a move or a push is done, and where the tracker aims for it.
+"""When a move, a push or a place is done, and where the tracker aims for it.
 
 The tests are the task's own (the same as every physplan motion planner's):
 
 * a **move** is done when the robot's centre lies in the ``target`` region;
 * a **push** is done when the pushed object's footprint overlaps none of the
-  ``critical`` regions.
+  ``critical`` regions;
+* a **place** is done when the held object's footprint lies inside the ``to``
+  region (the tracker asks the kind's own goal distance, and aims with
+  :class:`PlaceGoal`).
 
 The tracker adds what a controller needs: points deep inside the target
 region to stop at (:meth:`MoveGoal.stopping_points`), the same footprint test
-with a margin (:meth:`PushGoal.clear`), and how far the object must travel
-along a direction until it is clear (:meth:`PushGoal.clearing_distance`).
+with a margin (:meth:`PushGoal.clear`), how far the object must travel
+along a direction until it is clear (:meth:`PushGoal.clearing_distance`), and
+the robot centres at which a held object lies deep inside a placement region
+(:meth:`PlaceGoal.stopping_points`).
 
 Regions are taken as convex: a polygon region by its convex hull (a target
 point is still checked against the polygon itself), a disc region exactly
@@ -25,7 +30,7 @@ from physplan.models import Box, Disc, Region, World
 
 from physplan_tracking.shapes import TOLERANCE, ConvexPolygon, Point, footprint, overlap
 
-__all__ = ["MoveGoal", "PushGoal"]
+__all__ = ["MoveGoal", "PlaceGoal", "PushGoal"]
 
 
 def _region_polygon(region: Region) -> ConvexPolygon:
@@ -78,28 +83,68 @@ class MoveGoal:
         region itself are kept (a polygon region is shrunk as its convex hull).
         """
         inner = self._outline.inset(depth)
-        if inner is None:
+        return [p for p in _spread(inner, towards) if self.reached(*p)]
+
+
+class PlaceGoal:
+    """The held object's footprint inside the placement region.
+
+    The robot's centre is what the tracker steers: with the object at
+    ``relative`` (its footprint relative to the robot's centre, fixed by the
+    grip), the centres that put it inside form the region eroded by that
+    footprint (:meth:`~physplan_tracking.shapes.ConvexPolygon.eroded`).
+
+    :param world: the world (the region).
+    :param region: the placement region's name.
+    :raises KeyError: for an unknown region.
+    """
+
+    def __init__(self, world: World, region: str) -> None:
+        self.region = world.region(region)
+        self._outline = _region_polygon(self.region)
+
+    def holds(self, body: ConvexPolygon) -> bool:
+        """Whether the footprint ``body`` [m] lies inside the region's outline (its boundary included)."""
+        return all(self._outline.contains(p) for p in body.vertices)
+
+    def stopping_points(self, relative: ConvexPolygon, depth: float, towards: Sequence[Point]) -> list[Point]:
+        """Robot centres [m] to stop at, at least ``depth`` [m] inside the set of centres that put the object
+        (``relative`` to the robot's centre) inside the region; none when there is no such set that deep.
+
+        The same candidates as :meth:`MoveGoal.stopping_points`, over that set.
+        """
+        centres = self._outline.eroded(relative)
+        if centres is None or (isinstance(centres, tuple) and depth > 0):
             return []
-        if isinstance(inner, tuple):
-            points: list[Point] = [inner]
-        else:
-            n = len(inner.vertices)
-            points = [inner.centroid(), *inner.vertices]
-            points += [
-                (
-                    (inner.vertices[i][0] + inner.vertices[(i + 1) % n][0]) / 2,
-                    (inner.vertices[i][1] + inner.vertices[(i + 1) % n][1]) / 2,
-                )
-                for i in range(n)
-            ]
-            points += [inner.closest_point(p) for p in towards]
-        seen: set[Point] = set()
-        kept: list[Point] = []
-        for p in points:
-            if p not in seen and self.reached(*p):
-                seen.add(p)
-                kept.append(p)
-        return kept
+        inner = centres if isinstance(centres, tuple) else centres.inset(depth)
+        return [p for p in _spread(inner, towards) if self.holds(relative.translated(*p))]
+
+
+def _spread(inner: ConvexPolygon | Point | None, towards: Sequence[Point]) -> list[Point]:
+    """Points of ``inner`` (without repeats, in a fixed order): a point itself; of a polygon its centroid,
+    corners, edge midpoints and the point nearest to each of ``towards``."""
+    if inner is None:
+        return []
+    if isinstance(inner, tuple):
+        points: list[Point] = [inner]
+    else:
+        n = len(inner.vertices)
+        points = [inner.centroid(), *inner.vertices]
+        points += [
+            (
+                (inner.vertices[i][0] + inner.vertices[(i + 1) % n][0]) / 2,
+                (inner.vertices[i][1] + inner.vertices[(i + 1) % n][1]) / 2,
+            )
+            for i in range(n)
+        ]
+        points += [inner.closest_point(p) for p in towards]
+    seen: set[Point] = set()
+    kept: list[Point] = []
+    for p in points:
+        if p not in seen:
+            seen.add(p)
+            kept.append(p)
+    return kept
 
 
 class PushGoal:

@@ -1,26 +1,40 @@
 """A ``move`` under the tracker: the shortest route into the target region, followed and stopped in it.
 
 Obstacles are the fixed obstacles and every movable object (a move freezes
-them all), inflated by the robot's radius plus the inflation margin. The route
-ends at a point at least ``goal_depth`` metres inside the target region (less
-where the region is narrower); the move is done when the robot's centre is in
-the region and the robot has stopped (slower than
-:data:`~physplan_tracking.controller.STOP_SPEED`).
+them all), inflated by the robot's radius plus the inflation margin (for a
+robot holding objects, the compound body's configuration-space obstacles:
+:class:`~physplan_tracking.carrier.Carrier`). The route ends at a point at
+least ``goal_depth`` metres inside the target region (less where the region is
+narrower); the move is done when the robot's centre is in the region and the
+robot has stopped (slower than :data:`~physplan_tracking.controller.STOP_SPEED`).
+While it follows the route the controller keeps half the route's margin from
+the fixed obstacles and the bounds on its predicted motion
+(:func:`~physplan_tracking.controller.follow`).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 from physplan.models import World
 
+from physplan_tracking.carrier import Carrier
 from physplan_tracking.controller import STOP_SPEED, Driver, Dynamics, Polyline, Settings, State, follow
 from physplan_tracking.goals import MoveGoal
-from physplan_tracking.shapes import ConvexPolygon, footprint
 from physplan_tracking.visibility import Route, VisibilityGraph
 
-__all__ = ["margins", "move_done", "obstacle_graph", "route_move", "track_move"]
+__all__ = ["Travel", "margins", "move_done", "obstacle_graph", "route_move", "track_move"]
+
+
+@dataclass(frozen=True)
+class Travel:
+    """A route for the robot's centre and the inflation ``margin`` [m] it was planned with (the controller
+    keeps half of it on its predicted motion; a retry after a touched wall doubles it)."""
+
+    route: Route
+    margin: float
 
 
 def margins(margin: float) -> tuple[float, ...]:
@@ -32,40 +46,41 @@ def margins(margin: float) -> tuple[float, ...]:
     return (margin,) if margin <= 0 else (margin, margin / 2, margin / 4)
 
 
-def obstacle_graph(world: World, state: Sequence[float], movable: Sequence[str], delta: float) -> VisibilityGraph:
-    """The visibility graph of the fixed obstacles and the named movable objects (at their poses in
-    ``state``), inflated by ``delta`` [m], in the workspace shrunk by ``delta``."""
-    polygons: list[ConvexPolygon] = [
-        footprint(body.shape, body.pose.x, body.pose.y, body.pose.yaw).inflated(delta) for body in world.fixed
-    ]
-    for name in movable:
-        o = world.object_offset(name)
-        shape = world.movable[world.movable_index(name)].shape
-        polygons.append(footprint(shape, state[o], state[o + 1], state[o + 2]).inflated(delta))
-    b = world.bounds
-    box = (b.x_min + delta, b.y_min + delta, b.x_max - delta, b.y_max - delta)
-    if box[0] > box[2] or box[1] > box[3]:
-        box = ((b.x_min + b.x_max) / 2, (b.y_min + b.y_max) / 2, (b.x_min + b.x_max) / 2, (b.y_min + b.y_max) / 2)
-    return VisibilityGraph(polygons, box)
+def obstacle_graph(world: World, state: Sequence[float], movable: Sequence[str], margin: float) -> VisibilityGraph:
+    """The bare robot's visibility graph: the fixed obstacles and the named movable objects (at their poses
+    in ``state``), inflated by the robot's radius plus ``margin`` [m], in the workspace shrunk by as much."""
+    return Carrier(world.robot.shape.radius).graph(world, state, movable, margin)
 
 
-def route_move(world: World, state: Sequence[float], goal: MoveGoal, *, margin: float, depth: float) -> Route | None:
+def route_move(
+    world: World,
+    state: Sequence[float],
+    goal: MoveGoal,
+    *,
+    margins: Sequence[float],
+    depth: float,
+    carrier: Carrier | None = None,
+    obstacles: Sequence[str] | None = None,
+) -> Travel | None:
     """The shortest route from the robot to a point ``depth`` [m] inside the target region, or None.
 
-    Tried at each of :func:`margins` and, for each, at the depth, half and a
+    Tried at each of ``margins`` [m] and, for each, at the depth, half and a
     quarter of it (a region an obstacle half fills has free points only near
     its edges); the first with a route wins.
+
+    :param carrier: the body driven (the bare robot by default).
+    :param obstacles: the movable objects in the way (default: all of them).
     """
-    radius = world.robot.shape.radius
-    everything = [body.name for body in world.movable]
+    body = carrier or Carrier(world.robot.shape.radius)
+    names = [b.name for b in world.movable] if obstacles is None else list(obstacles)
     start = (float(state[0]), float(state[1]))
-    for m in margins(margin):
-        graph = obstacle_graph(world, state, everything, radius + m)
+    for m in margins:
+        graph = body.graph(world, state, names, m)
         for deep in (depth, depth / 2, depth / 4) if depth > 0 else (0.0,):
             targets = goal.stopping_points(deep, [start, *graph.nodes])
             route = graph.route(start, targets)
             if route is not None:
-                return route
+                return Travel(route, m)
     return None
 
 
@@ -78,19 +93,33 @@ def move_done(goal: MoveGoal) -> Callable[[State], bool]:
     return done
 
 
-def track_move(driver: Driver, world: World, goal: MoveGoal, route: Route, settings: Settings) -> None:
-    """Follow ``route`` and stop in the target region.
+def track_move(
+    driver: Driver,
+    world: World,
+    goal: MoveGoal,
+    travel: Travel,
+    settings: Settings,
+    *,
+    carrier: Carrier | None = None,
+    dynamics: Dynamics | None = None,
+    max_force: float | None = None,
+) -> None:
+    """Follow ``travel``'s route and stop in the target region.
 
+    :param carrier: the body driven (the bare robot by default).
+    :param dynamics: its model (the robot's mass and drag by default).
+    :param max_force: the largest force to use [N] (the robot's by default).
     :raises TrackingFailure: when the robot does not get there (see :func:`~physplan_tracking.controller.follow`).
     """
     robot = world.robot
-    done = move_done(goal)
+    body = carrier or Carrier(robot.shape.radius)
     follow(
         driver,
-        Polyline(route.points),
+        Polyline(travel.route.points),
         settings=settings,
-        robot=Dynamics(robot.mass, robot.drag),
-        max_force=robot.max_force,
-        done=done,
+        robot=dynamics or Dynamics(robot.mass, robot.drag),
+        max_force=robot.max_force if max_force is None else max_force,
+        done=move_done(goal),
         what=f"region {goal.region.name!r}",
+        clearance=body.clearance(world, travel.margin / 2),
     )

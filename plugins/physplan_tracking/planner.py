@@ -1,31 +1,45 @@
 """The ``track`` motion planner: a deterministic tracking controller, KPIECE1 only as a fallback.
 
-:meth:`TrackingPlanner.solve` checks the request, decides ``too-heavy`` and
-``invalid`` before moving anything, freezes what the action cannot touch,
-and hands the kind-specific work to :mod:`physplan_tracking.move` or
-:mod:`physplan_tracking.push`. Their controls are a pure function of the
-request: the seed is not used on that path at all.
+:meth:`TrackingPlanner.solve` checks the request, decides ``invalid`` before
+moving anything, freezes what the action cannot touch (every movable object
+its problem does not move), and hands the kind-specific work to
+:mod:`physplan_tracking.move`, :mod:`~physplan_tracking.push`,
+:mod:`~physplan_tracking.pick` or :mod:`~physplan_tracking.place`. Their
+controls are a pure function of the request: the seed is not used on that
+path at all.
 
-When the tracker cannot find a route or fails on the way (a fixed obstacle
-touched, no progress, the robot stopped short of the goal), it calls the
-fallback motion planner (``kpiece1`` by default) through physplan's public
-API with the request's state written back into the propagator and what is
-left of the budget; the outcome then says so in its ``message`` and counts
-both planners' propagations. A fallback brings KPIECE1's randomness (and its
-cost scale, see docs/plugins/tracking.md) back for that action.
+**Retries and fallback.** When a body touches a fixed obstacle the tracker
+starts the action over from the request's state with the route planned at
+twice, then four times the margin that failed (the controller's prediction
+should keep it off walls; this covers what the model does not know). When
+that fails too, or tracking fails otherwise (no route, no progress, the robot
+stopped short of the goal), it calls the fallback motion planner
+(``kpiece1`` by default) through physplan's public API with the request's
+state written back into the propagator and what is left of the budget; the
+outcome then says so in its ``message`` and counts every attempt's
+propagations. A fallback brings KPIECE1's randomness (and its cost scale, see
+docs/plugins/tracking.md) back for that action.
+
+**Broken constraints are physics.** A state that breaks one of the problem's
+constraints — the core adds one per held object: it must stay in the grip —
+ends the action at once with the constraint's status (``slipped``) and the
+trajectory up to that state; there is no retry and no fallback (an object too
+heavy for the grip is not lifted, whatever moves the robot).
 
 The outcome has the shape every physplan motion planner gives: one
 trajectory entry per propagation step, the applications merged from equal
 consecutive controls with each movable object's displacement and the
-robot's contact impulses, ``object`` and ``object_index`` for a push, and
-``propagations`` counting every propagator step the solve made.
+robot's contact impulses, ``object`` and ``object_index`` for a push, a pick
+and a place, and ``propagations`` counting every propagator step the solve made.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
 
 from physplan.errors import PlanningError
 from physplan.models import (
@@ -42,13 +56,25 @@ from physplan.models import (
 )
 from physplan.plugin.protocols import Propagator
 
-from physplan_tracking.controller import STOP_SPEED, Driver, Dynamics, Settings, TrackingFailure, release
-from physplan_tracking.goals import MoveGoal, PushGoal
-from physplan_tracking.move import route_move, track_move
+from physplan_tracking.carrier import Carrier
+from physplan_tracking.controller import (
+    STOP_SPEED,
+    ConstraintBroken,
+    Driver,
+    Dynamics,
+    Settings,
+    State,
+    TrackingFailure,
+    release,
+)
+from physplan_tracking.goals import MoveGoal, PlaceGoal, PushGoal
+from physplan_tracking.move import margins, route_move, track_move
+from physplan_tracking.pick import pick_done, plan_pick, reach_of, track_pick
+from physplan_tracking.place import carry_dynamics, carry_force, place_done, plan_place, track_place
 from physplan_tracking.push import plan_push, track_push
 from physplan_tracking.shapes import footprint, overlap
 
-__all__ = ["FALLBACKS", "TrackingPlanner"]
+__all__ = ["FALLBACKS", "RETRY_FACTORS", "TRACKED", "TrackingPlanner"]
 
 
 def _planar(request: MotionRequest) -> World:
@@ -58,6 +84,30 @@ def _planar(request: MotionRequest) -> World:
 
 FALLBACKS = ("kpiece1", "none")
 """What a failed tracking falls back to: the ``kpiece1`` motion planner, or nothing."""
+
+TRACKED = frozenset({"move", "push", "pick", "place"})
+"""The kinds the tracker plays itself (their roles say where to go, what to push, pick or place)."""
+
+RETRY_FACTORS = (2.0, 4.0)
+"""After a fixed obstacle was touched, the action is tracked again with the margin that failed times these."""
+
+
+@dataclass(frozen=True)
+class _Job:
+    """What one kind asks of the tracker.
+
+    ``plan(state, margins)`` plans from ``state`` at the first of ``margins`` [m] that allows it and returns
+    something with the ``margin`` it used (or raises :class:`TrackingFailure`); ``track(driver, plan)``
+    plays it out; ``satisfied(state)`` is the goal test at the start; ``dynamics`` and ``force`` [N] stop
+    a robot still moving at the start.
+    """
+
+    subject: str | None
+    satisfied: Callable[[State], bool]
+    plan: Callable[[State, Sequence[float]], Any]
+    track: Callable[[Driver, Any], None]
+    dynamics: Dynamics
+    force: float
 
 
 class TrackingPlanner:
@@ -120,14 +170,17 @@ class TrackingPlanner:
     def solve(self, request: MotionRequest, problem: MotionProblem, propagator: Propagator) -> ActionOutcome:
         """Play ``request.action`` out from ``request.state`` by tracking, falling back if that fails.
 
-        ``move`` and ``push`` actions are tracked (the planner knows what they
-        mean: their roles say where to go and what to push); any other kind's
-        control problem goes to the fallback planner whole. Never raises for a
-        failed motion: invalid start, no path and timeout are statuses.
-        :raises PlanningError: for a state of the wrong length, a move without a
-        known ``target`` region, a push without a known ``object`` and
-        ``critical`` region, another kind with no fallback, or a control period
-        that is not a whole number of propagation steps.
+        ``move``, ``push``, ``pick`` and ``place`` actions are tracked (the
+        planner knows what they mean: their roles say where to go and what to
+        push, pick or place); any other kind's control problem, and a push
+        while the robot holds something, go to the fallback planner whole.
+        Never raises for a failed motion: invalid start, no path, timeout and
+        a broken constraint (``slipped``) are statuses.
+        :raises PlanningError: for a state of the wrong length, a kind without the roles it needs (a move
+            without a known ``target`` region, a push without a known ``object`` and ``critical`` region, a
+            pick without a known ``object``, a place without a held ``object`` and a known ``to`` region),
+            another kind with no fallback, or a control period that is not a whole number of propagation
+            steps.
         """
         started = time.perf_counter()
         world = _planar(request)
@@ -137,83 +190,180 @@ class TrackingPlanner:
         if not isinstance(problem, ControlProblem):
             raise PlanningError(f"{action}: 'track' solves control problems, not {problem.family or '?'} ones")
         settings = self._settings(request)
-        move_goal: MoveGoal | None = None
-        push_goal: PushGoal | None = None
-        pushed: str | None = None
-        if request.kind == "move":
-            move_goal = _move_goal(request)
-        elif request.kind == "push":
-            pushed, push_goal = _push_goal(request)
-        else:
+        if request.kind not in TRACKED or (request.kind == "push" and request.held):
             return self._delegate(request, problem, propagator, started)
-        result = _Result(request, pushed, started)
 
-        # The push kind refused a box too heavy to slide before this planner was called.
-        sliding = 0.0 if pushed is None else world.sliding_force(pushed)
-        frozen = [body.name for body in world.movable if body.name != pushed]
+        moving = set(problem.moving)
+        frozen = [body.name for body in world.movable if body.name not in moving]
         propagator.freeze(frozen)
         start = list(map(float, request.state))
         offsets = [world.object_offset(name) for name in frozen]
         for o in offsets:
             start[o + 3] = start[o + 4] = start[o + 5] = 0.0
-        trouble = _start_problem(world, start, pushed)
+        job = self._job(request, problem, world, start, settings)
+        result = _Result(request, job.subject, started)
+        trouble = _start_problem(world, start, [b.name for b in world.movable if b.name in moving])
         if trouble:
             return result.finish(ActionStatus.INVALID, message=trouble)
-        if (
-            move_goal is not None
-            and move_goal.reached(start[0], start[1])
-            and math.hypot(start[2], start[3]) <= STOP_SPEED
-        ):
-            return result.finish(ActionStatus.SOLVED, states=[start], message="already satisfied at the start")
-        if push_goal is not None and push_goal.clear(*_pose(world, start, pushed)):
+        if job.satisfied(start):
             return result.finish(ActionStatus.SOLVED, states=[start], message="already satisfied at the start")
 
-        driver = Driver(propagator, request, start, offsets)
-        try:
-            # A robot still moving (after a fallback's action, say) is stopped first, and the route
-            # planned from where it stopped: a route from a moving start may be impossible to follow.
-            release(driver, Dynamics(world.robot.mass, world.robot.drag), world.robot.max_force)
-            if move_goal is not None:
-                self._move(driver, world, driver.state, move_goal, settings)
-            else:
-                assert pushed is not None
-                assert push_goal is not None
-                self._push(driver, world, driver.state, obj=pushed, goal=push_goal, settings=settings, sliding=sliding)
-        except TrackingFailure as failure:
-            result.propagations = driver.used
-            return self._failed(request, problem, propagator, result, failure)
-        result.propagations = driver.used
-        return result.finish(
-            ActionStatus.SOLVED,
-            states=driver.states,
-            controls=driver.controls,
-            logs=driver.logs,
-            step=request.step_size,
+        deadline = None if request.time_limit is None else time.perf_counter() + request.time_limit
+        tried = margins(self.inflation_margin)
+        retries = list(RETRY_FACTORS)
+        failed_at: float | None = None
+        reasons: list[str] = []
+        used = 0
+        while True:
+            driver = Driver(
+                propagator,
+                request,
+                start,
+                offsets,
+                budget=request.budget - used,
+                deadline=deadline,
+                constraints=problem.constraints,
+            )
+            margin: float | None = None
+            try:
+                # A robot still moving (after a fallback's action, say) is stopped first, and the route
+                # planned from where it stopped: a route from a moving start may be impossible to follow.
+                release(driver, job.dynamics, job.force)
+                plan = job.plan(driver.state, tried)
+                margin = float(plan.margin)
+                job.track(driver, plan)
+            except ConstraintBroken as broken:
+                result.propagations = used + driver.used
+                return result.finish(
+                    broken.constraint.status,
+                    states=driver.states,
+                    controls=driver.controls,
+                    logs=driver.logs,
+                    step=request.step_size,
+                    message=f"tracking: {broken.reason}",
+                )
+            except TrackingFailure as failure:
+                used += driver.used
+                if failure.touched and margin is not None and failed_at is None:
+                    failed_at = margin
+                if failure.touched and failed_at and retries and not failure.timed_out:
+                    reasons.append(f"{failure.reason} (margin {margin:g} m)")
+                    tried = (failed_at * retries.pop(0),)
+                    continue
+                result.propagations = used
+                if reasons:
+                    failure.reason = "; ".join([*reasons, f"{failure.reason} (margin {tried[0]:g} m)"])
+                return self._failed(request, problem, propagator, result, failure)
+            result.propagations = used + driver.used
+            message = f"tracked with margin {margin:g} m after: {'; '.join(reasons)}" if reasons else ""
+            return result.finish(
+                ActionStatus.SOLVED,
+                states=driver.states,
+                controls=driver.controls,
+                logs=driver.logs,
+                step=request.step_size,
+                message=message,
+            )
+
+    # -- the kinds ---------------------------------------------------------------
+
+    def _job(
+        self, request: MotionRequest, problem: ControlProblem, world: World, start: State, settings: Settings
+    ) -> _Job:
+        """What ``request``'s kind asks of the tracker, from ``start``."""
+        robot = world.robot
+        bare = Dynamics(robot.mass, robot.drag)
+        held = [g.object for g in request.held]
+        if request.kind == "move":
+            goal = _move_goal(request)
+            carrier = Carrier.of(world, start, held)
+            dynamics = carry_dynamics(world, request.held) if held else bare
+            force = carry_force(world, request.held, self.nominal_speed) if held else robot.max_force
+            others = [b.name for b in world.movable if b.name not in held]
+
+            def plan_move(state: State, tried: Sequence[float]) -> Any:
+                travel = route_move(
+                    world, state, goal, margins=tried, depth=self.goal_depth, carrier=carrier, obstacles=others
+                )
+                if travel is None:
+                    raise TrackingFailure(f"no visibility path into region {goal.region.name!r}")
+                return travel
+
+            return _Job(
+                subject=None,
+                satisfied=lambda state: (
+                    goal.reached(state[0], state[1]) and math.hypot(state[2], state[3]) <= STOP_SPEED
+                ),
+                plan=plan_move,
+                track=lambda driver, travel: track_move(
+                    driver, world, goal, travel, settings, carrier=carrier, dynamics=dynamics, max_force=force
+                ),
+                dynamics=dynamics,
+                force=force,
+            )
+        if request.kind == "push":
+            pushed, push_goal = _push_goal(request)
+            # The push kind refused a box too heavy to slide before this planner was called.
+            sliding = world.sliding_force(pushed)
+
+            def plan_pushing(state: State, tried: Sequence[float]) -> Any:
+                plan = plan_push(world, state, pushed, push_goal, margins=tried, push_margin=self.push_margin)
+                if plan is None:
+                    raise TrackingFailure(f"no face of {pushed} can be reached and pushed out of the critical regions")
+                return plan
+
+            return _Job(
+                subject=pushed,
+                satisfied=lambda state: push_goal.clear(*_pose(world, state, pushed)),
+                plan=plan_pushing,
+                track=lambda driver, plan: track_push(
+                    driver, world, obj=pushed, goal=push_goal, plan=plan, settings=settings, sliding_force=sliding
+                ),
+                dynamics=bare,
+                force=robot.max_force,
+            )
+        obj = _object(request)
+        if request.kind == "pick":
+
+            def plan_picking(state: State, tried: Sequence[float]) -> Any:
+                reach = reach_of(problem, world, state, obj)
+                plan = plan_pick(world, state, obj, reach=reach, margins=tried)
+                if plan is None:
+                    raise TrackingFailure(f"no face of {obj} can be reached")
+                return plan
+
+            return _Job(
+                subject=obj,
+                satisfied=pick_done(problem),
+                plan=plan_picking,
+                track=lambda driver, plan: track_pick(driver, world, problem, plan, settings, what=obj),
+                dynamics=bare,
+                force=robot.max_force,
+            )
+        place_goal = _place_goal(request, obj, held)
+        carrier = Carrier.of(world, start, held)
+        dynamics = carry_dynamics(world, request.held)
+        force = carry_force(world, request.held, self.nominal_speed)
+        where = f"{obj} inside region {place_goal.region.name!r}"
+
+        def plan_placing(state: State, tried: Sequence[float]) -> Any:
+            travel = plan_place(
+                world, state, obj, place_goal, carrier=carrier, held=held, margins=tried, depth=self.goal_depth
+            )
+            if travel is None:
+                raise TrackingFailure(f"no route carries {where}")
+            return travel
+
+        return _Job(
+            subject=obj,
+            satisfied=place_done(problem),
+            plan=plan_placing,
+            track=lambda driver, travel: track_place(
+                driver, world, problem, travel, settings, carrier=carrier, held=request.held, what=where
+            ),
+            dynamics=dynamics,
+            force=force,
         )
-
-    # -- the two kinds -----------------------------------------------------------
-
-    def _move(self, driver: Driver, world: World, start: Sequence[float], goal: MoveGoal, settings: Settings) -> None:
-        route = route_move(world, start, goal, margin=self.inflation_margin, depth=self.goal_depth)
-        if route is None:
-            raise TrackingFailure(f"no visibility path into region {goal.region.name!r}")
-        track_move(driver, world, goal, route, settings)
-
-    def _push(
-        self,
-        driver: Driver,
-        world: World,
-        start: Sequence[float],
-        *,
-        obj: str,
-        goal: PushGoal,
-        settings: Settings,
-        sliding: float,
-    ) -> None:
-        plan = plan_push(world, start, obj, goal, margin=self.inflation_margin, push_margin=self.push_margin)
-        if plan is None:
-            raise TrackingFailure(f"no face of {obj} can be reached and pushed out of the critical regions")
-        track_push(driver, world, obj=obj, goal=goal, plan=plan, settings=settings, sliding_force=sliding)
 
     # -- pieces ------------------------------------------------------------------
 
@@ -239,7 +389,8 @@ class TrackingPlanner:
         """Another kind's problem, solved by the fallback planner with the whole budget."""
         if self.fallback == "none":
             raise PlanningError(
-                f"{request.action}: 'track' tracks move and push; kind {request.kind!r} needs a fallback planner"
+                f"{request.action}: 'track' tracks {', '.join(sorted(TRACKED))} (a push with empty hands); "
+                f"kind {request.kind!r} needs a fallback planner"
             )
         import physplan
 
@@ -298,15 +449,38 @@ def _push_goal(request: MotionRequest) -> tuple[str, PushGoal]:
         raise PlanningError(f"{request.action}: {exc.args[0]!r} is not an object or region of the world") from None
 
 
+def _object(request: MotionRequest) -> str:
+    obj = request.role("object")
+    if obj is None:
+        raise PlanningError(f"{request.action}: a {request.kind} needs an 'object' role")
+    try:
+        _planar(request).movable_index(obj)
+    except KeyError:
+        raise PlanningError(f"{request.action}: {obj!r} is not a movable object of the world") from None
+    return obj
+
+
+def _place_goal(request: MotionRequest, obj: str, held: Sequence[str]) -> PlaceGoal:
+    target = request.role("to")
+    if target is None:
+        raise PlanningError(f"{request.action}: a place needs a 'to' role (the placement region)")
+    if obj not in held:
+        raise PlanningError(f"{request.action}: the robot does not hold {obj}")
+    try:
+        return PlaceGoal(_planar(request), target)
+    except KeyError:
+        raise PlanningError(f"{request.action}: {target!r} is not a region of the world") from None
+
+
 def _pose(world: World, state: Sequence[float], obj: str | None) -> tuple[float, float, float]:
     assert obj is not None
     o = world.object_offset(obj)
     return float(state[o]), float(state[o + 1]), float(state[o + 2])
 
 
-def _start_problem(world: World, state: Sequence[float], pushed: str | None) -> str:
+def _start_problem(world: World, state: Sequence[float], moving: Sequence[str]) -> str:
     """Why the start state is invalid ('' when it is fine): robot out of bounds or overlapping a fixed
-    obstacle, or the pushed object overlapping one."""
+    obstacle, or an object the action moves overlapping one."""
     radius = world.robot.shape.radius
     x, y = state[0], state[1]
     b = world.bounds
@@ -316,21 +490,21 @@ def _start_problem(world: World, state: Sequence[float], pushed: str | None) -> 
     for name, polygon in walls:
         if polygon.distance((x, y)) < radius - 1e-3:
             return f"the robot at ({x:.3f}, {y:.3f}) m overlaps {name}"
-    if pushed is not None:
-        i = world.movable_index(pushed)
-        body = footprint(world.movable[i].shape, *_pose(world, state, pushed))
+    for obj in moving:
+        i = world.movable_index(obj)
+        body = footprint(world.movable[i].shape, *_pose(world, state, obj))
         for name, polygon in walls:
             if overlap(body, polygon, tol=1e-3):
-                return f"{pushed} overlaps {name} at the start"
+                return f"{obj} overlaps {name} at the start"
     return ""
 
 
 class _Result:
     """Collects what an :class:`ActionOutcome` needs while a solve goes on."""
 
-    def __init__(self, request: MotionRequest, pushed: str | None, started: float) -> None:
+    def __init__(self, request: MotionRequest, subject: str | None, started: float) -> None:
         self.request = request
-        self.pushed = pushed
+        self.subject = subject
         self.started = started
         self.propagations = 0
 
@@ -359,8 +533,8 @@ class _Result:
             end_state=end,
             propagations=self.propagations,
             planning_time=time.perf_counter() - self.started,
-            object=self.pushed,
-            object_index=None if self.pushed is None else _planar(request).movable_index(self.pushed),
+            object=self.subject,
+            object_index=None if self.subject is None else _planar(request).movable_index(self.subject),
             message=message,
         )
 

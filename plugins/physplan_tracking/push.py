@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 from physplan.models import World
 
+from physplan_tracking.carrier import Carrier
 from physplan_tracking.controller import (
     Driver,
     Dynamics,
@@ -49,7 +50,7 @@ from physplan_tracking.controller import (
     release,
 )
 from physplan_tracking.goals import PushGoal
-from physplan_tracking.move import margins, obstacle_graph
+from physplan_tracking.move import obstacle_graph
 from physplan_tracking.shapes import ConvexPolygon, Point, footprint, overlap
 
 __all__ = ["TIE", "PushPlan", "plan_push", "track_push"]
@@ -65,12 +66,14 @@ ARRIVAL_SPEED = 0.1
 @dataclass(frozen=True)
 class PushPlan:
     """How the tracker pushes: along ``direction`` (unit) for ``distance`` [m] from ``contact`` (the
-    robot's centre [m]), reached along ``approach`` (robot's centre waypoints [m])."""
+    robot's centre [m]), reached along ``approach`` (robot's centre waypoints [m]) planned with the
+    inflation ``margin`` [m]."""
 
     direction: Point
     distance: float
     contact: Point
     approach: tuple[Point, ...]
+    margin: float
 
 
 @dataclass(frozen=True)
@@ -117,21 +120,26 @@ def _candidates(world: World, state: Sequence[float], obj: str, goal: PushGoal, 
 
 
 def plan_push(
-    world: World, state: Sequence[float], obj: str, goal: PushGoal, *, margin: float, push_margin: float
+    world: World,
+    state: Sequence[float],
+    obj: str,
+    goal: PushGoal,
+    *,
+    margins: Sequence[float],
+    push_margin: float,
 ) -> PushPlan | None:
     """The push the tracker makes (see the module docs), or None when no face is valid and reachable.
 
-    Tried at each inflation margin of :func:`~physplan_tracking.move.margins`; the first with a
-    reachable candidate wins.
+    Tried at each inflation margin of ``margins`` [m] in turn (:func:`~physplan_tracking.move.margins`);
+    the first with a reachable candidate wins.
     """
     candidates = _candidates(world, state, obj, goal, push_margin)
     if not candidates:
         return None
-    radius = world.robot.shape.radius
     start = (float(state[0]), float(state[1]))
     everything = [body.name for body in world.movable]
-    for m in margins(margin):
-        graph = obstacle_graph(world, state, everything, radius + m)
+    for m in margins:
+        graph = obstacle_graph(world, state, everything, m)
         # The pre-contact point: the margin further out along the face normal, on the inflated boundary.
         pre = [(c.contact[0] - m * c.direction[0], c.contact[1] - m * c.direction[1]) for c in candidates]
         routes = graph.routes(start, pre)
@@ -146,6 +154,7 @@ def plan_push(
             distance=best.distance,
             contact=best.contact,
             approach=(*route.points, best.contact),
+            margin=m,
         )
     return None
 
@@ -197,6 +206,7 @@ def track_push(
         max_force=robot.max_force,
         done=arrived,
         what=f"the contact point of {obj}",
+        clearance=Carrier(radius).clearance(world, plan.margin / 2),
     )
     push(
         driver,

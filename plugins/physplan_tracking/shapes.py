@@ -213,31 +213,32 @@ class ConvexPolygon:
         (a square as wide as ``2·depth``), or None when nothing is that deep."""
         if depth <= 0:
             return self
-        region: list[Point] = list(self.vertices)
-        for nx, ny, c in self.planes:
-            limit = c - depth
-            clipped: list[Point] = []
-            m = len(region)
-            for i in range(m):
-                p, q = region[i], region[(i + 1) % m]
-                fp, fq = nx * p[0] + ny * p[1] - limit, nx * q[0] + ny * q[1] - limit
-                if fp <= 0:
-                    clipped.append(p)
-                if (fp < 0 < fq) or (fq < 0 < fp):
-                    t = fp / (fp - fq)
-                    clipped.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
-            region = clipped
-            if not region:
-                return None
-        hull = convex_hull(region)
-        if len(hull) >= 3:
-            try:
-                return ConvexPolygon(hull)
-            except ValueError:
-                pass
-        xs = [p[0] for p in region]
-        ys = [p[1] for p in region]
-        return (sum(xs) / len(xs), sum(ys) / len(ys))
+        return _clipped(list(self.vertices), [(nx, ny, c - depth) for nx, ny, c in self.planes])
+
+    def eroded(self, body: ConvexPolygon) -> ConvexPolygon | Point | None:
+        """The translations t [m] for which ``body`` moved by t lies inside this polygon (boundary included):
+        a polygon, a single point when that is all there is, or None when ``body`` fits nowhere.
+
+        ``body + t`` lies inside exactly when, for every edge's half-plane n·p ≤ c,
+        n·t ≤ c − max over ``body`` of n·b: the same half-planes, each moved in
+        by ``body``'s support along its normal. ``body`` need not contain the
+        origin (a held object beside the robot's centre), so the result need not
+        lie inside this polygon: the clipping starts from a rectangle that holds it.
+        """
+        x0, y0, x1, y1 = self.box
+        bx0, by0, bx1, by1 = body.box
+        start: list[Point] = [(x0 - bx1 - 1, y0 - by1 - 1), (x1 - bx0 + 1, y0 - by1 - 1)]
+        start += [(x1 - bx0 + 1, y1 - by0 + 1), (x0 - bx1 - 1, y1 - by0 + 1)]
+        return _clipped(start, [(nx, ny, c - body.support((nx, ny))) for nx, ny, c in self.planes])
+
+    def minkowski(self, other: ConvexPolygon) -> ConvexPolygon:
+        """Every sum p + q of a point p of this polygon and a point q of ``other`` (convex: the hull of the
+        vertices' sums) [m]."""
+        return ConvexPolygon.hull([(x + u, y + v) for x, y in self.vertices for u, v in other.vertices])
+
+    def reflected(self) -> ConvexPolygon:
+        """This polygon turned by 180° about the origin: −p for every point p [m]."""
+        return ConvexPolygon([(-x, -y) for x, y in self.vertices])
 
     def translated(self, dx: float, dy: float) -> ConvexPolygon:
         """This polygon moved by (dx, dy) [m]."""
@@ -255,6 +256,33 @@ class ConvexPolygon:
         """The mean of the vertices [m] (inside, as the polygon is convex)."""
         n = len(self.vertices)
         return (sum(p[0] for p in self.vertices) / n, sum(p[1] for p in self.vertices) / n)
+
+
+def _clipped(region: list[Point], planes: Sequence[tuple[float, float, float]]) -> ConvexPolygon | Point | None:
+    """The convex ``region`` clipped by the half-planes n·p ≤ c: a polygon, a point, or None when empty."""
+    for nx, ny, limit in planes:
+        clipped: list[Point] = []
+        m = len(region)
+        for i in range(m):
+            p, q = region[i], region[(i + 1) % m]
+            fp, fq = nx * p[0] + ny * p[1] - limit, nx * q[0] + ny * q[1] - limit
+            if fp <= 0:
+                clipped.append(p)
+            if (fp < 0 < fq) or (fq < 0 < fp):
+                t = fp / (fp - fq)
+                clipped.append((p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])))
+        region = clipped
+        if not region:
+            return None
+    hull = convex_hull(region)
+    if len(hull) >= 3:
+        try:
+            return ConvexPolygon(hull)
+        except ValueError:
+            pass
+    xs = [p[0] for p in region]
+    ys = [p[1] for p in region]
+    return (sum(xs) / len(xs), sum(ys) / len(ys))
 
 
 def overlap(a: ConvexPolygon, b: ConvexPolygon, tol: float = TOLERANCE) -> bool:
