@@ -408,9 +408,13 @@ def follow(
     The end-of-period speed u is the profile's, and near the end of the path
     the one after which braking to rest in one period ends exactly there:
     ``u = (L − K·v0)/(G + K)`` for L still to go (:meth:`Dynamics.gains`).
+    The profile decelerates at one nominal speed per period, or at
+    ``max_force`` over the mass when that is less (a force capped to keep a
+    grip cannot brake harder).
 
     With a ``clearance``, each period's force is first played out on the
-    robot's model (:func:`predicted_gap`, every half propagation step): when
+    robot's model (:func:`predicted_gap`, every half propagation step, and
+    over a further period of the hardest stop the force limit allows): when
     the body would come closer to a fixed obstacle or the bounds than
     ``clearance.required`` (or than it is now, if that is closer), the period
     aims at a lower speed instead — u times 1/2, 1/4 (:data:`SLOWER`), then
@@ -428,7 +432,8 @@ def follow(
     """
     period = settings.period
     speed = settings.nominal_speed
-    allowed = _speed_profile(path, speed, speed / period)
+    # Brake at one nominal speed per period, or less when the force limit cannot (a gentle carry's cap).
+    allowed = _speed_profile(path, speed, min(speed / period, max_force / robot.mass))
     window = max(0.5, 2 * speed * period)
     limit = 3 * math.ceil(path.length / (speed * period)) + 10
     samples = 2 * settings.period_steps
@@ -460,7 +465,7 @@ def follow(
         force = aim(1.0)
         if clearance is not None:
             needed = min(clearance.required, clearance.gap(p)) - CLEARANCE_SLACK
-            kept = predicted_gap(clearance, responses, p, v, force)
+            kept = predicted_gap(clearance, responses, p, v, force, max_force=max_force)
             if kept < needed:
                 safest = (kept, force)
                 vertex = path.next_vertex(s)
@@ -468,7 +473,7 @@ def follow(
                 for candidate in itertools.chain(
                     (aim(scale) for scale in SLOWER[:-1]), at_vertex, (aim(SLOWER[-1]), aim(0.0, stop_at=s))
                 ):
-                    kept = predicted_gap(clearance, responses, p, v, candidate)
+                    kept = predicted_gap(clearance, responses, p, v, candidate, max_force=max_force)
                     if kept >= needed:
                         safest = (kept, candidate)
                         break
@@ -556,14 +561,25 @@ def predicted_gap(
     p: Point,
     v: Point,
     force: Force,
+    *,
+    max_force: float,
 ) -> float:
     """The least clearance [m] along the motion the robot's model predicts from position ``p`` [m] and
-    velocity ``v`` [m/s] under the constant ``force`` [N], at the times whose
-    :meth:`Dynamics.response` values ``responses`` holds."""
+    velocity ``v`` [m/s] under the constant ``force`` [N] for one period, then for one more period under
+    the force that stops it at the end of that period, capped at ``max_force`` [N] (so a period that leaves
+    the robot too fast to stop before a wall counts as touching it), at the times whose
+    :meth:`Dynamics.response` values ``responses`` holds (the last at the period's end)."""
     fx, fy = force
     worst = math.inf
+    gap = clearance.gap
     for _, _, c, d in responses:
-        worst = min(worst, clearance.gap((p[0] + c * v[0] + d * fx, p[1] + c * v[1] + d * fy)))
+        worst = min(worst, gap((p[0] + c * v[0] + d * fx, p[1] + c * v[1] + d * fy)))
+    a, b, c, d = responses[-1]
+    x, y = p[0] + c * v[0] + d * fx, p[1] + c * v[1] + d * fy
+    ux, uy = a * v[0] + b * fx, a * v[1] + b * fy
+    bx, by = clip((-a * ux / b, -a * uy / b), max_force)
+    for _, _, c, d in responses:
+        worst = min(worst, gap((x + c * ux + d * bx, y + c * uy + d * by)))
     return worst
 
 

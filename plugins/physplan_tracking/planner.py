@@ -240,7 +240,7 @@ class TrackingPlanner:
                     controls=driver.controls,
                     logs=driver.logs,
                     step=request.step_size,
-                    message=f"tracking: {broken.reason}",
+                    message=f"tracking: {broken.reason}{_why_slipped(world, request, driver.states[broken.index])}",
                 )
             except TrackingFailure as failure:
                 used += driver.used
@@ -470,6 +470,25 @@ def _place_goal(request: MotionRequest, obj: str, held: Sequence[str]) -> PlaceG
         return PlaceGoal(_planar(request), target)
     except KeyError:
         raise PlanningError(f"{request.action}: {target!r} is not a region of the world") from None
+
+
+def _why_slipped(world: World, request: MotionRequest, state: Sequence[float]) -> str:
+    """What a state that broke a grip says: how far each drifted object is from its grip offset, and whether
+    its weight let the grip lift it at all ('' when no held object drifted)."""
+    parts = []
+    for grip in request.held:
+        o = world.object_offset(grip.object)
+        drift = math.hypot(state[o] - state[0] - grip.offset[0], state[o + 1] - state[1] - grip.offset[1])
+        if drift <= grip.tolerance:
+            continue
+        weight = world.movable[world.movable_index(grip.object)].mass * world.gravity
+        why = (
+            f"its weight {weight:.3g} N exceeds the grip's {grip.max_force:.3g} N: it was never lifted"
+            if weight >= grip.max_force
+            else f"the grip holds {math.sqrt(grip.max_force**2 - weight**2):.3g} N in the plane"
+        )
+        parts.append(f"{grip.object} {100 * drift:.1f} cm from its grip offset ({why})")
+    return f": {'; '.join(parts)}" if parts else ""
 
 
 def _pose(world: World, state: Sequence[float], obj: str | None) -> tuple[float, float, float]:

@@ -85,11 +85,12 @@ def contexts(name: str, overrides: Sequence[str], extra_levels: int) -> Iterator
     scenario = physplan.load_scenario(name, overrides=list(overrides))
     report = physplan.run(scenario, seed=1, extra_levels=extra_levels)
     world = scenario.world
-    assert world is not None
+    assert isinstance(world, World)
     seen: set[tuple[str, tuple[float, ...]]] = set()
     label = " ".join([name, *overrides])
     for evaluation in report.evaluations:
-        state, held = world.initial_state(), ()
+        state: tuple[float, ...] = world.initial_state()
+        held: tuple[Grip, ...] = ()
         for outcome in evaluation.outcomes:
             key = (str(outcome.action), tuple(round(v, 6) for v in state))
             if outcome.kind in KINDS and key not in seen:
@@ -116,8 +117,8 @@ def _clear(world: World, state: Sequence[float], held: Sequence[str]) -> bool:
         return False
     for name in held:
         o = world.object_offset(name)
-        body = footprint(world.movable[world.movable_index(name)].shape, state[o], state[o + 1], state[o + 2])
-        grown = body.inflated(START_GAP)
+        carried = footprint(world.movable[world.movable_index(name)].shape, state[o], state[o + 1], state[o + 2])
+        grown = carried.inflated(START_GAP)
         if any(not world.bounds.contains(x, y) for x, y in grown.vertices):
             return False
         if any(overlap(grown, p) for p in walls + others):
@@ -129,7 +130,7 @@ def random_start(context: Context, rng: random.Random) -> tuple[float, ...]:
     """The context's state with the robot (and what it holds, at its grip offset) at a random free position,
     moving at a random velocity; objects not held keep their poses."""
     world = context.scenario.world
-    assert world is not None
+    assert isinstance(world, World)
     b = world.bounds
     held = [g.object for g in context.held]
     for _ in range(10_000):
