@@ -18,7 +18,12 @@ seed=s)`` for every seed and prints:
 
 then the same runs on ``balanced-rooms`` with the default heavy box C and with
 ``--set box_c.mass=1``: which plan is chosen (light: plan 1, the short route that pushes
-box C; heavy: plan 2, the detour).
+box C; heavy: plan 2, the detour);
+
+then ``pick-or-push`` (``--extra-levels 1``, so that the horizon holds both plans) with the crate at
+1, 4 and 8 kg, on every engine that offers ``grasp``: per mass and seed, the plan chosen, each plan's
+C_p, C_m and α (or the status that made it infeasible) and the actions that fell back to kpiece1, and
+per mass how often each plan was chosen. ``--only pick-or-push`` runs just that part.
 
 Plans are numbered as ``physplan run`` numbers them: on both worlds plan 1 is the paper's plan B
 (push box_c) and plan 2 its plan A (push box_a, then box_b). A run takes about 1 s with ``track``
@@ -200,16 +205,118 @@ def print_pushes(runs: Iterable[Run]) -> None:
             print(f"  {run.physics:9} {push.object:6} {push.work:7.2f} {push.friction_work:7.2f}  ratio {ratio:.3f}")
 
 
+PICK_OR_PUSH_MASSES = (1.0, 4.0, 8.0)
+"""The crate's masses [kg] measured on pick-or-push: light, the default, and too heavy for the grip."""
+
+
+@dataclass(frozen=True)
+class PickOrPush:
+    """One run of pick-or-push: per plan ('push' or 'pick') its (C_p, C_m, α) or why it failed."""
+
+    physics: str
+    mass: float
+    seed: int
+    chosen: str | None
+    plans: dict[str, tuple[float | None, float | None, float | None, str]]
+    fallbacks: int
+    propagations: int
+
+
+def measure_pick_or_push(physics: str, mass: float, seed: int, motion: str = "track") -> PickOrPush:
+    """Run pick-or-push with the crate at ``mass`` [kg] once and keep what the table needs."""
+    scenario = physplan.load_scenario("pick-or-push", overrides=[f"crate.mass={mass:g}"])
+    report = physplan.run(scenario, physics=physics, motion=motion, seed=seed, extra_levels=1)
+    plans: dict[str, tuple[float | None, float | None, float | None, str]] = {}
+    names: dict[int, str] = {}
+    for ev in report.evaluations:
+        name = "pick" if any(o.kind == "pick" for o in ev.outcomes) else "push"
+        names[ev.plan_id] = name
+        failed = next((o for o in ev.outcomes if o.status is not ActionStatus.SOLVED), None)
+        why = "" if failed is None else f"{failed.status.value} at {failed.action}"
+        plans[name] = (ev.total("push"), ev.total("move"), ev.score, why)
+    outcomes = [o for ev in report.evaluations for o in ev.outcomes]
+    best = report.ranking.best
+    return PickOrPush(
+        physics=physics,
+        mass=mass,
+        seed=seed,
+        chosen=None if best is None else names[best],
+        plans=plans,
+        fallbacks=sum("fell back" in o.message for o in outcomes),
+        propagations=sum(o.propagations for o in outcomes),
+    )
+
+
+def _number(value: float | None, width: int = 7) -> str:
+    return f"{'inf':>{width}}" if value is None else f"{value:{width}.2f}"
+
+
+def print_pick_or_push(runs: Iterable[PickOrPush]) -> None:
+    """Per mass and seed: the plan chosen, each plan's C_p [J/s], C_m [N·m·s] and α, fallbacks; then per mass
+    how often each plan was chosen."""
+    runs = list(runs)
+    print(
+        f"{'engine':9} {'mass':>5} {'seed':>4} {'chosen':>6}  {'push: C_p':>9} {'C_m':>7} {'α':>6}"
+        f"  {'pick: C_p':>9} {'C_m':>7} {'α':>6}  {'fallbacks':>9} {'props':>6}  pick plan"
+    )
+    for run in runs:
+        push = run.plans.get("push", (None, None, None, "absent"))
+        pick = run.plans.get("pick", (None, None, None, "absent"))
+        print(
+            f"{run.physics:9} {run.mass:5g} {run.seed:>4} {run.chosen or '-':>6}  {_number(push[0], 9)} "
+            f"{_number(push[1])} {_number(push[2], 6)}  {_number(pick[0], 9)} {_number(pick[1])} "
+            f"{_number(pick[2], 6)}  {run.fallbacks:>9} {run.propagations:>6}  {pick[3] or 'solved'}"
+        )
+    print()
+    groups: dict[tuple[str, float], list[PickOrPush]] = collections.defaultdict(list)
+    for run in runs:
+        groups[(run.physics, run.mass)].append(run)
+    for (physics, mass), group in sorted(groups.items()):
+        chosen = collections.Counter(run.chosen for run in group)
+        listing = ", ".join(f"{name}: {count}" for name, count in sorted(chosen.items(), key=lambda kv: str(kv[0])))
+        fallbacks = sum(run.fallbacks for run in group)
+        print(f"  {physics:9} crate {mass:g} kg: chosen {listing} of {len(group)} seeds; {fallbacks} fallbacks")
+
+
+def _grasping(engines: Sequence[str]) -> list[str]:
+    """The engines whose propagator offers ``grasp`` (pick and place need it)."""
+    return [name for name in engines if "grasp" in physplan.component("propagator", name).capabilities]
+
+
+def run_pick_or_push(seeds: Sequence[int], engines: Sequence[str], motions: Sequence[str]) -> None:
+    """The pick-or-push part of :func:`main`."""
+    able = _grasping(engines)
+    for name in engines:
+        if name not in able:
+            print(f"pick-or-push: propagator {name!r} does not offer grasp (pick and place); skipped")
+    for motion in motions:
+        print(
+            f"pick-or-push --extra-levels 1, motion {motion}, seeds {', '.join(map(str, seeds))}, cost paper (μ = 0.5)"
+        )
+        print_pick_or_push(
+            measure_pick_or_push(physics, mass, seed, motion)
+            for physics in able
+            for mass in PICK_OR_PUSH_MASSES
+            for seed in seeds
+        )
+        print()
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--seeds", default="1-10")
     parser.add_argument("--physics", action="append", default=None)
     parser.add_argument("--motion", action="append", default=None)
-    parser.add_argument("--skip-balanced", action="store_true", help="only two-rooms")
+    parser.add_argument("--skip-balanced", action="store_true", help="no balanced-rooms")
+    parser.add_argument("--skip-pick-or-push", action="store_true", help="no pick-or-push")
+    parser.add_argument("--only", choices=["pick-or-push"], default=None, help="run only that part")
     args = parser.parse_args()
     seeds = _seeds(args.seeds)
     engines = args.physics or ["pymunk", "pybullet"]
     motions = args.motion or ["track", "kpiece1"]
+    if args.only == "pick-or-push":
+        run_pick_or_push(seeds, engines, motions)
+        return
 
     two_rooms = physplan.load_scenario("two-rooms")
     print(f"two-rooms, seeds {args.seeds}, cost paper (μ = 0.5)", flush=True)
@@ -217,10 +324,17 @@ def main() -> None:
     print_costs(runs)
     print()
     print_pushes(runs)
-    if args.skip_balanced:
-        return
-    print()
-    print(f"balanced-rooms, seeds {args.seeds}: the plan chosen (1: push box_c, the short route; 2: the detour)")
+    if not args.skip_balanced:
+        print()
+        _balanced(args.seeds, seeds, engines, motions)
+    if not args.skip_pick_or_push:
+        print()
+        run_pick_or_push(seeds, engines, motions)
+
+
+def _balanced(seeds_label: str, seeds: Sequence[int], engines: Sequence[str], motions: Sequence[str]) -> None:
+    """The balanced-rooms part of :func:`main`."""
+    print(f"balanced-rooms, seeds {seeds_label}: the plan chosen (1: push box_c, the short route; 2: the detour)")
     print(f"{'box C':22} {'motion':8} {'engine':9} {'chosen':>12} {'s/run':>6} {'propagations/run':>16}")
     for label, overrides in (("heavy (default, 6.5 kg)", ()), ("light (mass=1)", ("box_c.mass=1",))):
         scenario = physplan.load_scenario("balanced-rooms", overrides=list(overrides))

@@ -1,14 +1,20 @@
 """physplan plugin 'tracking' (bundled): the deterministic tracking motion planner ``track``.
 
-Registers the motion planner ``track`` for ``move`` and ``push`` actions: the
-shortest path in a visibility graph around the obstacles inflated by the
-robot's radius plus a margin, followed with a constant force per control
-period at a nominal speed; a push goes to the face whose normal takes the box
-out of its critical regions by the shortest valid way and pushes along it at
-a nominal push speed with μ·m·g feed-forward. No random numbers are drawn:
-the same request gives the same outcome whatever its seed, so the paper's
-costs become repeatable. When tracking fails, ``kpiece1`` takes over (option
-``fallback``) and the outcome's message says so.
+Registers the motion planner ``track`` for ``move``, ``push``, ``pick`` and
+``place`` actions: the shortest path in a visibility graph around the
+obstacles inflated by the robot's radius plus a margin (for a robot holding
+an object, around the configuration-space obstacles of the robot and the
+object translating together), followed with a constant force per control
+period at a nominal speed, each period's motion predicted on the robot's
+model so that it keeps clear of walls; a push goes to the face whose normal
+takes the box out of its critical regions by the shortest valid way and
+pushes along it at a nominal push speed with μ·m·g feed-forward; a pick
+drives to the face the robot comes from and stops with its rim within reach;
+a place carries the held object gently until it lies in the placement region.
+No random numbers are drawn: the same request gives the same outcome whatever
+its seed, so the paper's costs become repeatable. When tracking fails (after
+retries with larger margins where a wall was touched), ``kpiece1`` takes over
+(option ``fallback``) and the outcome's message says so.
 
 The nominal speeds and the control period are part of what an action costs
 (docs/plugins/tracking.md): c_p of a push is about its contact work divided
@@ -62,12 +68,19 @@ class TrackingOptions(BaseModel):
         ge=0,
         le=1,
         description="clearance added to the robot's radius around obstacles in the visibility graph [m] "
-        "(half and a quarter of it are tried where the full margin leaves no path)",
+        "(half and a quarter of it are tried where the full margin leaves no path; twice and four times the "
+        "margin that failed after a wall was touched); the controller keeps half of it on its predicted motion",
     )
     push_margin: float = Field(
         0.05, ge=0, le=1, description="how far the pushed footprint must end clear of its critical regions [m]"
     )
-    goal_depth: float = Field(0.1, ge=0, le=5, description="how far inside its target region a move aims to stop [m]")
+    goal_depth: float = Field(
+        0.1,
+        ge=0,
+        le=5,
+        description="how far inside its target region a move aims to stop the robot's centre, and a place the held "
+        "object's footprint [m]",
+    )
     fallback: Literal["kpiece1", "none"] = Field(
         "kpiece1", description="motion planner used when tracking fails ('none': report the failure)"
     )

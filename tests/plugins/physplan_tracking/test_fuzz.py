@@ -12,6 +12,12 @@ core plays an action (:func:`physplan.physics.playout.play_action`: the kind
 poses the problem and checks the outcome) with ``fallback=none``, so a
 tracking failure — what would fall back to KPIECE1 — is a ``no-path`` outcome.
 
+Only pick-or-push has picks and places in its plans, from one context each;
+:func:`handling` adds, for two-rooms and three-routes with a gripper given to
+the robot, a pick of every object where it starts and a place of every object
+the grip can lift into every region of the world (the robot's random start
+carries it from anywhere).
+
 The tests run a few fixed-seed cases; ``python tests/plugins/physplan_tracking/test_fuzz.py`` runs the sweep
 (``--starts N`` per action and context, ``--physics``, ``--seed``) and prints the fallback rates.
 """
@@ -27,8 +33,8 @@ from dataclasses import dataclass
 
 import physplan
 import pytest
-from physplan.actions.requests import motion_request
-from physplan.models import ActionOutcome, ActionStatus, Grip, GroundAction, MotionRequest, Scenario, World
+from physplan.actions.requests import resolve_roles
+from physplan.models import ActionOutcome, ActionStatus, Grip, GroundAction, MotionRequest, PlanarGripper, World
 from physplan.physics.playout import play_action
 from physplan_tracking.carrier import Carrier
 from physplan_tracking.goals import MoveGoal, PlaceGoal, PushGoal
@@ -46,6 +52,8 @@ WORLDS: tuple[tuple[str, tuple[str, ...], int], ...] = (
     ("pick-or-push", ("crate.mass=4",), 1),
 )
 """(scenario, --set overrides, --extra-levels) of the worlds fuzzed."""
+HANDLED = ("two-rooms", "three-routes")
+"""The worlds whose objects are also picked and placed everywhere (:func:`handling`)."""
 KINDS = ("move", "push", "pick", "place")
 MAX_SPEED = 0.5
 """The fastest random start [m/s]."""
@@ -57,10 +65,11 @@ START_GAP = 0.02
 class Context:
     """An action of a plan and the state it starts from in that plan (objects placed, grips held)."""
 
-    scenario: Scenario
+    world: World
     label: str
     action: GroundAction
     kind: str
+    roles: tuple[tuple[str, str], ...]
     state: tuple[float, ...]
     held: tuple[Grip, ...]
 
@@ -95,10 +104,45 @@ def contexts(name: str, overrides: Sequence[str], extra_levels: int) -> Iterator
             key = (str(outcome.action), tuple(round(v, 6) for v in state))
             if outcome.kind in KINDS and key not in seen:
                 seen.add(key)
-                yield Context(scenario, label, outcome.action, outcome.kind, tuple(state), tuple(held))
+                _, roles = resolve_roles(scenario, outcome.action)
+                yield Context(world, label, outcome.action, outcome.kind, roles, tuple(state), tuple(held))
             if outcome.status is not ActionStatus.SOLVED:
                 break
             state, held = outcome.end_state, outcome.held
+
+
+GRIP_FORCE = 60.0
+"""The grip force [N] of the gripper given to the robots of worlds without one (pick-or-push's)."""
+
+
+def handling(name: str) -> Iterator[Context]:
+    """Picks and places the scenario's plans do not have: the robot (given a gripper) picks every object where
+    it starts, and places every object it can lift, held across its west face as a pick leaves it, into
+    every region it fits in."""
+    scenario = physplan.load_scenario(name)
+    world = scenario.world
+    assert isinstance(world, World)
+    if world.robot.gripper is None:
+        world = world.model_copy(
+            update={"robot": world.robot.model_copy(update={"gripper": PlanarGripper(grip_force=GRIP_FORCE)})}
+        )
+    gripper = world.robot.gripper
+    assert gripper is not None
+    label = f"{name} (gripper)"
+    radius = world.robot.shape.radius
+    start = world.initial_state()
+    for body in world.movable:
+        roles = (("robot", world.robot.name), ("object", body.name))
+        action = GroundAction.parse(f"(pick {world.robot.name} {body.name})")
+        yield Context(world, label, action, "pick", roles, start, ())
+        if body.mass * world.gravity >= gripper.grip_force:
+            continue  # not lifted: every place slips
+        reach = footprint(body.shape, 0.0, 0.0, body.pose.yaw).support((-1.0, 0.0)) + radius + 0.005
+        grip = Grip(object=body.name, max_force=gripper.grip_force, offset=(reach, 0.0))
+        for region in world.regions:
+            roles_place = (("robot", world.robot.name), ("object", body.name), ("to", region.name))
+            place = GroundAction.parse(f"(place {world.robot.name} {body.name} {region.name})")
+            yield Context(world, label, place, "place", roles_place, start, (grip,))
 
 
 def _clear(world: World, state: Sequence[float], held: Sequence[str]) -> bool:
@@ -129,8 +173,7 @@ def _clear(world: World, state: Sequence[float], held: Sequence[str]) -> bool:
 def random_start(context: Context, rng: random.Random) -> tuple[float, ...]:
     """The context's state with the robot (and what it holds, at its grip offset) at a random free position,
     moving at a random velocity; objects not held keep their poses."""
-    world = context.scenario.world
-    assert isinstance(world, World)
+    world = context.world
     b = world.bounds
     held = [g.object for g in context.held]
     for _ in range(10_000):
@@ -171,7 +214,14 @@ def feasible(request: MotionRequest) -> bool:
 
 def play(context: Context, state: tuple[float, ...], physics: str) -> tuple[bool, ActionOutcome | None]:
     """(feasible, the outcome of tracking it without fallback) for one random start."""
-    request = motion_request(context.scenario, context.action, state, held=context.held)
+    request = MotionRequest(
+        world=context.world,
+        state=state,
+        action=context.action,
+        kind=context.kind,
+        roles=context.roles,
+        held=context.held,
+    )
     if not feasible(request):
         return False, None
     outcome = play_action(
@@ -185,37 +235,45 @@ def play(context: Context, state: tuple[float, ...], physics: str) -> tuple[bool
 
 
 def sweep(
-    starts: int, engines: Sequence[str], seed: int = 1, worlds: Sequence[tuple[str, tuple[str, ...], int]] = WORLDS
+    starts: int,
+    engines: Sequence[str],
+    seed: int = 1,
+    worlds: Sequence[tuple[str, tuple[str, ...], int]] = WORLDS,
+    handled: Sequence[str] = HANDLED,
 ) -> list[Result]:
     """``starts`` random starts per (action, context) of every world, on every engine that can play the kind."""
     results: list[Result] = []
+    every: list[Context] = []
     for name, overrides, extra in worlds:
-        for context in contexts(name, overrides, extra):
-            for physics in engines:
-                needs = physplan.component("action", context.kind).create().spec.needs
-                capabilities = physplan.component("propagator", physics).capabilities
-                if not all(n in capabilities or (n == "planar" and "2d" in capabilities) for n in needs):
+        every += contexts(name, overrides, extra)
+    for name in handled:
+        every += handling(name)
+    for context in every:
+        for physics in engines:
+            needs = physplan.component("action", context.kind).create().spec.needs
+            capabilities = physplan.component("propagator", physics).capabilities
+            if not all(n in capabilities or (n == "planar" and "2d" in capabilities) for n in needs):
+                continue
+            rng = random.Random(f"{seed}:{context.label}:{context.action}:{context.state}:{physics}")
+            for _ in range(starts):
+                start = random_start(context, rng)
+                ok, outcome = play(context, start, physics)
+                if outcome is None:
+                    results.append(Result(context.label, context.kind, physics, ok))
                     continue
-                rng = random.Random(f"{seed}:{context.label}:{context.action}:{context.state}:{physics}")
-                for _ in range(starts):
-                    start = random_start(context, rng)
-                    ok, outcome = play(context, start, physics)
-                    if outcome is None:
-                        results.append(Result(context.label, context.kind, physics, ok))
-                        continue
-                    results.append(
-                        Result(
-                            context.label,
-                            context.kind,
-                            physics,
-                            ok,
-                            outcome.status,
-                            retried="after: touched" in outcome.message,
-                            message=outcome.message,
-                            action=str(context.action),
-                            start=start,
-                        )
+                results.append(
+                    Result(
+                        context.label,
+                        context.kind,
+                        physics,
+                        ok,
+                        outcome.status,
+                        retried="after: touched" in outcome.message,
+                        message=outcome.message,
+                        action=str(context.action),
+                        start=start,
                     )
+                )
     return results
 
 
@@ -254,7 +312,7 @@ def print_rates(results: Sequence[Result]) -> None:
 
 @pytest.mark.slow
 def test_random_picks_and_places_track_without_fallback() -> None:
-    results = sweep(3, ["pymunk"], worlds=(("pick-or-push", ("crate.mass=1",), 1),))
+    results = sweep(3, ["pymunk"], worlds=(("pick-or-push", ("crate.mass=1",), 1),), handled=())
     tracked = [r for r in results if r.feasible]
     assert {r.kind for r in tracked} >= {"move", "push", "pick", "place"}
     assert all(r.status is ActionStatus.SOLVED for r in tracked), [
