@@ -24,7 +24,8 @@ the route, which the margin and the :class:`Clearance` prediction cover.
 
 **Clearance** is the distance from the body to the fixed obstacles and the
 bounds (what a fixed-obstacle contact or leaving the workspace would break),
-seen from the robot's centre: the distance from the centre to an obstacle's
+and for a robot holding something to the other objects too (a bump could
+knock the held object out of the grip), seen from the robot's centre: the distance from the centre to an obstacle's
 footprint less r for the bare disc, to O ⊕ (−H) for the compound (a point at
 distance g from O ⊕ (−H) puts H exactly g from O). The controller predicts it
 along each period's motion (:func:`~physplan_tracking.controller.follow`).
@@ -143,15 +144,22 @@ class Carrier:
             polygons.append(self.obstacle(footprint(shape, state[o], state[o + 1], state[o + 2]), margin))
         return VisibilityGraph(polygons, self.free_box(world, margin))
 
-    def clearance(self, world: World, required: float) -> Clearance:
-        """The body's :class:`Clearance` from the fixed obstacles and the bounds."""
+    def clearance(
+        self, world: World, required: float, state: Sequence[float] | None = None, objects: Sequence[str] = ()
+    ) -> Clearance:
+        """The body's :class:`Clearance` from the fixed obstacles and the bounds, and — for a robot holding
+        something — from the named ``objects`` at their poses in ``state`` (a bump could knock what it holds
+        out of the grip; the bare robot may touch objects, which frozen only stop it)."""
         walls = [footprint(body.shape, body.pose.x, body.pose.y, body.pose.yaw) for body in world.fixed]
         b = world.bounds
         x0, y0, x1, y1 = self.extent()
         box = (b.x_min - x0, b.y_min - y0, b.x_max - x1, b.y_max - y1)
         if self.hull is None:
-            pairs = tuple((wall, self.radius) for wall in walls)
-        else:
-            reflected = self.hull.reflected()
-            pairs = tuple((wall.minkowski(reflected), 0.0) for wall in walls)
-        return Clearance(pairs, box, required)
+            return Clearance(tuple((wall, self.radius) for wall in walls), box, required)
+        if state is not None:
+            for name in objects:
+                o = world.object_offset(name)
+                shape = world.movable[world.movable_index(name)].shape
+                walls.append(footprint(shape, state[o], state[o + 1], state[o + 2]))
+        reflected = self.hull.reflected()
+        return Clearance(tuple((wall.minkowski(reflected), 0.0) for wall in walls), box, required)

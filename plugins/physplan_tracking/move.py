@@ -103,10 +103,12 @@ def track_move(
     carrier: Carrier | None = None,
     dynamics: Dynamics | None = None,
     max_force: float | None = None,
+    objects: Sequence[str] = (),
 ) -> None:
     """Follow ``travel``'s route and stop in the target region.
 
     :param carrier: the body driven (the bare robot by default).
+    :param objects: the objects a robot holding something keeps clear of (the ones it does not hold).
     :param dynamics: its model (the robot's mass and drag by default).
     :param max_force: the largest force to use [N] (the robot's by default).
     :raises TrackingFailure: when the robot does not get there (see :func:`~physplan_tracking.controller.follow`).
@@ -121,5 +123,5 @@ def track_move(
         max_force=robot.max_force if max_force is None else max_force,
         done=move_done(goal),
         what=f"region {goal.region.name!r}",
-        clearance=body.clearance(world, travel.margin / 2),
+        clearance=body.clearance(world, travel.margin / 2, driver.state, objects),
     )

@@ -12,7 +12,8 @@ then by the margin), to a stopping point ``goal_depth`` inside the set of
 robot centres that put the object inside the region
 (:meth:`~physplan_tracking.goals.PlaceGoal.stopping_points`; less deep where
 that set is narrower). The controller keeps half the margin between the
-whole compound and the fixed obstacles and bounds on its predicted motion.
+whole compound and the fixed obstacles, the other objects and the bounds on
+its predicted motion.
 
 **Gently.** The robot and the lifted object accelerate together, so the grip
 transmits m_o·a to the object; it holds √(F² − (m_o·g)²) in the plane (the
@@ -152,5 +153,11 @@ def track_place(
         max_force=carry_force(world, held, settings.nominal_speed),
         done=place_done(problem),
         what=what,
-        clearance=carrier.clearance(world, travel.margin / 2),
+        clearance=carrier.clearance(world, travel.margin / 2, driver.state, _others(world, held)),
     )
+
+
+def _others(world: World, held: Sequence[Grip]) -> list[str]:
+    """The movable objects the robot does not hold."""
+    names = {g.object for g in held}
+    return [b.name for b in world.movable if b.name not in names]

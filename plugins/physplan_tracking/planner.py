@@ -296,7 +296,15 @@ class TrackingPlanner:
                 ),
                 plan=plan_move,
                 track=lambda driver, travel: track_move(
-                    driver, world, goal, travel, settings, carrier=carrier, dynamics=dynamics, max_force=force
+                    driver,
+                    world,
+                    goal,
+                    travel,
+                    settings,
+                    carrier=carrier,
+                    dynamics=dynamics,
+                    max_force=force,
+                    objects=others,
                 ),
                 dynamics=dynamics,
                 force=force,

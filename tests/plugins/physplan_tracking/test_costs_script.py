@@ -34,3 +34,18 @@ def test_the_costs_benchmark_measures_a_tracked_run() -> None:
         assert abs(push.work - push.friction_work) <= 0.06 * push.friction_work
     costs.print_costs([run])
     costs.print_pushes([run])
+
+
+def test_the_costs_benchmark_measures_pick_or_push() -> None:
+    costs = _script()
+    light = costs.measure_pick_or_push("pymunk", 1.0, 1)
+    assert light.chosen == "pick"
+    assert light.fallbacks == 0
+    assert set(light.plans) == {"pick", "push"}
+    heavy = costs.measure_pick_or_push("pymunk", 8.0, 1)
+    assert heavy.chosen == "push"
+    assert heavy.plans["pick"][3].startswith("slipped")
+    costs.print_pick_or_push([light, heavy])
+    able = costs._grasping(["pymunk", "pybullet"])
+    assert "pymunk" in able
+    assert all("grasp" in physplan.component("propagator", name).capabilities for name in able)

@@ -15,6 +15,7 @@ from physplan.models import (
     Bounds,
     Box,
     Disc,
+    Grip,
     GroundAction,
     MotionRequest,
     MovableObject,
@@ -296,3 +297,28 @@ def test_the_crates_mass_decides_with_every_action_tracked(mass: float, chosen: 
     if chosen == "push":
         (pick_plan,) = [ev for ev in report.evaluations if any(o.kind == "pick" for o in ev.outcomes)]
         assert [o.status for o in pick_plan.outcomes][2] is ActionStatus.SLIPPED
+
+
+def test_a_carried_object_keeps_clear_of_the_other_objects() -> None:
+    """three-routes with a gripper: box_c (6 kg; the grip holds 11.6 N in the plane) carried from the north-west
+    past box_a. Cutting the corner of box_a's configuration-space obstacle, the held box used to clip box_a and
+    slip out of the grip; the clearance prediction counts the other objects for a robot holding something."""
+    scenario = physplan.load_scenario("three-routes")
+    world = _world(scenario)
+    world = world.model_copy(update={"robot": world.robot.model_copy(update={"gripper": PlanarGripper(grip_force=60)})})
+    values = list(world.initial_state())
+    values[0:4] = [3.8588, 9.6013, 0.0611, -0.0976]
+    o = world.object_offset("box_c")
+    values[o : o + 5] = [4.3638, 9.6013, 0.0, 0.0611, -0.0976]
+    request = MotionRequest(
+        world=world,
+        state=tuple(values),
+        action=GroundAction.parse("(place robot box_c goal)"),
+        kind="place",
+        roles=(("robot", "robot"), ("object", "box_c"), ("to", "goal")),
+        held=(Grip(object="box_c", max_force=60, offset=(0.505, 0.0)),),
+    )
+    outcome = _play(request)
+    assert outcome.status is ActionStatus.SOLVED, outcome.message
+    assert outcome.message == ""
+    assert max(abs(s[o + 2]) for s in outcome.trajectory.states) < 1e-6  # never turned: nothing touched it
