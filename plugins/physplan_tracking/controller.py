@@ -24,7 +24,18 @@ period the position counts ten times more than the speed, so the robot does
 not bump into the face it stops at. It saturates at the robot's
 ``max_force``. The end-of-period position is on the path, so lateral errors
 are corrected every period; the profile keeps corners slow, so the curve
-between two period ends cuts a corner by a few centimetres only.
+between two period ends cuts a corner by a few centimetres only — but by
+more where several vertices lie close together (an inflated box corner, a
+carried compound's configuration-space corner), since each vertex is slowed
+for its own turn only.
+
+**Clearance.** So each period's force is first played out on the model
+(:func:`predicted_gap`), with a further period of the hardest stop the force
+allows after it; when the body would come closer to a fixed obstacle or the
+bounds (and, holding something, to another object) than half the route's
+margin, the period aims lower: a slower speed, a stop at the next vertex,
+braking, a stop in place (:func:`follow`). Where the nominal motion keeps its
+clearance nothing changes.
 
 **Pushing** (:func:`push`). Along the push direction the same law, with the
 robot and the object as one mass while they touch and the object's sliding
@@ -50,8 +61,10 @@ one whole period; the only exception is :func:`release`, one-step brakes that
 stop a robot still moving when an action starts.
 
 Failures (a fixed obstacle touched, no progress, the budget or the time limit
-spent) raise :class:`TrackingFailure`; the planner turns it into a fallback or
-a status, it never leaves ``solve``.
+spent) raise :class:`TrackingFailure`; a state that breaks one of the
+problem's constraints (a held object out of its grip) raises
+:class:`ConstraintBroken`; the planner turns them into a retry, a fallback or
+a status, they never leave ``solve``.
 """
 
 from __future__ import annotations
