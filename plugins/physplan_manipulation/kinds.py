@@ -21,6 +21,10 @@ While the robot holds an object, every action moves it with the robot and the
 core checks it stays in the grip: an object whose weight takes more than the
 grip holds stays on the floor, and the first action that carries it fails as
 ``slipped`` — physics, not a rule on the mass.
+
+In a scene in space (an arm) both kinds pose a
+:class:`~physplan.ManipulationProblem` instead and check it in 3D:
+:mod:`physplan_manipulation.spatial`.
 """
 
 from __future__ import annotations
@@ -37,15 +41,19 @@ from physplan.models import (
     CostTerm,
     Grip,
     KindSpec,
+    ManipulationProblem,
     MotionRequest,
     Refusal,
     Role,
+    Scene,
     World,
     merge_applications,
     point_polygon_distance,
     shape_at,
 )
 from physplan.plugin.protocols import Grasping, Propagator
+
+from physplan_manipulation import spatial
 
 __all__ = ["PICK_SPEC", "PLACE_SPEC", "REACH", "SETTLE", "PickKind", "PlaceKind", "drive_effort"]
 
@@ -84,8 +92,9 @@ PICK_SPEC = KindSpec(
             description="m·g·v_lift: the power of lifting the object at the gripper's lift speed",
         ),
     ),
+    in_space=spatial.PICK_IN_SPACE,
 )
-"""What ``pick`` declares."""
+"""What ``pick`` declares (in the plane; ``in_space``: with an arm)."""
 
 PLACE_SPEC = KindSpec(
     roles=(
@@ -97,8 +106,9 @@ PLACE_SPEC = KindSpec(
     family="control",
     needs=("planar", "grasp"),
     terms=(_DRIVE,),
+    in_space=spatial.PLACE_IN_SPACE,
 )
-"""What ``place`` declares."""
+"""What ``place`` declares (in the plane; ``in_space``: with an arm)."""
 
 
 def drive_effort(outcome: ActionOutcome) -> float:
@@ -128,11 +138,14 @@ class PickKind:
 
     spec = PICK_SPEC
 
-    def problem(self, request: MotionRequest) -> ControlProblem | Refusal:
+    def problem(self, request: MotionRequest) -> ControlProblem | ManipulationProblem | Refusal:
         """The gap between the robot's rim and the object as the goal distance; nothing moves but the robot.
+        In a scene: a :class:`~physplan.ManipulationProblem` picking the object.
 
         Refused without planning: a robot without a gripper, or one already holding something (``invalid``).
         """
+        if isinstance(request.world, Scene):
+            return spatial.pick_problem(request, request.world)
         world = _planar(request)
         obj = _object(request)
         robot = world.robot
@@ -152,7 +165,10 @@ class PickKind:
         return ControlProblem(distance=distance, subject=obj)
 
     def check(self, request: MotionRequest, outcome: ActionOutcome, propagator: Propagator) -> ActionOutcome:
-        """Take the object into the grip where the robot stands; the outcome holds it."""
+        """Take the object into the grip where the robot stands; the outcome holds it (in a scene:
+        :func:`physplan_manipulation.spatial.check_pick`)."""
+        if isinstance(request.world, Scene):
+            return spatial.check_pick(request, outcome, propagator, request.world)
         world = _planar(request)
         obj = _object(request)
         gripper = world.robot.gripper
@@ -167,7 +183,10 @@ class PickKind:
         return outcome.model_copy(update={"held": (*outcome.held, grip)})
 
     def measure(self, request: MotionRequest | None, outcome: ActionOutcome) -> dict[str, float]:
-        """``drive_effort`` of the approach and ``lift_power`` = m·g·v_lift of the lift."""
+        """``drive_effort`` of the approach and ``lift_power`` = m·g·v_lift of the lift (in a scene:
+        :func:`physplan_manipulation.spatial.measure`)."""
+        if request is not None and isinstance(request.world, Scene):
+            return spatial.measure(request, outcome, "pick")
         if request is None:
             raise PlanningError(f"{outcome.action}: the lift power needs the world (the object's mass, the gripper)")
         world = _planar(request)
@@ -184,11 +203,14 @@ class PlaceKind:
 
     spec = PLACE_SPEC
 
-    def problem(self, request: MotionRequest) -> ControlProblem | Refusal:
+    def problem(self, request: MotionRequest) -> ControlProblem | ManipulationProblem | Refusal:
         """How far the held object's footprint is from lying inside the region, as the goal distance.
+        In a scene: a :class:`~physplan.ManipulationProblem` placing the held object on its target.
 
         Refused without planning: an object the robot does not hold (``invalid``).
         """
+        if isinstance(request.world, Scene):
+            return spatial.place_problem(request, request.world)
         world = _planar(request)
         obj = _object(request)
         target = request.role("to")
@@ -211,7 +233,10 @@ class PlaceKind:
         return ControlProblem(distance=distance, moving=(obj,), projection=(offset, offset + 1, 0), subject=obj)
 
     def check(self, request: MotionRequest, outcome: ActionOutcome, propagator: Propagator) -> ActionOutcome:
-        """Let go of the object, let physics settle, and require it at rest inside the region."""
+        """Let go of the object, let physics settle, and require it at rest inside the region (in a scene:
+        :func:`physplan_manipulation.spatial.check_place`)."""
+        if isinstance(request.world, Scene):
+            return spatial.check_place(request, outcome, propagator, request.world)
         world = _planar(request)
         obj = _object(request)
         if not isinstance(propagator, Grasping):
@@ -239,5 +264,7 @@ class PlaceKind:
         return settled
 
     def measure(self, request: MotionRequest | None, outcome: ActionOutcome) -> dict[str, float]:
-        """``drive_effort`` of the carry."""
+        """``drive_effort`` of the carry (in a scene: :func:`physplan_manipulation.spatial.measure`)."""
+        if request is not None and isinstance(request.world, Scene):
+            return spatial.measure(request, outcome, "place")
         return {"drive_effort": drive_effort(outcome)}

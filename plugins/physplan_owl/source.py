@@ -150,8 +150,12 @@ class OwlKnowledgeSource:
     suffixes = SUFFIXES
 
     def can_load(self, path: Path) -> bool:
-        """Whether ``path`` has an RDF suffix (.ttl .owl .rdf .xml .nt)."""
-        return Path(path).suffix.lower() in SUFFIXES
+        """Whether ``path`` has an RDF suffix (.ttl .owl .rdf .xml .nt); an ``.xml`` file whose root element
+        is the TAMP benchmark's ``<problem>`` is not RDF/XML."""
+        path = Path(path)
+        if path.suffix.lower() not in SUFFIXES:
+            return False
+        return path.suffix.lower() != ".xml" or not _benchmark_root(path)
 
     def load(self, path: Path, overrides: Sequence[Override] = ()) -> Scenario:
         """Read ``path`` into a Scenario, with the what-if ``overrides`` applied to it as written.
@@ -186,3 +190,15 @@ class OwlKnowledgeSource:
             shacl = [i for i in shacl_issues(reading.graph) if (i.element, i.prop) not in seen]
             issues += annotate(shacl, reading.applied)
         return [issue.line(str(path)) for issue in issues]
+
+
+def _benchmark_root(path: Path) -> bool:
+    """Whether the XML file ``path`` has the root element ``<problem>`` (a TAMP benchmark scene, not RDF)."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        for _, element in ET.iterparse(path, events=("start",)):
+            return bool(element.tag == "problem")
+    except (ET.ParseError, OSError):
+        return False
+    return False

@@ -1,5 +1,9 @@
 """The pybullet propagator: every body a planar jointed multibody (docs/architecture.md says why).
 
+Reset with a :class:`~physplan.Scene` (bodies in space and an arm), the
+propagator hands everything to :class:`physplan_pybullet.spatial.SpatialPhysics`
+instead: this module's model is the plane's.
+
 Model (the same as the pymunk propagator's, so a World behaves alike in both):
 
 - No gravity and no ground plane. The robot is a fixed-base multibody with a
@@ -41,7 +45,8 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Iterable, Sequence
-from typing import Any
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -63,6 +68,9 @@ from physplan.physics.checks import checked_state, checked_step
 from physplan.physics.limits import integration_problems
 
 from physplan_pybullet.engine import pybullet
+
+if TYPE_CHECKING:
+    from physplan_pybullet.spatial import SpatialPhysics
 
 __all__ = ["PybulletPropagator", "mean_radius"]
 
@@ -88,6 +96,8 @@ class PybulletPropagator:
         step depends on the state vector only (history independence).
     :param engine_parameters: extra ``pybullet.setPhysicsEngineParameter`` keywords.
     :param seed: accepted for interface compatibility; the simulation is deterministic.
+    :param cache_dir: for a scene: where the arm engine keeps convex decompositions and its URDF copy
+        (default: :func:`physplan_pybullet.spatial.default_cache_dir`).
     """
 
     def __init__(
@@ -100,6 +110,7 @@ class PybulletPropagator:
         exact: bool = True,
         engine_parameters: dict[str, float] | None = None,
         seed: int | None = None,
+        cache_dir: str | None = None,
     ) -> None:
         if not (math.isfinite(substep) and substep > 0):
             raise PhysicsError(f"substep must be a positive number of seconds, got {substep!r}")
@@ -114,12 +125,15 @@ class PybulletPropagator:
         self.exact = bool(exact)
         self.engine_parameters = dict(engine_parameters or {})
         self.seed = seed
+        self.cache_dir = cache_dir
         self._world: World | None = None
+        self._spatial: SpatialPhysics | None = None
         self._client = pybullet.connect(pybullet.DIRECT)
         self._dt_set = -1.0
 
     def close(self) -> None:
         """Disconnect from the pybullet server (also done when garbage collected)."""
+        self._close_spatial()
         if self._client is not None and self._client >= 0:
             with contextlib.suppress(pybullet.error):  # already gone at interpreter shutdown
                 pybullet.disconnect(physicsClientId=self._client)
@@ -134,9 +148,22 @@ class PybulletPropagator:
     def reset(self, world: World | Scene) -> None:
         """Build the simulation of ``world`` at its start state; nothing is frozen.
 
+        A scene in space goes to :class:`~physplan_pybullet.spatial.SpatialPhysics`.
+
         :raises PhysicsError: for an unsupported shape, a body outside the bounds,
             or bodies that overlap, naming the body.
         """
+        self._close_spatial()
+        if isinstance(world, Scene):
+            from physplan_pybullet.spatial import SpatialPhysics
+
+            self._world = None
+            self._spatial = SpatialPhysics(
+                world,
+                cache_dir=None if self.cache_dir is None else Path(self.cache_dir),
+                iterations=self.iterations,
+            )
+            return
         world = planar(world, f"propagator {type(self).__name__}")
         problems = integration_problems(world, substep=self.substep)
         if problems:
@@ -375,15 +402,51 @@ class PybulletPropagator:
             raise PhysicsError("the propagator has no world yet: call reset(world) first")
         return self._world
 
+    # -- a scene in space -----------------------------------------------------
+
+    @property
+    def spatial(self) -> SpatialPhysics:
+        """The simulation of the scene this propagator was reset with (for the arm's motion planners).
+
+        :raises PhysicsError: when it was reset with a planar world, or not at all.
+        """
+        if self._spatial is None:
+            raise PhysicsError("the propagator simulates no scene in space (reset it with a Scene)")
+        return self._spatial
+
+    def _close_spatial(self) -> None:
+        if self._spatial is not None:
+            self._spatial.close()
+            self._spatial = None
+
+    def grasp(self, name: str, max_force: float) -> None:
+        """Take dynamic body ``name`` into the arm's hand where it sits, with a force limit [N] (a scene only).
+
+        :raises PhysicsError: for a planar world (this propagator grasps only in space), or what
+            :meth:`SpatialPhysics.grasp <physplan_pybullet.spatial.SpatialPhysics.grasp>` refuses.
+        """
+        if self._spatial is None:
+            raise PhysicsError("the pybullet propagator grasps in a scene in space only; in the plane use pymunk")
+        self._spatial.grasp(name, max_force)
+
+    def release(self, name: str) -> None:
+        """Let go of ``name`` where it is (nothing if it is not held)."""
+        if self._spatial is not None:
+            self._spatial.release(name)
+
     # -- state --------------------------------------------------------------
 
     @property
     def state_size(self) -> int:
         """Length of the state vector: 4 + 6 per movable object."""
+        if self._spatial is not None:
+            return self._spatial.scene.state_size
         return self._require_world().state_size
 
     def get_state(self) -> npt.NDArray[np.float64]:
         """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
+        if self._world is None and self._spatial is not None:
+            return self._spatial.get_state()
         self._require_world()
         # The joint states as Bullet holds them (see _write_state and step): asking
         # Bullet costs a state query per body.
@@ -406,6 +469,9 @@ class PybulletPropagator:
 
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
+        if self._world is None and self._spatial is not None:
+            self._spatial.set_state(state)
+            return
         values = checked_state(self._require_world(), state)
         moved = False
         for i, old in self._frozen_state.items():
@@ -502,6 +568,9 @@ class PybulletPropagator:
 
         :raises PhysicsError: for a name that is not a movable object.
         """
+        if self._world is None and self._spatial is not None:
+            self._spatial.freeze(names)
+            return
         self._require_world()
         wanted: set[int] = set()
         for name in names:
@@ -524,6 +593,8 @@ class PybulletPropagator:
     @property
     def frozen(self) -> frozenset[str]:
         """Names of the frozen objects."""
+        if self._world is None and self._spatial is not None:
+            return self._spatial.frozen
         return frozenset(self._names[i] for i in self._frozen)
 
     # -- stepping -----------------------------------------------------------
@@ -577,6 +648,8 @@ class PybulletPropagator:
             a positive finite number.
         """
         if self._world is None:
+            if self._spatial is not None:
+                return self._spatial.step(control, duration)
             self._require_world()
         fx, fy, n, dt = checked_step(control, duration, self._max_force, self.substep)
         c = self._client

@@ -7,6 +7,7 @@ that cannot be read, or holds no triangle, is a
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +19,7 @@ from pydantic import Field
 
 from physplan_tamp.scene import TampScene, Vector3
 
-__all__ = ["MAX_MESH_BYTES", "MeshInfo", "load_mesh", "load_meshes", "load_trimesh"]
+__all__ = ["MAX_MESH_BYTES", "MeshInfo", "box_obj", "load_mesh", "load_meshes", "load_trimesh"]
 
 MAX_MESH_BYTES = 64 * 1024 * 1024
 """The largest mesh file read, in bytes (the benchmark's largest is 22 kB)."""
@@ -125,3 +126,25 @@ def load_meshes(scene: TampScene) -> dict[str, MeshInfo]:
                 ) from None
         result[body.name] = by_path[body.mesh]
     return result
+
+
+def box_obj(boxes: Sequence[tuple[Vector3, Vector3]], *, name: str = "box") -> str:
+    """A Wavefront ``.obj`` text of axis-aligned boxes, each ``(lower corner, upper corner)`` [m] in the body frame.
+
+    Twelve outward-facing triangles per box; several boxes make one mesh (a tray: a floor and four walls).
+    """
+    lines = [
+        f"# {name}: {len(boxes)} axis-aligned box(es), metres (written by physplan_tamp.meshes.box_obj)",
+        f"o {name}",
+    ]
+    faces = ((1, 3, 2, 0), (6, 7, 5, 4), (4, 5, 1, 0), (3, 7, 6, 2), (2, 6, 4, 0), (5, 7, 3, 1))
+    for k, (low, high) in enumerate(boxes):
+        for x in (low[0], high[0]):
+            for y in (low[1], high[1]):
+                for z in (low[2], high[2]):
+                    lines.append(f"v {x:.6f} {y:.6f} {z:.6f}")
+        base = 8 * k + 1
+        for a, b, c, d in faces:
+            lines.append(f"f {base + a} {base + b} {base + c}")
+            lines.append(f"f {base + a} {base + c} {base + d}")
+    return "\n".join(lines) + "\n"

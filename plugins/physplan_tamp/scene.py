@@ -129,6 +129,12 @@ class SceneObject(FrozenModel):
     stable_orientations: tuple[StableOrientation, ...] = Field((), description="stable orientations (<sop>)")
     regions: tuple[PlacementRegion, ...] = Field((), description="placement regions on it (<sssp>)")
     attachments: tuple[str, ...] = Field((), description="bodies resting on it at the start (<attachments>)")
+    mass: float | None = Field(
+        None, gt=0, description="mass [kg] (<mass>, physplan's addition to the format); None: from its volume"
+    )
+    friction: float | None = Field(
+        None, ge=0, le=10, description="friction coefficient [-] (<friction>, physplan's addition); None: default"
+    )
 
     def pose_array(self) -> npt.NDArray[np.float64]:
         """The pose as a new 4×4 numpy array."""
@@ -378,7 +384,9 @@ class _Reader:
         name = self.text(name_element, f"<obj> #{index} <name>")
         where = f'<obj name="{name}">'
         self.check_children(
-            element, where, ("name", "geom", "pose", "moveable", "grasps", "sop", "sssp", "attachments")
+            element,
+            where,
+            ("name", "geom", "pose", "moveable", "grasps", "sop", "sssp", "attachments", "mass", "friction"),
         )
         geom = self.required(element, "geom", where)
         pose = self.required(element, "pose", where)
@@ -398,9 +406,21 @@ class _Reader:
             self.check_children(holder, f"{where} <attachments>", ("name",))
             for entry in holder.findall("name"):
                 attachments.append(self.text(entry, f"{where} <attachments> <name>"))
+        mass = self.optional(element, "mass", where)
+        mass_value = self.numbers(mass, f"{where} <mass>", 1, "a mass")[0] if mass is not None else None
+        if mass_value is not None and mass_value <= 0:
+            raise self.error(f"{where} <mass>", f"{mass_value:g} kg: a mass must be > 0")
+        friction = self.optional(element, "friction", where)
+        friction_value = (
+            self.numbers(friction, f"{where} <friction>", 1, "a coefficient")[0] if friction is not None else None
+        )
+        if friction_value is not None and not 0 <= friction_value <= 10:
+            raise self.error(f"{where} <friction>", f"{friction_value:g}: a friction coefficient is in [0, 10]")
         return SceneObject(
             name=name,
             mesh_name=mesh_name,
+            mass=mass_value,
+            friction=friction_value,
             mesh=self.mesh(mesh_name, f"{where} <geom>"),
             pose=self.transform(pose, f"{where} <pose>"),
             moveable=self.boolean(moveable, f"{where} <moveable>"),

@@ -22,6 +22,7 @@ from typing import Any, Literal
 
 from physplan.errors import CapabilityError, DomainError
 from physplan.models import ActionSchema, CostSchema, KindSpec, Scenario, Scene, TaskPlan, World
+from physplan.plugin.defaults import default_in_space
 from physplan.plugin.manager import get_plugin_manager
 from physplan.plugin.registry import Component, capability_of
 
@@ -134,7 +135,10 @@ def _entity_problem(world: World | Scene, entity: str, value: str) -> str:
     if entity == "path":
         return "" if value in {p.name for p in world.paths} else "it is not a path"
     if entity == "surface":
-        return "" if value in {r.name for r in world.regions} else "it is not a placement surface or region"
+        surfaces = {r.name for r in world.regions}
+        if isinstance(world, Scene):  # in space: a body with a placement region, or an area
+            surfaces |= {b.name for b in world.bodies if b.placements}
+        return "" if value in surfaces else "it is not a placement surface or region"
     return ""
 
 
@@ -260,8 +264,9 @@ def default_that_plays(
     physics: Component[Any] | None = None,
     motion: Component[Any] | None = None,
 ) -> Component[Any]:
-    """``chosen`` (a default component) if it can do what the plans need, else the first installed one, by name,
-    that can; ``chosen`` again when none can (the check then explains why)."""
+    """``chosen`` (a default component) if it can do what the plans need, else (a scene in space) the one
+    :func:`~physplan.plugin.defaults.default_in_space` names, else the first installed one, by name, that can;
+    ``chosen`` again when none can (the check then explains why)."""
     names = kinds_of(scenario, plans)
     try:
         specs = check_schemas(scenario, [a for a in scenario.domain.actions if a.kind in names])
@@ -280,6 +285,9 @@ def default_that_plays(
     if fits(chosen):
         return chosen
     registry = get_plugin_manager().registry(kind)
+    preferred = default_in_space(kind) if isinstance(scenario.world, Scene) else ""
+    if preferred in registry and fits(registry.get(preferred)):
+        return registry.get(preferred)
     return next((c for c in registry if fits(c)), chosen)
 
 

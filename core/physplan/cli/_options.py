@@ -24,12 +24,12 @@ from physplan.knowledge.overrides import parse_overrides
 from physplan.models import RunOptions
 from physplan.models.components import STAGES, component_kind
 
-__all__ = ["collect", "overrides_option", "parse_component_option", "run_options"]
+__all__ = ["collect", "overrides_option", "parse_component_option", "run_options", "task_files_options"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 
-_HIDDEN = {"component_options", "overrides"}
+_HIDDEN = {"component_options", "overrides", "pddl", "meshes"}
 _METAVARS = {"seed": "N", "budget": "N", "workers": "N", "horizon": "T", "extra_levels": "K", "max_plans": "N"}
 
 
@@ -70,6 +70,7 @@ def run_options(*, exclude: Iterable[str] = ()) -> Callable[[F], F]:
 
     def decorate(command: F) -> F:
         decorated: Any = command if "overrides" in excluded else overrides_option(command)
+        decorated = task_files_options(decorated)
         decorated = click.option(
             "-o",
             "--option",
@@ -134,9 +135,27 @@ def collect(values: dict[str, Any], *, source: str | None = None) -> RunOptions:
         with contextlib.suppress(PhysplanError):  # an unknown scenario is reported when it is read
             where = str(resolve_scenario(source))
     overrides = parse_overrides(values.get("overrides") or (), source=where)
+    files = {"pddl": tuple(values.get("pddl") or ()), "meshes": values.get("meshes")}
     from physplan.pipeline.run import run_options
 
-    return run_options(None, **given, component_options=extra, overrides=overrides)
+    return run_options(None, **given, component_options=extra, overrides=overrides, **files)
+
+
+def task_files_options(command: F) -> F:
+    """``--pddl FILE`` (twice: a domain and a problem) and ``--meshes DIR``, for a scene file with its task apart."""
+    command = click.option(
+        "--meshes",
+        default=None,
+        metavar="DIR",
+        help="The folder of the scene's meshes (default: where its knowledge source looks).",
+    )(command)
+    return click.option(
+        "--pddl",
+        multiple=True,
+        metavar="FILE",
+        help="The PDDL domain and problem of a scene file that has its task apart (a TAMP benchmark XML scene): "
+        "give it twice.",
+    )(command)
 
 
 def overrides_option(command: F) -> F:

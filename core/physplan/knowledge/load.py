@@ -11,7 +11,7 @@ from physplan.files import check_input
 from physplan.knowledge.overrides import OverridesLike, parse_overrides
 from physplan.models import Override, Scenario
 from physplan.plugin.manager import get_plugin_manager
-from physplan.plugin.protocols import KnowledgeSource
+from physplan.plugin.protocols import KnowledgeSource, TaskFileLoader
 
 __all__ = [
     "bundled_scenarios",
@@ -125,14 +125,61 @@ def _with_overrides(
     return call(path, overrides=overrides)
 
 
-def source_load(name: str, source: KnowledgeSource, path: Path, overrides: OverridesLike | None = None) -> Scenario:
+def _with_task_files(
+    name: str,
+    source: KnowledgeSource,
+    path: Path,
+    overrides: tuple[Override, ...],
+    pddl: tuple[str | Path, ...],
+    meshes: str | Path | None,
+) -> Scenario:
+    """``source.load_files(path, pddl=..., meshes=...)``: only a source that declares ``task-files`` reads them."""
+    component = get_plugin_manager().registry("knowledge").get(name)
+    given = " ".join([*(f"--pddl {p}" for p in pddl), *([f"--meshes {meshes}"] if meshes is not None else [])])
+    if not component.supports("task-files"):
+        raise ScenarioError(
+            f"the knowledge source that reads it ({component.label}) takes no task files ({given})", source=str(path)
+        )
+    if not isinstance(source, TaskFileLoader):
+        from physplan.errors import ComponentError
+
+        raise ComponentError(f"{component.label} declares task-files but has no load_files(path, pddl, meshes)")
+    if overrides and not component.supports("overrides"):
+        return _with_overrides(name, source, "load", path, overrides)  # refused there, in one line
+    for file in pddl:
+        check_input(Path(file), what="PDDL file", max_bytes=None)
+    return source.load_files(
+        path,
+        pddl=tuple(Path(p) for p in pddl) or None,
+        meshes=None if meshes is None else Path(meshes),
+        overrides=overrides,
+    )
+
+
+def source_load(
+    name: str,
+    source: KnowledgeSource,
+    path: Path,
+    overrides: OverridesLike | None = None,
+    *,
+    pddl: tuple[str | Path, ...] = (),
+    meshes: str | Path | None = None,
+) -> Scenario:
     """``source.load(path, overrides=...)``, the overrides parsed first (``name``: the source's component).
 
+    With ``pddl`` (a domain and a problem file) or ``meshes`` (a folder), the
+    source must declare ``task-files``: it reads them with the scene
+    (:class:`~physplan.plugin.protocols.TaskFileLoader`).
+
     :raises ScenarioError: for a malformed override, a source that cannot apply
-        overrides, or whatever the source raises.
+        overrides or take task files, or whatever the source raises.
     """
     parsed = parse_overrides(overrides, source=str(path))
-    scenario: Scenario = _with_overrides(name, source, "load", path, parsed)
+    scenario: Scenario
+    if pddl or meshes is not None:
+        scenario = _with_task_files(name, source, path, parsed, tuple(pddl), meshes)
+    else:
+        scenario = _with_overrides(name, source, "load", path, parsed)
     if parsed and scenario.overrides != parsed:
         # The report shows what the scenario was read with, whether or not the source recorded it.
         scenario = scenario.model_copy(update={"overrides": parsed})
@@ -151,19 +198,28 @@ def source_validate(
 
 
 def load_scenario(
-    name_or_path: str | Path, *, knowledge: str | None = None, overrides: OverridesLike | None = None
+    name_or_path: str | Path,
+    *,
+    knowledge: str | None = None,
+    overrides: OverridesLike | None = None,
+    pddl: tuple[str | Path, str | Path] | tuple[()] = (),
+    meshes: str | Path | None = None,
 ) -> Scenario:
     """Load a bundled scenario by name or any scenario file by path.
 
-    :param name_or_path: ``"two-rooms"`` or a path to a Turtle, RDF/XML, N-Triples file.
+    :param name_or_path: ``"two-rooms"`` or a path to a Turtle, RDF/XML, N-Triples file,
+        or a TAMP benchmark scene (``.xml``).
     :param knowledge: force the knowledge source (default: the first that reads the file).
     :param overrides: what-if changes applied to the scenario as written, before
         it is checked: ``{"box_c.mass": 1.0}`` or ``["box_c.mass=1.0", "robot.maxForce=60"]``
         (see :mod:`physplan.knowledge.overrides`); the scenario records them.
+    :param pddl: the PDDL domain and problem files of a scene file that has its
+        task apart (the TAMP benchmark's XML scenes), in either order.
+    :param meshes: the folder of the scene's meshes, when not where the source looks.
     :raises ScenarioError: naming the file and the offending element (an unknown
         entity or property, a value that is not a number or out of range included).
     :raises ComponentNotFound: for an unknown knowledge source.
     """
     path = resolve_scenario(name_or_path)
     name, source = knowledge_source_for(path, knowledge)
-    return source_load(name, source, path, overrides)
+    return source_load(name, source, path, overrides, pddl=tuple(pddl), meshes=meshes)

@@ -58,6 +58,19 @@ class RunOptions(FrozenModel):
     component_options: tuple[tuple[str, str, OptionValue], ...] = Field(
         (), description="(kind, option, value) given to the components' factories, e.g. ('propagator', 'substep', 0.01)"
     )
+    pddl: tuple[str, ...] = Field(
+        (),
+        max_length=2,
+        description="the PDDL domain and problem of a scene file that has its task apart (a TAMP benchmark scene)",
+    )
+    meshes: str | None = Field(None, description="the folder of a scene file's meshes (default: where its source looks)")
+
+    @field_validator("pddl")
+    @classmethod
+    def _pair(cls, value: tuple[str, ...]) -> tuple[str, ...]:
+        if len(value) == 1:
+            raise ValueError(f"--pddl takes a domain and a problem file, got one: {value[0]}")
+        return value
 
     @field_validator("component_options")
     @classmethod

@@ -75,13 +75,31 @@ class StepLog:
 
 
 class Application(FrozenModel):
-    """One application of a control: a maximal run of equal consecutive controls."""
+    """One application of a control: a maximal run of equal consecutive controls.
 
-    force: tuple[Finite, Finite] = Field(description="planar force on the robot (fx, fy) [N]")
+    For an arm (a scene in space), an application is one motion of its joint
+    motors: a straight segment of a joint path played rest to rest, a finger
+    motion or a wait holding still. It has no planar force (``force`` is
+    (0, 0)); ``torques``, ``joint_travel``, ``work`` and ``lift`` say what the
+    joints did, ``robot_distance`` is the path length of the hand's tool frame.
+    """
+
+    force: tuple[Finite, Finite] = Field(description="planar force on the robot (fx, fy) [N]; (0, 0) for an arm")
     duration: Finite = Field(gt=0, description="how long it was applied [s]")
-    robot_distance: Finite = Field(ge=0, description="distance the robot covered [m]")
+    robot_distance: Finite = Field(ge=0, description="distance the robot (an arm: its tool frame) covered [m]")
     displacements: tuple[Finite, ...] = Field(description="displacement of each movable object [m]")
     impulses: tuple[Finite, ...] = Field((), description="contact impulse on each movable object [N·s]")
+    torques: tuple[Finite, ...] = Field(
+        (), description="an arm's: the mean |τ| of each arm joint's motor over the application [N·m]"
+    )
+    joint_travel: tuple[Finite, ...] = Field(
+        (), description="an arm's: the path length Σ|Δq| of each arm joint over the application [rad]"
+    )
+    work: Finite = Field(0.0, ge=0, description="an arm's: mechanical work of its joints Σ|τ·q̇|·Δt [J]")
+    carried: tuple[str, ...] = Field((), description="an arm's: the objects its hand held during the application")
+    lift: Finite = Field(
+        0.0, ge=0, description="an arm's: how far the carried objects' centres of mass rose (the sum of rises) [m]"
+    )
 
     @property
     def magnitude(self) -> float:
@@ -94,7 +112,9 @@ class Trajectory(FrozenModel):
     """A solution path: states[0] is the start; control i takes states[i] to states[i+1]."""
 
     states: tuple[tuple[Finite, ...], ...] = Field((), description="world state vectors (SI units)")
-    controls: tuple[tuple[Finite, Finite], ...] = Field((), description="forces (fx, fy) [N]")
+    controls: tuple[tuple[Finite, ...], ...] = Field(
+        (), description="forces (fx, fy) [N]; an arm's: its joints' position targets [rad, m]"
+    )
     durations: tuple[Finite, ...] = Field((), description="duration of each control [s]")
 
 
@@ -189,14 +209,21 @@ class ActionOutcome(FrozenModel):
 def merge_applications(applications: Iterable[Application]) -> tuple[Application, ...]:
     """Merge consecutive applications of the same force into one.
 
-    Durations, robot distances, displacements and impulses add up. A motion
-    planner normally hands over merged applications already; merging again
+    Durations, robot distances, displacements and impulses add up; an arm's
+    applications (with ``torques``) are never merged. A motion planner normally
+    hands over merged applications already; merging again
     changes nothing then, and makes a cost independent of the planner's
     segmentation when it did not (docs/architecture.md, "Costs and how a path is cut").
     """
     merged: list[Application] = []
     for app in applications:
-        if merged and merged[-1].force == app.force and len(merged[-1].displacements) == len(app.displacements):
+        if (
+            merged
+            and not app.torques  # an arm's motions are applications of their own
+            and not merged[-1].torques
+            and merged[-1].force == app.force
+            and len(merged[-1].displacements) == len(app.displacements)
+        ):
             last = merged[-1]
             impulses = last.impulses
             if len(last.impulses) == len(app.impulses):

@@ -174,7 +174,8 @@ class Mesh(FrozenModel):
     """A triangle mesh read from a file (Wavefront ``.obj``), in the body's frame.
 
     Physics engines take convex shapes: a static mesh may stay concave, a
-    dynamic one is simulated through a convex decomposition (never its hull).
+    dynamic one is simulated through a convex decomposition (never its hull),
+    unless it is ``convex`` (then it is its own hull, simulated as it is).
     """
 
     kind: Literal["mesh"] = "mesh"
@@ -182,6 +183,7 @@ class Mesh(FrozenModel):
     scale: Finite = Field(1.0, gt=0, description="scale of the mesh's coordinates to metres [-]")
     extents: Vector3 = Field(description="the mesh's bounding box sizes in its frame, scaled [m]")
     centre: Vector3 = Field((0.0, 0.0, 0.0), description="the bounding box's centre in the body's frame [m]")
+    convex: bool = Field(False, description="whether the mesh is convex (no decomposition needed)")
 
 
 Solid = Annotated[Box | Cylinder | Sphere | Mesh, Field(discriminator="kind")]
@@ -266,6 +268,9 @@ class Arm(FrozenModel):
     home: tuple[Finite, ...] = Field(min_length=1, description="start positions of its moving joints [rad, m]")
     gripper: Gripper = Field(description="its hand")
     payload: Finite = Field(gt=0, description="the mass it is rated to carry [kg]")
+    base_source: str = Field(
+        "", description="how the base pose was chosen (given in the file, set by the user, found by a reach search)"
+    )
 
 
 class Area(FrozenModel):

@@ -55,6 +55,7 @@ from physplan.models import (
     MotionRequest,
     Refusal,
     Scenario,
+    Scene,
     TaskPlan,
 )
 from physplan.plugin.protocols import ActionKind, Attaching, Closeable, Executor, Grasping, MotionPlanner, Propagator
@@ -271,8 +272,13 @@ def _in_grip(request: MotionRequest, grip: Grip) -> Callable[[Sequence[float]], 
 
 
 def _slip(request: MotionRequest, outcome: ActionOutcome) -> ActionOutcome:
-    """``outcome`` failed as slipped when a held object left the grip in any of its states (whatever the planner)."""
-    if not request.held or outcome.status is not ActionStatus.SOLVED:
+    """``outcome`` failed as slipped when a held object left the grip in any of its states (whatever the planner).
+
+    In a scene in space where the object sits in the hand takes the arm's
+    kinematics, which only the propagator has: there the planner and the kind
+    decide (a slip is a failure of the play-out).
+    """
+    if not request.held or outcome.status is not ActionStatus.SOLVED or isinstance(request.world, Scene):
         return outcome
     states = outcome.trajectory.states or (outcome.end_state,)
     for grip in request.held:
@@ -310,16 +316,27 @@ def _refused(request: MotionRequest, refusal: Refusal) -> ActionOutcome:
 
 
 def with_terms(
-    kind: ActionKind, outcome: ActionOutcome, request: MotionRequest | None = None, label: str = "the action kind"
+    kind: ActionKind,
+    outcome: ActionOutcome,
+    request: MotionRequest | None = None,
+    label: str = "the action kind",
+    *,
+    spatial: bool | None = None,
 ) -> ActionOutcome:
     """``outcome`` with every cost term ``kind`` declares: measured when solved, None (infinite) otherwise.
 
     What the core does with every played-out action (in the worker); a cost
-    model prices the result.
+    model prices the result. The terms are those the kind declares for the
+    world: in space (``spatial``, or a request whose world is a scene) those of
+    its ``in_space`` declaration.
 
     :raises ComponentError: for a kind that measures a term it does not declare, or a value that is not finite.
     """
     spec = kind.spec
+    if spatial is None:
+        spatial = request is not None and isinstance(request.world, Scene)
+    if spatial and spec.in_space is not None:
+        spec = spec.in_space
     values: dict[str, float] = {}
     if outcome.status is ActionStatus.SOLVED:
         raw = _guarded(label, f"measuring {outcome.action}", lambda: kind.measure(request, outcome))
@@ -529,7 +546,9 @@ def execute_tree(
             node = tree.nodes[stack.pop()]
             kind, _ = resolve_roles(scenario, node.action)
             skipped = _skipped(node.action, kind, failed.end_state, failed)
-            node.outcome = skipped if kind is None else with_terms(_kind(kind), skipped)
+            node.outcome = (
+                skipped if kind is None else with_terms(_kind(kind), skipped, spatial=isinstance(world, Scene))
+            )
             settle(node)
             stack.extend(reversed(node.children))
 

@@ -195,7 +195,12 @@ def _physical(scenario: Scenario | str | Path, opts: RunOptions) -> Scenario:
             )
         loaded = scenario
     else:
-        loaded = load_scenario(scenario, overrides=opts.overrides)
+        loaded = load_scenario(
+            scenario,
+            overrides=opts.overrides,
+            pddl=(opts.pddl[0], opts.pddl[1]) if len(opts.pddl) == 2 else (),
+            meshes=opts.meshes,
+        )
     if loaded.world is None:
         raise ScenarioError(
             "has no physical world (task level only); physplan run needs geometry and masses", source=loaded.source

@@ -56,6 +56,7 @@ __all__ = [
     "Propagator",
     "ScenarioFile",
     "SizedExecutor",
+    "TaskFileLoader",
     "TaskPlanner",
     "protocol_for",
 ]
@@ -90,6 +91,23 @@ class PairLoader(Protocol):
 
     def load_pair(self, domain: Path, problem: Path) -> Scenario:
         """Read the pair. :raises ScenarioError: naming the file and element."""
+
+
+@runtime_checkable
+class TaskFileLoader(Protocol):
+    """A knowledge source that reads a scene file with task files given apart (capability ``task-files``):
+    ``physplan run SCENE.xml --pddl DOMAIN.pddl --pddl PROBLEM.pddl --meshes DIR``."""
+
+    def load_files(
+        self,
+        path: Path,
+        *,
+        pddl: Sequence[Path] | None = None,
+        meshes: Path | None = None,
+        overrides: Sequence[Override] = (),
+    ) -> Scenario:
+        """Read ``path`` with the PDDL domain and problem ``pddl`` (either order) and the meshes in ``meshes``
+        (None: where the source finds them itself). :raises ScenarioError: naming the file and element."""
 
 
 @runtime_checkable
@@ -144,10 +162,25 @@ class CountingPlanner(Protocol):
 class Propagator(Protocol):
     """A physics simulator behind one float state vector.
 
-    The state is robot ``(x, y, vx, vy)`` then each movable object
-    ``(x, y, yaw, vx, vy, wz)`` in scenario order, in SI units (see
-    :meth:`physplan.World.object_slice`). The core calls :meth:`reset` and
-    :meth:`set_state` before it hands a propagator to a motion planner.
+    In the plane (a :class:`~physplan.World`, capability ``planar``) the state
+    is robot ``(x, y, vx, vy)`` then each movable object ``(x, y, yaw, vx, vy,
+    wz)`` in scenario order, in SI units (see :meth:`physplan.World.object_slice`),
+    and a control is a force on the robot.
+
+    In space (a :class:`~physplan.Scene`, capabilities ``3d`` and
+    ``articulated``) the state is the arm's joint positions, then their
+    velocities, then each dynamic body ``(x, y, z, qx, qy, qz, qw, vx, vy, vz,
+    wx, wy, wz)`` (its link frame's pose and velocity) in :attr:`Scene.movable`
+    order (:meth:`physplan.Scene.object_slice`); a control is the arm's *joint
+    position targets* (one per joint of :attr:`Arm.home`, fingers included
+    [rad, m]), which the joint motors drive towards within the URDF's effort
+    limits for the step's duration: the articulated reading of "apply a
+    control". A step's log then has each dynamic body's displacement and the
+    impulse the arm gave it (contacts and the grip), and ``robot_distance`` is
+    the path length of the hand's tool frame.
+
+    The core calls :meth:`reset` and :meth:`set_state` before it hands a
+    propagator to a motion planner.
     """
 
     def reset(self, world: World | Scene) -> None:
@@ -160,7 +193,8 @@ class Propagator(Protocol):
         """Write a state; a step from it does not depend on what was simulated before."""
 
     def step(self, control: Sequence[float], duration: float) -> StepLog:
-        """Apply force ``control`` = (fx, fy) [N] to the robot for ``duration`` [s]."""
+        """Apply force ``control`` = (fx, fy) [N] to the robot for ``duration`` [s] (in space: drive the arm's
+        joint motors towards the joint position targets ``control`` [rad, m] for ``duration``)."""
 
     def freeze(self, names: Iterable[str]) -> None:
         """Hold the named movable objects still (they cost nothing to simulate); others move."""
@@ -190,9 +224,13 @@ class Grasping(Protocol):
     A held object is carried with the robot: in the plane it is lifted off the
     floor (no floor friction) and joined to the robot by a joint that transmits
     what the grip's friction holds, ``max_force`` less the share the object's
-    weight takes; an object too heavy for the grip stays on the floor. The
-    grip lasts until :meth:`release` or :meth:`Propagator.reset`, survives
-    ``set_state``, and its force counts in the step logs' ``impulses``.
+    weight takes; an object too heavy for the grip stays on the floor. In
+    space the object is fixed to the hand where it sits between the fingers
+    by a constraint that transmits at most ``max_force`` (and as many N·m): a
+    load beyond it (its weight, or what a fast motion asks) pulls it out of
+    the hand. The grip lasts until :meth:`release` or
+    :meth:`Propagator.reset`, survives ``set_state``, and its force counts in
+    the step logs' ``impulses``.
     """
 
     def grasp(self, name: str, max_force: float) -> None:

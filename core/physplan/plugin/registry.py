@@ -52,7 +52,9 @@ class Capability(StrEnum):
 
     Knowledge sources: ``domain-problem`` (reads a domain file and a problem
     file, :class:`~physplan.plugin.protocols.PairLoader`), ``overrides`` (applies
-    what-if overrides before validation). Task planners: the PDDL features
+    what-if overrides before validation), ``task-files`` (reads a scene file
+    with a PDDL domain and problem and a folder of meshes given apart,
+    :class:`~physplan.plugin.protocols.TaskFileLoader`). Task planners: the PDDL features
     they take (``typing``, ``negative-preconditions``, ``disjunctive-goals``),
     what they return (``all-plans``: every plan; ``shortest``: the plans they
     return are shortest, not merely valid), ``graph`` (they draw a planning
@@ -76,6 +78,7 @@ class Capability(StrEnum):
 
     DOMAIN_PROBLEM = "domain-problem"
     OVERRIDES = "overrides"
+    TASK_FILES = "task-files"
     TYPING = "typing"
     NEGATIVE_PRECONDITIONS = "negative-preconditions"
     DISJUNCTIVE_GOALS = "disjunctive-goals"
@@ -103,7 +106,7 @@ class Capability(StrEnum):
 
 
 _KIND_CAPABILITIES: dict[ComponentKind, frozenset[Capability]] = {
-    "knowledge": frozenset({Capability.DOMAIN_PROBLEM, Capability.OVERRIDES}),
+    "knowledge": frozenset({Capability.DOMAIN_PROBLEM, Capability.OVERRIDES, Capability.TASK_FILES}),
     "planner": frozenset(
         {
             Capability.TYPING,

@@ -26,7 +26,7 @@ from __future__ import annotations
 import itertools
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -94,6 +94,8 @@ class JointTrajectory:
     :ivar tau: applied motor torques [N·m] (N × 7).
     :ivar q_ref: the commanded positions [rad] (N × 7).
     :ivar dt: the physics step [s].
+    :ivar marks: (first row, label) of each motion played: a straight joint-space segment of a path
+        (rest to rest), a finger motion, a settling wait; in row order.
     """
 
     times: npt.NDArray[np.float64]
@@ -102,6 +104,7 @@ class JointTrajectory:
     tau: npt.NDArray[np.float64]
     q_ref: npt.NDArray[np.float64]
     dt: float
+    marks: tuple[tuple[int, str], ...] = ()
 
     @property
     def work(self) -> float:
@@ -120,16 +123,30 @@ class JointTrajectory:
 
 
 class Recorder:
-    """Collects per-step joint logs across several motions (a whole pick or place) and the physics time."""
+    """Collects per-step joint logs across several motions (a whole pick or place) and the physics time.
 
-    def __init__(self, dt: float) -> None:
+    :param dt: the physics step [s].
+    :param observer: called with the cell after every logged step (to sample more of the world than the arm).
+    """
+
+    def __init__(self, dt: float, observer: Callable[[Workcell], None] | None = None) -> None:
         self.dt = dt
+        self.observer = observer
         self._q: list[Sequence[float]] = []
         self._qd: list[Sequence[float]] = []
         self._tau: list[Sequence[float]] = []
         self._ref: list[Sequence[float]] = []
+        self._marks: list[tuple[int, str]] = []
         self.physics_time = 0.0
         """Process CPU time spent stepping and logging [s] (reported, never a limit)."""
+
+    def mark(self, label: str) -> None:
+        """A new motion (a path segment, a finger motion, a wait) begins with the next step logged."""
+        row = len(self._q)
+        if self._marks and self._marks[-1][0] == row:
+            self._marks[-1] = (row, label)  # the one before played no step
+        else:
+            self._marks.append((row, label))
 
     def log(self, cell: Workcell, reference: Sequence[float]) -> tuple[list[float], list[float], list[float]]:
         """Record the arm's state after a step, commanded ``reference``; returns (q, q̇, τ)."""
@@ -141,6 +158,8 @@ class Recorder:
         self._qd.append(qd)
         self._tau.append(tau)
         self._ref.append(reference)
+        if self.observer is not None:
+            self.observer(cell)
         return q, qd, tau
 
     @property
@@ -162,7 +181,8 @@ class Recorder:
         times = np.arange(1, n + 1, dtype=np.float64) * self.dt
         for a in (times, *arrays):
             a.flags.writeable = False
-        return JointTrajectory(times, arrays[0], arrays[1], arrays[2], arrays[3], self.dt)
+        marks = tuple(mark for mark in self._marks if mark[0] < n)
+        return JointTrajectory(times, arrays[0], arrays[1], arrays[2], arrays[3], self.dt, marks)
 
 
 def time_parameterize(
@@ -170,12 +190,14 @@ def time_parameterize(
     velocity_limits: Sequence[float],
     acceleration: float,
     dt: float,
+    rows: list[int] | None = None,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
     """Positions and velocities at every step of ``dt`` [s] along straight segments between waypoints [rad].
 
     Each segment starts and ends at rest with a trapezoidal speed profile in
     which no joint exceeds its ``velocity_limits`` [rad/s] or ``acceleration``
-    [rad/s²]. The last row is the last waypoint.
+    [rad/s²]. The last row is the last waypoint. ``rows``, when given, gets
+    the number of rows of each segment that moves, in order.
     """
     rows_q: list[npt.NDArray[np.float64]] = []
     rows_qd: list[npt.NDArray[np.float64]] = []
@@ -207,6 +229,8 @@ def time_parameterize(
         v = np.where(t < ramp, sdd * t, np.where(t > total - ramp, sdd * (total - t), sd))
         rows_q.append(qa + s[:, None] * delta)
         rows_qd.append(v[:, None] * delta)
+        if rows is not None:
+            rows.append(steps)
     if not rows_q:
         last = np.asarray(waypoints[-1], dtype=np.float64)[None, :]
         return last, np.zeros_like(last)
@@ -242,17 +266,23 @@ def follow(
     settings: MotionSettings,
     *,
     speed_scale: float | None = None,
+    label: str = "path",
 ) -> MotionOutcome:
     """Drive the arm along ``waypoints`` [rad] in physics, then hold the last one until it arrives.
 
     Ends early when a held object slips in the hand or the arm falls more than
-    ``tracking_tolerance`` behind its reference.
+    ``tracking_tolerance`` behind its reference. Each segment is marked in the
+    recorder with ``label`` (the wait for arrival belongs to the last one).
     """
     arm, scene = cell.arm, cell.scene
     c = scene.client
     scale = settings.speed_scale if speed_scale is None else speed_scale
     limits = [v * scale for v in arm.limits.velocity]
-    q_ref, qd_ref = time_parameterize(waypoints, limits, settings.acceleration, scene.timestep)
+    counts: list[int] = []
+    q_ref, qd_ref = time_parameterize(waypoints, limits, settings.acceleration, scene.timestep, counts)
+    starts = set(itertools.accumulate([0, *counts[:-1]]))
+    if not counts:
+        recorder.mark(label)
     effort = np.array(arm.limits.effort)
     goal = np.asarray(waypoints[-1], dtype=np.float64)
     zero = [0.0] * ARM_JOINTS
@@ -264,6 +294,8 @@ def follow(
     began = time.process_time()
     total = len(q_ref) + settings.hold_steps
     for k in range(total):
+        if k in starts:
+            recorder.mark(label)
         holding = k >= len(q_ref)
         target = goal.tolist() if holding else q_ref[k].tolist()
         cell.command_arm(target, zero if holding else qd_ref[k].tolist())
@@ -332,11 +364,13 @@ def move_fingers(
     force: float | None = None,
     max_steps: int = 240,
     still_steps: int = 12,
+    label: str = "fingers",
 ) -> tuple[float, float]:
     """Drive both fingers towards ``opening`` [m each] (force [N] each: the cell's finger force),
     holding the arm at its last reference, until they arrive or stall; returns the finger openings reached [m]."""
     arm, scene = cell.arm, cell.scene
     c = scene.client
+    recorder.mark(label)
     target = min(max(opening, 0.0), arm.finger_travel)
     hold = recorder.last_reference(cell)
     cell.command_fingers(target, force)
@@ -389,6 +423,7 @@ def settle(
     ``angular`` [rad/s] for ``quiet_steps`` steps in a row, or ``max_steps`` have passed."""
     scene = cell.scene
     c = scene.client
+    recorder.mark("settle")
     hold = recorder.last_reference(cell)
     names = scene.dynamic_names
     quiet = 0

@@ -93,12 +93,14 @@ class Mesh:
     """A triangle mesh read from a Wavefront ``.obj`` file, scaled per axis (``scale``, unitless).
 
     Static: the exact triangles (may be concave). Dynamic: the convex pieces of
-    a V-HACD decomposition with ``decomposition`` settings, cached by content hash.
+    a V-HACD decomposition with ``decomposition`` settings, cached by content hash;
+    a mesh known to be ``convex`` is its own hull and needs none (Bullet takes it as it is).
     """
 
     path: Path
     scale: Vector = (1.0, 1.0, 1.0)
     decomposition: DecompositionSettings = field(default_factory=DecompositionSettings)
+    convex: bool = False
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "path", Path(self.path))
@@ -314,7 +316,11 @@ class Scene:
                     physicsClientId=c,
                 )
             else:
-                pieces = convex_decomposition(shape.path, self.cache_dir, shape.decomposition)
+                pieces = (
+                    shape.path
+                    if shape.convex
+                    else convex_decomposition(shape.path, self.cache_dir, shape.decomposition)
+                )
                 col = pybullet.createCollisionShape(
                     pybullet.GEOM_MESH, fileName=str(pieces), meshScale=shape.scale, physicsClientId=c
                 )
@@ -441,6 +447,14 @@ class Scene:
         rotation = Pose.of((0.0, 0.0, 0.0), orientation).matrix()
         z = body.points @ rotation[2]
         return float(-z.min())
+
+    def extent(self, name: str, axis: Sequence[float]) -> float:
+        """The size [m] of body ``name`` along ``axis`` (a unit vector in its link frame): how wide it is there."""
+        body = self._body(name)
+        if body.sphere > 0:
+            return 2.0 * body.sphere
+        along = body.points @ np.asarray(axis, dtype=np.float64)
+        return float(along.max() - along.min())
 
     def footprint(self, name: str, orientation: Sequence[float]) -> tuple[float, float, float, float]:
         """The xy extent (x_min, x_max, y_min, y_max) [m] of body ``name`` about its link-frame origin, oriented so."""

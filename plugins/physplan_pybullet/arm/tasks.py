@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import ClassVar
@@ -259,10 +259,10 @@ class Result:
 class _Run:
     """One task call: the cell, the object, the recorder of its play-out, its counters and clocks."""
 
-    def __init__(self, cell: Workcell, body: str) -> None:
+    def __init__(self, cell: Workcell, body: str, observer: Callable[[Workcell], None] | None = None) -> None:
         self.cell = cell
         self.body = body
-        self.recorder = Recorder(cell.scene.timestep)
+        self.recorder = Recorder(cell.scene.timestep, observer)
         self.start_com_z = cell.scene.com_pose(body).position[2]
         self.began = time.process_time()
         self.began_wall = time.perf_counter()
@@ -427,11 +427,13 @@ def pick(
     budget: Budget | None = None,
     *,
     settings: TaskSettings | None = None,
+    observer: Callable[[Workcell], None] | None = None,
 ) -> Result:
     """Pick ``body`` up with a grasp of ``grasp_family`` (top grasps of its shape when None).
 
     The seed drives every random choice (grasps, IK restarts, planners): the
-    same call on the same world gives the same result.
+    same call on the same world gives the same result. ``observer`` is called
+    with the cell after every physics step played out.
 
     :raises PlanningError: when the hand already holds something or ``body`` is static.
     """
@@ -442,7 +444,7 @@ def pick(
     scene, arm = cell.scene, cell.arm
     if scene.spec(body).is_static:
         raise PlanningError(f"cannot pick {body!r}: it is static (mass 0)")
-    run = _Run(cell, body)
+    run = _Run(cell, body, observer)
     rng = np.random.default_rng(seed)
     start_pose = scene.pose(body)
     opening = 2.0 * (arm.finger_travel - _FINGER_PAD)
@@ -475,14 +477,16 @@ def pick(
     recorder, motion, grasp = run.recorder, settings.motion, plan.grasp
     run.planned = plan.transit
     if max(abs(f - plan.opening) for f in arm.finger_positions()) > 1e-3:
-        move_fingers(cell, plan.opening, recorder)
-    outcome = follow(cell, plan.transit, recorder, motion)
+        move_fingers(cell, plan.opening, recorder, label="open")
+    outcome = follow(cell, plan.transit, recorder, motion, label="transit")
     if outcome.status is not MotionStatus.DONE:
         return run.finish(Status.NOT_FOLLOWING, f"transit: {outcome.message}", grasp=grasp)
-    outcome = follow(cell, [plan.near, plan.at], recorder, motion, speed_scale=settings.approach_speed)
+    outcome = follow(
+        cell, [plan.near, plan.at], recorder, motion, speed_scale=settings.approach_speed, label="approach"
+    )
     if outcome.status is not MotionStatus.DONE:
         return run.finish(Status.NOT_FOLLOWING, f"approach: {outcome.message}", grasp=grasp)
-    reached = move_fingers(cell, 0.0, recorder)
+    reached = move_fingers(cell, 0.0, recorder, label="close")
     touching = {point[4] for point in scene.contacts(body, arm.uid) if point[8] < 1e-3}
     if not set(arm.finger_links) <= touching:
         return run.finish(
@@ -493,7 +497,7 @@ def pick(
     cell.attach(body, grasp, up=_up_in_object(start_pose), picked_from=start_pose)
     _hold_fingers(cell)
     z_before = scene.pose(body).position[2]
-    outcome = follow(cell, [plan.at, plan.away], recorder, motion, speed_scale=settings.approach_speed)
+    outcome = follow(cell, [plan.at, plan.away], recorder, motion, speed_scale=settings.approach_speed, label="lift")
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "lift", grasp=grasp)
     risen = scene.pose(body).position[2] - z_before
@@ -699,8 +703,11 @@ def place(
     budget: Budget | None = None,
     *,
     settings: TaskSettings | None = None,
+    observer: Callable[[Workcell], None] | None = None,
 ) -> Result:
     """Put the held ``body`` down inside ``target``, upright as it stood when picked, turned about the vertical.
+
+    ``observer`` is called with the cell after every physics step played out.
 
     :raises PlanningError: when the hand does not hold ``body``.
     """
@@ -710,7 +717,7 @@ def place(
     if held is None or held.body != body:
         holding = f"holds {held.body!r}" if held is not None else "is empty"
         raise PlanningError(f"cannot place {body!r}: the hand {holding}")
-    run = _Run(cell, body)
+    run = _Run(cell, body, observer)
     rng = np.random.default_rng(seed)
     grasp = held.grasp
 
@@ -728,18 +735,18 @@ def place(
 
     recorder, motion, placement = run.recorder, settings.motion, plan.placement
     run.planned = plan.transit
-    outcome = follow(cell, plan.transit, recorder, motion)
+    outcome = follow(cell, plan.transit, recorder, motion, label="transfer")
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "transfer", grasp=grasp, placement=placement)
-    outcome = follow(cell, [plan.near, plan.at], recorder, motion, speed_scale=settings.approach_speed)
+    outcome = follow(cell, [plan.near, plan.at], recorder, motion, speed_scale=settings.approach_speed, label="lower")
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "lowering", grasp=grasp, placement=placement)
     # Open a little while the constraint still holds the object (the fingers pass through it),
     # so that no finger presses into it when collisions come back.
-    move_fingers(cell, max(cell.arm.finger_positions()) + 0.003, recorder, max_steps=24)
+    move_fingers(cell, max(cell.arm.finger_positions()) + 0.003, recorder, max_steps=24, label="loosen")
     cell.detach()
-    move_fingers(cell, plan.opening, recorder)
-    outcome = follow(cell, [plan.at, plan.away], recorder, motion, speed_scale=settings.approach_speed)
+    move_fingers(cell, plan.opening, recorder, label="release")
+    outcome = follow(cell, [plan.at, plan.away], recorder, motion, speed_scale=settings.approach_speed, label="retreat")
     if outcome.status is not MotionStatus.DONE:
         return run.finish(Status.NOT_FOLLOWING, f"retreat: {outcome.message}", grasp=grasp, placement=placement)
     rest = settle(cell, recorder, max_steps=settings.settle_steps)

@@ -142,6 +142,11 @@ class Workcell:
         )
         self._finger_command = (target, push)
 
+    @property
+    def finger_target(self) -> float:
+        """The opening [m] the fingers are being driven to now."""
+        return self._finger_command[0] if self._finger_command is not None else max(self.arm.finger_positions())
+
     # -- grasping -------------------------------------------------------------
 
     def attach(self, body: str, grasp: Grasp, *, up: Vector, picked_from: Pose) -> Held:

@@ -1,0 +1,361 @@
+"""A benchmark problem as a physplan :class:`~physplan.Scenario` in space: its scene, the arm, the kinds.
+
+:func:`scene_scenario` turns a :class:`~physplan_tamp.problem.TampProblem`
+into a scenario whose ``world`` is a :class:`~physplan.Scene`:
+
+- **bodies** are named by the PDDL objects they map to (``d1`` for the XML's
+  ``disc1``), other bodies keep their XML names; each has its mesh (convex
+  meshes are simulated as they are, others through a convex decomposition),
+  its pose, its grasp families (``<gc>``, PR2 convention), its placement
+  regions (``<sssp>``); a moveable body weighs :data:`DENSITY` times its
+  mesh's volume unless the file gives ``<mass>`` (physplan's addition to the
+  format, as is ``<friction>``);
+- **the arm** is the Franka Panda (:data:`ARM`), at the base pose the user
+  sets (``--set panda.x=…``, ``y``, ``z``, ``yaw``), else the one the file
+  gives a robot named ``panda``, else one found by :func:`find_base` (a search
+  for a base from which the arm reaches every object and placement the goal
+  names), said in :attr:`~physplan.Arm.base_source`;
+- **the domain**'s actions get their kinds and roles from their effects
+  (:mod:`physplan_tamp.kinds`); the problem's start state is the one derived
+  from the scene (:mod:`physplan_tamp.facts`).
+
+What-if overrides (``--set ENTITY.PROPERTY=VALUE``): a body's ``mass`` [kg]
+and ``friction``; the arm's ``x``, ``y``, ``z`` [m], ``yaw`` [rad] (its base),
+``maxForce`` [N] (the grip's force limit), ``payload`` [kg], ``opening`` [m].
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+from physplan.errors import ScenarioError
+from physplan.models import (
+    Arm,
+    Atom,
+    Body,
+    FrozenModel,
+    GraspFamily,
+    Gripper,
+    Mesh,
+    Override,
+    Placement,
+    Pose3D,
+    Scenario,
+    Scene,
+)
+from pydantic import Field
+
+from physplan_tamp.contact import world_box
+from physplan_tamp.kinds import with_kinds
+from physplan_tamp.problem import TampProblem
+
+__all__ = [
+    "ARM",
+    "BODY_PROPERTIES",
+    "DENSITY",
+    "FRICTION",
+    "HOME",
+    "ROBOT_PROPERTIES",
+    "BaseChoice",
+    "find_base",
+    "scene_scenario",
+]
+
+ARM = "panda"
+"""The arm's name in the scenario (what ``--set panda.x=...`` names)."""
+HOME = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785, 0.04, 0.04)
+"""The Panda's start configuration: Franka's ready pose [rad], fingers open 40 mm each [m]."""
+DENSITY = 800.0
+"""Density [kg/m³] of a moveable body the file gives no mass (hard wood: a 5 cm cube weighs 0.1 kg)."""
+FRICTION = 0.6
+"""Friction coefficient of a body the file gives none."""
+GRIP_FORCE = 100.0
+"""The grip's force limit [N]: about what the Panda hand's fingers hold by friction (70 N each, μ 0.7)."""
+PAYLOAD = 3.0
+"""The Panda's rated payload [kg]."""
+BODY_PROPERTIES = ("mass", "friction")
+ROBOT_PROPERTIES = ("x", "y", "z", "yaw", "maxForce", "payload", "opening")
+
+# The Panda's reach, for the base search: its shoulder stands this high over the base, the wrist centre of a
+# grasp from above this far over the tool frame, and the wrist stays this far from the shoulder.
+_SHOULDER = 0.333
+_WRIST_ABOVE_TOOL = 0.21
+_REACH = (0.25, 0.70)
+_COLUMN = 0.13  # half the base's footprint [m]: nothing may stand there
+_COLUMN_HEIGHT = 0.45
+
+
+class BaseChoice(FrozenModel):
+    """A base pose found by :func:`find_base`, and how well it reaches."""
+
+    pose: Pose3D = Field(description="the base's pose")
+    reached: int = Field(ge=0, description="how many of the targets it reaches")
+    targets: int = Field(ge=0, description="how many targets there were")
+    margin: float = Field(description="the least margin [m] of a reached target to the reach limits")
+
+    def sentence(self) -> str:
+        """One line for the scenario: where, and how well it reaches."""
+        p = self.pose
+        return (
+            f"found by physplan's reach search: ({p.x:.2f}, {p.y:.2f}, {p.z:.2f}) m, yaw {math.degrees(p.yaw):.0f}°, "
+            f"reaching {self.reached} of {self.targets} goal targets (least margin {self.margin * 100:.0f} cm)"
+        )
+
+
+def _pose(matrix: Sequence[Sequence[float]]) -> Pose3D:
+    return Pose3D.from_matrix(matrix)
+
+
+def _names(problem: TampProblem) -> dict[str, str]:
+    """XML body name → the scenario's name for it (its PDDL object, else its own)."""
+    names: dict[str, str] = {}
+    for body in problem.scene.names:
+        pddl = problem.mapping.pddl(body)
+        names[body] = pddl if pddl is not None else body
+    seen: dict[str, str] = {}
+    for body, name in names.items():
+        if name in seen:
+            raise ScenarioError(
+                f"bodies {seen[name]!r} and {body!r} would both be called {name!r} (a PDDL object names one)",
+                source=problem.scene.source,
+            )
+        seen[name] = body
+    return names
+
+
+def _body(problem: TampProblem, xml: str, name: str) -> Body:
+    obj = problem.scene.object(xml)
+    mesh = problem.mesh(xml)
+    low, high = mesh.bounds_min, mesh.bounds_max
+    mass = 0.0
+    if obj.moveable:
+        volume = mesh.volume if mesh.watertight and mesh.volume > 0 else 0.5 * math.prod(mesh.extents)
+        mass = obj.mass if obj.mass is not None else DENSITY * volume
+    return Body(
+        name=name,
+        shape=Mesh(
+            file=mesh.path,
+            extents=mesh.extents,
+            centre=tuple((a + b) / 2 for a, b in zip(low, high, strict=True)),  # type: ignore[arg-type]
+            convex=mesh.convex,
+        ),
+        pose=_pose(obj.pose),
+        mass=mass,
+        friction=obj.friction if obj.friction is not None else FRICTION,
+        grasps=tuple(
+            GraspFamily(name=f"{g.type.value}{i}", template=g.template, axis=g.axis, convention="pr2")
+            for i, g in enumerate(obj.grasps, start=1)
+        ),
+        placements=tuple(
+            Placement(name=f"{name}-{i}", lower=r.minimum, upper=r.maximum) for i, r in enumerate(obj.regions, start=1)
+        ),
+    )
+
+
+def _file_base(problem: TampProblem) -> Pose3D | None:
+    for robot in problem.scene.robots:
+        if robot.name.lower() in (ARM, "franka", "franka_panda", "fr3"):
+            return _pose(robot.base_pose)
+    return None
+
+
+def _goal_targets(problem: TampProblem, names: dict[str, str]) -> list[tuple[float, float, float]]:
+    """Points the hand must reach from above: the top of every body a goal atom moves, at its start, and
+    the middle of every placement region of a body a goal atom puts something on."""
+    by_name = {v: k for k, v in names.items()}
+    poses = problem.start_poses()
+    geometry = problem.geometry()
+    atoms: list[Atom] = [a for alternative in problem.scenario.problem.goal for a in alternative]
+    targets: list[tuple[float, float, float]] = []
+    for atom in atoms:
+        if not atom.args:
+            continue
+        moved = by_name.get(atom.args[0])
+        if moved is not None and geometry[moved].moveable:
+            box = world_box(geometry[moved], poses[moved])
+            targets.append(((box[0] + box[3]) / 2, (box[1] + box[4]) / 2, box[5]))
+        if len(atom.args) > 1:
+            support = by_name.get(atom.args[1])
+            if support is not None:
+                matrix = poses[support]
+                for region in problem.scene.object(support).regions:
+                    local = np.array([*((a + b) / 2 for a, b in zip(region.minimum, region.maximum, strict=True)), 1])
+                    point = matrix @ local
+                    height = geometry[moved].height if moved is not None else 0.05
+                    targets.append((float(point[0]), float(point[1]), float(point[2]) + height))
+    return list(dict.fromkeys(targets))
+
+
+def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05) -> BaseChoice:
+    """A fixed base for the Panda from which it reaches, from above, every target the goal names.
+
+    A grid search, every ``step`` [m] around the targets: the base stands on
+    the top of the static body under it, or on a pedestal (heights 0.1 to 0.4 m
+    below the targets' median); its footprint and column must be clear of
+    every body; it faces the targets' centre. A target is reached when the
+    wrist centre over it (a grasp from above) lies within the arm's reach of
+    its shoulder and not over its base. The best base reaches the most
+    targets, then with the widest least margin. An estimate of the arm's
+    kinematics, not inverse kinematics: the play-out in physics says whether
+    every grasp is reached.
+
+    :raises ScenarioError: when the goal names no target.
+    """
+    targets = np.array(_goal_targets(problem, names), dtype=np.float64).reshape(-1, 3)
+    if not len(targets):
+        raise ScenarioError("the goal names no body or placement to reach: give the arm's base", source=problem.name)
+    geometry = problem.geometry()
+    poses = problem.start_poses()
+    boxes = np.array([world_box(geometry[b], poses[b]) for b in problem.scene.names])
+    static = np.array([not geometry[b].moveable for b in problem.scene.names])
+    low, high = targets.min(axis=0) - 0.75, targets.max(axis=0) + 0.75
+    xs = np.arange(low[0], high[0] + 1e-9, step)
+    ys = np.arange(low[1], high[1] + 1e-9, step)
+    median = float(np.median(targets[:, 2]))
+    centre = targets[:, :2].mean(axis=0)
+    wrists = targets + np.array([0.0, 0.0, _WRIST_ABOVE_TOOL])
+    best: tuple[tuple[int, float], Pose3D] | None = None
+    for x in xs:
+        for y in ys:
+            under = (boxes[:, 0] <= x) & (x <= boxes[:, 3]) & (boxes[:, 1] <= y) & (y <= boxes[:, 4]) & static
+            heights = [float(boxes[k, 5]) for k in np.nonzero(under)[0]]
+            if not heights:
+                heights = [median - dz for dz in (0.1, 0.2, 0.3, 0.4)]
+            for z in heights:
+                column = (
+                    (boxes[:, 0] < x + _COLUMN)
+                    & (boxes[:, 3] > x - _COLUMN)
+                    & (boxes[:, 1] < y + _COLUMN)
+                    & (boxes[:, 4] > y - _COLUMN)
+                    & (boxes[:, 5] > z + 0.005)
+                    & (boxes[:, 2] < z + _COLUMN_HEIGHT)
+                )
+                if column.any():
+                    continue
+                shoulder = np.array([x, y, z + _SHOULDER])
+                d = np.linalg.norm(wrists - shoulder, axis=1)
+                r = np.linalg.norm(wrists[:, :2] - shoulder[:2], axis=1)
+                margins = np.minimum.reduce([d - _REACH[0], _REACH[1] - d, r - 0.2])
+                reached = margins >= 0
+                score = (int(reached.sum()), float(margins[reached].min()) if reached.any() else -1.0)
+                if best is None or score > best[0]:
+                    yaw = math.atan2(centre[1] - y, centre[0] - x)
+                    best = (score, Pose3D.from_euler(float(x), float(y), float(z), yaw=yaw))
+    if best is None:
+        raise ScenarioError("no base pose near the goal's targets is clear of the scene's bodies", source=problem.name)
+    (reached, margin), pose = best
+    return BaseChoice(pose=pose, reached=reached, targets=len(targets), margin=margin)
+
+
+def _apply(problem: TampProblem, names: dict[str, str], overrides: Sequence[Override]) -> dict[str, dict[str, float]]:
+    """Entity (scenario name) → property → value of the overrides, checked against the scene."""
+    by_xml = dict(names)
+    known = set(names.values())
+    out: dict[str, dict[str, float]] = {}
+    source = problem.scene.source
+    for override in overrides:
+        entity = override.entity
+        if entity in by_xml:
+            entity = by_xml[entity]
+        if entity == ARM:
+            allowed = ROBOT_PROPERTIES
+        elif entity in known:
+            allowed = BODY_PROPERTIES
+        else:
+            listing = ", ".join(sorted(known | {ARM}))
+            raise ScenarioError(
+                f"--set {override}: no body or arm called {override.entity!r}; there are {listing}",
+                source=source,
+                element=override.entity,
+            )
+        if override.prop not in allowed:
+            raise ScenarioError(
+                f"--set {override}: {override.entity!r} has no property {override.prop!r}; it has {', '.join(allowed)}",
+                source=source,
+                element=override.entity,
+            )
+        out.setdefault(entity, {})[override.prop] = override.value
+    return out
+
+
+def _with_body_overrides(body: Body, values: dict[str, float], source: str) -> Body:
+    if not values:
+        return body
+    if "mass" in values and (values["mass"] <= 0 or not body.movable):
+        what = "a static body's mass stays 0" if not body.movable else "a mass must be > 0 kg"
+        raise ScenarioError(f"--set {body.name}.mass={values['mass']:g}: {what}", source=source, element=body.name)
+    if "friction" in values and not 0 <= values["friction"] <= 10:
+        raise ScenarioError(
+            f"--set {body.name}.friction={values['friction']:g}: a friction coefficient is in [0, 10]",
+            source=source,
+            element=body.name,
+        )
+    return body.model_copy(update=values)
+
+
+def scene_scenario(
+    problem: TampProblem, overrides: Sequence[Override] = (), *, scenario_id: str | None = None
+) -> Scenario:
+    """The scenario in space of ``problem`` (see the module docstring), with ``overrides`` applied.
+
+    :raises ScenarioError: for an override naming no body or property, or a value out of range.
+    """
+    names = _names(problem)
+    source = problem.scene.source
+    values = _apply(problem, names, overrides)
+    bodies = tuple(
+        _with_body_overrides(_body(problem, xml, name), values.get(name, {}), source) for xml, name in names.items()
+    )
+    arm_values = values.get(ARM, {})
+    given = {k: arm_values[k] for k in ("x", "y", "z", "yaw") if k in arm_values}
+    file_base = _file_base(problem)
+    if given:
+        start = file_base or Pose3D(x=0.0, y=0.0)
+        base = Pose3D.from_euler(
+            given.get("x", start.x), given.get("y", start.y), given.get("z", start.z), yaw=given.get("yaw", start.yaw)
+        )
+        how = "set by the user (--set)"
+    elif file_base is not None:
+        base, how = file_base, f"given in {problem.scene.file_name}"
+    else:
+        choice = find_base(problem, names)
+        base, how = choice.pose, choice.sentence()
+    try:
+        gripper = Gripper(max_force=arm_values.get("maxForce", GRIP_FORCE), opening=arm_values.get("opening", 0.05))
+        arm = Arm(
+            name=ARM,
+            base=base,
+            home=HOME,
+            gripper=gripper,
+            payload=arm_values.get("payload", PAYLOAD),
+            base_source=how,
+        )
+    except ValueError as exc:
+        raise ScenarioError(f"--set: {exc}".splitlines()[0], source=source, element=ARM) from None
+    scene = Scene(robot=arm, bodies=bodies)
+    domain, notes = with_kinds(problem.scenario.domain)
+    corrections = problem.corrections
+    description = (
+        f"TAMP benchmark problem {problem.name}: {len(scene.movable)} moveable of {len(bodies)} bodies, "
+        f"the Panda's base {how}; {len(corrections)} correction(s) to the PDDL"
+    )
+    del notes  # the kinds are in the domain; the notes are for `physplan show`
+    return problem.scenario.model_copy(
+        update={
+            "id": scenario_id or problem.name,
+            "source": source,
+            "knowledge": "tamp",
+            "world": scene,
+            "domain": domain,
+            "description": description,
+            "overrides": tuple(overrides),
+        }
+    )
+
+
+def state_of(scene: Scene) -> npt.NDArray[np.float64]:
+    """The scene's start state as an array (for tests and scripts)."""
+    return np.array(scene.initial_state(), dtype=np.float64)

@@ -1,0 +1,10 @@
+;; tabletop: the blocker stands on the target; the target must end in the tray.
+(define (problem tabletop)
+  (:domain tabletop)
+  (:objects table tray pad_a pad_b target blocker)
+  (:init (cube target) (cube blocker)
+         (on target table) (on blocker target) (on tray table) (on pad_a table) (on pad_b table)
+         (clear blocker) (clear tray) (clear pad_a) (clear pad_b)
+         (arm-empty))
+  (:goal (on target tray))
+)
