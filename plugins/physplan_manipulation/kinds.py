@@ -55,7 +55,17 @@ from physplan.plugin.protocols import Grasping, Propagator
 
 from physplan_manipulation import spatial
 
-__all__ = ["PICK_SPEC", "PLACE_SPEC", "REACH", "SETTLE", "PickKind", "PlaceKind", "drive_effort"]
+__all__ = [
+    "PICK_SPEC",
+    "PLACE_SPEC",
+    "REACH",
+    "SETTLE",
+    "TRANSFER_SPEC",
+    "PickKind",
+    "PlaceKind",
+    "TransferKind",
+    "drive_effort",
+]
 
 REACH = 0.01
 """How close [m] the robot's rim must come to the object's footprint to take it into its grip."""
@@ -268,3 +278,32 @@ class PlaceKind:
         if request is not None and isinstance(request.world, Scene):
             return spatial.measure(request, outcome, "place")
         return {"drive_effort": drive_effort(outcome)}
+
+
+TRANSFER_SPEC = spatial.TRANSFER_IN_SPACE.model_copy(update={"in_space": spatial.TRANSFER_IN_SPACE})
+"""What ``transfer`` declares: in space only (in a planar world it refuses to pose a problem)."""
+
+
+class TransferKind:
+    """``transfer``: an arm picks an object and places it on its target in one action (a scene only)."""
+
+    spec = TRANSFER_SPEC
+
+    def problem(self, request: MotionRequest) -> ManipulationProblem | Refusal:
+        """A :class:`~physplan.ManipulationProblem` of operation ``transfer``.
+
+        :raises PlanningError: in a planar world (a transfer is an arm's).
+        """
+        if not isinstance(request.world, Scene):
+            raise PlanningError(f"{request.action}: a transfer is played by an arm, in a scene in space")
+        return spatial.transfer_problem(request, request.world)
+
+    def check(self, request: MotionRequest, outcome: ActionOutcome, propagator: Propagator) -> ActionOutcome:
+        """As a place: let go, settle, the object at rest upright inside its target."""
+        if not isinstance(request.world, Scene):
+            raise PlanningError(f"{request.action}: a transfer is played by an arm, in a scene in space")
+        return spatial.check_place(request, outcome, propagator, request.world)
+
+    def measure(self, request: MotionRequest | None, outcome: ActionOutcome) -> dict[str, float]:
+        """The arm's terms over the pick and the place (:func:`physplan_manipulation.spatial.measure`)."""
+        return spatial.measure(request, outcome, "transfer")

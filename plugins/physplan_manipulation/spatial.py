@@ -10,6 +10,9 @@ protocol only (a step's control is the arm's joint targets):
     (:class:`~physplan.plugin.protocols.Grasping`), the arm holds still for
     :data:`HOLD` seconds and the object must not have dropped (``slipped``).
     The outcome holds a :class:`~physplan.Grip` for the next action.
+``transfer``
+    A pick, then a place, in one action (the TAMP benchmark's Hanoi ``move``):
+    posed as one problem, checked as a place.
 ``place``
     The hand lets go, the arm holds still and physics settles for
     :data:`SETTLE` seconds; the object must be at rest (slower than
@@ -37,6 +40,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Literal
 
 from physplan.errors import PhysicsError, PlanningError
 from physplan.models import (
@@ -63,6 +67,7 @@ __all__ = [
     "PLACE_IN_SPACE",
     "PLACE_TOLERANCE",
     "SETTLE",
+    "TRANSFER_IN_SPACE",
     "UPRIGHT",
     "arm_drive_effort",
     "arm_lift_power",
@@ -74,6 +79,7 @@ __all__ = [
     "place_problem",
     "placement_of",
     "tilt",
+    "transfer_problem",
 ]
 
 HOLD = 0.25
@@ -142,6 +148,23 @@ PLACE_IN_SPACE = KindSpec(
 )
 """What ``place`` declares in a scene."""
 
+TRANSFER_IN_SPACE = KindSpec(
+    roles=(
+        _ROBOT,
+        _OBJECT,
+        Role(name="from", entity="surface", required=False, description="what the object rests on (task level)"),
+        Role(
+            name="to",
+            entity="surface",
+            description="where it goes: a body whose placement region it must rest on, or an area",
+        ),
+    ),
+    family="manipulation",
+    needs=("3d", "articulated", "grasp"),
+    terms=PLACEMENT_TERMS,
+)
+"""What ``transfer`` declares (it is played in space only)."""
+
 
 def _object(request: MotionRequest, scene: Scene) -> Body:
     name = request.role("object")
@@ -165,7 +188,9 @@ def pick_problem(request: MotionRequest, scene: Scene) -> ManipulationProblem | 
     return ManipulationProblem(operation="pick", object=body.name, grasps=body.grasps, subject=body.name)
 
 
-def placement_of(request: MotionRequest, scene: Scene) -> tuple[str, ManipulationProblem]:
+def placement_of(
+    request: MotionRequest, scene: Scene, operation: Literal["place", "transfer"] = "place"
+) -> tuple[str, ManipulationProblem]:
     """The target's name and the place problem of ``request`` (its 'to' role: a surface body or an area).
 
     A body with several placement regions gives its first.
@@ -180,8 +205,11 @@ def placement_of(request: MotionRequest, scene: Scene) -> tuple[str, Manipulatio
         area = scene.region(target)
     except KeyError:
         area = None
+    grasps = body.grasps if operation == "transfer" else ()
     if area is not None:
-        return target, ManipulationProblem(operation="place", object=body.name, area=area, subject=body.name)
+        return target, ManipulationProblem(
+            operation=operation, object=body.name, grasps=grasps, area=area, subject=body.name
+        )
     try:
         surface = scene.body(target)
     except KeyError:
@@ -189,8 +217,22 @@ def placement_of(request: MotionRequest, scene: Scene) -> tuple[str, Manipulatio
     if not surface.placements:
         raise PlanningError(f"{request.action}: {target!r} has no placement region to put {body.name!r} on")
     return target, ManipulationProblem(
-        operation="place", object=body.name, surface=target, placement=surface.placements[0], subject=body.name
+        operation=operation,
+        object=body.name,
+        grasps=grasps,
+        surface=target,
+        placement=surface.placements[0],
+        subject=body.name,
     )
+
+
+def transfer_problem(request: MotionRequest, scene: Scene) -> ManipulationProblem | Refusal:
+    """Pick the object and place it on its target; refused (``invalid``) while the hand holds something."""
+    _, problem = placement_of(request, scene, "transfer")
+    if request.held:
+        held = ", ".join(g.object for g in request.held)
+        return Refusal(status=ActionStatus.INVALID, message=f"the hand already holds {held}", subject=problem.object)
+    return problem
 
 
 def place_problem(request: MotionRequest, scene: Scene) -> ManipulationProblem | Refusal:
@@ -290,7 +332,8 @@ def _outside(request: MotionRequest, scene: Scene, problem: ManipulationProblem,
 
 
 def check_place(request: MotionRequest, outcome: ActionOutcome, propagator: Propagator, scene: Scene) -> ActionOutcome:
-    """Let go, hold still for :data:`SETTLE` s; the object must rest upright inside its target."""
+    """Let go, hold still for :data:`SETTLE` s; the object must rest upright inside its target (a place's
+    or a transfer's)."""
     target, problem = placement_of(request, scene)
     name = problem.object
     _grasping(request, propagator).release(name)

@@ -59,6 +59,7 @@ from physplan.plugin.protocols import Propagator
 from physplan_pybullet.arm.arm import ARM_JOINTS
 from physplan_pybullet.arm.grasps import GraspFamily
 from physplan_pybullet.arm.paths import PathBudget
+from physplan_pybullet.arm.playout import JointTrajectory
 from physplan_pybullet.arm.poses import Pose
 from physplan_pybullet.arm.tasks import Budget, Region, Result, Status, Surface, pick, place
 from physplan_pybullet.arm.workcell import Workcell
@@ -257,7 +258,8 @@ class ArmPlanner:
         start = physics.get_state()
         physics.mark_stepped()
         log = _Log(physics)
-        if problem.operation == "pick":
+        results: list[Result] = []
+        if problem.operation in ("pick", "transfer"):
             if cell.held is not None:
                 return self._refused(request, f"the hand already holds {cell.held.body!r}")
             families = grasp_families(problem, physics, problem.grasps) if problem.grasps else None
@@ -267,24 +269,29 @@ class ArmPlanner:
                     f"no grasp of {problem.object!r} fits between the fingers at any of the angles tried",
                     ActionStatus.NO_PATH,
                 )
-            result = pick(cell, problem.object, families, seed=request.seed, budget=budget, observer=log)
-        else:
+            results.append(pick(cell, problem.object, families, seed=request.seed, budget=budget, observer=log))
+        if problem.operation in ("place", "transfer") and (not results or results[0].solved):
             if cell.held is None or cell.held.body != problem.object:
                 return self._refused(request, f"the hand does not hold {problem.object!r}")
             target = placement_target(scene, problem, physics)
-            result = place(cell, problem.object, target, seed=request.seed, budget=budget, observer=log)
+            results.append(place(cell, problem.object, target, seed=request.seed, budget=budget, observer=log))
         physics.mark_stepped()
+        result = results[-1]
         status = STATUSES[result.status]
-        message = "" if status is ActionStatus.SOLVED else self._why(scene, problem, result)
-        applications = _applications(result, log, start, scene)
+        message = ""
+        if status is not ActionStatus.SOLVED:
+            message = self._why(scene, problem, result)
+            if problem.operation == "transfer":
+                message = f"{'the pick' if len(results) == 1 else 'the place'}: {message}"
+        joints = _joined([r.trajectory for r in results])
         return ActionOutcome(
             action=request.action,
             kind=request.kind,
             status=status,
-            trajectory=_trajectory(result, log, start, self.sample_every),
-            applications=applications,
+            trajectory=_trajectory(joints, log, start, self.sample_every),
+            applications=_applications(joints, log, start, scene),
             end_state=tuple(float(v) for v in physics.get_state()),
-            propagations=result.counts.physics_steps,
+            propagations=sum(r.counts.physics_steps for r in results),
             planning_time=time.perf_counter() - began,
             object=problem.object,
             message=message,
@@ -299,9 +306,31 @@ class ArmPlanner:
         return text
 
 
-def _applications(result: Result, log: _Log, start: npt.NDArray[np.float64], scene: Scene) -> tuple[Application, ...]:
+def _joined(parts: Sequence[JointTrajectory]) -> JointTrajectory:
+    """The joint trajectories of consecutive tasks (a transfer's pick and place) as one."""
+    if len(parts) == 1:
+        return parts[0]
+    offsets = list(itertools.accumulate([0, *(p.steps for p in parts[:-1])]))
+    marks = tuple(
+        (row + offset, label) for part, offset in zip(parts, offsets, strict=True) for row, label in part.marks
+    )
+    dt = parts[0].dt
+    n = sum(p.steps for p in parts)
+    return JointTrajectory(
+        np.arange(1, n + 1, dtype=np.float64) * dt,
+        np.vstack([p.q for p in parts]),
+        np.vstack([p.qd for p in parts]),
+        np.vstack([p.tau for p in parts]),
+        np.vstack([p.q_ref for p in parts]),
+        dt,
+        marks,
+    )
+
+
+def _applications(
+    trajectory: JointTrajectory, log: _Log, start: npt.NDArray[np.float64], scene: Scene
+) -> tuple[Application, ...]:
     """One application per motion the recorder marked (see the module docstring)."""
-    trajectory = result.trajectory
     n = trajectory.steps
     if n == 0:
         return ()
@@ -351,9 +380,8 @@ def _applications(result: Result, log: _Log, start: npt.NDArray[np.float64], sce
     return tuple(apps)
 
 
-def _trajectory(result: Result, log: _Log, start: npt.NDArray[np.float64], every: int) -> Trajectory:
+def _trajectory(trajectory: JointTrajectory, log: _Log, start: npt.NDArray[np.float64], every: int) -> Trajectory:
     """The scene's state every ``every`` steps and at the end of every application; controls: the targets."""
-    trajectory = result.trajectory
     n = trajectory.steps
     if n == 0:
         return Trajectory(states=(tuple(float(v) for v in start),))

@@ -434,6 +434,16 @@ class PybulletPropagator:
         if self._spatial is not None:
             self._spatial.release(name)
 
+    def render(self, width: int, height: int, *, highlight: Sequence[str] = ()) -> npt.NDArray[np.uint8]:
+        """An RGB picture of the scene as it stands (:meth:`SpatialPhysics.render
+        <physplan_pybullet.spatial.SpatialPhysics.render>`).
+
+        :raises PhysicsError: for a planar world (its pictures are physplan's own plots).
+        """
+        if self._spatial is None:
+            raise PhysicsError("the pybullet propagator renders a scene in space only")
+        return self._spatial.render(width, height, highlight=highlight)
+
     # -- state --------------------------------------------------------------
 
     @property

@@ -59,10 +59,13 @@ PANDA_URDF = "franka_panda/panda.urdf"
 """The arm this propagator simulates (pybullet_data's Franka Panda)."""
 GRASP_REACH = 0.01
 """How close [m] an object must be to a finger for the hand to take it into its grip."""
-_OVERLAP = 5e-3
-"""Penetration [m] between bodies at the start beyond which a scene is refused."""
+_OVERLAP = 0.015
+"""Penetration [m] between bodies at the start beyond which a scene is refused (a convex decomposition may
+overlap a neighbour by a few millimetres; Bullet pushes that apart)."""
 _TOUCH = 1e-3
 """Contact points farther apart than this [m] are Bullet's look-ahead, not touching."""
+_HIGHLIGHT = (0.95, 0.45, 0.1, 1.0)
+_DYNAMIC = (0.25, 0.45, 0.8, 1.0)
 
 
 def default_cache_dir() -> Path:
@@ -472,3 +475,37 @@ class SpatialPhysics:
     def held(self) -> tuple[str, ...]:
         """The bodies the hand holds."""
         return tuple(self._grips)
+
+    # -- pictures -----------------------------------------------------------------------------------
+
+    def render(self, width: int, height: int, *, highlight: Sequence[str] = ()) -> npt.NDArray[np.uint8]:
+        """An RGB picture (``height`` × ``width`` × 3) of the scene now, by pybullet's TinyRenderer (no display).
+
+        The camera looks down at 30° from the front left on the arm's base and the bodies' start; bodies in
+        ``highlight`` are orange, the other dynamic bodies blue, static bodies grey.
+
+        :raises PhysicsError: for a size that is not positive, or above 4096 pixels.
+        """
+        if not (0 < width <= 4096 and 0 < height <= 4096):
+            raise PhysicsError(f"a picture is 1 to 4096 pixels wide and high, got {width} × {height}")
+        cell = self._require()
+        engine = cell.scene
+        c = engine.client
+        for name in self._names:
+            colour = _HIGHLIGHT if name in highlight else _DYNAMIC
+            pybullet.changeVisualShape(engine.body_id(name), -1, rgbaColor=colour, physicsClientId=c)
+        # Framed on where things start (the same camera for every picture of a scene): the arm's base and
+        # the bodies, the arm's reach above its base.
+        base = self.scene.robot.base.position
+        points = [base, (base[0], base[1], base[2] + 0.9), *(b.pose.position for b in self.scene.bodies)]
+        points = [p for p in points if math.dist(p, base) < 1.5]
+        low, high = np.min(points, axis=0), np.max(points, axis=0)
+        target = ((low + high) / 2).tolist()
+        spread = float(np.linalg.norm(high - low))
+        view = pybullet.computeViewMatrixFromYawPitchRoll(target, max(1.0, 1.0 * spread), 40.0, -30.0, 0.0, 2)
+        projection = pybullet.computeProjectionMatrixFOV(45.0, width / height, 0.05, 10.0)
+        _, _, rgb, _, _ = pybullet.getCameraImage(
+            width, height, view, projection, renderer=pybullet.ER_TINY_RENDERER, physicsClientId=c
+        )
+        image = np.reshape(np.asarray(rgb, dtype=np.uint8), (height, width, 4))[:, :, :3]
+        return np.ascontiguousarray(image)

@@ -30,7 +30,6 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-import numpy.typing as npt
 from physplan.errors import ScenarioError
 from physplan.models import (
     Arm,
@@ -206,7 +205,9 @@ def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05
     """
     targets = np.array(_goal_targets(problem, names), dtype=np.float64).reshape(-1, 3)
     if not len(targets):
-        raise ScenarioError("the goal names no body or placement to reach: give the arm's base", source=problem.name)
+        raise ScenarioError(
+            "the goal names no body or placement to reach: give the arm's base", source=problem.scene.source
+        )
     geometry = problem.geometry()
     poses = problem.start_poses()
     boxes = np.array([world_box(geometry[b], poses[b]) for b in problem.scene.names])
@@ -245,7 +246,9 @@ def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05
                     yaw = math.atan2(centre[1] - y, centre[0] - x)
                     best = (score, Pose3D.from_euler(float(x), float(y), float(z), yaw=yaw))
     if best is None:
-        raise ScenarioError("no base pose near the goal's targets is clear of the scene's bodies", source=problem.name)
+        raise ScenarioError(
+            "no base pose near the goal's targets is clear of the scene's bodies", source=problem.scene.source
+        )
     (reached, margin), pose = best
     return BaseChoice(pose=pose, reached=reached, targets=len(targets), margin=margin)
 
@@ -338,11 +341,12 @@ def scene_scenario(
     scene = Scene(robot=arm, bodies=bodies)
     domain, notes = with_kinds(problem.scenario.domain)
     corrections = problem.corrections
+    fixed = f"; corrected: {' '.join(corrections)}" if corrections else "; the PDDL needed no correction"
+    untaken = [note for note in notes if note.endswith("task level only")]
     description = (
         f"TAMP benchmark problem {problem.name}: {len(scene.movable)} moveable of {len(bodies)} bodies, "
-        f"the Panda's base {how}; {len(corrections)} correction(s) to the PDDL"
+        f"the Panda's base {how}{fixed}" + (f"; {'; '.join(untaken)}" if untaken else "")
     )
-    del notes  # the kinds are in the domain; the notes are for `physplan show`
     return problem.scenario.model_copy(
         update={
             "id": scenario_id or problem.name,
@@ -354,8 +358,3 @@ def scene_scenario(
             "overrides": tuple(overrides),
         }
     )
-
-
-def state_of(scene: Scene) -> npt.NDArray[np.float64]:
-    """The scene's start state as an array (for tests and scripts)."""
-    return np.array(scene.initial_state(), dtype=np.float64)

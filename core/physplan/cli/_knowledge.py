@@ -99,7 +99,9 @@ def _print_summary(summary: dict[str, Any], console: Console) -> None:
     for kind, names in by_type.items():
         console.print(f"  {kind}: {' '.join(names)}")
     world = summary["world"]
-    if world is not None:
+    if world is not None and world.get("kind") == "scene":
+        _print_scene(world, console)
+    elif world is not None:
         robot = world["robot"]
         console.print(
             f"\n[bold]robot[/bold] {robot['name']}: disc r={robot['shape']['radius']} m at "
@@ -162,6 +164,40 @@ def _print_summary(summary: dict[str, Any], console: Console) -> None:
         console.print(f"      pre: {' '.join(pre) or '-'}", markup=False)
         console.print(f"      add: {' '.join(action['add']) or '-'}", markup=False)
         console.print(f"      del: {' '.join(action['delete']) or '-'}", markup=False)
+
+
+def _print_scene(world: dict[str, Any], console: Console) -> None:
+    """A scene in space: the arm (where its base stands, and why), the bodies, the areas."""
+    arm = world["robot"]
+    base = arm["base"]
+    console.print(
+        f"\n[bold]arm[/bold] {arm['name']} ({arm['urdf']}): base at ({base['x']:.3f}, {base['y']:.3f}, "
+        f"{base['z']:.3f}) m; grip {arm['gripper']['max_force']} N, payload {arm['payload']} kg",
+        markup=True,
+        highlight=False,
+    )
+    if arm.get("base_source"):
+        console.print(f"      base pose {arm['base_source']}", markup=False)
+    table = Table(title="bodies", title_justify="left")
+    for column in ("name", "shape", "x, y, z [m]", "mass [kg]", "grasps", "placements"):
+        table.add_column(column)
+    for b in world["bodies"]:
+        shape = b["shape"]
+        kind = shape["kind"]
+        if kind == "mesh":
+            kind = f"mesh {Path(shape['file']).name}" + (" (convex)" if shape.get("convex") else "")
+        pose = b["pose"]
+        table.add_row(
+            b["name"],
+            kind,
+            f"{pose['x']:.3f}, {pose['y']:.3f}, {pose['z']:.3f}",
+            f"{b['mass']:.3g}" if b["mass"] else "static",
+            ", ".join(g["name"] for g in b["grasps"]),
+            ", ".join(p["name"] for p in b["placements"]),
+        )
+    console.print(table)
+    for area in world["areas"]:
+        console.print(f"[bold]area[/bold] {area['name']}: {area['lower']} .. {area['upper']} m", highlight=False)
 
 
 _KNOWLEDGE = click.option(

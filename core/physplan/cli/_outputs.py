@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 import click
 
 from physplan.files import check_output
-from physplan.models import Report, World
+from physplan.models import Report, Scene, World
 
 __all__ = ["Drawings", "check_drawings", "drawing_options", "write_drawings"]
 
@@ -101,6 +101,12 @@ def write_drawings(report: Report, drawings: Drawings, say: Callable[[str], None
         began = time.perf_counter()
         plot_report(report.world, report, drawings.plot)
         say(f"plot written to {drawings.plot} ({time.perf_counter() - began:.1f} s)")
+    elif drawings.plot is not None and isinstance(report.world, Scene):
+        from physplan.report.scene import plot_scene_report
+
+        began = time.perf_counter()
+        plot_scene_report(report, drawings.plot)
+        say(f"plot written to {drawings.plot} ({time.perf_counter() - began:.1f} s, the propagator's renders)")
     if drawings.html is not None:
         began = time.perf_counter()
         write_html(report, drawings.html)

@@ -130,6 +130,7 @@ def _with_task_files(
     source: KnowledgeSource,
     path: Path,
     overrides: tuple[Override, ...],
+    *,
     pddl: tuple[str | Path, ...],
     meshes: str | Path | None,
 ) -> Scenario:
@@ -177,7 +178,7 @@ def source_load(
     parsed = parse_overrides(overrides, source=str(path))
     scenario: Scenario
     if pddl or meshes is not None:
-        scenario = _with_task_files(name, source, path, parsed, tuple(pddl), meshes)
+        scenario = _with_task_files(name, source, path, parsed, pddl=tuple(pddl), meshes=meshes)
     else:
         scenario = _with_overrides(name, source, "load", path, parsed)
     if parsed and scenario.overrides != parsed:

@@ -63,7 +63,9 @@ class RunOptions(FrozenModel):
         max_length=2,
         description="the PDDL domain and problem of a scene file that has its task apart (a TAMP benchmark scene)",
     )
-    meshes: str | None = Field(None, description="the folder of a scene file's meshes (default: where its source looks)")
+    meshes: str | None = Field(
+        None, description="the folder of a scene file's meshes (default: where its source looks)"
+    )
 
     @field_validator("pddl")
     @classmethod

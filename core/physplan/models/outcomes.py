@@ -6,8 +6,9 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import Any
 
-from pydantic import Field
+from pydantic import Field, SerializerFunctionWrapHandler, model_serializer
 
 from physplan.models._base import Finite, FrozenModel
 from physplan.models.kinds import MeasuredTerm
@@ -74,6 +75,9 @@ class StepLog:
         return self
 
 
+_ARM_FIELDS = ("torques", "joint_travel", "work", "carried", "lift")
+
+
 class Application(FrozenModel):
     """One application of a control: a maximal run of equal consecutive controls.
 
@@ -100,6 +104,15 @@ class Application(FrozenModel):
     lift: Finite = Field(
         0.0, ge=0, description="an arm's: how far the carried objects' centres of mass rose (the sum of rises) [m]"
     )
+
+    @model_serializer(mode="wrap")
+    def _only_an_arms_fields(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """A planar application is written without the arm's fields (its JSON is as it always was)."""
+        data: dict[str, Any] = handler(self)
+        if not self.torques and not self.joint_travel and not self.carried and not self.work and not self.lift:
+            for key in _ARM_FIELDS:
+                data.pop(key, None)
+        return data
 
     @property
     def magnitude(self) -> float:

@@ -90,9 +90,10 @@ class ManipulationProblem(MotionProblem):
     """Family ``manipulation``: an arm takes an object into its hand, or sets the object it holds down.
 
     :param operation: ``"pick"`` (reach a grasp of one of ``grasps``, close the
-        hand on the object, lift it clear of its support) or ``"place"`` (carry
+        hand on the object, lift it clear of its support), ``"place"`` (carry
         the held object until it rests, upright, inside ``area`` or on
-        ``surface``'s ``placement``, and let go).
+        ``surface``'s ``placement``, and let go) or ``"transfer"`` (a pick,
+        then a place, in one action).
     :param object: the dynamic body.
     :param grasps: the grasp families a pick may use (empty: the planner's own, e.g. top grasps).
     :param area: for a place: the box of space the object must end in.
@@ -102,7 +103,7 @@ class ManipulationProblem(MotionProblem):
     """
 
     family: ClassVar[str] = "manipulation"
-    operation: Literal["pick", "place"]
+    operation: Literal["pick", "place", "transfer"]
     object: str
     grasps: tuple[GraspFamily, ...] = ()
     area: Area | None = None
@@ -111,8 +112,8 @@ class ManipulationProblem(MotionProblem):
     lift: float = 0.05
 
     def __post_init__(self) -> None:
-        if self.operation == "place" and self.area is None and self.placement is None:
-            raise ValueError("a place needs an area or a surface's placement region")
+        if self.operation != "pick" and self.area is None and self.placement is None:
+            raise ValueError(f"a {self.operation} needs an area or a surface's placement region")
 
 
 @dataclass(frozen=True, kw_only=True)

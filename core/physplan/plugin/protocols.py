@@ -54,6 +54,7 @@ __all__ = [
     "PlanCount",
     "PlanStream",
     "Propagator",
+    "Rendering",
     "ScenarioFile",
     "SizedExecutor",
     "TaskFileLoader",
@@ -238,6 +239,15 @@ class Grasping(Protocol):
 
     def release(self, name: str) -> None:
         """Put object ``name`` down where it is (floor friction back); nothing if it is not held."""
+
+
+@runtime_checkable
+class Rendering(Protocol):
+    """A propagator that draws the world as it stands: the pictures of a scene in space (``--plot``, ``--html``)."""
+
+    def render(self, width: int, height: int, *, highlight: Sequence[str] = ()) -> npt.NDArray[np.uint8]:
+        """An RGB image (``height`` × ``width`` × 3, 0–255) of the world now; the bodies in ``highlight``
+        (what the hand carries, what an action moved) stand out."""
 
 
 @runtime_checkable

@@ -114,8 +114,8 @@ def animate_report(report: Report, path: str | Path, *, frames: int = 90, fps: i
         raise PhysplanError(f"{path}: the report of {report.scenario!r} has no world to animate")
     if not isinstance(world, World):
         raise PhysplanError(
-            f"{path}: the report of {report.scenario!r} is of a scene in space; its pictures are the propagator's "
-            "renders (the pybullet arm propagator's `render`), not a planar animation"
+            f"{path}: the report of {report.scenario!r} is of a scene in space, which physplan does not animate; "
+            "--plot and --html show the propagator's pictures of it after every action"
         )
     if not report.evaluations:
         raise PhysplanError(f"{path}: the report of {report.scenario!r} has no plan to animate ({report.message})")

@@ -147,7 +147,19 @@ def _plot(report: Report) -> str:
     if report.world is None:
         return "<p class='muted'>(no plot: the report has no world)</p>"
     if not isinstance(report.world, World):
-        return "<p class='muted'>(no plot: the report is of a scene in space)</p>"
+        from physplan.errors import PhysplanError
+        from physplan.report.plot import figure_svg
+        from physplan.report.scene import draw_scene_report
+
+        try:
+            svg = figure_svg(draw_scene_report(report))
+        except PhysplanError as exc:
+            return f"<p class='muted'>(no pictures of the scene: {_e(exc)})</p>"
+        caption = (
+            "<figcaption>The propagator's renders: each plan's start and the world after each action; the "
+            "object an action picks or places in orange (in the hand after a pick).</figcaption>"
+        )
+        return f"<figure class='trajectories'>{svg}{caption}</figure>"
     from physplan.report.plot import draw_report, figure_svg
 
     svg = figure_svg(draw_report(report.world, report))
