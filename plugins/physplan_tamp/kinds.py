@@ -45,19 +45,19 @@ def _kind(schema: ActionSchema) -> tuple[str | None, tuple[RoleBinding, ...], st
     taken = [x for x in _held(schema.add) if x in params]
     if taken:
         obj = taken[0]
-        roles = [RoleBinding(role="object", parameter=obj)]
+        taking = [RoleBinding(role="object", parameter=obj)]
         source = next((a.args[1] for a in schema.delete if _support(a) and a.args[0] == obj), None)
         if source is not None and source in params:
-            roles.append(RoleBinding(role="from", parameter=source))
-        return "pick", tuple(roles), f"adds (holding {obj}): a pick"
+            taking.append(RoleBinding(role="from", parameter=source))
+        return "pick", tuple(taking), f"adds (holding {obj}): a pick"
     released = [x for x in _held(schema.delete) if x in params]
     if released:
         obj = released[0]
         target = next((a.args[1] for a in schema.add if _support(a) and a.args[0] == obj), None)
         if target is None or target not in params:
             return None, (), f"releases {obj} onto nothing its parameters name: task level only"
-        roles = (RoleBinding(role="object", parameter=obj), RoleBinding(role="to", parameter=target))
-        return "place", roles, f"deletes (holding {obj}) and adds a support atom: a place on {target}"
+        placing = (RoleBinding(role="object", parameter=obj), RoleBinding(role="to", parameter=target))
+        return "place", placing, f"deletes (holding {obj}) and adds a support atom: a place on {target}"
     for added in (a for a in schema.add if _support(a)):
         obj, target = added.args
         source = next((a.args[1] for a in schema.delete if _support(a) and a.args[0] == obj), None)

@@ -31,7 +31,7 @@ def is_benchmark_scene(path: Path) -> bool:
         return False
     try:
         for _, element in ET.iterparse(path, events=("start",)):
-            return element.tag == "problem"
+            return bool(element.tag == "problem")
     except (ET.ParseError, OSError):
         return False
     return False
@@ -56,9 +56,9 @@ def _pair(path: Path, pddl: Sequence[Path] | None) -> tuple[Path | None, Path]:
         problem = next(f for f in files if f != domains[0])
         return domains[0], problem
     for root in dict.fromkeys((path.parent, path.parent.parent)):
-        for files in find_problems(root):
-            if Path(files.xml).resolve() == path.resolve():
-                return (Path(files.domain) if files.domain else None), Path(files.problem)
+        for found in find_problems(root):
+            if Path(found.xml).resolve() == path.resolve():
+                return (Path(found.domain) if found.domain else None), Path(found.problem)
     raise ScenarioError(
         "no PDDL problem beside it (the benchmark's layout); give --pddl DOMAIN.pddl --pddl PROBLEM.pddl",
         source=str(path),

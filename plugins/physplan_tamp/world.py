@@ -138,7 +138,7 @@ def _body(problem: TampProblem, xml: str, name: str) -> Body:
         shape=Mesh(
             file=mesh.path,
             extents=mesh.extents,
-            centre=tuple((a + b) / 2 for a, b in zip(low, high, strict=True)),  # type: ignore[arg-type]
+            centre=((low[0] + high[0]) / 2, (low[1] + high[1]) / 2, (low[2] + high[2]) / 2),
             convex=mesh.convex,
         ),
         pose=_pose(obj.pose),
@@ -263,6 +263,7 @@ def _apply(problem: TampProblem, names: dict[str, str], overrides: Sequence[Over
         entity = override.entity
         if entity in by_xml:
             entity = by_xml[entity]
+        allowed: tuple[str, ...]
         if entity == ARM:
             allowed = ROBOT_PROPERTIES
         elif entity in known:

@@ -11,6 +11,7 @@ import physplan
 import pytest
 from physplan import ScenarioError
 from physplan.cli import cli
+from physplan.knowledge.load import installed_scenarios
 
 
 def test_version(physplan_cli) -> None:
@@ -46,8 +47,8 @@ def test_scenarios_json(physplan_cli) -> None:
     result = physplan_cli("scenarios", "--json")
     assert result.exit_code == 0
     listing = json.loads(result.stdout)
-    bundled = physplan.bundled_scenarios()
-    assert {name: entry["file"] for name, entry in listing.items()} == {n: str(p) for n, p in bundled.items()}
+    installed = installed_scenarios()  # physplan's own and those plugins ship (tabletop)
+    assert {name: entry["file"] for name, entry in listing.items()} == {n: str(p) for n, p in installed.items()}
     assert {"two-rooms", "too-heavy", "three-routes"} <= set(listing)
     assert "Fig. 1" in listing["two-rooms"]["description"]
 

@@ -146,7 +146,8 @@ def _with_task_files(
 
         raise ComponentError(f"{component.label} declares task-files but has no load_files(path, pddl, meshes)")
     if overrides and not component.supports("overrides"):
-        return _with_overrides(name, source, "load", path, overrides)  # refused there, in one line
+        refused: Scenario = _with_overrides(name, source, "load", path, overrides)  # refused there, in one line
+        return refused
     for file in pddl:
         check_input(Path(file), what="PDDL file", max_bytes=None)
     return source.load_files(

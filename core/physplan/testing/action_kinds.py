@@ -27,14 +27,23 @@ The checks:
     :class:`~physplan.ControlProblem` has a finite, non-negative goal distance
     at the start, a projection inside the state vector, moving objects and
     attachments that are movable objects of the world (attachments among the
-    moving ones), and needs ``attach`` when it attaches.
+    moving ones), and needs ``attach`` when it attaches; a
+    :class:`~physplan.ManipulationProblem` (an arm, in a scene) picks a dynamic
+    body of the scene with grasp families of that body, places what the
+    request's hand holds, on an area or a placement region of a body of the
+    scene, and its kind needs ``grasp``.
 ``missing_roles``
     The request without its roles is a one-line :class:`~physplan.PhysplanError`
     or a refusal, never another exception.
 ``play_out``
     Played out with the named propagator and motion planner, the action is
     solved; the outcome names the action and kind; every declared term is
-    measured, finite, nothing else.
+    measured, finite, nothing else; a pick leaves its object in the hand
+    (``held``), a place or transfer leaves it out.
+
+In a scene in space the kind's declaration for space (``KindSpec.in_space``)
+is the one checked, and the play-out defaults are the ones a scene needs:
+``pybullet`` and ``rrtconnect`` (give ``physics=`` and ``motion=`` otherwise).
 ``determinism``
     Two play-outs of the same request give the same outcome (``planning_time`` aside).
 """
@@ -47,7 +56,17 @@ from collections.abc import Callable
 from typing import Any
 
 from physplan.errors import ComponentNotFound, PhysplanError
-from physplan.models import ActionOutcome, ActionStatus, ControlProblem, KindSpec, MotionProblem, MotionRequest, Refusal
+from physplan.models import (
+    ActionOutcome,
+    ActionStatus,
+    ControlProblem,
+    KindSpec,
+    ManipulationProblem,
+    MotionProblem,
+    MotionRequest,
+    Refusal,
+    Scene,
+)
 from physplan.plugin.protocols import ActionKind
 from physplan.testing._kit import ConformanceKit
 
@@ -62,8 +81,9 @@ class ActionKindConformance(ConformanceKit):
 
     :param factory: returns a fresh kind; called with no arguments, several times.
     :param request: a request of this kind that physics can solve (its ``kind`` is the kind's name).
-    :param physics: the installed propagator to play it out with.
-    :param motion: the installed motion planner to play it out with.
+    :param physics: the installed propagator to play it out with (default: ``pymunk``; ``pybullet`` in a scene).
+    :param motion: the installed motion planner to play it out with (default: ``kpiece1``; ``rrtconnect`` in a
+        scene).
     :param physics_options: options of the propagator.
     :param motion_options: options of the motion planner.
     """
@@ -75,15 +95,15 @@ class ActionKindConformance(ConformanceKit):
         factory: Callable[[], ActionKind],
         *,
         request: MotionRequest | Callable[[], MotionRequest],
-        physics: str = "pymunk",
-        motion: str = "kpiece1",
+        physics: str | None = None,
+        motion: str | None = None,
         physics_options: dict[str, Any] | None = None,
         motion_options: dict[str, Any] | None = None,
     ) -> None:
         self.factory = factory
         self._request = request
-        self.physics = physics
-        self.motion = motion
+        self._physics = physics
+        self._motion = motion
         self.physics_options = dict(physics_options or {})
         self.motion_options = dict(motion_options or {})
 
@@ -94,11 +114,29 @@ class ActionKindConformance(ConformanceKit):
         """The request under test."""
         return self._request if isinstance(self._request, MotionRequest) else self._request()
 
+    @property
+    def physics(self) -> str:
+        """The propagator the play-out uses: the one given, else ``pybullet`` in a scene, ``pymunk`` in the plane."""
+        if self._physics is not None:
+            return self._physics
+        return "pybullet" if isinstance(self.request.world, Scene) else "pymunk"
+
+    @property
+    def motion(self) -> str:
+        """The motion planner the play-out uses: the one given, else ``rrtconnect`` in a scene, ``kpiece1``."""
+        if self._motion is not None:
+            return self._motion
+        return "rrtconnect" if isinstance(self.request.world, Scene) else "kpiece1"
+
     def _spec(self) -> KindSpec:
+        """The kind's declaration for the request's world (its ``in_space`` one in a scene)."""
         spec = self.factory().spec
         if not isinstance(spec, KindSpec):
             raise AssertionError(f"spec must be a KindSpec, got {type(spec).__name__}")
-        return spec
+        effective = spec.for_world(isinstance(self.request.world, Scene))
+        if effective is None:
+            raise AssertionError("the request is in a scene in space, but the kind declares nothing for space")
+        return effective
 
     def _play(self, request: MotionRequest) -> ActionOutcome:
         from physplan.physics.playout import play_action
@@ -152,6 +190,9 @@ class ActionKindConformance(ConformanceKit):
             raise AssertionError(f"problem() must return a MotionProblem or a Refusal, got {type(problem).__name__}")
         if problem.family != spec.family:
             raise AssertionError(f"the problem is of family {problem.family!r}, the kind declares {spec.family!r}")
+        if isinstance(problem, ManipulationProblem):
+            self._check_manipulation(request, problem, spec)
+            return
         if not isinstance(problem, ControlProblem):
             return
         world = request.world
@@ -172,6 +213,32 @@ class ActionKindConformance(ConformanceKit):
                 raise AssertionError(f"attachment force limit {attachment.max_force!r} N is not positive")
         if problem.attach and "attach" not in spec.needs:
             raise AssertionError("the problem attaches objects but the kind does not need 'attach'")
+
+    @staticmethod
+    def _check_manipulation(request: MotionRequest, problem: ManipulationProblem, spec: KindSpec) -> None:
+        scene = request.world
+        if not isinstance(scene, Scene):
+            raise AssertionError("a manipulation problem is posed in a scene in space, not in a planar world")
+        if "grasp" not in spec.needs:
+            raise AssertionError("the kind poses a manipulation problem but does not need 'grasp'")
+        try:
+            body = scene.body(problem.object)
+        except KeyError:
+            raise AssertionError(f"the problem handles {problem.object!r}, which is no body of the scene") from None
+        if not body.movable:
+            raise AssertionError(f"the problem handles {problem.object!r}, which is static")
+        if problem.operation == "pick" and any(g not in body.grasps for g in problem.grasps):
+            raise AssertionError(f"the pick's grasp families are not {problem.object!r}'s own")
+        held = {g.object for g in request.held}
+        if problem.operation == "place" and problem.object not in held:
+            raise AssertionError(f"the problem places {problem.object!r}, which the request's hand does not hold")
+        if problem.operation != "pick" and problem.area is None:
+            try:
+                surface = scene.body(str(problem.surface))
+            except KeyError:
+                raise AssertionError(f"the place's surface {problem.surface!r} is no body of the scene") from None
+            if problem.placement not in surface.placements:
+                raise AssertionError(f"the place's placement region is not one of {surface.name!r}'s")
 
     def check_missing_roles(self) -> None:
         """A request without roles is refused or a one-line PhysplanError."""
@@ -204,6 +271,13 @@ class ActionKindConformance(ConformanceKit):
         for term in outcome.terms:
             if term.value is None or not math.isfinite(term.value):
                 raise AssertionError(f"term {term.name} of a solved action is {term.value!r}, not a finite number")
+        problem = self.factory().problem(request)
+        if isinstance(problem, ManipulationProblem):
+            held = {g.object for g in outcome.held}
+            if problem.operation == "pick" and problem.object not in held:
+                raise AssertionError(f"after a solved pick the hand does not hold {problem.object!r}")
+            if problem.operation != "pick" and problem.object in held:
+                raise AssertionError(f"after a solved {problem.operation} the hand still holds {problem.object!r}")
 
     def check_determinism(self) -> None:
         """The same request, played out twice, gives the same outcome."""
@@ -217,8 +291,8 @@ def conformance_tests(
     factory: Callable[[], ActionKind],
     *,
     request: MotionRequest | Callable[[], MotionRequest],
-    physics: str = "pymunk",
-    motion: str = "kpiece1",
+    physics: str | None = None,
+    motion: str | None = None,
     physics_options: dict[str, Any] | None = None,
     motion_options: dict[str, Any] | None = None,
 ) -> Callable[[str], None]:
