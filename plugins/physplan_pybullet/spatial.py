@@ -501,8 +501,9 @@ class SpatialPhysics:
         points = [p for p in points if math.dist(p, base) < 1.5]
         low, high = np.min(points, axis=0), np.max(points, axis=0)
         target = ((low + high) / 2).tolist()
+        target[2] = float(low[2] + 0.35 * (high[2] - low[2]))
         spread = float(np.linalg.norm(high - low))
-        view = pybullet.computeViewMatrixFromYawPitchRoll(target, max(1.0, 1.0 * spread), 40.0, -30.0, 0.0, 2)
+        view = pybullet.computeViewMatrixFromYawPitchRoll(target, max(1.2, 1.2 * spread), 40.0, -30.0, 0.0, 2)
         projection = pybullet.computeProjectionMatrixFOV(45.0, width / height, 0.05, 10.0)
         _, _, rgb, _, _ = pybullet.getCameraImage(
             width, height, view, projection, renderer=pybullet.ER_TINY_RENDERER, physicsClientId=c

@@ -19,6 +19,7 @@ from physplan.errors import PhysplanError, ScenarioError
 from physplan.models import Override, Scenario
 
 from physplan_tamp.problem import find_problems, load_tamp_problem
+from physplan_tamp.scene import read_scene
 from physplan_tamp.task import is_domain_file
 from physplan_tamp.world import scene_scenario
 
@@ -95,6 +96,7 @@ class TampKnowledgeSource:
         path = Path(path)
         if not path.is_file():
             raise ScenarioError("no such file", source=str(path))
+        read_scene(path, meshes)  # the scene's own mistakes first, whatever the PDDL
         domain, problem = _pair(path, pddl)
         loaded = load_tamp_problem(path, problem, domain, mesh_dirs=meshes)
         return scene_scenario(loaded, overrides, scenario_id=path.stem)

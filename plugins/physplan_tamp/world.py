@@ -327,18 +327,23 @@ def scene_scenario(
     else:
         choice = find_base(problem, names)
         base, how = choice.pose, choice.sentence()
-    try:
-        gripper = Gripper(max_force=arm_values.get("maxForce", GRIP_FORCE), opening=arm_values.get("opening", 0.05))
-        arm = Arm(
-            name=ARM,
-            base=base,
-            home=HOME,
-            gripper=gripper,
-            payload=arm_values.get("payload", PAYLOAD),
-            base_source=how,
-        )
-    except ValueError as exc:
-        raise ScenarioError(f"--set: {exc}".splitlines()[0], source=source, element=ARM) from None
+    for prop, low, high, unit in (
+        ("maxForce", 0.0, math.inf, "N"),
+        ("payload", 0.0, math.inf, "kg"),
+        ("opening", 0.0, 0.1, "m"),
+    ):
+        if prop in arm_values and not low < arm_values[prop] <= high:
+            bound = f"in (0, {high:g}] {unit}" if math.isfinite(high) else f"> 0 {unit}"
+            raise ScenarioError(f"--set {ARM}.{prop}={arm_values[prop]:g}: must be {bound}", source=source, element=ARM)
+    gripper = Gripper(max_force=arm_values.get("maxForce", GRIP_FORCE), opening=arm_values.get("opening", 0.05))
+    arm = Arm(
+        name=ARM,
+        base=base,
+        home=HOME,
+        gripper=gripper,
+        payload=arm_values.get("payload", PAYLOAD),
+        base_source=how,
+    )
     scene = Scene(robot=arm, bodies=bodies)
     domain, notes = with_kinds(problem.scenario.domain)
     corrections = problem.corrections
