@@ -34,6 +34,7 @@ nav:
       - Getting started: user-guide.md
       - Writing a scenario: scenarios.md
       - Reading the report: report.md
+      - "An arm in space: pick and place": arm.md
       - Studies: studies.md
       - physplan and Unified Planning: unified-planning.md
       - Benchmarking with OMPL's tools: benchmarking.md

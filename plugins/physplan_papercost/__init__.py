@@ -8,7 +8,14 @@ Registers the cost model ``paper``, which prices cost terms by their quantity
   on the pushed object; a pull's rope power alike),
 - move cost ``C_m`` [N·m·s]: the terms of quantity ``drive_effort`` (the ``move``
   kind's ``c_m = Σ_i |f_i|·Δt_i·ρ_i``),
-- task-feasibility ``α_j = μ·C_p^j/max C_p + (1−μ)·C_m^j/max C_m`` over the feasible plans;
+- task-feasibility ``α_j = μ·C_p^j/max C_p + (1−μ)·C_m^j/max C_m`` over the feasible plans.
+
+An arm's pick and place (in a scene in space) measure the same two
+quantities: ``lift_power`` = m·g·ΣΔz⁺/T (quantity ``object_power``, the power
+delivered to the carried object) and ``drive_effort`` = Σ|τ̄|·Δt·Δq over the
+arm's joints and motions; their ``joint_work`` (Σ|τ·q̇|·Δt [J], quantity
+``joint_work``) is reported, not priced (docs/paper.md, "Pick and place with
+an arm");
 
 and ``paper-control``, the same with ``C_p`` from the quantity ``control_power``
 (``F_k`` read as the robot's control force ``f_k``, the literal reading of the
