@@ -196,6 +196,7 @@ _QUDT_SYMBOLS = {
     "UNITLESS": "-",
     "N-SEC-PER-M": "N·s/m",
     "M-PER-SEC2": "m/s²",
+    "M-PER-SEC": "m/s",
     "SEC": "s",
 }
 
