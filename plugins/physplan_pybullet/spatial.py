@@ -59,7 +59,7 @@ PANDA_URDF = "franka_panda/panda.urdf"
 """The arm this propagator simulates (pybullet_data's Franka Panda)."""
 GRASP_REACH = 0.01
 """How close [m] an object must be to a finger for the hand to take it into its grip."""
-_OVERLAP = 0.015
+_OVERLAP = 0.03
 """Penetration [m] between bodies at the start beyond which a scene is refused (a convex decomposition may
 overlap a neighbour by a few millimetres; Bullet pushes that apart)."""
 _TOUCH = 1e-3

@@ -14,7 +14,7 @@ import click
 from physplan.cli import cli, nothing_feasible
 from physplan.cli._options import collect, run_options
 from physplan.knowledge.load import load_scenario
-from physplan.models import ActionOutcome, ActionStatus
+from physplan.models import ActionOutcome, ActionStatus, World
 from physplan.physics.playout import ProgressEvent
 from physplan.pipeline.execute import execute_task_plan
 
@@ -36,14 +36,16 @@ def _outcome_json(position: int, outcome: ActionOutcome) -> dict[str, Any]:
     }
 
 
-def _outcome_line(position: int, outcome: ActionOutcome) -> str:
+def _outcome_line(position: int, outcome: ActionOutcome, *, planar: bool = True) -> str:
     line = f"{position + 1:>2} {outcome.action!s:<40} {outcome.status.value:<9}"
     if outcome.status is not ActionStatus.SKIPPED:
         line += f" {outcome.propagations:>6} propagations {outcome.planning_time:7.2f} s"
     if outcome.applications:
         duration = sum(app.duration for app in outcome.applications)
-        x, y = outcome.end_state[0], outcome.end_state[1]
-        line += f"  {len(outcome.applications)} applications, {duration:.1f} s, robot at ({x:.2f}, {y:.2f})"
+        line += f"  {len(outcome.applications)} applications, {duration:.1f} s"
+        if planar:  # a scene's state starts with the arm's joints, not a position
+            x, y = outcome.end_state[0], outcome.end_state[1]
+            line += f", robot at ({x:.2f}, {y:.2f})"
     if outcome.message:
         line += f"  ({outcome.message})"
     return line
@@ -66,14 +68,16 @@ def execute(*, scenario: str, plan_id: int, as_json: bool, **values: Any) -> Non
     Exit status 1 when an action of the plan is not solved.
     """
     options = collect(values, source=scenario)
-    loaded = load_scenario(scenario)
+    pddl = (options.pddl[0], options.pddl[1]) if len(options.pddl) == 2 else ()
+    loaded = load_scenario(scenario, overrides=options.overrides, pddl=pddl, meshes=options.meshes)
+    planar = isinstance(loaded.world, World)
 
     def show(event: ProgressEvent) -> None:
         if as_json or event.finished is None or event.position is None:
             return
         if event.position == 0:
             click.echo(f"{loaded.id}: plan {plan_id}, seed {options.seed}")
-        click.echo(_outcome_line(event.position, event.finished))
+        click.echo(_outcome_line(event.position, event.finished, planar=planar))
 
     result = execute_task_plan(loaded, plan_id, options, progress=show)
     outcomes, physics, motion = result.outcomes, result.physics, result.motion

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from physplan.actions.matching import check_kinds
+from physplan.actions.matching import check_kinds, default_that_plays
 from physplan.actions.requests import scenario_world
 from physplan.errors import PlanningError
 from physplan.models import ActionOutcome, ActionStatus, RunOptions, Scenario, TaskPlan
@@ -63,6 +63,11 @@ def execute_task_plan(
     plan = plans[plan_id - 1]
     physics = select("propagator", opts.physics)
     motion = select("motion", opts.motion)
+    # As in a run: a default that cannot play the plan (a scene in space) gives way to one that can.
+    if opts.physics is None:
+        physics = default_that_plays(scenario, (plan,), "propagator", physics, motion=motion)
+    if opts.motion is None:
+        motion = default_that_plays(scenario, (plan,), "motion", motion, physics=physics)
     check_kinds(scenario, (plan,), physics=physics, motion=motion, purpose=f"plan {plan_id}")
     outcomes = execute_plan(
         scenario,
