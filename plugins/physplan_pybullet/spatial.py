@@ -23,13 +23,16 @@ What the propagator protocol means for a scene (docs/plugins/propagator.md):
 - **Grasp**: a fixed constraint between the hand and the object where it
   sits now, force limit ``max_force`` (the engine's grip, :class:`~physplan_pybullet.arm.Workcell`);
   the fingers stop colliding with the held object. The object must be within
-  :data:`GRASP_REACH` of a finger. The hand holds one object at a time.
+  :data:`GRASP_REACH` of a finger. The hand holds one object at a time. A
+  state written with the object still in the hand keeps the grip (remade where
+  the object sits); one that puts it out of reach lets it go.
 - **Freeze**: a frozen body is rebuilt static where it stands; its slice of
   the state vector is kept as it was.
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 from collections.abc import Iterable, Sequence
@@ -193,10 +196,15 @@ class SpatialPhysics:
         self._cell = cell
         self._dt = DEFAULT_TIMESTEP
         self._write(state)
+        self._regrasp()
+        self._dirty = False
+
+    def _regrasp(self) -> None:
+        """Make the grips again where the objects sit now; one no longer in the hand is let go."""
         grips, self._grips = self._grips, {}
         for name, force in grips.items():
-            self.grasp(name, force)
-        self._dirty = False
+            with contextlib.suppress(PhysicsError):
+                self.grasp(name, force)
 
     def _write(self, values: list[float]) -> None:
         cell = self._require()
@@ -285,12 +293,9 @@ class SpatialPhysics:
             self._build(values)
         else:
             self._write(values)
-            held = self._require().held
-            if held is not None:  # the constraint keeps the grip where the object is now
-                grips, self._grips = self._grips, {}
+            if self._require().held is not None:  # the constraint keeps the grip where the object is now
                 self._require().detach()
-                for name, force in grips.items():
-                    self.grasp(name, force)
+                self._regrasp()
 
     def _checked(self, state: Sequence[float] | npt.NDArray[np.float64]) -> list[float]:
         try:

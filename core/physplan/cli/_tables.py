@@ -8,10 +8,12 @@ that is Table I of the paper: move (N·m·s), push (J/s), task-feasibility α.
 
 from __future__ import annotations
 
+import math
+
 from rich.console import Console
 from rich.table import Table
 
-from physplan.models import PlanEvaluation, Report
+from physplan.models import PlanEvaluation, Report, Scene
 
 __all__ = ["plan_table", "print_report", "verdict"]
 
@@ -57,7 +59,17 @@ def verdict(report: Report) -> str:
 
 
 def print_report(report: Report, console: Console) -> None:
-    """The tables of every plan, then the verdict and why each other plan lost or failed."""
+    """The tables of every plan, then the verdict and why each other plan lost or failed (in a scene in space,
+    first where the arm's base stands and how that was chosen)."""
+    if isinstance(report.world, Scene):
+        arm = report.world.robot
+        base = arm.base
+        where = f"({base.x:.3f}, {base.y:.3f}, {base.z:.3f}) m, yaw {math.degrees(base.yaw):.0f}°"
+        console.print(
+            f"arm {arm.name}: base at {where}" + (f", {arm.base_source}" if arm.base_source else ""),
+            soft_wrap=True,
+            highlight=False,
+        )
     for evaluation in report.evaluations:
         console.print(plan_table(report, evaluation))
         console.print()
