@@ -53,18 +53,24 @@ def _kinds_table() -> Table | None:
         except PhysplanError as exc:
             table.add_row(component.name, component.plugin, f"(broken: {exc})", "", "", "", "")
             continue
-        roles = ", ".join(r.name + ("*" if r.repeated else "") + ("" if r.required else "?") for r in spec.roles)
-        motion = [m.name for m in manager.registry("motion") if not m.unavailable and plays(m, component.name, spec)]
-        priced = [name for name, schema in schemas.items() if prices(schema, spec)]
-        table.add_row(
-            component.name,
-            component.plugin,
-            roles,
-            ", ".join(spec.needs) or "-",
-            "\n".join(f"{t.name} [{t.unit}] ({t.quantity})" for t in spec.terms) or "-",
-            f"{spec.family}: {', '.join(motion) or 'none installed'}",
-            ", ".join(priced) or "none installed",
-        )
+        declared = [(component.name, spec)]
+        if spec.in_space is not None and spec.in_space != spec.model_copy(update={"in_space": None}):
+            declared.append((f"{component.name} (in space)", spec.in_space))
+        for label, each in declared:
+            roles = ", ".join(r.name + ("*" if r.repeated else "") + ("" if r.required else "?") for r in each.roles)
+            motion = [
+                m.name for m in manager.registry("motion") if not m.unavailable and plays(m, component.name, each)
+            ]
+            priced = [name for name, schema in schemas.items() if prices(schema, each)]
+            table.add_row(
+                label,
+                component.plugin,
+                roles,
+                ", ".join(each.needs) or "-",
+                "\n".join(f"{t.name} [{t.unit}] ({t.quantity})" for t in each.terms) or "-",
+                f"{each.family}: {', '.join(motion) or 'none installed'}",
+                ", ".join(priced) or "none installed",
+            )
     table.caption = (
         "roles: * may repeat, ? optional; played by: its motion-problem family and the planners that solve it"
     )

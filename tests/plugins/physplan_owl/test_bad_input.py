@@ -25,7 +25,10 @@ CASES: dict[str, tuple[str, str]] = {
         "pp:friction must be a number (floor friction coefficient μ, 0..10), got 'high'",
     ),
     "wrong-arity.ttl": ("wait-pre1", "atom of action wait: predicate at takes 3 arguments, got 1"),
-    "bad-motion-kind.ttl": ("hover", "pp:motionKind 'fly' is not an installed action kind ('move', 'pick', 'place', 'push', 'transfer', 'none')"),
+    "bad-motion-kind.ttl": (
+        "hover",
+        "pp:motionKind 'fly' is not an installed action kind ('move', 'pick', 'place', 'push', 'transfer', 'none')",
+    ),
     "unreachable-goal.ttl": ("goal", "no path reaches the goal region"),
     "overlapping-bodies.ttl": ("box_a", "overlaps box_b by 0.100 m at the start"),
     "box-in-wall.ttl": ("box_c", "overlaps fixed obstacle wall_middle by 0.100 m"),
