@@ -61,7 +61,9 @@ def test_the_ranking_at_each_mu_is_that_of_a_run_with_that_mu(finished: tuple[Pa
     for mu in (0.0, 1.0):
         # a study names every component it runs (the default motion planner too)
         motion = default_component("motion")
-        report = physplan.run("two-rooms", seed=1, mu=mu, planner="graphplan", physics="pymunk", motion=motion, cost="paper")
+        report = physplan.run(
+            "two-rooms", seed=1, mu=mu, planner="graphplan", physics="pymunk", motion=motion, cost="paper"
+        )
         ranking = next(r for r in record["rankings"] if r["mu"] == mu)
         assert ranking["best"] == report.ranking.best
         assert ranking["order"] == list(report.ranking.order)
