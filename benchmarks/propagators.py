@@ -1,28 +1,41 @@
 """Propagates per second of the bundled propagators against a raw loop of the same engine.
 
 One *propagate* is what the motion planner asks for, hundreds of thousands of
-times per plan: write a state, then apply one control for 0.1 s (6 physics
-sub-steps of 1/60 s). The world has N boxes (1, 3, 10, 30) on a grid, all
-dynamic, and the robot touching the first one and pushing it, so every
-propagate has a contact.
+times per plan: write a state (a list of floats, as the planner passes it),
+apply one control for 0.1 s (6 physics sub-steps of 1/60 s), read the state
+back. The world has N boxes (1, 3, 10, 30) on a grid, all dynamic, and the
+robot touching the first one and pushing it, so every propagate has a contact.
 
 The raw loop drives the *same bodies* (a second propagator's pymunk space or
-pybullet client, built by ``reset``, with physplan's contact callbacks removed)
-with each engine's documented Python API only: write every body's position and velocity, then for each sub-step set the
-robot's force (control minus drag, as the model requires) and step the engine.
-It has none of physplan's work: input checks, force clipping, the robot's path
-length, displacements, contact impulses, fixed-contact detection, and the
-resets that make a step independent of history (pymunk: joint and contact
-caches, position corrections; pybullet: contact manifolds). physplan's pymunk
-propagator calls Chipmunk's C functions through pymunk's cffi module on its hot
-path, which the raw loop does not: that saving pays for part of the extra work.
+pybullet client, built by ``reset``: the same floor-friction joints or motors,
+with physplan's contact callbacks removed) with each engine's documented Python
+API only: write every body's position and velocity, then for each sub-step set
+the robot's force (control minus drag, as the model requires) and step the
+engine, then read every body's position and velocity back. It has none of
+physplan's work: input checks, force clipping, the robot's path length,
+displacements, contact impulses, fixed-contact detection, the resets that make
+a step independent of history (pymunk: joint and contact caches, position
+corrections; pybullet: contact manifolds). The floor friction is part of the
+model, not of physplan's work, so both loops have the same friction joints:
+pymunk's pivot and gear joints need nothing per sub-step, while pybullet's
+motors need their limits split along a sliding object's velocity at every
+sub-step (the friction circle, see :func:`raw_pybullet_loop`). physplan's
+pymunk propagator reaches below pymunk's API on its hot path (Chipmunk's C
+functions through pymunk's cffi module, a few struct fields in place, batch
+reads and writes of all bodies), which the raw loops do not: those savings pay
+for part of the extra work.
 
-For pymunk a second raw loop (``raw-C``) makes the same C calls as physplan's
-hot path, so its ratio is the cost of physplan's extra work alone.
+For pymunk a second raw loop (``raw-C``) drives the same bodies through
+Chipmunk's C functions (pymunk's cffi module) instead of pymunk's properties:
+the fastest loop pymunk's interfaces allow, and the one physplan's overhead is
+judged against.
 
 Run: ``.venv/bin/python benchmarks/propagators.py [--quick]``. Rates are
 propagates per second of process CPU time (the machine is shared, wall time is
-noisy), the best of 3 interleaved rounds.
+noisy), the best of 15 short rounds (``--rounds``) in which the loops take turns
+(in alternating order). Other work on a shared machine slows some rounds by tens
+of percent, so an overhead is the median, over the rounds, of physplan's time
+over the other loop's in the same round.
 """
 
 from __future__ import annotations
@@ -65,10 +78,13 @@ def world_with_boxes(n: int) -> World:
 
 
 def physplan_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
+    values = state.tolist()
+
     def run(count: int) -> None:
         for _ in range(count):
-            p.set_state(state)
+            p.set_state(values)
             p.step(FORCE, STEP)
+            p.get_state()
 
     return run
 
@@ -102,6 +118,11 @@ def raw_pymunk_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
                 v = robot.velocity
                 robot.force = (fx - drag * v.x, fy - drag * v.y)
                 space.step(SUBSTEP)
+            q, u = robot.position, robot.velocity
+            out = [q.x, q.y, u.x, u.y]
+            for body in bodies:
+                q, u = body.position, body.velocity
+                out.extend((q.x, q.y, body.angle, u.x, u.y, body.angular_velocity))
 
     return run
 
@@ -120,7 +141,9 @@ def raw_pymunk_c_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
     n = round(STEP / SUBSTEP)
     set_position, set_velocity = lib.cpBodySetPosition, lib.cpBodySetVelocity
     set_angle, set_spin = lib.cpBodySetAngle, lib.cpBodySetAngularVelocity
-    get_velocity, set_force, step = lib.cpBodyGetVelocity, lib.cpBodySetForce, lib.cpSpaceStep
+    get_position, get_velocity = lib.cpBodyGetPosition, lib.cpBodyGetVelocity
+    get_angle, get_spin = lib.cpBodyGetAngle, lib.cpBodyGetAngularVelocity
+    set_force, step = lib.cpBodySetForce, lib.cpSpaceStep
 
     def run(count: int) -> None:
         for _ in range(count):
@@ -135,11 +158,25 @@ def raw_pymunk_c_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
                 v = get_velocity(robot)
                 set_force(robot, (fx - drag * v.x, fy - drag * v.y))
                 step(space, SUBSTEP)
+            q, u = get_position(robot), get_velocity(robot)
+            out = [q.x, q.y, u.x, u.y]
+            for body in bodies:
+                q, u = get_position(body), get_velocity(body)
+                out.extend((q.x, q.y, get_angle(body), u.x, u.y, get_spin(body)))
 
     return run
 
 
 def raw_pybullet_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
+    """The raw pybullet loop, with the model's friction circle kept as physplan keeps it for a sliding object.
+
+    Each object's floor friction is a pair of x and y velocity motors; the
+    circle (at most F in all, against the motion) needs their limits split
+    along the object's velocity at every sub-step, so the loop reads each
+    sliding object's velocity after every sub-step and updates its motors when
+    the split changes, as physplan does. Objects at rest keep F on each axis
+    (the benchmark never touches them, so the raw loop never checks them).
+    """
     import pybullet
 
     c = p._client
@@ -147,11 +184,17 @@ def raw_pybullet_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
     ids = p._ids
     values = state.tolist()
     rows = [(ids[i], values[4 + 6 * i : 10 + 6 * i]) for i in p._moving]
+    sliding = [
+        (ids[i], p._push_force[i], p._push_torque[i], p._mass[i], i)
+        for i in p._moving
+        if any(values[7 + 6 * i : 10 + 6 * i])
+    ]
     drag = p.world.robot.drag
     fx, fy = FORCE
     n = round(STEP / SUBSTEP)
     reset, get, control = pybullet.resetJointState, pybullet.getJointStates, pybullet.setJointMotorControlArray
-    torque, step = pybullet.TORQUE_CONTROL, pybullet.stepSimulation
+    torque, velocity, step = pybullet.TORQUE_CONTROL, pybullet.VELOCITY_CONTROL, pybullet.stepSimulation
+    split = dict.fromkeys(range(len(ids)), (1.0, 1.0))  # the motors' limits as built: F on each axis
 
     def run(count: int) -> None:
         for _ in range(count):
@@ -161,18 +204,47 @@ def raw_pybullet_loop(p: Any, state: np.ndarray) -> Callable[[int], None]:
                 reset(body, 0, x, vx, physicsClientId=c)
                 reset(body, 1, y, vy, physicsClientId=c)
                 reset(body, 2, a, w, physicsClientId=c)
+            speeds = {i: (values[7 + 6 * i], values[8 + 6 * i]) for *_, i in sliding}
             for _ in range(n):
+                for body, force, spin, mass, i in sliding:
+                    ux, uy = speeds[i]
+                    speed = math.hypot(ux, uy)
+                    new = (abs(ux) / speed, abs(uy) / speed) if speed * mass > force * SUBSTEP else (1.0, 1.0)
+                    if new != split[i]:
+                        split[i] = new
+                        control(
+                            body,
+                            [0, 1, 2],
+                            velocity,
+                            targetVelocities=[0.0, 0.0, 0.0],
+                            forces=[force * new[0], force * new[1], spin],
+                            physicsClientId=c,
+                        )
                 (_, vx, *_), (_, vy, *_) = get(robot, (0, 1), physicsClientId=c)
                 control(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
                 step(physicsClientId=c)
+                for body, *_rest, i in sliding:
+                    (_, ux, *_), (_, uy, *_), _ = get(body, (0, 1, 2), physicsClientId=c)
+                    speeds[i] = (ux, uy)
+            (x, vx, *_), (y, vy, *_) = get(robot, (0, 1), physicsClientId=c)
+            out = [x, y, vx, vy]
+            for body, _ in rows:
+                (x, vx, *_), (y, vy, *_), (a, w, *_) = get(body, (0, 1, 2), physicsClientId=c)
+                out.extend((x, y, a, vx, vy, w))
 
     return run
 
 
-def rate(run: Callable[[int], None], count: int) -> float:
+def seconds(run: Callable[[int], None], count: int) -> float:
+    """CPU time [s] of ``count`` propagates."""
     start = time.process_time()
     run(count)
-    return count / (time.process_time() - start)
+    return time.process_time() - start
+
+
+def overhead(times: dict[str, list[float]], name: str) -> float:
+    """physplan's time over loop ``name``'s, paired round by round: the median of the ratios, minus one."""
+    return float(np.median([a / b for a, b in zip(times["physplan"], times[name], strict=True)])) - 1
 
 
 def main() -> None:
@@ -180,6 +252,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="fewer propagates (a smoke run)")
     parser.add_argument("--engines", default="pymunk,pybullet")
     parser.add_argument("--boxes", default="1,3,10,30")
+    parser.add_argument("--rounds", type=int, default=15, help="interleaved rounds of every loop")
     args = parser.parse_args()
     manager = get_plugin_manager()
     raw = {"pymunk": raw_pymunk_loop, "pybullet": raw_pybullet_loop}
@@ -194,7 +267,7 @@ def main() -> None:
             p.reset(world)
             p.step(FORCE, STEP)  # into contact
             state = p.get_state()
-            count = max(30, int((60 if args.quick else 600) / math.sqrt(n) * (4 if engine == "pymunk" else 1)))
+            count = max(20, int((20 if args.quick else 200) / math.sqrt(n) * (4 if engine == "pymunk" else 1)))
             # The raw loops get their own copy of the bodies, without physplan's
             # contact callbacks (pymunk would run them inside its step).
             q = manager.component("propagator", engine).create(substep=SUBSTEP)
@@ -204,15 +277,17 @@ def main() -> None:
             loops = {"physplan": physplan_loop(p, state), "raw": raw[engine](q, state)}
             if engine == "pymunk":
                 loops["raw-C"] = raw_pymunk_c_loop(q, state)
-            best = dict.fromkeys(loops, 0.0)
             for loop in loops.values():
                 loop(5)
-            for _ in range(3):
-                for name, loop in loops.items():
-                    best[name] = max(best[name], rate(loop, count))
-            line = f"{engine:9} {n:5d} {best['physplan']:11.0f} {best['raw']:9.0f} {best['raw'] / best['physplan'] - 1:9.1%}"
-            if "raw-C" in best:
-                line += f" {best['raw-C']:9.0f} {best['raw-C'] / best['physplan'] - 1:9.1%}"
+            times: dict[str, list[float]] = {name: [] for name in loops}
+            for r in range(args.rounds):
+                # Alternate the order, so that a slow spell of the machine hits every loop alike.
+                for name, loop in list(loops.items())[:: 1 if r % 2 == 0 else -1]:
+                    times[name].append(seconds(loop, count))
+            rates = {name: count / min(spent) for name, spent in times.items()}
+            line = f"{engine:9} {n:5d} {rates['physplan']:11.0f} {rates['raw']:9.0f} {overhead(times, 'raw'):9.1%}"
+            if "raw-C" in rates:
+                line += f" {rates['raw-C']:9.0f} {overhead(times, 'raw-C'):9.1%}"
             print(line)
 
 

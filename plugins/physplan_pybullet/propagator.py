@@ -1,5 +1,9 @@
 """The pybullet propagator: every body a planar jointed multibody (docs/architecture.md says why).
 
+Reset with a :class:`~physplan.Scene` (bodies in space and an arm), the
+propagator hands everything to :class:`physplan_pybullet.spatial.SpatialPhysics`
+instead: this module's model is the plane's.
+
 Model (the same as the pymunk propagator's, so a World behaves alike in both):
 
 - No gravity and no ground plane. The robot is a fixed-base multibody with a
@@ -27,6 +31,13 @@ Model (the same as the pymunk propagator's, so a World behaves alike in both):
   that model the world bounds are static bodies; touching a bound wall is *not*
   reported as a fixed-obstacle contact.
 - A frozen object is rebuilt as a static body (no joints to solve).
+
+Each Bullet query costs a few microseconds (it copies the server's state), so
+a step asks only for what can change: an object at rest, with its friction
+split for rest, that no contact point names cannot move and its motors exert
+nothing, so it is read only once a contact names it; and the joint states
+written and read are kept, so ``get_state`` asks Bullet nothing (it gives back
+exactly what it was given).
 """
 
 from __future__ import annotations
@@ -34,7 +45,8 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Iterable, Sequence
-from typing import Any
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -43,17 +55,22 @@ from physplan.models import (
     Box,
     Disc,
     Polygon,
+    Scene,
     StepLog,
     World,
     bounding_radius,
     convex_pieces,
     footprint,
     mean_radius,
+    planar,
 )
 from physplan.physics.checks import checked_state, checked_step
 from physplan.physics.limits import integration_problems
 
 from physplan_pybullet.engine import pybullet
+
+if TYPE_CHECKING:
+    from physplan_pybullet.spatial import SpatialPhysics
 
 __all__ = ["PybulletPropagator", "mean_radius"]
 
@@ -63,6 +80,14 @@ _TOUCH_DISTANCE = 1e-3
 """Contact points farther apart than this [m] are Bullet's look-ahead, not touching."""
 _AT_REST = (1.0, 1.0)
 """Friction split of an object at rest: each of its x and y motors may first use all of ``F``."""
+_OBJECT_JOINTS = (0, 1, 2)
+"""An object's joints: prismatic x, prismatic y, revolute z."""
+_ROBOT_JOINTS = (0, 1)
+"""The robot's joints: prismatic x, prismatic y."""
+_ALL_CONTACTS = (-1, -1, -2, -2)
+"""getContactPoints's bodyA, bodyB, linkIndexA, linkIndexB for every contact (its defaults)."""
+_STILL = (0.0, 0.0, 0.0)
+"""Target velocities of an object's friction motors."""
 _CIRCLE_TOLERANCE = 1e-6
 """Relative excess over ``F`` the x and y friction motors may use together before a sub-step is redone."""
 
@@ -79,6 +104,8 @@ class PybulletPropagator:
         step depends on the state vector only (history independence).
     :param engine_parameters: extra ``pybullet.setPhysicsEngineParameter`` keywords.
     :param seed: accepted for interface compatibility; the simulation is deterministic.
+    :param cache_dir: for a scene: where the arm engine keeps convex decompositions and its URDF copy
+        (default: :func:`physplan_pybullet.spatial.default_cache_dir`).
     """
 
     def __init__(
@@ -91,6 +118,7 @@ class PybulletPropagator:
         exact: bool = True,
         engine_parameters: dict[str, float] | None = None,
         seed: int | None = None,
+        cache_dir: str | None = None,
     ) -> None:
         if not (math.isfinite(substep) and substep > 0):
             raise PhysicsError(f"substep must be a positive number of seconds, got {substep!r}")
@@ -105,12 +133,15 @@ class PybulletPropagator:
         self.exact = bool(exact)
         self.engine_parameters = dict(engine_parameters or {})
         self.seed = seed
+        self.cache_dir = cache_dir
         self._world: World | None = None
+        self._spatial: SpatialPhysics | None = None
         self._client = pybullet.connect(pybullet.DIRECT)
         self._dt_set = -1.0
 
     def close(self) -> None:
         """Disconnect from the pybullet server (also done when garbage collected)."""
+        self._close_spatial()
         if self._client is not None and self._client >= 0:
             with contextlib.suppress(pybullet.error):  # already gone at interpreter shutdown
                 pybullet.disconnect(physicsClientId=self._client)
@@ -122,12 +153,26 @@ class PybulletPropagator:
 
     # -- building -----------------------------------------------------------
 
-    def reset(self, world: World) -> None:
+    def reset(self, world: World | Scene) -> None:
         """Build the simulation of ``world`` at its start state; nothing is frozen.
+
+        A scene in space goes to :class:`~physplan_pybullet.spatial.SpatialPhysics`.
 
         :raises PhysicsError: for an unsupported shape, a body outside the bounds,
             or bodies that overlap, naming the body.
         """
+        self._close_spatial()
+        if isinstance(world, Scene):
+            from physplan_pybullet.spatial import SpatialPhysics
+
+            self._world = None
+            self._spatial = SpatialPhysics(
+                world,
+                cache_dir=None if self.cache_dir is None else Path(self.cache_dir),
+                iterations=self.iterations,
+            )
+            return
+        world = planar(world, f"propagator {type(self).__name__}")
         problems = integration_problems(world, substep=self.substep)
         if problems:
             raise PhysicsError(str(problems[0]))
@@ -138,6 +183,7 @@ class PybulletPropagator:
             if not isinstance(obj.shape, Box | Disc):
                 raise PhysicsError(f"movable object {obj.name!r}: only box and disc shapes can move, got a polygon")
         self._world = world
+        self._size = world.state_size
         self._robot_name = robot.name
         self._max_force = robot.max_force
         self._drag = robot.drag
@@ -275,10 +321,10 @@ class PybulletPropagator:
     def _set_joint_friction(self, body: int, fx: float, fy: float, torque: float) -> None:
         pybullet.setJointMotorControlArray(
             body,
-            [0, 1, 2],
+            _OBJECT_JOINTS,
             pybullet.VELOCITY_CONTROL,
-            targetVelocities=[0.0, 0.0, 0.0],
-            forces=[fx, fy, torque],
+            targetVelocities=_STILL,
+            forces=(fx, fy, torque),
             physicsClientId=self._client,
         )
 
@@ -365,26 +411,72 @@ class PybulletPropagator:
             raise PhysicsError("the propagator has no world yet: call reset(world) first")
         return self._world
 
+    # -- a scene in space -----------------------------------------------------
+
+    @property
+    def spatial(self) -> SpatialPhysics:
+        """The simulation of the scene this propagator was reset with (for the arm's motion planners).
+
+        :raises PhysicsError: when it was reset with a planar world, or not at all.
+        """
+        if self._spatial is None:
+            raise PhysicsError("the propagator simulates no scene in space (reset it with a Scene)")
+        return self._spatial
+
+    def _close_spatial(self) -> None:
+        if self._spatial is not None:
+            self._spatial.close()
+            self._spatial = None
+
+    def grasp(self, name: str, max_force: float) -> None:
+        """Take dynamic body ``name`` into the arm's hand where it sits, with a force limit [N] (a scene only).
+
+        :raises PhysicsError: for a planar world (this propagator grasps only in space), or what
+            :meth:`SpatialPhysics.grasp <physplan_pybullet.spatial.SpatialPhysics.grasp>` refuses.
+        """
+        if self._spatial is None:
+            raise PhysicsError("the pybullet propagator grasps in a scene in space only; in the plane use pymunk")
+        self._spatial.grasp(name, max_force)
+
+    def release(self, name: str) -> None:
+        """Let go of ``name`` where it is (nothing if it is not held)."""
+        if self._spatial is not None:
+            self._spatial.release(name)
+
+    def render(self, width: int, height: int, *, highlight: Sequence[str] = ()) -> npt.NDArray[np.uint8]:
+        """An RGB picture of the scene as it stands (:meth:`SpatialPhysics.render
+        <physplan_pybullet.spatial.SpatialPhysics.render>`).
+
+        :raises PhysicsError: for a planar world (its pictures are physplan's own plots).
+        """
+        if self._spatial is None:
+            raise PhysicsError("the pybullet propagator renders a scene in space only")
+        return self._spatial.render(width, height, highlight=highlight)
+
     # -- state --------------------------------------------------------------
 
     @property
     def state_size(self) -> int:
         """Length of the state vector: 4 + 6 per movable object."""
+        if self._spatial is not None:
+            return self._spatial.scene.state_size
         return self._require_world().state_size
 
     def get_state(self) -> npt.NDArray[np.float64]:
         """The state vector: robot (x, y, vx, vy), then each object (x, y, yaw, vx, vy, wz) [SI]."""
+        if self._world is None and self._spatial is not None:
+            return self._spatial.get_state()
         self._require_world()
-        c = self._client
-        get = pybullet.getJointStates
-        (x, vx, *_), (y, vy, *_) = get(self._robot, (0, 1), physicsClientId=c)
+        # The joint states as Bullet holds them (see _write_state and step): asking
+        # Bullet costs a state query per body.
+        x, vx, y, vy = self._robot_now
         out = [x, y, vx, vy]
-        frozen = self._frozen_state
-        for i, body in enumerate(self._ids):
+        frozen, joints = self._frozen_state, self._joints_now
+        for i in range(len(self._ids)):
             if i in frozen:
                 out.extend(frozen[i].tolist())
                 continue
-            (x, vx, *_), (y, vy, *_), (a, w, *_) = get(body, (0, 1, 2), physicsClientId=c)
+            (x, vx, *_), (y, vy, *_), (a, w, *_) = joints[i]
             out.extend((x, y, a, vx, vy, w))
         return np.array(out, dtype=np.float64)
 
@@ -396,7 +488,22 @@ class PybulletPropagator:
 
         :raises PhysicsError: for a wrong length or a non-finite entry, naming the body.
         """
-        values = checked_state(self._require_world(), state)
+        if self._world is None and self._spatial is not None:
+            self._spatial.set_state(state)
+            return
+        world = self._require_world() if self._world is None else self._world
+        values: list[float] | None = None
+        if type(state) is list and len(state) == self._size:
+            # A motion planner's vectors: the shared check's own conversion, and its
+            # check only when the numbers are not all finite (it then says which).
+            try:
+                values = [*map(float, state)]
+            except (TypeError, ValueError):
+                values = None
+            if values is not None and not math.isfinite(sum(values)):
+                values = None
+        if values is None:
+            values = checked_state(world, state)
         moved = False
         for i, old in self._frozen_state.items():
             k = 4 + 6 * i
@@ -412,35 +519,21 @@ class PybulletPropagator:
         c = self._client
         reset = pybullet.resetJointState
         robot = self._robot
-        reset(robot, 0, values[0], values[2], physicsClientId=c)
-        reset(robot, 1, values[1], values[3], physicsClientId=c)
+        reset(robot, 0, values[0], values[2], c)
+        reset(robot, 1, values[1], values[3], c)
         ids = self._ids
         # What Bullet now holds (it gives back exactly what was written): step()
-        # starts from these instead of asking again.
+        # and get_state() start from these instead of asking again.
         self._robot_now = (values[0], values[2], values[1], values[3])
-        now: dict[int, tuple[float, float, float, float]] = {}
-        self._moving_now = now
+        now: dict[int, Any] = {}
+        self._joints_now = now
         for i in self._moving:
             k = 4 + 6 * i
             body = ids[i]
-            reset(body, 0, values[k], values[k + 3], physicsClientId=c)
-            reset(body, 1, values[k + 1], values[k + 4], physicsClientId=c)
-            reset(body, 2, values[k + 2], values[k + 5], physicsClientId=c)
-            now[i] = (values[k], values[k + 3], values[k + 1], values[k + 4])
-
-    def _split_friction(self, i: int, vx: float, vy: float, dt: float) -> bool:
-        """Split object ``i``'s floor friction between its x and y motors for the next sub-step.
-
-        Along the velocity (vx, vy) [m/s] when the object slides faster than
-        friction alone stops in ``dt`` [s]; otherwise all of ``F`` on each axis,
-        to be checked by :meth:`_project_friction`. Returns whether it is the latter.
-        """
-        speed = math.hypot(vx, vy)
-        if speed * self._mass[i] > self._push_force[i] * dt:
-            self._set_split(i, (abs(vx) / speed, abs(vy) / speed))
-            return False
-        self._set_split(i, _AT_REST)
-        return True
+            reset(body, 0, values[k], values[k + 3], c)
+            reset(body, 1, values[k + 1], values[k + 4], c)
+            reset(body, 2, values[k + 2], values[k + 5], c)
+            now[i] = ((values[k], values[k + 3]), (values[k + 1], values[k + 4]), (values[k + 2], values[k + 5]))
 
     def _set_split(self, i: int, new: tuple[float, float]) -> None:
         if new != self._friction_split[i]:
@@ -490,6 +583,9 @@ class PybulletPropagator:
 
         :raises PhysicsError: for a name that is not a movable object.
         """
+        if self._world is None and self._spatial is not None:
+            self._spatial.freeze(names)
+            return
         self._require_world()
         wanted: set[int] = set()
         for name in names:
@@ -512,6 +608,8 @@ class PybulletPropagator:
     @property
     def frozen(self) -> frozenset[str]:
         """Names of the frozen objects."""
+        if self._world is None and self._spatial is not None:
+            return self._spatial.frozen
         return frozenset(self._names[i] for i in self._frozen)
 
     # -- stepping -----------------------------------------------------------
@@ -531,7 +629,7 @@ class PybulletPropagator:
         reach = world.robot.shape.radius + math.hypot(vx, vy) * duration
         reach += force * duration * duration / (2 * world.robot.mass) + pad
         bodies = [(self._robot, x, y, reach)]
-        for i, (bx, bvx, by, bvy) in self._moving_now.items():
+        for i, ((bx, bvx, *_), (by, bvy, *_), _) in self._joints_now.items():
             bodies.append((self._ids[i], bx, by, self._reach[i] + math.hypot(bvx, bvy) * duration + pad))
         ignore = self._bound_ids
         for body, bx, by, r in bodies:
@@ -548,9 +646,9 @@ class PybulletPropagator:
         """
         c = self._client
         mask = pybullet.setCollisionFilterGroupMask
-        mask(self._robot, 1, 1, -1, physicsClientId=c)
+        mask(self._robot, 1, 1, -1, c)
         for body in self._moving_ids:
-            mask(body, 2, 1, -1, physicsClientId=c)
+            mask(body, 2, 1, -1, c)
 
     def step(self, control: Sequence[float], duration: float) -> StepLog:
         """Push the robot with ``control`` = (fx, fy) [N] for ``duration`` [s].
@@ -565,6 +663,8 @@ class PybulletPropagator:
             a positive finite number.
         """
         if self._world is None:
+            if self._spatial is not None:
+                return self._spatial.step(control, duration)
             self._require_world()
         fx, fy, n, dt = checked_step(control, duration, self._max_force, self.substep)
         c = self._client
@@ -572,6 +672,8 @@ class PybulletPropagator:
             pybullet.setPhysicsEngineParameter(fixedTimeStep=dt, physicsClientId=c)
             self._dt_set = dt
 
+        # Bullet queries take the client id positionally on the hot path: pybullet
+        # parses keyword arguments more slowly than some of its queries run.
         get_states = pybullet.getJointStates
         control_array = pybullet.setJointMotorControlArray
         torque = pybullet.TORQUE_CONTROL
@@ -580,7 +682,6 @@ class PybulletPropagator:
         hypot = math.hypot
         robot = self._robot
         ids = self._ids
-        moving = self._moving
         id_index = self._id_index
         fixed = self._fixed_ids
         drag = self._drag
@@ -588,61 +689,123 @@ class PybulletPropagator:
             self._clear_caches()
         impulses = [0.0] * len(ids)
         touched_fixed = False
-        starts = self._moving_now
-        # Each moving object's joints (x, y, yaw): position, velocity, reaction, motor force.
-        joints = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
+        # Each moving object's joints (x, y, yaw): position, velocity (and, once
+        # read after a sub-step, reaction and motor force), as Bullet holds them.
+        starts = self._joints_now
+        joints = dict(starts)
+        active, dormant = self._sort_out(joints)
         px, vx, py, vy = self._robot_now
         # Asking Bullet for contacts after every sub-step costs more than the rest
         # of our work: skip it when no moving body can reach anything this step.
         query = self._touching or self._anything_within_reach(duration, hypot(fx, fy))
         touching = False
         distance = 0.0
-        split_friction = self._split_friction
+        split, mass, push, spin = self._friction_split, self._mass, self._push_force, self._push_torque
+        set_friction = self._set_joint_friction
+        touch = _TOUCH_DISTANCE
+        every_contact = (*_ALL_CONTACTS, c)
         for _ in range(n):
-            resting = [i for i in moving if split_friction(i, joints[i][0][1], joints[i][1][1], dt)]
+            # The friction circle: each active object's friction is split between its
+            # x and y motors along its velocity while it slides faster than friction
+            # alone stops in dt; otherwise each axis first gets all of F, checked after
+            # the sub-step (_project_friction): the object is *resting*.
+            resting = []
+            for i in active:
+                along_x, along_y, _ = joints[i]
+                ux, uy = along_x[1], along_y[1]
+                speed = hypot(ux, uy)
+                if speed * mass[i] > push[i] * dt:
+                    new = (abs(ux) / speed, abs(uy) / speed)
+                else:
+                    new = _AT_REST
+                    resting.append(i)
+                if new != split[i]:
+                    split[i] = new
+                    set_friction(ids[i], push[i] * new[0], push[i] * new[1], spin[i])
             control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
-            step_simulation(physicsClientId=c)
-            after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
+            step_simulation(c)
+            after = {}
+            for i in active:
+                after[i] = get_states(ids[i], _OBJECT_JOINTS, c)
+            points = contact_points(*every_contact) if query else ()
+            # Objects at rest that a contact touched in this sub-step are active from
+            # now on; for this sub-step they are at rest, to be checked as such.
+            woken = self._woken(points, after, dormant) if dormant else None
+            if woken:
+                resting += woken
+                active += woken
             # An object at rest can only be set sliding by a contact: without one in reach
             # its friction stays within the circle.
             if resting and query and self._project_friction(resting, after):
                 self._joint_restore((px, vx, py, vy), joints)
                 control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
-                step_simulation(physicsClientId=c)
-                after = {i: get_states(ids[i], (0, 1, 2), physicsClientId=c) for i in moving}
-            joints = after
-            (x, vx, *_), (y, vy, *_) = get_states(robot, (0, 1), physicsClientId=c)
+                step_simulation(c)
+                after = {i: get_states(ids[i], _OBJECT_JOINTS, c) for i in active}
+                points = contact_points(*every_contact) if query else ()
+                if dormant:
+                    active += self._woken(points, after, dormant)
+            joints.update(after)
+            along_x, along_y = get_states(robot, _ROBOT_JOINTS, c)
+            x, vx, y, vy = along_x[0], along_x[1], along_y[0], along_y[1]
             distance += hypot(x - px, y - py)
             px, py = x, y
-            for point in contact_points(physicsClientId=c) if query else ():
+            if points:
                 touching = True
-                if point[8] > _TOUCH_DISTANCE:
+            for _, a, b, _, _, _, _, _, gap, normal, lateral, _, crosswise, _ in points:
+                if gap > touch:
                     continue
-                a, b = point[1], point[2]
                 if a in fixed or b in fixed:
                     touched_fixed = True
                 elif a == robot and b in id_index:
-                    impulses[id_index[b]] += hypot(point[9], point[10], point[12]) * dt
+                    impulses[id_index[b]] += hypot(normal, lateral, crosswise) * dt
                 elif b == robot and a in id_index:
-                    impulses[id_index[a]] += hypot(point[9], point[10], point[12]) * dt
+                    impulses[id_index[a]] += hypot(normal, lateral, crosswise) * dt
         displacements = [0.0] * len(ids)
-        now = {}
-        for i in moving:
-            (x, wx, *_), (y, wy, *_), _ = joints[i]
-            x0, _, y0, _ = starts[i]
+        for i in active:
+            (x, *_), (y, *_), _ = joints[i]
+            (x0, *_), (y0, *_), _ = starts[i]
             displacements[i] = hypot(x - x0, y - y0)
-            now[i] = (x, wx, y, wy)
-        self._moving_now = now
+        self._joints_now = joints
         self._robot_now = (px, vx, py, vy)
         self._touching = touching
         if not math.isfinite(px + py + distance):
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
-        return StepLog.unchecked(
-            robot_distance=distance,
-            displacements=tuple(displacements),
-            impulses=tuple(impulses),
-            touched_fixed=touched_fixed,
-        )
+        return StepLog(distance, tuple(displacements), tuple(impulses), touched_fixed)
+
+    def _sort_out(self, joints: dict[int, Any]) -> tuple[list[int], set[int]]:
+        """The moving objects a step reads after every sub-step (*active*), and the body ids of the others.
+
+        An object at rest, with its friction split for rest, that no contact
+        touches stays exactly as it is (its motors exert nothing): it is not read
+        until a contact point names it (see :meth:`_woken`).
+        """
+        active: list[int] = []
+        dormant: set[int] = set()
+        split, ids = self._friction_split, self._ids
+        for i in self._moving:
+            along_x, along_y, around_z = joints[i]
+            if along_x[1] or along_y[1] or around_z[1] or split[i] != _AT_REST:
+                active.append(i)
+            else:
+                dormant.add(ids[i])
+        return active, dormant
+
+    def _woken(self, points: Sequence[Any], after: dict[int, Any], dormant: set[int]) -> list[int]:
+        """The ``dormant`` objects (body ids) the contact ``points`` name, read into ``after`` and woken (sorted)."""
+        named = []
+        for point in points:
+            if point[1] in dormant:
+                named.append(point[1])
+            if point[2] in dormant:
+                named.append(point[2])
+        if not named:
+            return []
+        dormant.difference_update(named)
+        woken = sorted({self._id_index[body] for body in named})
+        c = self._client
+        for i in woken:
+            after[i] = pybullet.getJointStates(self._ids[i], _OBJECT_JOINTS, c)
+        return woken
 
     # -- queries ------------------------------------------------------------
 

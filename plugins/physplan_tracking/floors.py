@@ -55,6 +55,7 @@ from physplan.models import Disc, Floor, MotionRequest, StartEstimate, World, sh
 
 from physplan_tracking.controller import STOP_SPEED
 from physplan_tracking.goals import PushGoal
+from physplan_tracking.move import margins
 from physplan_tracking.push import plan_push
 from physplan_tracking.shapes import ConvexPolygon, footprint, overlap
 
@@ -92,6 +93,9 @@ def _unknown(start: StartEstimate, also: str | None = None) -> StartEstimate:
 def move_floor(request: MotionRequest, start: StartEstimate, *, speed: float, period: float) -> Floor:
     """The floor of a tracked move (see the module docs)."""
     world = request.world
+    if request.held:
+        # A carry: the robot and what it holds obey other dynamics (and a slower nominal speed); no floor.
+        return Floor({}, StartEstimate(state=start.state, exact=False, robot=(), moved=None))
     target = request.role("target")
     if target is None:
         return Floor({}, _unknown(start))
@@ -168,7 +172,7 @@ def push_floor(
     moved = None if start.moved is None else start.moved | {obj}
     state = start.state
     if start.exact and math.hypot(state[2], state[3]) <= STOP_SPEED:
-        plan = plan_push(world, state, obj, goal, margin=margin, push_margin=push_margin)
+        plan = plan_push(world, state, obj, goal, margins=margins(margin), push_margin=push_margin)
         if plan is None:
             # No face the robot reaches: KPIECE1 takes over with the whole budget. Its controls last at most
             # max_control_steps steps, so its contact power is floored like a push at that period.

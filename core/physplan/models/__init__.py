@@ -53,7 +53,14 @@ if TYPE_CHECKING:
         merge_applications,
     )
     from physplan.models.plans import PlanLimits, PlanSet, PlanStatus, TaskPlan
-    from physplan.models.problems import Attachment, Constraint, ControlProblem, MotionProblem, Refusal
+    from physplan.models.problems import (
+        Attachment,
+        Constraint,
+        ControlProblem,
+        ManipulationProblem,
+        MotionProblem,
+        Refusal,
+    )
     from physplan.models.report import REPORT_SCHEMA_VERSION, ComponentInfo, Provenance, Report, ReportFile
     from physplan.models.scenario import Override, Scenario
     from physplan.models.scene import (
@@ -92,10 +99,12 @@ if TYPE_CHECKING:
         FixedObstacle,
         MovableObject,
         Path,
+        PlanarGripper,
         Region,
         RegionKind,
         Robot,
         World,
+        planar,
     )
 
 _LAZY: dict[str, str] = {
@@ -168,6 +177,7 @@ _LAZY: dict[str, str] = {
             "Attachment",
             "Constraint",
             "ControlProblem",
+            "ManipulationProblem",
             "MotionProblem",
             "Refusal",
         ),
@@ -263,10 +273,12 @@ _LAZY: dict[str, str] = {
             "FixedObstacle",
             "MovableObject",
             "Path",
+            "PlanarGripper",
             "Region",
             "RegionKind",
             "Robot",
             "World",
+            "planar",
         ),
         "physplan.models.world",
     ),
@@ -314,6 +326,7 @@ __all__ = [
     "GroundAction",
     "KindSpec",
     "LinearScore",
+    "ManipulationProblem",
     "MeasuredTerm",
     "Mesh",
     "MotionProblem",
@@ -328,6 +341,7 @@ __all__ = [
     "PlanLimits",
     "PlanSet",
     "PlanStatus",
+    "PlanarGripper",
     "Polygon",
     "Pose2D",
     "Pose3D",
@@ -369,6 +383,7 @@ __all__ = [
     "mean_radius",
     "merge_applications",
     "penetration_depth",
+    "planar",
     "point_polygon_distance",
     "polygon_distance",
     "shape_at",

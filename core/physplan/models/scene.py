@@ -20,10 +20,11 @@ import math
 from collections.abc import Sequence
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, ValidatorFunctionWrapHandler, WrapValidator, model_validator
 
 from physplan.models._base import Finite, FrozenModel
 from physplan.models.geometry import Box
+from physplan.models.world import World
 
 __all__ = [
     "BODY_STATE",
@@ -174,7 +175,8 @@ class Mesh(FrozenModel):
     """A triangle mesh read from a file (Wavefront ``.obj``), in the body's frame.
 
     Physics engines take convex shapes: a static mesh may stay concave, a
-    dynamic one is simulated through a convex decomposition (never its hull).
+    dynamic one is simulated through a convex decomposition (never its hull),
+    unless it is ``convex`` (then it is its own hull, simulated as it is).
     """
 
     kind: Literal["mesh"] = "mesh"
@@ -182,6 +184,7 @@ class Mesh(FrozenModel):
     scale: Finite = Field(1.0, gt=0, description="scale of the mesh's coordinates to metres [-]")
     extents: Vector3 = Field(description="the mesh's bounding box sizes in its frame, scaled [m]")
     centre: Vector3 = Field((0.0, 0.0, 0.0), description="the bounding box's centre in the body's frame [m]")
+    convex: bool = Field(False, description="whether the mesh is convex (no decomposition needed)")
 
 
 Solid = Annotated[Box | Cylinder | Sphere | Mesh, Field(discriminator="kind")]
@@ -266,6 +269,9 @@ class Arm(FrozenModel):
     home: tuple[Finite, ...] = Field(min_length=1, description="start positions of its moving joints [rad, m]")
     gripper: Gripper = Field(description="its hand")
     payload: Finite = Field(gt=0, description="the mass it is rated to carry [kg]")
+    base_source: str = Field(
+        "", description="how the base pose was chosen (given in the file, set by the user, found by a reach search)"
+    )
 
 
 class Area(FrozenModel):
@@ -386,3 +392,18 @@ class Scene(FrozenModel):
             if area.name == name:
                 return area
         raise KeyError(name)
+
+
+def _world_by_kind(value: object, handler: ValidatorFunctionWrapHandler) -> object:
+    # A plain `World | Scene` union would try both models and report the errors of both,
+    # under locations naming the models ("world.function-after[...].movable.0.mass").
+    # A file says which one it holds (a scene has kind "scene"): validate that one only,
+    # so an error's location is the path in the file ("world.movable.0.mass").
+    if isinstance(value, dict):
+        model: type[World] | type[Scene] = Scene if value.get("kind") == "scene" else World
+        return model.model_validate(value)
+    return handler(value)
+
+
+AnyWorld = Annotated[World | Scene, WrapValidator(_world_by_kind)]
+"""A planar world or a scene, validated as the one its data says it is."""

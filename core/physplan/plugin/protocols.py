@@ -32,6 +32,7 @@ if TYPE_CHECKING:
         Problem,
         Ranking,
         Scenario,
+        Scene,
         StepLog,
         TaskPlan,
         World,
@@ -57,9 +58,11 @@ __all__ = [
     "PlanCount",
     "PlanStream",
     "Propagator",
+    "Rendering",
     "ScenarioFamily",
     "ScenarioFile",
     "SizedExecutor",
+    "TaskFileLoader",
     "TaskPlanner",
     "protocol_for",
 ]
@@ -94,6 +97,23 @@ class PairLoader(Protocol):
 
     def load_pair(self, domain: Path, problem: Path) -> Scenario:
         """Read the pair. :raises ScenarioError: naming the file and element."""
+
+
+@runtime_checkable
+class TaskFileLoader(Protocol):
+    """A knowledge source that reads a scene file with task files given apart (capability ``task-files``):
+    ``physplan run SCENE.xml --pddl DOMAIN.pddl --pddl PROBLEM.pddl --meshes DIR``."""
+
+    def load_files(
+        self,
+        path: Path,
+        *,
+        pddl: Sequence[Path] | None = None,
+        meshes: Path | None = None,
+        overrides: Sequence[Override] = (),
+    ) -> Scenario:
+        """Read ``path`` with the PDDL domain and problem ``pddl`` (either order) and the meshes in ``meshes``
+        (None: where the source finds them itself). :raises ScenarioError: naming the file and element."""
 
 
 @runtime_checkable
@@ -148,14 +168,29 @@ class CountingPlanner(Protocol):
 class Propagator(Protocol):
     """A physics simulator behind one float state vector.
 
-    The state is robot ``(x, y, vx, vy)`` then each movable object
-    ``(x, y, yaw, vx, vy, wz)`` in scenario order, in SI units (see
-    :meth:`physplan.World.object_slice`). The core calls :meth:`reset` and
-    :meth:`set_state` before it hands a propagator to a motion planner.
+    In the plane (a :class:`~physplan.World`, capability ``planar``) the state
+    is robot ``(x, y, vx, vy)`` then each movable object ``(x, y, yaw, vx, vy,
+    wz)`` in scenario order, in SI units (see :meth:`physplan.World.object_slice`),
+    and a control is a force on the robot.
+
+    In space (a :class:`~physplan.Scene`, capabilities ``3d`` and
+    ``articulated``) the state is the arm's joint positions, then their
+    velocities, then each dynamic body ``(x, y, z, qx, qy, qz, qw, vx, vy, vz,
+    wx, wy, wz)`` (its link frame's pose and velocity) in :attr:`Scene.movable`
+    order (:meth:`physplan.Scene.object_slice`); a control is the arm's *joint
+    position targets* (one per joint of :attr:`Arm.home`, fingers included
+    [rad, m]), which the joint motors drive towards within the URDF's effort
+    limits for the step's duration: the articulated reading of "apply a
+    control". A step's log then has each dynamic body's displacement and the
+    impulse the arm gave it (contacts and the grip), and ``robot_distance`` is
+    the path length of the hand's tool frame.
+
+    The core calls :meth:`reset` and :meth:`set_state` before it hands a
+    propagator to a motion planner.
     """
 
-    def reset(self, world: World) -> None:
-        """Build the simulation of ``world`` at its start state."""
+    def reset(self, world: World | Scene) -> None:
+        """Build the simulation of ``world`` at its start state (a propagator that cannot simulate it raises)."""
 
     def get_state(self) -> npt.NDArray[np.float64]:
         """The current state vector."""
@@ -164,7 +199,8 @@ class Propagator(Protocol):
         """Write a state; a step from it does not depend on what was simulated before."""
 
     def step(self, control: Sequence[float], duration: float) -> StepLog:
-        """Apply force ``control`` = (fx, fy) [N] to the robot for ``duration`` [s]."""
+        """Apply force ``control`` = (fx, fy) [N] to the robot for ``duration`` [s] (in space: drive the arm's
+        joint motors towards the joint position targets ``control`` [rad, m] for ``duration``)."""
 
     def freeze(self, names: Iterable[str]) -> None:
         """Hold the named movable objects still (they cost nothing to simulate); others move."""
@@ -194,9 +230,13 @@ class Grasping(Protocol):
     A held object is carried with the robot: in the plane it is lifted off the
     floor (no floor friction) and joined to the robot by a joint that transmits
     what the grip's friction holds, ``max_force`` less the share the object's
-    weight takes; an object too heavy for the grip stays on the floor. The
-    grip lasts until :meth:`release` or :meth:`Propagator.reset`, survives
-    ``set_state``, and its force counts in the step logs' ``impulses``.
+    weight takes; an object too heavy for the grip stays on the floor. In
+    space the object is fixed to the hand where it sits between the fingers
+    by a constraint that transmits at most ``max_force`` (and as many N·m): a
+    load beyond it (its weight, or what a fast motion asks) pulls it out of
+    the hand. The grip lasts until :meth:`release` or
+    :meth:`Propagator.reset`, survives ``set_state``, and its force counts in
+    the step logs' ``impulses``.
     """
 
     def grasp(self, name: str, max_force: float) -> None:
@@ -204,6 +244,15 @@ class Grasping(Protocol):
 
     def release(self, name: str) -> None:
         """Put object ``name`` down where it is (floor friction back); nothing if it is not held."""
+
+
+@runtime_checkable
+class Rendering(Protocol):
+    """A propagator that draws the world as it stands: the pictures of a scene in space (``--plot``, ``--html``)."""
+
+    def render(self, width: int, height: int, *, highlight: Sequence[str] = ()) -> npt.NDArray[np.uint8]:
+        """An RGB image (``height`` × ``width`` × 3, 0–255) of the world now; the bodies in ``highlight``
+        (what the hand carries, what an action moved) stand out."""
 
 
 @runtime_checkable
@@ -269,8 +318,13 @@ class ActionKind(Protocol):
         """``outcome`` (solved), or the same with a failure status and a message when physics did not do
         what the kind means. ``propagator`` stands at the outcome's end state."""
 
-    def measure(self, outcome: ActionOutcome) -> dict[str, float]:
-        """Each declared cost term's value for a solved ``outcome`` (term name → value in its unit)."""
+    def measure(self, request: MotionRequest | None, outcome: ActionOutcome) -> dict[str, float]:
+        """Each declared cost term's value for a solved ``outcome`` (term name → value in its unit).
+
+        ``request`` is the request it played out (its world holds masses and
+        grippers); ``None`` when an outcome is measured without one (a report
+        read back): a kind whose terms need the world raises then.
+        """
 
 
 @runtime_checkable

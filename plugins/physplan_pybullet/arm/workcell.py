@@ -17,12 +17,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from physplan.errors import PhysicsError
-from physplan_pybullet.engine import pybullet
 
-from physplan_panda.arm import PandaArm
-from physplan_panda.grasps import Grasp
-from physplan_panda.poses import Pose, Vector
-from physplan_panda.scene import Scene, SceneState
+from physplan_pybullet.arm.arm import PandaArm
+from physplan_pybullet.arm.grasps import Grasp
+from physplan_pybullet.arm.poses import Pose, Vector
+from physplan_pybullet.arm.scene import Scene, SceneState
+from physplan_pybullet.engine import pybullet
 
 __all__ = ["Held", "Workcell", "WorkcellState"]
 
@@ -141,6 +141,11 @@ class Workcell:
             physicsClientId=self.scene.client,
         )
         self._finger_command = (target, push)
+
+    @property
+    def finger_target(self) -> float:
+        """The opening [m] the fingers are being driven to now."""
+        return self._finger_command[0] if self._finger_command is not None else max(self.arm.finger_positions())
 
     # -- grasping -------------------------------------------------------------
 
