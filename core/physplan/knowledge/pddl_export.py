@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from physplan.errors import PhysplanError
-from physplan.files import output_file
+from physplan.files import output_file, refuse_link
 from physplan.models import Atom, Domain, GroundAction, Problem
 
 __all__ = ["PddlNames", "domain_text", "pddl_names", "problem_text", "requirements", "write_pddl"]
@@ -239,13 +239,15 @@ def write_pddl(domain: Domain, problem: Problem, directory: Path, *, force: bool
     """Write ``directory/domain.pddl`` and ``directory/problem.pddl`` (the directory is created).
 
     :param force: overwrite existing files.
-    :raises PhysplanError: when a file exists and ``force`` is false (nothing is written), or the
-        directory cannot be created.
+    :raises PhysplanError: when a file exists and ``force`` is false (nothing is written), a file is a
+        symbolic link, or the directory cannot be created or written.
     """
     directory = Path(directory)
     targets = (directory / "domain.pddl", directory / "problem.pddl")
     if directory.exists() and not directory.is_dir():
         raise PhysplanError(f"{directory}: exists and is not a directory")
+    for target in targets:
+        refuse_link(target, what="PDDL file")
     existing = [str(t) for t in targets if t.exists()]
     if existing and not force:
         raise PhysplanError(f"{', '.join(existing)}: already exists; use --force to overwrite")

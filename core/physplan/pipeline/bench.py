@@ -17,9 +17,7 @@ rename): an interrupted benchmark leaves the previous files as they were.
 from __future__ import annotations
 
 import math
-import os
 import platform
-import secrets
 import socket
 import subprocess
 import sys
@@ -30,6 +28,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from physplan.errors import PhysplanError, PlanningError
+from physplan.files import check_outputs, write_atomically
 from physplan.knowledge.load import load_scenario
 from physplan.models import Report, Scenario
 from physplan.pipeline.run import run
@@ -158,27 +157,15 @@ def parse_names(text: str) -> tuple[str, ...]:
 
 
 def check_output_paths(out: Path, database: Path | None, *, inputs: Iterable[Path] = (), force: bool = False) -> None:
-    """Refuse output paths that cannot be written, before any work.
+    """Refuse output paths that cannot be written, before any work (:func:`physplan.files.check_outputs`).
 
     :raises PhysplanError: when a folder is missing or not writable, a path is
-        a directory, an input file or the other output, or a file exists and
-        ``force`` is false.
+        a directory, a symbolic link, an input file or the other output, or a
+        file exists and ``force`` is false.
     """
-    targets = [out] if database is None else [out, database]
-    if database is not None and out.resolve() == database.resolve():
-        raise PhysplanError(f"{out}: the log and the database must be different files")
-    given = {Path(p).resolve() for p in inputs}
+    targets = check_outputs([(out, "benchmark log"), (database, "database")], inputs=inputs)
     for target in targets:
-        folder = target.parent if str(target.parent) else Path(".")
-        if target.resolve() in given:
-            raise PhysplanError(f"{target}: refusing to overwrite an input file")
-        if target.is_dir():
-            raise PhysplanError(f"{target}: is a directory, expected a file name")
-        if not folder.is_dir():
-            raise PhysplanError(f"{target}: folder {folder} does not exist")
-        if not os.access(folder, os.W_OK):
-            raise PhysplanError(f"{target}: folder {folder} is not writable")
-        if target.exists() and not force:
+        if target is not None and target.exists() and not force:
             raise PhysplanError(f"{target}: already exists; use --force to overwrite")
 
 
@@ -343,26 +330,6 @@ def log_text(benchmark: Benchmark) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _atomic(target: Path, write: Callable[[Path], None]) -> None:
-    """``write(temporary)`` in ``target``'s folder, then rename it onto ``target``.
-
-    The temporary file is created like any new file (the umask decides its mode).
-    """
-    while True:
-        temporary = target.with_name(f".{target.name}.{secrets.token_hex(4)}.tmp")
-        try:
-            os.close(os.open(temporary, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
-            break
-        except FileExistsError:
-            continue
-    try:
-        write(temporary)
-        os.replace(temporary, target)
-    except BaseException:
-        temporary.unlink(missing_ok=True)
-        raise
-
-
 def write_log(benchmark: Benchmark, path: Path) -> Path:
     """Write the OMPL benchmark log atomically.
 
@@ -370,13 +337,7 @@ def write_log(benchmark: Benchmark, path: Path) -> Path:
     """
     text = log_text(benchmark)
 
-    def write(temporary: Path) -> None:
-        temporary.write_text(text, encoding="utf-8")
-
-    try:
-        _atomic(path, write)
-    except OSError as exc:
-        raise PhysplanError(f"{path}: cannot write the benchmark log: {exc.strerror or exc}") from None
+    write_atomically(path, text)
     return path
 
 
@@ -399,8 +360,5 @@ def convert_to_database(log: Path, database: Path) -> Path:
             last = lines[-1] if lines else "no output"
             raise PhysplanError(f"{log}: ompl_benchmark_statistics failed (exit {done.returncode}): {last}")
 
-    try:
-        _atomic(database, convert)
-    except OSError as exc:
-        raise PhysplanError(f"{database}: cannot write the database: {exc.strerror or exc}") from None
+    write_atomically(database, convert)
     return database

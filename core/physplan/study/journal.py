@@ -5,7 +5,10 @@ opened for appending, then flushed to the disk (``fsync``) before the next
 one, with Ctrl-C and SIGTERM held back while it is written. So a study that
 is interrupted, or whose process is killed, leaves every finished run on
 disk; at worst a crash in the middle of a write leaves an incomplete last
-line, which the next run of the study detects and drops before appending.
+line, which the next run of the study detects and drops before appending;
+a malformed line that ends in a newline is never dropped (it was written
+whole, by something else): it is an error naming the line. The file is
+never written through a symbolic link (:func:`physplan.files.open_output`).
 A folder is written by one study at a time (an exclusive lock on the file,
 which forked worker processes do not keep).
 """
@@ -22,12 +25,15 @@ from pathlib import Path
 from types import TracebackType
 from typing import Any
 
+from physplan.files import OutputError, json_bytes, open_output, refuse_link
 from physplan.study.config import StudyError
 
 __all__ = ["RUNS_FILE", "Journal", "read_records"]
 
 RUNS_FILE = "runs.jsonl"
 """The name of a study folder's run records."""
+
+_ELSEWHERE = "or give another --out folder"
 
 try:
     import fcntl
@@ -61,8 +67,6 @@ def _parse(path: Path, data: bytes) -> tuple[list[dict[str, Any]], int, bool]:
             if not isinstance(record, dict) or not isinstance(record.get("key"), str):
                 raise ValueError("not a run record")
         except ValueError as exc:
-            if number == len(complete) and not last:
-                return records, offset, True  # a last line cut short and then ended by a newline
             raise StudyError(
                 f"{path}: line {number} is not a study run record ({exc}); "
                 "move the file away to start over, or fix the line"
@@ -96,9 +100,12 @@ def read_records(path: str | Path) -> list[dict[str, Any]]:
     """
     path = Path(path)
     try:
+        refuse_link(path, what="study's runs", hint=_ELSEWHERE)
         data = path.read_bytes()
     except FileNotFoundError:
         return []
+    except OutputError as exc:
+        raise StudyError(str(exc)) from None
     except OSError as exc:
         raise StudyError(f"{path}: cannot read the study's runs: {exc.strerror or exc}") from None
     return _parse(path, data)[0]
@@ -131,9 +138,9 @@ class Journal:
     def __init__(self, folder: str | Path) -> None:
         self.path = Path(folder) / RUNS_FILE
         try:
-            self._fd = os.open(self.path, os.O_RDWR | os.O_APPEND | os.O_CREAT, 0o666)
-        except OSError as exc:
-            raise StudyError(f"{self.path}: cannot open the study's runs: {exc.strerror or exc}") from None
+            self._fd = open_output(self.path, append=True, read=True, hint=_ELSEWHERE)
+        except OutputError as exc:
+            raise StudyError(str(exc)) from None
         _OPEN.add(self._fd)
         try:
             self._lock()
@@ -180,7 +187,7 @@ class Journal:
 
         :raises StudyError: if it cannot be written (a full disk...): the file keeps every earlier record.
         """
-        line = (json.dumps(record, sort_keys=True, ensure_ascii=False, allow_nan=False) + "\n").encode("utf-8")
+        line = json_bytes(json.dumps(record, sort_keys=True, ensure_ascii=False, allow_nan=False) + "\n")
         with _signals_held():
             end = os.lseek(self._fd, 0, os.SEEK_END)
             try:

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from physplan.files import OutputError, write_atomically
+from physplan.files import OutputError, refuse_link, write_atomically
 from physplan.models import RunOptions
 from physplan.physics.executors import shutdown_now
 from physplan.plugin.lookup import select
@@ -66,7 +66,8 @@ class StudyOutcome:
 def prepare_folder(out: str | Path) -> Path:
     """The study folder ``out``, created if its parent exists.
 
-    :raises OutputError: if it is a file, or cannot be created or written.
+    :raises OutputError: if it is a file, cannot be created or written, or
+        holds a symbolic link where the study writes a file.
     """
     folder = Path(out)
     if folder.exists() and not folder.is_dir():
@@ -81,6 +82,9 @@ def prepare_folder(out: str | Path) -> Path:
             raise OutputError(f"{folder}: cannot create the folder: {exc.strerror or exc}") from None
     if not os.access(folder, os.W_OK | os.X_OK):
         raise OutputError(f"{folder}: the folder is not writable")
+    # Before any run: the study's files (its runs, summary and plots) are never written through a link.
+    for name in sorted({RUNS_FILE, SUMMARY_FILE, *(p.name for p in folder.glob("*.png"))}):
+        refuse_link(folder / name, what="study's results", hint="or give another --out folder")
     return folder
 
 
