@@ -135,7 +135,10 @@ def test_output_paths_are_checked_before_the_run(physplan_cli: Callable[..., Res
     out.write_text("keep")
     cases = [
         (["--out", str(out)], "already exists; use --force"),
-        (["--out", str(tmp_path / "a.log"), "--db", str(tmp_path / "a.log")], "given for both the benchmark log and the database"),
+        (
+            ["--out", str(tmp_path / "a.log"), "--db", str(tmp_path / "a.log")],
+            "given for both the benchmark log and the database",
+        ),
         (["--out", str(tmp_path / "missing" / "a.log")], "does not exist"),
         (["--out", str(tmp_path)], "is a directory"),
     ]

@@ -11,10 +11,15 @@ Exit status, for every command:
 ``3``   an internal error (a bug in physplan or in a plugin): one line naming what
         failed; ``physplan --debug ...`` (or ``PHYSPLAN_DEBUG=1``) shows the traceback
 ``130`` interrupted (Ctrl-C); ``143`` terminated (SIGTERM)
+``141`` standard output is a pipe that was closed (``physplan plans X | head -1``): quietly
+
+Every command writes its files first and prints afterwards, and nothing it
+prints is read as markup or terminal control (``physplan.cli._terminal``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import os
 import signal
@@ -25,9 +30,21 @@ from typing import Any, NoReturn
 
 import click
 
+from physplan.cli import _terminal
+from physplan.cli._terminal import PIPE_CLOSED
 from physplan.errors import PhysplanError
+from physplan.printable import printable
 
-__all__ = ["INTERNAL_ERROR", "INTERRUPTED", "NOTHING_FEASIBLE", "TERMINATED", "cli", "main", "nothing_feasible"]
+__all__ = [
+    "INTERNAL_ERROR",
+    "INTERRUPTED",
+    "NOTHING_FEASIBLE",
+    "PIPE_CLOSED",
+    "TERMINATED",
+    "cli",
+    "main",
+    "nothing_feasible",
+]
 
 NOTHING_FEASIBLE = 1
 INTERNAL_ERROR = 3
@@ -41,7 +58,7 @@ class HandledError(click.ClickException):
     exit_code = 2
 
     def show(self, file: Any = None) -> None:
-        click.echo(f"physplan: error: {self.format_message()}", err=True)
+        _terminal.echo(f"physplan: error: {_flat(self.format_message())}", err=True)
 
 
 class InternalError(HandledError):
@@ -50,7 +67,7 @@ class InternalError(HandledError):
     exit_code = INTERNAL_ERROR
 
     def show(self, file: Any = None) -> None:
-        click.echo(f"physplan: internal error: {self.format_message()}", err=True)
+        _terminal.echo(f"physplan: internal error: {_flat(self.format_message())}", err=True)
 
 
 class Interrupted(HandledError):
@@ -59,7 +76,7 @@ class Interrupted(HandledError):
     exit_code = INTERRUPTED
 
     def show(self, file: Any = None) -> None:
-        click.echo(f"physplan: {self.format_message()}", err=True)
+        _terminal.echo(f"physplan: {_flat(self.format_message())}", err=True)
 
 
 class Terminated(Interrupted):
@@ -78,7 +95,8 @@ def _one_line(exc: click.UsageError) -> HandledError:
 
 
 def _flat(text: str) -> str:
-    return " ".join(text.split("\n"))
+    """One line: a line break (a file name may hold one) and every other control character as its escape."""
+    return printable(text)
 
 
 _HELP_ERRORS = tuple(
@@ -153,7 +171,8 @@ class PhysplanGroup(click.Group):
 
     def invoke(self, ctx: click.Context) -> Any:
         try:
-            return super().invoke(ctx)
+            with _terminal.holding():  # files first: what the command prints is written once it returns
+                return super().invoke(ctx)
         except PhysplanError as exc:
             if _debugging(ctx):
                 traceback.print_exc()
@@ -162,8 +181,10 @@ class PhysplanGroup(click.Group):
             raise
         except click.UsageError as exc:
             raise _one_line(exc) from exc
-        except (click.ClickException, click.exceptions.Exit, click.Abort, BrokenPipeError):
-            raise  # click reports these itself (a closed pipe, as in 'physplan plans X | head', quietly)
+        except (click.ClickException, click.exceptions.Exit, click.Abort):
+            raise  # click reports these itself
+        except (_terminal.PipeClosed, BrokenPipeError):  # 'physplan plans X | head': quietly
+            raise click.exceptions.Exit(PIPE_CLOSED) from None
         except KeyboardInterrupt as exc:
             raise Interrupted("interrupted") from exc
         except _Terminated as exc:
@@ -210,6 +231,12 @@ def cli(debug: bool) -> None:
       3    internal error (a bug in physplan or a plugin): one line; --debug
            shows the traceback
       130  interrupted (Ctrl-C); 143 terminated (SIGTERM)
+      141  standard output is a pipe that was closed (| head): quietly
+
+    \b
+    Files are written before anything is printed. Text an encoding cannot
+    show is spelled in ASCII (α as alpha); a closed standard output is
+    taken as /dev/null.
     """
 
 
@@ -218,7 +245,11 @@ def _terminate(_signum: int, _frame: FrameType | None) -> None:
 
 
 def main() -> None:
-    """Console entry point: SIGTERM stops the command as Ctrl-C does (workers included)."""
+    """Console entry point: SIGTERM stops the command as Ctrl-C does (workers included).
+
+    The standard streams are made safe first (:func:`~physplan.cli._terminal.prepare_standard_streams`).
+    """
+    _terminal.prepare_standard_streams()
     if hasattr(signal, "SIGTERM"):
         signal.signal(signal.SIGTERM, _terminate)
     try:
@@ -227,8 +258,17 @@ def main() -> None:
     except SystemExit as exc:
         code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
     except _Terminated:  # outside a command (while parsing the arguments)
-        click.echo("physplan: terminated", err=True)
+        _terminal.echo("physplan: terminated", err=True)
         code = TERMINATED
-    sys.stdout.flush()
-    sys.stderr.flush()
+    if type(sys.stdout).__name__.endswith("PacifyFlushWrapper"):  # click's own text (--help) met a closed pipe
+        code = PIPE_CLOSED
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError, AttributeError):  # reported by the command already
+            stream.flush()
+    if code == PIPE_CLOSED:
+        # What could not be written stays in the stream's buffer: give the final flush at exit somewhere to go.
+        with contextlib.suppress(OSError):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, 1)
+            os.close(devnull)
     sys.exit(code)

@@ -9,7 +9,7 @@ from pathlib import Path
 import click
 from rich.console import Console
 
-from physplan.cli import cli
+from physplan.cli import _terminal, cli
 from physplan.knowledge.load import resolve_scenario
 from physplan.pipeline.bench import (
     check_output_paths,
@@ -44,11 +44,13 @@ def _runs_bar(console: Console) -> Iterator[Callable[[int, int, str], None] | No
     if not console.is_terminal:
         yield None
         return
-    from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.progress import BarColumn, MofNCompleteColumn, TimeElapsedColumn, TimeRemainingColumn
     from rich.progress import Progress as RichProgress
 
     columns = (BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), TimeRemainingColumn())
-    with RichProgress(TextColumn("{task.description}"), *columns, console=console, transient=True) as bar:
+    with RichProgress(
+        _terminal.PlainTextColumn("{task.description}"), *columns, console=console, transient=True
+    ) as bar:
         task = bar.add_task("benchmark", total=None)
 
         def update(done: int, total: int, what: str) -> None:
@@ -95,7 +97,7 @@ def bench_command(
     check_output_paths(out, database, inputs=[source], force=force)  # before the long part
     motions = motion or (default_component("motion"),)
     engines = physics or (default_component("propagator"),)
-    with _runs_bar(Console(stderr=True)) as progress:
+    with _runs_bar(_terminal.console(err=True)) as progress:
         result = run_benchmark(
             source if Path(scenario).exists() else scenario,
             motion=motions,
@@ -109,7 +111,9 @@ def bench_command(
         )
     write_log(result, out)
     runs = sum(len(c.runs) for c in result.configs)
-    click.echo(f"wrote {out}: {len(result.configs)} planner configurations, {runs} runs ({result.total_time:.1f} s)")
+    _terminal.echo(
+        f"wrote {out}: {len(result.configs)} planner configurations, {runs} runs ({result.total_time:.1f} s)"
+    )
     if database is not None:
         convert_to_database(out, database)
-        click.echo(f"wrote {database} with ompl_benchmark_statistics (open it in Planner Arena)")
+        _terminal.echo(f"wrote {database} with ompl_benchmark_statistics (open it in Planner Arena)")

@@ -11,7 +11,7 @@ from typing import Any
 
 import click
 
-from physplan.cli import cli, nothing_feasible
+from physplan.cli import _terminal, cli, nothing_feasible
 from physplan.cli._options import collect, run_options
 from physplan.knowledge.load import load_scenario
 from physplan.models import ActionOutcome, ActionStatus
@@ -67,13 +67,14 @@ def execute(*, scenario: str, plan_id: int, as_json: bool, **values: Any) -> Non
     """
     options = collect(values, source=scenario)
     loaded = load_scenario(scenario)
+    _terminal.stream()  # no file to write: each outcome is shown as it settles
 
     def show(event: ProgressEvent) -> None:
         if as_json or event.finished is None or event.position is None:
             return
         if event.position == 0:
-            click.echo(f"{loaded.id}: plan {plan_id}, seed {options.seed}")
-        click.echo(_outcome_line(event.position, event.finished))
+            _terminal.echo(f"{loaded.id}: plan {plan_id}, seed {options.seed}")
+        _terminal.echo(_outcome_line(event.position, event.finished))
 
     result = execute_task_plan(loaded, plan_id, options, progress=show)
     outcomes, physics, motion = result.outcomes, result.physics, result.motion
@@ -91,9 +92,9 @@ def execute(*, scenario: str, plan_id: int, as_json: bool, **values: Any) -> Non
             "solved": solved,
             "outcomes": [_outcome_json(i, o) for i, o in enumerate(outcomes)],
         }
-        click.echo(json.dumps(document, indent=2))
+        _terminal.echo_json(json.dumps(document, indent=2) + "\n")
     else:
         verdict = "every action solved" if solved else "plan failed"
-        click.echo(f"{verdict} (physics {physics}, motion {motion})")
+        _terminal.echo(f"{verdict} (physics {physics}, motion {motion})")
     if not solved:
         nothing_feasible()

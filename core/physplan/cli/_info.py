@@ -5,10 +5,9 @@ from __future__ import annotations
 import json
 
 import click
-from rich.console import Console
 from rich.table import Table
 
-from physplan.cli import cli
+from physplan.cli import _terminal, cli
 from physplan.errors import PhysplanError
 from physplan.knowledge.load import bundled_scenarios, load_scenario
 from physplan.plugin.manager import get_plugin_manager
@@ -39,7 +38,7 @@ def plugins(as_json: bool) -> None:
     unavailable = _unavailable()
     if as_json:
         listing = [{**info.as_dict(), "unavailable": unavailable.get(info.name, {})} for info in infos]
-        click.echo(json.dumps(listing, indent=2, sort_keys=True))
+        _terminal.echo_json(json.dumps(listing, indent=2, sort_keys=True) + "\n")
         return
     table = Table(title="physplan plugins")
     for column in ("plugin", "distribution", "version", "components", "errors"):
@@ -54,9 +53,13 @@ def plugins(as_json: bool) -> None:
                 line += f" (unavailable: {', '.join(sorted(missing[kind]))})"
             lines.append(line)
         table.add_row(
-            info.name, info.distribution, info.version, "\n".join(lines) or "-", "\n".join(info.errors) or "-"
+            info.name,
+            info.distribution,
+            info.version,
+            _terminal.lines(lines or ["-"]),
+            _terminal.lines(info.errors or ["-"]),
         )
-    console = Console()
+    console = _terminal.console()
     console.print(table)
     for plugin, kinds in sorted(unavailable.items()):
         for kind, reasons in sorted(kinds.items()):
@@ -81,14 +84,14 @@ def scenarios(as_json: bool) -> None:
     found = bundled_scenarios()
     if as_json:
         listing = {name: {"file": str(path), "description": _description(name)} for name, path in found.items()}
-        click.echo(json.dumps(listing, indent=2, sort_keys=True))
+        _terminal.echo_json(json.dumps(listing, indent=2, sort_keys=True) + "\n")
         return
     if not found:
-        click.echo("no bundled scenarios")
+        _terminal.echo("no bundled scenarios")
         return
     table = Table(title="bundled scenarios")
     table.add_column("name")
     table.add_column("description")
     for name in found:
         table.add_row(name, _description(name))
-    Console().print(table)
+    _terminal.console().print(table)

@@ -10,8 +10,9 @@ import click
 from rich.console import Console
 from rich.table import Table
 
-from physplan.cli import cli
+from physplan.cli import _terminal, cli
 from physplan.cli._options import overrides_option
+from physplan.cli._terminal import styled
 from physplan.knowledge.load import knowledge_source_for, load_scenario, resolve_scenario, source_validate
 from physplan.knowledge.pddl_export import write_pddl
 from physplan.models import ActionSchema, Scenario, World
@@ -84,31 +85,39 @@ def scenario_summary(scenario: Scenario) -> dict[str, Any]:
 
 
 def _print_summary(summary: dict[str, Any], console: Console) -> None:
-    console.print(f"[bold]{summary['scenario']}[/bold]  ({summary['source']}, read by {summary['knowledge']})")
+    header = styled((summary["scenario"], "bold"), f"  ({summary['source']}, read by {summary['knowledge']})")
+    console.print(header, soft_wrap=True)  # a long path stays one line
     if summary["description"]:
         console.print(summary["description"])
     if summary["overrides"]:
         given = ", ".join(f"{key} = {value}" for key, value in summary["overrides"].items())
-        console.print(f"what if: {given} (--set)", markup=False)
+        console.print(f"what if: {given} (--set)")
     by_type: dict[str, list[str]] = {}
     for obj in summary["objects"]:
         by_type.setdefault(obj["type"], []).append(obj["name"])
-    console.print("\n[bold]objects[/bold]")
+    console.print()
+    console.print(styled(("objects", "bold")))
     for kind, names in by_type.items():
         console.print(f"  {kind}: {' '.join(names)}")
     world = summary["world"]
     if world is not None:
         robot = world["robot"]
+        console.print()
         console.print(
-            f"\n[bold]robot[/bold] {robot['name']}: disc r={robot['shape']['radius']} m at "
-            f"({robot['pose']['x']}, {robot['pose']['y']}) m, {robot['mass']} kg,\n"
-            f"      max force {robot['max_force']} N, drag {robot['drag']} N·s/m"
+            styled(
+                ("robot", "bold"),
+                f" {robot['name']}: disc r={robot['shape']['radius']} m at "
+                f"({robot['pose']['x']}, {robot['pose']['y']}) m, {robot['mass']} kg,",
+            )
         )
+        console.print(f"      max force {robot['max_force']} N, drag {robot['drag']} N·s/m")
         for wall in world["fixed"]:
             shape = wall["shape"]
             box = shape["kind"] == "box"
             size = f"{shape['size_x']} × {shape['size_y']} m" if box else f"r {shape.get('radius')} m"
-            console.print(f"[bold]fixed[/bold] {wall['name']}: {size} at ({wall['pose']['x']}, {wall['pose']['y']}) m")
+            console.print(
+                styled(("fixed", "bold"), f" {wall['name']}: {size} at ({wall['pose']['x']}, {wall['pose']['y']}) m")
+            )
         table = Table(title="movable objects", title_justify="left")
         for column in ("name", "x, y [m]", "size [m]", "mass [kg]", "μ", "μ·m·g [N]"):
             table.add_column(column)
@@ -142,24 +151,27 @@ def _print_summary(summary: dict[str, Any], console: Console) -> None:
         for p in summary["paths"]:
             paths.add_row(p["name"], p["from"], p["to"], ", ".join(p["via"]))
         console.print(paths)
-    console.print("\n[bold]initial facts[/bold]")
+    console.print()
+    console.print(styled(("initial facts", "bold")))
     for fact in summary["init"]:
-        console.print(f"  {fact}", markup=False)
-    console.print("\n[bold]goal alternatives[/bold] (any one)")
+        console.print(f"  {fact}")
+    console.print()
+    console.print(styled(("goal alternatives", "bold"), " (any one)"))
     for alternative in summary["goal"]:
-        console.print("  " + (" ∧ ".join(alternative) or "(true)"), markup=False)
-    console.print(f"\n[bold]action schemas[/bold] (domain {summary['domain']})")
+        console.print("  " + (" ∧ ".join(alternative) or "(true)"))
+    console.print()
+    console.print(styled(("action schemas", "bold"), f" (domain {summary['domain']})"))
     for action in summary["actions"]:
         params = " ".join(f"{p['name']} - {p['type']}" for p in action["parameters"])
-        console.print(f"  ({action['name']} {params})", markup=False)
-        console.print(f"      motion: {action['motion']}", markup=False)
+        console.print(f"  ({action['name']} {params})")
+        console.print(f"      motion: {action['motion']}")
         if action["roles"]:
             roles = " ".join(f"{role}={param}" for role, param in action["roles"].items())
-            console.print(f"      roles: {roles}", markup=False)
+            console.print(f"      roles: {roles}")
         pre = action["preconditions"] + [f"(not {a})" for a in action["negative_preconditions"]]
-        console.print(f"      pre: {' '.join(pre) or '-'}", markup=False)
-        console.print(f"      add: {' '.join(action['add']) or '-'}", markup=False)
-        console.print(f"      del: {' '.join(action['delete']) or '-'}", markup=False)
+        console.print(f"      pre: {' '.join(pre) or '-'}")
+        console.print(f"      add: {' '.join(action['add']) or '-'}")
+        console.print(f"      del: {' '.join(action['delete']) or '-'}")
 
 
 _KNOWLEDGE = click.option(
@@ -184,10 +196,10 @@ def validate(ctx: click.Context, scenario: str, knowledge: str | None, overrides
         problems = _task_problems(load_scenario(path, knowledge=knowledge, overrides=overrides))
     if problems:
         for line in problems:
-            click.echo(" ".join(line.split("\n")))
-        click.echo(f"physplan: {len(problems)} problem{'s' if len(problems) != 1 else ''} in {path}", err=True)
+            _terminal.echo(" ".join(line.splitlines()))
+        _terminal.echo(f"physplan: {len(problems)} problem{'s' if len(problems) != 1 else ''} in {path}", err=True)
         ctx.exit(2)
-    click.echo(f"{path}: ok")
+    _terminal.echo(f"{path}: ok")
 
 
 def _task_problems(scenario: Scenario) -> list[str]:
@@ -213,9 +225,9 @@ def show(scenario: str, as_json: bool, knowledge: str | None, overrides: tuple[s
     """Show SCENARIO as physplan understood it: objects, regions, paths, initial facts, goals, actions."""
     summary = scenario_summary(load_scenario(scenario, knowledge=knowledge, overrides=overrides))
     if as_json:
-        click.echo(json.dumps(summary, indent=2, ensure_ascii=False))
+        _terminal.echo_json(json.dumps(summary, indent=2, ensure_ascii=False) + "\n")
         return
-    _print_summary(summary, Console(highlight=False))
+    _print_summary(summary, _terminal.console())
 
 
 @cli.command("export-pddl")
@@ -231,4 +243,4 @@ def export_pddl(scenario: str, directory: Path, force: bool, knowledge: str | No
     loaded = load_scenario(scenario, knowledge=knowledge)
     written = write_pddl(loaded.domain, loaded.problem, directory, force=force)
     for target in written:
-        click.echo(str(target))
+        _terminal.echo(str(target))

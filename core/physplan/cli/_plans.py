@@ -7,7 +7,7 @@ from typing import Any
 
 import click
 
-from physplan.cli import cli
+from physplan.cli import _terminal, cli
 from physplan.cli._options import overrides_option
 from physplan.errors import ScenarioError
 from physplan.files import check_output, write_atomically
@@ -132,10 +132,10 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
     if count_only:
         counted, name = count_plans(scenario, planner, horizon=horizon, extra_levels=extra_levels)
         if as_json:
-            click.echo(json.dumps(count_json(counted), indent=2))
+            _terminal.echo_json(json.dumps(count_json(counted), indent=2) + "\n")
             return
         classes = counted.classes
-        click.echo(
+        _terminal.echo(
             f"{scenario.id}: {counted.status.value}, horizon {counted.horizon}, {classes} plan"
             f"{'s' if classes != 1 else ''}, {counted.linearisations} linearisations ({name})"
         )
@@ -149,17 +149,19 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
         mode="shortest" if shortest else "all",
     )
     if as_json:
-        click.echo(dumps_plans(plans_json(found)))
+        _terminal.echo_json(dumps_plans(plans_json(found)) + "\n")
         return
     count = len(found.plans)
-    click.echo(
+    _terminal.echo(
         f"{scenario.id}: {found.status.value}, horizon {found.horizon}, {count} plan{'s' if count != 1 else ''}"
         f" ({found.planner})"
     )
     for number, plan in enumerate(found.plans, start=1):
-        click.echo(f"plan {number}: {len(plan.actions)} actions, {plan.height} steps, goal alternative {plan.goal + 1}")
+        _terminal.echo(
+            f"plan {number}: {len(plan.actions)} actions, {plan.height} steps, goal alternative {plan.goal + 1}"
+        )
         for index, step in enumerate(plan.steps, start=1):
-            click.echo(f"  {index:>3}. " + "  ".join(str(a) for a in step))
+            _terminal.echo(f"  {index:>3}. " + "  ".join(str(a) for a in step))
 
 
 @cli.command()
@@ -188,7 +190,7 @@ def graph(  # noqa: PLR0917  (one parameter per click option)
         scenario, planner, horizon=horizon, extra_levels=extra_levels, noops=not no_noops, mutexes=mutexes
     )
     if target is None:
-        click.echo(text, nl=False)
+        _terminal.echo_text(text)
         return
     write_atomically(target, text)
-    click.echo(f"wrote {target} ({text.count(' -> ')} edges)")
+    _terminal.echo(f"wrote {target} ({text.count(' -> ')} edges)")

@@ -14,6 +14,7 @@ from contextlib import contextmanager
 
 from rich.console import Console
 
+from physplan.cli import _terminal
 from physplan.physics.playout import Progress, ProgressEvent
 
 __all__ = ["progress_display"]
@@ -48,19 +49,19 @@ def progress_display(*, quiet: bool = False, console: Console | None = None) -> 
     if quiet:
         yield None
         return
-    console = console or Console(stderr=True)
+    console = console or _terminal.console(err=True)
     if not console.is_terminal:
         yield _log_lines(console)
         return
-    from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.progress import BarColumn, MofNCompleteColumn, TimeElapsedColumn, TimeRemainingColumn
     from rich.progress import Progress as RichProgress
 
     with RichProgress(
-        TextColumn("[progress.description]{task.description}"),
+        _terminal.PlainTextColumn("{task.description}", style="progress.description"),
         BarColumn(),
         MofNCompleteColumn(),
         TimeElapsedColumn(),
-        TextColumn("eta"),
+        _terminal.PlainTextColumn("eta"),
         TimeRemainingColumn(),
         console=console,
         transient=True,

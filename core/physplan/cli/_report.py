@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import click
-from rich.console import Console
 
-from physplan.cli import cli
+from physplan.cli import _terminal, cli
 from physplan.cli._outputs import check_drawings, drawing_options, write_drawings
 from physplan.cli._tables import print_report
 from physplan.errors import PhysplanError
@@ -56,9 +55,7 @@ def show_report(
         raise PhysplanError(
             f"{report_file}: has no trajectories to animate (write it with 'physplan run --keep-trajectories')"
         )
-    console = Console()
-    if not console.is_terminal:
-        console = Console(width=120)
+    console = _terminal.console(width=120)
     print_report(report, console)
     console.print()
     for line in provenance_lines(report):

@@ -11,9 +11,8 @@ from __future__ import annotations
 from typing import Any
 
 import click
-from rich.console import Console
 
-from physplan.cli import cli, nothing_feasible
+from physplan.cli import _terminal, cli, nothing_feasible
 from physplan.cli._options import collect, run_options
 from physplan.cli._outputs import check_drawings, drawing_options, write_drawings
 from physplan.cli._progress import progress_display
@@ -57,14 +56,12 @@ def run_command(
     # Check every output before the long part, so a typo costs nothing.
     json_path = check_output(json_file, inputs=[scenario], what="JSON report") if json_file not in (None, "-") else None
     drawings = check_drawings(plot_file, html_file, animate_file, inputs=[scenario], frames=animation_frames)
-    console = Console()
-    if not console.is_terminal:
-        console = Console(width=120)  # wide enough for a table of push actions in files and pipes
+    console = _terminal.console(width=120)  # off a terminal: wide enough for a table of push actions
     with progress_display(quiet=quiet) as progress:
         result = run_with_scenario(scenario, options, progress=progress)
     report = result.report
     if json_file == "-":
-        click.echo(report.to_json(trajectories=keep_trajectories), nl=False)
+        _terminal.echo_json(report.to_json(trajectories=keep_trajectories))
     else:
         print_report(report, console)
     if json_path is not None:

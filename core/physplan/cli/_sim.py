@@ -14,7 +14,7 @@ from typing import Any
 
 import click
 
-from physplan.cli import cli
+from physplan.cli import _terminal, cli
 from physplan.cli._options import overrides_option
 from physplan.errors import PhysicsError, ScenarioError
 from physplan.knowledge.load import load_scenario
@@ -177,9 +177,8 @@ def sim(
             "the scenario's masses, forces or drag are outside what the engine integrates"
         )
     if as_json:
-        click.echo(json.dumps(result.as_dict(), indent=2, sort_keys=True, allow_nan=False))
+        _terminal.echo_json(json.dumps(result.as_dict(), indent=2, sort_keys=True, allow_nan=False) + "\n")
         return
-    from rich.console import Console
     from rich.table import Table
 
     table = Table(title=f"{scenario}: {force[0]:g},{force[1]:g} N for {seconds:g} s with {name}")
@@ -203,8 +202,8 @@ def sim(
         table.add_row(
             body.name, f"{x:.4f}", f"{y:.4f}", f"{yaw:.4f}", f"{vx:.4f}", f"{vy:.4f}", f"{wz:.4f}", f"{moved:.4f}"
         )
-    Console().print(table)
-    click.echo(
+    _terminal.console().print(table)
+    _terminal.echo(
         f"robot distance {result.robot_distance:.4f} m; touched a fixed obstacle: "
         f"{'yes' if result.touched_fixed else 'no'}"
     )

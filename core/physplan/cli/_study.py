@@ -19,7 +19,7 @@ from click.core import ParameterSource
 from rich.console import Console
 from rich.table import Table
 
-from physplan.cli import cli, nothing_feasible
+from physplan.cli import _terminal, cli, nothing_feasible
 from physplan.cli._options import parse_component_option, run_options
 from physplan.study.config import (
     parse_floats,
@@ -176,9 +176,7 @@ def study_command(ctx: click.Context, /, scenarios: tuple[str, ...], **values: A
     if out is None:
         raise click.UsageError("give --out DIR (or out in the study file)")
     study = study_from(settings, origin=study_file or "physplan study")
-    console = Console()
-    if not console.is_terminal:
-        console = Console(width=140)
+    console = _terminal.console(width=140)
     with _progress_bar(quiet=values["quiet"]) as progress:
         outcome = run_study(study, out, progress=progress, plots=not values["no_plots"])
     print_summary(outcome.summary, console)
@@ -203,20 +201,20 @@ def _merged(earlier: Sequence[tuple[str, Any]], later: Sequence[tuple[str, Any]]
 @contextmanager
 def _progress_bar(*, quiet: bool) -> Iterator[Callable[[StudyProgress], None] | None]:
     """A rich progress bar on stderr on a terminal (runs done / total, failures, ETA); nothing elsewhere."""
-    console = Console(stderr=True)
+    console = _terminal.console(err=True)
     if quiet or not console.is_terminal:
         yield None
         return
-    from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.progress import BarColumn, MofNCompleteColumn, TimeElapsedColumn, TimeRemainingColumn
     from rich.progress import Progress as RichProgress
 
     with RichProgress(
-        TextColumn("[progress.description]{task.description}"),
+        _terminal.PlainTextColumn("{task.description}", style="progress.description"),
         BarColumn(),
         MofNCompleteColumn(),
-        TextColumn("runs, {task.fields[failed]} failed"),
+        _terminal.PlainTextColumn("runs, {task.fields[failed]} failed"),
         TimeElapsedColumn(),
-        TextColumn("eta"),
+        _terminal.PlainTextColumn("eta"),
         TimeRemainingColumn(),
         console=console,
         transient=True,

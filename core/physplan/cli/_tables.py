@@ -10,7 +10,9 @@ from __future__ import annotations
 
 from rich.console import Console
 from rich.table import Table
+from rich.text import Text
 
+from physplan.cli._terminal import styled
 from physplan.models import PlanEvaluation, Report
 
 __all__ = ["plan_table", "print_report", "verdict"]
@@ -43,17 +45,17 @@ def plan_table(report: Report, evaluation: PlanEvaluation) -> Table:
     return table
 
 
-def verdict(report: Report) -> str:
-    """``chosen: plan 2 (α = 0.63237, μ = 0.5, seed 1): (move ...) ...`` (rich markup), or why none was."""
+def verdict(report: Report) -> Text:
+    """``chosen: plan 2 (α = 0.63237, μ = 0.5, seed 1): (move ...) ...`` (its start in bold), or why none was."""
     schema = report.cost
     settings = [f"{symbol} = {value}" for symbol, value in schema.parameters] + [f"seed {report.seed}"]
     best = report.best
     if best is None:
         why = f": {report.message}" if report.message else ""
-        return f"[bold]no feasible plan[/bold] ({', '.join(settings)}){why}"
+        return styled(("no feasible plan", "bold"), f" ({', '.join(settings)}){why}")
     if schema.score is not None and best.score is not None:
         settings.insert(0, f"{schema.score.symbol} = {best.score:.5f}")
-    return f"[bold]chosen: plan {best.plan_id}[/bold] ({', '.join(settings)}): {best.plan}"
+    return styled((f"chosen: plan {best.plan_id}", "bold"), f" ({', '.join(settings)}): {best.plan}")
 
 
 def print_report(report: Report, console: Console) -> None:

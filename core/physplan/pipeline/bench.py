@@ -33,6 +33,7 @@ from physplan.knowledge.load import load_scenario
 from physplan.models import Report, Scenario
 from physplan.pipeline.run import run
 from physplan.plugin.lookup import select
+from physplan.printable import printable
 
 __all__ = [
     "Benchmark",
@@ -261,10 +262,8 @@ def _value(measure: Measure) -> str:
         return "1" if value else "0"
     if isinstance(value, float):
         return "inf" if math.isinf(value) else repr(value)
-    text = str(value)
-    if ";" in text or "\n" in text:
-        raise ValueError(f"run property {measure.name!r}: {text!r} holds ';' or a line break")
-    return text
+    # ';' separates a run's values: one inside a value (an object's name) is written as its escape.
+    return printable(str(value)).replace(";", "\\x3b")
 
 
 def _columns(config: PlannerConfig) -> list[tuple[str, str]]:
@@ -327,7 +326,8 @@ def log_text(benchmark: Benchmark) -> str:
             values = [_value(by_name[name]) if name in by_name else "" for name, _ in columns]
             lines.append("".join(f"{v}; " for v in values))
         lines.append(".")
-    return "\n".join(lines) + "\n"
+    # One record per line: a line break or a control character in a name (a scenario's file name) is escaped.
+    return "\n".join(printable(line) for line in lines) + "\n"
 
 
 def write_log(benchmark: Benchmark, path: Path) -> Path:
