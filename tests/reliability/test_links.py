@@ -156,4 +156,9 @@ def test_an_export_into_a_folder_that_cannot_be_written_is_one_line(physplan_cli
     folder = Path("/proc/sys")  # exists, but no file can be made there, even by root
     if not folder.is_dir():
         pytest.skip("no /proc/sys here")
-    _one_line(physplan_cli("export-pddl", "two-rooms", str(folder), "--force"), "/proc/sys/domain.pddl: cannot write")
+    _one_line(physplan_cli("export-pddl", "two-rooms", str(folder), "--force"), "/proc/sys/domain.pddl: ")
+    from physplan.knowledge.pddl_export import write_pddl
+
+    scenario = physplan.load_scenario("two-rooms")
+    with pytest.raises(OutputError, match="/proc/sys/domain.pddl: cannot write"):  # past the checks, as in a race
+        write_pddl(scenario.domain, scenario.problem, folder, force=True)

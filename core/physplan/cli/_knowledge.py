@@ -13,6 +13,7 @@ from rich.table import Table
 from physplan.cli import _terminal, cli
 from physplan.cli._options import overrides_option
 from physplan.cli._terminal import styled
+from physplan.files import check_outputs
 from physplan.knowledge.load import knowledge_source_for, load_scenario, resolve_scenario, source_validate
 from physplan.knowledge.pddl_export import write_pddl
 from physplan.models import ActionSchema, Scenario, World
@@ -240,6 +241,9 @@ def export_pddl(scenario: str, directory: Path, force: bool, knowledge: str | No
 
     Goal alternatives become an (or ...). Existing files are kept unless --force.
     """
+    if directory.is_dir():  # before the scenario is read: a file there that cannot be written costs nothing
+        targets = [(directory / "domain.pddl", "PDDL domain"), (directory / "problem.pddl", "PDDL problem")]
+        check_outputs(targets, inputs=[scenario])
     loaded = load_scenario(scenario, knowledge=knowledge)
     written = write_pddl(loaded.domain, loaded.problem, directory, force=force)
     for target in written:

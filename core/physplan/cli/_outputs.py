@@ -14,7 +14,7 @@ from typing import Any, TypeVar
 
 import click
 
-from physplan.files import check_output
+from physplan.files import check_outputs
 from physplan.models import Report
 
 __all__ = ["Drawings", "check_drawings", "drawing_options", "write_drawings"]
@@ -60,6 +60,8 @@ class Drawings:
     html: Path | None = None
     animation: Path | None = None
     frames: int = 90
+    json: Path | None = None
+    """The JSON report (``run --json``), checked with the drawings."""
 
 
 def check_drawings(
@@ -69,9 +71,11 @@ def check_drawings(
     *,
     inputs: Iterable[str | Path],
     frames: int = 90,
+    json_file: str | None = None,
 ) -> Drawings:
-    """Check every asked-for output before any work: suffix, folder, not an input file.
+    """Check every asked-for output before any work: suffix, folder, not a link, not an input, no two the same.
 
+    :param json_file: the JSON report's path too (``-``: standard output, not a file).
     :raises PhysplanError: in one line naming the file.
     """
     from physplan.report.animate import check_animation_path
@@ -82,10 +86,11 @@ def check_drawings(
     plot = check_plot_path(plot_file) if plot_file is not None else None
     html = check_html_path(html_file) if html_file is not None else None
     animation = check_animation_path(animate_file) if animate_file is not None else None
-    for path, what in ((plot, "plot"), (html, "HTML report"), (animation, "animation")):
-        if path is not None:
-            check_output(path, inputs=sources, what=what)
-    return Drawings(plot=plot, html=html, animation=animation, frames=frames)
+    json = json_file if json_file not in (None, "-") else None
+    checked = check_outputs(
+        [(json, "JSON report"), (plot, "plot"), (html, "HTML report"), (animation, "animation")], inputs=sources
+    )
+    return Drawings(plot=plot, html=html, animation=animation, frames=frames, json=checked[0])
 
 
 def write_drawings(report: Report, drawings: Drawings, say: Callable[[str], None]) -> None:

@@ -17,7 +17,7 @@ from physplan.cli._options import collect, run_options
 from physplan.cli._outputs import check_drawings, drawing_options, write_drawings
 from physplan.cli._progress import progress_display
 from physplan.cli._tables import plan_table, print_report, verdict
-from physplan.files import check_output, write_atomically
+from physplan.files import write_atomically
 from physplan.pipeline.run import run_with_scenario
 
 __all__ = ["plan_table", "print_report", "verdict"]
@@ -54,8 +54,9 @@ def run_command(
     """
     options = collect(values, source=scenario)
     # Check every output before the long part, so a typo costs nothing.
-    json_path = check_output(json_file, inputs=[scenario], what="JSON report") if json_file not in (None, "-") else None
-    drawings = check_drawings(plot_file, html_file, animate_file, inputs=[scenario], frames=animation_frames)
+    drawings = check_drawings(
+        plot_file, html_file, animate_file, inputs=[scenario], frames=animation_frames, json_file=json_file
+    )
     console = _terminal.console(width=120)  # off a terminal: wide enough for a table of push actions
     with progress_display(quiet=quiet) as progress:
         result = run_with_scenario(scenario, options, progress=progress)
@@ -64,8 +65,8 @@ def run_command(
         _terminal.echo_json(report.to_json(trajectories=keep_trajectories))
     else:
         print_report(report, console)
-    if json_path is not None:
-        write_atomically(json_path, report.to_json(trajectories=keep_trajectories))
+    if drawings.json is not None:
+        write_atomically(drawings.json, report.to_json(trajectories=keep_trajectories))
 
     def say(line: str) -> None:
         if json_file != "-":
