@@ -247,7 +247,7 @@ def test_bad_studies_are_one_line_exit_2_and_write_nothing(
         (("four-rooms", "--out", "s"), "four-rooms: no such file or bundled scenario"),
         (("two-rooms", "--out", "file.txt"), "file.txt: is a file; give a folder for the study's results"),
         (("two-rooms", "--out", "missing/s"), "missing/s: the folder missing does not exist"),
-        (("-f", "none.toml", "--out", "s"), "none.toml: cannot read the study file"),
+        (("-f", "none.toml", "--out", "s"), "none.toml: no such file"),
     ],
 )
 def test_usage_errors(

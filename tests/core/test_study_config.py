@@ -178,7 +178,7 @@ def test_bad_study_files_name_the_file_and_key(tmp_path: Path, text: str, messag
 
 
 def test_a_missing_study_file(tmp_path: Path) -> None:
-    with pytest.raises(StudyError, match="cannot read the study file"):
+    with pytest.raises(StudyError, match="none.toml: no such file"):
         read_study_file(tmp_path / "none.toml")
 
 
@@ -281,7 +281,8 @@ def test_the_journal_appends_whole_lines_and_drops_an_incomplete_last_one(tmp_pa
 
 def test_a_malformed_line_before_the_last_is_an_error_and_the_file_is_kept(tmp_path: Path) -> None:
     path = tmp_path / "runs.jsonl"
-    text = '{"key": "a"}\nnot json\n{"key": "b"}\n'
+    record = '"report": null, "rankings": [], "error": "x"'
+    text = f'{{"key": "a", {record}}}\nnot json\n{{"key": "b", {record}}}\n'
     path.write_text(text, encoding="utf-8")
     with pytest.raises(StudyError, match=r"runs.jsonl: line 2 is not a study run record"):
         Journal(tmp_path)

@@ -52,8 +52,12 @@ def _parsed(parse: Callable[[Any], Any]) -> Callable[[click.Context, click.Param
     return callback
 
 
-def _names(values: tuple[str, ...]) -> tuple[str, ...]:
-    return tuple(name for value in values for name in parse_names(value))
+def _names(_ctx: click.Context, param: click.Parameter, values: tuple[str, ...]) -> tuple[str, ...]:
+    """Every name of a repeatable comma-separated option (``--physics pymunk,pybullet --physics x``)."""
+    try:
+        return tuple(name for value in values for name in parse_names(value))
+    except ValueError as exc:
+        raise click.BadParameter(f"{exc} in {list(values)!r}; give comma-separated names", param=param) from None
 
 
 @cli.command("study")
@@ -75,12 +79,22 @@ def _names(values: tuple[str, ...]) -> tuple[str, ...]:
     help="Seeds: 1-20, 1,2,5 or 1-5,8 [default: 1].",
 )
 @click.option(
-    "--physics", multiple=True, metavar="NAMES", help="Propagators, e.g. pymunk,pybullet [default: the configured one]."
+    "--physics",
+    multiple=True,
+    metavar="NAMES",
+    callback=_names,
+    help="Propagators, e.g. pymunk,pybullet [default: the configured one].",
 )
 @click.option(
-    "--motion", multiple=True, metavar="NAMES", help="Motion planners, e.g. kpiece1,rrt [default: the configured one]."
+    "--motion",
+    multiple=True,
+    metavar="NAMES",
+    callback=_names,
+    help="Motion planners, e.g. kpiece1,rrt [default: the configured one].",
 )
-@click.option("--cost", multiple=True, metavar="NAMES", help="Cost models [default: the configured one].")
+@click.option(
+    "--cost", multiple=True, metavar="NAMES", callback=_names, help="Cost models [default: the configured one]."
+)
 @click.option(
     "--mu",
     default=None,
@@ -159,7 +173,7 @@ def study_command(ctx: click.Context, /, scenarios: tuple[str, ...], **values: A
             settings[name] = values[name]
     for name in ("physics", "motion", "cost"):
         if name in given:
-            settings[name] = _names(values[name])
+            settings[name] = values[name]
     if "grids" in given:
         settings["grid"] = tuple(_merged(settings.get("grid", ()), values["grids"]).items())
     if "perturb" in given:

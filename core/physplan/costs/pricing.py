@@ -16,6 +16,7 @@ from collections.abc import Mapping, Sequence
 
 from physplan.errors import ComponentError, PhysplanError
 from physplan.models import ActionOutcome, ActionStatus, CostBreakdown, CostSchema, PlanEvaluation, Ranking, TaskPlan
+from physplan.models.consistency import ranking_problems
 from physplan.plugin.protocols import CostModel
 
 __all__ = ["action_costs", "checked_ranking", "price_plan", "rank_plans"]
@@ -84,40 +85,23 @@ def price_plan(
     )
 
 
-def checked_ranking(ranking: object, evaluations: Sequence[PlanEvaluation], label: str) -> Ranking:
-    """``ranking`` if it is a sound verdict over ``evaluations``.
+def checked_ranking(
+    ranking: object, evaluations: Sequence[PlanEvaluation], label: str, *, scored: bool = False
+) -> Ranking:
+    """``ranking`` if it is a sound verdict over ``evaluations`` (``physplan.models.consistency.ranking_problems``).
 
     Sound: a :class:`~physplan.Ranking` whose ``order`` lists every evaluated
     plan exactly once, whose ``best`` is the first of the order and feasible
-    (or ``None`` when no plan is), with scores only for evaluated plans and
+    (or ``None`` when no plan is) and, with a score (``scored``), scores no
+    higher than another feasible plan, with scores only for evaluated plans and
     none for an infeasible one, and reasons only about evaluated plans.
 
     :raises ComponentError: naming the cost model and what is wrong.
     """
     if not isinstance(ranking, Ranking):
         raise ComponentError(f"{label} ranked the plans with a {type(ranking).__name__}, not a Ranking")
-    ids = [ev.plan_id for ev in evaluations]
-    feasible = {ev.plan_id for ev in evaluations if ev.feasible}
-    if sorted(ranking.order) != sorted(ids):
-        raise ComponentError(f"{label} ordered plans {list(ranking.order)}; the plans evaluated are {ids}")
-    if ranking.best is None:
-        if feasible:
-            raise ComponentError(f"{label} chose no plan although plans {sorted(feasible)} are feasible")
-    else:
-        if ranking.best not in ids:
-            raise ComponentError(f"{label} chose plan {ranking.best}, which was not evaluated (plans {ids})")
-        if ranking.best not in feasible:
-            raise ComponentError(f"{label} chose plan {ranking.best}, which is infeasible")
-        if ranking.order[0] != ranking.best:
-            raise ComponentError(f"{label} chose plan {ranking.best} but ordered plan {ranking.order[0]} first")
-    for plan_id, score in ranking.scores:
-        if plan_id not in ids:
-            raise ComponentError(f"{label} scored plan {plan_id}, which was not evaluated (plans {ids})")
-        if score is not None and plan_id not in feasible:
-            raise ComponentError(f"{label} scored plan {plan_id}, which is infeasible")
-    for plan_id, _ in ranking.reasons:
-        if plan_id not in ids:
-            raise ComponentError(f"{label} explained plan {plan_id}, which was not evaluated (plans {ids})")
+    for problem in ranking_problems(ranking, evaluations, scored=scored):
+        raise ComponentError(f"{label} {problem}")
     return ranking
 
 
@@ -131,7 +115,7 @@ def rank_plans(
         raise
     except Exception as exc:
         raise ComponentError(f"{label} raised ranking the plans: {type(exc).__name__}: {exc}") from exc
-    ranking = checked_ranking(raw, evaluations, label)
+    ranking = checked_ranking(raw, evaluations, label, scored=schema.score is not None)
     scored = tuple(
         ev.model_copy(update={"score": ranking.score(ev.plan_id) if schema.score is not None else None})
         for ev in evaluations

@@ -20,7 +20,9 @@ from typing import Annotated, Any, Literal
 import pydantic
 from pydantic import ConfigDict, Field, JsonValue, WithJsonSchema
 
+from physplan.files import load_json
 from physplan.models._base import Finite, FrozenModel
+from physplan.models.consistency import report_problems
 from physplan.models.costs import CostBreakdown, CostSchema, PlanEvaluation, Ranking
 from physplan.models.options import RunOptions
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, Trajectory
@@ -229,7 +231,8 @@ class Report(FrozenModel):
         """Read a report back from its JSON form (:meth:`to_dict`).
 
         :param source: how messages name where ``data`` came from (a file name).
-        :raises ReportError: for another schema version or an element that does not fit, naming it.
+        :raises ReportError: for another schema version, an element that does not fit, or a report that
+            contradicts itself (:func:`~physplan.models.consistency.report_problems`), naming the element.
         """
         from physplan.errors import ReportError
 
@@ -243,12 +246,16 @@ class Report(FrozenModel):
                 f"{source}: report schema version {version!r}; this physplan reads version {REPORT_SCHEMA_VERSION}"
             )
         try:
-            return ReportFile.model_validate(data).to_report()
+            report = ReportFile.model_validate(data).to_report()
         except pydantic.ValidationError as exc:
             first = exc.errors()[0]
             raise ReportError(f"{source}: {_location(first['loc'])}: {first['msg']}") from None
         except ValueError as exc:
             raise ReportError(f"{source}: {exc}") from None
+        scored = report.cost.score is not None
+        for problem in report_problems(report.ranking, report.evaluations, report.world, scored=scored):
+            raise ReportError(f"{source}: {problem}")
+        return report
 
     @classmethod
     def from_json(cls, path: str | Path) -> Report:
@@ -259,8 +266,9 @@ class Report(FrozenModel):
         read back can be shown, drawn and re-priced (:func:`physplan.reprice`)
         like the one the run returned.
 
-        :raises ReportError: for a missing file, text that is not JSON, another
-            schema version or a bad element, in one line naming the file.
+        :raises ReportError: for a missing file, text that is not strict JSON within
+            :func:`physplan.files.load_json`'s bounds, another schema version or a bad
+            element, in one line naming the file.
         """
         from physplan.errors import ReportError
 
@@ -272,9 +280,9 @@ class Report(FrozenModel):
         except (OSError, UnicodeDecodeError) as exc:
             raise ReportError(f"{path}: cannot read the report: {exc}") from None
         try:
-            data = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise ReportError(f"{path}: not JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}") from None
+            data = load_json(text)
+        except ValueError as exc:
+            raise ReportError(f"{path}: {exc}") from None
         return cls.from_dict(data, source=str(path))
 
     # --- notebooks ------------------------------------------------------------------------------

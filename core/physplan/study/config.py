@@ -32,7 +32,8 @@ from typing import Any
 import pydantic
 from pydantic import Field, field_validator, model_validator
 
-from physplan.errors import PhysplanError
+from physplan.errors import PhysplanError, ScenarioError
+from physplan.files import check_input
 from physplan.models import FrozenModel, OptionValue
 from physplan.models.components import STAGES, component_kind
 from physplan.study.overrides import OVERRIDE_KEY, PERTURBABLE
@@ -49,6 +50,10 @@ __all__ = [
     "read_study_file",
     "study_from",
 ]
+
+
+MAX_STUDY_FILE_BYTES = 1024 * 1024
+"""The largest study file read, in bytes (a study file is a few lines)."""
 
 
 class StudyError(PhysplanError):
@@ -157,8 +162,14 @@ STUDY_FILE_KEYS = (
 
 
 def _items(value: Any) -> list[Any]:
+    """``"a,b"`` or ``["a", "b,c"]`` → the items; anything else (a number, a table, true) is refused.
+
+    :raises ValueError: for a value that is neither text nor a list.
+    """
     if isinstance(value, str):
         return [part.strip() for part in value.split(",") if part.strip()]
+    if not isinstance(value, list | tuple):
+        raise ValueError(f"expected text or a list, got {value!r}")
     return [part for item in value for part in (_items(item) if isinstance(item, str) else [item])]
 
 
@@ -169,12 +180,16 @@ def parse_seeds(value: str | int | Iterable[Any]) -> tuple[int, ...]:
     """
     if isinstance(value, int) and not isinstance(value, bool):
         return (value,)
+    if not isinstance(value, str | list | tuple):
+        raise ValueError(f"expected seeds like 1-20, [1, 2] or 4, got {value!r}")
     seeds: list[int] = []
     for item in _items(value):
         if isinstance(item, int) and not isinstance(item, bool):
             seeds.append(item)
             continue
-        text = str(item)
+        if not isinstance(item, str):
+            raise ValueError(f"expected seeds like 1-20 or 1,2,5, got {item!r}")
+        text = item
         low, dash, high = text.partition("-")
         try:
             if dash:
@@ -212,6 +227,8 @@ def parse_floats(value: str | float | Iterable[Any]) -> tuple[float, ...]:
     """``"0,0.5,1"``, ``[0, 0.5, 1]`` or ``0.5`` → the numbers."""
     if isinstance(value, int | float) and not isinstance(value, bool):
         return (float(value),)
+    if isinstance(value, bool):
+        raise ValueError(f"expected a number, got {value!r}")
     numbers = tuple(_number(item) for item in _items(value))
     if not numbers:
         raise ValueError("no numbers given")
@@ -236,6 +253,8 @@ def _spread(item: Any) -> float:
 def parse_perturb(value: str | Mapping[str, Any]) -> tuple[tuple[str, float], ...]:
     """``"mass=10%,friction=0.2"`` or ``{"mass": "10%"}`` → ``(("friction", 0.2), ("mass", 0.1))``."""
     pairs: list[tuple[str, Any]] = []
+    if not isinstance(value, str | Mapping):
+        raise ValueError(f"expected PROPERTY=SPREAD text or a table, got {value!r}")
     if isinstance(value, Mapping):
         pairs = [(str(key), item) for key, item in value.items()]
     else:
@@ -296,11 +315,16 @@ def read_study_file(path: str | Path) -> dict[str, Any]:
     """
     path = Path(path)
     try:
+        check_input(path, what="study file", max_bytes=MAX_STUDY_FILE_BYTES)
         data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except ScenarioError as exc:
+        raise StudyError(str(exc)) from None
     except OSError as exc:
         raise StudyError(f"{path}: cannot read the study file: {exc.strerror or exc}") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise StudyError(f"{path}: not a TOML study file: {exc}") from None
+    except RecursionError:
+        raise StudyError(f"{path}: not a TOML study file: its tables or arrays nest too deep") from None
     settings: dict[str, Any] = {}
     for key, value in data.items():
         if key not in STUDY_FILE_KEYS:

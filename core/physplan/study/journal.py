@@ -25,10 +25,14 @@ from pathlib import Path
 from types import TracebackType
 from typing import Any
 
-from physplan.files import OutputError, json_bytes, open_output, refuse_link
+import pydantic
+
+from physplan.errors import PhysplanError
+from physplan.files import OutputError, json_bytes, load_json, open_output, refuse_link
+from physplan.printable import printable
 from physplan.study.config import StudyError
 
-__all__ = ["RUNS_FILE", "Journal", "read_records"]
+__all__ = ["RUNS_FILE", "Journal", "read_records", "record_problem"]
 
 RUNS_FILE = "runs.jsonl"
 """The name of a study folder's run records."""
@@ -56,24 +60,94 @@ if hasattr(os, "register_at_fork"):
 
 
 def _parse(path: Path, data: bytes) -> tuple[list[dict[str, Any]], int, bool]:
-    """The records of ``data``, the length of its valid part, and whether an incomplete last line was found."""
+    """The records of ``data``, the length of its valid part, and whether an incomplete last line was found.
+
+    :raises StudyError: naming the first complete line that is not a run record (:func:`record_problem`).
+    """
     records: list[dict[str, Any]] = []
     offset = 0
     lines = data.split(b"\n")
     complete, last = lines[:-1], lines[-1]
     for number, line in enumerate(complete, start=1):
         try:
-            record = json.loads(line)
-            if not isinstance(record, dict) or not isinstance(record.get("key"), str):
-                raise ValueError("not a run record")
+            record = load_json(line)
+            problem = record_problem(record, source=f"line {number}")
         except ValueError as exc:
+            problem = str(exc)
+        if problem is not None:
             raise StudyError(
-                f"{path}: line {number} is not a study run record ({exc}); "
+                f"{path}: line {number} is not a study run record ({printable(problem)}); "
                 "move the file away to start over, or fix the line"
-            ) from None
+            )
         records.append(record)
         offset += len(line) + 1
     return records, offset, bool(last)
+
+
+class _Ranking(pydantic.BaseModel):
+    """One of a record's ``rankings``: the verdict at one μ."""
+
+    model_config = pydantic.ConfigDict(extra="forbid")
+
+    mu: float | None
+    best: int | None
+    order: list[int]
+    scores: dict[str, float | None]
+
+
+class _Record(pydantic.BaseModel):
+    """The shape of a run record (:func:`physplan.study.plan.run_task`); ``report`` is checked as a report."""
+
+    model_config = pydantic.ConfigDict(extra="forbid")
+
+    key: str
+    group: str = ""
+    configuration: dict[str, Any] = {}
+    seed: int = 1
+    report: dict[str, Any] | None
+    rankings: list[_Ranking]
+    error: str | None
+    execution: dict[str, Any] = {}
+
+
+def record_problem(record: object, *, source: str = "record") -> str | None:
+    """What makes ``record`` no run record, in a few words, or None when it is one.
+
+    A record has a ``key``, a ``report`` that reads back as a report
+    (:meth:`physplan.Report.from_dict`, all its checks) and one ranking per μ,
+    each a sound verdict over the report's plans; or no report and the
+    ``error`` the run ended with.
+    """
+    from physplan.models import Ranking, Report
+    from physplan.models.consistency import ranking_problems
+
+    try:
+        shape = _Record.model_validate(record)
+    except pydantic.ValidationError as exc:
+        first = exc.errors()[0]
+        where = ".".join(str(part) for part in first["loc"]) or "the record"
+        return f"{where}: {first['msg']}"
+    if shape.report is None:
+        return None if shape.error else "no report and no error"
+    if not shape.rankings:
+        return "a report but no rankings"
+    try:
+        report = Report.from_dict(shape.report, source="report")
+    except PhysplanError as exc:
+        return str(exc)
+    for index, ranking in enumerate(shape.rankings):
+        try:
+            verdict = Ranking(
+                order=tuple(ranking.order),
+                best=ranking.best,
+                scores=tuple((int(plan_id), score) for plan_id, score in ranking.scores.items()),
+            )
+        except (pydantic.ValidationError, ValueError):
+            return f"rankings.{index}: not a ranking"
+        problems = ranking_problems(verdict, report.evaluations, scored=report.cost.score is not None)
+        if problems:
+            return f"rankings.{index}: {problems[0]}"
+    return None
 
 
 def reproducible_record(record: dict[str, Any]) -> dict[str, Any]:

@@ -139,6 +139,7 @@ def plan_study(study: Study) -> StudyPlan:
     :raises StudyError: for μ values given to a cost model without a μ.
     """
     planner = select("planner", study.planner).name
+    select("executor", study.executor)  # even when every run is recorded already: a typo is a typo
     physics = _resolve("propagator", study.physics, needs={"2d"}, purpose="physplan study")
     motion = _resolve("motion", study.motion)
     costs = _resolve("cost", study.cost)

@@ -69,7 +69,7 @@ def prepare_folder(out: str | Path) -> Path:
     :raises OutputError: if it is a file, cannot be created or written, or
         holds a symbolic link where the study writes a file.
     """
-    folder = Path(out)
+    folder = _folder_name(out)
     if folder.exists() and not folder.is_dir():
         raise OutputError(f"{folder}: is a file; give a folder for the study's results")
     if not folder.exists():
@@ -86,6 +86,13 @@ def prepare_folder(out: str | Path) -> Path:
     for name in sorted({RUNS_FILE, SUMMARY_FILE, *(p.name for p in folder.glob("*.png"))}):
         refuse_link(folder / name, what="study's results", hint="or give another --out folder")
     return folder
+
+
+def _folder_name(out: str | Path) -> Path:
+    """``out`` as a path; an empty name is refused (``Path("")`` is the current folder: a study would fill it)."""
+    if not str(out).strip():
+        raise OutputError("the study folder name is empty; give --out DIR")
+    return Path(out)
 
 
 def _describe(task: StudyTask) -> str:
@@ -130,8 +137,8 @@ def run_study(
         record, or a worker died (the finished runs are kept).
     :raises PhysplanError: for a bad study (before any run).
     """
+    folder = _folder_name(out)
     plan = study if isinstance(study, StudyPlan) else plan_study(study)
-    folder = Path(out)
     wanted = {task.key for task in plan.tasks}
     recorded = {record["key"] for record in read_records(folder / RUNS_FILE)} if folder.is_dir() else set()
     owned = executor is None
@@ -148,6 +155,7 @@ def run_study(
             shutdown_now(executor)
         raise
     with journal:
+        _check_rankings(plan, journal)
         known = journal.keys()
         resumed = len(wanted & known)
         missing = [task for task in plan.tasks if task.key not in known]
@@ -184,6 +192,24 @@ def run_study(
                 grouped.setdefault(task.configuration.group, []).append(records[task.key])
         files += plot_study(summary, grouped, folder)
     return StudyOutcome(plan=plan, summary=summary, ran=ran, resumed=resumed, dropped=dropped, files=tuple(files))
+
+
+def _check_rankings(plan: StudyPlan, journal: Journal) -> None:
+    """A recorded run of the study ranks at the μ values of its configuration (one ranking each).
+
+    :raises StudyError: naming the run, for a record with another number of rankings (the summary pairs them by μ).
+    """
+    by_key = {record["key"]: record for record in journal.records}
+    for task in plan.tasks:
+        record = by_key.get(task.key)
+        if record is None or record["report"] is None:
+            continue
+        wanted = max(1, len(task.configuration.mu))
+        if len(record["rankings"]) != wanted:
+            raise StudyError(
+                f"{journal.path}: the record of the run {_describe(task)} holds {len(record['rankings'])} "
+                f"rankings, its configuration ranks at {wanted} μ value(s); move the file away to start over"
+            )
 
 
 class _Progress:
@@ -253,5 +279,6 @@ def _run_missing(
 
 def _write_summary(folder: Path, summary: Mapping[str, Any]) -> Path:
     path = folder / SUMMARY_FILE
-    write_atomically(path, json.dumps(summary, indent=2, sort_keys=True, ensure_ascii=False) + "\n")
+    # Strict JSON: records are read without NaN (files.load_json), so none can reach the summary.
+    write_atomically(path, json.dumps(summary, indent=2, sort_keys=True, ensure_ascii=False, allow_nan=False) + "\n")
     return path
