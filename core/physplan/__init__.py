@@ -32,6 +32,7 @@ from physplan.errors import (
     ReportError,
     ScenarioError,
     ScenarioValidationError,
+    WorkLimitError,
 )
 from physplan.plugin.hookspecs import hookimpl
 
@@ -253,6 +254,7 @@ __all__ = [
     "StepLog",
     "TaskPlan",
     "Trajectory",
+    "WorkLimitError",
     "World",
     "__version__",
     "bundled_scenarios",

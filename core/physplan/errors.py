@@ -19,7 +19,8 @@ The hierarchy::
     ├── PhysicsError               (also a ValueError) a state, control or world the engine cannot take
     ├── PlanningError              a planner was called with an impossible request
     ├── NotAvailableError          a feature that no installed component provides yet
-    └── ReportError                a report file is missing, malformed or of another schema version
+    ├── ReportError                a report file is missing, malformed or of another schema version
+    └── WorkLimitError             a request for more work than a documented limit (physplan.work_limits)
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ __all__ = [
     "ReportError",
     "ScenarioError",
     "ScenarioValidationError",
+    "WorkLimitError",
 ]
 
 
@@ -154,4 +156,13 @@ class ReportError(PhysplanError):
     """A JSON report cannot be read back: no such file, not JSON, another schema version, or a bad element.
 
     The message names the file and, where one is at fault, the element (``plans[1].actions[0].status``).
+    """
+
+
+class WorkLimitError(PhysplanError):
+    """A request for more work than a documented limit allows (:mod:`physplan.work_limits`).
+
+    The message names the request, the amount, the limit and the environment
+    variable that raises it (``PHYSPLAN_LIMIT_GRAPH_LEVELS``). A task planner
+    that grounds raises it when it passes :attr:`physplan.PlanLimits.max_ground_actions`.
     """

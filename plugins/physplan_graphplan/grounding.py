@@ -22,8 +22,8 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 
-from physplan.errors import DomainError
-from physplan.models import ActionSchema, Atom, Domain, GroundAction, Problem
+from physplan.errors import DomainError, WorkLimitError
+from physplan.models import ActionSchema, Atom, Domain, GroundAction, PlanLimits, Problem
 
 __all__ = ["GroundOp", "GroundTask", "bits", "ground"]
 
@@ -105,6 +105,30 @@ def _bind(atom: Atom, binding: dict[str, str]) -> Fact:
     return atom.predicate, tuple(binding.get(a, a) if a.startswith("?") else a for a in atom.args)
 
 
+class _Budget:
+    """The work a grounding may do: bindings tried and ground actions built (``PlanLimits``)."""
+
+    def __init__(self, limits: PlanLimits | None) -> None:
+        self.steps = 0
+        self.max_steps = limits.max_grounding_steps if limits is not None else None
+        self.max_actions = limits.max_ground_actions if limits is not None else None
+
+    def step(self, schema: ActionSchema) -> None:
+        self.steps += 1
+        if self.max_steps is not None and self.steps > self.max_steps:
+            raise WorkLimitError(
+                f"grounding action {schema.name!r}: more than {self.max_steps:,} bindings tried, the limit "
+                "(bindings tried while grounding one task); raise it with PHYSPLAN_LIMIT_GROUNDING_STEPS=N"
+            )
+
+    def actions(self, count: int, schema: ActionSchema) -> None:
+        if self.max_actions is not None and count > self.max_actions:
+            raise WorkLimitError(
+                f"grounding action {schema.name!r}: more than {self.max_actions:,} ground actions, the limit "
+                "(ground actions of one task); raise it with PHYSPLAN_LIMIT_GROUND_ACTIONS=N"
+            )
+
+
 def _groundings(  # noqa: PLR0917  (the grounding's shared tables)
     schema: ActionSchema,
     reached: dict[str, set[tuple[str, ...]]],
@@ -112,6 +136,7 @@ def _groundings(  # noqa: PLR0917  (the grounding's shared tables)
     static_true: set[Fact],
     static_predicates: set[str],
     seed: tuple[int, set[tuple[str, ...]]] | None = None,
+    budget: _Budget | None = None,
 ) -> Iterator[dict[str, str]]:
     """Every binding of ``schema``'s parameters whose positive preconditions are in ``reached``.
 
@@ -145,6 +170,8 @@ def _groundings(  # noqa: PLR0917  (the grounding's shared tables)
     stack: list[tuple[int, dict[str, str]]] = [(0, {})]
     while stack:
         index, binding = stack.pop()
+        if budget is not None:
+            budget.step(schema)
         if index < len(pres):
             atom = pres[index]
             found = []
@@ -184,11 +211,14 @@ def _fact_text(fact: Fact) -> str:
     return "(" + " ".join((fact[0], *fact[1])) + ")"
 
 
-def ground(domain: Domain, problem: Problem) -> GroundTask:
+def ground(domain: Domain, problem: Problem, limits: PlanLimits | None = None) -> GroundTask:
     """Ground ``problem`` of ``domain`` by reachability.
 
+    :param limits: ``max_ground_actions`` and ``max_grounding_steps`` bound the work (None: unbounded).
     :raises DomainError: if the problem names a predicate or object the domain does not know.
+    :raises WorkLimitError: past ``limits.max_ground_actions`` or ``limits.max_grounding_steps``.
     """
+    budget = _Budget(limits)
     predicates = {p.name: p.arity for p in domain.predicates}
     for given in (*problem.init, *(a for alt in problem.goal for a in alt)):
         if given.predicate not in predicates:
@@ -210,11 +240,13 @@ def ground(domain: Domain, problem: Problem) -> GroundTask:
         new_facts: list[Fact] = []
         for schema in domain.actions:
             if delta is None:
-                bindings = _groundings(schema, reached, by_type, static_true, static_predicates)
+                bindings = _groundings(schema, reached, by_type, static_true, static_predicates, budget=budget)
                 runs = [bindings]
             else:
                 runs = [
-                    _groundings(schema, reached, by_type, static_true, static_predicates, (i, delta[a.predicate]))
+                    _groundings(
+                        schema, reached, by_type, static_true, static_predicates, (i, delta[a.predicate]), budget
+                    )
                     for i, a in enumerate(schema.preconditions)
                     if a.predicate in delta
                 ]
@@ -224,6 +256,7 @@ def ground(domain: Domain, problem: Problem) -> GroundTask:
                     if key in instances:
                         continue
                     instances[key] = (schema, dict(binding))
+                    budget.actions(len(instances), schema)
                     new_facts.extend(_bind(a, binding) for a in schema.add)
         delta = {}
         for pred, args in new_facts:

@@ -62,7 +62,7 @@ class GraphplanStream:
             yield from solver.all_plans(levels)
 
     def __iter__(self) -> Iterator[TaskPlan]:
-        solver = self.solver = Solver(self.domain, self.problem)
+        solver = self.solver = Solver(self.domain, self.problem, self.limits)
         if self.limits.mode == "shortest":
             self.horizon = self._shortest_levels(solver)
             plans = solver.shortest_plan(self.horizon)
@@ -95,7 +95,7 @@ class GraphplanPlanner:
         """
         if limits.mode != "all":
             raise PlanningError(f"graphplan: only mode 'all' can be counted, not {limits.mode!r}")
-        solver = Solver(domain, problem)
+        solver = Solver(domain, problem, limits)
         levels, possible = decide_levels(solver, limits)
         classes, linear = solver.count(levels) if possible else (0, 0)
         status = PlanStatus.SOLVED if classes else PlanStatus.UNSOLVABLE

@@ -34,10 +34,11 @@ class Solver:
 
     :param domain: the STRIPS domain.
     :param problem: the problem with its goal alternatives.
+    :param limits: bound the grounding (``max_ground_actions``, ``max_grounding_steps``).
     """
 
-    def __init__(self, domain: Domain, problem: Problem) -> None:
-        self.task: GroundTask = ground(domain, problem)
+    def __init__(self, domain: Domain, problem: Problem, limits: PlanLimits | None = None) -> None:
+        self.task: GroundTask = ground(domain, problem, limits)
         self.graph = PlanningGraph(self.task)
         self.traces = Traces(self.task)
         self.symmetry = Symmetry(self.task, domain, problem)

@@ -104,7 +104,7 @@ def test_seed_ranges(text: str, seeds: tuple[int, ...]) -> None:
     [("0-3", "≥ 1"), ("5-1", "lower seed to the higher"), ("a-b", "not a seed"), ("1-999999999", "more than")],
 )
 def test_bad_seed_ranges(text: str, message: str) -> None:
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises((ValueError, physplan.WorkLimitError), match=message):
         parse_seeds(text)
 
 

@@ -1,8 +1,12 @@
-"""Ctrl-C, SIGTERM and killed processes during ``physplan run --workers 2``: clean exits, no orphans.
+"""Ctrl-C, SIGTERM and killed processes: clean exits, no orphans, and no signal ever lost.
 
 Each case starts a real run in its own session, waits until its two worker
 processes exist, delivers the signal and checks the exit status, the one line
 on stderr and that no worker outlives physplan by more than 2 s.
+
+A signal that lands where Python swallows exceptions (a finaliser, as pymunk's
+cffi frees are) still stops an in-process run at the next propagation
+(:mod:`physplan.interrupts`), and so does the per-action guard.
 """
 
 from __future__ import annotations
@@ -131,3 +135,89 @@ def test_workers_die_with_a_killed_physplan(blocked: Path) -> None:
     proc.kill()  # SIGKILL: physplan cannot clean up; the workers' parent-death signal does
     proc.communicate(timeout=30)
     _no_orphans(workers)
+
+
+# --- signals that land where Python swallows exceptions ------------------------------------------
+
+SWALLOWING = '''
+import sys, time
+import physplan
+from physplan.cli import main
+from physplan.plugin.manager import PluginManager, use_plugin_manager
+from physplan_pymunk.propagator import PymunkPropagator
+
+
+class _Finalised:
+    def __del__(self) -> None:
+        time.sleep(0.05)  # a signal now lands in a finaliser, where an exception is printed and swallowed
+
+
+class Swallowing(PymunkPropagator):
+    """pymunk, with every step ending in a finaliser, as pymunk's own cffi frees do (ffi.gc callbacks)."""
+
+    def step(self, control, duration):
+        log = super().step(control, duration)
+        _Finalised()  # made and freed at once: its __del__ runs now
+        return log
+
+
+class Plugin:
+    @physplan.hookimpl
+    def physplan_register_propagators(self, registry):
+        registry.add("swallowing", Swallowing, capabilities={"2d", "freeze", "exact-state"})
+
+
+manager = PluginManager(entry_points=True)
+manager.register(Plugin(), "swallowing")
+with use_plugin_manager(manager):
+    sys.argv = ["physplan", *sys.argv[1:]]
+    main()
+'''
+
+
+def _default_sigint() -> None:
+    """As from a terminal: a child of a script would start with SIGINT ignored."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _swallowing(tmp_path: Path, *args: str) -> subprocess.Popen[str]:
+    script = tmp_path / "swallowing.py"
+    script.write_text(SWALLOWING, encoding="utf-8")
+    return subprocess.Popen(
+        [sys.executable, str(script), *args],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+        preexec_fn=_default_sigint,  # noqa: PLW1509  (the test process starts no threads before it)
+    )
+
+
+# Every propagation takes 50 ms in the finaliser: this budget would take minutes per action.
+SLOW_RUN = ("run", "two-rooms", "--physics", "swallowing", "--quiet", "--budget", "5000", "--max-plans", "1")
+
+
+@pytest.mark.parametrize(
+    ("signum", "status", "line"),
+    [(signal.SIGTERM, 143, "physplan: terminated"), (signal.SIGINT, 130, "physplan: interrupted")],
+    ids=["sigterm", "sigint"],
+)
+def test_a_signal_landing_where_exceptions_are_swallowed_still_stops_the_run(
+    tmp_path: Path, signum: int, status: int, line: str
+) -> None:
+    proc = _swallowing(tmp_path, *SLOW_RUN)
+    time.sleep(6)  # well into the first action's search (each propagation ends in a finaliser)
+    assert proc.poll() is None, proc.communicate()[1]
+    proc.send_signal(signum)
+    _, err = proc.communicate(timeout=30)  # before: the signal was swallowed and the run went on for minutes
+    assert proc.returncode == status, err
+    assert err.strip().splitlines() == [line]  # no "Exception ignored" either
+
+
+def test_the_in_process_action_guard_is_delivered_the_same_way(tmp_path: Path) -> None:
+    proc = _swallowing(tmp_path, *SLOW_RUN, "--action-timeout", "2")
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "the action did not finish within 2 s (--action-timeout)" in lines[0]

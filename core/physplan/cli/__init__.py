@@ -22,14 +22,13 @@ from __future__ import annotations
 import contextlib
 import importlib
 import os
-import signal
 import sys
 import traceback
-from types import FrameType
 from typing import Any, NoReturn
 
 import click
 
+from physplan import interrupts
 from physplan.cli import _terminal
 from physplan.cli._terminal import PIPE_CLOSED
 from physplan.errors import PhysplanError
@@ -83,10 +82,6 @@ class Terminated(Interrupted):
     """SIGTERM: one line, exit status 143."""
 
     exit_code = TERMINATED
-
-
-class _Terminated(BaseException):
-    """Raised in the main thread by SIGTERM, so cleanup (stopping workers) runs as for Ctrl-C."""
 
 
 def _one_line(exc: click.UsageError) -> HandledError:
@@ -187,7 +182,7 @@ class PhysplanGroup(click.Group):
             raise click.exceptions.Exit(PIPE_CLOSED) from None
         except KeyboardInterrupt as exc:
             raise Interrupted("interrupted") from exc
-        except _Terminated as exc:
+        except interrupts.Terminated as exc:
             raise Terminated("terminated") from exc
         except Exception as exc:
             if _debugging(ctx):
@@ -240,24 +235,20 @@ def cli(debug: bool) -> None:
     """
 
 
-def _terminate(_signum: int, _frame: FrameType | None) -> None:
-    raise _Terminated()
-
-
 def main() -> None:
     """Console entry point: SIGTERM stops the command as Ctrl-C does (workers included).
 
-    The standard streams are made safe first (:func:`~physplan.cli._terminal.prepare_standard_streams`).
+    The standard streams are made safe first (:func:`~physplan.cli._terminal.prepare_standard_streams`);
+    SIGINT and SIGTERM become interruptions that are never lost (:mod:`physplan.interrupts`).
     """
     _terminal.prepare_standard_streams()
-    if hasattr(signal, "SIGTERM"):
-        signal.signal(signal.SIGTERM, _terminate)
+    interrupts.install()
     try:
         cli.main(prog_name="physplan")
         code: int = 0
     except SystemExit as exc:
         code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
-    except _Terminated:  # outside a command (while parsing the arguments)
+    except interrupts.Terminated:  # outside a command (while parsing the arguments)
         _terminal.echo("physplan: terminated", err=True)
         code = TERMINATED
     if type(sys.stdout).__name__.endswith("PacifyFlushWrapper"):  # click's own text (--help) met a closed pipe

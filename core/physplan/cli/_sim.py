@@ -17,9 +17,12 @@ import click
 from physplan.cli import _terminal, cli
 from physplan.cli._options import overrides_option
 from physplan.errors import PhysicsError, ScenarioError
+from physplan.interrupts import between_propagations
 from physplan.knowledge.load import load_scenario
 from physplan.models import StepLog, World
+from physplan.physics.limits import DEFAULT_SUBSTEP
 from physplan.plugin.lookup import select
+from physplan.work_limits import work_limit
 
 __all__ = ["MAX_SECONDS", "SimulationResult", "simulate"]
 
@@ -78,6 +81,7 @@ def simulate(
     as the motion planner would; their logs are summed.
 
     :raises PhysicsError: for a non-finite force or a duration that is not positive.
+    :raises WorkLimitError: for more physics sub-steps than the documented limit (``sim_substeps``).
     :raises ComponentNotFound: for an unknown propagator name.
     """
     if not (math.isfinite(seconds) and seconds > 0):
@@ -86,6 +90,9 @@ def simulate(
         raise PhysicsError(f"--seconds {seconds:g} is more than physplan sim simulates ({MAX_SECONDS:g} s at most)")
     if not (math.isfinite(step) and step > 0):
         raise PhysicsError(f"the control step must be a positive number of seconds, got {step!r}")
+    substep = float((options or {}).get("substep", DEFAULT_SUBSTEP))
+    if math.isfinite(substep) and substep > 0:
+        work_limit("sim_substeps").check(seconds / substep, f"--seconds {seconds:g} with a sub-step of {substep:g} s")
     propagator = select("propagator", physics).create(**(options or {}))
     propagator.reset(world)
     start = tuple(float(v) for v in propagator.get_state())
@@ -94,14 +101,15 @@ def simulate(
     impulses = [0.0] * len(world.movable)
     touched = False
     remaining = seconds
-    while remaining > 1e-12:
-        duration = min(step, remaining)
-        log: StepLog = propagator.step(force, duration)
-        distance += log.robot_distance
-        displacements = [a + b for a, b in zip(displacements, log.displacements, strict=True)]
-        impulses = [a + b for a, b in zip(impulses, log.impulses, strict=True)]
-        touched = touched or log.touched_fixed
-        remaining -= duration
+    with between_propagations(propagator) as checked:  # Ctrl-C and SIGTERM wait for the next control
+        while remaining > 1e-12:
+            duration = min(step, remaining)
+            log: StepLog = checked.step(force, duration)
+            distance += log.robot_distance
+            displacements = [a + b for a, b in zip(displacements, log.displacements, strict=True)]
+            impulses = [a + b for a, b in zip(impulses, log.impulses, strict=True)]
+            touched = touched or log.touched_fixed
+            remaining -= duration
     return SimulationResult(
         world=world,
         physics=physics,

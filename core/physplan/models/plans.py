@@ -48,6 +48,17 @@ class PlanLimits(FrozenModel):
     extra_levels: int = Field(0, ge=0, description="levels added to the default horizon")
     max_plans: int | None = Field(None, ge=1, description="stop after this many plans")
     mode: str = Field("all", description="'all' plans or the 'shortest' one only")
+    max_ground_actions: int | None = Field(
+        None,
+        ge=1,
+        description="a planner that grounds refuses (physplan.errors.WorkLimitError) a task of more ground "
+        "actions; None: no limit (physplan.plan_all sets the documented one, physplan.work_limits)",
+    )
+    max_grounding_steps: int | None = Field(
+        None,
+        ge=1,
+        description="a planner that grounds refuses a task whose grounding tries more bindings; None: no limit",
+    )
 
 
 class PlanStatus(StrEnum):

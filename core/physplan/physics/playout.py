@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from physplan.errors import ComponentError, DomainError, PlanningError
+from physplan.interrupts import between_propagations, checkpoint, interrupt
 from physplan.models import (
     ActionOutcome,
     ActionStatus,
@@ -198,7 +199,8 @@ def evaluate_action(task: ActionTask) -> ActionOutcome:
         except Exception as exc:
             raise ComponentError(f"{physics.label} failed to build the world: {type(exc).__name__}: {exc}") from exc
         try:
-            outcome = planner.solve(request, propagator)
+            with between_propagations(propagator) as checked:  # a signal waits for the next propagation
+                outcome = planner.solve(request, checked)
         except PhysplanError:
             raise
         except Exception as exc:
@@ -418,6 +420,7 @@ def execute_tree(
     make_ready(tree.roots, world.initial_state())
     fill_slots()
     while pending:
+        checkpoint()  # an interruption swallowed outside physics is raised between actions
         finished, _ = wait(list(pending), timeout=_next_deadline(pending, guard), return_when=FIRST_COMPLETED)
         if not finished:
             index, began = min(pending.values(), key=lambda item: item[1])
@@ -464,14 +467,17 @@ def _alarm(seconds: float | None, what: str) -> Iterator[None]:
     A pool's worker is guarded by waiting on its future instead; this covers
     executors that run the call inside ``submit``. Python-level stalls are
     interrupted; code stuck inside a C extension is not (the physics bounds of
-    ``physplan validate`` keep the bundled engines out of those).
+    ``physplan validate`` keep the bundled engines out of those). The expiry is
+    delivered as a signal is (:func:`physplan.interrupts.interrupt`): at the
+    next propagation, or, if none comes within a second, at once.
     """
     if seconds is None or threading.current_thread() is not threading.main_thread() or not hasattr(signal, "SIGALRM"):
         yield
         return
 
     def expired(_signum: int, _frame: object) -> None:
-        raise ComponentError(f"{what}: the action did not finish within {seconds:g} s (--action-timeout)")
+        signal.setitimer(signal.ITIMER_REAL, 1.0)  # again in a second: a component that never steps is stopped too
+        interrupt(ComponentError(f"{what}: the action did not finish within {seconds:g} s (--action-timeout)"))
 
     previous = signal.signal(signal.SIGALRM, expired)
     signal.setitimer(signal.ITIMER_REAL, seconds)

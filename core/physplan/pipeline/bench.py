@@ -34,6 +34,7 @@ from physplan.models import Report, Scenario
 from physplan.pipeline.run import run
 from physplan.plugin.lookup import select
 from physplan.printable import printable
+from physplan.work_limits import work_limit
 
 __all__ = [
     "Benchmark",
@@ -48,9 +49,6 @@ __all__ = [
     "run_measures",
     "write_log",
 ]
-
-MAX_SEEDS = 100_000
-"""A seed range longer than this is refused (a typo such as ``1-2000000`` would run for days)."""
 
 
 @dataclass(frozen=True)
@@ -144,8 +142,8 @@ def parse_seeds(text: str) -> tuple[int, ...]:
             raise ValueError(f"{piece!r}: seeds are integers ≥ 1 (OMPL rejects 0)")
         if last < first:
             raise ValueError(f"{piece!r}: a range goes from the lower seed to the higher")
-        if last - first + len(seeds) >= MAX_SEEDS:
-            raise ValueError(f"{piece!r}: more than {MAX_SEEDS} seeds")
+        # A typo such as 1-2000000 would run for days: one run per seed at least, within the documented limit.
+        work_limit("runs").check(last - first + 1 + len(seeds), f"--seeds {text}")
         seeds.update(dict.fromkeys(range(first, last + 1)))
     if not seeds:
         raise ValueError(f"{text!r} names no seed")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime
+import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -14,12 +15,14 @@ from pydantic import JsonValue
 
 from physplan.costs.pricing import price_plan, rank_plans
 from physplan.errors import ComponentError, PlanningError, ScenarioError
+from physplan.interrupts import checkpoint
 from physplan.knowledge.load import load_scenario
 from physplan.knowledge.overrides import parse_overrides
 from physplan.models import (
     ComponentInfo,
     CostSchema,
     MotionKind,
+    MotionRequest,
     PlanEvaluation,
     PlanSet,
     PlanStatus,
@@ -29,6 +32,7 @@ from physplan.models import (
     Scenario,
 )
 from physplan.physics.executors import InProcessExecutor, shutdown_now
+from physplan.physics.limits import DEFAULT_SUBSTEP
 from physplan.physics.playout import PrefixTree, Progress, ProgressEvent, execute_tree, resolve_roles
 from physplan.pipeline.provenance import collect_provenance, scenario_digest
 from physplan.planning.plans import plan_all
@@ -43,8 +47,17 @@ from physplan.plugin.protocols import (
     TaskPlanner,
 )
 from physplan.plugin.registry import Component
+from physplan.work_limits import work_limit
 
-__all__ = ["DEFAULT_ACTION_TIMEOUT", "RunResult", "reprice", "run", "run_options", "run_with_scenario"]
+__all__ = [
+    "DEFAULT_ACTION_TIMEOUT",
+    "RunResult",
+    "check_action_work",
+    "reprice",
+    "run",
+    "run_options",
+    "run_with_scenario",
+]
 
 DEFAULT_ACTION_TIMEOUT = 600.0
 """The per-action wall-clock guard [s] when actions run in worker processes and none is given.
@@ -65,12 +78,13 @@ def run_options(options: RunOptions | None = None, **fields: Any) -> RunOptions:
     """``options`` with ``fields`` (any :class:`~physplan.RunOptions` field) set, validated.
 
     :raises PlanningError: for an unknown option or a value out of range, in one line.
+    :raises WorkLimitError: for actions that could take more work than the limits (:func:`check_action_work`).
     """
     base = dict(options) if options is not None else {}
     if "overrides" in fields:
         fields = {**fields, "overrides": parse_overrides(fields["overrides"])}
     try:
-        return RunOptions.model_validate({**base, **fields})
+        checked = RunOptions.model_validate({**base, **fields})
     except pydantic.ValidationError as exc:
         first = exc.errors()[0]
         where = ".".join(str(part) for part in first["loc"])
@@ -78,6 +92,30 @@ def run_options(options: RunOptions | None = None, **fields: Any) -> RunOptions:
             known = ", ".join(RunOptions.model_fields)
             raise PlanningError(f"unknown run option {where!r}; options: {known}") from None
         raise PlanningError(f"option {where}: {first['msg']} (got {first.get('input')!r})") from None
+    check_action_work(checked.budget, checked.options_for("propagator"))
+    return checked
+
+
+def check_action_work(budget: int | None, physics_options: Mapping[str, Any]) -> None:
+    """Refuse a budget, or a budget and physics sub-step, whose actions could take more than the work limits.
+
+    An action takes at most ``budget`` propagations (``propagations``), each at
+    most the motion request's longest control (``max_control_steps`` ×
+    ``step_size``, 2 s by default) cut into sub-steps of the propagator's
+    ``substep`` option (the bundled engines' default, 1/60 s, when it is not
+    given): at most ``substeps_per_action`` of them (:mod:`physplan.work_limits`).
+
+    :raises WorkLimitError: naming the option and the limit.
+    """
+    defaults = MotionRequest.model_fields
+    spent = budget if budget is not None else int(defaults["budget"].default)
+    work_limit("propagations").check(spent, f"--budget {spent}")
+    substep = physics_options.get("substep", DEFAULT_SUBSTEP)
+    if isinstance(substep, int | float) and not isinstance(substep, bool) and math.isfinite(substep) and substep > 0:
+        longest = float(defaults["max_control_steps"].default) * float(defaults["step_size"].default)
+        work_limit("substeps_per_action").check(
+            spent * longest / substep, f"a budget of {spent:,} propagations with physics sub-steps of {substep:g} s"
+        )
 
 
 def run(
@@ -128,6 +166,7 @@ class _Clock:
         self.stage = ""
 
     def enter(self, stage: str) -> None:
+        checkpoint()  # between stages: an interruption swallowed in a C callback is raised here
         now = time.perf_counter()
         if self.stage:
             self.timings[self.stage] = self.timings.get(self.stage, 0.0) + now - self.mark

@@ -6,12 +6,37 @@ and the planning graph from whichever declares ``graph``.
 
 from __future__ import annotations
 
+from typing import Any
+
 from physplan.errors import ComponentError
 from physplan.models import PlanLimits, PlanSet, PlanStatus, Scenario, TaskPlan
 from physplan.plugin.lookup import select
 from physplan.plugin.protocols import CountingPlanner, GraphPlanner, PlanCount
+from physplan.work_limits import work_limit
 
-__all__ = ["count_plans", "plan_all", "planning_graph_dot", "required_features"]
+__all__ = ["bounded_limits", "count_plans", "plan_all", "planning_graph_dot", "required_features"]
+
+
+def bounded_limits(*, horizon: int | None, extra_levels: int, **fields: Any) -> PlanLimits:
+    """The planner's limits, within the documented work limits (:mod:`physplan.work_limits`).
+
+    A horizon or extra levels beyond ``graph_levels`` are refused before any
+    planning; the grounding limits are handed to the planner, which refuses a
+    task past them while it grounds.
+
+    :raises WorkLimitError: for a horizon or extra levels beyond the limit.
+    """
+    levels = work_limit("graph_levels")
+    if horizon is not None:
+        levels.check(horizon, f"--horizon {horizon}")
+    levels.check(extra_levels, f"--extra-levels {extra_levels}")
+    return PlanLimits(
+        horizon=horizon,
+        extra_levels=extra_levels,
+        max_ground_actions=work_limit("ground_actions").value,
+        max_grounding_steps=work_limit("grounding_steps").value,
+        **fields,
+    )
 
 
 def required_features(scenario: Scenario) -> set[str]:
@@ -48,7 +73,7 @@ def plan_all(
     # Any planner can give one plan ("shortest" mode); only an all-plans planner gives them all.
     needed = required_features(scenario) | ({"all-plans"} if mode == "all" else set())
     component = select("planner", planner, needs=needed, purpose=f"scenario {scenario.id!r}")
-    limits = PlanLimits(horizon=horizon, extra_levels=extra_levels, max_plans=max_plans, mode=mode)
+    limits = bounded_limits(horizon=horizon, extra_levels=extra_levels, max_plans=max_plans, mode=mode)
     stream = component.create().plans(scenario.domain, scenario.problem, limits)
     plans: list[TaskPlan] = list(stream)
     status = PlanStatus.SOLVED if plans else PlanStatus.UNSOLVABLE
@@ -76,7 +101,7 @@ def planning_graph_dot(
     planner_object = component.create()
     if not isinstance(planner_object, GraphPlanner):
         raise ComponentError(f"{component.label} declares graph but has no graph_dot(...)")
-    limits = PlanLimits(horizon=horizon, extra_levels=extra_levels)
+    limits = bounded_limits(horizon=horizon, extra_levels=extra_levels)
     return planner_object.graph_dot(scenario.domain, scenario.problem, limits, noops=noops, mutexes=mutexes)
 
 
@@ -93,5 +118,5 @@ def count_plans(
     planner_object = component.create()
     if not isinstance(planner_object, CountingPlanner):
         raise ComponentError(f"{component.label} declares count but has no count(...)")
-    limits = PlanLimits(horizon=horizon, extra_levels=extra_levels)
+    limits = bounded_limits(horizon=horizon, extra_levels=extra_levels)
     return planner_object.count(scenario.domain, scenario.problem, limits), component.name

@@ -32,11 +32,12 @@ from typing import Any
 import pydantic
 from pydantic import Field, field_validator, model_validator
 
-from physplan.errors import PhysplanError, ScenarioError
+from physplan.errors import PhysplanError, ScenarioError, WorkLimitError
 from physplan.files import check_input
 from physplan.models import FrozenModel, OptionValue
 from physplan.models.components import STAGES, component_kind
 from physplan.study.overrides import OVERRIDE_KEY, PERTURBABLE
+from physplan.work_limits import work_limit
 
 __all__ = [
     "STUDY_FILE_KEYS",
@@ -177,6 +178,7 @@ def parse_seeds(value: str | int | Iterable[Any]) -> tuple[int, ...]:
     """``"1-20"``, ``"1,3,5-7"``, ``[1, 2]`` or ``4`` → the seeds, in the order given.
 
     :raises ValueError: for anything else.
+    :raises WorkLimitError: for more seeds than a study may run (``runs``, :mod:`physplan.work_limits`).
     """
     if isinstance(value, int) and not isinstance(value, bool):
         return (value,)
@@ -196,6 +198,8 @@ def parse_seeds(value: str | int | Iterable[Any]) -> tuple[int, ...]:
                 first, last = int(low), int(high)
                 if last < first:
                     raise ValueError
+                # One run per seed at least: a typo such as 1-3000000 is refused before any list is built.
+                work_limit("runs").check(len(seeds) + last - first + 1, f"seeds {value}")
                 seeds.extend(range(first, last + 1))
             else:
                 seeds.append(int(text))
@@ -331,7 +335,7 @@ def read_study_file(path: str | Path) -> dict[str, Any]:
             raise StudyError(f"{path}: unknown key {key!r}; keys: {', '.join(STUDY_FILE_KEYS)}")
         try:
             field, parsed = _file_value(key, value, path.parent)
-        except ValueError as exc:
+        except (ValueError, WorkLimitError) as exc:
             raise StudyError(f"{path}: key {key!r}: {exc}") from None
         settings[field] = parsed
     return settings

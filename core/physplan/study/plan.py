@@ -15,9 +15,11 @@ perturbation sample share a *group*: the summary pools their seeds and samples.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import itertools
 import json
+import math
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -26,7 +28,7 @@ from pydantic import Field
 
 from physplan.errors import PhysplanError, ScenarioError
 from physplan.models import FrozenModel, OptionValue, Report, RunOptions
-from physplan.pipeline.run import reprice, run_with_scenario
+from physplan.pipeline.run import check_action_work, reprice, run_with_scenario
 from physplan.plugin.lookup import select
 from physplan.plugin.protocols import Closeable
 from physplan.plugin.registry import ComponentKind
@@ -38,6 +40,7 @@ from physplan.study.overrides import (
     perturbations,
     scenario_digest,
 )
+from physplan.work_limits import work_limit
 
 __all__ = ["RunConfiguration", "StudyPlan", "StudyTask", "digest_of", "plan_study", "run_task"]
 
@@ -72,8 +75,16 @@ class RunConfiguration(FrozenModel):
     component_options: tuple[tuple[str, str, OptionValue], ...] = Field((), description="(kind, option, value)")
 
     def key(self, seed: int) -> str:
-        """The key of the run of this configuration with ``seed`` (resume skips keys already recorded)."""
-        return digest_of({"configuration": self.model_dump(mode="json"), "seed": seed})
+        """The key of the run of this configuration with ``seed`` (resume skips keys already recorded).
+
+        ``digest_of({"configuration": ..., "seed": seed})``, with the configuration's JSON made once.
+        """
+        text = f'{{"configuration":{self._canonical_json},"seed":{json.dumps(seed)}}}'
+        return hashlib.sha256(text.encode("ascii")).hexdigest()[:16]
+
+    @functools.cached_property
+    def _canonical_json(self) -> str:
+        return json.dumps(self.model_dump(mode="json"), sort_keys=True, separators=(",", ":"), ensure_ascii=True)
 
     def group_fields(self) -> dict[str, Any]:
         """The configuration without its perturbation sample: what the summary pools seeds and samples over."""
@@ -137,6 +148,7 @@ def plan_study(study: Study) -> StudyPlan:
     :raises ComponentNotFound: for an unknown component name.
     :raises ScenarioError: for a scenario that cannot be read or an override that does not apply.
     :raises StudyError: for μ values given to a cost model without a μ.
+    :raises WorkLimitError: for more runs than the documented limit (``runs``, :mod:`physplan.work_limits`).
     """
     planner = select("planner", study.planner).name
     select("executor", study.executor)  # even when every run is recorded already: a typo is a typo
@@ -144,6 +156,7 @@ def plan_study(study: Study) -> StudyPlan:
     motion = _resolve("motion", study.motion)
     costs = _resolve("cost", study.cost)
     given = RunOptions(component_options=study.component_options)
+    check_action_work(study.budget, given.options_for("propagator"))
     # Build each component once: a bad option fails now, and a forked pool's workers
     # inherit the engines' modules already imported.
     for name in physics:
@@ -158,6 +171,13 @@ def plan_study(study: Study) -> StudyPlan:
             raise StudyError(f"{component.label} has no option mu; drop --mu to rank with its own rule")
         component.create(**given.options_for("cost"), **({"mu": study.mu[0]} if study.mu else {}))
 
+    points = math.prod(len(values) for _, values in study.grid)
+    samples_per_point = study.samples if study.perturb else 1
+    count = len(study.scenarios) * points * samples_per_point * len(physics) * len(motion) * len(costs)
+    # Before any configuration is built (each grid point and sample reads the scenario once).
+    work_limit("runs").check(
+        count * len(study.seeds), f"the study's {count:,} configurations × {len(study.seeds):,} seeds"
+    )
     configurations: list[RunConfiguration] = []
     for source in study.scenarios:
         digest = scenario_digest(source)

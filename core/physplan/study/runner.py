@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from physplan.files import OutputError, refuse_link, write_atomically
+from physplan.interrupts import checkpoint
 from physplan.models import RunOptions
 from physplan.physics.executors import shutdown_now
 from physplan.plugin.lookup import select
@@ -258,6 +259,7 @@ def _run_missing(
     limit = max(1, slots) + 1
     try:
         while queue or flying:
+            checkpoint()  # between runs: an interruption swallowed in a C callback is raised here
             while queue and len(flying) < limit:
                 task = queue.pop()
                 future = executor.submit(run_task, task)
