@@ -7,7 +7,7 @@ from typing import Any
 
 import click
 
-from physplan.cli import _terminal, cli
+from physplan.cli import _terminal, cli, nothing_feasible
 from physplan.cli._options import overrides_option
 from physplan.errors import ScenarioError
 from physplan.files import check_output, write_atomically
@@ -121,8 +121,9 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
 ) -> None:
     """List every task plan of a scenario (trace classes, Foata steps, by length).
 
-    Plans are listed by length, then by their actions in order, each as soon as it
-    is found; --max-plans stops the search after that many.
+    Plans are listed by length, then by their actions in order; --max-plans
+    stops the search after that many. Exit status 1 when there is no plan
+    (none is counted, with --count).
     """
     if horizon is not None and extra_levels:
         raise click.UsageError("--horizon and --extra-levels exclude each other")
@@ -133,12 +134,14 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
         counted, name = count_plans(scenario, planner, horizon=horizon, extra_levels=extra_levels)
         if as_json:
             _terminal.echo_json(json.dumps(count_json(counted), indent=2) + "\n")
-            return
-        classes = counted.classes
-        _terminal.echo(
-            f"{scenario.id}: {counted.status.value}, horizon {counted.horizon}, {classes} plan"
-            f"{'s' if classes != 1 else ''}, {counted.linearisations} linearisations ({name})"
-        )
+        else:
+            classes = counted.classes
+            _terminal.echo(
+                f"{scenario.id}: {counted.status.value}, horizon {counted.horizon}, {classes} plan"
+                f"{'s' if classes != 1 else ''}, {counted.linearisations} linearisations ({name})"
+            )
+        if not counted.classes:
+            nothing_feasible()
         return
     found = plan_all(
         scenario,
@@ -150,6 +153,8 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
     )
     if as_json:
         _terminal.echo_json(dumps_plans(plans_json(found)) + "\n")
+        if not found.plans:
+            nothing_feasible()
         return
     count = len(found.plans)
     _terminal.echo(
@@ -162,6 +167,8 @@ def plans(  # noqa: PLR0917  (one parameter per click option)
         )
         for index, step in enumerate(plan.steps, start=1):
             _terminal.echo(f"  {index:>3}. " + "  ".join(str(a) for a in step))
+    if not found.plans:
+        nothing_feasible()
 
 
 @cli.command()
