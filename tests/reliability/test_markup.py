@@ -12,6 +12,7 @@ benchmark log of a scenario whose file name holds a newline still parses.
 from __future__ import annotations
 
 import json
+import os
 import unicodedata
 from pathlib import Path
 from typing import Any
@@ -160,3 +161,19 @@ def test_a_newline_in_a_scenarios_file_name_keeps_the_benchmark_log_whole(physpl
     assert lines[1] == f"Experiment {printable(scenario.stem)}"
     assert not any(_unsafe(char) for line in lines for char in line)
     assert database.stat().st_size > 0  # OMPL's own reader took the log
+
+
+@pytest.mark.parametrize(
+    "name", ["a$\\frac$b", os.fsdecode(b"\xff\xfe"), "[bold]\x1b[2J\n"], ids=["mathtext", "undecodable", "controls"]
+)
+def test_drawings_show_names_as_written(physplan_cli: Any, tmp_path: Path, name: str) -> None:
+    """matplotlib reads no mathtext in a name, and draws an undecodable byte as its escape (found by the fuzz)."""
+    scenario = tmp_path / f"{name}.ttl"
+    scenario.write_text(TWO_ROOMS, encoding="utf-8")
+    plot, page = tmp_path / "o.png", tmp_path / "o.html"
+    result = physplan_cli(
+        "run", str(scenario), "--budget", "300", "--max-plans", "1", "-q", "--plot", str(plot), "--html", str(page)
+    )
+    assert result.exit_code in (0, 1), result.stderr
+    assert plot.stat().st_size > 0
+    assert page.stat().st_size > 0

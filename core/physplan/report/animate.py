@@ -123,7 +123,7 @@ def animate_report(report: Report, path: str | Path, *, frames: int = 90, fps: i
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from physplan.report.plot import ROBOT_COLOURS, add_key, draw_world_background, label_world, panel_axes
+    from physplan.report.plot import ROBOT_COLOURS, add_key, draw_world_background, label_world, panel_axes, plain_text
 
     count = len(report.evaluations)
     cols = min(count, 3)
@@ -175,6 +175,7 @@ def animate_report(report: Report, path: str | Path, *, frames: int = 90, fps: i
     def advance(t: float) -> None:
         for mover, evaluation in zip(movers, report.evaluations, strict=True):
             _show(world, evaluation, mover, t)
+        plain_text(fig)  # the captions name actions: shown as written
 
     if path.suffix.lower() == ".gif":
         _write_gif(fig, movers, times, advance, path, fps=fps, dpi=dpi)
@@ -198,6 +199,9 @@ def _write_gif(
     moving += [mover[key] for mover in movers for key in ("robot", "caption")]
     for artist in moving:
         artist.set_animated(True)
+    from physplan.report.plot import plain_text
+
+    plain_text(fig)  # the titles and names of the still background, shown as written
     canvas = fig.canvas
     canvas.draw()
     background = canvas.copy_from_bbox(fig.bbox)

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 from physplan.errors import PhysplanError
 from physplan.files import output_file
 from physplan.models import ActionStatus, MotionKind, PlanEvaluation, Report, World, footprint
+from physplan.printable import printable
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -445,8 +446,28 @@ def add_key(fig: Figure) -> None:
     )
 
 
+def plain_text(fig: Figure) -> None:
+    """Every text of ``fig`` shown as written, before it is drawn: the one place drawings get their text right.
+
+    Names come from the user (a scenario's file name, its objects, its
+    actions): matplotlib would read ``$...$`` in one as mathtext (and fail on
+    bad TeX), and cannot draw an undecodable byte of a file name (a lone
+    surrogate). Math parsing is off, and control characters and undecodable
+    bytes are shown as escapes (:func:`physplan.printable.printable`).
+    """
+    from matplotlib.text import Text
+
+    for text in fig.findobj(Text):
+        text.set_parse_math(False)
+        shown = text.get_text()
+        safe = printable(shown, newlines=True)
+        if safe != shown:
+            text.set_text(safe)
+
+
 def figure_svg(fig: Figure) -> str:
     """The figure as SVG text (no XML prolog, no date), to embed in an HTML page."""
+    plain_text(fig)
     buffer = io.StringIO()
     fig.savefig(buffer, format="svg", metadata={"Date": None})
     text = buffer.getvalue()
@@ -455,6 +476,7 @@ def figure_svg(fig: Figure) -> str:
 
 def figure_png(fig: Figure, *, dpi: int = 110) -> bytes:
     """The figure as PNG bytes."""
+    plain_text(fig)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": "physplan"})
     return buffer.getvalue()
@@ -470,6 +492,7 @@ def plot_report(world: World, report: Report, path: str | Path) -> Path:
     fig = draw_report(world, report)
     # A fixed date keeps SVG output reproducible for the same report.
     metadata = {"Date": None} if path.suffix.lower() == ".svg" else {"Software": "physplan"}
+    plain_text(fig)
     with output_file(path) as temporary:
         fig.savefig(temporary, dpi=150, metadata=metadata, format=path.suffix.lower().lstrip("."))
     return path

@@ -56,6 +56,9 @@ def _figure(panels: int, columns: int) -> tuple[Any, list[Any]]:
 
 
 def _save(figure: Any, path: Path) -> Path:
+    from physplan.report.plot import plain_text
+
+    plain_text(figure)  # names from the study (scenario files, grid keys) shown as written
     figure.tight_layout()
     with output_file(path) as temporary:
         figure.savefig(temporary, dpi=120, format="png", metadata={"Software": "physplan"})
