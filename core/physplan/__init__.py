@@ -32,6 +32,7 @@ from physplan.errors import (
     ReportError,
     ScenarioError,
     ScenarioValidationError,
+    WorkLimitError,
 )
 from physplan.plugin.hookspecs import hookimpl
 
@@ -278,6 +279,7 @@ __all__ = [
     "StepLog",
     "TaskPlan",
     "Trajectory",
+    "WorkLimitError",
     "World",
     "__version__",
     "bundled_scenarios",

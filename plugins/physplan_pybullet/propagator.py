@@ -64,8 +64,8 @@ from physplan.models import (
     mean_radius,
     planar,
 )
+from physplan.models.limits import integration_problems
 from physplan.physics.checks import checked_state, checked_step
-from physplan.physics.limits import integration_problems
 
 from physplan_pybullet.engine import pybullet
 

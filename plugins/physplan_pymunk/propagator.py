@@ -87,8 +87,8 @@ import numpy.typing as npt
 import pymunk
 from physplan.errors import PhysicsError
 from physplan.models import Box, Disc, Polygon, Scene, StepLog, World, convex_pieces, mean_radius, planar
+from physplan.models.limits import integration_problems
 from physplan.physics.checks import checked_state, checked_step
-from physplan.physics.limits import integration_problems
 
 from physplan_pymunk import chipmunk
 

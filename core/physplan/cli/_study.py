@@ -19,7 +19,7 @@ from click.core import ParameterSource
 from rich.console import Console
 from rich.table import Table
 
-from physplan.cli import cli, nothing_feasible
+from physplan.cli import _terminal, cli, nothing_feasible
 from physplan.cli._options import parse_component_option, run_options
 from physplan.study.config import (
     parse_floats,
@@ -52,8 +52,12 @@ def _parsed(parse: Callable[[Any], Any]) -> Callable[[click.Context, click.Param
     return callback
 
 
-def _names(values: tuple[str, ...]) -> tuple[str, ...]:
-    return tuple(name for value in values for name in parse_names(value))
+def _names(_ctx: click.Context, param: click.Parameter, values: tuple[str, ...]) -> tuple[str, ...]:
+    """Every name of a repeatable comma-separated option (``--physics pymunk,pybullet --physics x``)."""
+    try:
+        return tuple(name for value in values for name in parse_names(value))
+    except ValueError as exc:
+        raise click.BadParameter(f"{exc} in {list(values)!r}; give comma-separated names", param=param) from None
 
 
 @cli.command("study")
@@ -75,12 +79,22 @@ def _names(values: tuple[str, ...]) -> tuple[str, ...]:
     help="Seeds: 1-20, 1,2,5 or 1-5,8 [default: 1].",
 )
 @click.option(
-    "--physics", multiple=True, metavar="NAMES", help="Propagators, e.g. pymunk,pybullet [default: the configured one]."
+    "--physics",
+    multiple=True,
+    metavar="NAMES",
+    callback=_names,
+    help="Propagators, e.g. pymunk,pybullet [default: the configured one].",
 )
 @click.option(
-    "--motion", multiple=True, metavar="NAMES", help="Motion planners, e.g. kpiece1,rrt [default: the configured one]."
+    "--motion",
+    multiple=True,
+    metavar="NAMES",
+    callback=_names,
+    help="Motion planners, e.g. kpiece1,rrt [default: the configured one].",
 )
-@click.option("--cost", multiple=True, metavar="NAMES", help="Cost models [default: the configured one].")
+@click.option(
+    "--cost", multiple=True, metavar="NAMES", callback=_names, help="Cost models [default: the configured one]."
+)
 @click.option(
     "--mu",
     default=None,
@@ -159,7 +173,7 @@ def study_command(ctx: click.Context, /, scenarios: tuple[str, ...], **values: A
             settings[name] = values[name]
     for name in ("physics", "motion", "cost"):
         if name in given:
-            settings[name] = _names(values[name])
+            settings[name] = values[name]
     if "grids" in given:
         settings["grid"] = tuple(_merged(settings.get("grid", ()), values["grids"]).items())
     if "perturb" in given:
@@ -176,9 +190,7 @@ def study_command(ctx: click.Context, /, scenarios: tuple[str, ...], **values: A
     if out is None:
         raise click.UsageError("give --out DIR (or out in the study file)")
     study = study_from(settings, origin=study_file or "physplan study")
-    console = Console()
-    if not console.is_terminal:
-        console = Console(width=140)
+    console = _terminal.console(width=140)
     with _progress_bar(quiet=values["quiet"]) as progress:
         outcome = run_study(study, out, progress=progress, plots=not values["no_plots"])
     print_summary(outcome.summary, console)
@@ -203,20 +215,20 @@ def _merged(earlier: Sequence[tuple[str, Any]], later: Sequence[tuple[str, Any]]
 @contextmanager
 def _progress_bar(*, quiet: bool) -> Iterator[Callable[[StudyProgress], None] | None]:
     """A rich progress bar on stderr on a terminal (runs done / total, failures, ETA); nothing elsewhere."""
-    console = Console(stderr=True)
+    console = _terminal.console(err=True)
     if quiet or not console.is_terminal:
         yield None
         return
-    from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.progress import BarColumn, MofNCompleteColumn, TimeElapsedColumn, TimeRemainingColumn
     from rich.progress import Progress as RichProgress
 
     with RichProgress(
-        TextColumn("[progress.description]{task.description}"),
+        _terminal.PlainTextColumn("{task.description}", style="progress.description"),
         BarColumn(),
         MofNCompleteColumn(),
-        TextColumn("runs, {task.fields[failed]} failed"),
+        _terminal.PlainTextColumn("runs, {task.fields[failed]} failed"),
         TimeElapsedColumn(),
-        TextColumn("eta"),
+        _terminal.PlainTextColumn("eta"),
         TimeRemainingColumn(),
         console=console,
         transient=True,

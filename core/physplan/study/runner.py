@@ -19,7 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from physplan.files import OutputError, write_atomically
+from physplan.files import OutputError, refuse_link, write_atomically
+from physplan.interrupts import checkpoint
 from physplan.models import RunOptions
 from physplan.physics.executors import shutdown_now
 from physplan.plugin.lookup import select
@@ -66,9 +67,10 @@ class StudyOutcome:
 def prepare_folder(out: str | Path) -> Path:
     """The study folder ``out``, created if its parent exists.
 
-    :raises OutputError: if it is a file, or cannot be created or written.
+    :raises OutputError: if it is a file, cannot be created or written, or
+        holds a symbolic link where the study writes a file.
     """
-    folder = Path(out)
+    folder = _folder_name(out)
     if folder.exists() and not folder.is_dir():
         raise OutputError(f"{folder}: is a file; give a folder for the study's results")
     if not folder.exists():
@@ -81,7 +83,17 @@ def prepare_folder(out: str | Path) -> Path:
             raise OutputError(f"{folder}: cannot create the folder: {exc.strerror or exc}") from None
     if not os.access(folder, os.W_OK | os.X_OK):
         raise OutputError(f"{folder}: the folder is not writable")
+    # Before any run: the study's files (its runs, summary and plots) are never written through a link.
+    for name in sorted({RUNS_FILE, SUMMARY_FILE, *(p.name for p in folder.glob("*.png"))}):
+        refuse_link(folder / name, what="study's results", hint="or give another --out folder")
     return folder
+
+
+def _folder_name(out: str | Path) -> Path:
+    """``out`` as a path; an empty name is refused (``Path("")`` is the current folder: a study would fill it)."""
+    if not str(out).strip():
+        raise OutputError("the study folder name is empty; give --out DIR")
+    return Path(out)
 
 
 def _describe(task: StudyTask) -> str:
@@ -126,8 +138,8 @@ def run_study(
         record, or a worker died (the finished runs are kept).
     :raises PhysplanError: for a bad study (before any run).
     """
+    folder = _folder_name(out)
     plan = study if isinstance(study, StudyPlan) else plan_study(study)
-    folder = Path(out)
     wanted = {task.key for task in plan.tasks}
     recorded = {record["key"] for record in read_records(folder / RUNS_FILE)} if folder.is_dir() else set()
     owned = executor is None
@@ -144,6 +156,7 @@ def run_study(
             shutdown_now(executor)
         raise
     with journal:
+        _check_rankings(plan, journal)
         known = journal.keys()
         resumed = len(wanted & known)
         missing = [task for task in plan.tasks if task.key not in known]
@@ -180,6 +193,24 @@ def run_study(
                 grouped.setdefault(task.configuration.group, []).append(records[task.key])
         files += plot_study(summary, grouped, folder)
     return StudyOutcome(plan=plan, summary=summary, ran=ran, resumed=resumed, dropped=dropped, files=tuple(files))
+
+
+def _check_rankings(plan: StudyPlan, journal: Journal) -> None:
+    """A recorded run of the study ranks at the μ values of its configuration (one ranking each).
+
+    :raises StudyError: naming the run, for a record with another number of rankings (the summary pairs them by μ).
+    """
+    by_key = {record["key"]: record for record in journal.records}
+    for task in plan.tasks:
+        record = by_key.get(task.key)
+        if record is None or record["report"] is None:
+            continue
+        wanted = max(1, len(task.configuration.mu))
+        if len(record["rankings"]) != wanted:
+            raise StudyError(
+                f"{journal.path}: the record of the run {_describe(task)} holds {len(record['rankings'])} "
+                f"rankings, its configuration ranks at {wanted} μ value(s); move the file away to start over"
+            )
 
 
 class _Progress:
@@ -228,6 +259,7 @@ def _run_missing(
     limit = max(1, slots) + 1
     try:
         while queue or flying:
+            checkpoint()  # between runs: an interruption swallowed in a C callback is raised here
             while queue and len(flying) < limit:
                 task = queue.pop()
                 future = executor.submit(run_task, task)
@@ -249,5 +281,6 @@ def _run_missing(
 
 def _write_summary(folder: Path, summary: Mapping[str, Any]) -> Path:
     path = folder / SUMMARY_FILE
-    write_atomically(path, json.dumps(summary, indent=2, sort_keys=True, ensure_ascii=False) + "\n")
+    # Strict JSON: records are read without NaN (files.load_json), so none can reach the summary.
+    write_atomically(path, json.dumps(summary, indent=2, sort_keys=True, ensure_ascii=False, allow_nan=False) + "\n")
     return path

@@ -19,9 +19,9 @@ PLAN_A = [
 PLAN_B = ["(move robot m_c p3)", "(push robot box_c m_c corridor2 p5 p3)", "(move robot goal p5)"]
 
 
-def plans_json(physplan_cli, *args: str) -> dict:  # type: ignore[no-untyped-def]
+def plans_json(physplan_cli, *args: str, status: int = 0) -> dict:  # type: ignore[no-untyped-def]
     result = physplan_cli("plans", *args, "--json")
-    assert result.exit_code == 0, result.stderr
+    assert result.exit_code == status, result.stderr  # 1: no plan (the JSON is written all the same)
     return json.loads(result.stdout)  # type: ignore[no-any-return]
 
 
@@ -63,9 +63,9 @@ def test_flags(physplan_cli) -> None:  # type: ignore[no-untyped-def]
     data = plans_json(physplan_cli, problem, "--shortest")
     assert data["horizon"] == 3
     assert [p["actions"] for p in data["plans"]] == [PLAN_B]
-    data = plans_json(physplan_cli, problem, "--horizon", "2")
+    data = plans_json(physplan_cli, problem, "--horizon", "2", status=1)
     assert data == {"horizon": 2, "status": "unsolvable", "plans": []}
-    data = plans_json(physplan_cli, str(FIXTURES / "pigeons" / "problem.pddl"))
+    data = plans_json(physplan_cli, str(FIXTURES / "pigeons" / "problem.pddl"), status=1)
     assert data["status"] == "unsolvable"
 
 
