@@ -33,6 +33,7 @@ from physplan.errors import (
     ReportError,
     ScenarioError,
     ScenarioValidationError,
+    WorkLimitError,
 )
 from physplan.plugin.hookspecs import hookimpl
 
@@ -285,6 +286,7 @@ __all__ = [
     "StepLog",
     "TaskPlan",
     "Trajectory",
+    "WorkLimitError",
     "World",
     "__version__",
     "bundled_scenarios",

@@ -104,7 +104,7 @@ def test_seed_ranges(text: str, seeds: tuple[int, ...]) -> None:
     [("0-3", "≥ 1"), ("5-1", "lower seed to the higher"), ("a-b", "not a seed"), ("1-999999999", "more than")],
 )
 def test_bad_seed_ranges(text: str, message: str) -> None:
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises((ValueError, physplan.WorkLimitError), match=message):
         parse_seeds(text)
 
 
@@ -135,7 +135,10 @@ def test_output_paths_are_checked_before_the_run(physplan_cli: Callable[..., Res
     out.write_text("keep")
     cases = [
         (["--out", str(out)], "already exists; use --force"),
-        (["--out", str(tmp_path / "a.log"), "--db", str(tmp_path / "a.log")], "must be different files"),
+        (
+            ["--out", str(tmp_path / "a.log"), "--db", str(tmp_path / "a.log")],
+            "given for both the benchmark log and the database",
+        ),
         (["--out", str(tmp_path / "missing" / "a.log")], "does not exist"),
         (["--out", str(tmp_path)], "is a directory"),
     ]

@@ -6,10 +6,9 @@ import json
 from typing import Any
 
 import click
-from rich.console import Console
 from rich.table import Table
 
-from physplan.cli import cli
+from physplan.cli import _terminal, cli
 from physplan.errors import PhysplanError
 from physplan.knowledge.load import bundled_scenarios, installed_scenarios, load_scenario
 from physplan.plugin.manager import get_plugin_manager
@@ -17,7 +16,7 @@ from physplan.plugin.manager import get_plugin_manager
 
 def _unavailable() -> dict[str, dict[str, dict[str, str]]]:
     """plugin → kind → component name → why it cannot be created on this installation."""
-    from physplan.plugin.registry import KINDS
+    from physplan.models.components import RUN_KINDS as KINDS
 
     manager = get_plugin_manager()
     found: dict[str, dict[str, dict[str, str]]] = {}
@@ -68,7 +67,7 @@ def _kinds_table() -> Table | None:
                 component.plugin,
                 roles,
                 ", ".join(each.needs) or "-",
-                "\n".join(f"{t.name} [{t.unit}] ({t.quantity})" for t in each.terms) or "-",
+                _terminal.lines([f"{t.name} [{t.unit}] ({t.quantity})" for t in each.terms] or ["-"]),
                 f"{each.family}: {', '.join(motion) or 'none installed'}",
                 ", ".join(priced) or "none installed",
             )
@@ -78,19 +77,78 @@ def _kinds_table() -> Table | None:
     return table
 
 
+def _option_rows() -> list[dict[str, Any]]:
+    """Every option of every component, as ``-o STAGE.NAME=VALUE`` sets it."""
+    from physplan.models.components import RUN_KINDS as KINDS
+    from physplan.models.components import STAGES
+
+    stage_of = {kind: next(stage for stage, of in STAGES.items() if of == kind) for kind in KINDS}
+    manager = get_plugin_manager()
+    rows = []
+    for kind in KINDS:
+        for component in sorted(manager.registry(kind), key=lambda c: c.name):
+            for option in component.options():
+                described = option.as_dict()
+                rows.append(
+                    {
+                        "kind": kind,
+                        "component": component.name,
+                        "plugin": component.plugin,
+                        "option": option.name,
+                        "set_with": f"-o {stage_of[kind]}.{option.name}=VALUE",
+                        "type": described["type"],
+                        "default": described["default"],
+                        "description": described["description"],
+                    }
+                )
+    return rows
+
+
+def _shown(value: Any) -> str:
+    return f"{value:g}" if isinstance(value, float) else json.dumps(value) if value is not None else "-"
+
+
+def _print_options(as_json: bool) -> None:
+    rows = _option_rows()
+    if as_json:
+        _terminal.echo_json(json.dumps(rows, indent=2, sort_keys=True) + "\n")
+        return
+    table = Table(title="component options (set with -o STAGE.NAME=VALUE, e.g. -o physics.substep=0.01)")
+    table.add_column("-o", no_wrap=True)
+    table.add_column("component", no_wrap=True)
+    for column in ("type", "default", "what"):
+        table.add_column(column)
+    for row in rows:
+        option = row["set_with"].removeprefix("-o ").removesuffix("=VALUE")
+        component = f"{row['kind']} {row['component']}"
+        table.add_row(option, component, row["type"], _shown(row["default"]), row["description"])
+    _terminal.console(width=120).print(table)
+
+
 @cli.command()
 @click.option("--json", "as_json", is_flag=True, help="Print JSON instead of a table.")
-def plugins(as_json: bool) -> None:
+@click.option(
+    "--options",
+    "options",
+    is_flag=True,
+    help="List every component's own options instead (name, type, default, unit), as -o STAGE.NAME=VALUE sets them.",
+)
+def plugins(as_json: bool, options: bool) -> None:
     """List installed plugins, their components and load errors.
 
     A component that cannot be created on this installation is listed as
-    unavailable, with the reason; it is never chosen as a default.
+    unavailable, with the reason; it is never chosen as a default. With
+    --options: every component's own options, which run, study, execute and
+    sim take as -o STAGE.NAME=VALUE (-o physics.substep=0.01).
     """
+    if options:
+        _print_options(as_json)
+        return
     infos = get_plugin_manager().plugins()
     unavailable = _unavailable()
     if as_json:
         listing = [{**info.as_dict(), "unavailable": unavailable.get(info.name, {})} for info in infos]
-        click.echo(json.dumps(listing, indent=2, sort_keys=True))
+        _terminal.echo_json(json.dumps(listing, indent=2, sort_keys=True) + "\n")
         return
     table = Table(title="physplan plugins")
     for column in ("plugin", "distribution", "version", "components", "errors"):
@@ -105,9 +163,13 @@ def plugins(as_json: bool) -> None:
                 line += f" (unavailable: {', '.join(sorted(missing[kind]))})"
             lines.append(line)
         table.add_row(
-            info.name, info.distribution, info.version, "\n".join(lines) or "-", "\n".join(info.errors) or "-"
+            info.name,
+            info.distribution,
+            info.version,
+            _terminal.lines(lines or ["-"]),
+            _terminal.lines(info.errors or ["-"]),
         )
-    console = Console()
+    console = _terminal.console()
     console.print(table)
     kinds = _kinds_table()
     if kinds is not None:
@@ -177,10 +239,10 @@ def scenarios(as_json: bool, families: bool) -> None:
             name: {"file": str(path), "description": _description(name), "from": origin(name)}
             for name, path in found.items()
         }
-        click.echo(json.dumps(listing, indent=2, sort_keys=True))
+        _terminal.echo_json(json.dumps(listing, indent=2, sort_keys=True) + "\n")
         return
     if not found:
-        click.echo("no installed scenarios")
+        _terminal.echo("no installed scenarios")
         return
     table = Table(title="scenarios")
     table.add_column("name")
@@ -188,4 +250,4 @@ def scenarios(as_json: bool, families: bool) -> None:
     table.add_column("description")
     for name in found:
         table.add_row(name, origin(name), _description(name))
-    Console().print(table)
+    _terminal.console().print(table)

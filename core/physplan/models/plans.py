@@ -54,6 +54,17 @@ class PlanLimits(FrozenModel):
         description="levels the default horizon looks beyond itself for longer plans: it grows while they "
         "bring new plans, so none is dropped silently (0: the paper's rule alone)",
     )
+    max_ground_actions: int | None = Field(
+        None,
+        ge=1,
+        description="a planner that grounds refuses (physplan.errors.WorkLimitError) a task of more ground "
+        "actions; None: no limit (physplan.plan_all sets the documented one, physplan.work_limits)",
+    )
+    max_grounding_steps: int | None = Field(
+        None,
+        ge=1,
+        description="a planner that grounds refuses a task whose grounding tries more bindings; None: no limit",
+    )
 
 
 class PlanStatus(StrEnum):

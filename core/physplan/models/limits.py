@@ -24,7 +24,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from physplan.models import Box, Disc, Polygon, World
+from physplan.models.geometry import Box, Disc, Polygon
+from physplan.models.world import World
 
 __all__ = ["DEFAULT_SUBSTEP", "LIMITS", "IntegrationProblem", "integration_problems"]
 
