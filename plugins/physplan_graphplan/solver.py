@@ -11,6 +11,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 from physplan.models import Domain, PlanLimits, PlanStatus, Problem, TaskPlan
+from physplan.work_limits import work_limit
 
 from physplan_graphplan.extraction import Extractor, NogoodTable
 from physplan_graphplan.graph import PlanningGraph
@@ -312,7 +313,12 @@ def decide_horizon(solver: Solver, limits: PlanLimits) -> tuple[int, bool, str]:
     elif limits.probe:
         have = solver.count(levels)[0]
         first = have
+        ceiling = work_limit("graph_levels").value
+        capped = False
         while True:
+            if levels + limits.probe > ceiling:
+                capped = True  # the growth is work too: it stops at the documented limit, and says so
+                break
             more = solver.count(levels + limits.probe)[0]
             if more == have:
                 break
@@ -322,7 +328,13 @@ def decide_horizon(solver: Solver, limits: PlanLimits) -> tuple[int, bool, str]:
                 f"horizon {levels}: the paper's rule gave {paper} ({first} plans); longer plans to the same "
                 f"goals made it grow to {levels} ({have} plans)"
             )
-        note += f"; no more plans up to height {levels + limits.probe} (probed)"
+        if capped:
+            note += (
+                f"; it stopped growing at the work limit of {ceiling:,} planning-graph levels, so longer plans "
+                f"may exist (raise it with {work_limit('graph_levels').variable}=N)"
+            )
+        else:
+            note += f"; no more plans up to height {levels + limits.probe} (probed)"
     if limits.extra_levels:
         note += f", plus {limits.extra_levels} extra level{'s' if limits.extra_levels > 1 else ''}"
     return levels + limits.extra_levels, True, note

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 import physplan
 from physplan.knowledge.families import generate_scenario
 from physplan.planning.plans import plan_all
@@ -52,3 +54,14 @@ def test_a_domain_that_deletes_what_it_adds_keeps_the_papers_rule_and_says_so() 
     gripper = load_domain_problem(docs / "gripper-domain.pddl", docs / "gripper-problem.pddl")
     plans = plan_all(gripper)
     assert "longer plans may exist" in plans.note
+
+
+def test_the_growing_horizon_stops_at_the_work_limit_and_says_so(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("PHYSPLAN_LIMIT_GRAPH_LEVELS", "8")
+    plans = plan_all(_mixed(tmp_path))
+    assert plans.horizon == 7
+    assert len(plans.plans) == 10
+    assert "stopped growing at the work limit of 8 planning-graph levels" in plans.note
+    assert "PHYSPLAN_LIMIT_GRAPH_LEVELS" in plans.note
