@@ -13,7 +13,7 @@ from typing import Any
 
 import click
 
-from physplan.cli import cli
+from physplan.cli import _terminal, cli
 from physplan.files import check_output
 from physplan.knowledge.families import family_parameters, write_scenario
 
@@ -71,4 +71,4 @@ def generate(ctx: click.Context, family: str, seed: int, out: str) -> None:
     parameters = _parameters(family, list(ctx.args))
     target = check_output(out, inputs=[], what="scenario file")
     written = write_scenario(family, target, seed, **parameters)
-    click.echo(f"physplan: wrote {written} (family {family!r}, seed {seed})", err=True)
+    _terminal.echo(f"wrote {written} (family {family!r}, seed {seed})")  # after the file (files first)

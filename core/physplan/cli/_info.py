@@ -202,10 +202,10 @@ def _families(as_json: bool) -> None:
         for component in registry
     }
     if as_json:
-        click.echo(json.dumps(listing, indent=2, sort_keys=True))
+        _terminal.echo_json(json.dumps(listing, indent=2, sort_keys=True) + "\n")
         return
     if not listing:
-        click.echo("no installed scenario families")
+        _terminal.echo("no installed scenario families")
         return
     table = Table(title="scenario families (physplan generate FAMILY --PARAMETER VALUE --seed S --out FILE)")
     for column in ("family", "from", "parameters", "description"):
@@ -216,7 +216,7 @@ def _families(as_json: bool) -> None:
             for p, v in entry["parameters"].items()
         )
         table.add_row(name, entry["from"], parameters, entry["description"])
-    Console().print(table)
+    _terminal.console().print(table)
 
 
 @cli.command()

@@ -28,8 +28,8 @@ from physplan.models.kinds import MeasuredTerm
 from physplan.models.options import RunOptions
 from physplan.models.outcomes import ActionOutcome, ActionStatus, Application, MotionRequest, Trajectory
 from physplan.models.plans import TaskPlan
-from physplan.models.search import SearchSummary
 from physplan.models.scene import AnyWorld
+from physplan.models.search import SearchSummary
 from physplan.models.tasks import GroundAction
 
 __all__ = [

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
-
 import physplan
+import pytest
 from physplan.knowledge.families import generate_scenario
 from physplan.planning.plans import plan_all
 
