@@ -42,7 +42,7 @@ if TYPE_CHECKING:  # the command line imports this module first: it loads nothin
     from physplan.models import StepLog
     from physplan.plugin.protocols import Propagator
 
-__all__ = ["Terminated", "between_propagations", "checkpoint", "install", "interrupt"]
+__all__ = ["Terminated", "between_propagations", "checkpoint", "install", "interrupt", "settle"]
 
 
 class Terminated(BaseException):
@@ -81,6 +81,18 @@ def checkpoint() -> None:
     if _pending is not None:
         error, _pending = _pending, None
         raise error
+
+
+def settle(error: BaseException) -> None:
+    """The caller handles ``error`` itself (a search reports what it finished, then raises it again).
+
+    An interruption raised at once is also kept for the next checkpoint, in case
+    it was swallowed; one that was caught on purpose must not fire again before
+    the caller's report is written.
+    """
+    global _pending
+    if _pending is error:
+        _pending = None
 
 
 def _handler(signum: int, _frame: FrameType | None) -> None:

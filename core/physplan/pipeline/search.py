@@ -31,6 +31,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
+from physplan import interrupts
 from physplan.costs.bounds import add_costs, component_floors, linear_score
 from physplan.costs.pricing import action_costs, price_plan
 from physplan.models import (
@@ -255,6 +256,7 @@ def evaluate_plans(
     except Exception:
         raise
     except BaseException as exc:  # Ctrl-C, SIGTERM: report what was finished, then stop
+        interrupts.settle(exc)  # raised again by the caller once the report of what was finished is out
         result.interrupt = exc
         result.stopped = "interrupted (Ctrl-C)" if isinstance(exc, KeyboardInterrupt) else "terminated"
     for record in evaluator.plans:
