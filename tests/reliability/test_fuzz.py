@@ -16,7 +16,7 @@ on a closed pipe, 141), a hang (the subprocess timeout is a hang detector
 only, far above what any case takes), a file changed outside the work
 folder, or a file written in it that no output option named.
 
-Budget: 13 commands × :data:`EXAMPLES` (4) = 52 cases, about 0.9 s of CPU
+Budget: 14 commands × :data:`EXAMPLES` (4) = 56 cases, about 0.9 s of CPU
 each (mostly interpreter and plugin start-up; the runs are a few hundred
 propagations), so about 50 s of CPU, 25–30 s on two cores.
 """
@@ -210,7 +210,15 @@ def _export(draw: st.DrawFn, work: Work, case: Case) -> None:
 
 
 def _scenarios(draw: st.DrawFn, work: Work, case: Case) -> None:
-    case.args += ["scenarios"] + (["--json"] if draw(st.booleans()) else [])
+    case.args += ["scenarios"] + [flag for flag in ("--json", "--families") if draw(st.booleans())]
+
+
+def _generate(draw: st.DrawFn, work: Work, case: Case) -> None:
+    case.args += ["generate", draw(_mostly("corridors", "nope", ""))]
+    case.args += ["--rooms", draw(_mostly("2", "1", "x", str(10**30))), "--corridors", draw(_mostly("2", "0", "1e3"))]
+    if draw(st.booleans()):
+        case.args += [draw(st.sampled_from(["--mixed", "--room", "--heavy", "--seed"])), draw(INTS)]
+    case.args += ["--out", _output(draw, work, case, ".ttl")]
 
 
 def _plugins(draw: st.DrawFn, work: Work, case: Case) -> None:
@@ -295,6 +303,7 @@ COMMANDS = {
     "execute": _execute,
     "sim": _sim,
     "bench": _bench,
+    "generate": _generate,
 }
 ENCODINGS: list[dict[str, str]] = [
     {},
