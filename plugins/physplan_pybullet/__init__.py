@@ -81,7 +81,7 @@ def physplan_register_propagators(registry: Registry[Propagator]) -> None:
         _factory,
         description="pybullet physics: planar jointed multibodies (prismatic x/y, revolute z), "
         "or a scene in space with the Franka Panda arm",
-        capabilities={"planar", "3d", "articulated", "grasp", "freeze", "exact-state"},
+        capabilities={"planar", "3d", "articulated", "attach", "grasp", "freeze", "exact-state"},
         options=PybulletOptions,
     )
 

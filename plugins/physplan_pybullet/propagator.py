@@ -90,6 +90,8 @@ _STILL = (0.0, 0.0, 0.0)
 """Target velocities of an object's friction motors."""
 _CIRCLE_TOLERANCE = 1e-6
 """Relative excess over ``F`` the x and y friction motors may use together before a sub-step is redone."""
+_BOX = math.sqrt(2.0)
+"""A link's constraint may first use this times its limit on each axis: the box around the limit's circle."""
 
 
 class PybulletPropagator:
@@ -196,6 +198,9 @@ class PybulletPropagator:
         ]
         self._frozen: set[int] = set()
         self._frozen_state: dict[int, npt.NDArray[np.float64]] = {}
+        # Links to the robot: object index -> (kind, joint force limit or None when not lifted, offset).
+        self._link_specs: dict[int, tuple[str, float | None, tuple[float, float]]] = {}
+        self._centre_z = [_height(_movable_shape(o.shape)) / 2 for o in world.movable]
         try:
             self._build(np.array(world.initial_state(), dtype=np.float64))
             self._check_placement(world)
@@ -258,6 +263,12 @@ class PybulletPropagator:
         self._friction_split = dict.fromkeys(self._moving, _AT_REST)
         self._mass = {i: world.movable[i].mass for i in self._moving}
         self._write_state(values)
+        # The joints of the links to the robot (object index -> (constraint id, force limit)) and
+        # the lifted objects (no floor friction); resetSimulation removed the old ones.
+        self._links: dict[int, tuple[int, float]] = {}
+        self._lifted: set[int] = set()
+        for i in sorted(self._link_specs):
+            self._make_link(i)
 
     def _shape(self, shape: Box | Disc, friction: float) -> int:
         c = self._client
@@ -428,20 +439,122 @@ class PybulletPropagator:
             self._spatial.close()
             self._spatial = None
 
-    def grasp(self, name: str, max_force: float) -> None:
-        """Take dynamic body ``name`` into the arm's hand where it sits, with a force limit [N] (a scene only).
+    # -- links to the robot -------------------------------------------------
 
-        :raises PhysicsError: for a planar world (this propagator grasps only in space), or what
-            :meth:`SpatialPhysics.grasp <physplan_pybullet.spatial.SpatialPhysics.grasp>` refuses.
+    def attach(self, name: str, max_force: float) -> None:
+        """Join object ``name`` to the robot as they stand now (a tow hook), transmitting at most ``max_force`` [N].
+
+        :raises PhysicsError: for a scene in space, an unknown or frozen object, a non-positive force, or an
+            object already linked.
         """
+        if self._spatial is not None:
+            raise PhysicsError("the pybullet propagator attaches tow hooks in the plane only (a scene: grasp)")
+        self._link(name, "attach", max_force)
+
+    def detach(self, name: str) -> None:
+        """Remove the tow hook to ``name`` (nothing if there is none)."""
         if self._spatial is None:
-            raise PhysicsError("the pybullet propagator grasps in a scene in space only; in the plane use pymunk")
-        self._spatial.grasp(name, max_force)
+            self._unlink(name, "attach")
+
+    def grasp(self, name: str, max_force: float) -> None:
+        """Take object ``name`` into the robot's grip, as they stand now, the grip's friction holding ``max_force`` [N].
+
+        In the plane the object is lifted off the floor (its friction motors go
+        slack) and held with what the grip leaves once its weight is held,
+        √(F² − (m·g)²); an object whose weight exceeds ``max_force`` is not
+        lifted and stays where it is, on the floor. In a scene, the arm's hand
+        takes dynamic body ``name`` where it sits (:meth:`SpatialPhysics.grasp
+        <physplan_pybullet.spatial.SpatialPhysics.grasp>`).
+
+        :raises PhysicsError: for an unknown or frozen object, a non-positive force, or an object already linked
+            (in a scene: what ``SpatialPhysics.grasp`` refuses).
+        """
+        if self._spatial is not None:
+            self._spatial.grasp(name, max_force)
+            return
+        self._link(name, "grasp", max_force)
 
     def release(self, name: str) -> None:
-        """Let go of ``name`` where it is (nothing if it is not held)."""
+        """Put object ``name`` down where it is (its floor friction back); nothing if it is not held."""
         if self._spatial is not None:
             self._spatial.release(name)
+            return
+        self._unlink(name, "grasp")
+
+    def _link(self, name: str, kind: str, max_force: float) -> None:
+        world = self._require_world()
+        i = self._index.get(name)
+        if i is None:
+            raise PhysicsError(f"cannot {kind} {name!r}: not a movable object (movable: {', '.join(self._names)})")
+        if i in self._frozen:
+            raise PhysicsError(f"cannot {kind} {name!r}: it is frozen")
+        if not (math.isfinite(max_force) and max_force > 0):
+            raise PhysicsError(f"cannot {kind} {name!r}: the force limit must be a positive number of newtons")
+        if i in self._link_specs:
+            raise PhysicsError(f"cannot {kind} {name!r}: it is already joined to the robot")
+        (x, *_), (y, *_), _ = self._joints_now[i]
+        rx, _, ry, _ = self._robot_now
+        limit: float | None = max_force
+        if kind == "grasp":
+            weight = world.movable[i].mass * world.gravity
+            limit = math.sqrt(max_force * max_force - weight * weight) if max_force > weight else None
+        self._link_specs[i] = (kind, limit, (x - rx, y - ry))
+        self._make_link(i)
+
+    def _make_link(self, i: int) -> None:
+        """The joint of link ``i`` in the current simulation (a lifted object's friction motors go slack).
+
+        A point-to-point constraint holds the object's centre at its offset from
+        the robot's (the pivot at the object's height, so that its vertical row
+        carries nothing), free to turn about it; robot and object do not collide
+        while linked. Bullet clamps each row of the constraint on its own (a
+        box), so it may use up to √2 times the limit; :meth:`step` keeps the
+        force within the limit's circle (see :meth:`_slips`).
+        """
+        kind, limit, (dx, dy) = self._link_specs[i]
+        c = self._client
+        body = self._ids[i]
+        self._touching = True  # a linked object moves with the robot: ask for contacts
+        if kind == "grasp" and limit is not None:
+            self._lifted.add(i)
+            self._set_joint_friction(body, 0.0, 0.0, 0.0)
+        if limit is None:
+            return  # too heavy to lift: the grip holds nothing, the object stays on the floor
+        world = self._require_world()
+        rise = self._centre_z[i] - _height(world.robot.shape) / 2
+        joint = int(
+            pybullet.createConstraint(
+                self._robot,
+                1,
+                body,
+                2,
+                pybullet.JOINT_POINT2POINT,
+                [0.0, 0.0, 0.0],
+                [dx, dy, rise],
+                [0.0, 0.0, 0.0],
+                physicsClientId=c,
+            )
+        )
+        pybullet.changeConstraint(joint, maxForce=_BOX * limit, physicsClientId=c)
+        pybullet.setCollisionFilterPair(self._robot, body, 1, 2, 0, physicsClientId=c)
+        self._links[i] = (joint, limit)
+
+    def _unlink(self, name: str, kind: str) -> None:
+        self._require_world()
+        i = self._index.get(name)
+        if i is None or i not in self._link_specs or self._link_specs[i][0] != kind:
+            return
+        del self._link_specs[i]
+        c = self._client
+        body = self._ids[i]
+        link = self._links.pop(i, None)
+        if link is not None:
+            pybullet.removeConstraint(link[0], physicsClientId=c)
+            pybullet.setCollisionFilterPair(self._robot, body, 1, 2, 1, physicsClientId=c)
+        if i in self._lifted:
+            self._lifted.discard(i)
+            self._friction_split[i] = _AT_REST
+            self._set_joint_friction(body, self._push_force[i], self._push_force[i], self._push_torque[i])
 
     def render(self, width: int, height: int, *, highlight: Sequence[str] = ()) -> npt.NDArray[np.uint8]:
         """An RGB picture of the scene as it stands (:meth:`SpatialPhysics.render
@@ -595,6 +708,9 @@ class PybulletPropagator:
                 raise PhysicsError(
                     f"cannot freeze {name!r}: not a movable object (movable: {', '.join(self._names) or 'none'})"
                 ) from None
+        linked = sorted(self._names[i] for i in wanted & set(self._link_specs))
+        if linked:
+            raise PhysicsError(f"cannot freeze {', '.join(linked)}: joined to the robot")
         if wanted == self._frozen:
             return
         state = self.get_state()
@@ -695,9 +811,15 @@ class PybulletPropagator:
         joints = dict(starts)
         active, dormant = self._sort_out(joints)
         px, vx, py, vy = self._robot_now
+        # The links to the robot (their joints' forces are read after every
+        # sub-step) and the objects whose floor friction is split: all but the lifted.
+        links = self._links
+        lifted = self._lifted
+        sliding = [i for i in active if i not in lifted] if lifted else active
         # Asking Bullet for contacts after every sub-step costs more than the rest
-        # of our work: skip it when no moving body can reach anything this step.
-        query = self._touching or self._anything_within_reach(duration, hypot(fx, fy))
+        # of our work: skip it when no moving body can reach anything this step
+        # (a link can set an object going without any contact: then never).
+        query = self._touching or bool(links) or self._anything_within_reach(duration, hypot(fx, fy))
         touching = False
         distance = 0.0
         split, mass, push, spin = self._friction_split, self._mass, self._push_force, self._push_torque
@@ -710,7 +832,7 @@ class PybulletPropagator:
             # alone stops in dt; otherwise each axis first gets all of F, checked after
             # the sub-step (_project_friction): the object is *resting*.
             resting = []
-            for i in active:
+            for i in sliding:
                 along_x, along_y, _ = joints[i]
                 ux, uy = along_x[1], along_y[1]
                 speed = hypot(ux, uy)
@@ -734,16 +856,44 @@ class PybulletPropagator:
             if woken:
                 resting += woken
                 active += woken
-            # An object at rest can only be set sliding by a contact: without one in reach
-            # its friction stays within the circle.
-            if resting and query and self._project_friction(resting, after):
+                if sliding is not active:
+                    sliding += woken
+            # An object at rest can only be set sliding by a contact or a link: without
+            # one in reach its friction stays within the circle.
+            redo = bool(resting) and query and self._project_friction(resting, after)
+            slips: dict[int, tuple[float, float]] = {}
+            if links:
+                held = self._link_forces()
+                slips = self._slips(held)
+                redo = redo or bool(slips)
+            if redo:
                 self._joint_restore((px, vx, py, vy), joints)
-                control_array(robot, (0, 1), torque, forces=(fx - drag * vx, fy - drag * vy), physicsClientId=c)
+                gx, gy = fx - drag * vx, fy - drag * vy
+                for i, (sx, sy) in slips.items():
+                    # The grip slips: it transmits its limit along the force it needed, both ways.
+                    (x, *_), (y, *_), _ = joints[i]
+                    pybullet.changeConstraint(links[i][0], maxForce=0.0, physicsClientId=c)
+                    pybullet.applyExternalForce(
+                        ids[i], 2, (sx, sy, 0.0), (x, y, self._centre_z[i]), pybullet.WORLD_FRAME, physicsClientId=c
+                    )
+                    gx, gy = gx - sx, gy - sy
+                control_array(robot, (0, 1), torque, forces=(gx, gy), physicsClientId=c)
                 step_simulation(c)
                 after = {i: get_states(ids[i], _OBJECT_JOINTS, c) for i in active}
                 points = contact_points(*every_contact) if query else ()
                 if dormant:
-                    active += self._woken(points, after, dormant)
+                    woken = self._woken(points, after, dormant)
+                    active += woken
+                    if sliding is not active:
+                        sliding += woken
+                if links:
+                    for i in slips:
+                        pybullet.changeConstraint(links[i][0], maxForce=_BOX * links[i][1], physicsClientId=c)
+                    held = self._link_forces()
+                    held.update({i: (sx, sy, 0.0) for i, (sx, sy) in slips.items()})
+            if links:
+                for i, force in held.items():
+                    impulses[i] += hypot(*force) * dt
             joints.update(after)
             along_x, along_y = get_states(robot, _ROBOT_JOINTS, c)
             x, vx, y, vy = along_x[0], along_x[1], along_y[0], along_y[1]
@@ -772,6 +922,27 @@ class PybulletPropagator:
             raise PhysicsError("the simulation diverged (non-finite robot position); use a smaller substep")
         return StepLog(distance, tuple(displacements), tuple(impulses), touched_fixed)
 
+    def _link_forces(self) -> dict[int, tuple[float, float, float]]:
+        """The force [N] each link's joint exerted on its object in the last sub-step (Bullet's constraint state)."""
+        state, c = pybullet.getConstraintState, self._client
+        return {i: tuple(state(joint, c)) for i, (joint, _) in self._links.items()}
+
+    def _slips(self, held: dict[int, tuple[float, float, float]]) -> dict[int, tuple[float, float]]:
+        """The links whose joints needed more than their limit in the plane, with the force each transmits instead.
+
+        The grip (or hook) then slips, Coulomb's law as for the floor: it
+        transmits its limit along the force it needed. Bullet clamped each axis
+        to √2 times the limit, so that direction is exact unless an axis hit
+        that box.
+        """
+        slips = {}
+        for i, (fx, fy, _) in held.items():
+            limit = self._links[i][1]
+            need = math.hypot(fx, fy)
+            if need > limit * (1.0 + _CIRCLE_TOLERANCE):
+                slips[i] = (limit * fx / need, limit * fy / need)
+        return slips
+
     def _sort_out(self, joints: dict[int, Any]) -> tuple[list[int], set[int]]:
         """The moving objects a step reads after every sub-step (*active*), and the body ids of the others.
 
@@ -784,7 +955,7 @@ class PybulletPropagator:
         split, ids = self._friction_split, self._ids
         for i in self._moving:
             along_x, along_y, around_z = joints[i]
-            if along_x[1] or along_y[1] or around_z[1] or split[i] != _AT_REST:
+            if along_x[1] or along_y[1] or around_z[1] or split[i] != _AT_REST or i in self._link_specs:
                 active.append(i)
             else:
                 dormant.add(ids[i])
@@ -824,6 +995,11 @@ class PybulletPropagator:
     def world(self) -> World:
         """The world the simulation was built from."""
         return self._require_world()
+
+
+def _height(shape: Box | Disc) -> float:
+    """The height [m] of a body's box or cylinder."""
+    return shape.size_z if isinstance(shape, Box) else shape.height
 
 
 def _movable_shape(shape: Box | Disc | Polygon) -> Box | Disc:
