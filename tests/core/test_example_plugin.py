@@ -155,8 +155,9 @@ def physplan_load(path: Path) -> object:
     return physplan.load_scenario(path)
 
 
+@pytest.mark.parametrize("physics", ["pymunk", "pybullet"])
 @pytest.mark.parametrize("check", ["declaration", "problem", "missing_roles", "play_out", "determinism"])
-def test_the_pull_kind_passes_the_action_kind_kit(plugin_sandbox: object, check: str) -> None:
+def test_the_pull_kind_passes_the_action_kind_kit(plugin_sandbox: object, check: str, physics: str) -> None:
     sys.path.insert(0, str(EXAMPLE / "src"))
     try:
         import physplan_example
@@ -165,6 +166,6 @@ def test_the_pull_kind_passes_the_action_kind_kit(plugin_sandbox: object, check:
 
         sandbox = plugin_sandbox(entry_points=True)  # type: ignore[operator]
         sandbox.register(physplan_example, "example")
-        ActionKindConformance(PullKind, request=lambda: _pull_request("pymunk"), physics="pymunk").run(check)
+        ActionKindConformance(PullKind, request=lambda: _pull_request(physics), physics=physics).run(check)
     finally:
         sys.path.remove(str(EXAMPLE / "src"))

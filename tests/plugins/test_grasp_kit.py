@@ -1,4 +1,4 @@
-"""The grasp conformance kit (physplan.testing.grasping) on the bundled engines: pymunk in the plane.
+"""The grasp conformance kit (physplan.testing.grasping) on the bundled engines in the plane: pymunk and pybullet.
 
 (pybullet's checks in space run in tests/plugins/physplan_pybullet/test_spatial.py.)
 """
@@ -18,7 +18,13 @@ def _pymunk() -> object:
     return get_plugin_manager().component("propagator", "pymunk").create()
 
 
+def _pybullet() -> object:
+    pytest.importorskip("pybullet")
+    return get_plugin_manager().component("propagator", "pybullet").create()
+
+
 test_pymunk_grasps_in_the_plane = conformance_tests(_pymunk, spatial=False)
+test_pybullet_grasps_in_the_plane = conformance_tests(_pybullet, spatial=False)
 
 
 def test_a_kind_of_world_not_simulated_is_skipped() -> None:

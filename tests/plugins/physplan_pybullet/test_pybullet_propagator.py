@@ -27,7 +27,7 @@ def test_conformance(check: str) -> None:
 
 
 def test_registered_with_capabilities() -> None:
-    get_plugin_manager().component("propagator", "pybullet").require("2d", "freeze", "exact-state")
+    get_plugin_manager().component("propagator", "pybullet").require("2d", "freeze", "exact-state", "attach", "grasp")
 
 
 def test_plugin_import_does_not_import_pybullet() -> None:

@@ -1,4 +1,5 @@
-"""``track`` playing pick and place (pymunk: the propagator with ``grasp``), and the corner of pick-or-push."""
+"""``track`` playing pick and place (on both engines where it matters: both have ``grasp``), and the corner of
+pick-or-push."""
 
 from __future__ import annotations
 
@@ -64,14 +65,14 @@ def _at_m_crate(scenario: Scenario) -> tuple[float, ...]:
     return tuple(values)
 
 
-def _picked(scenario: Scenario) -> ActionOutcome:
-    outcome = _play(motion_request(scenario, GroundAction.parse(PICK), _at_m_crate(scenario)))
+def _picked(scenario: Scenario, physics: str = "pymunk") -> ActionOutcome:
+    outcome = _play(motion_request(scenario, GroundAction.parse(PICK), _at_m_crate(scenario)), physics)
     assert outcome.status is ActionStatus.SOLVED, outcome.message
     return outcome
 
 
 def _placed(scenario: Scenario, physics: str = "pymunk") -> tuple[ActionOutcome, ActionOutcome]:
-    picked = _picked(scenario)
+    picked = _picked(scenario, physics)
     request = motion_request(scenario, GroundAction.parse(PLACE), picked.end_state, held=picked.held)
     return picked, _play(request, physics)
 
@@ -184,10 +185,10 @@ def test_a_pick_stops_at_the_face_the_robot_comes_from(start: tuple[float, float
 # -- place --------------------------------------------------------------------------------------
 
 
-def test_a_light_crate_is_carried_onto_the_shelf_and_set_down_at_rest() -> None:
+def test_a_light_crate_is_carried_onto_the_shelf_and_set_down_at_rest(physics: str) -> None:
     scenario = _scenario(1)
     world = _world(scenario)
-    picked, placed = _placed(scenario)
+    picked, placed = _placed(scenario, physics)
     assert placed.status is ActionStatus.SOLVED, placed.message
     assert placed.message == ""
     assert placed.held == ()  # the kind let go
@@ -205,8 +206,8 @@ def test_a_light_crate_is_carried_onto_the_shelf_and_set_down_at_rest() -> None:
     _whole_periods(placed, 0.1)
 
 
-def test_a_crate_too_heavy_to_lift_slips_at_once_without_a_fallback() -> None:
-    _, placed = _placed(_scenario(8))
+def test_a_crate_too_heavy_to_lift_slips_at_once_without_a_fallback(physics: str) -> None:
+    _, placed = _placed(_scenario(8), physics)
     assert placed.status is ActionStatus.SLIPPED
     assert "never lifted" in placed.message
     assert "fell back" not in placed.message
@@ -287,8 +288,8 @@ def test_a_touched_wall_is_retried_with_a_larger_margin(physics: str, monkeypatc
 
 
 @pytest.mark.parametrize(("mass", "chosen"), [(1, "pick"), (8, "push")])
-def test_the_crates_mass_decides_with_every_action_tracked(mass: float, chosen: str) -> None:
-    report = physplan.run(_scenario(mass), seed=1, extra_levels=1)
+def test_the_crates_mass_decides_with_every_action_tracked(mass: float, chosen: str, physics: str) -> None:
+    report = physplan.run(_scenario(mass), seed=1, extra_levels=1, physics=physics)
     outcomes = [o for ev in report.evaluations for o in ev.outcomes]
     assert not any("fell back" in o.message for o in outcomes)
     best = report.best
@@ -299,7 +300,7 @@ def test_the_crates_mass_decides_with_every_action_tracked(mass: float, chosen: 
         assert [o.status for o in pick_plan.outcomes][2] is ActionStatus.SLIPPED
 
 
-def test_a_carried_object_keeps_clear_of_the_other_objects() -> None:
+def test_a_carried_object_keeps_clear_of_the_other_objects(physics: str) -> None:
     """three-routes with a gripper: box_c (6 kg; the grip holds 11.6 N in the plane) carried from the north-west
     past box_a. Cutting the corner of box_a's configuration-space obstacle, the held box used to clip box_a and
     slip out of the grip; the clearance prediction counts the other objects for a robot holding something."""
@@ -318,7 +319,7 @@ def test_a_carried_object_keeps_clear_of_the_other_objects() -> None:
         roles=(("robot", "robot"), ("object", "box_c"), ("to", "goal")),
         held=(Grip(object="box_c", max_force=60, offset=(0.505, 0.0)),),
     )
-    outcome = _play(request)
+    outcome = _play(request, physics)
     assert outcome.status is ActionStatus.SOLVED, outcome.message
     assert outcome.message == ""
     assert max(abs(s[o + 2]) for s in outcome.trajectory.states) < 1e-6  # never turned: nothing touched it
