@@ -31,6 +31,26 @@ Model (the same as the pymunk propagator's, so a World behaves alike in both):
   that model the world bounds are static bodies; touching a bound wall is *not*
   reported as a fixed-obstacle contact.
 - A frozen object is rebuilt as a static body (no joints to solve).
+- Links (capabilities ``attach`` and ``grasp``, the pymunk propagator's model):
+  a ``JOINT_POINT2POINT`` constraint between the robot's link and the object's
+  holds the object's centre at its offset from the robot's centre (the robot
+  never turns, so the offset is fixed; the pivot sits at the object's height,
+  so the vertical row carries nothing), free to turn about it, up to a force
+  limit; robot and object do not collide while linked. ``attach`` (a tow
+  hook) leaves the object on the floor, with its friction, and a limit of
+  ``max_force``; ``grasp`` lifts it: its friction motors go slack and the
+  limit is what the grip's friction leaves once the weight is held,
+  √(F² − (m·g)²) (a friction cone; an object whose weight exceeds F is not
+  lifted and gets no constraint: it stays on the floor). The limit is one
+  circle, as Chipmunk's pivot clamps it: Bullet clamps each of the
+  constraint's rows on its own, so the constraint may use √2 times the limit
+  per axis (the box around the circle), its force is read back after every
+  sub-step (``getConstraintState``), and when it exceeds the limit in the
+  plane the sub-step is redone from its start with the constraint slack and
+  the limit applied along that force to the object and against it to the
+  robot (the grip slips: Coulomb's law, as for the floor). The force counts
+  in the step log's ``impulses``. A linked object is always read. Links
+  survive ``set_state`` and the rebuilds of ``freeze``.
 
 Each Bullet query costs a few microseconds (it copies the server's state), so
 a step asks only for what can change: an object at rest, with its friction
