@@ -311,8 +311,9 @@ def print_rates(results: Sequence[Result]) -> None:
 
 
 @pytest.mark.slow
-def test_random_picks_and_places_track_without_fallback() -> None:
-    results = sweep(3, ["pymunk"], worlds=(("pick-or-push", ("crate.mass=1",), 1),), handled=())
+@pytest.mark.parametrize("physics", ["pymunk", "pybullet"])
+def test_random_picks_and_places_track_without_fallback(physics: str) -> None:
+    results = sweep(3, [physics], worlds=(("pick-or-push", ("crate.mass=1",), 1),), handled=())
     tracked = [r for r in results if r.feasible]
     assert {r.kind for r in tracked} >= {"move", "push", "pick", "place"}
     assert all(r.status is ActionStatus.SOLVED for r in tracked), [
