@@ -138,16 +138,22 @@ def test_bad_input_is_a_physics_error_naming_what(cache: Path) -> None:
         _make(cache).reset(other)
 
 
-def test_a_planar_world_is_still_the_planes_and_grasps_only_in_space(cache: Path) -> None:
+def test_a_planar_world_is_still_the_planes_and_grasps_in_the_plane(cache: Path) -> None:
     from physplan.testing.propagators import push_world
 
     propagator = _make(cache)
     propagator.reset(hand_scene())
     assert isinstance(propagator, Grasping)
+    with pytest.raises(PhysicsError, match="in the plane only"):
+        propagator.attach("cube", 10.0)
     propagator.reset(push_world())
     assert len(propagator.get_state()) == 10
-    with pytest.raises(PhysicsError, match="in space only"):
-        propagator.grasp("box", 10.0)
+    start = propagator.get_state()
+    propagator.grasp("box", 100.0)  # the planar grip: 5 kg lifted, carried as the robot backs off
+    propagator.step((-50.0, 0.0), 0.5)
+    end = propagator.get_state()
+    assert end[0] < start[0] - 0.1
+    assert end[4] - end[0] == pytest.approx(start[4] - start[0], abs=2e-3)
     propagator.close()
 
 
