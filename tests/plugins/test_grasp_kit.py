@@ -24,7 +24,12 @@ def _pybullet() -> object:
 
 
 test_pymunk_grasps_in_the_plane = conformance_tests(_pymunk, spatial=False)
-test_pybullet_grasps_in_the_plane = conformance_tests(_pybullet, spatial=False)
+
+
+@pytest.mark.parametrize("check", [check for check in CHECKS if check.startswith("planar")])
+def test_pybullet_grasps_in_the_plane(check: str) -> None:
+    """pybullet's planar checks (its checks in space need the arm's cache: test_spatial.py runs them)."""
+    GraspConformance(_pybullet).run(check)
 
 
 def test_a_kind_of_world_not_simulated_is_skipped() -> None:
