@@ -1,4 +1,4 @@
-"""The grasp conformance kit (physplan.testing.grasping) on the bundled engines: pymunk in the plane.
+"""The grasp conformance kit (physplan.testing.grasping) on the bundled engines in the plane: pymunk and pybullet.
 
 (pybullet's checks in space run in tests/plugins/physplan_pybullet/test_spatial.py.)
 """
@@ -18,7 +18,18 @@ def _pymunk() -> object:
     return get_plugin_manager().component("propagator", "pymunk").create()
 
 
+def _pybullet() -> object:
+    pytest.importorskip("pybullet")
+    return get_plugin_manager().component("propagator", "pybullet").create()
+
+
 test_pymunk_grasps_in_the_plane = conformance_tests(_pymunk, spatial=False)
+
+
+@pytest.mark.parametrize("check", [check for check in CHECKS if check.startswith("planar")])
+def test_pybullet_grasps_in_the_plane(check: str) -> None:
+    """pybullet's planar checks (its checks in space need the arm's cache: test_spatial.py runs them)."""
+    GraspConformance(_pybullet).run(check)
 
 
 def test_a_kind_of_world_not_simulated_is_skipped() -> None:
