@@ -93,8 +93,9 @@ def _unknown(start: StartEstimate, also: str | None = None) -> StartEstimate:
 def move_floor(request: MotionRequest, start: StartEstimate, *, speed: float, period: float) -> Floor:
     """The floor of a tracked move (see the module docs)."""
     world = request.world
-    if request.held:
-        # A carry: the robot and what it holds obey other dynamics (and a slower nominal speed); no floor.
+    if request.held or not isinstance(world, World):
+        # A carry (the robot and what it holds obey other dynamics, at a slower nominal speed) or a scene in
+        # space (not the tracker's): no floor, and nothing known of the end.
         return Floor({}, StartEstimate(state=start.state, exact=False, robot=(), moved=None))
     target = request.role("target")
     if target is None:
@@ -160,6 +161,8 @@ def push_floor(
     """
     world = request.world
     obj = request.role("object")
+    if not isinstance(world, World):
+        return Floor({}, StartEstimate(state=start.state, exact=False, robot=(), moved=None))
     if obj is None or not critical or not start.knows_pose(obj):
         return Floor({}, _unknown(start, obj))
     goal = PushGoal(world, obj, critical)
