@@ -70,14 +70,17 @@ class GraphplanStream:
             plans = solver.shortest_plan(self.horizon)
         else:
             plans = self._all(solver)
+        plans = iter(plans)
         for count, plan in enumerate(plans, start=1):
             self.status = PlanStatus.SOLVED
             yield plan
             if self.limits.max_plans is not None and count >= self.limits.max_plans:
-                if self.limits.mode == "all" and self.horizon is not None:
-                    total = solver.count(self.horizon)[0]
-                    if total > count:
-                        self.note += f"; --max-plans {count} kept the first {count} of {total} plans"
+                # One more plan is cheap to ask for (the walk is lazy); counting them all may not be (2^n).
+                if self.limits.mode == "all" and next(plans, None) is not None:
+                    self.note += (
+                        f"; --max-plans {count} kept the first {count} plans, and there are more "
+                        "('physplan plans --count' counts them)"
+                    )
                 return
 
 

@@ -246,7 +246,7 @@ def test_report_json_is_stable_and_documented() -> None:
     assert report.cost_option("mu") == 0.5
     assert data["options"]["seed"] == 1
     assert "workers" not in data["options"]
-    assert data["execution"] == {"workers": 1, "executor": None, "action_timeout": None}
+    assert data["execution"] == {"workers": 1, "executor": None, "action_timeout": None, "time_limit": None}
     assert report.to_json() == report.to_json()
     assert report.best is evaluation
 

@@ -346,11 +346,11 @@ def test_report_layout(toy: Any) -> None:
     assert set(data["components"]) == {"knowledge", "planner", "physics", "motion", "cost"}
     assert data["components"]["physics"]["name"] == "point"
     assert set(data["components"]["cost"]) == {"name", "plugin", "distribution", "version", "options"}
-    assert data["components"]["cost"]["options"] == {"mu": 0.5, "push_force": "contact"}
+    assert data["components"]["cost"]["options"] == {"mu": 0.5, "push_force": "contact", "normaliser": "max"}
     assert [c["name"] for c in data["cost"]["components"]] == ["move", "push"]
     assert data["cost"]["score"]["symbol"] == "α"
     plan = data["plans"][0]
-    assert set(plan) == {"id", "goal", "steps", "actions", "costs", "feasible", "score"}
+    assert set(plan) == {"id", "goal", "steps", "actions", "costs", "feasible", "score", "floor", "pruned"}
     assert set(plan["actions"][0]) >= {"action", "kind", "status", "costs", "applications", "end_state"}
     assert data["best"] == report.ranking.best
     # Plans are listed by (length, actions): the blocked one is plan 2.

@@ -16,10 +16,17 @@ from typing import Any
 import click
 import pytest
 from physplan.cli import cli
+from physplan.knowledge.families import family_parameters
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 QUOTED = re.compile(r"[`'\"]physplan ([a-z][a-z-]*)([^`'\"\n]*)[`'\"]")
+
+
+def _families() -> list[str]:
+    from physplan.plugin.manager import get_plugin_manager
+
+    return [component.name for component in get_plugin_manager().registry("family")]
 
 
 def _help_texts() -> dict[str, str]:
@@ -59,6 +66,10 @@ def test_every_quoted_command_line_names_real_commands_and_options() -> None:
             continue
         known = {opt for param in cli.commands[command].params for opt in (*param.opts, *param.secondary_opts)}
         known |= {"--help", "-h"}
+        if command == "generate":  # its options after FAMILY are the family's parameters (--PARAMETER: any)
+            known |= {"--PARAMETER"} | {
+                "--" + name.replace("_", "-") for family in _families() for name in family_parameters(family)
+            }
         for option in re.findall(r"(?<![\w-])(--?[a-zA-Z][\w-]*)", rest):
             if option not in known:
                 wrong.append(f"{where}: physplan {command} {option}: no such option")

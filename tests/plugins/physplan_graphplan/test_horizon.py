@@ -36,7 +36,8 @@ def test_a_given_horizon_says_what_it_cuts(tmp_path: Path) -> None:
 
 def test_max_plans_says_how_many_it_kept(tmp_path: Path) -> None:
     kept = plan_all(_mixed(tmp_path), max_plans=4)
-    assert "--max-plans 4 kept the first 4 of 16 plans" in kept.note
+    assert "--max-plans 4 kept the first 4 plans, and there are more" in kept.note
+    assert "there are more" not in plan_all(_mixed(tmp_path), max_plans=16).note
 
 
 def test_two_rooms_keeps_the_papers_horizon() -> None:

@@ -210,6 +210,12 @@ def test_default_horizon_matches_oracle(task: Task, extra: int) -> None:
     horizon = max(depths)
     while not oracle_all(task, horizon):
         horizon += 1
+    # where no action deletes what one adds (finitely many plans), it grows two levels at a time while
+    # that brings new plans: no plan is dropped silently
+    added = frozenset().union(*(op.add for op in task.ops))
+    if all(not op.delete & added for op in task.ops):
+        while len(oracle_all(task, horizon + 2)) > len(oracle_all(task, horizon)):
+            horizon += 2
     horizon += extra
     assert stream.horizon == horizon  # type: ignore[attr-defined]
     assert set(got) == oracle_all(task, horizon)

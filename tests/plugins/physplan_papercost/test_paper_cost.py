@@ -96,7 +96,11 @@ def test_registered_component_is_a_cost_model(model: PaperCost) -> None:
 
 def test_mu_is_an_option_of_the_paper_model() -> None:
     component = physplan.component("cost", "paper")
-    assert [(o.name, o.default) for o in component.options()] == [("mu", 0.5), ("push_force", "contact")]
+    assert [(o.name, o.default) for o in component.options()] == [
+        ("mu", 0.5),
+        ("push_force", "contact"),
+        ("normaliser", "max"),
+    ]
     with pytest.raises(physplan.PluginError, match=r"cost 'paper' \(plugin 'papercost'\): option mu: Input should be"):
         component.create(mu=1.5)
     with pytest.raises(physplan.PluginError, match="no option 'nu'; its options: mu, push_force"):

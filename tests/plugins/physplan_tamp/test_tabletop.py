@@ -29,7 +29,20 @@ def run(tmp_path_factory: pytest.TempPathFactory, cache: Path) -> tuple[Any, dic
     report, plot = out / "report.json", out / "plot.png"
     result = CliRunner().invoke(
         cli,
-        ["run", "tabletop", "--physics", "pybullet", "--seed", "1", "--json", str(report), "--plot", str(plot), "-q"],
+        [
+            "run",
+            "tabletop",
+            "--physics",
+            "pybullet",
+            "--seed",
+            "1",
+            "--json",
+            str(report),
+            "--details",
+            "--plot",
+            str(plot),
+            "-q",
+        ],
         env={"PHYSPLAN_CACHE_DIR": str(cache)},
     )
     return result, json.loads(report.read_text()), plot

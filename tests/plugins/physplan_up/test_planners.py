@@ -112,6 +112,7 @@ def test_physplan_run_with_up_symk_chooses_the_bundled_planners_plan() -> None:
     mine, theirs = ours.reproducible_dict(), bundled.reproducible_dict()
     for report in (mine, theirs):
         del report["components"]["planner"], report["options"]["planner"]
+        del report["search"]["horizon"]  # each planner's own note on what its horizon covers
     assert mine == theirs
 
 
