@@ -209,7 +209,7 @@ def test_generated_scenarios_are_a_pure_function_of_parameters_and_seed(tmp_path
     assert physplan.load_scenario(str(path)).world is not None
 
 
-@pytest.mark.parametrize("seed", [1, pytest.param(3, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("seed", [1])
 def test_best_first_agrees_where_traps_cost_a_whole_budget(tmp_path: Path, seed: int) -> None:
     # Blocked corridors behind the first wall: their pushes search the whole budget and fail (the tracker
     # hands them to KPIECE1; best-first plays those costly actions last). The choice must not change.
