@@ -11,6 +11,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 from physplan.models import Domain, PlanLimits, PlanStatus, Problem, TaskPlan
+from physplan.work_limits import work_limit
 
 from physplan_graphplan.extraction import Extractor, NogoodTable
 from physplan_graphplan.graph import PlanningGraph
@@ -85,6 +86,20 @@ class Solver:
             if pending:
                 k += 1
         return _Horizon(levels=max(first.values()) if first else k, first=first)
+
+    @property
+    def monotone(self) -> bool:
+        """Whether no action deletes a fact any action adds (the paper's domain: a push deletes only ``in``).
+
+        Then every action of a perfectly justified plan adds a fact that was
+        never true before it (one adding only what already holds could be
+        dropped, and nothing added is ever deleted), so plans are no longer
+        than the facts that can be added, and the number of plans is finite.
+        """
+        added = 0
+        for op in self.task.ops:
+            added |= op.add
+        return all(not op.delete & added for op in self.task.ops)
 
     def _never(self, n: int, goals: int) -> bool:
         """Whether the nogoods of levels ≥ ``n`` (the graph levelled off at ``n``) prove ``goals`` unreachable.
@@ -253,16 +268,73 @@ def decide_levels(solver: Solver, limits: PlanLimits) -> tuple[int, bool]:
 
     Without a plan (no goal alternative can ever be reached) T is the level at which that was proved.
     """
+    levels, possible, _ = decide_horizon(solver, limits)
+    return levels, possible
+
+
+def decide_horizon(solver: Solver, limits: PlanLimits) -> tuple[int, bool, str]:
+    """:func:`decide_levels` and a sentence saying which plans the horizon covers and which it cut.
+
+    The paper's rule stops at the first level where every goal alternative can
+    be extracted, which drops the longer plans to an alternative a shorter
+    plan already reaches (a corridor with two boxes behind one with one). So,
+    in a *monotone* domain (:attr:`Solver.monotone`: finitely many plans), the
+    default horizon then grows by ``limits.probe`` levels at a time while that
+    brings new plans: it stops at a level T where ALL(T + probe) = ALL(T). A
+    domain that deletes what it adds can have longer and longer plans (pick,
+    drop, pick again): its horizon stays the paper's and the note says so. A
+    given horizon is probed once, to say how many plans it cut.
+    """
     if limits.horizon is not None:
-        return limits.horizon, True
+        levels = limits.horizon
+        note = f"horizon {levels} (given)"
+        if limits.probe and solver.monotone and solver.has_plan(levels + limits.probe):
+            have, more = solver.count(levels)[0], solver.count(levels + limits.probe)[0]
+            if more > have:
+                note += (
+                    f": it cuts at least {more - have} plan{'s' if more - have > 1 else ''} of height up to "
+                    f"{levels + limits.probe} (--horizon {levels + limits.probe} or more to get them)"
+                )
+        return levels, True, note
     found = solver.horizon()
     levels = found.levels
     if not found.first:
-        return levels, False
+        return levels, False, f"no plan: no goal alternative can be reached (proved at level {levels})"
     # GraphPlan may place a producer in the same level as a consumer whose
     # precondition already held; such a plan's Foata form is one step higher,
     # so ALL(T) can be empty at the paper's T. Then T is the first level with
     # a plan (at most the length of a shortest plan, so this ends).
     while not solver.has_plan(levels):
         levels += 1
-    return levels + limits.extra_levels, True
+    paper = levels
+    note = f"horizon {levels} (the paper's rule)"
+    if limits.probe and not solver.monotone:
+        note += "; actions delete what others add, so longer plans may exist (--extra-levels K searches K more levels)"
+    elif limits.probe:
+        have = solver.count(levels)[0]
+        first = have
+        ceiling = work_limit("graph_levels").value
+        capped = False
+        while True:
+            if levels + limits.probe > ceiling:
+                capped = True  # the growth is work too: it stops at the documented limit, and says so
+                break
+            more = solver.count(levels + limits.probe)[0]
+            if more == have:
+                break
+            levels, have = levels + limits.probe, more
+        if levels > paper:
+            note = (
+                f"horizon {levels}: the paper's rule gave {paper} ({first} plans); longer plans to the same "
+                f"goals made it grow to {levels} ({have} plans)"
+            )
+        if capped:
+            note += (
+                f"; it stopped growing at the work limit of {ceiling:,} planning-graph levels, so longer plans "
+                f"may exist (raise it with {work_limit('graph_levels').variable}=N)"
+            )
+        else:
+            note += f"; no more plans up to height {levels + limits.probe} (probed)"
+    if limits.extra_levels:
+        note += f", plus {limits.extra_levels} extra level{'s' if limits.extra_levels > 1 else ''}"
+    return levels + limits.extra_levels, True, note

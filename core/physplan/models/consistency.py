@@ -108,6 +108,8 @@ def _world_problems(world: World, evaluations: Iterable[PlanEvaluation]) -> list
     for ev in evaluations:
         for step, outcome in enumerate(ev.outcomes):
             for state in (outcome.end_state, *outcome.trajectory.states):
+                if not state:
+                    continue  # not kept: a report keeps end states of the chosen plan only, unless --details
                 if len(state) != world.state_size:
                     return [
                         f"plan {ev.plan_id}, action {step + 1}: a state of {len(state)} values for {world.state_size}"

@@ -6,7 +6,7 @@ import dataclasses
 import datetime
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -31,11 +31,15 @@ from physplan.models import (
     Report,
     RunOptions,
     Scenario,
+    SearchSummary,
 )
 from physplan.models.limits import DEFAULT_SUBSTEP
 from physplan.physics.executors import InProcessExecutor, shutdown_now
-from physplan.physics.playout import PrefixTree, Progress, ProgressEvent, execute_tree
+from physplan.physics.floors import FloorChains
+from physplan.physics.lazy import LazyTree
+from physplan.physics.playout import PrefixTree, Progress, ProgressEvent
 from physplan.pipeline.provenance import collect_provenance, scenario_digest
+from physplan.pipeline.search import SearchOutcome, evaluate_plans
 from physplan.planning.plans import plan_all
 from physplan.plugin.lookup import select
 from physplan.plugin.protocols import (
@@ -192,6 +196,8 @@ class _Components:
     executor: Component[Executor] | None
     cost_model: CostModel
     schema: CostSchema
+    motion_planner: MotionPlanner
+    """Built in this process: the source of the actions' cost floors."""
 
     def infos(self, scenario: Scenario, opts: RunOptions) -> tuple[tuple[str, ComponentInfo], ...]:
         """(stage, component) as the report records them."""
@@ -219,8 +225,10 @@ def _select_components(opts: RunOptions, executor: Executor | None) -> _Componen
     probe = physics.create(**opts.options_for("propagator"))
     if isinstance(probe, Closeable):
         probe.close()
-    motion.create(**opts.options_for("motion"))
-    return _Components(planner, physics, motion, cost, executor_c, cost_model, _schema(cost, cost_model))
+    planner_object = motion.create(**opts.options_for("motion"))
+    return _Components(
+        planner, physics, motion, cost, executor_c, cost_model, _schema(cost, cost_model), planner_object
+    )
 
 
 def _physical(scenario: Scenario | str | Path, opts: RunOptions) -> Scenario:
@@ -273,7 +281,7 @@ def _check_kinds(scenario: Scenario, plans: PlanSet, components: _Components, op
     return components
 
 
-def _play(
+def _evaluate(
     scenario: Scenario,
     plans: PlanSet,
     components: _Components,
@@ -281,8 +289,8 @@ def _play(
     *,
     executor: Executor | None,
     progress: Progress | None,
-) -> PrefixTree:
-    """Every distinct prefix of the plans simulated once, on ``executor`` or one built for the run."""
+) -> tuple[SearchOutcome, LazyTree]:
+    """The plans evaluated in the run's search mode, on ``executor`` or one built for the run."""
     tree = PrefixTree(plans.plans)
     owned = executor is None
     if executor is None:
@@ -292,29 +300,133 @@ def _play(
     guard = opts.action_timeout
     if guard is None and not isinstance(executor, InProcessExecutor):
         guard = DEFAULT_ACTION_TIMEOUT
+    lazy = LazyTree(
+        scenario,
+        tree,
+        physics=components.physics.name,
+        motion=components.motion.name,
+        seed=opts.seed,
+        budget=opts.budget,
+        executor=executor,
+        slots=slots,
+        physics_options=opts.options_for("propagator"),
+        motion_options=opts.options_for("motion"),
+        guard=guard,
+        progress=progress,
+    )
+    floors = FloorChains(lazy, components.motion_planner, components.motion.label)
     try:
-        execute_tree(
-            scenario,
-            tree,
-            physics=components.physics.name,
-            motion=components.motion.name,
-            seed=opts.seed,
-            budget=opts.budget,
-            executor=executor,
-            slots=slots,
-            physics_options=opts.options_for("propagator"),
-            motion_options=opts.options_for("motion"),
-            guard=guard,
+        outcome = evaluate_plans(
+            plans.plans,
+            lazy,
+            floors,
+            model=components.cost_model,
+            schema=components.schema,
+            opts=opts,
+            label=components.cost.label,
             progress=progress,
         )
     except BaseException:
-        # An error or Ctrl-C: stop the workers instead of finishing the queue.
+        # An error: stop the workers instead of finishing the queue.
         if owned:
             shutdown_now(executor)
         raise
     if owned:
-        executor.shutdown(wait=True)
-    return tree
+        if outcome.interrupt is not None:
+            shutdown_now(executor)
+        else:
+            executor.shutdown(wait=True)
+    return outcome, lazy
+
+
+def _summary(
+    opts: RunOptions, outcome: SearchOutcome, lazy: LazyTree, ranking: Ranking, *, schema: CostSchema, horizon: str
+) -> SearchSummary:
+    """What the search did and what its verdict is worth."""
+    counts = outcome.counts
+    complete = not outcome.stopped
+    bounded = outcome.score is not None
+    best_first = opts.search == "best-first"
+    proven = complete and (not best_first or not bounded or not outcome.violations)
+    notes: list[str] = []
+    symbol = schema.score.symbol if schema.score is not None else "score"
+    if outcome.stopped:
+        open_plans = counts.get("not_reached", 0)
+        chosen = f"plan {ranking.best} is the best found so far" if ranking.best is not None else "no plan was found"
+        notes.append(
+            f"stopped: {outcome.stopped}; {chosen}, not proven: {open_plans} plan"
+            f"{'' if open_plans == 1 else 's'} were not decided"
+        )
+    if best_first and not bounded:
+        notes.append(
+            f"the cost model's {symbol} depends on every plan's played-out costs, so no bound prunes: "
+            "best-first played every plan that no nogood prunes (a cost model with a bounded ranking, "
+            "e.g. -o cost.normaliser=floor, lets it prune)"
+        )
+    if best_first and bounded and outcome.violations:
+        notes.append(
+            f"not proven: {len(outcome.violations)} action(s) measured below the floor the search assumed "
+            f"(first: {outcome.violations[0]})"
+        )
+    return SearchSummary(
+        mode=opts.search,
+        complete=complete,
+        proven=proven,
+        stopped=outcome.stopped,
+        note="; ".join(notes),
+        ranking="bounded" if bounded else "all plans",
+        plans=len(outcome.evaluations),
+        evaluated=counts.get("feasible", 0),
+        infeasible=counts.get("infeasible", 0),
+        nogood=counts.get("nogood", 0),
+        bound=counts.get("bound", 0),
+        not_reached=counts.get("not_reached", 0),
+        actions=len(lazy.tree),
+        played=lazy.played,
+        shared=lazy.shared,
+        propagations=lazy.propagations,
+        floor_violations=tuple(outcome.violations),
+        floor_margins=tuple(sorted(outcome.margins.items())),
+        horizon=horizon,
+        record=tuple(outcome.record),
+        normalisers=() if outcome.score is None else outcome.score.normalisers,
+    )
+
+
+def _check_incumbent(
+    opts: RunOptions, outcome: SearchOutcome, ranking: Ranking, scored: tuple[PlanEvaluation, ...], label: str
+) -> None:
+    """A bounded ranking must choose the plan its own linear score makes the best (up to rounding).
+
+    :raises ComponentError: when the model's choice scores clearly worse than the search's incumbent.
+    """
+    score = outcome.score
+    if opts.search != "best-first" or score is None or outcome.stopped or ranking.best == outcome.incumbent:
+        return
+    by_id = {ev.plan_id: ev for ev in scored}
+    if ranking.best is None or outcome.incumbent is None:
+        raise ComponentError(f"{label} chose plan {ranking.best}; the search's best plan is {outcome.incumbent}")
+    chosen = score(by_id[ranking.best].totals.as_dict())
+    best = score(by_id[outcome.incumbent].totals.as_dict())
+    if chosen > best + 1e-9 * max(1.0, abs(best)):
+        raise ComponentError(
+            f"{label} chose plan {ranking.best} (score {chosen:.6g}), but its own linear score makes plan "
+            f"{outcome.incumbent} the best ({best:.6g}): a BoundedRanking must rank by the score it declares"
+        )
+
+
+def _with_pruning(ranking: Ranking, evaluations: tuple[PlanEvaluation, ...]) -> Ranking:
+    """``ranking`` with each pruned plan's reason its pruning (the model saw it only as not feasible)."""
+    pruned = {ev.plan_id: ev.pruned for ev in evaluations if ev.pruned is not None}
+    if not pruned:
+        return ranking
+    reasons = tuple(
+        sorted(
+            [(plan_id, why) for plan_id, why in ranking.reasons if plan_id not in pruned]
+            + [(plan_id, why) for plan_id, why in pruned.items() if why is not None]
+        )
+    )
+    return ranking.model_copy(update={"reasons": reasons})
 
 
 def run_with_scenario(
@@ -324,9 +436,15 @@ def run_with_scenario(
     *,
     progress: Progress | None = None,
     executor: Executor | None = None,
+    on_stop: Callable[[RunResult], None] | None = None,
     **fields: Any,
 ) -> RunResult:
-    """:func:`run`, also handing back the loaded scenario."""
+    """:func:`run`, also handing back the loaded scenario.
+
+    :param on_stop: when Ctrl-C or a signal stops the evaluation, called with the result of what was
+        finished (its report marked incomplete, ``search.stopped`` saying why) before the interruption
+        is raised again: the command line writes that report.
+    """
     opts = run_options(options, **fields)
     started = datetime.datetime.now(datetime.UTC)
     clock = _Clock(progress)
@@ -367,18 +485,23 @@ def run_with_scenario(
         timings = tuple(clock.total().items())
         return RunResult(scenario, report.model_copy(update={"timings": timings, "message": message}))
     clock.enter("motion planning")
-    tree = _play(scenario, plans, components, opts, executor=executor, progress=progress)
+    outcome, lazy = _evaluate(scenario, plans, components, opts, executor=executor, progress=progress)
     clock.enter("costs")
     label = components.cost.label
-    evaluations = [
-        price_plan(plan_id, plan, tree.outcomes(i), components.cost_model, components.schema, label=label)
-        for i, (plan_id, plan) in enumerate(enumerate(plans.plans, start=1))
-    ]
-    ranking, scored = rank_plans(components.cost_model, components.schema, evaluations, label=label)
+    ranking, scored = rank_plans(components.cost_model, components.schema, outcome.evaluations, label=label)
+    ranking = _with_pruning(ranking, scored)
+    _check_incumbent(opts, outcome, ranking, scored, label)
+    summary = _summary(opts, outcome, lazy, ranking, schema=components.schema, horizon=plans.note)
     timings = tuple(clock.total().items())
-    return RunResult(
-        scenario, report.model_copy(update={"evaluations": scored, "ranking": ranking, "timings": timings})
+    result = RunResult(
+        scenario,
+        report.model_copy(update={"evaluations": scored, "ranking": ranking, "timings": timings, "search": summary}),
     )
+    if outcome.interrupt is not None:
+        if on_stop is not None:
+            on_stop(result)
+        raise outcome.interrupt
+    return result
 
 
 def reprice(report: Report, *, cost: str | None = None, **cost_options: Any) -> Report:
@@ -386,6 +509,9 @@ def reprice(report: Report, *, cost: str | None = None, **cost_options: Any) -> 
 
     For instance every μ of a study from one run: ``reprice(report, mu=0.8)``.
     The new options are merged over the report's; ``cost`` picks another cost model.
+    Plans a best-first run pruned stay pruned (with their reasons): their bounds
+    were taken under the report's own ranking, so a re-priced best-first report
+    ranks only the plans it played out; run again for an exact verdict.
     """
     cost_c = select("cost", cost or report.component("cost").name)
     merged = dict(report.component("cost").options) if cost is None else {}
@@ -394,9 +520,13 @@ def reprice(report: Report, *, cost: str | None = None, **cost_options: Any) -> 
     model = cost_c.create(**merged)
     schema = _schema(cost_c, model)
     evaluations: list[PlanEvaluation] = [
-        price_plan(ev.plan_id, ev.plan, ev.outcomes, model, schema, label=cost_c.label) for ev in report.evaluations
+        price_plan(ev.plan_id, ev.plan, ev.outcomes, model, schema, label=cost_c.label).model_copy(
+            update={"floor": ev.floor, "pruned": ev.pruned}
+        )
+        for ev in report.evaluations
     ]
     ranking, scored = rank_plans(model, schema, evaluations, label=cost_c.label)
+    ranking = _with_pruning(ranking, scored)
     components = tuple((stage, _info(cost_c, merged) if stage == "cost" else info) for stage, info in report.components)
     return report.model_copy(
         update={"options": opts, "components": components, "cost": schema, "evaluations": scored, "ranking": ranking}
