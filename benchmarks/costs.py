@@ -20,7 +20,7 @@ then the same runs on ``balanced-rooms`` with the default heavy box C and with
 ``--set box_c.mass=1``: which plan is chosen (light: plan 1, the short route that pushes
 box C; heavy: plan 2, the detour);
 
-then ``pick-or-push`` (``--extra-levels 1``, so that the horizon holds both plans) with the crate at
+then ``pick-or-push`` (the scenario asks for one extra level, so that the horizon holds both plans) with the crate at
 1, 4 and 8 kg, on every engine that offers ``grasp``: per mass and seed, the plan chosen, each plan's
 C_p, C_m and α (or the status that made it infeasible) and the actions that fell back to kpiece1, and
 per mass how often each plan was chosen. ``--only pick-or-push`` runs just that part.
@@ -225,7 +225,7 @@ class PickOrPush:
 def measure_pick_or_push(physics: str, mass: float, seed: int, motion: str = "track") -> PickOrPush:
     """Run pick-or-push with the crate at ``mass`` [kg] once and keep what the table needs."""
     scenario = physplan.load_scenario("pick-or-push", overrides=[f"crate.mass={mass:g}"])
-    report = physplan.run(scenario, physics=physics, motion=motion, seed=seed, extra_levels=1)
+    report = physplan.run(scenario, physics=physics, motion=motion, seed=seed)
     plans: dict[str, tuple[float | None, float | None, float | None, str]] = {}
     names: dict[int, str] = {}
     for ev in report.evaluations:
@@ -291,7 +291,7 @@ def run_pick_or_push(seeds: Sequence[int], engines: Sequence[str], motions: Sequ
             print(f"pick-or-push: propagator {name!r} does not offer grasp (pick and place); skipped")
     for motion in motions:
         print(
-            f"pick-or-push --extra-levels 1, motion {motion}, seeds {', '.join(map(str, seeds))}, cost paper (μ = 0.5)"
+            f"pick-or-push, motion {motion}, seeds {', '.join(map(str, seeds))}, cost paper (μ = 0.5)"
         )
         print_pick_or_push(
             measure_pick_or_push(physics, mass, seed, motion)

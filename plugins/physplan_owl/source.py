@@ -8,7 +8,7 @@ from pathlib import Path
 
 from physplan.errors import ScenarioError, ScenarioValidationError
 from physplan.models import Override, Problem, Scenario
-from rdflib import OWL, RDF, RDFS
+from rdflib import OWL, RDF, RDFS, Literal, URIRef
 
 from physplan_owl.checks import check_world
 from physplan_owl.issues import Issue
@@ -32,6 +32,13 @@ class Reading:
     graph: LoadedGraph | None = None
     applied: dict[tuple[str, str], str] = field(default_factory=dict)
     """(individual, ``pp:property``) → the override that set it, as written."""
+
+
+def _short(node: object) -> str:
+    """A header's name as the user wrote it: its IRI's last segment (or the IRI)."""
+    text = str(node)
+    tail = text.rstrip("/#").rsplit("/", 1)[-1] if isinstance(node, URIRef) else text
+    return tail or text
 
 
 def _scenario_id(path: Path) -> str:
@@ -117,11 +124,22 @@ def _read(path: Path, loaded: LoadedGraph, source: str | None) -> Reading:
         return Reading(None, unknown, loaded)
     scenario_id = _scenario_id(path)
     description = ""
+    extra_levels = 0
     for onto in loaded.user.subjects(RDF.type, OWL.Ontology):
         comment = loaded.user.value(onto, RDFS.comment)
-        if comment is not None:
+        if comment is not None and not description:
             description = " ".join(str(comment).split())
-            break
+        for levels in loaded.user.objects(onto, PP.extraLevels):
+            value = levels.toPython() if isinstance(levels, Literal) else None
+            if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 1000 or extra_levels:
+                issue = Issue(
+                    _short(onto),
+                    f"pp:extraLevels must be one integer 0..1000 (planning levels beyond the default horizon), "
+                    f"got {str(levels)!r}",
+                    prop="pp:extraLevels",
+                )
+                return Reading(None, [issue], loaded)
+            extra_levels = value
     try:
         problem = Problem(
             name=scenario_id, domain=domain.name, objects=tuple(objects), init=tuple(init), goal=tuple(goal) or ((),)
@@ -134,6 +152,7 @@ def _read(path: Path, loaded: LoadedGraph, source: str | None) -> Reading:
             domain=domain,
             problem=problem,
             description=description,
+            extra_levels=extra_levels,
         )
     except ValueError as exc:
         return Reading(None, [Issue("problem", str(exc).splitlines()[0])], loaded)

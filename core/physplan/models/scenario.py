@@ -43,6 +43,14 @@ class Scenario(FrozenModel):
     domain: Domain = Field(description="action schemas")
     problem: Problem = Field(description="objects, initial facts, goal alternatives")
     description: str = Field("", description="one-line human description")
+    extra_levels: int = Field(
+        0,
+        ge=0,
+        le=1000,
+        description="task-planning levels the scenario asks beyond the planner's default horizon (its author "
+        "knows a longer plan is worth weighing: picking is one action more than pushing); --extra-levels or "
+        "--horizon given on a run replaces it",
+    )
     overrides: tuple[Override, ...] = Field((), description="the what-if overrides applied when it was read")
 
     def __repr__(self) -> str:

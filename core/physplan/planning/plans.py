@@ -51,6 +51,13 @@ def required_features(scenario: Scenario) -> set[str]:
     return needed
 
 
+def _levels(scenario: Scenario, horizon: int | None, extra_levels: int) -> int:
+    """The extra levels a request gets: those given, else those the scenario asks (none with a horizon)."""
+    if horizon is not None or extra_levels:
+        return extra_levels
+    return scenario.extra_levels
+
+
 def plan_all(
     scenario: Scenario,
     planner: str | None = None,
@@ -64,7 +71,8 @@ def plan_all(
 
     :param planner: task planner name (default ``graphplan``).
     :param horizon: number of levels; None uses the planner's default rule.
-    :param extra_levels: levels added to the default horizon.
+    :param extra_levels: levels added to the default horizon; 0: the scenario's own
+        :attr:`~physplan.Scenario.extra_levels`.
     :param max_plans: stop after this many plans.
     :param mode: ``"all"`` or ``"shortest"``.
     :raises ComponentNotFound: for an unknown planner.
@@ -73,11 +81,14 @@ def plan_all(
     # Any planner can give one plan ("shortest" mode); only an all-plans planner gives them all.
     needed = required_features(scenario) | ({"all-plans"} if mode == "all" else set())
     component = select("planner", planner, needs=needed, purpose=f"scenario {scenario.id!r}")
-    limits = bounded_limits(horizon=horizon, extra_levels=extra_levels, max_plans=max_plans, mode=mode)
+    extra = _levels(scenario, horizon, extra_levels)
+    limits = bounded_limits(horizon=horizon, extra_levels=extra, max_plans=max_plans, mode=mode)
     stream = component.create().plans(scenario.domain, scenario.problem, limits)
     plans: list[TaskPlan] = list(stream)
     status = PlanStatus.SOLVED if plans else PlanStatus.UNSOLVABLE
     note = getattr(stream, "note", "")  # a planner may say which plans its horizon covers
+    if isinstance(note, str) and note and extra and not extra_levels:
+        note += " (asked by the scenario: pp:extraLevels)"
     return PlanSet(
         status=status,
         horizon=stream.horizon,
@@ -108,7 +119,7 @@ def planning_graph_dot(
     planner_object = component.create()
     if not isinstance(planner_object, GraphPlanner):
         raise ComponentError(f"{component.label} declares graph but has no graph_dot(...)")
-    limits = bounded_limits(horizon=horizon, extra_levels=extra_levels)
+    limits = bounded_limits(horizon=horizon, extra_levels=_levels(scenario, horizon, extra_levels))
     return planner_object.graph_dot(scenario.domain, scenario.problem, limits, noops=noops, mutexes=mutexes)
 
 
@@ -125,5 +136,5 @@ def count_plans(
     planner_object = component.create()
     if not isinstance(planner_object, CountingPlanner):
         raise ComponentError(f"{component.label} declares count but has no count(...)")
-    limits = bounded_limits(horizon=horizon, extra_levels=extra_levels)
+    limits = bounded_limits(horizon=horizon, extra_levels=_levels(scenario, horizon, extra_levels))
     return planner_object.count(scenario.domain, scenario.problem, limits), component.name

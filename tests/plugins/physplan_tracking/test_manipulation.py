@@ -289,7 +289,7 @@ def test_a_touched_wall_is_retried_with_a_larger_margin(physics: str, monkeypatc
 
 @pytest.mark.parametrize(("mass", "chosen"), [(1, "pick"), (8, "push")])
 def test_the_crates_mass_decides_with_every_action_tracked(mass: float, chosen: str, physics: str) -> None:
-    report = physplan.run(_scenario(mass), seed=1, extra_levels=1, physics=physics)
+    report = physplan.run(_scenario(mass), seed=1, physics=physics)
     outcomes = [o for ev in report.evaluations for o in ev.outcomes]
     assert not any("fell back" in o.message for o in outcomes)
     best = report.best
