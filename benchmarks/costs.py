@@ -290,9 +290,7 @@ def run_pick_or_push(seeds: Sequence[int], engines: Sequence[str], motions: Sequ
         if name not in able:
             print(f"pick-or-push: propagator {name!r} does not offer grasp (pick and place); skipped")
     for motion in motions:
-        print(
-            f"pick-or-push, motion {motion}, seeds {', '.join(map(str, seeds))}, cost paper (μ = 0.5)"
-        )
+        print(f"pick-or-push, motion {motion}, seeds {', '.join(map(str, seeds))}, cost paper (μ = 0.5)")
         print_pick_or_push(
             measure_pick_or_push(physics, mass, seed, motion)
             for physics in able
