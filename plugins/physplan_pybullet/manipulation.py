@@ -63,7 +63,7 @@ from physplan_pybullet.arm.playout import JointTrajectory
 from physplan_pybullet.arm.poses import Pose
 from physplan_pybullet.arm.tasks import Budget, Region, Result, Status, Surface, pick, place
 from physplan_pybullet.arm.workcell import Workcell
-from physplan_pybullet.engine import pybullet
+from physplan_pybullet.engine import pybullet, stepping_timed
 from physplan_pybullet.spatial import SpatialPhysics
 
 __all__ = ["GRASP_ANGLES", "POINT_TOLERANCE", "STATUSES", "ArmPlanner", "placement_target"]
@@ -238,7 +238,15 @@ class ArmPlanner:
         )
 
     def solve(self, request: MotionRequest, problem: MotionProblem, propagator: Propagator) -> ActionOutcome:
-        """Pick or place as ``problem`` asks, on the propagator's scene; never raises for a failure in physics."""
+        """Pick or place as ``problem`` asks, on the propagator's scene; never raises for a failure in physics.
+
+        The arm's play-outs step Bullet directly: that stepping is counted as
+        the core's physics time (:func:`~physplan_pybullet.engine.stepping_timed`).
+        """
+        with stepping_timed():
+            return self._solve(request, problem, propagator)
+
+    def _solve(self, request: MotionRequest, problem: MotionProblem, propagator: Propagator) -> ActionOutcome:
         from physplan_pybullet.propagator import PybulletPropagator
 
         if not isinstance(problem, ManipulationProblem):

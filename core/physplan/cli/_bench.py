@@ -10,16 +10,20 @@ import click
 from rich.console import Console
 
 from physplan.cli import cli
+from physplan.errors import PhysplanError
 from physplan.knowledge.load import resolve_scenario
 from physplan.pipeline.bench import (
+    Problem,
     check_output_paths,
     convert_to_database,
     parse_names,
     parse_seeds,
     run_benchmark,
+    summarise,
+    summary_text,
     write_log,
+    write_summary,
 )
-from physplan.plugin.defaults import default_component
 
 
 def _seeds(ctx: click.Context, param: click.Parameter, value: str) -> tuple[int, ...]:
@@ -58,9 +62,17 @@ def _runs_bar(console: Console) -> Iterator[Callable[[int, int, str], None] | No
 
 
 @cli.command("bench")
-@click.argument("scenario")
-@click.option("--motion", callback=_names, help="Motion planners, comma-separated (default: track).")
-@click.option("--physics", callback=_names, help="Physics engines, comma-separated (default: pymunk).")
+@click.argument("scenarios", nargs=-1, required=True, metavar="SCENARIO...")
+@click.option(
+    "--motion",
+    callback=_names,
+    help="Motion planners, comma-separated (default: each problem's, as physplan run picks it: track; the arm's).",
+)
+@click.option(
+    "--physics",
+    callback=_names,
+    help="Physics engines, comma-separated (default: each problem's, as physplan run picks it: pymunk; pybullet).",
+)
 @click.option("--seeds", default="1-10", show_default=True, callback=_seeds, help="Seeds: 1-20, 1,4,9 or 1-3,7.")
 @click.option("--out", "out", required=True, type=click.Path(path_type=Path), help="The OMPL benchmark log to write.")
 @click.option("--db", "database", type=click.Path(path_type=Path), help="Also write Planner Arena's SQLite database.")
@@ -70,9 +82,26 @@ def _runs_bar(console: Console) -> Iterator[Callable[[int, int, str], None] | No
 )
 @click.option("--planner", default=None, help="Task planner (default: graphplan).")
 @click.option("--cost", default=None, help="Cost model (default: paper).")
+@click.option(
+    "--max-plans", type=click.IntRange(min=1), metavar="N", help="Evaluate at most N task plans per run (the first)."
+)
+@click.option(
+    "--pddl",
+    multiple=True,
+    metavar="FILE",
+    help="The PDDL domain and problem of a scene whose task is not laid out beside it (give it twice; "
+    "one SCENARIO only).",
+)
+@click.option("--meshes", metavar="DIR", help="The folder of the scene's meshes (one SCENARIO only).")
+@click.option(
+    "--summary",
+    "summary_file",
+    type=click.Path(path_type=Path),
+    help="Also write the printed summary, one row per configuration, as JSON.",
+)
 @click.option("--force", is_flag=True, help="Overwrite existing output files.")
 def bench_command(
-    scenario: str,
+    scenarios: tuple[str, ...],
     *,
     motion: tuple[str, ...] | None,
     physics: tuple[str, ...] | None,
@@ -83,33 +112,58 @@ def bench_command(
     mu: float | None,
     planner: str | None,
     cost: str | None,
+    max_plans: int | None,
+    pddl: tuple[str, ...],
+    meshes: str | None,
+    summary_file: Path | None,
     force: bool,
 ) -> None:
-    """Run SCENARIO for every motion planner x physics engine x seed and write OMPL's benchmark log.
+    """Run every SCENARIO for every motion planner x physics engine x seed and write OMPL's benchmark log.
 
-    One experiment, one planner configuration per motion planner and engine,
-    one run per seed. --db converts the log with OMPL's own
-    ompl_benchmark_statistics into the database Planner Arena reads.
+    Each SCENARIO is a bundled name, a scenario file or a TAMP benchmark scene
+    (SCENE.xml, its PDDL files found beside it as 'physplan run' finds them;
+    --pddl and --meshes name them for a single scene). One experiment; one
+    planner configuration per problem, motion planner and engine
+    (PROBLEM:MOTION+PHYSICS, or MOTION+PHYSICS for a single problem); one run
+    per seed. Prints per configuration the success rate with its 95 % Wilson
+    interval, the mean time split into task planning, motion planning and
+    physics, the motion-planner calls, and the solved runs' plan length and
+    costs. --db converts the log with OMPL's own ompl_benchmark_statistics
+    into the database Planner Arena reads.
     """
-    source = resolve_scenario(scenario)
-    check_output_paths(out, database, inputs=[source], force=force)  # before the long part
-    motions = motion or (default_component("motion"),)
-    engines = physics or (default_component("propagator"),)
+    if (pddl or meshes is not None) and len(scenarios) != 1:
+        raise PhysplanError(f"--pddl and --meshes name the task files of one scene; {len(scenarios)} were given")
+    if pddl and len(pddl) != 2:
+        raise PhysplanError(f"--pddl takes a domain and a problem file, got {len(pddl)} file(s)")
+    sources = [resolve_scenario(name) for name in scenarios]
+    check_output_paths(out, database, inputs=[*sources, *map(Path, pddl)], force=force)  # before the long part
+    if summary_file is not None:
+        check_output_paths(summary_file, None, inputs=[*sources, out, *([database] if database else [])], force=force)
+    problems = [
+        Problem(source if Path(name).exists() else name, pddl=(pddl[0], pddl[1]) if pddl else (), meshes=meshes)
+        for name, source in zip(scenarios, sources, strict=True)
+    ]
     with _runs_bar(Console(stderr=True)) as progress:
         result = run_benchmark(
-            source if Path(scenario).exists() else scenario,
-            motion=motions,
-            physics=engines,
+            problems,
+            motion=motion or (),  # none named: each problem's default (a scene in space takes the arm's)
+            physics=physics or (),
             seeds=seeds,
             budget=budget,
             mu=mu,
             planner=planner,
             cost=cost,
+            max_plans=max_plans,
             progress=progress,
         )
     write_log(result, out)
+    rows = summarise(result)
+    click.echo(summary_text(rows), nl=False)
     runs = sum(len(c.runs) for c in result.configs)
     click.echo(f"wrote {out}: {len(result.configs)} planner configurations, {runs} runs ({result.total_time:.1f} s)")
+    if summary_file is not None:
+        write_summary(rows, summary_file)
+        click.echo(f"wrote {summary_file}")
     if database is not None:
         convert_to_database(out, database)
         click.echo(f"wrote {database} with ompl_benchmark_statistics (open it in Planner Arena)")

@@ -200,6 +200,17 @@ class ActionOutcome(FrozenModel):
     end_state: tuple[Finite, ...] = Field(description="world state after the action (start of the next)")
     propagations: int = Field(0, ge=0, description="propagator calls spent")
     planning_time: Finite = Field(0.0, ge=0, description="wall time [s] (not part of reproducible output)")
+    physics_time: Finite = Field(
+        0.0,
+        ge=0,
+        description="wall time [s] the play-out spent simulating, inside the propagator's calls "
+        "(measured by the core; not part of reproducible output)",
+    )
+    planner_called: bool = Field(
+        False,
+        description="whether the core called the motion planner for it (False: no motion, skipped, "
+        "or decided by its kind without planning)",
+    )
     object: str | None = Field(None, description="the object the action manipulates (pushed, pulled...), if any")
     object_index: int | None = Field(
         None,

@@ -115,7 +115,11 @@ class Report(FrozenModel):
     world: AnyWorld | None = Field(None, description="the physical world the plans were played out in")
     evaluations: tuple[PlanEvaluation, ...] = Field(description="every plan with its evaluation")
     ranking: Ranking = Field(description="the order of the plans and the chosen one")
-    timings: tuple[tuple[str, Finite], ...] = Field((), description="(phase, wall time [s])")
+    timings: tuple[tuple[str, Finite], ...] = Field(
+        (),
+        description="(phase, wall time [s]): setup, knowledge, task planning, motion planning, costs, total; "
+        "and physics, the part of motion planning spent inside the propagator's calls (summed over workers)",
+    )
     message: str = Field("", description="why no plan was evaluated (no task plan reaches the goal), for people")
     provenance: Provenance = Field(Provenance(), description="machine, software and start time of the run")
 
@@ -450,7 +454,9 @@ class ReportFile(_FileModel):
     scores: dict[str, Finite | None] = Field(description="plan id → the ranking score; null for an infeasible plan")
     reasons: dict[str, str] = Field(description="plan id → why it lost or failed")
     message: str = Field(description="why no plan was evaluated; '' otherwise")
-    timings: dict[str, Finite] = Field(description="wall time per phase [s]")
+    timings: dict[str, Finite] = Field(
+        description="wall time per phase [s]; 'physics' is the part of 'motion planning' spent simulating"
+    )
     provenance: ProvenanceEntry = Field(description="machine, software versions and start time")
 
     def to_report(self) -> Report:

@@ -58,6 +58,7 @@ from physplan.models import (
     Scene,
     TaskPlan,
 )
+from physplan.physics.clock import measure, timed_propagator
 from physplan.plugin.protocols import ActionKind, Attaching, Closeable, Executor, Grasping, MotionPlanner, Propagator
 from physplan.plugin.registry import Component
 
@@ -180,7 +181,28 @@ def play_action(
     if not isinstance(problem, MotionProblem):
         raise ComponentError(f"{kind_label} posed a {type(problem).__name__} for {request.action}, not a MotionProblem")
     problem = _with_held(request, problem)
-    propagator = physics.create(**dict(physics_options or {}))
+    with measure() as simulated:
+        outcome = _play(
+            kind, request, problem, physics=physics, motion=motion, physics_options=physics_options,
+            motion_options=motion_options, kind_label=kind_label,
+        )  # fmt: skip
+    outcome = outcome.model_copy(update={"physics_time": simulated.seconds, "planner_called": True})
+    return with_terms(kind, outcome, request, kind_label)
+
+
+def _play(
+    kind: ActionKind,
+    request: MotionRequest,
+    problem: MotionProblem,
+    *,
+    physics: Component[Propagator],
+    motion: Component[MotionPlanner],
+    physics_options: Mapping[str, Any] | None,
+    motion_options: Mapping[str, Any] | None,
+    kind_label: str,
+) -> ActionOutcome:
+    """Prepare a fresh propagator (its calls timed as physics), let the planner solve, let the kind check."""
+    propagator = timed_propagator(physics.create(**dict(physics_options or {})))
     planner = motion.create(**dict(motion_options or {}))
     try:
         _prepare(propagator, physics.label, request, problem)
@@ -212,7 +234,7 @@ def play_action(
     finally:
         if isinstance(propagator, Closeable):
             propagator.close()
-    return with_terms(kind, outcome, request, kind_label)
+    return outcome
 
 
 def _guarded(label: str, doing: str, call: Callable[[], T]) -> T:

@@ -1,10 +1,17 @@
 """Benchmarks in OMPL's format: physplan runs as an OMPL benchmark log, and its database for Planner Arena.
 
-One benchmark is one *experiment* (a scenario); each motion planner × physics
-engine is one *planner configuration*; each seed is one *run* of
+One benchmark is one *experiment*: a set of problems (scenarios: bundled
+names, scenario files, TAMP benchmark scenes with their PDDL files); each
+problem × motion planner × physics engine is one *planner configuration*
+(``hanoi3:rrtconnect+pybullet``; with one problem just ``rrtconnect+pybullet``),
+so Planner Arena plots the problems side by side; each seed is one *run* of
 :func:`physplan.run`. A run's properties are what :func:`run_measures` reads
-from its :class:`~physplan.Report` (time, solved, propagations, the chosen
-plan's costs and α, every plan's α, the chosen plan). The log is the text
+from its :class:`~physplan.Report` (time and its split into task planning,
+motion planning and physics, solved, propagations, motion-planner calls, the
+chosen plan's length, costs and α, every plan's α, the chosen plan), and
+:func:`summarise` turns them into one row per configuration: the success rate
+with its 95 % Wilson interval and the means the TAMP literature compares
+(:func:`summary_text` prints them). The log is the text
 format OMPL's ``ompl::tools::Benchmark`` writes, so OMPL's own
 ``ompl_benchmark_statistics`` (shipped by the ``ompl`` wheel) turns it into
 the SQLite database that Planner Arena (plannerarena.org) reads, with the
@@ -16,6 +23,8 @@ rename): an interrupted benchmark leaves the previous files as they were.
 
 from __future__ import annotations
 
+import dataclasses
+import json
 import math
 import os
 import platform
@@ -31,22 +40,31 @@ from pathlib import Path
 
 from physplan.errors import PhysplanError, PlanningError
 from physplan.knowledge.load import load_scenario
-from physplan.models import Report, Scenario
+from physplan.models import ActionStatus, Report, Scenario
+from physplan.pipeline.intervals import wilson_interval
 from physplan.pipeline.run import run
 from physplan.plugin.lookup import select
 
 __all__ = [
     "Benchmark",
+    "ConfigSummary",
     "Measure",
     "PlannerConfig",
+    "Problem",
     "check_output_paths",
     "convert_to_database",
     "log_text",
+    "motion_planner_calls",
     "parse_names",
     "parse_seeds",
     "run_benchmark",
     "run_measures",
+    "summarise",
+    "summary_json",
+    "summary_text",
+    "time_split",
     "write_log",
+    "write_summary",
 ]
 
 MAX_SEEDS = 100_000
@@ -62,12 +80,49 @@ class Measure:
     value: float | int | bool | str | None
 
 
+def time_split(report: Report) -> tuple[float, float, float, float]:
+    """``(total, task planning, motion planning, physics)`` wall times [s] of a run, from its ``timings``.
+
+    Motion planning is the playing-out stage's time less the physics in it
+    (the time spent inside the propagator's calls, ``timings["physics"]``);
+    the three parts never add up to more than the total (setup, reading the
+    scenario and pricing are the rest). A run whose task planner found no plan
+    has no motion planning nor physics (0).
+    """
+    timings = dict(report.timings)
+    total = timings.get("total", math.nan)
+    task = timings.get("task planning", 0.0)
+    playing = timings.get("motion planning", 0.0)
+    physics = min(timings.get("physics", 0.0), playing)  # with workers, physics is summed over them
+    return total, task, playing - physics, physics
+
+
+def motion_planner_calls(report: Report) -> int:
+    """How many times the core called the motion planner in the run: once per distinct action prefix it played.
+
+    Plans that share a prefix share its play-out, so it counts once; skipped
+    actions, actions without motion and actions their kind decided without
+    planning (``too-heavy``) count none.
+    """
+    called: set[tuple[str, ...]] = set()
+    for ev in report.evaluations:
+        prefix: tuple[str, ...] = ()
+        for outcome in ev.outcomes:
+            prefix = (*prefix, str(outcome.action))
+            if outcome.planner_called and outcome.status is not ActionStatus.SKIPPED:
+                called.add(prefix)
+    return len(called)
+
+
 def run_measures(report: Report) -> list[Measure]:
     """The numbers a benchmark records for one run: everything it knows comes from here.
 
-    ``time`` is the run's wall time [s]; ``solved`` whether a feasible plan was
-    chosen; ``propagations`` the propagator calls of every action of every
-    plan; then, for the chosen plan, one ``NAME cost`` per component the cost
+    ``time`` is the run's wall time [s], split (:func:`time_split`) into
+    ``task planning time``, ``motion planning time`` and ``physics time``;
+    ``solved`` whether a feasible plan was chosen; ``propagations`` the
+    propagator calls of every action of every plan; ``motion planner calls``
+    (:func:`motion_planner_calls`); ``plan length`` the chosen plan's number of
+    actions; then, for the chosen plan, one ``NAME cost`` per component the cost
     model declares (the paper's: ``move cost`` [N·m·s], ``push cost`` [J/s])
     and its score under the score's name (the paper's ``alpha``); ``plan N
     alpha`` each plan's score (empty when infeasible); ``chosen plan`` its id
@@ -79,44 +134,76 @@ def run_measures(report: Report) -> list[Measure]:
         Measure(f"{component.name} cost", "REAL", None if best is None else best.total(component.name))
         for component in report.cost.components
     ]
+    total, task, motion, physics = time_split(report)
     measures = [
-        Measure("time", "REAL", dict(report.timings).get("total", math.nan)),
+        Measure("time", "REAL", total),
+        Measure("task planning time", "REAL", task),
+        Measure("motion planning time", "REAL", motion),
+        Measure("physics time", "REAL", physics),
         Measure("solved", "BOOLEAN", best is not None),
         Measure(
             "propagations",
             "INTEGER",
             sum(outcome.propagations for ev in report.evaluations for outcome in ev.outcomes),
         ),
+        Measure("motion planner calls", "INTEGER", motion_planner_calls(report)),
         Measure("plans", "INTEGER", len(report.evaluations)),
         Measure("feasible plans", "INTEGER", sum(1 for ev in report.evaluations if ev.feasible)),
+        Measure("plan length", "INTEGER", None if best is None else len(best.plan.actions)),
         *costs,
         Measure("chosen plan", "INTEGER", None if best is None else best.plan_id),
         Measure("chosen actions", "VARCHAR(2048)", "" if best is None else str(best.plan)),
     ]
     if score is not None:
-        measures.insert(len(costs) + 5, Measure(score, "REAL", None if best is None else best.score))
+        measures.insert(len(costs) + 11, Measure(score, "REAL", None if best is None else best.score))
         measures += [Measure(f"plan {ev.plan_id} {score}", "REAL", ev.score) for ev in report.evaluations]
     return measures
 
 
+@dataclass(frozen=True)
+class Problem:
+    """One problem of a benchmark: a scenario (bundled name or file), with the task files of a scene that has them.
+
+    :param scenario: ``"two-rooms"``, a scenario file, or a TAMP benchmark scene
+        (``hanoi3.xml``; its PDDL files are found beside it as ``physplan run`` finds them).
+    :param pddl: the PDDL domain and problem files of a scene, when not laid out beside it.
+    :param meshes: the folder of the scene's meshes, when not where its knowledge source looks.
+    """
+
+    scenario: str | Path
+    pddl: tuple[str | Path, str | Path] | tuple[()] = ()
+    meshes: str | Path | None = None
+
+
 @dataclass
 class PlannerConfig:
-    """One motion planner × physics engine, with a row of measures per seed."""
+    """One problem × motion planner × physics engine, with a row of measures per seed."""
 
     motion: str
     physics: str
     settings: dict[str, str] = field(default_factory=dict)
     runs: list[list[Measure]] = field(default_factory=list)
+    problem: str = ""
+    """The problem's scenario id; '' in a benchmark of one problem (the experiment names it)."""
+    score: str | None = None
+    """The name of the cost model's score (the paper's ``alpha``), once a run has been made."""
+    costs: tuple[str, ...] = ()
+    """The runs' cost measures (``move cost``, ...), once a run has been made."""
 
     @property
     def name(self) -> str:
-        """The configuration's name in the log and the database (``kpiece1+pymunk``)."""
-        return f"{self.motion}+{self.physics}"
+        """The configuration's name in the log and the database (``kpiece1+pymunk``, ``hanoi3:rrtconnect+pybullet``)."""
+        planners = f"{self.motion}+{self.physics}"
+        return f"{self.problem}:{planners}" if self.problem else planners
 
 
 @dataclass
 class Benchmark:
-    """One experiment: a scenario, its seeds and every configuration's runs."""
+    """One experiment: its problems, its seeds and every configuration's runs.
+
+    ``scenario`` is the experiment's name: the scenario id of a benchmark of
+    one problem, else ``"physplan bench: ID, ID, ..."``.
+    """
 
     scenario: str
     seeds: tuple[int, ...]
@@ -124,6 +211,7 @@ class Benchmark:
     configs: list[PlannerConfig]
     started: datetime
     total_time: float = 0.0
+    problems: tuple[str, ...] = ()
 
 
 def parse_seeds(text: str) -> tuple[int, ...]:
@@ -184,8 +272,6 @@ def check_output_paths(out: Path, database: Path | None, *, inputs: Iterable[Pat
 
 def _check_components(motion: Sequence[str], physics: Sequence[str]) -> dict[str, str]:
     """Look every component up and build each motion planner once; their versions by name."""
-    if not motion or not physics:
-        raise PlanningError("name at least one motion planner and one physics engine")
     versions = {}
     for name in physics:
         versions[f"physics {name}"] = select("propagator", name).version
@@ -196,8 +282,38 @@ def _check_components(motion: Sequence[str], physics: Sequence[str]) -> dict[str
     return versions
 
 
+def _name_config(config: PlannerConfig, report: Report, problem: str, versions: dict[str, str]) -> None:
+    """Fill ``config`` in from its first run: the components the run used (a default is each problem's own)."""
+    used = dict(report.components)
+    config.motion = used["motion"].name if "motion" in used else config.motion
+    config.physics = used["physics"].name if "physics" in used else config.physics
+    config.settings = {
+        "problem": problem,
+        "motion planner": config.motion,
+        "physics engine": config.physics,
+        "motion version": versions.get(f"motion {config.motion}", used["motion"].version if "motion" in used else ""),
+        "physics version": versions.get(
+            f"physics {config.physics}", used["physics"].version if "physics" in used else ""
+        ),
+    }
+    config.score = report.cost.score.name if report.cost.score is not None else None
+    config.costs = tuple(f"{component.name} cost" for component in report.cost.components)
+
+
+ProblemLike = Scenario | str | Path | Problem
+"""What names a benchmark problem: a loaded scenario, a bundled name, a scenario file or a :class:`Problem`."""
+
+
+def _load(problem: ProblemLike) -> Scenario:
+    if isinstance(problem, Scenario):
+        return problem
+    if isinstance(problem, Problem):
+        return load_scenario(problem.scenario, pddl=problem.pddl, meshes=problem.meshes)
+    return load_scenario(problem)
+
+
 def run_benchmark(
-    scenario: Scenario | str | Path,
+    scenario: ProblemLike | Sequence[ProblemLike],
     *,
     motion: Sequence[str],
     physics: Sequence[str],
@@ -206,64 +322,192 @@ def run_benchmark(
     mu: float | None = None,
     planner: str | None = None,
     cost: str | None = None,
+    max_plans: int | None = None,
     progress: Callable[[int, int, str], None] | None = None,
 ) -> Benchmark:
-    """Run ``physplan.run`` for every motion planner × physics engine × seed.
+    """Run ``physplan.run`` for every problem × motion planner × physics engine × seed.
 
+    :param scenario: one problem or several (each read once, before any run).
+    :param max_plans: evaluate at most this many task plans per run (the first in the planner's order).
     :param progress: ``progress(done, total, what)`` after each run.
     :raises ComponentNotFound: for an unknown component, before any run.
     :raises NotAvailableError: for a motion planner the installed bindings cannot build, before any run.
-    :raises PlanningError: for bad options or a scenario without any plan.
+    :raises ScenarioError: for a problem that cannot be read, before any run.
+    :raises PlanningError: for bad options or two problems with the same scenario id.
     """
     if not seeds or any(s < 1 for s in seeds):
         raise PlanningError(f"seeds must be integers ≥ 1, got {list(seeds)}")
+    given: list[ProblemLike] = (
+        list(scenario) if isinstance(scenario, Sequence) and not isinstance(scenario, str) else [scenario]
+    )
+    if not given:
+        raise PlanningError("name at least one problem")
     versions = _check_components(motion, physics)
-    loaded = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    problems = [_load(problem) for problem in given]
+    ids = [loaded.id for loaded in problems]
+    twice = sorted({i for i in ids if ids.count(i) > 1})
+    if twice:
+        raise PlanningError(f"problem {twice[0]!r} is named twice; each problem runs once per configuration")
+    several = len(problems) > 1
     from physplan._version import __version__
 
     properties = {
-        "scenario": loaded.id,
+        "scenario": ", ".join(ids),
         "physplan version": __version__,
         "mu": "default" if mu is None else repr(mu),
         "budget": "default" if budget is None else str(budget),
         "task planner": planner or "default",
         "cost model": cost or "default",
+        "max plans": "all" if max_plans is None else str(max_plans),
     }
     started = datetime.now(timezone.utc)  # noqa: UP017  (the log's date, in UTC)
     clock = time.perf_counter()
     configs = []
-    total = len(motion) * len(physics) * len(seeds)
+    motions: Sequence[str | None] = motion or (None,)
+    engines: Sequence[str | None] = physics or (None,)
+    total = len(problems) * len(motions) * len(engines) * len(seeds)
     done = 0
-    for motion_name in motion:
-        for physics_name in physics:
-            config = PlannerConfig(
-                motion=motion_name,
-                physics=physics_name,
-                settings={
-                    "motion planner": motion_name,
-                    "physics engine": physics_name,
-                    "motion version": versions[f"motion {motion_name}"],
-                    "physics version": versions[f"physics {physics_name}"],
-                },
-            )
-            for seed in seeds:
-                report = run(
-                    loaded, physics=physics_name, motion=motion_name, seed=seed, budget=budget, mu=mu,
-                    planner=planner, cost=cost,
-                )  # fmt: skip
-                config.runs.append([Measure("seed", "INTEGER", seed), *run_measures(report)])
-                done += 1
-                if progress is not None:
-                    progress(done, total, f"{config.name} seed {seed}")
-            configs.append(config)
+    for loaded in problems:
+        for motion_name in motions:
+            for physics_name in engines:
+                config = PlannerConfig(
+                    motion=motion_name or "default",
+                    physics=physics_name or "default",
+                    problem=loaded.id if several else "",
+                )
+                for seed in seeds:
+                    report = run(
+                        loaded, physics=physics_name, motion=motion_name, seed=seed, budget=budget, mu=mu,
+                        planner=planner, cost=cost, max_plans=max_plans,
+                    )  # fmt: skip
+                    if not config.runs:
+                        _name_config(config, report, loaded.id, versions)
+                    config.runs.append([Measure("seed", "INTEGER", seed), *run_measures(report)])
+                    done += 1
+                    if progress is not None:
+                        progress(done, total, f"{config.name} seed {seed}")
+                configs.append(config)
     return Benchmark(
-        scenario=loaded.id,
+        scenario=f"physplan bench: {', '.join(ids)}" if several else ids[0],
         seeds=tuple(seeds),
         properties=properties,
         configs=configs,
         started=started,
         total_time=time.perf_counter() - clock,
+        problems=tuple(ids),
     )
+
+
+@dataclass(frozen=True)
+class ConfigSummary:
+    """One configuration's runs in the figures TAMP papers compare.
+
+    Times [s] and motion-planner calls are means over every run; plan length,
+    score and costs are means over the solved runs (None when none was solved).
+    ``rate`` is ``solved / runs`` with its 95 % Wilson interval ``(low, high)``.
+    """
+
+    problem: str
+    config: str
+    runs: int
+    solved: int
+    low: float
+    high: float
+    time: float
+    task_planning: float
+    motion_planning: float
+    physics: float
+    motion_calls: float
+    plan_length: float | None
+    score_name: str | None
+    score: float | None
+    costs: tuple[tuple[str, float | None], ...]
+
+    @property
+    def rate(self) -> float:
+        """The share of solved runs."""
+        return self.solved / self.runs if self.runs else 0.0
+
+
+def _mean(values: Iterable[float | int | bool | str | None]) -> float | None:
+    numbers = [float(v) for v in values if isinstance(v, (int, float)) and not isinstance(v, bool)]
+    return sum(numbers) / len(numbers) if numbers else None
+
+
+def summarise(benchmark: Benchmark) -> list[ConfigSummary]:
+    """One :class:`ConfigSummary` per configuration, in the benchmark's order."""
+    rows = []
+    for config in benchmark.configs:
+        runs = [{m.name: m.value for m in row} for row in config.runs]
+        won = [r for r in runs if r.get("solved") is True]
+        interval = wilson_interval(len(won), len(runs)) or (0.0, 1.0)
+        rows.append(
+            ConfigSummary(
+                problem=config.settings.get("problem", config.problem or benchmark.scenario),
+                config=f"{config.motion}+{config.physics}",
+                runs=len(runs),
+                solved=len(won),
+                low=interval[0],
+                high=interval[1],
+                time=_mean(r.get("time") for r in runs) or 0.0,
+                task_planning=_mean(r.get("task planning time") for r in runs) or 0.0,
+                motion_planning=_mean(r.get("motion planning time") for r in runs) or 0.0,
+                physics=_mean(r.get("physics time") for r in runs) or 0.0,
+                motion_calls=_mean(r.get("motion planner calls") for r in runs) or 0.0,
+                plan_length=_mean(r.get("plan length") for r in won),
+                score_name=config.score,
+                score=None if config.score is None else _mean(r.get(config.score) for r in won),
+                costs=tuple((n, _mean(r.get(n) for r in won)) for n in config.costs),
+            )
+        )
+    return rows
+
+
+def _seconds(value: float) -> str:
+    return f"{value:.2f}" if value < 100 else f"{value:.0f}"
+
+
+def _figure(value: float | None) -> str:
+    return "–" if value is None else f"{value:.4g}"
+
+
+def summary_text(rows: Sequence[ConfigSummary]) -> str:
+    """The summary as a plain-text table, one line per configuration (what ``physplan bench`` prints).
+
+    Columns: problem, configuration, solved runs of all with the success rate
+    and its 95 % Wilson interval, then means over all runs of the time [s],
+    its task planning, motion planning and physics parts [s] and the
+    motion-planner calls, then means over the solved runs of the plan length
+    [actions], the score and each cost component.
+    """
+    costs = list(dict.fromkeys(name for row in rows for name, _ in row.costs))
+    scores = list(dict.fromkeys(row.score_name for row in rows if row.score_name is not None))
+    head = ["problem", "config", "solved [95 % CI]", "time s", "task s", "motion s", "physics s", "MP calls", "length"]
+    head += scores + costs
+    body = []
+    for row in rows:
+        line = [
+            row.problem,
+            row.config,
+            f"{row.solved}/{row.runs} {row.rate:.0%} [{row.low:.0%}–{row.high:.0%}]",
+            _seconds(row.time),
+            _seconds(row.task_planning),
+            _seconds(row.motion_planning),
+            _seconds(row.physics),
+            f"{row.motion_calls:.1f}",
+            _figure(row.plan_length),
+        ]
+        line += [_figure(row.score) if row.score_name == s else "" for s in scores]
+        by_name = dict(row.costs)
+        line += [_figure(by_name.get(c)) for c in costs]
+        body.append(line)
+    widths = [max(len(cell) for cell in column) for column in zip(head, *body, strict=True)]
+
+    def aligned(line: list[str]) -> str:
+        cells = (c.ljust(w) if i < 2 else c.rjust(w) for i, (c, w) in enumerate(zip(line, widths, strict=True)))
+        return "  ".join(cells).rstrip()
+
+    return "".join(f"{aligned(line)}\n" for line in [head, *body])
 
 
 def _value(measure: Measure) -> str:
@@ -404,3 +648,31 @@ def convert_to_database(log: Path, database: Path) -> Path:
     except OSError as exc:
         raise PhysplanError(f"{database}: cannot write the database: {exc.strerror or exc}") from None
     return database
+
+
+def summary_json(rows: Sequence[ConfigSummary]) -> str:
+    """The summary rows as JSON: a list of objects with :class:`ConfigSummary`'s fields and ``rate``."""
+    data = []
+    for row in rows:
+        item = dataclasses.asdict(row)
+        item["costs"] = dict(row.costs)
+        item["rate"] = row.rate
+        data.append(item)
+    return json.dumps(data, indent=2, ensure_ascii=False) + "\n"
+
+
+def write_summary(rows: Sequence[ConfigSummary], path: Path) -> Path:
+    """Write :func:`summary_json` atomically.
+
+    :raises PhysplanError: when the file cannot be written.
+    """
+    text = summary_json(rows)
+
+    def write(temporary: Path) -> None:
+        temporary.write_text(text, encoding="utf-8")
+
+    try:
+        _atomic(path, write)
+    except OSError as exc:
+        raise PhysplanError(f"{path}: cannot write the summary: {exc.strerror or exc}") from None
+    return path

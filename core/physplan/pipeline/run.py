@@ -336,6 +336,8 @@ def run_with_scenario(
         for i, (plan_id, plan) in enumerate(enumerate(plans.plans, start=1))
     ]
     ranking, scored = rank_plans(components.cost_model, components.schema, evaluations, label=label)
+    # The part of motion planning spent simulating, each shared prefix's action counted once (summed over workers).
+    clock.timings["physics"] = sum(node.outcome.physics_time for node in tree.nodes if node.outcome is not None)
     timings = tuple(clock.total().items())
     return RunResult(
         scenario, report.model_copy(update={"evaluations": scored, "ranking": ranking, "timings": timings})

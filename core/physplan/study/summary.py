@@ -22,13 +22,13 @@ For each one and each μ:
 from __future__ import annotations
 
 import itertools
-import math
 from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 
+from physplan.pipeline.intervals import Z95, wilson_interval
 from physplan.study.plan import StudyPlan
 
 __all__ = ["SUMMARY_SCHEMA_VERSION", "Z95", "quartiles", "summarise", "wilson_interval"]
@@ -36,26 +36,7 @@ __all__ = ["SUMMARY_SCHEMA_VERSION", "Z95", "quartiles", "summarise", "wilson_in
 SUMMARY_SCHEMA_VERSION = 1
 """Version of the shape of ``summary.json``."""
 
-Z95 = 1.959963984540054
-"""The standard normal quantile of a two-sided 95 % interval."""
-
 _EXECUTION = ("executor", "workers", "address")
-
-
-def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float, float] | None:
-    """The Wilson score interval of a proportion ``successes / trials`` (95 % by default); None without trials.
-
-    :raises ValueError: unless ``0 <= successes <= trials``.
-    """
-    if not 0 <= successes <= trials:
-        raise ValueError(f"{successes} successes of {trials} trials")
-    if trials == 0:
-        return None
-    p = successes / trials
-    z2 = z * z
-    centre = (p + z2 / (2 * trials)) / (1 + z2 / trials)
-    half = z * math.sqrt(p * (1 - p) / trials + z2 / (4 * trials * trials)) / (1 + z2 / trials)
-    return max(0.0, centre - half), min(1.0, centre + half)
 
 
 def quartiles(values: Iterable[float]) -> dict[str, float | int | None] | None:
