@@ -113,7 +113,7 @@ def test_end_states_carry_over_and_prefixes_repeat(two_rooms: Scenario) -> None:
     longer = execute_plan(two_rooms, _actions(PLAN_A[:3]), physics="pymunk", motion="kpiece1", seed=3, budget=20000)
 
     def plain(o: ActionOutcome) -> dict[str, object]:
-        return o.model_dump(exclude={"planning_time"})
+        return o.model_dump(exclude={"planning_time", "physics_time"})
 
     assert [plain(o) for o in longer[:2]] == [plain(o) for o in prefix]
     # the seed of each action depends on the run seed and its position only
@@ -124,7 +124,8 @@ def test_end_states_carry_over_and_prefixes_repeat(two_rooms: Scenario) -> None:
     kind = physplan.component("action", str(request.kind)).create()
     problem = kind.problem(request)
     alone = with_terms(kind, physplan.component("motion", "kpiece1").create().solve(request, problem, propagator))
-    assert plain(alone) == plain(prefix[0])
+    assert prefix[0].planner_called  # the core called the planner; here the test did
+    assert plain(alone.model_copy(update={"planner_called": True})) == plain(prefix[0])
 
 
 def test_execute_task_plan_by_id(two_rooms: Scenario) -> None:
@@ -142,8 +143,8 @@ def test_execute_reproduces_the_outcomes_of_run(two_rooms: Scenario) -> None:
     for evaluation in report.evaluations:
         alone = execute_task_plan(two_rooms, evaluation.plan_id, physics="pymunk", seed=2)
         assert alone.plan == evaluation.plan
-        expected = [o.model_dump(exclude={"planning_time"}) for o in evaluation.outcomes]
-        assert [o.model_dump(exclude={"planning_time"}) for o in alone.outcomes] == expected
+        expected = [o.model_dump(exclude={"planning_time", "physics_time"}) for o in evaluation.outcomes]
+        assert [o.model_dump(exclude={"planning_time", "physics_time"}) for o in alone.outcomes] == expected
 
 
 def test_cli_execute_prints_each_outcome(physplan_cli) -> None:  # type: ignore[no-untyped-def]

@@ -146,7 +146,7 @@ def test_run_and_execute_agree_with_a_third_party_planner(plugin_sandbox: Any, m
     assert report.cost.score is None
     assert evaluation.score is None
     alone = execute_task_plan(moves_only, 1, physics="kinematic", motion="beeline")
-    drop = {"planning_time"}
+    drop = {"planning_time", "physics_time"}
     assert [o.model_dump(exclude=drop) for o in alone.outcomes] == [
         o.model_dump(exclude=drop) for o in evaluation.outcomes
     ]

@@ -45,7 +45,7 @@ In a scene in space the kind's declaration for space (``KindSpec.in_space``)
 is the one checked, and the play-out defaults are the ones a scene needs:
 ``pybullet`` and ``rrtconnect`` (give ``physics=`` and ``motion=`` otherwise).
 ``determinism``
-    Two play-outs of the same request give the same outcome (``planning_time`` aside).
+    Two play-outs of the same request give the same outcome (``planning_time`` and ``physics_time`` aside).
 """
 
 from __future__ import annotations
@@ -282,7 +282,7 @@ class ActionKindConformance(ConformanceKit):
     def check_determinism(self) -> None:
         """The same request, played out twice, gives the same outcome."""
         request = self.request
-        first, second = (self._play(request).model_copy(update={"planning_time": 0.0}) for _ in range(2))
+        first, second = (self._play(request).model_copy(update={"planning_time": 0.0, "physics_time": 0.0}) for _ in range(2))
         if first != second:
             raise AssertionError(f"{request.action}: two play-outs with seed {request.seed} gave different outcomes")
 

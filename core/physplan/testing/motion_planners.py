@@ -39,7 +39,7 @@ The checks:
     A start state with the robot inside a wall gives ``invalid``, not an error.
 ``determinism``
     The same request and seed, twice with fresh planners and propagators,
-    give the same outcome (``planning_time`` aside).
+    give the same outcome (``planning_time`` and ``physics_time`` aside).
 ``budget``
     A budget of 30 propagations ends in ``no-path`` with the state unchanged,
     and no outcome spends more than its budget plus one control's steps
@@ -289,7 +289,7 @@ class MotionPlannerConformance(ConformanceKit):
     def check_determinism(self) -> None:
         """The same request and seed give the same outcome."""
         for request in (move_request(seed=self.seed, budget=BUDGET), push_request(seed=self.seed, budget=BUDGET)):
-            first, second = (self._solve(request).model_copy(update={"planning_time": 0.0}) for _ in range(2))
+            first, second = (self._solve(request).model_copy(update={"planning_time": 0.0, "physics_time": 0.0}) for _ in range(2))
             if first != second:
                 raise AssertionError(f"{request.action}: two runs with seed {self.seed} gave different outcomes")
 

@@ -261,9 +261,9 @@ def test_same_seed_same_result_in_process(two_rooms: Scenario, make_propagator: 
     _solve(planner, between, _ready(shared, between))
     again = _solve(planner, request, _ready(shared, request))
     fresh = _solve(_planner(), request, _ready(make_propagator(), request))
-    dump = first.model_dump(exclude={"planning_time"})
-    assert again.model_dump(exclude={"planning_time"}) == dump
-    assert fresh.model_dump(exclude={"planning_time"}) == dump
+    dump = first.model_dump(exclude={"planning_time", "physics_time"})
+    assert again.model_dump(exclude={"planning_time", "physics_time"}) == dump
+    assert fresh.model_dump(exclude={"planning_time", "physics_time"}) == dump
     reseeded = request.model_copy(update={"seed": 4})
     other = _solve(planner, reseeded, _ready(shared, reseeded))
     assert other.trajectory != first.trajectory
@@ -282,7 +282,7 @@ propagator.reset(request.world)
 propagator.set_state(request.state)
 problem = physplan.component("action", request.kind).create().problem(request)
 outcome = physplan.component("motion", "kpiece1").create().solve(request, problem, propagator)
-sys.stdout.write(outcome.model_dump_json(exclude={"planning_time"}))
+sys.stdout.write(outcome.model_dump_json(exclude={"planning_time", "physics_time"}))
 sys.stdout.flush()
 import os
 os._exit(0)  # skip nanobind's leak report at interpreter exit
@@ -301,7 +301,7 @@ def test_same_seed_same_result_in_a_fresh_process(two_rooms: Scenario, physics: 
         timeout=300,
     )
     there = ActionOutcome.model_validate_json(child.stdout)
-    assert there.model_dump(exclude={"planning_time"}) == here.model_dump(exclude={"planning_time"})
+    assert there.model_dump(exclude={"planning_time", "physics_time"}) == here.model_dump(exclude={"planning_time", "physics_time"})
 
 
 def test_budget_exhausted_is_no_path(two_rooms: Scenario, make_propagator: Factory) -> None:

@@ -242,7 +242,7 @@ def test_pick_and_place_are_repeatable_whatever_the_seed(mass: float) -> None:
     outcomes = []
     for seed in (1, 7, 4242):
         request = motion_request(scenario, GroundAction.parse(PLACE), picked.end_state, held=picked.held, seed=seed)
-        outcomes.append(_play(request).model_copy(update={"planning_time": 0.0}))
+        outcomes.append(_play(request).model_copy(update={"planning_time": 0.0, "physics_time": 0.0}))
     assert outcomes[0] == outcomes[1] == outcomes[2]
     assert outcomes[0].status is ActionStatus.SOLVED
 
