@@ -159,3 +159,159 @@ def test_force_replaces_the_files_atomically(physplan_cli: Callable[..., Result]
     assert result.exit_code == 0, result.stderr
     assert out.read_text().startswith(f"physplan version {physplan.__version__}\nExperiment two-rooms\n")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bench.log"]
+
+
+# -- several problems, the TAMP metrics ---------------------------------------------------------------------------
+
+HANOI3 = Path(physplan.bundled_scenarios()["two-rooms"]).parent / "tamp" / "problem1" / "hanoi_xml" / "hanoi3.xml"
+SPLIT = ("task_planning_time", "motion_planning_time", "physics_time")
+
+
+@pytest.fixture(scope="module")
+def two_problems(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    """``physplan bench two-rooms hanoi3.xml --seeds 1-2`` with small budgets: each problem's default components."""
+    from click.testing import CliRunner
+    from physplan.cli import cli
+
+    folder = tmp_path_factory.mktemp("problems")
+    args = ["bench", "two-rooms", str(HANOI3), "--seeds", "1-2", "--budget", "300", "--max-plans", "1"]
+    args += ["--out", str(folder / "bench.log"), "--db", str(folder / "bench.db"), "--summary", str(folder / "s.json")]
+    result = CliRunner().invoke(cli, args, catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return folder, result.output
+
+
+@pytest.mark.slow
+def test_each_problem_is_a_planner_configuration_that_ompl_reads(two_problems: tuple[Path, str]) -> None:
+    folder, output = two_problems
+    with sqlite3.connect(folder / "bench.db") as db:  # written by ompl_benchmark_statistics
+        ((experiment, runcount),) = db.execute("SELECT name, runcount FROM experiments").fetchall()
+        names = [row[0] for row in db.execute("SELECT name FROM plannerConfigs ORDER BY id")]
+        columns = {row[1] for row in db.execute("PRAGMA table_info(runs)")}
+        ((settings,),) = db.execute("SELECT settings FROM plannerConfigs WHERE name LIKE 'hanoi3:%'").fetchall()
+    assert experiment == "two-rooms,hanoi3"
+    assert runcount == 2
+    # no --physics, no --motion: each problem is played with the components physplan run picks for it
+    assert names == ["two-rooms:track+pymunk", "hanoi3:rrtconnect+pybullet"]
+    assert {*SPLIT, "motion_planner_calls", "plan_length", "solved", "time"} <= columns
+    assert "problem = hanoi3" in settings
+    lines = output.splitlines()
+    assert lines[0].split()[:3] == ["problem", "config", "solved"]
+    assert lines[1].startswith("two-rooms  track+pymunk")
+    assert "2/2 100% [34%–100%]" in lines[1]
+    assert lines[2].startswith("hanoi3     rrtconnect+pybullet")
+
+
+@pytest.mark.slow
+def test_the_time_split_sums_within_the_total(two_problems: tuple[Path, str]) -> None:
+    folder, _ = two_problems
+    with sqlite3.connect(folder / "bench.db") as db:
+        rows = db.execute(
+            f"SELECT c.name, r.time, {', '.join(SPLIT)}, r.motion_planner_calls, r.solved, r.plan_length "
+            "FROM runs r JOIN plannerConfigs c ON r.plannerid = c.id"
+        ).fetchall()
+    assert len(rows) == 4
+    for name, total, task, motion, physics, calls, solved, length in rows:
+        assert min(task, motion, physics) >= 0
+        assert task + motion + physics <= total
+        assert physics > 0, name  # every engine's time inside the propagator is measured, the arm's too
+        assert calls >= 1
+        assert (length is not None) == bool(solved)
+    two_rooms = [row for row in rows if row[0].startswith("two-rooms")]
+    assert all(row[-1] == 3 and row[-3] == 3 for row in two_rooms)  # --max-plans 1: plan 1, three actions
+
+
+def test_the_physics_time_is_the_propagators_share_of_motion_planning() -> None:
+    from physplan.pipeline.bench import motion_planner_calls, time_split
+
+    report = physplan.run("two-rooms", seed=1, budget=int(BUDGET))
+    timings = dict(report.timings)
+    distinct = {}
+    for ev in report.evaluations:
+        for k, outcome in enumerate(ev.outcomes):
+            distinct[tuple(str(o.action) for o in ev.outcomes[: k + 1])] = outcome
+    assert timings["physics"] == pytest.approx(sum(o.physics_time for o in distinct.values()))
+    assert 0 < timings["physics"] <= timings["motion planning"]
+    assert all(o.planner_called for o in distinct.values())
+    assert motion_planner_calls(report) == len(distinct) == 8  # the plans share no prefix
+    total, task, motion, physics = time_split(report)
+    assert (task, motion + physics, physics) == pytest.approx(
+        (timings["task planning"], timings["motion planning"], timings["physics"])
+    )
+    assert total == timings["total"]
+
+
+def test_the_physics_clock_counts_nested_calls_once() -> None:
+    import time
+
+    from physplan.physics.clock import measure, simulating, timed, timed_propagator
+
+    propagator = timed_propagator(physplan.component("propagator", "pymunk").create())
+    world = physplan.load_scenario("two-rooms").world
+    assert world is not None
+    propagator.reset(world)
+    with measure() as outer:
+        began = time.perf_counter()
+        with simulating():  # an engine's stepping inside a timed propagator call
+            for _ in range(200):
+                propagator.step((10.0, 0.0), 0.05)
+                timed(propagator.get_state)()
+        elapsed = time.perf_counter() - began
+    assert 0 < outer.seconds <= elapsed  # counted twice, it would be about twice the block's time
+    with measure() as none:
+        sum(range(1000))
+    assert none.seconds == 0.0
+
+
+def test_the_summary_has_the_wilson_interval_of_the_success_rate() -> None:
+    from datetime import datetime, timezone
+
+    from physplan.pipeline.bench import Benchmark, PlannerConfig, summarise, summary_text
+    from physplan.study import wilson_interval
+
+    def row(seed: int, solved: bool) -> list[Measure]:
+        return [
+            Measure("seed", "INTEGER", seed),
+            Measure("time", "REAL", 10.0),
+            Measure("task planning time", "REAL", 1.0),
+            Measure("motion planning time", "REAL", 5.0),
+            Measure("physics time", "REAL", 3.0),
+            Measure("solved", "BOOLEAN", solved),
+            Measure("motion planner calls", "INTEGER", 7),
+            Measure("plan length", "INTEGER", 7 if solved else None),
+            Measure("move cost", "REAL", 2.0 if solved else None),
+            Measure("alpha", "REAL", 1.0 if solved else None),
+        ]
+
+    config = PlannerConfig(motion="rrtconnect", physics="pybullet", problem="hanoi3", score="alpha")
+    config.costs = ("move cost",)
+    config.runs = [row(seed, seed != 3) for seed in range(1, 6)]
+    bench = Benchmark("hanoi3", (1, 2, 3, 4, 5), {}, [config], datetime.now(timezone.utc))  # noqa: UP017
+    (summary,) = summarise(bench)
+    assert (summary.solved, summary.runs, summary.rate) == (4, 5, 0.8)
+    assert (summary.low, summary.high) == wilson_interval(4, 5)
+    assert (summary.low, summary.high) == pytest.approx((0.3755, 0.9638), abs=1e-4)  # the closed form
+    assert (summary.plan_length, summary.score, dict(summary.costs)) == (7.0, 1.0, {"move cost": 2.0})
+    assert summary.task_planning + summary.motion_planning + summary.physics <= summary.time
+    text = summary_text([summary])
+    assert "4/5 80% [38%–96%]" in text.splitlines()[1]
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["two-rooms", "nowhere.xml"], "nowhere.xml"),
+        (["two-rooms", "two-rooms"], "problem 'two-rooms' is named twice"),
+        (["two-rooms", str(HANOI3), "--pddl", "a.pddl", "--pddl", "b.pddl"], "one scene; 2 were given"),
+        ([str(HANOI3), "--pddl", str(HANOI3)], "--pddl takes a domain and a problem file, got 1"),
+    ],
+)
+def test_bad_problems_are_one_line_with_exit_2_and_nothing_written(
+    physplan_cli: Callable[..., Result], tmp_path: Path, args: list[str], message: str
+) -> None:
+    out = tmp_path / "bench.log"
+    result = physplan_cli("bench", *args, "--seeds", "1", "--budget", "50", "--out", str(out))
+    assert result.exit_code == 2, result.output
+    assert message in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []

@@ -358,7 +358,15 @@ def test_report_layout(toy: Any) -> None:
     assert blocked["score"] is None
     assert blocked["costs"]["move"] is None
     assert [a["status"] for a in blocked["actions"]] == ["no-path", "skipped"]
-    assert set(data["timings"]) == {"setup", "knowledge", "task planning", "motion planning", "physics", "costs", "total"}
+    assert set(data["timings"]) == {
+        "setup",
+        "knowledge",
+        "task planning",
+        "motion planning",
+        "physics",
+        "costs",
+        "total",
+    }
 
 
 def test_seed_changes_the_outcome_and_is_reproducible(toy: Any) -> None:

@@ -180,7 +180,15 @@ def too_heavy() -> tuple[physplan.Scenario, physplan.Report, physplan.Report]:
 
 def _without_timings(report: physplan.Report) -> str:
     data = json.loads(report.to_json())
-    assert set(data["timings"]) == {"setup", "knowledge", "task planning", "motion planning", "physics", "costs", "total"}
+    assert set(data["timings"]) == {
+        "setup",
+        "knowledge",
+        "task planning",
+        "motion planning",
+        "physics",
+        "costs",
+        "total",
+    }
     return json.dumps(report.reproducible_dict(), indent=2, sort_keys=True)
 
 

@@ -201,8 +201,7 @@ class PlannerConfig:
 class Benchmark:
     """One experiment: its problems, its seeds and every configuration's runs.
 
-    ``scenario`` is the experiment's name: the scenario id of a benchmark of
-    one problem, else ``"physplan bench: ID, ID, ..."``.
+    ``scenario`` is the experiment's name: the problems' scenario ids, comma-separated (``two-rooms,hanoi3``).
     """
 
     scenario: str
@@ -388,7 +387,7 @@ def run_benchmark(
                         progress(done, total, f"{config.name} seed {seed}")
                 configs.append(config)
     return Benchmark(
-        scenario=f"physplan bench: {', '.join(ids)}" if several else ids[0],
+        scenario=",".join(ids),  # one word: ompl_benchmark_statistics reads the name's last word
         seeds=tuple(seeds),
         properties=properties,
         configs=configs,

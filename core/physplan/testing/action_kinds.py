@@ -282,7 +282,9 @@ class ActionKindConformance(ConformanceKit):
     def check_determinism(self) -> None:
         """The same request, played out twice, gives the same outcome."""
         request = self.request
-        first, second = (self._play(request).model_copy(update={"planning_time": 0.0, "physics_time": 0.0}) for _ in range(2))
+        first, second = (
+            self._play(request).model_copy(update={"planning_time": 0.0, "physics_time": 0.0}) for _ in range(2)
+        )
         if first != second:
             raise AssertionError(f"{request.action}: two play-outs with seed {request.seed} gave different outcomes")
 

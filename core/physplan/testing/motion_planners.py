@@ -289,7 +289,9 @@ class MotionPlannerConformance(ConformanceKit):
     def check_determinism(self) -> None:
         """The same request and seed give the same outcome."""
         for request in (move_request(seed=self.seed, budget=BUDGET), push_request(seed=self.seed, budget=BUDGET)):
-            first, second = (self._solve(request).model_copy(update={"planning_time": 0.0, "physics_time": 0.0}) for _ in range(2))
+            first, second = (
+                self._solve(request).model_copy(update={"planning_time": 0.0, "physics_time": 0.0}) for _ in range(2)
+            )
             if first != second:
                 raise AssertionError(f"{request.action}: two runs with seed {self.seed} gave different outcomes")
 

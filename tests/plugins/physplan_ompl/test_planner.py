@@ -301,7 +301,9 @@ def test_same_seed_same_result_in_a_fresh_process(two_rooms: Scenario, physics: 
         timeout=300,
     )
     there = ActionOutcome.model_validate_json(child.stdout)
-    assert there.model_dump(exclude={"planning_time", "physics_time"}) == here.model_dump(exclude={"planning_time", "physics_time"})
+    assert there.model_dump(exclude={"planning_time", "physics_time"}) == here.model_dump(
+        exclude={"planning_time", "physics_time"}
+    )
 
 
 def test_budget_exhausted_is_no_path(two_rooms: Scenario, make_propagator: Factory) -> None:
@@ -364,7 +366,9 @@ def test_planners_the_bindings_lack_say_so(name: str) -> None:
         assert "cannot construct" in component.unavailable
         with pytest.raises(NotAvailableError, match=rf"motion {name!r} .*is not available on this installation"):
             component.create()
-        with pytest.raises(NotAvailableError, match=r"is not available here: .*; available: (\w+, )*est, kpiece1, rrt\b"):
+        with pytest.raises(
+            NotAvailableError, match=r"is not available here: .*; available: (\w+, )*est, kpiece1, rrt\b"
+        ):
             physplan.select("motion", name)
         # The planner class itself still refuses with the planners that work.
         with pytest.raises(NotAvailableError, match=rf"{name}.*kpiece1"):

@@ -128,7 +128,9 @@ def test_the_same_request_gives_the_same_outcome(
 ) -> None:
     request, outcome = picked
     again = _play(request, cache)
-    assert again.model_copy(update={"planning_time": 0.0, "physics_time": 0.0}) == outcome.model_copy(update={"planning_time": 0.0, "physics_time": 0.0})
+    assert again.model_copy(update={"planning_time": 0.0, "physics_time": 0.0}) == outcome.model_copy(
+        update={"planning_time": 0.0, "physics_time": 0.0}
+    )
 
 
 def test_bitstar_plays_the_same_kinds(scenario: physplan.Scenario, cache: Path) -> None:

@@ -214,7 +214,8 @@ def test_too_heavy_is_decided_before_moving(too_heavy: Scenario, physics: str) -
 def test_two_solves_are_identical_whatever_the_seed(two_rooms: Scenario, physics: str, action: str) -> None:
     make = _push_c_request if action == PUSH_C else (lambda s, **kw: _request(s, MOVE_TO_C, **kw))
     outcomes = [
-        _solve(physics, make(two_rooms, seed=seed)).model_copy(update={"planning_time": 0.0, "physics_time": 0.0}) for seed in (1, 1, 4242)
+        _solve(physics, make(two_rooms, seed=seed)).model_copy(update={"planning_time": 0.0, "physics_time": 0.0})
+        for seed in (1, 1, 4242)
     ]
     assert outcomes[0] == outcomes[1] == outcomes[2]
     assert outcomes[0].status is ActionStatus.SOLVED
