@@ -16,6 +16,7 @@ from physplan.pipeline.bench import (
     Problem,
     check_output_paths,
     convert_to_database,
+    errors,
     parse_names,
     parse_seeds,
     run_benchmark,
@@ -159,6 +160,8 @@ def bench_command(
     write_log(result, out)
     rows = summarise(result)
     click.echo(summary_text(rows), nl=False)
+    for config, seed, message in errors(result):
+        click.echo(f"{config.settings.get('problem', '')} {config.motion}+{config.physics} seed {seed}: {message}")
     runs = sum(len(c.runs) for c in result.configs)
     click.echo(f"wrote {out}: {len(result.configs)} planner configurations, {runs} runs ({result.total_time:.1f} s)")
     if summary_file is not None:

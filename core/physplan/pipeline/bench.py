@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
 
-from physplan.errors import PhysplanError, PlanningError
+from physplan.errors import ComponentError, PhysicsError, PhysplanError, PlanningError
 from physplan.knowledge.load import load_scenario
 from physplan.models import ActionStatus, Report, Scenario
 from physplan.pipeline.intervals import wilson_interval
@@ -53,6 +53,7 @@ __all__ = [
     "Problem",
     "check_output_paths",
     "convert_to_database",
+    "errors",
     "log_text",
     "motion_planner_calls",
     "parse_names",
@@ -189,6 +190,8 @@ class PlannerConfig:
     """The name of the cost model's score (the paper's ``alpha``), once a run has been made."""
     costs: tuple[str, ...] = ()
     """The runs' cost measures (``move cost``, ...), once a run has been made."""
+    named: bool = False
+    """Whether the components, score and costs have been filled in from a run's report."""
 
     @property
     def name(self) -> str:
@@ -281,6 +284,17 @@ def _check_components(motion: Sequence[str], physics: Sequence[str]) -> dict[str
     return versions
 
 
+def _failed_run(seed: int, seconds: float, error: PhysplanError) -> list[Measure]:
+    """The measures of a run that ended in ``error``: unsolved, its wall time, the error's message."""
+    message = " ".join(str(error).replace(";", ",").split())
+    return [
+        Measure("seed", "INTEGER", seed),
+        Measure("time", "REAL", seconds),
+        Measure("solved", "BOOLEAN", False),
+        Measure("error", "VARCHAR(2048)", message),
+    ]
+
+
 def _name_config(config: PlannerConfig, report: Report, problem: str, versions: dict[str, str]) -> None:
     """Fill ``config`` in from its first run: the components the run used (a default is each problem's own)."""
     used = dict(report.components)
@@ -297,6 +311,7 @@ def _name_config(config: PlannerConfig, report: Report, problem: str, versions: 
     }
     config.score = report.cost.score.name if report.cost.score is not None else None
     config.costs = tuple(f"{component.name} cost" for component in report.cost.components)
+    config.named = True
 
 
 ProblemLike = Scenario | str | Path | Problem
@@ -323,12 +338,22 @@ def run_benchmark(
     cost: str | None = None,
     max_plans: int | None = None,
     progress: Callable[[int, int, str], None] | None = None,
+    reports: Callable[[PlannerConfig, int, Report | PhysplanError], None] | None = None,
 ) -> Benchmark:
     """Run ``physplan.run`` for every problem × motion planner × physics engine × seed.
 
     :param scenario: one problem or several (each read once, before any run).
     :param max_plans: evaluate at most this many task plans per run (the first in the planner's order).
     :param progress: ``progress(done, total, what)`` after each run.
+    :param reports: ``reports(config, seed, report)`` with each run's whole report (why a plan failed, ...),
+        or the error that ended the run.
+
+    A run that ends in a :class:`~physplan.errors.PhysicsError` (a world the
+    engine refuses: the robot overlapping a body at its start) or a
+    :class:`~physplan.errors.ComponentError` (a component that raised) is
+    recorded as unsolved with the error's message (``error``) and its wall
+    time, and the benchmark goes on; any other error (bad options, a planner
+    that cannot play the problem's actions) ends it.
     :raises ComponentNotFound: for an unknown component, before any run.
     :raises NotAvailableError: for a motion planner the installed bindings cannot build, before any run.
     :raises ScenarioError: for a problem that cannot be read, before any run.
@@ -372,16 +397,26 @@ def run_benchmark(
                 config = PlannerConfig(
                     motion=motion_name or "default",
                     physics=physics_name or "default",
+                    settings={"problem": loaded.id},
                     problem=loaded.id if several else "",
                 )
                 for seed in seeds:
-                    report = run(
-                        loaded, physics=physics_name, motion=motion_name, seed=seed, budget=budget, mu=mu,
-                        planner=planner, cost=cost, max_plans=max_plans,
-                    )  # fmt: skip
-                    if not config.runs:
-                        _name_config(config, report, loaded.id, versions)
-                    config.runs.append([Measure("seed", "INTEGER", seed), *run_measures(report)])
+                    began = time.perf_counter()
+                    try:
+                        report = run(
+                            loaded, physics=physics_name, motion=motion_name, seed=seed, budget=budget, mu=mu,
+                            planner=planner, cost=cost, max_plans=max_plans,
+                        )  # fmt: skip
+                    except (PhysicsError, ComponentError) as exc:
+                        config.runs.append(_failed_run(seed, time.perf_counter() - began, exc))
+                        if reports is not None:
+                            reports(config, seed, exc)
+                    else:
+                        if not config.named:
+                            _name_config(config, report, loaded.id, versions)
+                        config.runs.append([Measure("seed", "INTEGER", seed), *run_measures(report)])
+                        if reports is not None:
+                            reports(config, seed, report)
                     done += 1
                     if progress is not None:
                         progress(done, total, f"{config.name} seed {seed}")
@@ -395,6 +430,17 @@ def run_benchmark(
         total_time=time.perf_counter() - clock,
         problems=tuple(ids),
     )
+
+
+def errors(benchmark: Benchmark) -> list[tuple[PlannerConfig, int, str]]:
+    """(configuration, seed, message) of every run that ended in an error, in the benchmark's order."""
+    found = []
+    for config in benchmark.configs:
+        for row in config.runs:
+            values = {m.name: m.value for m in row}
+            if values.get("error"):
+                found.append((config, int(values["seed"] or 0), str(values["error"])))
+    return found
 
 
 @dataclass(frozen=True)
