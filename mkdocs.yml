@@ -38,6 +38,7 @@ nav:
       - Studies: studies.md
       - physplan and Unified Planning: unified-planning.md
       - Benchmarking with OMPL's tools: benchmarking.md
+      - The TAMP benchmark in physics: tamp-benchmark.md
       - In a notebook: notebook.md
   - Architecture: architecture.md
   - Plugin author guide:

@@ -292,7 +292,9 @@ def test_the_summary_has_the_wilson_interval_of_the_success_rate() -> None:
     assert (summary.low, summary.high) == wilson_interval(4, 5)
     assert (summary.low, summary.high) == pytest.approx((0.3755, 0.9638), abs=1e-4)  # the closed form
     assert (summary.plan_length, summary.score, dict(summary.costs)) == (7.0, 1.0, {"move cost": 2.0})
-    assert summary.task_planning + summary.motion_planning + summary.physics <= summary.time
+    parts = (summary.task_planning, summary.motion_planning, summary.physics)
+    assert parts == (1.0, 5.0, 3.0)
+    assert sum(parts) <= summary.time
     text = summary_text([summary])
     assert "4/5 80% [38%–96%]" in text.splitlines()[1]
 

@@ -98,3 +98,23 @@ def test_the_mutex_group_benchmark_reads_variables_and_groups_and_checks_the_gra
     assert check(["(lift-at f0)", "(lift-at f1)"]) == (1, 1, 0)  # one floor at a time: the graph knows
     assert check(["(lift-at f0)", "(boarded p0)"]) == (1, 1, 1)  # both hold once p0 rides down: not mutex
     assert check(["(lift-at f0)", "(lift-at f9)"]) == (1, 0, 0)  # f9 is not a fact of this problem
+
+
+def test_the_tamp_benchmark_finds_every_problem_it_names(tmp_path: Path) -> None:
+    tamp = _script("tamp")
+    assert set(tamp.SMALL) <= set(tamp.scene_files(tamp.BUNDLED))
+    assert set(tamp.LARGE) <= set(tamp.scene_files(tamp.upstream_layout(tmp_path)))
+
+
+@pytest.mark.slow
+def test_the_tamp_benchmark_prints_a_row_per_problem(capsys: pytest.CaptureFixture[str]) -> None:
+    from physplan.pipeline.bench import Problem
+
+    tamp = _script("tamp")
+    table = tamp.bench([Problem(tamp.scene_files(tamp.BUNDLED)["hanoi3"])], (1,), budget=300, max_plans=1)
+    head, row = table.splitlines()
+    assert head.split()[:3] == ["problem", "config", "solved"]
+    assert row.split()[:2] == ["hanoi3", "rrtconnect+pybullet"]
+    printed = capsys.readouterr().out
+    assert "hanoi3: arm panda, base at (" in printed
+    assert "hanoi3 rrtconnect+pybullet seed 1: " in printed

@@ -28,6 +28,8 @@ Measurements:
 ``study-two-rooms``  what the studies page's 40-run ``physplan study`` prints, and its
                      ``share-mu.png`` as ``docs/img/study-share-mu.png``.
 ``study-benchmark``  what ``benchmarks/study.py`` prints (without the load averages).
+``tamp-benchmark``   what ``benchmarks/tamp.py`` prints: the TAMP benchmark's bundled problems over
+                     seeds 1–5 (it may take an hour or more).
 """
 
 from __future__ import annotations
@@ -209,6 +211,18 @@ def measure_study_benchmark() -> str:
     return "```text\n" + "\n".join(kept) + "\n```\n"
 
 
+def measure_tamp_benchmark() -> str:
+    """What ``benchmarks/tamp.py`` prints for the bundled problems over seeds 1–5 (long: minutes per run)."""
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "tamp.py")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return "```text\n" + proc.stdout.rstrip("\n") + "\n```\n"
+
+
 MEASUREMENTS: dict[str, Callable[[], str]] = {
     "two-rooms": measure_two_rooms,
     "two-rooms-cli": measure_two_rooms_cli,
@@ -218,6 +232,7 @@ MEASUREMENTS: dict[str, Callable[[], str]] = {
     "sensitivity": measure_sensitivity,
     "study-two-rooms": measure_study_two_rooms,
     "study-benchmark": measure_study_benchmark,
+    "tamp-benchmark": measure_tamp_benchmark,
 }
 
 

@@ -447,8 +447,9 @@ def errors(benchmark: Benchmark) -> list[tuple[PlannerConfig, int, str]]:
 class ConfigSummary:
     """One configuration's runs in the figures TAMP papers compare.
 
-    Times [s] and motion-planner calls are means over every run; plan length,
-    score and costs are means over the solved runs (None when none was solved).
+    Times [s] and motion-planner calls are means over every run (the split and
+    the calls over the runs that ended without an error: None when none did);
+    plan length, score and costs are means over the solved runs (None when none was solved).
     ``rate`` is ``solved / runs`` with its 95 % Wilson interval ``(low, high)``.
     """
 
@@ -459,10 +460,10 @@ class ConfigSummary:
     low: float
     high: float
     time: float
-    task_planning: float
-    motion_planning: float
-    physics: float
-    motion_calls: float
+    task_planning: float | None
+    motion_planning: float | None
+    physics: float | None
+    motion_calls: float | None
     plan_length: float | None
     score_name: str | None
     score: float | None
@@ -495,10 +496,10 @@ def summarise(benchmark: Benchmark) -> list[ConfigSummary]:
                 low=interval[0],
                 high=interval[1],
                 time=_mean(r.get("time") for r in runs) or 0.0,
-                task_planning=_mean(r.get("task planning time") for r in runs) or 0.0,
-                motion_planning=_mean(r.get("motion planning time") for r in runs) or 0.0,
-                physics=_mean(r.get("physics time") for r in runs) or 0.0,
-                motion_calls=_mean(r.get("motion planner calls") for r in runs) or 0.0,
+                task_planning=_mean(r.get("task planning time") for r in runs),
+                motion_planning=_mean(r.get("motion planning time") for r in runs),
+                physics=_mean(r.get("physics time") for r in runs),
+                motion_calls=_mean(r.get("motion planner calls") for r in runs),
                 plan_length=_mean(r.get("plan length") for r in won),
                 score_name=config.score,
                 score=None if config.score is None else _mean(r.get(config.score) for r in won),
@@ -536,10 +537,10 @@ def summary_text(rows: Sequence[ConfigSummary]) -> str:
             row.config,
             f"{row.solved}/{row.runs} {row.rate:.0%} [{row.low:.0%}–{row.high:.0%}]",
             _seconds(row.time),
-            _seconds(row.task_planning),
-            _seconds(row.motion_planning),
-            _seconds(row.physics),
-            f"{row.motion_calls:.1f}",
+            "–" if row.task_planning is None else _seconds(row.task_planning),
+            "–" if row.motion_planning is None else _seconds(row.motion_planning),
+            "–" if row.physics is None else _seconds(row.physics),
+            "–" if row.motion_calls is None else f"{row.motion_calls:.1f}",
             _figure(row.plan_length),
         ]
         line += [_figure(row.score) if row.score_name == s else "" for s in scores]
