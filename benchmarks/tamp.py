@@ -15,7 +15,8 @@ copies the tests keep (``tests/plugins/physplan_tamp/data/upstream``) laid out
 with the bundled ones in a temporary folder, as upstream has them.
 
 Every run is ``physplan.run`` on the problem's scene with the default robot (the
-Panda, fixed base, at the base pose physplan finds: printed once per problem),
+Panda, fixed base) at the documented base pose (:data:`BASES`: given for the
+Blocksworld, found by physplan's reach search for the others; printed once per problem),
 the default components for a scene in space (pybullet, the arm's rrtconnect
 planner) and the default budgets, in this process, one after the other. One line
 per run as it ends: solved or not, its time, and for an unsolved run which plan
@@ -55,6 +56,15 @@ BUNDLED = ROOT / "scenarios" / "tamp"
 UPSTREAM_COPIES = ROOT / "tests" / "plugins" / "physplan_tamp" / "data" / "upstream"
 SMALL = ("hanoi3", "blocksworldC", "nonmono")
 LARGE = ("hanoi4", "blocksworldD", "blocksworldE")
+BASES = {"blocksworld": ("panda.x=0", "panda.y=0", "panda.z=-0.5", "panda.yaw=0")}
+"""The documented base poses given per family of problems (docs/plugins/tamp.md, "Base poses"): the
+Blocksworld's; the others stand where physplan's reach search puts the arm."""
+
+
+def problem(name: str, scene: Path) -> Problem:
+    """The benchmark problem ``name`` with its documented base pose, if one is given for its family."""
+    family = name.rstrip("0123456789").rstrip("ABCDEFGHIJ")
+    return Problem(scene, overrides=BASES.get(family, ()))
 
 
 def scene_files(root: Path) -> dict[str, Path]:
@@ -157,7 +167,7 @@ def main() -> int:
                 return 2
             if not wanted:
                 continue
-            problems = [Problem(scenes[n]) for n in wanted]
+            problems = [problem(n, scenes[n]) for n in wanted]
             out = None if args.out is None else args.out / ("large" if names is LARGE else "small")
             tables.append(bench(problems, seeds, budget=args.budget, max_plans=args.max_plans, out=out))
     print()

@@ -317,3 +317,74 @@ def test_bad_problems_are_one_line_with_exit_2_and_nothing_written(
     assert message in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_problems_file_names_each_problem_with_its_files_and_settings(tmp_path: Path) -> None:
+    from physplan.pipeline.bench import Problem, read_problems
+
+    listing = tmp_path / "problems.toml"
+    listing.write_text(
+        '[[problem]]\nscenario = "two-rooms"\n\n'
+        '[[problem]]\nscenario = "scenes/bw.xml"\npddl = ["d.pddl", "p.pddl"]\nmeshes = "m"\n'
+        'set = ["panda.x=0", "panda.yaw=0"]\n'
+    )
+    assert read_problems(listing) == [
+        Problem("two-rooms"),
+        Problem(
+            tmp_path / "scenes" / "bw.xml",
+            pddl=(tmp_path / "d.pddl", tmp_path / "p.pddl"),
+            meshes=tmp_path / "m",
+            overrides=("panda.x=0", "panda.yaw=0"),
+        ),
+    ]
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("scenario = 'two-rooms'", "expected [[problem]] tables"),
+        ("[[problem]]\nscene = 'two-rooms'", "problem 1: unknown key 'scene'"),
+        ("[[problem]]\nscenario = 'two-rooms'\n[[problem]]\npddl = []", "problem 2: no scenario"),
+        ("[[problem]]\nscenario = 'a.xml'\npddl = ['d.pddl']", "problem 1: pddl: expected a domain and a problem"),
+        ("[[problem]]\nscenario = 'two-rooms'\nset = 'box_c.mass=1'", "problem 1: set: expected a list"),
+        ("[[problem", "not a TOML problems file"),
+    ],
+)
+def test_a_bad_problems_file_is_one_line_naming_it(
+    physplan_cli: Callable[..., Result], tmp_path: Path, text: str, message: str
+) -> None:
+    listing = tmp_path / "problems.toml"
+    listing.write_text(text)
+    result = physplan_cli("bench", "--problems", str(listing), "--seeds", "1", "--out", str(tmp_path / "b.log"))
+    assert result.exit_code == 2, result.output
+    assert f"{listing}: " in result.stderr
+    assert message in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["problems.toml"]
+
+
+def test_set_and_a_problems_file_reach_the_runs(physplan_cli: Callable[..., Result], tmp_path: Path) -> None:
+    listing = tmp_path / "problems.toml"
+    listing.write_text('[[problem]]\nscenario = "balanced-rooms"\nset = ["box_c.mass=1.0"]\n')
+    out = tmp_path / "b.log"
+    args = ["two-rooms", "--set", "box_c.mass=1.0", "--problems", str(listing), "--seeds", "1", "--budget", "2000"]
+    result = physplan_cli("bench", *args, "--out", str(out))
+    assert result.exit_code == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert lines[1].startswith("two-rooms ")
+    assert lines[2].startswith("balanced-rooms ")
+    # plan 1 pushes box C: its α is that of the run with the light box, not the one without
+    light = physplan.run("two-rooms", seed=1, budget=2000, overrides=["box_c.mass=1.0"]).ranking.score(1)
+    heavy = physplan.run("two-rooms", seed=1, budget=2000).ranking.score(1)
+    assert light is not None
+    assert heavy is not None
+    assert light != heavy
+    log = out.read_text()
+    two_rooms = log[log.index("\ntwo-rooms:track+pymunk\n") : log.index("\nbalanced-rooms:")]
+    assert f"; {light!r}; " in two_rooms
+    assert f"; {heavy!r}; " not in two_rooms
+    result = physplan_cli(
+        "bench", "two-rooms", "--set", "box_z.mass=1", "--seeds", "1", "--out", str(tmp_path / "c.log")
+    )
+    assert result.exit_code == 2
+    assert "box_z" in result.stderr

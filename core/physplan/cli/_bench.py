@@ -19,6 +19,7 @@ from physplan.pipeline.bench import (
     errors,
     parse_names,
     parse_seeds,
+    read_problems,
     run_benchmark,
     summarise,
     summary_text,
@@ -63,7 +64,7 @@ def _runs_bar(console: Console) -> Iterator[Callable[[int, int, str], None] | No
 
 
 @cli.command("bench")
-@click.argument("scenarios", nargs=-1, required=True, metavar="SCENARIO...")
+@click.argument("scenarios", nargs=-1, metavar="SCENARIO...")
 @click.option(
     "--motion",
     callback=_names,
@@ -95,6 +96,19 @@ def _runs_bar(console: Console) -> Iterator[Callable[[int, int, str], None] | No
 )
 @click.option("--meshes", metavar="DIR", help="The folder of the scene's meshes (one SCENARIO only).")
 @click.option(
+    "--set",
+    "overrides",
+    multiple=True,
+    metavar="ENTITY.PROPERTY=VALUE",
+    help="What if, for every SCENARIO: e.g. --set panda.x=0 (repeatable; per problem: a problems file).",
+)
+@click.option(
+    "--problems",
+    "problems_file",
+    type=click.Path(path_type=Path),
+    help="A TOML file of [[problem]] tables (scenario, pddl, meshes, set), run after any SCENARIO.",
+)
+@click.option(
     "--summary",
     "summary_file",
     type=click.Path(path_type=Path),
@@ -116,6 +130,8 @@ def bench_command(
     max_plans: int | None,
     pddl: tuple[str, ...],
     meshes: str | None,
+    overrides: tuple[str, ...],
+    problems_file: Path | None,
     summary_file: Path | None,
     force: bool,
 ) -> None:
@@ -123,7 +139,9 @@ def bench_command(
 
     Each SCENARIO is a bundled name, a scenario file or a TAMP benchmark scene
     (SCENE.xml, its PDDL files found beside it as 'physplan run' finds them;
-    --pddl and --meshes name them for a single scene). One experiment; one
+    --pddl and --meshes name them for a single scene); --problems FILE adds
+    the problems of a TOML file, each with its own task files and --set
+    values (a base pose). One experiment; one
     planner configuration per problem, motion planner and engine
     (PROBLEM:MOTION+PHYSICS, or MOTION+PHYSICS for a single problem); one run
     per seed. Prints per configuration the success rate with its 95 % Wilson
@@ -132,18 +150,29 @@ def bench_command(
     costs. --db converts the log with OMPL's own ompl_benchmark_statistics
     into the database Planner Arena reads.
     """
+    if not scenarios and problems_file is None:
+        raise PhysplanError("name a SCENARIO or a --problems file")
     if (pddl or meshes is not None) and len(scenarios) != 1:
         raise PhysplanError(f"--pddl and --meshes name the task files of one scene; {len(scenarios)} were given")
     if pddl and len(pddl) != 2:
         raise PhysplanError(f"--pddl takes a domain and a problem file, got {len(pddl)} file(s)")
     sources = [resolve_scenario(name) for name in scenarios]
-    check_output_paths(out, database, inputs=[*sources, *map(Path, pddl)], force=force)  # before the long part
-    if summary_file is not None:
-        check_output_paths(summary_file, None, inputs=[*sources, out, *([database] if database else [])], force=force)
     problems = [
-        Problem(source if Path(name).exists() else name, pddl=(pddl[0], pddl[1]) if pddl else (), meshes=meshes)
+        Problem(
+            source if Path(name).exists() else name,
+            pddl=(pddl[0], pddl[1]) if pddl else (),
+            meshes=meshes,
+            overrides=overrides,
+        )
         for name, source in zip(scenarios, sources, strict=True)
     ]
+    if problems_file is not None:
+        problems += read_problems(problems_file)
+    inputs = [*sources, *map(Path, pddl), *([problems_file] if problems_file is not None else [])]
+    inputs += [Path(p.scenario) for p in problems if Path(p.scenario).exists()]
+    check_output_paths(out, database, inputs=inputs, force=force)  # before the long part
+    if summary_file is not None:
+        check_output_paths(summary_file, None, inputs=[*inputs, out, *([database] if database else [])], force=force)
     with _runs_bar(Console(stderr=True)) as progress:
         result = run_benchmark(
             problems,

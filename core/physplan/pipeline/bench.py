@@ -33,6 +33,7 @@ import socket
 import subprocess
 import sys
 import time
+import tomllib
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
@@ -58,6 +59,7 @@ __all__ = [
     "motion_planner_calls",
     "parse_names",
     "parse_seeds",
+    "read_problems",
     "run_benchmark",
     "run_measures",
     "summarise",
@@ -156,7 +158,7 @@ def run_measures(report: Report) -> list[Measure]:
         Measure("chosen actions", "VARCHAR(2048)", "" if best is None else str(best.plan)),
     ]
     if score is not None:
-        measures.insert(len(costs) + 11, Measure(score, "REAL", None if best is None else best.score))
+        measures.insert(len(costs) + 10, Measure(score, "REAL", None if best is None else best.score))
         measures += [Measure(f"plan {ev.plan_id} {score}", "REAL", ev.score) for ev in report.evaluations]
     return measures
 
@@ -169,11 +171,13 @@ class Problem:
         (``hanoi3.xml``; its PDDL files are found beside it as ``physplan run`` finds them).
     :param pddl: the PDDL domain and problem files of a scene, when not laid out beside it.
     :param meshes: the folder of the scene's meshes, when not where its knowledge source looks.
+    :param overrides: what-if changes applied when it is read (``"panda.x=0"``: a base pose given).
     """
 
     scenario: str | Path
     pddl: tuple[str | Path, str | Path] | tuple[()] = ()
     meshes: str | Path | None = None
+    overrides: tuple[str, ...] = ()
 
 
 @dataclass
@@ -314,6 +318,76 @@ def _name_config(config: PlannerConfig, report: Report, problem: str, versions: 
     config.named = True
 
 
+PROBLEM_KEYS = ("scenario", "pddl", "meshes", "set")
+"""The keys of a ``[[problem]]`` table of a problems file."""
+
+
+def read_problems(path: str | Path) -> list[Problem]:
+    """The problems of a TOML problems file: one ``[[problem]]`` table each.
+
+    ::
+
+        [[problem]]
+        scenario = "problem2/blocksworld_xml/blocksworldC.xml"   # a file (from this file's folder) or a name
+        pddl = ["problem2/blocksworld.pddl", "problem2/blocksworld_pb_C.pddl"]   # optional
+        meshes = "problem2/blocksworld_meshes"                                   # optional
+        set = ["panda.x=0", "panda.y=0", "panda.z=-0.5", "panda.yaw=0"]          # optional
+
+    :raises PhysplanError: naming the file and the table, for a file that
+        cannot be read or is not TOML, no problem, an unknown key or a malformed value.
+    """
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise PhysplanError(f"{path}: cannot read the problems file: {exc.strerror or exc}") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise PhysplanError(f"{path}: not a TOML problems file: {exc}") from None
+    unknown = [key for key in data if key != "problem"]
+    tables = data.get("problem")
+    if unknown or not isinstance(tables, list) or not tables:
+        raise PhysplanError(f"{path}: expected [[problem]] tables (keys: {', '.join(PROBLEM_KEYS)})")
+    folder = path.parent
+
+    def file(value: object, where: str) -> Path:
+        if not isinstance(value, str) or not value:
+            raise PhysplanError(f"{path}: {where}: expected a file name, got {value!r}")
+        given = Path(value)
+        return given if given.is_absolute() else folder / given
+
+    problems = []
+    for number, table in enumerate(tables, start=1):
+        where = f"problem {number}"
+        if not isinstance(table, dict):
+            raise PhysplanError(f"{path}: {where}: expected a table")
+        extra = [key for key in table if key not in PROBLEM_KEYS]
+        if extra:
+            raise PhysplanError(f"{path}: {where}: unknown key {extra[0]!r}; keys: {', '.join(PROBLEM_KEYS)}")
+        if "scenario" not in table:
+            raise PhysplanError(f"{path}: {where}: no scenario")
+        name = table["scenario"]
+        if not isinstance(name, str) or not name:
+            raise PhysplanError(f"{path}: {where}: scenario: expected a name or a file, got {name!r}")
+        bundled = "/" not in name and not Path(name).suffix
+        scenario: str | Path = name if bundled else file(name, f"{where}: scenario")
+        pddl = table.get("pddl", [])
+        if not isinstance(pddl, list) or len(pddl) not in (0, 2):
+            raise PhysplanError(f"{path}: {where}: pddl: expected a domain and a problem file, got {pddl!r}")
+        files = tuple(file(item, f"{where}: pddl") for item in pddl)
+        settings = table.get("set", [])
+        if not isinstance(settings, list) or not all(isinstance(item, str) for item in settings):
+            raise PhysplanError(f'{path}: {where}: set: expected a list like ["panda.x=0"], got {settings!r}')
+        problems.append(
+            Problem(
+                scenario,
+                pddl=(files[0], files[1]) if files else (),
+                meshes=file(table["meshes"], f"{where}: meshes") if "meshes" in table else None,
+                overrides=tuple(settings),
+            )
+        )
+    return problems
+
+
 ProblemLike = Scenario | str | Path | Problem
 """What names a benchmark problem: a loaded scenario, a bundled name, a scenario file or a :class:`Problem`."""
 
@@ -322,7 +396,9 @@ def _load(problem: ProblemLike) -> Scenario:
     if isinstance(problem, Scenario):
         return problem
     if isinstance(problem, Problem):
-        return load_scenario(problem.scenario, pddl=problem.pddl, meshes=problem.meshes)
+        return load_scenario(
+            problem.scenario, pddl=problem.pddl, meshes=problem.meshes, overrides=list(problem.overrides) or None
+        )
     return load_scenario(problem)
 
 
