@@ -26,6 +26,9 @@ mean time [s] split into task planning, motion planning and physics (the time
 spent inside the simulator's calls), the mean motion-planner calls, and over
 the solved runs the plan length, α and the cost components. ``--out DIR`` also
 writes the OMPL benchmark log ``tamp.log`` and Planner Arena's ``tamp.db``.
+
+Stopped by ``timeout`` (SIGTERM) or Ctrl-C, it prints the table of the runs
+done so far and says so (a run cut short is not counted).
 """
 
 from __future__ import annotations
@@ -33,14 +36,17 @@ from __future__ import annotations
 import argparse
 import math
 import shutil
+import signal
 import sys
 import tempfile
+from datetime import datetime
 from pathlib import Path
 
 import physplan
 from physplan.errors import PhysplanError
 from physplan.models import Report, Scene
 from physplan.pipeline.bench import (
+    Benchmark,
     PlannerConfig,
     Problem,
     convert_to_database,
@@ -105,6 +111,15 @@ def base_pose(report: Report) -> str:
     return f"arm {arm.name}, base at {where}" + (f", {arm.base_source}" if arm.base_source else "")
 
 
+class Stopped(Exception):
+    """``timeout`` (SIGTERM) or Ctrl-C stopped the runs: ``table`` is the summary of the runs done."""
+
+    def __init__(self, table: str, done: int) -> None:
+        super().__init__(f"stopped after {done} runs")
+        self.table = table
+        self.done = done
+
+
 def bench(
     problems: list[Problem],
     seeds: tuple[int, ...],
@@ -113,10 +128,15 @@ def bench(
     max_plans: int | None = None,
     out: Path | None = None,
 ) -> str:
-    """Run ``problems`` over ``seeds``, print a line per run, and return the summary table."""
+    """Run ``problems`` over ``seeds``, print a line per run, and return the summary table.
+
+    :raises Stopped: on SIGTERM or Ctrl-C, with the summary of the runs done by then.
+    """
     seen: set[str] = set()
+    configs: dict[int, PlannerConfig] = {}  # the benchmark's own configurations, as their runs come in
 
     def each(config: PlannerConfig, seed: int, report: Report | PhysplanError) -> None:
+        configs.setdefault(id(config), config)
         problem = config.settings.get("problem", "")
         if isinstance(report, PhysplanError):
             print(f"  {problem} seed {seed}: error: {report}", flush=True)
@@ -128,9 +148,20 @@ def bench(
         verdict = "solved" if report.best is not None else f"not solved: {why(report)}"
         print(f"  {problem} {config.motion}+{config.physics} seed {seed}: {total:.1f} s, {verdict}", flush=True)
 
-    result = run_benchmark(
-        problems, motion=(), physics=(), seeds=seeds, budget=budget, max_plans=max_plans, reports=each
-    )
+    def stop(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, stop)
+    try:
+        result = run_benchmark(
+            problems, motion=(), physics=(), seeds=seeds, budget=budget, max_plans=max_plans, reports=each
+        )
+    except KeyboardInterrupt:
+        done = [c for c in configs.values() if c.runs]
+        partial = Benchmark(",".join(c.settings.get("problem", "") for c in done), seeds, {}, done, datetime.now())
+        raise Stopped(summary_text(summarise(partial)) if done else "", sum(len(c.runs) for c in done)) from None
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         log = write_log(result, out / "tamp.log")
@@ -169,7 +200,12 @@ def main() -> int:
                 continue
             problems = [problem(n, scenes[n]) for n in wanted]
             out = None if args.out is None else args.out / ("large" if names is LARGE else "small")
-            tables.append(bench(problems, seeds, budget=args.budget, max_plans=args.max_plans, out=out))
+            try:
+                tables.append(bench(problems, seeds, budget=args.budget, max_plans=args.max_plans, out=out))
+            except Stopped as stopped:
+                tables.append(stopped.table)
+                tables.append(f"stopped (SIGTERM or Ctrl-C) after {stopped.done} runs: the rows above are those\n")
+                break
     print()
     print("".join(tables), end="")
     return 0
