@@ -323,9 +323,13 @@ def _outside(request: MotionRequest, scene: Scene, problem: ManipulationProblem,
     else:
         assert problem.surface is not None
         assert problem.placement is not None
-        surface = scene.body(problem.surface).pose
-        offset = [p - s for p, s in zip(point, surface.position, strict=True)]
-        point = _rotate(_conjugate(surface.quaternion), offset)
+        surface = scene.body(problem.surface)
+        position, quaternion = surface.pose.position, surface.pose.quaternion
+        if surface.movable:  # where it is now: a block or disc placed on another moved with it
+            j = scene.object_offset(surface.name)
+            position, quaternion = tuple(state[j : j + 3]), tuple(state[j + 3 : j + 7])
+        offset = [p - s for p, s in zip(point, position, strict=True)]
+        point = _rotate(_conjugate(quaternion), offset)
         low, high = problem.placement.lower, problem.placement.upper
     gaps = [max(lo - p, 0.0, p - hi) for p, lo, hi in zip(point, low, high, strict=True)]
     return math.sqrt(sum(g * g for g in gaps))

@@ -66,10 +66,13 @@ from physplan_pybullet.arm.workcell import Workcell
 from physplan_pybullet.engine import pybullet
 from physplan_pybullet.spatial import SpatialPhysics
 
-__all__ = ["GRASP_ANGLES", "POINT_TOLERANCE", "STATUSES", "ArmPlanner", "placement_target"]
+__all__ = ["FINGER_REACH", "GRASP_ANGLES", "POINT_TOLERANCE", "STATUSES", "ArmPlanner", "placement_target"]
 
 GRASP_ANGLES = (0.0, 90.0, 180.0, 270.0, 45.0, 135.0, 225.0, 315.0)
 """The angles [°] a continuous grasp family is tried at, faces first (each angle's width measured on the body)."""
+FINGER_REACH = (-0.037, 0.011)
+"""From the palm to the fingertips [m] along the Panda tool frame's z axis: what lies there is between the
+fingers (a grasp's width is measured over it)."""
 POINT_TOLERANCE = 0.01
 """How far [m] a placed object's centre may end from a placement that is a single point (the top of a block)."""
 
@@ -134,7 +137,8 @@ def placement_target(scene: Scene, problem: ManipulationProblem, physics: Spatia
     A placement region is where the object's origin may go, in the surface's
     frame; the engine's targets bound its centre of mass, so the region is
     moved by the object's centre of mass (upright, as it started) and put in
-    world coordinates; a region that is a point gets :data:`POINT_TOLERANCE` around it.
+    world coordinates; a region that is a point gets :data:`POINT_TOLERANCE` around it, and the object goes
+    exactly there (:attr:`~physplan_pybullet.arm.tasks.Surface.point`: a disc's socket over its peg).
     """
     engine = physics.cell.scene
     body = scene.body(problem.object)
@@ -150,7 +154,8 @@ def placement_target(scene: Scene, problem: ManipulationProblem, physics: Spatia
     assert problem.surface is not None
     assert problem.placement is not None
     surface = scene.body(problem.surface)
-    frame = Pose(surface.pose.position, surface.pose.quaternion)
+    # Where the surface is now: a disc or a block that was moved carries its placement with it.
+    frame = engine.pose(surface.name) if surface.movable else Pose(surface.pose.position, surface.pose.quaternion)
     placement = problem.placement
     corners = [
         frame.apply((x, y, z))
@@ -161,18 +166,23 @@ def placement_target(scene: Scene, problem: ManipulationProblem, physics: Spatia
     xs = [p[0] + com[0] for p in corners]
     ys = [p[1] + com[1] for p in corners]
     x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
+    point = None
+    if placement.lower == placement.upper:
+        at = frame.apply(placement.lower)
+        point = (at[0] + com[0], at[1] + com[1], at[2] + com[2])
     if x1 - x0 < 2 * POINT_TOLERANCE:
         x0, x1 = (x0 + x1) / 2 - POINT_TOLERANCE, (x0 + x1) / 2 + POINT_TOLERANCE
     if y1 - y0 < 2 * POINT_TOLERANCE:
         y0, y1 = (y0 + y1) / 2 - POINT_TOLERANCE, (y0 + y1) / 2 + POINT_TOLERANCE
-    return Surface(problem.surface, (x0, x1, y0, y1))
+    return Surface(problem.surface, (x0, x1, y0, y1), point)
 
 
 def grasp_families(
     problem: ManipulationProblem, physics: SpatialPhysics, families: Sequence[CoreGraspFamily]
 ) -> list[GraspFamily]:
     """The engine's grasps of the problem's families: each tried at :data:`GRASP_ANGLES`, its width between
-    the fingers measured on the body at each angle; angles too wide for the fingers are left out."""
+    the fingers measured on the body at each angle (over the part within :data:`FINGER_REACH`); angles too
+    wide for the fingers are left out."""
     cell = physics.cell
     engine = cell.scene
     opening = 2.0 * cell.arm.finger_travel - 0.008
@@ -185,8 +195,7 @@ def grasp_families(
         base = GraspFamily(template, axis=family.axis, convention=family.convention, name=family.name)
         for degrees in GRASP_ANGLES:
             angle = math.radians(degrees)
-            closing = base.grasp(angle).tool_in_object.rotate((0.0, 1.0, 0.0))
-            width = engine.extent(problem.object, closing)
+            width = engine.grip_width(problem.object, base.grasp(angle).tool_in_object, FINGER_REACH)
             if width <= opening:
                 out.append(
                     GraspFamily(

@@ -50,6 +50,8 @@ from pydantic import Field
 from physplan_tamp.contact import world_box
 from physplan_tamp.kinds import with_kinds
 from physplan_tamp.problem import TampProblem
+from physplan_tamp.scene import GraspFamily as SceneGraspFamily
+from physplan_tamp.scene import GraspType
 
 __all__ = [
     "ARM",
@@ -57,6 +59,7 @@ __all__ = [
     "DENSITY",
     "FRICTION",
     "HOME",
+    "PALM_CLEARANCE",
     "ROBOT_PROPERTIES",
     "BaseChoice",
     "find_base",
@@ -75,6 +78,10 @@ GRIP_FORCE = 100.0
 """The grip's force limit [N]: about what the Panda hand's fingers hold by friction (70 N each, μ 0.7)."""
 PAYLOAD = 3.0
 """The Panda's rated payload [kg]."""
+PALM_CLEARANCE = 0.02
+"""How far [m] below an object's top a grasp from above holds it at most (as deep as the benchmark's top
+grasps of its blocks): the Panda hand's palm comes down to 37 mm above its tool frame, so it keeps 17 mm over
+the object, more than the 1 cm clearance the arm's paths keep."""
 BODY_PROPERTIES = ("mass", "friction")
 ROBOT_PROPERTIES = ("x", "y", "z", "yaw", "maxForce", "payload", "opening")
 
@@ -144,14 +151,60 @@ def _body(problem: TampProblem, xml: str, name: str) -> Body:
         pose=_pose(obj.pose),
         mass=mass,
         friction=obj.friction if obj.friction is not None else FRICTION,
-        grasps=tuple(
-            GraspFamily(name=f"{g.type.value}{i}", template=g.template, axis=g.axis, convention="pr2")
-            for i, g in enumerate(obj.grasps, start=1)
-        ),
+        grasps=_grasps(obj.grasps, mesh.vertices),
         placements=tuple(
             Placement(name=f"{name}-{i}", lower=r.minimum, upper=r.maximum) for i, r in enumerate(obj.regions, start=1)
         ),
     )
+
+
+def _top_template(
+    family: SceneGraspFamily, vertices: Sequence[Sequence[float]]
+) -> tuple[tuple[float, float, float, float], ...] | None:
+    """The gripper frame (PR2 convention) of a grasp from above at ``family``'s grip point, or None.
+
+    A side family whose grip point lies on its rotation axis (a Hanoi disc's
+    handle) is also reached along that axis: the gripper's x axis (approach)
+    points down the axis, its y axis (closing) across it; turned about the
+    axis as the family is, these are the grasps that lift a disc straight off
+    its peg. The grip point moves down the axis until the palm keeps
+    :data:`PALM_CLEARANCE` over the object's top (the Panda hand's geometry).
+    """
+    if family.type is not GraspType.SIDE:
+        return None
+    matrix = np.asarray(family.template, dtype=np.float64)
+    axis = np.asarray(family.axis, dtype=np.float64)
+    axis = axis / np.linalg.norm(axis)
+    point = matrix[:3, 3]
+    along = float(point @ axis)
+    if np.linalg.norm(point - along * axis) > 1e-6:
+        return None  # the grip point is off the axis: no grasp from above at it
+    top = max(float(np.asarray(v) @ axis) for v in vertices)
+    along = min(along, top - PALM_CLEARANCE)
+    approach = -axis
+    helper = np.array([0.0, 1.0, 0.0]) if abs(axis[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    closing = -(helper - (helper @ axis) * axis)
+    closing /= np.linalg.norm(closing)
+    third = np.cross(approach, closing)
+    rotation = np.column_stack([approach, closing, third])
+    position = along * axis
+    rows = [(*(float(v) for v in rotation[r]), float(position[r])) for r in range(3)]
+    return (rows[0], rows[1], rows[2], (0.0, 0.0, 0.0, 1.0))
+
+
+def _grasps(families: Sequence[SceneGraspFamily], vertices: Sequence[Sequence[float]]) -> tuple[GraspFamily, ...]:
+    """The body's grasp families: the file's (``side1``, ``top1``...), after them a grasp from above
+    (``above1``...) for every side family that has one (:func:`_top_template`), first."""
+    given = [
+        GraspFamily(name=f"{g.type.value}{i}", template=g.template, axis=g.axis, convention="pr2")
+        for i, g in enumerate(families, start=1)
+    ]
+    above = []
+    for i, family in enumerate(families, start=1):
+        template = _top_template(family, vertices)
+        if template is not None:
+            above.append(GraspFamily(name=f"above{i}", template=template, axis=family.axis, convention="pr2"))
+    return (*above, *given)
 
 
 def _file_base(problem: TampProblem) -> Pose3D | None:

@@ -456,6 +456,21 @@ class Scene:
         along = body.points @ np.asarray(axis, dtype=np.float64)
         return float(along.max() - along.min())
 
+    def grip_width(self, name: str, tool_in_object: Pose, reach: tuple[float, float]) -> float:
+        """How wide [m] body ``name`` is between the fingers of a hand whose tool frame is at ``tool_in_object``:
+        its extent along the tool's y axis (the closing axis) over the vertices that lie between
+        ``reach[0]`` and ``reach[1]`` [m] along the tool's z axis (from the palm to the fingertips), so that
+        a grasp of a disc's handle from above is as wide as the handle, not the disc under it.
+        The whole body's extent when no vertex lies there."""
+        body = self._body(name)
+        if body.sphere > 0:
+            return 2.0 * body.sphere
+        rotation = tool_in_object.matrix()
+        local = (body.points - np.asarray(tool_in_object.position, dtype=np.float64)) @ rotation
+        inside = (local[:, 2] >= reach[0]) & (local[:, 2] <= reach[1])
+        closing = local[inside, 1] if inside.any() else local[:, 1]
+        return float(closing.max() - closing.min())
+
     def footprint(self, name: str, orientation: Sequence[float]) -> tuple[float, float, float, float]:
         """The xy extent (x_min, x_max, y_min, y_max) [m] of body ``name`` about its link-frame origin, oriented so."""
         body = self._body(name)

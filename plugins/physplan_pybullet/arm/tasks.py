@@ -117,10 +117,14 @@ class Surface:
 
     :ivar body: the supporting body's name.
     :ivar extent: (x_min, x_max, y_min, y_max) [m] in world coordinates; None: the body's bounding box.
+    :ivar point: where the object's centre of mass goes [m], world coordinates, when the placement is a
+        single point (a disc on a peg: its socket goes over the peg, which a ray from above cannot tell);
+        None: sampled inside ``extent``, resting on what a ray down finds.
     """
 
     body: str
     extent: tuple[float, float, float, float] | None = None
+    point: Vector | None = None
 
 
 @dataclass(frozen=True)
@@ -156,7 +160,8 @@ class TaskSettings:
     :ivar upright_tolerance: tilt [rad] of the object's up axis beyond which it counts as toppled.
     :ivar coarse_resolution: OMPL's checking resolution [rad].
     :ivar fine_resolution: the re-check resolution of every path [rad].
-    :ivar settle_steps: most physics steps waiting for the world to come to rest.
+    :ivar settle_steps: most physics steps waiting for the world to come to rest (5 s: a disc released on
+        its peg rocks at 0.07 rad/s for 3 s before it is still).
     :ivar motion: how paths are timed and followed.
     """
 
@@ -171,7 +176,7 @@ class TaskSettings:
     upright_tolerance: float = math.radians(10.0)
     coarse_resolution: float = 0.05
     fine_resolution: float = 0.01
-    settle_steps: int = 720
+    settle_steps: int = 1200
     motion: MotionSettings = field(default_factory=MotionSettings)
 
 
@@ -539,7 +544,9 @@ def _plan_pick(
     arm = cell.arm
     failures = _Failures()
     start = arm.configuration()
-    supports = _support_bodies(cell, body)
+    # What the object touches or comes within the clearance margin of where it sits (its support, a
+    # peg in its socket, the disc under that): the lift, straight up, may pass them closer than the margin.
+    supports = _support_bodies(cell, body, within=settings.margin + 1e-3)
     checkers: dict[float, tuple[CollisionChecker, CollisionChecker]] = {}
     for grasp in candidates:
         run.candidates += 1
@@ -829,7 +836,6 @@ def _plan_place(
     carried = Attachment(body, held.object_in_tool)
     tool_in_object = held.object_in_tool.inverse()
     transfer = run.checker(CollisionChecker(arm, margin=settings.margin, attached=carried, fingers=fingers))
-    retreat = run.checker(CollisionChecker(arm, margin=settings.margin, touch=(body,), fingers=open_fingers))
     upright = held.picked_from.orientation
     skip = {arm.uid, scene.body_id(body)}
     spots = 0
@@ -863,11 +869,18 @@ def _plan_place(
             failures.add(Status.NO_IK, f"{label}: lowering: {why}")
             continue
         back = tool @ Pose((0.0, 0.0, -held.grasp.approach))
-        away = _ik(run, back, rng=rng, start=at.q, restarts=2, checker=retreat)
+        # The retreat leaves the object where it was put down (not in the hand, where it is now).
+        before = scene.pose(body)
+        scene.set_pose(body, placement)
+        try:
+            retreat = run.checker(CollisionChecker(arm, margin=settings.margin, touch=(body,), fingers=open_fingers))
+            away = _ik(run, back, rng=rng, start=at.q, restarts=2, checker=retreat)
+            why = _line_ok(cell, retreat, at.q, away.q, settings) if away.q is not None else ""
+        finally:
+            scene.set_pose(body, before)
         if away.q is None:
             failures.add(Status.NO_IK, f"{label}: retreat {away.reason}")
             continue
-        why = _line_ok(cell, retreat, at.q, away.q, settings)
         if why:
             failures.add(Status.NO_IK, f"{label}: retreat: {why}")
             continue
@@ -904,9 +917,11 @@ def _spot(
 ) -> tuple[Pose, tuple[str, ...]] | None:
     """A resting pose for ``body`` in ``target`` with this orientation, ``drop`` above its support, and the supports."""
     scene = cell.scene
+    com = Pose(orientation=tuple(orientation)) @ scene.com_offset(body)  # type: ignore[arg-type]
+    if isinstance(target, Surface) and target.point is not None:
+        return _at_point(cell, body, target, target.point, orientation, com.position, settings)
     x0, x1, y0, y1 = scene.footprint(body, orientation)
     room = settings.place_clearance
-    com = Pose(orientation=tuple(orientation)) @ scene.com_offset(body)  # type: ignore[arg-type]
     if isinstance(target, Region):
         (ax, ay, az), (bx, by, bz) = target.low, target.high
         top, bottom = bz, az - 0.01
@@ -940,6 +955,33 @@ def _spot(
         return None
     z = max(heights) + scene.depth_below(body, orientation)
     return Pose((x, y, z + settings.drop), tuple(orientation)), tuple(sorted(supports))  # type: ignore[arg-type]
+
+
+def _at_point(  # noqa: PLR0917  (the object, where and how it goes)
+    cell: Workcell,
+    body: str,
+    target: Surface,
+    point: Vector,
+    orientation: Sequence[float],
+    com: Vector,
+    settings: TaskSettings,
+) -> tuple[Pose, tuple[str, ...]]:
+    """The resting pose of ``body`` with its centre of mass at ``point`` (``drop`` above it), and what it
+    comes within the margin of there (the surface, a peg in its socket): the lowering may pass those closer.
+
+    Teleports ``body``; call inside a snapshot (it is put back)."""
+    scene = cell.scene
+    pose = Pose(
+        (point[0] - com[0], point[1] - com[1], point[2] - com[2] + settings.drop),
+        tuple(orientation),  # type: ignore[arg-type]
+    )
+    before = scene.pose(body)
+    scene.set_pose(body, pose)
+    try:
+        near = _support_bodies(cell, body, within=settings.margin + settings.drop + 1e-3)
+    finally:
+        scene.set_pose(body, before)
+    return pose, tuple(sorted({target.body, *near} - {body}))
 
 
 def _room(low: float, high: float, below: float, above: float, room: float) -> tuple[float, float]:
