@@ -18,7 +18,8 @@ protocol only (a step's control is the arm's joint targets):
     :data:`SETTLE` seconds; the object must be at rest (slower than
     :data:`AT_REST`), upright (its up axis within :data:`UPRIGHT` of how it
     stood at the start) and inside the target: an area, or the placement
-    region of the surface it was put on (within :data:`PLACE_TOLERANCE`).
+    region of the surface it was put on (within :data:`PLACE_TOLERANCE` sideways,
+    :data:`HEIGHT_TOLERANCE` in height).
     Otherwise ``unstable``, with the reason.
 
 Cost terms, the arm's analogues of the paper's (docs/paper.md, "Pick and place with an arm"):
@@ -61,6 +62,7 @@ from physplan.plugin.protocols import Grasping, Propagator
 
 __all__ = [
     "AT_REST",
+    "HEIGHT_TOLERANCE",
     "HOLD",
     "PICK_IN_SPACE",
     "PLACEMENT_TERMS",
@@ -91,7 +93,11 @@ AT_REST = 0.01
 UPRIGHT = math.radians(10.0)
 """How far [rad] a placed object's up axis may lean from how it stood at the start."""
 PLACE_TOLERANCE = 0.01
-"""How far [m] a placed object's origin may lie outside its placement region or area."""
+"""How far [m] a placed object's origin may lie outside its placement region or area, sideways."""
+HEIGHT_TOLERANCE = 0.025
+"""How far [m] a placed object's origin may lie above or below a placement region's height: the
+benchmark's regions stand up to 15 mm above the top of their meshes (its table's 0.78 m over a 0.765 m
+top), and the object rests where the surface is."""
 DROP = 0.01
 """How far [m] a held object may sink in the hand while the arm holds still after a pick."""
 
@@ -332,6 +338,8 @@ def _outside(request: MotionRequest, scene: Scene, problem: ManipulationProblem,
         point = _rotate(_conjugate(quaternion), offset)
         low, high = problem.placement.lower, problem.placement.upper
     gaps = [max(lo - p, 0.0, p - hi) for p, lo, hi in zip(point, low, high, strict=True)]
+    if problem.area is None:  # a surface's height may be off by HEIGHT_TOLERANCE, not only PLACE_TOLERANCE
+        gaps[2] = max(0.0, gaps[2] - (HEIGHT_TOLERANCE - PLACE_TOLERANCE))
     return math.sqrt(sum(g * g for g in gaps))
 
 

@@ -18,6 +18,7 @@ decides goal atoms from end poses. As a library:
     problem.corrections          # what was repaired and corrected, one sentence each
     problem.scenario             # a physplan.Scenario with the scene's start state
     problem.check_goal({"block_a": pose_a, ...})
+    report_goal(problem, report)  # the goal on a run's end state, by geometry
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ if TYPE_CHECKING:
         rests_on,
         scene_poses,
     )
+    from physplan_tamp.endstate import end_state_goal, poses_from_state, report_goal
     from physplan_tamp.facts import StartState, Support, derive_start_state, support_relation
     from physplan_tamp.goals import AtomCheck, GoalCheck, check_atom, check_goal
     from physplan_tamp.mapping import MappedObject, MatchRule, ObjectMapping, map_objects
@@ -89,6 +91,7 @@ _LIBRARY = {
     "check_atom": "physplan_tamp.goals",
     "check_goal": "physplan_tamp.goals",
     "derive_start_state": "physplan_tamp.facts",
+    "end_state_goal": "physplan_tamp.endstate",
     "find_problems": "physplan_tamp.problem",
     "load_mesh": "physplan_tamp.meshes",
     "load_meshes": "physplan_tamp.meshes",
@@ -96,7 +99,9 @@ _LIBRARY = {
     "load_task": "physplan_tamp.task",
     "load_trimesh": "physplan_tamp.meshes",
     "map_objects": "physplan_tamp.mapping",
+    "poses_from_state": "physplan_tamp.endstate",
     "read_scene": "physplan_tamp.scene",
+    "report_goal": "physplan_tamp.endstate",
     "rests_on": "physplan_tamp.contact",
     "scene_poses": "physplan_tamp.contact",
     "support_relation": "physplan_tamp.facts",
@@ -134,6 +139,7 @@ __all__ = [
     "check_atom",
     "check_goal",
     "derive_start_state",
+    "end_state_goal",
     "find_problems",
     "load_mesh",
     "load_meshes",
@@ -143,7 +149,9 @@ __all__ = [
     "map_objects",
     "physplan_register_knowledge_sources",
     "physplan_register_scenarios",
+    "poses_from_state",
     "read_scene",
+    "report_goal",
     "rests_on",
     "scene_poses",
     "support_relation",

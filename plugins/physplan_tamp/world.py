@@ -30,6 +30,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+import numpy.typing as npt
 from physplan.errors import ScenarioError
 from physplan.models import (
     Arm,
@@ -92,6 +93,12 @@ _WRIST_ABOVE_TOOL = 0.21
 _REACH = (0.25, 0.70)
 _COLUMN = 0.13  # half the base's footprint [m]: nothing may stand there
 _COLUMN_HEIGHT = 0.45
+_HOME_BOXES = (((-0.31, -0.135, 0.0), (0.09, 0.135, 0.76)), ((-0.05, -0.135, 0.47), (0.40, 0.135, 0.79)))
+"""The boxes [m] in the base's frame (x forward) the Panda fills at :data:`HOME`, its column and its forearm
+and hand over the base's front (its links' boxes, measured in pybullet): nothing may stand there, or the arm
+starts inside it (Blocksworld's ceiling)."""
+_PEDESTALS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
+"""How far [m] below the targets' median a pedestal may put the base, where no static body is under it."""
 
 
 class BaseChoice(FrozenModel):
@@ -241,13 +248,33 @@ def _goal_targets(problem: TampProblem, names: dict[str, str]) -> list[tuple[flo
     return list(dict.fromkeys(targets))
 
 
+def _home_blocked(boxes: npt.NDArray[np.float64], x: float, y: float, z: float, yaw: float) -> bool:
+    """Whether a body's box meets the box the arm fills at home, for a base at (x, y, z) turned by ``yaw``
+    (what the base stands on, below z + 5 mm, does not count)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    for (lx, ly, lz), (hx, hy, hz) in _HOME_BOXES:
+        corners = np.array([(x + c * u - s * v, y + s * u + c * v) for u in (lx, hx) for v in (ly, hy)])
+        low, high = corners.min(axis=0), corners.max(axis=0)
+        hit = (
+            (boxes[:, 0] < high[0])
+            & (boxes[:, 3] > low[0])
+            & (boxes[:, 1] < high[1])
+            & (boxes[:, 4] > low[1])
+            & (boxes[:, 5] > z + max(lz, 0.005))
+            & (boxes[:, 2] < z + hz)
+        )
+        if hit.any():
+            return True
+    return False
+
+
 def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05) -> BaseChoice:
     """A fixed base for the Panda from which it reaches, from above, every target the goal names.
 
     A grid search, every ``step`` [m] around the targets: the base stands on
-    the top of the static body under it, or on a pedestal (heights 0.1 to 0.4 m
-    below the targets' median); its footprint and column must be clear of
-    every body; it faces the targets' centre. A target is reached when the
+    the top of the static body under it, or on a pedestal (:data:`_PEDESTALS`
+    below the targets' median); its footprint and column, and the box the arm
+    fills at home (:data:`_HOME_BOXES`), must be clear of every body; it faces the targets' centre. A target is reached when the
     wrist centre over it (a grasp from above) lies within the arm's reach of
     its shoulder and not over its base. The best base reaches the most
     targets, then with the widest least margin. An estimate of the arm's
@@ -277,7 +304,8 @@ def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05
             under = (boxes[:, 0] <= x) & (x <= boxes[:, 3]) & (boxes[:, 1] <= y) & (y <= boxes[:, 4]) & static
             heights = [float(boxes[k, 5]) for k in np.nonzero(under)[0]]
             if not heights:
-                heights = [median - dz for dz in (0.1, 0.2, 0.3, 0.4)]
+                heights = [median - dz for dz in _PEDESTALS]
+            yaw = math.atan2(centre[1] - y, centre[0] - x)
             for z in heights:
                 column = (
                     (boxes[:, 0] < x + _COLUMN)
@@ -287,7 +315,7 @@ def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05
                     & (boxes[:, 5] > z + 0.005)
                     & (boxes[:, 2] < z + _COLUMN_HEIGHT)
                 )
-                if column.any():
+                if column.any() or _home_blocked(boxes, x, y, z, yaw):
                     continue
                 shoulder = np.array([x, y, z + _SHOULDER])
                 d = np.linalg.norm(wrists - shoulder, axis=1)
@@ -296,7 +324,6 @@ def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05
                 reached = margins >= 0
                 score = (int(reached.sum()), float(margins[reached].min()) if reached.any() else -1.0)
                 if best is None or score > best[0]:
-                    yaw = math.atan2(centre[1] - y, centre[0] - x)
                     best = (score, Pose3D.from_euler(float(x), float(y), float(z), yaw=yaw))
     if best is None:
         raise ScenarioError(
