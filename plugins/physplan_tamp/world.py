@@ -273,9 +273,10 @@ def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05
 
     A grid search, every ``step`` [m] around the targets: the base stands on
     the top of the static body under it, or on a pedestal (:data:`_PEDESTALS`
-    below the targets' median); its footprint and column, and the box the arm
-    fills at home (:data:`_HOME_BOXES`), must be clear of every body; it faces the targets' centre. A target is reached when the
-    wrist centre over it (a grasp from above) lies within the arm's reach of
+    below the targets' median); its footprint and column, and the boxes the
+    arm fills at home (:data:`_HOME_BOXES`), must be clear of every body; it
+    faces the targets' centre. A target is reached when the wrist centre over
+    it (a grasp from above) lies within the arm's reach of
     its shoulder and not over its base. The best base reaches the most
     targets, then with the widest least margin. An estimate of the arm's
     kinematics, not inverse kinematics: the play-out in physics says whether

@@ -48,6 +48,7 @@ __all__ = [
     "move_fingers",
     "settle",
     "time_parameterize",
+    "time_parameterize_through",
 ]
 
 
@@ -237,6 +238,56 @@ def time_parameterize(
     return np.vstack(rows_q), np.vstack(rows_qd)
 
 
+def time_parameterize_through(
+    waypoints: Sequence[Sequence[float]],
+    velocity_limits: Sequence[float],
+    acceleration: float,
+    dt: float,
+    rows: list[int] | None = None,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Like :func:`time_parameterize`, but through the waypoints without stopping: one trapezoidal speed
+    profile along the whole polyline (a tool's straight line found by inverse kinematics every few
+    millimetres), no joint above its limits on any piece. ``rows`` gets one count."""
+    points = np.asarray(waypoints, dtype=np.float64)
+    deltas = np.diff(points, axis=0)
+    vmax = np.asarray(velocity_limits, dtype=np.float64)
+    # Path parameter u: the time each piece takes at full speed of its slowest joint.
+    pieces = np.max(np.abs(deltas) / vmax, axis=1) if len(deltas) else np.zeros(0)
+    if not len(pieces) or float(pieces.sum()) <= 1e-12:
+        last = points[-1][None, :]
+        return last, np.zeros_like(last)
+    knots = np.concatenate([[0.0], np.cumsum(pieces)])
+    length = float(knots[-1])
+    keep = pieces > 1e-15
+    slopes = deltas[keep] / pieces[keep, None]  # dq/du on each piece: |slope| ≤ vmax, so u̇ ≤ 1
+    sd = 1.0
+    sdd = float(np.min(acceleration / np.maximum(np.abs(slopes), 1e-12)))
+    if sd * sd / sdd >= length:  # triangular profile
+        ramp = math.sqrt(length / sdd)
+        sd = sdd * ramp
+        total = 2.0 * ramp
+    else:
+        ramp = sd / sdd
+        total = ramp + length / sd
+    steps = max(1, math.ceil(total / dt))
+    t = np.arange(1, steps + 1, dtype=np.float64) * (total / steps)
+    u = np.where(
+        t < ramp,
+        0.5 * sdd * t * t,
+        np.where(t > total - ramp, length - 0.5 * sdd * (total - t) ** 2, 0.5 * sdd * ramp * ramp + sd * (t - ramp)),
+    )
+    u = np.clip(u, 0.0, length)
+    speed = np.where(t < ramp, sdd * t, np.where(t > total - ramp, sdd * (total - t), sd))
+    q = np.column_stack([np.interp(u, knots, points[:, j]) for j in range(points.shape[1])])
+    piece = np.clip(np.searchsorted(knots, u, side="right") - 1, 0, len(deltas) - 1)
+    rate = np.where(pieces[piece] > 1e-15, 1.0 / np.maximum(pieces[piece], 1e-15), 0.0)
+    qd = deltas[piece] * (rate * speed)[:, None]
+    q[-1] = points[-1]
+    if rows is not None:
+        rows.append(steps)
+    return q, qd
+
+
 @dataclass(frozen=True)
 class MotionOutcome:
     """How one motion in physics went.
@@ -267,8 +318,12 @@ def follow(
     *,
     speed_scale: float | None = None,
     label: str = "path",
+    through: bool = False,
 ) -> MotionOutcome:
     """Drive the arm along ``waypoints`` [rad] in physics, then hold the last one until it arrives.
+
+    ``through``: one motion through every waypoint without stopping (:func:`time_parameterize_through`),
+    else rest to rest between waypoints.
 
     Ends early when a held object slips in the hand or the arm falls more than
     ``tracking_tolerance`` behind its reference. Each segment is marked in the
@@ -279,7 +334,8 @@ def follow(
     scale = settings.speed_scale if speed_scale is None else speed_scale
     limits = [v * scale for v in arm.limits.velocity]
     counts: list[int] = []
-    q_ref, qd_ref = time_parameterize(waypoints, limits, settings.acceleration, scene.timestep, counts)
+    timing = time_parameterize_through if through and len(waypoints) > 2 else time_parameterize
+    q_ref, qd_ref = timing(waypoints, limits, settings.acceleration, scene.timestep, counts)
     starts = set(itertools.accumulate([0, *counts[:-1]]))
     if not counts:
         recorder.mark(label)

@@ -26,10 +26,11 @@ physics.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from typing import ClassVar
 
@@ -156,12 +157,18 @@ class TaskSettings:
     :ivar finger_room: how far [m] each finger opens beyond the object's side for approach and release
         (less than full travel, so the fingers fit between neighbours and walls).
     :ivar approach_speed: fraction of the velocity limits for the approach, lift, lower and retreat.
-    :ivar line_deviation: most the tool may stray [m] from the straight line on approach and lowering.
     :ivar upright_tolerance: tilt [rad] of the object's up axis beyond which it counts as toppled.
     :ivar coarse_resolution: OMPL's checking resolution [rad].
     :ivar fine_resolution: the re-check resolution of every path [rad].
     :ivar settle_steps: most physics steps waiting for the world to come to rest (5 s: a disc released on
         its peg rocks at 0.07 rad/s for 3 s before it is still).
+    :ivar line_step: how far apart [m] the tool's straight lines (approach, lift, lowering, retreat) are
+        solved by inverse kinematics.
+    :ivar line_jump: the most [rad] a joint may turn between two points of a straight line beyond its share
+        of the whole (more is a jump to another arm posture).
+    :ivar align_below: sideways offset [m] of a held object over its spot below which a place lowers it
+        as planned; above it, the lowering is moved by the offset first.
+    :ivar align_within: the largest offset [m] a place corrects (a larger one lowers as planned).
     :ivar motion: how paths are timed and followed.
     """
 
@@ -172,11 +179,14 @@ class TaskSettings:
     place_clearance: float = 0.035
     finger_room: float = 0.015
     approach_speed: float = 0.2
-    line_deviation: float = 0.01
     upright_tolerance: float = math.radians(10.0)
     coarse_resolution: float = 0.05
     fine_resolution: float = 0.01
     settle_steps: int = 1200
+    line_step: float = 0.005
+    line_jump: float = 0.05
+    align_below: float = 0.0015
+    align_within: float = 0.02
     motion: MotionSettings = field(default_factory=MotionSettings)
 
 
@@ -353,6 +363,8 @@ class _Plan:
     placement: Pose | None = None
     supports: tuple[str, ...] = ()
     opening: float = 0.0  # finger opening [m] for the approach (pick) or after release (place)
+    inward: tuple[tuple[float, ...], ...] = ()  # near → at along the tool's straight line
+    outward: tuple[tuple[float, ...], ...] = ()  # at → away along the tool's straight line
 
 
 class _Failures:
@@ -389,25 +401,64 @@ def _support_bodies(cell: Workcell, body: str, within: float = 2e-3) -> tuple[st
     return tuple(names)
 
 
-def _line_ok(
-    cell: Workcell, checker: CollisionChecker, a: Sequence[float], b: Sequence[float], settings: TaskSettings
-) -> str:
-    """'' when the joint-space line a→b is free at the fine resolution and keeps the tool near the Cartesian line."""
-    if first_collision(checker, [a, b], settings.fine_resolution) is not None:
-        reasons = (checker.collision(q) for q in segment_states(a, b, settings.fine_resolution).tolist())
-        return f"the straight line collides ({next((r for r in reasons if r), 'between checks')})"
+def _tool_line(
+    cell: Workcell, a: Sequence[float], b: Sequence[float], rng: np.random.Generator, settings: TaskSettings
+) -> tuple[tuple[float, ...], ...] | None:
+    """Joint waypoints from ``a`` to ``b`` whose tool frame keeps to the straight line between its poses at
+    ``a`` and ``b``: inverse kinematics every :attr:`TaskSettings.line_step`, each from the one before
+    (a lift goes straight up the peg, a lowering straight down over it). None where a point has no
+    solution close to the one before. Moves the arm: call inside a snapshot."""
     arm = cell.arm
     arm.set_configuration(a)
-    pa = np.array(arm.tool_pose().position)
+    pa = arm.tool_pose()
     arm.set_configuration(b)
-    pb = np.array(arm.tool_pose().position)
-    qa, qb = np.array(a), np.array(b)
-    for f in (0.25, 0.5, 0.75):
-        arm.set_configuration((qa + f * (qb - qa)).tolist())
-        p = np.array(arm.tool_pose().position)
-        if float(np.linalg.norm(p - (pa + f * (pb - pa)))) > settings.line_deviation:
-            return "the joint-space approach strays from the straight line"
-    return ""
+    pb = arm.tool_pose()
+    count = max(1, math.ceil(math.dist(pa.position, pb.position) / settings.line_step))
+    qa, qb = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    turn = (
+        np.asarray(pb.orientation)
+        if float(np.dot(pa.orientation, pb.orientation)) >= 0
+        else -np.asarray(pb.orientation)
+    )
+    line: list[tuple[float, ...]] = [tuple(float(v) for v in a)]
+    q = line[0]
+    for k in range(1, count):
+        f = k / count
+        position = [pa.position[i] + f * (pb.position[i] - pa.position[i]) for i in range(3)]
+        orientation = (1 - f) * np.asarray(pa.orientation) + f * turn
+        solution = arm.inverse_kinematics(Pose.of(position, orientation), rng, start=q, restarts=0)
+        if solution.q is None:
+            return None
+        jump = float(np.abs(np.asarray(solution.q) - np.asarray(q)).max())
+        if jump > settings.line_jump + float(np.abs(qb - qa).max()) / count:
+            return None
+        q = solution.q
+        line.append(q)
+    line.append(tuple(float(v) for v in b))
+    return tuple(line)
+
+
+def _line_ok(  # noqa: PLR0917  (the cell, the checker, the ends, the draws, the settings)
+    cell: Workcell,
+    checker: CollisionChecker,
+    a: Sequence[float],
+    b: Sequence[float],
+    rng: np.random.Generator,
+    settings: TaskSettings,
+) -> tuple[tuple[tuple[float, ...], ...], str]:
+    """The tool's straight line a→b as joint waypoints (:func:`_tool_line`) and '' when it is free at the
+    fine resolution; () and why not otherwise."""
+    line = _tool_line(cell, a, b, rng, settings)
+    if line is None:
+        return (), "no inverse kinematics keeps the tool on the straight line"
+    if first_collision(checker, line, settings.fine_resolution) is not None:
+        reasons = (
+            checker.collision(q)
+            for p, r in itertools.pairwise(line)
+            for q in segment_states(p, r, settings.fine_resolution).tolist()
+        )
+        return (), f"the straight line collides ({next((r for r in reasons if r), 'between checks')})"
+    return line, ""
 
 
 def _ik(
@@ -487,7 +538,7 @@ def pick(
     if outcome.status is not MotionStatus.DONE:
         return run.finish(Status.NOT_FOLLOWING, f"transit: {outcome.message}", grasp=grasp)
     outcome = follow(
-        cell, [plan.near, plan.at], recorder, motion, speed_scale=settings.approach_speed, label="approach"
+        cell, plan.inward, recorder, motion, speed_scale=settings.approach_speed, label="approach", through=True
     )
     if outcome.status is not MotionStatus.DONE:
         return run.finish(Status.NOT_FOLLOWING, f"approach: {outcome.message}", grasp=grasp)
@@ -502,7 +553,9 @@ def pick(
     cell.attach(body, grasp, up=_up_in_object(start_pose), picked_from=start_pose)
     _hold_fingers(cell)
     z_before = scene.pose(body).position[2]
-    outcome = follow(cell, [plan.at, plan.away], recorder, motion, speed_scale=settings.approach_speed, label="lift")
+    outcome = follow(
+        cell, plan.outward, recorder, motion, speed_scale=settings.approach_speed, label="lift", through=True
+    )
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "lift", grasp=grasp)
     risen = scene.pose(body).position[2] - z_before
@@ -579,7 +632,7 @@ def _plan_pick(
         if at.q is None:
             failures.add(Status.NO_IK, f"{label}: grasp {at.reason}")
             continue
-        why = _line_ok(cell, approach, near.q, at.q, settings)
+        inward, why = _line_ok(cell, approach, near.q, at.q, rng, settings)
         if why:
             failures.add(Status.NO_IK, f"{label}: {why}")
             continue
@@ -588,7 +641,7 @@ def _plan_pick(
         if away.q is None:
             failures.add(Status.NO_IK, f"{label}: lift {away.reason}")
             continue
-        why = _line_ok(cell, lifting, at.q, away.q, settings)
+        outward, why = _line_ok(cell, lifting, at.q, away.q, rng, settings)
         if why:
             failures.add(Status.NO_IK, f"{label}: lift: {why}")
             continue
@@ -608,7 +661,8 @@ def _plan_pick(
         if path.status is not PathStatus.SOLVED:
             failures.add(Status.NO_PATH, f"{label}: transit {path.message}")
             continue
-        return _Plan(path.waypoints, near.q, at.q, away.q, grasp, supports=supports, opening=opening), failures
+        plan = _Plan(path.waypoints, near.q, at.q, away.q, grasp, supports=supports, opening=opening)
+        return replace(plan, inward=inward, outward=outward), failures
     return None, failures
 
 
@@ -745,7 +799,14 @@ def place(
     outcome = follow(cell, plan.transit, recorder, motion, label="transfer")
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "transfer", grasp=grasp, placement=placement)
-    outcome = follow(cell, [plan.near, plan.at], recorder, motion, speed_scale=settings.approach_speed, label="lower")
+    lowering = _aligned(cell, body, plan, rng, settings)
+    if lowering[0] != plan.near:
+        outcome = follow(
+            cell, [plan.near, lowering[0]], recorder, motion, speed_scale=settings.approach_speed, label="align"
+        )
+        if outcome.status is not MotionStatus.DONE:
+            return _failed_carry(run, outcome, payload, "aligning", grasp=grasp, placement=placement)
+    outcome = follow(cell, lowering, recorder, motion, speed_scale=settings.approach_speed, label="lower", through=True)
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "lowering", grasp=grasp, placement=placement)
     # Open a little while the constraint still holds the object (the fingers pass through it),
@@ -753,7 +814,9 @@ def place(
     move_fingers(cell, max(cell.arm.finger_positions()) + 0.003, recorder, max_steps=24, label="loosen")
     cell.detach()
     move_fingers(cell, plan.opening, recorder, label="release")
-    outcome = follow(cell, [plan.at, plan.away], recorder, motion, speed_scale=settings.approach_speed, label="retreat")
+    outcome = follow(
+        cell, plan.outward, recorder, motion, speed_scale=settings.approach_speed, label="retreat", through=True
+    )
     if outcome.status is not MotionStatus.DONE:
         return run.finish(Status.NOT_FOLLOWING, f"retreat: {outcome.message}", grasp=grasp, placement=placement)
     rest = settle(cell, recorder, max_steps=settings.settle_steps)
@@ -762,6 +825,38 @@ def place(
         status = Status.NOT_SETTLED
         message = f"{rest.fastest!r} still moves at {rest.speed:.3f} m/s after {rest.steps} steps"
     return run.finish(status, message, grasp=grasp, placement=placement)
+
+
+def _aligned(
+    cell: Workcell, body: str, plan: _Plan, rng: np.random.Generator, settings: TaskSettings
+) -> tuple[tuple[float, ...], ...]:
+    """The lowering's waypoints moved sideways by how far the held object, at rest over its spot after the
+    transfer, is from where the plan has it (its drift in the hand, the arm's tracking error under the
+    load): a disc's socket has 10 mm of play over the handle below it. The plan's own when the object is
+    within :attr:`TaskSettings.align_below` of it, or more than :attr:`TaskSettings.align_within` away, or
+    no inverse kinematics keeps the moved line straight.
+
+    The arm's joints are put back exactly as they were (positions and speeds): physics is not disturbed.
+    """
+    assert plan.placement is not None
+    scene, arm = cell.scene, cell.arm
+    c = scene.client
+    above = plan.placement.translated((0.0, 0.0, settings.lower))
+    now = scene.pose(body).position
+    dx, dy = above.position[0] - now[0], above.position[1] - now[1]
+    if not settings.align_below <= math.hypot(dx, dy) <= settings.align_within:
+        return plan.inward
+    saved = [(s[0], s[1]) for s in pybullet.getJointStates(arm.uid, arm.movable, physicsClientId=c)]
+    try:
+        arm.set_configuration(plan.near)
+        near = arm.inverse_kinematics(arm.tool_pose().translated((dx, dy, 0.0)), rng, start=plan.near, restarts=0)
+        arm.set_configuration(plan.at)
+        at = arm.inverse_kinematics(arm.tool_pose().translated((dx, dy, 0.0)), rng, start=plan.at, restarts=0)
+        line = _tool_line(cell, near.q, at.q, rng, settings) if near.q is not None and at.q is not None else None
+    finally:
+        for joint, (q, qd) in zip(arm.movable, saved, strict=True):
+            pybullet.resetJointState(arm.uid, joint, q, qd, physicsClientId=c)
+    return line if line is not None else plan.inward
 
 
 def _check_placed(
@@ -864,7 +959,7 @@ def _plan_place(
         if at.q is None:
             failures.add(Status.NO_IK, f"{label}: place {at.reason}")
             continue
-        why = _line_ok(cell, lowering, near.q, at.q, settings)
+        inward, why = _line_ok(cell, lowering, near.q, at.q, rng, settings)
         if why:
             failures.add(Status.NO_IK, f"{label}: lowering: {why}")
             continue
@@ -875,7 +970,7 @@ def _plan_place(
         try:
             retreat = run.checker(CollisionChecker(arm, margin=settings.margin, touch=(body,), fingers=open_fingers))
             away = _ik(run, back, rng=rng, start=at.q, restarts=2, checker=retreat)
-            why = _line_ok(cell, retreat, at.q, away.q, settings) if away.q is not None else ""
+            outward, why = _line_ok(cell, retreat, at.q, away.q, rng, settings) if away.q is not None else ((), "")
         finally:
             scene.set_pose(body, before)
         if away.q is None:
@@ -900,7 +995,8 @@ def _plan_place(
         if path.status is not PathStatus.SOLVED:
             failures.add(Status.NO_PATH, f"{label}: transfer {path.message}")
             continue
-        return _Plan(path.waypoints, near.q, at.q, away.q, held.grasp, placement, supports, opening), failures, ""
+        plan = _Plan(path.waypoints, near.q, at.q, away.q, held.grasp, placement, supports, opening)
+        return replace(plan, inward=inward, outward=outward), failures, ""
     empty = "" if spots else f"none of {unsupported} sampled spots in the target has a support under {body!r}"
     return None, failures, empty
 
