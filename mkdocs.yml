@@ -48,6 +48,7 @@ nav:
       - A task planner: plugins/task-planner.md
       - A motion planner: plugins/motion-planner.md
       - "The tracking motion planner: track": plugins/tracking.md
+      - "The TAMP benchmark in physics: tamp": plugins/tamp.md
       - A knowledge source: plugins/knowledge-source.md
   - Reference:
       - Hooks: reference/hooks.md

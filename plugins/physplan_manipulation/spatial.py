@@ -330,10 +330,11 @@ def _outside(request: MotionRequest, scene: Scene, problem: ManipulationProblem,
         assert problem.surface is not None
         assert problem.placement is not None
         surface = scene.body(problem.surface)
-        position, quaternion = surface.pose.position, surface.pose.quaternion
+        position: Sequence[float] = surface.pose.position
+        quaternion: Sequence[float] = surface.pose.quaternion
         if surface.movable:  # where it is now: a block or disc placed on another moved with it
             j = scene.object_offset(surface.name)
-            position, quaternion = tuple(state[j : j + 3]), tuple(state[j + 3 : j + 7])
+            position, quaternion = state[j : j + 3], state[j + 3 : j + 7]
         offset = [p - s for p, s in zip(point, position, strict=True)]
         point = _rotate(_conjugate(quaternion), offset)
         low, high = problem.placement.lower, problem.placement.upper

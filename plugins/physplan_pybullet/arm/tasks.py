@@ -425,7 +425,7 @@ def _tool_line(
     for k in range(1, count):
         f = k / count
         position = [pa.position[i] + f * (pb.position[i] - pa.position[i]) for i in range(3)]
-        orientation = (1 - f) * np.asarray(pa.orientation) + f * turn
+        orientation = ((1 - f) * np.asarray(pa.orientation) + f * turn).tolist()
         solution = arm.inverse_kinematics(Pose.of(position, orientation), rng, start=q, restarts=0)
         if solution.q is None:
             return None
