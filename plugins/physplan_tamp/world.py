@@ -195,9 +195,7 @@ def _top_template(
     third = np.cross(approach, closing)
     rotation = np.column_stack([approach, closing, third])
     position = along * axis
-    rows = [
-        (float(rotation[r, 0]), float(rotation[r, 1]), float(rotation[r, 2]), float(position[r])) for r in range(3)
-    ]
+    rows = [(float(rotation[r, 0]), float(rotation[r, 1]), float(rotation[r, 2]), float(position[r])) for r in range(3)]
     return (rows[0], rows[1], rows[2], (0.0, 0.0, 0.0, 1.0))
 
 
