@@ -15,7 +15,7 @@ protocol only (a step's control is the arm's joint targets):
     posed as one problem, checked as a place.
 ``place``
     The hand lets go, the arm holds still and physics settles for
-    :data:`SETTLE` seconds; the object must be at rest (slower than
+    :data:`SETTLE` seconds (up to :data:`SETTLE_MAX` while it still moves); the object must be at rest (slower than
     :data:`AT_REST`), upright (its up axis within :data:`UPRIGHT` of how it
     stood at the start) and inside the target: an area, or the placement
     region of the surface it was put on (within :data:`PLACE_TOLERANCE` sideways,
@@ -69,6 +69,8 @@ __all__ = [
     "PLACE_IN_SPACE",
     "PLACE_TOLERANCE",
     "SETTLE",
+    "SETTLE_MAX",
+    "STILL",
     "TRANSFER_IN_SPACE",
     "UPRIGHT",
     "arm_drive_effort",
@@ -88,6 +90,12 @@ HOLD = 0.25
 """How long [s] the arm holds still after a pick, before the object must still be in the hand."""
 SETTLE = 1.0
 """How long [s] physics runs after the hand let go, before the object must be at rest in its target."""
+STILL = (1e-3, math.radians(1.0))
+"""A placed object that stays within 1 mm and 1° of where it was a quarter of :data:`SETTLE` before is at
+rest, whatever its speed then (a disc on a peg's tip rocks by a fraction of a degree)."""
+SETTLE_MAX = 3.0
+"""How long [s] physics may run, in quarters of :data:`SETTLE` after the first, while a placed object still
+moves (a disc on its peg rocks for a few seconds) before it counts as not at rest."""
 AT_REST = 0.01
 """The speed [m/s] below which a placed object is at rest (and 10× this in rad/s)."""
 UPRIGHT = math.radians(10.0)
@@ -344,23 +352,42 @@ def _outside(request: MotionRequest, scene: Scene, problem: ManipulationProblem,
     return math.sqrt(sum(g * g for g in gaps))
 
 
+def _still(before: Sequence[float], after: Sequence[float], k: int) -> bool:
+    """Whether the body whose pose starts at ``k`` moved at most :data:`STILL` between the two states."""
+    moved = math.dist(before[k : k + 3], after[k : k + 3])
+    dot = abs(sum(a * b for a, b in zip(before[k + 3 : k + 7], after[k + 3 : k + 7], strict=True)))
+    turned = 2.0 * math.acos(min(1.0, dot))
+    return moved <= STILL[0] and turned <= STILL[1]
+
+
 def check_place(request: MotionRequest, outcome: ActionOutcome, propagator: Propagator, scene: Scene) -> ActionOutcome:
-    """Let go, hold still for :data:`SETTLE` s; the object must rest upright inside its target (a place's
-    or a transfer's)."""
+    """Let go, hold still for :data:`SETTLE` s (up to :data:`SETTLE_MAX` s while the object still moves); the
+    object must rest upright inside its target (a place's or a transfer's)."""
     target, problem = placement_of(request, scene)
     name = problem.object
     _grasping(request, propagator).release(name)
-    state = _hold(propagator, scene, outcome.end_state, SETTLE)
+    k = scene.object_offset(name)
+    state = tuple(outcome.end_state)
+    waited = 0.0
+    steady = False
+    while True:  # SETTLE s, then a little longer while the object still rocks, up to SETTLE_MAX s
+        step = SETTLE if waited == 0.0 else SETTLE / 4
+        before = state
+        state = _hold(propagator, scene, state, step)
+        waited += step
+        speed = math.sqrt(sum(v * v for v in state[k + 7 : k + 10]))
+        spin = math.sqrt(sum(v * v for v in state[k + 10 : k + 13]))
+        # Still: within STILL of where it was a quarter of SETTLE before (a disc rocking on a peg's tip).
+        steady = waited > SETTLE and _still(before, state, k)
+        if (speed <= AT_REST and spin <= 10 * AT_REST) or steady or waited >= SETTLE_MAX - 1e-9:
+            break
     settled = outcome.model_copy(
         update={"end_state": state, "held": tuple(g for g in outcome.held if g.object != name)}
     )
-    k = scene.object_offset(name)
-    speed = math.sqrt(sum(v * v for v in state[k + 7 : k + 10]))
-    spin = math.sqrt(sum(v * v for v in state[k + 10 : k + 13]))
     leaning = tilt(scene, name, state)
     outside = _outside(request, scene, problem, state)
     why = ""
-    if speed > AT_REST or spin > 10 * AT_REST:
+    if (speed > AT_REST or spin > 10 * AT_REST) and not steady:
         why = f"still moving at {speed:.3g} m/s, {spin:.3g} rad/s"
     elif leaning > UPRIGHT:
         why = f"tilted {math.degrees(leaning):.0f}° from upright"

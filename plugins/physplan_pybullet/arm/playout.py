@@ -474,9 +474,13 @@ def settle(
     linear: float = 5e-3,
     angular: float = 5e-2,
     quiet_steps: int = 24,
+    window: int = 60,
+    still: tuple[float, float] = (1e-3, math.radians(1.0)),
 ) -> SettleOutcome:
     """Step, the arm holding still, until every dynamic body moves slower than ``linear`` [m/s] and
-    ``angular`` [rad/s] for ``quiet_steps`` steps in a row, or ``max_steps`` have passed."""
+    ``angular`` [rad/s] for ``quiet_steps`` steps in a row, or stays within ``still`` (1 mm, 1°) of where it
+    was ``window`` steps before (a disc rocking on a peg's tip by a fraction of a degree), or ``max_steps``
+    have passed."""
     scene = cell.scene
     c = scene.client
     recorder.mark("settle")
@@ -486,6 +490,7 @@ def settle(
     fastest, speed = "", 0.0
     began = time.process_time()
     steps = 0
+    marks = {name: scene.pose(name) for name in names}
     for _ in range(max_steps):
         cell.command_arm(hold)
         pybullet.stepSimulation(physicsClientId=c)
@@ -502,7 +507,12 @@ def settle(
             if lin > linear or ang > angular:
                 moving = True
         quiet = 0 if moving else quiet + 1
-        if quiet >= quiet_steps:
+        steady = False
+        if steps % window == 0:
+            now = {name: scene.pose(name) for name in names}
+            steady = all(d <= still[0] and a <= still[1] for d, a in (now[n].distance(marks[n]) for n in names))
+            marks = now
+        if quiet >= quiet_steps or steady:
             recorder.physics_time += time.process_time() - began
             return SettleOutcome(True, steps, fastest if speed > 0 else "", speed)
     recorder.physics_time += time.process_time() - began

@@ -150,7 +150,8 @@ class TaskSettings:
 
     :ivar margin: clearance [m] every planned configuration keeps from obstacles.
     :ivar lift: how high [m] a pick lifts the object.
-    :ivar lower: how high [m] above its resting place the object arrives before it is lowered.
+    :ivar lower: how high [m] above its resting place the object arrives before it is lowered (half or a
+        quarter of it where the scene leaves no room: a low ceiling over a tower; the retreat likewise).
     :ivar drop: gap [m] between the object and its support when it is released.
     :ivar place_clearance: room [m] kept around the object's footprint when placements are sampled,
         where the target is wide enough (the fingers stick out beyond the object).
@@ -365,6 +366,7 @@ class _Plan:
     opening: float = 0.0  # finger opening [m] for the approach (pick) or after release (place)
     inward: tuple[tuple[float, ...], ...] = ()  # near → at along the tool's straight line
     outward: tuple[tuple[float, ...], ...] = ()  # at → away along the tool's straight line
+    rise: float = 0.0  # how high [m] over the placement the pre-place is (place)
 
 
 class _Failures:
@@ -841,7 +843,7 @@ def _aligned(
     assert plan.placement is not None
     scene, arm = cell.scene, cell.arm
     c = scene.client
-    above = plan.placement.translated((0.0, 0.0, settings.lower))
+    above = plan.placement.translated((0.0, 0.0, plan.rise))
     now = scene.pose(body).position
     dx, dy = above.position[0] - now[0], above.position[1] - now[1]
     if not settings.align_below <= math.hypot(dx, dy) <= settings.align_within:
@@ -950,8 +952,18 @@ def _plan_place(
             CollisionChecker(arm, margin=settings.margin, attached=carried, attached_ignore=supports, fingers=fingers)
         )
         tool = placement @ tool_in_object
-        above = tool.translated((0.0, 0.0, settings.lower))
-        near = _ik(run, above, rng=rng, start=start, restarts=budget.ik_restarts, checker=transfer)
+        # The pre-place stands as high over the spot as the scene lets it (a low ceiling over a tower).
+        for rise in (settings.lower, settings.lower / 2, settings.lower / 4):
+            near = _ik(
+                run,
+                tool.translated((0.0, 0.0, rise)),
+                rng=rng,
+                start=start,
+                restarts=budget.ik_restarts,
+                checker=transfer,
+            )
+            if near.q is not None:
+                break
         if near.q is None:
             failures.add(Status.NO_IK, f"{label}: pre-place {near.reason}")
             continue
@@ -963,13 +975,16 @@ def _plan_place(
         if why:
             failures.add(Status.NO_IK, f"{label}: lowering: {why}")
             continue
-        back = tool @ Pose((0.0, 0.0, -held.grasp.approach))
-        # The retreat leaves the object where it was put down (not in the hand, where it is now).
+        # The retreat leaves the object where it was put down (not in the hand, where it is now), as far
+        # back as the scene lets it.
         before = scene.pose(body)
         scene.set_pose(body, placement)
         try:
             retreat = run.checker(CollisionChecker(arm, margin=settings.margin, touch=(body,), fingers=open_fingers))
-            away = _ik(run, back, rng=rng, start=at.q, restarts=2, checker=retreat)
+            for back in (held.grasp.approach, held.grasp.approach / 2, held.grasp.approach / 4):
+                away = _ik(run, tool @ Pose((0.0, 0.0, -back)), rng=rng, start=at.q, restarts=2, checker=retreat)
+                if away.q is not None:
+                    break
             outward, why = _line_ok(cell, retreat, at.q, away.q, rng, settings) if away.q is not None else ((), "")
         finally:
             scene.set_pose(body, before)
@@ -996,7 +1011,7 @@ def _plan_place(
             failures.add(Status.NO_PATH, f"{label}: transfer {path.message}")
             continue
         plan = _Plan(path.waypoints, near.q, at.q, away.q, held.grasp, placement, supports, opening)
-        return replace(plan, inward=inward, outward=outward), failures, ""
+        return replace(plan, inward=inward, outward=outward, rise=rise), failures, ""
     empty = "" if spots else f"none of {unsupported} sampled spots in the target has a support under {body!r}"
     return None, failures, empty
 
