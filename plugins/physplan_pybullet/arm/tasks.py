@@ -980,7 +980,9 @@ def _plan_place(
         before = scene.pose(body)
         scene.set_pose(body, placement)
         try:
-            retreat = run.checker(CollisionChecker(arm, margin=settings.margin, touch=(body,), fingers=open_fingers))
+            # Straight back along the tool's axis the hand only leaves the object it let go: it may start
+            # closer to it than the margin (where the object sat in the hand).
+            retreat = run.checker(CollisionChecker(arm, margin=settings.margin, ignore=(body,), fingers=open_fingers))
             for back in (held.grasp.approach, held.grasp.approach / 2, held.grasp.approach / 4):
                 away = _ik(run, tool @ Pose((0.0, 0.0, -back)), rng=rng, start=at.q, restarts=2, checker=retreat)
                 if away.q is not None:
