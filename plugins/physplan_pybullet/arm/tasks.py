@@ -167,6 +167,8 @@ class TaskSettings:
         solved by inverse kinematics.
     :ivar line_jump: the most [rad] a joint may turn between two points of a straight line beyond its share
         of the whole (more is a jump to another arm posture).
+    :ivar regrasps: how many times a pick whose fingers closed on nothing backs out and plans again from
+        where the object is then.
     :ivar align_below: sideways offset [m] of a held object over its spot below which a place lowers it
         as planned; above it, the lowering is moved by the offset first.
     :ivar align_within: the largest offset [m] a place corrects (a larger one lowers as planned).
@@ -184,6 +186,7 @@ class TaskSettings:
     coarse_resolution: float = 0.05
     fine_resolution: float = 0.01
     settle_steps: int = 1200
+    regrasps: int = 1
     line_step: float = 0.005
     line_jump: float = 0.05
     align_below: float = 0.0015
@@ -520,38 +523,48 @@ def pick(
         )
     candidates = sample_grasps(families, rng, budget.candidates)
 
-    snapshot = cell.save()
-    try:
-        plan, failures = _plan_pick(
-            run, object_pose=start_pose, candidates=candidates, rng=rng, budget=budget, settings=settings
-        )
-        payload = _payload(cell, body, plan.away, plan.grasp) if plan is not None else None
-    finally:
-        cell.restore(snapshot)
-        scene.forget(snapshot.scene)
-    if plan is None:
-        return run.finish(failures.status, failures.message("grasps", run.candidates))
+    recorder, motion = run.recorder, settings.motion
+    for attempt in range(1 + settings.regrasps):
+        snapshot = cell.save()
+        try:
+            plan, failures = _plan_pick(
+                run, object_pose=start_pose, candidates=candidates, rng=rng, budget=budget, settings=settings
+            )
+            payload = _payload(cell, body, plan.away, plan.grasp) if plan is not None else None
+        finally:
+            cell.restore(snapshot)
+            scene.forget(snapshot.scene)
+        if plan is None:
+            return run.finish(failures.status, failures.message("grasps", run.candidates))
 
-    recorder, motion, grasp = run.recorder, settings.motion, plan.grasp
-    run.planned = plan.transit
-    if max(abs(f - plan.opening) for f in arm.finger_positions()) > 1e-3:
-        move_fingers(cell, plan.opening, recorder, label="open")
-    outcome = follow(cell, plan.transit, recorder, motion, label="transit")
-    if outcome.status is not MotionStatus.DONE:
-        return run.finish(Status.NOT_FOLLOWING, f"transit: {outcome.message}", grasp=grasp)
-    outcome = follow(
-        cell, plan.inward, recorder, motion, speed_scale=settings.approach_speed, label="approach", through=True
-    )
-    if outcome.status is not MotionStatus.DONE:
-        return run.finish(Status.NOT_FOLLOWING, f"approach: {outcome.message}", grasp=grasp)
-    reached = move_fingers(cell, 0.0, recorder, label="close")
-    touching = {point[4] for point in scene.contacts(body, arm.uid) if point[8] < 1e-3}
-    if not set(arm.finger_links) <= touching:
-        return run.finish(
-            Status.MISSED_GRASP,
-            f"the fingers closed to {2 * min(reached) * 1000:.0f} mm without both touching {body!r}",
-            grasp=grasp,
+        grasp = plan.grasp
+        run.planned = (*run.planned, *plan.transit)
+        if max(abs(f - plan.opening) for f in arm.finger_positions()) > 1e-3:
+            move_fingers(cell, plan.opening, recorder, label="open")
+        outcome = follow(cell, plan.transit, recorder, motion, label="transit")
+        if outcome.status is not MotionStatus.DONE:
+            return run.finish(Status.NOT_FOLLOWING, f"transit: {outcome.message}", grasp=grasp)
+        outcome = follow(
+            cell, plan.inward, recorder, motion, speed_scale=settings.approach_speed, label="approach", through=True
         )
+        if outcome.status is not MotionStatus.DONE:
+            return run.finish(Status.NOT_FOLLOWING, f"approach: {outcome.message}", grasp=grasp)
+        reached = move_fingers(cell, 0.0, recorder, label="close")
+        touching = {point[4] for point in scene.contacts(body, arm.uid) if point[8] < 1e-3}
+        if set(arm.finger_links) <= touching:
+            break
+        missed = f"the fingers closed to {2 * min(reached) * 1000:.0f} mm without both touching {body!r}"
+        if attempt == settings.regrasps:
+            return run.finish(Status.MISSED_GRASP, missed, grasp=grasp)
+        # The object moved while the hand came down (a disc rattling in its stack): open, back out along the
+        # approach and plan again from where the object is now.
+        move_fingers(cell, plan.opening, recorder, label="open")
+        back = tuple(reversed(plan.inward))
+        outcome = follow(cell, back, recorder, motion, speed_scale=settings.approach_speed, label="back", through=True)
+        if outcome.status is not MotionStatus.DONE:
+            return run.finish(Status.MISSED_GRASP, f"{missed}; backing out: {outcome.message}", grasp=grasp)
+        start_pose = scene.pose(body)
+    assert plan is not None  # the loop ends with a grasp or returns
     cell.attach(body, grasp, up=_up_in_object(start_pose), picked_from=start_pose)
     _hold_fingers(cell)
     z_before = scene.pose(body).position[2]
