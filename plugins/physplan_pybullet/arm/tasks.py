@@ -965,28 +965,25 @@ def _plan_place(
             CollisionChecker(arm, margin=settings.margin, attached=carried, attached_ignore=supports, fingers=fingers)
         )
         tool = placement @ tool_in_object
-        # The pre-place stands as high over the spot as the scene lets it (a low ceiling over a tower).
+        # The pre-place stands as high over the spot as the scene lets it (a low ceiling over a tower, a
+        # joint near its limit on the way down).
+        why = ""
         for rise in (settings.lower, settings.lower / 2, settings.lower / 4):
-            near = _ik(
-                run,
-                tool.translated((0.0, 0.0, rise)),
-                rng=rng,
-                start=start,
-                restarts=budget.ik_restarts,
-                checker=transfer,
-            )
-            if near.q is not None:
+            above = tool.translated((0.0, 0.0, rise))
+            near = _ik(run, above, rng=rng, start=start, restarts=budget.ik_restarts, checker=transfer)
+            if near.q is None:
+                why = f"pre-place {near.reason}"
+                continue
+            at = _ik(run, tool, rng=rng, start=near.q, restarts=2, checker=lowering)
+            if at.q is None:
+                why = f"place {at.reason}"
+                continue
+            inward, reason = _line_ok(cell, lowering, near.q, at.q, rng, settings)
+            why = f"lowering: {reason}" if reason else ""
+            if not why:
                 break
-        if near.q is None:
-            failures.add(Status.NO_IK, f"{label}: pre-place {near.reason}")
-            continue
-        at = _ik(run, tool, rng=rng, start=near.q, restarts=2, checker=lowering)
-        if at.q is None:
-            failures.add(Status.NO_IK, f"{label}: place {at.reason}")
-            continue
-        inward, why = _line_ok(cell, lowering, near.q, at.q, rng, settings)
-        if why:
-            failures.add(Status.NO_IK, f"{label}: lowering: {why}")
+        if why or near.q is None or at.q is None:
+            failures.add(Status.NO_IK, f"{label}: {why}")
             continue
         # The retreat leaves the object where it was put down (not in the hand, where it is now), as far
         # back as the scene lets it.
