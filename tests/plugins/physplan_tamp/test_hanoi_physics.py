@@ -31,8 +31,7 @@ def run(tmp_path_factory: pytest.TempPathFactory, bundled: dict[str, BenchmarkFi
     result = CliRunner().invoke(
         cli,
         ["run", files.xml, "--pddl", files.domain, "--pddl", files.problem, "--seed", "1", "--json", str(report)],
-        env={"PHYSPLAN_CACHE_DIR": str(out / "cache")},
-    )
+    )  # the default cache: the discs' convex decompositions take about 50 s once
     return result, report
 
 
