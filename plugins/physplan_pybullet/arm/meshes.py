@@ -104,16 +104,18 @@ class DecompositionSettings:
     :ivar resolution: voxels of the volumetric grid (more is finer and slower).
     :ivar concavity: largest concavity a piece may keep [relative to the mesh size].
 
-    The defaults keep a stacked Hanoi disc (a 5 mm wall round its socket, the disc below's handle inside)
-    within 2 mm of its neighbours: at 100 000 voxels and concavity 0.0025 the pieces of Hanoi 3's discs
-    overlapped 15 mm and the stack climbed apart by 26 mm in a second; at 400 000 and 0.001 Hanoi 4's
-    wider discs still overlapped 11 mm and its top disc wandered 22 mm in 3 s; now the four settle within
-    5 mm and stay (about 50 s once for Hanoi 3's three discs, then cached).
+    The defaults keep Hanoi 3's stacked discs (a 5 mm wall round a socket, the disc below's handle inside)
+    within 2 mm of their neighbours: at 100 000 voxels and concavity 0.0025 their pieces overlapped 15 mm
+    and the stack climbed apart by 26 mm in a second; now it settles within 3 mm (18 s once for the three
+    discs, then cached). Hanoi 4's wider discs still overlap 11 mm and its top disc wanders 22 mm in 3 s;
+    at 1 000 000 and 0.0005 that stack stays within 5 mm, but the 120 mm disc's socket is still cut by
+    the chords of 4 wall pieces to a 14.6 mm radius, less than its peg's 15 mm, and Hanoi 3's discs then
+    catch on the handle below when stacked: neither setting solves Hanoi 4.
     :ivar max_vertices: most vertices per convex piece.
     """
 
-    resolution: int = 1_000_000
-    concavity: float = 0.0005
+    resolution: int = 400_000
+    concavity: float = 0.001
     max_vertices: int = 64
 
 
