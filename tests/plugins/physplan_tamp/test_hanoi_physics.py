@@ -12,6 +12,7 @@ from typing import Any
 import pytest
 from physplan.models import Report
 from physplan_tamp import BenchmarkFiles, load_tamp_problem, report_goal
+from physplan_tamp.task import find_domain
 
 pytest.importorskip("pybullet")
 pytest.importorskip("trimesh")
@@ -25,12 +26,12 @@ def run(tmp_path_factory: pytest.TempPathFactory, bundled: dict[str, BenchmarkFi
     from physplan.cli import cli
 
     files = bundled["hanoi3"]
-    assert files.domain is not None
+    domain = files.domain or str(find_domain(files.problem))
     out = tmp_path_factory.mktemp("hanoi3")
     report = out / "report.json"
     result = CliRunner().invoke(
         cli,
-        ["run", files.xml, "--pddl", files.domain, "--pddl", files.problem, "--seed", "1", "--json", str(report)],
+        ["run", files.xml, "--pddl", domain, "--pddl", files.problem, "--seed", "1", "--json", str(report)],
     )  # the default cache: the discs' convex decompositions take about 50 s once
     return result, report
 
