@@ -319,11 +319,13 @@ def follow(
     speed_scale: float | None = None,
     label: str = "path",
     through: bool = False,
+    stop: Callable[[], bool] | None = None,
 ) -> MotionOutcome:
     """Drive the arm along ``waypoints`` [rad] in physics, then hold the last one until it arrives.
 
     ``through``: one motion through every waypoint without stopping (:func:`time_parameterize_through`),
-    else rest to rest between waypoints.
+    else rest to rest between waypoints. ``stop``, called after every step, ends the motion there when it
+    returns True (a guarded move: the lowering stops when the held object touches its support).
 
     Ends early when a held object slips in the hand or the arm falls more than
     ``tracking_tolerance`` behind its reference. Each segment is marked in the
@@ -367,6 +369,8 @@ def follow(
             saturated += over
         error = float(np.abs(np.array(q) - np.array(target)).max())
         worst_error = max(worst_error, error)
+        if stop is not None and not holding and stop():
+            break
         if cell.held is not None:
             distance, angle = cell.drift()
             if distance > settings.slip_distance or angle > settings.slip_angle:

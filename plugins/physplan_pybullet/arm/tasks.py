@@ -439,6 +439,9 @@ def _tool_line(
             return None
         q = solution.q
         line.append(q)
+    # The end too must follow on (an IK solution of another arm posture is no straight line to it).
+    if float(np.abs(qb - np.asarray(q)).max()) > settings.line_jump + float(np.abs(qb - qa).max()) / count:
+        return None
     line.append(tuple(float(v) for v in b))
     return tuple(line)
 
@@ -821,7 +824,16 @@ def place(
         )
         if outcome.status is not MotionStatus.DONE:
             return _failed_carry(run, outcome, payload, "aligning", grasp=grasp, placement=placement)
-    outcome = follow(cell, lowering, recorder, motion, speed_scale=settings.approach_speed, label="lower", through=True)
+    outcome = follow(
+        cell,
+        lowering,
+        recorder,
+        motion,
+        speed_scale=settings.approach_speed,
+        label="lower",
+        through=True,
+        stop=lambda: _touches_support(cell, body),
+    )
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "lowering", grasp=grasp, placement=placement)
     # Open a little while the constraint still holds the object (the fingers pass through it),
@@ -840,6 +852,17 @@ def place(
         status = Status.NOT_SETTLED
         message = f"{rest.fastest!r} still moves at {rest.speed:.3f} m/s after {rest.steps} steps"
     return run.finish(status, message, grasp=grasp, placement=placement)
+
+
+def _touches_support(cell: Workcell, body: str) -> bool:
+    """Whether the held ``body`` touches anything but the arm (where the lowering stops: a disc whose
+    socket meets the handle below it a few millimetres early is let go there, not pressed on)."""
+    scene = cell.scene
+    arm_uid = cell.arm.uid
+    return any(
+        point[2] != arm_uid and point[8] <= 1e-3
+        for point in pybullet.getContactPoints(bodyA=scene.body_id(body), physicsClientId=scene.client)
+    )
 
 
 def _aligned(
