@@ -841,8 +841,15 @@ def place(
     move_fingers(cell, max(cell.arm.finger_positions()) + 0.003, recorder, max_steps=24, label="loosen")
     cell.detach()
     move_fingers(cell, plan.opening, recorder, label="release")
+    outward = plan.outward
+    now = np.asarray(cell.arm.configuration())
+    if float(np.abs(now - np.asarray(lowering[-1])).max()) > 0.01:
+        # The lowering stopped on contact, above its end: back up the same line (checked with the object
+        # in the hand, so free without it).
+        nearest = int(np.argmin([float(np.abs(now - np.asarray(q)).max()) for q in lowering]))
+        outward = (tuple(float(v) for v in now), *reversed(lowering[: nearest + 1]))
     outcome = follow(
-        cell, plan.outward, recorder, motion, speed_scale=settings.approach_speed, label="retreat", through=True
+        cell, outward, recorder, motion, speed_scale=settings.approach_speed, label="retreat", through=True
     )
     if outcome.status is not MotionStatus.DONE:
         return run.finish(Status.NOT_FOLLOWING, f"retreat: {outcome.message}", grasp=grasp, placement=placement)
