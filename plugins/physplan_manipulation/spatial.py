@@ -15,10 +15,11 @@ protocol only (a step's control is the arm's joint targets):
     posed as one problem, checked as a place.
 ``place``
     The hand lets go, the arm holds still and physics settles for
-    :data:`SETTLE` seconds; the object must be at rest (slower than
+    :data:`SETTLE` seconds (up to :data:`SETTLE_MAX` while it still moves); the object must be at rest (slower than
     :data:`AT_REST`), upright (its up axis within :data:`UPRIGHT` of how it
     stood at the start) and inside the target: an area, or the placement
-    region of the surface it was put on (within :data:`PLACE_TOLERANCE`).
+    region of the surface it was put on (within :data:`PLACE_TOLERANCE` sideways,
+    :data:`HEIGHT_TOLERANCE` in height).
     Otherwise ``unstable``, with the reason.
 
 Cost terms, the arm's analogues of the paper's (docs/paper.md, "Pick and place with an arm"):
@@ -61,12 +62,15 @@ from physplan.plugin.protocols import Grasping, Propagator
 
 __all__ = [
     "AT_REST",
+    "HEIGHT_TOLERANCE",
     "HOLD",
     "PICK_IN_SPACE",
     "PLACEMENT_TERMS",
     "PLACE_IN_SPACE",
     "PLACE_TOLERANCE",
     "SETTLE",
+    "SETTLE_MAX",
+    "STILL",
     "TRANSFER_IN_SPACE",
     "UPRIGHT",
     "arm_drive_effort",
@@ -86,12 +90,22 @@ HOLD = 0.25
 """How long [s] the arm holds still after a pick, before the object must still be in the hand."""
 SETTLE = 1.0
 """How long [s] physics runs after the hand let go, before the object must be at rest in its target."""
+STILL = (1e-3, math.radians(1.0))
+"""A placed object that stays within 1 mm and 1° of where it was a quarter of :data:`SETTLE` before is at
+rest, whatever its speed then (a disc on a peg's tip rocks by a fraction of a degree)."""
+SETTLE_MAX = 3.0
+"""How long [s] physics may run, in quarters of :data:`SETTLE` after the first, while a placed object still
+moves (a disc on its peg rocks for a few seconds) before it counts as not at rest."""
 AT_REST = 0.01
 """The speed [m/s] below which a placed object is at rest (and 10× this in rad/s)."""
 UPRIGHT = math.radians(10.0)
 """How far [rad] a placed object's up axis may lean from how it stood at the start."""
 PLACE_TOLERANCE = 0.01
-"""How far [m] a placed object's origin may lie outside its placement region or area."""
+"""How far [m] a placed object's origin may lie outside its placement region or area, sideways."""
+HEIGHT_TOLERANCE = 0.025
+"""How far [m] a placed object's origin may lie above or below a placement region's height: the
+benchmark's regions stand up to 15 mm above the top of their meshes (its table's 0.78 m over a 0.765 m
+top), and the object rests where the surface is."""
 DROP = 0.01
 """How far [m] a held object may sink in the hand while the arm holds still after a pick."""
 
@@ -323,31 +337,57 @@ def _outside(request: MotionRequest, scene: Scene, problem: ManipulationProblem,
     else:
         assert problem.surface is not None
         assert problem.placement is not None
-        surface = scene.body(problem.surface).pose
-        offset = [p - s for p, s in zip(point, surface.position, strict=True)]
-        point = _rotate(_conjugate(surface.quaternion), offset)
+        surface = scene.body(problem.surface)
+        position: Sequence[float] = surface.pose.position
+        quaternion: Sequence[float] = surface.pose.quaternion
+        if surface.movable:  # where it is now: a block or disc placed on another moved with it
+            j = scene.object_offset(surface.name)
+            position, quaternion = state[j : j + 3], state[j + 3 : j + 7]
+        offset = [p - s for p, s in zip(point, position, strict=True)]
+        point = _rotate(_conjugate(quaternion), offset)
         low, high = problem.placement.lower, problem.placement.upper
     gaps = [max(lo - p, 0.0, p - hi) for p, lo, hi in zip(point, low, high, strict=True)]
+    if problem.area is None:  # a surface's height may be off by HEIGHT_TOLERANCE, not only PLACE_TOLERANCE
+        gaps[2] = max(0.0, gaps[2] - (HEIGHT_TOLERANCE - PLACE_TOLERANCE))
     return math.sqrt(sum(g * g for g in gaps))
 
 
+def _still(before: Sequence[float], after: Sequence[float], k: int) -> bool:
+    """Whether the body whose pose starts at ``k`` moved at most :data:`STILL` between the two states."""
+    moved = math.dist(before[k : k + 3], after[k : k + 3])
+    dot = abs(sum(a * b for a, b in zip(before[k + 3 : k + 7], after[k + 3 : k + 7], strict=True)))
+    turned = 2.0 * math.acos(min(1.0, dot))
+    return moved <= STILL[0] and turned <= STILL[1]
+
+
 def check_place(request: MotionRequest, outcome: ActionOutcome, propagator: Propagator, scene: Scene) -> ActionOutcome:
-    """Let go, hold still for :data:`SETTLE` s; the object must rest upright inside its target (a place's
-    or a transfer's)."""
+    """Let go, hold still for :data:`SETTLE` s (up to :data:`SETTLE_MAX` s while the object still moves); the
+    object must rest upright inside its target (a place's or a transfer's)."""
     target, problem = placement_of(request, scene)
     name = problem.object
     _grasping(request, propagator).release(name)
-    state = _hold(propagator, scene, outcome.end_state, SETTLE)
+    k = scene.object_offset(name)
+    state = tuple(outcome.end_state)
+    waited = 0.0
+    steady = False
+    while True:  # SETTLE s, then a little longer while the object still rocks, up to SETTLE_MAX s
+        step = SETTLE if waited == 0.0 else SETTLE / 4
+        before = state
+        state = _hold(propagator, scene, state, step)
+        waited += step
+        speed = math.sqrt(sum(v * v for v in state[k + 7 : k + 10]))
+        spin = math.sqrt(sum(v * v for v in state[k + 10 : k + 13]))
+        # Still: within STILL of where it was a quarter of SETTLE before (a disc rocking on a peg's tip).
+        steady = waited > SETTLE and _still(before, state, k)
+        if (speed <= AT_REST and spin <= 10 * AT_REST) or steady or waited >= SETTLE_MAX - 1e-9:
+            break
     settled = outcome.model_copy(
         update={"end_state": state, "held": tuple(g for g in outcome.held if g.object != name)}
     )
-    k = scene.object_offset(name)
-    speed = math.sqrt(sum(v * v for v in state[k + 7 : k + 10]))
-    spin = math.sqrt(sum(v * v for v in state[k + 10 : k + 13]))
     leaning = tilt(scene, name, state)
     outside = _outside(request, scene, problem, state)
     why = ""
-    if speed > AT_REST or spin > 10 * AT_REST:
+    if (speed > AT_REST or spin > 10 * AT_REST) and not steady:
         why = f"still moving at {speed:.3g} m/s, {spin:.3g} rad/s"
     elif leaning > UPRIGHT:
         why = f"tilted {math.degrees(leaning):.0f}° from upright"

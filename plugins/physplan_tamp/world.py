@@ -30,6 +30,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+import numpy.typing as npt
 from physplan.errors import ScenarioError
 from physplan.models import (
     Arm,
@@ -50,6 +51,8 @@ from pydantic import Field
 from physplan_tamp.contact import world_box
 from physplan_tamp.kinds import with_kinds
 from physplan_tamp.problem import TampProblem
+from physplan_tamp.scene import GraspFamily as SceneGraspFamily
+from physplan_tamp.scene import GraspType
 
 __all__ = [
     "ARM",
@@ -57,6 +60,7 @@ __all__ = [
     "DENSITY",
     "FRICTION",
     "HOME",
+    "PALM_CLEARANCE",
     "ROBOT_PROPERTIES",
     "BaseChoice",
     "find_base",
@@ -75,6 +79,10 @@ GRIP_FORCE = 100.0
 """The grip's force limit [N]: about what the Panda hand's fingers hold by friction (70 N each, μ 0.7)."""
 PAYLOAD = 3.0
 """The Panda's rated payload [kg]."""
+PALM_CLEARANCE = 0.02
+"""How far [m] below an object's top a grasp from above holds it at most (as deep as the benchmark's top
+grasps of its blocks): the Panda hand's palm comes down to 37 mm above its tool frame, so it keeps 17 mm over
+the object, more than the 1 cm clearance the arm's paths keep."""
 BODY_PROPERTIES = ("mass", "friction")
 ROBOT_PROPERTIES = ("x", "y", "z", "yaw", "maxForce", "payload", "opening")
 
@@ -85,6 +93,12 @@ _WRIST_ABOVE_TOOL = 0.21
 _REACH = (0.25, 0.70)
 _COLUMN = 0.13  # half the base's footprint [m]: nothing may stand there
 _COLUMN_HEIGHT = 0.45
+_HOME_BOXES = (((-0.31, -0.135, 0.0), (0.09, 0.135, 0.76)), ((-0.05, -0.135, 0.47), (0.40, 0.135, 0.79)))
+"""The boxes [m] in the base's frame (x forward) the Panda fills at :data:`HOME`, its column and its forearm
+and hand over the base's front (its links' boxes, measured in pybullet): nothing may stand there, or the arm
+starts inside it (Blocksworld's ceiling)."""
+_PEDESTALS = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
+"""How far [m] below the targets' median a pedestal may put the base, where no static body is under it."""
 
 
 class BaseChoice(FrozenModel):
@@ -144,14 +158,60 @@ def _body(problem: TampProblem, xml: str, name: str) -> Body:
         pose=_pose(obj.pose),
         mass=mass,
         friction=obj.friction if obj.friction is not None else FRICTION,
-        grasps=tuple(
-            GraspFamily(name=f"{g.type.value}{i}", template=g.template, axis=g.axis, convention="pr2")
-            for i, g in enumerate(obj.grasps, start=1)
-        ),
+        grasps=_grasps(obj.grasps, mesh.vertices),
         placements=tuple(
             Placement(name=f"{name}-{i}", lower=r.minimum, upper=r.maximum) for i, r in enumerate(obj.regions, start=1)
         ),
     )
+
+
+def _top_template(
+    family: SceneGraspFamily, vertices: Sequence[Sequence[float]]
+) -> tuple[tuple[float, float, float, float], ...] | None:
+    """The gripper frame (PR2 convention) of a grasp from above at ``family``'s grip point, or None.
+
+    A side family whose grip point lies on its rotation axis (a Hanoi disc's
+    handle) is also reached along that axis: the gripper's x axis (approach)
+    points down the axis, its y axis (closing) across it; turned about the
+    axis as the family is, these are the grasps that lift a disc straight off
+    its peg. The grip point moves down the axis until the palm keeps
+    :data:`PALM_CLEARANCE` over the object's top (the Panda hand's geometry).
+    """
+    if family.type is not GraspType.SIDE:
+        return None
+    matrix = np.asarray(family.template, dtype=np.float64)
+    axis = np.asarray(family.axis, dtype=np.float64)
+    axis = axis / np.linalg.norm(axis)
+    point = matrix[:3, 3]
+    along = float(point @ axis)
+    if np.linalg.norm(point - along * axis) > 1e-6:
+        return None  # the grip point is off the axis: no grasp from above at it
+    top = max(float(np.asarray(v) @ axis) for v in vertices)
+    along = min(along, top - PALM_CLEARANCE)
+    approach = -axis
+    helper = np.array([0.0, 1.0, 0.0]) if abs(axis[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    closing = -(helper - (helper @ axis) * axis)
+    closing /= np.linalg.norm(closing)
+    third = np.cross(approach, closing)
+    rotation = np.column_stack([approach, closing, third])
+    position = along * axis
+    rows = [(float(rotation[r, 0]), float(rotation[r, 1]), float(rotation[r, 2]), float(position[r])) for r in range(3)]
+    return (rows[0], rows[1], rows[2], (0.0, 0.0, 0.0, 1.0))
+
+
+def _grasps(families: Sequence[SceneGraspFamily], vertices: Sequence[Sequence[float]]) -> tuple[GraspFamily, ...]:
+    """The body's grasp families: the file's (``side1``, ``top1``...), after them a grasp from above
+    (``above1``...) for every side family that has one (:func:`_top_template`), first."""
+    given = [
+        GraspFamily(name=f"{g.type.value}{i}", template=g.template, axis=g.axis, convention="pr2")
+        for i, g in enumerate(families, start=1)
+    ]
+    above = []
+    for i, family in enumerate(families, start=1):
+        template = _top_template(family, vertices)
+        if template is not None:
+            above.append(GraspFamily(name=f"above{i}", template=template, axis=family.axis, convention="pr2"))
+    return (*above, *given)
 
 
 def _file_base(problem: TampProblem) -> Pose3D | None:
@@ -188,14 +248,35 @@ def _goal_targets(problem: TampProblem, names: dict[str, str]) -> list[tuple[flo
     return list(dict.fromkeys(targets))
 
 
+def _home_blocked(boxes: npt.NDArray[np.float64], x: float, y: float, z: float, yaw: float) -> bool:
+    """Whether a body's box meets the box the arm fills at home, for a base at (x, y, z) turned by ``yaw``
+    (what the base stands on, below z + 5 mm, does not count)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    for (lx, ly, lz), (hx, hy, hz) in _HOME_BOXES:
+        corners = np.array([(x + c * u - s * v, y + s * u + c * v) for u in (lx, hx) for v in (ly, hy)])
+        low, high = corners.min(axis=0), corners.max(axis=0)
+        hit = (
+            (boxes[:, 0] < high[0])
+            & (boxes[:, 3] > low[0])
+            & (boxes[:, 1] < high[1])
+            & (boxes[:, 4] > low[1])
+            & (boxes[:, 5] > z + max(lz, 0.005))
+            & (boxes[:, 2] < z + hz)
+        )
+        if hit.any():
+            return True
+    return False
+
+
 def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05) -> BaseChoice:
     """A fixed base for the Panda from which it reaches, from above, every target the goal names.
 
     A grid search, every ``step`` [m] around the targets: the base stands on
-    the top of the static body under it, or on a pedestal (heights 0.1 to 0.4 m
-    below the targets' median); its footprint and column must be clear of
-    every body; it faces the targets' centre. A target is reached when the
-    wrist centre over it (a grasp from above) lies within the arm's reach of
+    the top of the static body under it, or on a pedestal (:data:`_PEDESTALS`
+    below the targets' median); its footprint and column, and the boxes the
+    arm fills at home (:data:`_HOME_BOXES`), must be clear of every body; it
+    faces the targets' centre. A target is reached when the wrist centre over
+    it (a grasp from above) lies within the arm's reach of
     its shoulder and not over its base. The best base reaches the most
     targets, then with the widest least margin. An estimate of the arm's
     kinematics, not inverse kinematics: the play-out in physics says whether
@@ -224,7 +305,8 @@ def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05
             under = (boxes[:, 0] <= x) & (x <= boxes[:, 3]) & (boxes[:, 1] <= y) & (y <= boxes[:, 4]) & static
             heights = [float(boxes[k, 5]) for k in np.nonzero(under)[0]]
             if not heights:
-                heights = [median - dz for dz in (0.1, 0.2, 0.3, 0.4)]
+                heights = [median - dz for dz in _PEDESTALS]
+            yaw = math.atan2(centre[1] - y, centre[0] - x)
             for z in heights:
                 column = (
                     (boxes[:, 0] < x + _COLUMN)
@@ -234,7 +316,7 @@ def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05
                     & (boxes[:, 5] > z + 0.005)
                     & (boxes[:, 2] < z + _COLUMN_HEIGHT)
                 )
-                if column.any():
+                if column.any() or _home_blocked(boxes, x, y, z, yaw):
                     continue
                 shoulder = np.array([x, y, z + _SHOULDER])
                 d = np.linalg.norm(wrists - shoulder, axis=1)
@@ -243,7 +325,6 @@ def find_base(problem: TampProblem, names: dict[str, str], *, step: float = 0.05
                 reached = margins >= 0
                 score = (int(reached.sum()), float(margins[reached].min()) if reached.any() else -1.0)
                 if best is None or score > best[0]:
-                    yaw = math.atan2(centre[1] - y, centre[0] - x)
                     best = (score, Pose3D.from_euler(float(x), float(y), float(z), yaw=yaw))
     if best is None:
         raise ScenarioError(

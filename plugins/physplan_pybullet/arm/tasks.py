@@ -26,10 +26,11 @@ physics.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from typing import ClassVar
 
@@ -117,10 +118,14 @@ class Surface:
 
     :ivar body: the supporting body's name.
     :ivar extent: (x_min, x_max, y_min, y_max) [m] in world coordinates; None: the body's bounding box.
+    :ivar point: where the object's centre of mass goes [m], world coordinates, when the placement is a
+        single point (a disc on a peg: its socket goes over the peg, which a ray from above cannot tell);
+        None: sampled inside ``extent``, resting on what a ray down finds.
     """
 
     body: str
     extent: tuple[float, float, float, float] | None = None
+    point: Vector | None = None
 
 
 @dataclass(frozen=True)
@@ -145,18 +150,28 @@ class TaskSettings:
 
     :ivar margin: clearance [m] every planned configuration keeps from obstacles.
     :ivar lift: how high [m] a pick lifts the object.
-    :ivar lower: how high [m] above its resting place the object arrives before it is lowered.
+    :ivar lower: how high [m] above its resting place the object arrives before it is lowered (half or a
+        quarter of it where the scene leaves no room: a low ceiling over a tower; the retreat likewise).
     :ivar drop: gap [m] between the object and its support when it is released.
     :ivar place_clearance: room [m] kept around the object's footprint when placements are sampled,
         where the target is wide enough (the fingers stick out beyond the object).
     :ivar finger_room: how far [m] each finger opens beyond the object's side for approach and release
         (less than full travel, so the fingers fit between neighbours and walls).
     :ivar approach_speed: fraction of the velocity limits for the approach, lift, lower and retreat.
-    :ivar line_deviation: most the tool may stray [m] from the straight line on approach and lowering.
     :ivar upright_tolerance: tilt [rad] of the object's up axis beyond which it counts as toppled.
     :ivar coarse_resolution: OMPL's checking resolution [rad].
     :ivar fine_resolution: the re-check resolution of every path [rad].
-    :ivar settle_steps: most physics steps waiting for the world to come to rest.
+    :ivar settle_steps: most physics steps waiting for the world to come to rest (5 s: a disc released on
+        its peg rocks at 0.07 rad/s for 3 s before it is still).
+    :ivar line_step: how far apart [m] the tool's straight lines (approach, lift, lowering, retreat) are
+        solved by inverse kinematics.
+    :ivar line_jump: the most [rad] a joint may turn between two points of a straight line beyond its share
+        of the whole (more is a jump to another arm posture).
+    :ivar regrasps: how many times a pick whose fingers closed on nothing backs out and plans again from
+        where the object is then.
+    :ivar align_below: sideways offset [m] of a held object over its spot below which a place lowers it
+        as planned; above it, the lowering is moved by the offset first.
+    :ivar align_within: the largest offset [m] a place corrects (a larger one lowers as planned).
     :ivar motion: how paths are timed and followed.
     """
 
@@ -167,11 +182,15 @@ class TaskSettings:
     place_clearance: float = 0.035
     finger_room: float = 0.015
     approach_speed: float = 0.2
-    line_deviation: float = 0.01
     upright_tolerance: float = math.radians(10.0)
     coarse_resolution: float = 0.05
     fine_resolution: float = 0.01
-    settle_steps: int = 720
+    settle_steps: int = 1200
+    regrasps: int = 1
+    line_step: float = 0.005
+    line_jump: float = 0.05
+    align_below: float = 0.0015
+    align_within: float = 0.02
     motion: MotionSettings = field(default_factory=MotionSettings)
 
 
@@ -348,6 +367,9 @@ class _Plan:
     placement: Pose | None = None
     supports: tuple[str, ...] = ()
     opening: float = 0.0  # finger opening [m] for the approach (pick) or after release (place)
+    inward: tuple[tuple[float, ...], ...] = ()  # near → at along the tool's straight line
+    outward: tuple[tuple[float, ...], ...] = ()  # at → away along the tool's straight line
+    rise: float = 0.0  # how high [m] over the placement the pre-place is (place)
 
 
 class _Failures:
@@ -384,25 +406,67 @@ def _support_bodies(cell: Workcell, body: str, within: float = 2e-3) -> tuple[st
     return tuple(names)
 
 
-def _line_ok(
-    cell: Workcell, checker: CollisionChecker, a: Sequence[float], b: Sequence[float], settings: TaskSettings
-) -> str:
-    """'' when the joint-space line a→b is free at the fine resolution and keeps the tool near the Cartesian line."""
-    if first_collision(checker, [a, b], settings.fine_resolution) is not None:
-        reasons = (checker.collision(q) for q in segment_states(a, b, settings.fine_resolution).tolist())
-        return f"the straight line collides ({next((r for r in reasons if r), 'between checks')})"
+def _tool_line(
+    cell: Workcell, a: Sequence[float], b: Sequence[float], rng: np.random.Generator, settings: TaskSettings
+) -> tuple[tuple[float, ...], ...] | None:
+    """Joint waypoints from ``a`` to ``b`` whose tool frame keeps to the straight line between its poses at
+    ``a`` and ``b``: inverse kinematics every :attr:`TaskSettings.line_step`, each from the one before
+    (a lift goes straight up the peg, a lowering straight down over it). None where a point has no
+    solution close to the one before. Moves the arm: call inside a snapshot."""
     arm = cell.arm
     arm.set_configuration(a)
-    pa = np.array(arm.tool_pose().position)
+    pa = arm.tool_pose()
     arm.set_configuration(b)
-    pb = np.array(arm.tool_pose().position)
-    qa, qb = np.array(a), np.array(b)
-    for f in (0.25, 0.5, 0.75):
-        arm.set_configuration((qa + f * (qb - qa)).tolist())
-        p = np.array(arm.tool_pose().position)
-        if float(np.linalg.norm(p - (pa + f * (pb - pa)))) > settings.line_deviation:
-            return "the joint-space approach strays from the straight line"
-    return ""
+    pb = arm.tool_pose()
+    count = max(1, math.ceil(math.dist(pa.position, pb.position) / settings.line_step))
+    qa, qb = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    turn = (
+        np.asarray(pb.orientation)
+        if float(np.dot(pa.orientation, pb.orientation)) >= 0
+        else -np.asarray(pb.orientation)
+    )
+    line: list[tuple[float, ...]] = [tuple(float(v) for v in a)]
+    q = line[0]
+    for k in range(1, count):
+        f = k / count
+        position = [pa.position[i] + f * (pb.position[i] - pa.position[i]) for i in range(3)]
+        orientation = ((1 - f) * np.asarray(pa.orientation) + f * turn).tolist()
+        solution = arm.inverse_kinematics(Pose.of(position, orientation), rng, start=q, restarts=0)
+        if solution.q is None:
+            return None
+        jump = float(np.abs(np.asarray(solution.q) - np.asarray(q)).max())
+        if jump > settings.line_jump + float(np.abs(qb - qa).max()) / count:
+            return None
+        q = solution.q
+        line.append(q)
+    # The end too must follow on (an IK solution of another arm posture is no straight line to it).
+    if float(np.abs(qb - np.asarray(q)).max()) > settings.line_jump + float(np.abs(qb - qa).max()) / count:
+        return None
+    line.append(tuple(float(v) for v in b))
+    return tuple(line)
+
+
+def _line_ok(  # noqa: PLR0917  (the cell, the checker, the ends, the draws, the settings)
+    cell: Workcell,
+    checker: CollisionChecker,
+    a: Sequence[float],
+    b: Sequence[float],
+    rng: np.random.Generator,
+    settings: TaskSettings,
+) -> tuple[tuple[tuple[float, ...], ...], str]:
+    """The tool's straight line a→b as joint waypoints (:func:`_tool_line`) and '' when it is free at the
+    fine resolution; () and why not otherwise."""
+    line = _tool_line(cell, a, b, rng, settings)
+    if line is None:
+        return (), "no inverse kinematics keeps the tool on the straight line"
+    if first_collision(checker, line, settings.fine_resolution) is not None:
+        reasons = (
+            checker.collision(q)
+            for p, r in itertools.pairwise(line)
+            for q in segment_states(p, r, settings.fine_resolution).tolist()
+        )
+        return (), f"the straight line collides ({next((r for r in reasons if r), 'between checks')})"
+    return line, ""
 
 
 def _ik(
@@ -462,42 +526,54 @@ def pick(
         )
     candidates = sample_grasps(families, rng, budget.candidates)
 
-    snapshot = cell.save()
-    try:
-        plan, failures = _plan_pick(
-            run, object_pose=start_pose, candidates=candidates, rng=rng, budget=budget, settings=settings
-        )
-        payload = _payload(cell, body, plan.away, plan.grasp) if plan is not None else None
-    finally:
-        cell.restore(snapshot)
-        scene.forget(snapshot.scene)
-    if plan is None:
-        return run.finish(failures.status, failures.message("grasps", run.candidates))
+    recorder, motion = run.recorder, settings.motion
+    for attempt in range(1 + settings.regrasps):
+        snapshot = cell.save()
+        try:
+            plan, failures = _plan_pick(
+                run, object_pose=start_pose, candidates=candidates, rng=rng, budget=budget, settings=settings
+            )
+            payload = _payload(cell, body, plan.away, plan.grasp) if plan is not None else None
+        finally:
+            cell.restore(snapshot)
+            scene.forget(snapshot.scene)
+        if plan is None:
+            return run.finish(failures.status, failures.message("grasps", run.candidates))
 
-    recorder, motion, grasp = run.recorder, settings.motion, plan.grasp
-    run.planned = plan.transit
-    if max(abs(f - plan.opening) for f in arm.finger_positions()) > 1e-3:
-        move_fingers(cell, plan.opening, recorder, label="open")
-    outcome = follow(cell, plan.transit, recorder, motion, label="transit")
-    if outcome.status is not MotionStatus.DONE:
-        return run.finish(Status.NOT_FOLLOWING, f"transit: {outcome.message}", grasp=grasp)
-    outcome = follow(
-        cell, [plan.near, plan.at], recorder, motion, speed_scale=settings.approach_speed, label="approach"
-    )
-    if outcome.status is not MotionStatus.DONE:
-        return run.finish(Status.NOT_FOLLOWING, f"approach: {outcome.message}", grasp=grasp)
-    reached = move_fingers(cell, 0.0, recorder, label="close")
-    touching = {point[4] for point in scene.contacts(body, arm.uid) if point[8] < 1e-3}
-    if not set(arm.finger_links) <= touching:
-        return run.finish(
-            Status.MISSED_GRASP,
-            f"the fingers closed to {2 * min(reached) * 1000:.0f} mm without both touching {body!r}",
-            grasp=grasp,
+        grasp = plan.grasp
+        run.planned = (*run.planned, *plan.transit)
+        if max(abs(f - plan.opening) for f in arm.finger_positions()) > 1e-3:
+            move_fingers(cell, plan.opening, recorder, label="open")
+        outcome = follow(cell, plan.transit, recorder, motion, label="transit")
+        if outcome.status is not MotionStatus.DONE:
+            return run.finish(Status.NOT_FOLLOWING, f"transit: {outcome.message}", grasp=grasp)
+        outcome = follow(
+            cell, plan.inward, recorder, motion, speed_scale=settings.approach_speed, label="approach", through=True
         )
+        if outcome.status is not MotionStatus.DONE:
+            return run.finish(Status.NOT_FOLLOWING, f"approach: {outcome.message}", grasp=grasp)
+        reached = move_fingers(cell, 0.0, recorder, label="close")
+        touching = {point[4] for point in scene.contacts(body, arm.uid) if point[8] < 1e-3}
+        if set(arm.finger_links) <= touching:
+            break
+        missed = f"the fingers closed to {2 * min(reached) * 1000:.0f} mm without both touching {body!r}"
+        if attempt == settings.regrasps:
+            return run.finish(Status.MISSED_GRASP, missed, grasp=grasp)
+        # The object moved while the hand came down (a disc rattling in its stack): open, back out along the
+        # approach and plan again from where the object is now.
+        move_fingers(cell, plan.opening, recorder, label="open")
+        back = tuple(reversed(plan.inward))
+        outcome = follow(cell, back, recorder, motion, speed_scale=settings.approach_speed, label="back", through=True)
+        if outcome.status is not MotionStatus.DONE:
+            return run.finish(Status.MISSED_GRASP, f"{missed}; backing out: {outcome.message}", grasp=grasp)
+        start_pose = scene.pose(body)
+    assert plan is not None  # the loop ends with a grasp or returns
     cell.attach(body, grasp, up=_up_in_object(start_pose), picked_from=start_pose)
     _hold_fingers(cell)
     z_before = scene.pose(body).position[2]
-    outcome = follow(cell, [plan.at, plan.away], recorder, motion, speed_scale=settings.approach_speed, label="lift")
+    outcome = follow(
+        cell, plan.outward, recorder, motion, speed_scale=settings.approach_speed, label="lift", through=True
+    )
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "lift", grasp=grasp)
     risen = scene.pose(body).position[2] - z_before
@@ -539,7 +615,9 @@ def _plan_pick(
     arm = cell.arm
     failures = _Failures()
     start = arm.configuration()
-    supports = _support_bodies(cell, body)
+    # What the object touches or comes within the clearance margin of where it sits (its support, a
+    # peg in its socket, the disc under that): the lift, straight up, may pass them closer than the margin.
+    supports = _support_bodies(cell, body, within=settings.margin + 1e-3)
     checkers: dict[float, tuple[CollisionChecker, CollisionChecker]] = {}
     for grasp in candidates:
         run.candidates += 1
@@ -572,7 +650,7 @@ def _plan_pick(
         if at.q is None:
             failures.add(Status.NO_IK, f"{label}: grasp {at.reason}")
             continue
-        why = _line_ok(cell, approach, near.q, at.q, settings)
+        inward, why = _line_ok(cell, approach, near.q, at.q, rng, settings)
         if why:
             failures.add(Status.NO_IK, f"{label}: {why}")
             continue
@@ -581,7 +659,7 @@ def _plan_pick(
         if away.q is None:
             failures.add(Status.NO_IK, f"{label}: lift {away.reason}")
             continue
-        why = _line_ok(cell, lifting, at.q, away.q, settings)
+        outward, why = _line_ok(cell, lifting, at.q, away.q, rng, settings)
         if why:
             failures.add(Status.NO_IK, f"{label}: lift: {why}")
             continue
@@ -601,7 +679,8 @@ def _plan_pick(
         if path.status is not PathStatus.SOLVED:
             failures.add(Status.NO_PATH, f"{label}: transit {path.message}")
             continue
-        return _Plan(path.waypoints, near.q, at.q, away.q, grasp, supports=supports, opening=opening), failures
+        plan = _Plan(path.waypoints, near.q, at.q, away.q, grasp, supports=supports, opening=opening)
+        return replace(plan, inward=inward, outward=outward), failures
     return None, failures
 
 
@@ -738,7 +817,23 @@ def place(
     outcome = follow(cell, plan.transit, recorder, motion, label="transfer")
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "transfer", grasp=grasp, placement=placement)
-    outcome = follow(cell, [plan.near, plan.at], recorder, motion, speed_scale=settings.approach_speed, label="lower")
+    lowering = _aligned(cell, body, plan, rng, settings)
+    if lowering[0] != plan.near:
+        outcome = follow(
+            cell, [plan.near, lowering[0]], recorder, motion, speed_scale=settings.approach_speed, label="align"
+        )
+        if outcome.status is not MotionStatus.DONE:
+            return _failed_carry(run, outcome, payload, "aligning", grasp=grasp, placement=placement)
+    outcome = follow(
+        cell,
+        lowering,
+        recorder,
+        motion,
+        speed_scale=settings.approach_speed,
+        label="lower",
+        through=True,
+        stop=lambda: _touches_support(cell, body),
+    )
     if outcome.status is not MotionStatus.DONE:
         return _failed_carry(run, outcome, payload, "lowering", grasp=grasp, placement=placement)
     # Open a little while the constraint still holds the object (the fingers pass through it),
@@ -746,7 +841,16 @@ def place(
     move_fingers(cell, max(cell.arm.finger_positions()) + 0.003, recorder, max_steps=24, label="loosen")
     cell.detach()
     move_fingers(cell, plan.opening, recorder, label="release")
-    outcome = follow(cell, [plan.at, plan.away], recorder, motion, speed_scale=settings.approach_speed, label="retreat")
+    outward = plan.outward
+    now = np.asarray(cell.arm.configuration())
+    if float(np.abs(now - np.asarray(lowering[-1])).max()) > 0.01:
+        # The lowering stopped on contact, above its end: back up the same line (checked with the object
+        # in the hand, so free without it).
+        nearest = int(np.argmin([float(np.abs(now - np.asarray(q)).max()) for q in lowering]))
+        outward = (tuple(float(v) for v in now), *reversed(lowering[: nearest + 1]))
+    outcome = follow(
+        cell, outward, recorder, motion, speed_scale=settings.approach_speed, label="retreat", through=True
+    )
     if outcome.status is not MotionStatus.DONE:
         return run.finish(Status.NOT_FOLLOWING, f"retreat: {outcome.message}", grasp=grasp, placement=placement)
     rest = settle(cell, recorder, max_steps=settings.settle_steps)
@@ -755,6 +859,49 @@ def place(
         status = Status.NOT_SETTLED
         message = f"{rest.fastest!r} still moves at {rest.speed:.3f} m/s after {rest.steps} steps"
     return run.finish(status, message, grasp=grasp, placement=placement)
+
+
+def _touches_support(cell: Workcell, body: str) -> bool:
+    """Whether the held ``body`` touches anything but the arm (where the lowering stops: a disc whose
+    socket meets the handle below it a few millimetres early is let go there, not pressed on)."""
+    scene = cell.scene
+    arm_uid = cell.arm.uid
+    return any(
+        point[2] != arm_uid and point[8] <= 1e-3
+        for point in pybullet.getContactPoints(bodyA=scene.body_id(body), physicsClientId=scene.client)
+    )
+
+
+def _aligned(
+    cell: Workcell, body: str, plan: _Plan, rng: np.random.Generator, settings: TaskSettings
+) -> tuple[tuple[float, ...], ...]:
+    """The lowering's waypoints moved sideways by how far the held object, at rest over its spot after the
+    transfer, is from where the plan has it (its drift in the hand, the arm's tracking error under the
+    load): a disc's socket has 10 mm of play over the handle below it. The plan's own when the object is
+    within :attr:`TaskSettings.align_below` of it, or more than :attr:`TaskSettings.align_within` away, or
+    no inverse kinematics keeps the moved line straight.
+
+    The arm's joints are put back exactly as they were (positions and speeds): physics is not disturbed.
+    """
+    assert plan.placement is not None
+    scene, arm = cell.scene, cell.arm
+    c = scene.client
+    above = plan.placement.translated((0.0, 0.0, plan.rise))
+    now = scene.pose(body).position
+    dx, dy = above.position[0] - now[0], above.position[1] - now[1]
+    if not settings.align_below <= math.hypot(dx, dy) <= settings.align_within:
+        return plan.inward
+    saved = [(s[0], s[1]) for s in pybullet.getJointStates(arm.uid, arm.movable, physicsClientId=c)]
+    try:
+        arm.set_configuration(plan.near)
+        near = arm.inverse_kinematics(arm.tool_pose().translated((dx, dy, 0.0)), rng, start=plan.near, restarts=0)
+        arm.set_configuration(plan.at)
+        at = arm.inverse_kinematics(arm.tool_pose().translated((dx, dy, 0.0)), rng, start=plan.at, restarts=0)
+        line = _tool_line(cell, near.q, at.q, rng, settings) if near.q is not None and at.q is not None else None
+    finally:
+        for joint, (q, qd) in zip(arm.movable, saved, strict=True):
+            pybullet.resetJointState(arm.uid, joint, q, qd, physicsClientId=c)
+    return line if line is not None else plan.inward
 
 
 def _check_placed(
@@ -829,7 +976,6 @@ def _plan_place(
     carried = Attachment(body, held.object_in_tool)
     tool_in_object = held.object_in_tool.inverse()
     transfer = run.checker(CollisionChecker(arm, margin=settings.margin, attached=carried, fingers=fingers))
-    retreat = run.checker(CollisionChecker(arm, margin=settings.margin, touch=(body,), fingers=open_fingers))
     upright = held.picked_from.orientation
     skip = {arm.uid, scene.body_id(body)}
     spots = 0
@@ -849,25 +995,44 @@ def _plan_place(
             CollisionChecker(arm, margin=settings.margin, attached=carried, attached_ignore=supports, fingers=fingers)
         )
         tool = placement @ tool_in_object
-        above = tool.translated((0.0, 0.0, settings.lower))
-        near = _ik(run, above, rng=rng, start=start, restarts=budget.ik_restarts, checker=transfer)
-        if near.q is None:
-            failures.add(Status.NO_IK, f"{label}: pre-place {near.reason}")
+        # The pre-place stands as high over the spot as the scene lets it (a low ceiling over a tower, a
+        # joint near its limit on the way down).
+        why = ""
+        for rise in (settings.lower, settings.lower / 2, settings.lower / 4):
+            above = tool.translated((0.0, 0.0, rise))
+            near = _ik(run, above, rng=rng, start=start, restarts=budget.ik_restarts, checker=transfer)
+            if near.q is None:
+                why = f"pre-place {near.reason}"
+                continue
+            at = _ik(run, tool, rng=rng, start=near.q, restarts=2, checker=lowering)
+            if at.q is None:
+                why = f"place {at.reason}"
+                continue
+            inward, reason = _line_ok(cell, lowering, near.q, at.q, rng, settings)
+            why = f"lowering: {reason}" if reason else ""
+            if not why:
+                break
+        if why or near.q is None or at.q is None:
+            failures.add(Status.NO_IK, f"{label}: {why}")
             continue
-        at = _ik(run, tool, rng=rng, start=near.q, restarts=2, checker=lowering)
-        if at.q is None:
-            failures.add(Status.NO_IK, f"{label}: place {at.reason}")
-            continue
-        why = _line_ok(cell, lowering, near.q, at.q, settings)
-        if why:
-            failures.add(Status.NO_IK, f"{label}: lowering: {why}")
-            continue
-        back = tool @ Pose((0.0, 0.0, -held.grasp.approach))
-        away = _ik(run, back, rng=rng, start=at.q, restarts=2, checker=retreat)
+        # The retreat leaves the object where it was put down (not in the hand, where it is now), as far
+        # back as the scene lets it.
+        before = scene.pose(body)
+        scene.set_pose(body, placement)
+        try:
+            # Straight back along the tool's axis the hand only leaves the object it let go: it may start
+            # closer to it than the margin (where the object sat in the hand).
+            retreat = run.checker(CollisionChecker(arm, margin=settings.margin, ignore=(body,), fingers=open_fingers))
+            for back in (held.grasp.approach, held.grasp.approach / 2, held.grasp.approach / 4):
+                away = _ik(run, tool @ Pose((0.0, 0.0, -back)), rng=rng, start=at.q, restarts=2, checker=retreat)
+                if away.q is not None:
+                    break
+            outward, why = _line_ok(cell, retreat, at.q, away.q, rng, settings) if away.q is not None else ((), "")
+        finally:
+            scene.set_pose(body, before)
         if away.q is None:
             failures.add(Status.NO_IK, f"{label}: retreat {away.reason}")
             continue
-        why = _line_ok(cell, retreat, at.q, away.q, settings)
         if why:
             failures.add(Status.NO_IK, f"{label}: retreat: {why}")
             continue
@@ -887,7 +1052,8 @@ def _plan_place(
         if path.status is not PathStatus.SOLVED:
             failures.add(Status.NO_PATH, f"{label}: transfer {path.message}")
             continue
-        return _Plan(path.waypoints, near.q, at.q, away.q, held.grasp, placement, supports, opening), failures, ""
+        plan = _Plan(path.waypoints, near.q, at.q, away.q, held.grasp, placement, supports, opening)
+        return replace(plan, inward=inward, outward=outward, rise=rise), failures, ""
     empty = "" if spots else f"none of {unsupported} sampled spots in the target has a support under {body!r}"
     return None, failures, empty
 
@@ -904,9 +1070,11 @@ def _spot(
 ) -> tuple[Pose, tuple[str, ...]] | None:
     """A resting pose for ``body`` in ``target`` with this orientation, ``drop`` above its support, and the supports."""
     scene = cell.scene
+    com = Pose(orientation=tuple(orientation)) @ scene.com_offset(body)  # type: ignore[arg-type]
+    if isinstance(target, Surface) and target.point is not None:
+        return _at_point(cell, body, target, target.point, orientation, com.position, settings)
     x0, x1, y0, y1 = scene.footprint(body, orientation)
     room = settings.place_clearance
-    com = Pose(orientation=tuple(orientation)) @ scene.com_offset(body)  # type: ignore[arg-type]
     if isinstance(target, Region):
         (ax, ay, az), (bx, by, bz) = target.low, target.high
         top, bottom = bz, az - 0.01
@@ -940,6 +1108,33 @@ def _spot(
         return None
     z = max(heights) + scene.depth_below(body, orientation)
     return Pose((x, y, z + settings.drop), tuple(orientation)), tuple(sorted(supports))  # type: ignore[arg-type]
+
+
+def _at_point(  # noqa: PLR0917  (the object, where and how it goes)
+    cell: Workcell,
+    body: str,
+    target: Surface,
+    point: Vector,
+    orientation: Sequence[float],
+    com: Vector,
+    settings: TaskSettings,
+) -> tuple[Pose, tuple[str, ...]]:
+    """The resting pose of ``body`` with its centre of mass at ``point`` (``drop`` above it), and what it
+    comes within the margin of there (the surface, a peg in its socket): the lowering may pass those closer.
+
+    Teleports ``body``; call inside a snapshot (it is put back)."""
+    scene = cell.scene
+    pose = Pose(
+        (point[0] - com[0], point[1] - com[1], point[2] - com[2] + settings.drop),
+        tuple(orientation),  # type: ignore[arg-type]
+    )
+    before = scene.pose(body)
+    scene.set_pose(body, pose)
+    try:
+        near = _support_bodies(cell, body, within=settings.margin + settings.drop + 1e-3)
+    finally:
+        scene.set_pose(body, before)
+    return pose, tuple(sorted({target.body, *near} - {body}))
 
 
 def _room(low: float, high: float, below: float, above: float, room: float) -> tuple[float, float]:
