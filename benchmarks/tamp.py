@@ -12,7 +12,8 @@ problem (``nonmono``), each over seeds 1–5. ``--large`` adds the next sizes up
 Hanoi 4 and Blocksworld D and E, over seeds 1–3: from ``--data DIR`` (a copy of
 upstream's ``problems/tmp-benchmark-data`` folder) or, by default, from the
 copies the tests keep (``tests/plugins/physplan_tamp/data/upstream``) laid out
-with the bundled ones in a temporary folder, as upstream has them.
+with the bundled ones in a temporary folder, as upstream has them; their runs
+play at most the first :data:`LARGE_PLANS` task plans unless ``--max-plans`` says otherwise.
 
 Every run is ``physplan.run`` on the problem's scene with the default robot (the
 Panda, fixed base) at the documented base pose (:data:`BASES`: given for the
@@ -44,7 +45,7 @@ from pathlib import Path
 
 import physplan
 from physplan.errors import PhysplanError
-from physplan.models import Report, Scene
+from physplan.models import ActionStatus, Report, Scene
 from physplan.pipeline.bench import (
     Benchmark,
     PlannerConfig,
@@ -62,7 +63,9 @@ BUNDLED = ROOT / "scenarios" / "tamp"
 UPSTREAM_COPIES = ROOT / "tests" / "plugins" / "physplan_tamp" / "data" / "upstream"
 SMALL = ("hanoi3", "blocksworldC", "nonmono")
 LARGE = ("hanoi4", "blocksworldD", "blocksworldE")
-BASES = {"blocksworld": ("panda.x=0", "panda.y=0", "panda.z=-0.5", "panda.yaw=0")}
+LARGE_PLANS = 3
+"""The larger problems' runs play at most their first task plans (Blocksworld E has 483 at the default horizon)."""
+BASES = {"blocksworld": ("panda.x=0.1", "panda.y=-0.05", "panda.z=-0.5", "panda.yaw=0")}
 """The documented base poses given per family of problems (docs/plugins/tamp.md, "Base poses"): the
 Blocksworld's; the others stand where physplan's reach search puts the arm."""
 
@@ -91,13 +94,21 @@ def upstream_layout(into: Path) -> Path:
 
 
 def why(report: Report) -> str:
-    """Why an unsolved run failed: the first plan's reason (which action failed, how), or the run's message."""
+    """Why an unsolved run failed: the first plan's reason in full, and for every other plan which action
+    failed and how (or the run's message)."""
     if report.message:
         return report.message
     reasons = dict(report.ranking.reasons)
-    first = min(reasons, default=None)
-    more = f" (and {len(reasons) - 1} more plans)" if len(reasons) > 1 else ""
-    return f"plan {first}: {reasons[first]}{more}" if first is not None else "no plan"
+    parts = []
+    for evaluation in report.evaluations:
+        plan = evaluation.plan_id
+        failed = next(((k, o) for k, o in enumerate(evaluation.outcomes) if o.status is not ActionStatus.SOLVED), None)
+        if not parts or failed is None:
+            parts.append(f"plan {plan}: {reasons.get(plan, 'feasible')}")
+        else:
+            k, outcome = failed
+            parts.append(f"plan {plan}: action {k + 1} of {len(evaluation.outcomes)} {outcome.action} {outcome.status}")
+    return "; ".join(parts) if parts else "no plan"
 
 
 def base_pose(report: Report) -> str:
@@ -200,8 +211,9 @@ def main() -> int:
                 continue
             problems = [problem(n, scenes[n]) for n in wanted]
             out = None if args.out is None else args.out / ("large" if names is LARGE else "small")
+            plans = args.max_plans if args.max_plans is not None or names is SMALL else LARGE_PLANS
             try:
-                tables.append(bench(problems, seeds, budget=args.budget, max_plans=args.max_plans, out=out))
+                tables.append(bench(problems, seeds, budget=args.budget, max_plans=plans, out=out))
             except Stopped as stopped:
                 tables.append(stopped.table)
                 tables.append(f"stopped (SIGTERM or Ctrl-C) after {stopped.done} runs: the rows above are those\n")

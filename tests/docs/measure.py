@@ -29,7 +29,8 @@ Measurements:
                      ``share-mu.png`` as ``docs/img/study-share-mu.png``.
 ``study-benchmark``  what ``benchmarks/study.py`` prints (without the load averages).
 ``tamp-benchmark``   what ``benchmarks/tamp.py`` prints: the TAMP benchmark's bundled problems over
-                     seeds 1–5 (it may take an hour or more).
+                     seeds 1–5 (minutes per problem).
+``tamp-benchmark-large`` what ``benchmarks/tamp.py --large`` prints for Hanoi 4, Blocksworld D and E.
 """
 
 from __future__ import annotations
@@ -223,6 +224,14 @@ def measure_tamp_benchmark() -> str:
     return "```text\n" + proc.stdout.rstrip("\n") + "\n```\n"
 
 
+def measure_tamp_benchmark_large() -> str:
+    """What ``benchmarks/tamp.py --large`` prints for Hanoi 4, Blocksworld D and E over seeds 1–3."""
+    command = [sys.executable, str(ROOT / "benchmarks" / "tamp.py"), "--large"]
+    command += ["--only", "hanoi4,blocksworldD,blocksworldE"]
+    proc = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, check=True)
+    return "```text\n" + proc.stdout.rstrip("\n") + "\n```\n"
+
+
 MEASUREMENTS: dict[str, Callable[[], str]] = {
     "two-rooms": measure_two_rooms,
     "two-rooms-cli": measure_two_rooms_cli,
@@ -233,6 +242,7 @@ MEASUREMENTS: dict[str, Callable[[], str]] = {
     "study-two-rooms": measure_study_two_rooms,
     "study-benchmark": measure_study_benchmark,
     "tamp-benchmark": measure_tamp_benchmark,
+    "tamp-benchmark-large": measure_tamp_benchmark_large,
 }
 
 
