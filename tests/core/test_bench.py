@@ -167,14 +167,20 @@ HANOI3 = Path(physplan.bundled_scenarios()["two-rooms"]).parent / "tamp" / "prob
 SPLIT = ("task_planning_time", "motion_planning_time", "physics_time")
 
 
+FAR = ["panda.x=3", "panda.y=3", "panda.z=0", "panda.yaw=0"]
+"""A base out of the arm's reach: Hanoi 3's first pick fails at once (a real run, kept short)."""
+
+
 @pytest.fixture(scope="module")
 def two_problems(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
-    """``physplan bench two-rooms hanoi3.xml --seeds 1-2`` with small budgets: each problem's default components."""
+    """``physplan bench --problems`` two-rooms and Hanoi 3, seeds 1-2, small budgets: each problem's components."""
     from click.testing import CliRunner
     from physplan.cli import cli
 
     folder = tmp_path_factory.mktemp("problems")
-    args = ["bench", "two-rooms", str(HANOI3), "--seeds", "1-2", "--budget", "300", "--max-plans", "1"]
+    listing = folder / "problems.toml"
+    listing.write_text(f'[[problem]]\nscenario = "two-rooms"\n\n[[problem]]\nscenario = "{HANOI3}"\nset = {FAR!r}\n')
+    args = ["bench", "--problems", str(listing), "--seeds", "1-2", "--budget", "300", "--max-plans", "1"]
     args += ["--out", str(folder / "bench.log"), "--db", str(folder / "bench.db"), "--summary", str(folder / "s.json")]
     result = CliRunner().invoke(cli, args, catch_exceptions=False)
     assert result.exit_code == 0, result.output

@@ -111,10 +111,13 @@ def test_the_tamp_benchmark_prints_a_row_per_problem(capsys: pytest.CaptureFixtu
     from physplan.pipeline.bench import Problem
 
     tamp = _script("tamp")
-    table = tamp.bench([Problem(tamp.scene_files(tamp.BUNDLED)["hanoi3"])], (1,), budget=300, max_plans=1)
+    far = ("panda.x=3", "panda.y=3", "panda.z=0", "panda.yaw=0")  # out of reach: the first pick fails at once
+    hanoi3 = Problem(tamp.scene_files(tamp.BUNDLED)["hanoi3"], overrides=far)
+    table = tamp.bench([hanoi3], (1,), budget=300, max_plans=1)
     head, row = table.splitlines()
     assert head.split()[:3] == ["problem", "config", "solved"]
     assert row.split()[:2] == ["hanoi3", "rrtconnect+pybullet"]
     printed = capsys.readouterr().out
-    assert "hanoi3: arm panda, base at (" in printed
+    assert "hanoi3: arm panda, base at (3.000, 3.000, 0.000) m" in printed
+    assert "not solved: plan 1: infeasible: action 1 of 7" in printed
     assert "hanoi3 rrtconnect+pybullet seed 1: " in printed
