@@ -38,6 +38,7 @@ nav:
       - Studies: studies.md
       - physplan and Unified Planning: unified-planning.md
       - Benchmarking with OMPL's tools: benchmarking.md
+      - The TAMP benchmark in physics: tamp-benchmark.md
       - In a notebook: notebook.md
   - Architecture: architecture.md
   - Plugin author guide:
@@ -48,6 +49,7 @@ nav:
       - A task planner: plugins/task-planner.md
       - A motion planner: plugins/motion-planner.md
       - "The tracking motion planner: track": plugins/tracking.md
+      - "The TAMP benchmark in physics: tamp": plugins/tamp.md
       - A knowledge source: plugins/knowledge-source.md
   - Reference:
       - Hooks: reference/hooks.md

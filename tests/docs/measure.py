@@ -28,6 +28,9 @@ Measurements:
 ``study-two-rooms``  what the studies page's 40-run ``physplan study`` prints, and its
                      ``share-mu.png`` as ``docs/img/study-share-mu.png``.
 ``study-benchmark``  what ``benchmarks/study.py`` prints (without the load averages).
+``tamp-benchmark``   what ``benchmarks/tamp.py`` prints: the TAMP benchmark's bundled problems over
+                     seeds 1–5 (minutes per problem).
+``tamp-benchmark-large`` what ``benchmarks/tamp.py --large`` prints for Hanoi 4, Blocksworld D and E.
 """
 
 from __future__ import annotations
@@ -209,6 +212,26 @@ def measure_study_benchmark() -> str:
     return "```text\n" + "\n".join(kept) + "\n```\n"
 
 
+def measure_tamp_benchmark() -> str:
+    """What ``benchmarks/tamp.py`` prints for the bundled problems over seeds 1–5 (long: minutes per run)."""
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "benchmarks" / "tamp.py")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return "```text\n" + proc.stdout.rstrip("\n") + "\n```\n"
+
+
+def measure_tamp_benchmark_large() -> str:
+    """What ``benchmarks/tamp.py --large`` prints for Hanoi 4, Blocksworld D and E over seeds 1–3."""
+    command = [sys.executable, str(ROOT / "benchmarks" / "tamp.py"), "--large"]
+    command += ["--only", "hanoi4,blocksworldD,blocksworldE"]
+    proc = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, check=True)
+    return "```text\n" + proc.stdout.rstrip("\n") + "\n```\n"
+
+
 MEASUREMENTS: dict[str, Callable[[], str]] = {
     "two-rooms": measure_two_rooms,
     "two-rooms-cli": measure_two_rooms_cli,
@@ -218,6 +241,8 @@ MEASUREMENTS: dict[str, Callable[[], str]] = {
     "sensitivity": measure_sensitivity,
     "study-two-rooms": measure_study_two_rooms,
     "study-benchmark": measure_study_benchmark,
+    "tamp-benchmark": measure_tamp_benchmark,
+    "tamp-benchmark-large": measure_tamp_benchmark_large,
 }
 
 

@@ -127,6 +127,8 @@ class LazyTree:
         """Nodes that reused the outcome of a physically identical node."""
         self.propagations = 0
         """Propagations the simulated nodes spent."""
+        self.physics_time = 0.0
+        """Wall time [s] the simulated nodes spent inside their propagators (summed over workers)."""
         self.settled = 0
         self._kinds: dict[str, ActionKind] = {}
         self._roles: dict[str, tuple[str | None, tuple[tuple[str, str], ...]]] = {}
@@ -315,6 +317,7 @@ class LazyTree:
                 outcome = _result(future, self.tree.nodes[pending.index].action)
                 self.played += 1
                 self.propagations += outcome.propagations
+                self.physics_time += outcome.physics_time
                 self._waiting.pop(pending.key, None)
                 self._outcomes[pending.key] = outcome
                 self._settle(pending.index, outcome)

@@ -492,6 +492,8 @@ def run_with_scenario(
     ranking = _with_pruning(ranking, scored)
     _check_incumbent(opts, outcome, ranking, scored, label)
     summary = _summary(opts, outcome, lazy, ranking, schema=components.schema, horizon=plans.note)
+    # The part of motion planning spent simulating, each shared outcome counted once (summed over workers).
+    clock.timings["physics"] = lazy.physics_time
     timings = tuple(clock.total().items())
     result = RunResult(
         scenario,

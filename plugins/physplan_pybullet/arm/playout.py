@@ -48,6 +48,7 @@ __all__ = [
     "move_fingers",
     "settle",
     "time_parameterize",
+    "time_parameterize_through",
 ]
 
 
@@ -237,6 +238,56 @@ def time_parameterize(
     return np.vstack(rows_q), np.vstack(rows_qd)
 
 
+def time_parameterize_through(
+    waypoints: Sequence[Sequence[float]],
+    velocity_limits: Sequence[float],
+    acceleration: float,
+    dt: float,
+    rows: list[int] | None = None,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+    """Like :func:`time_parameterize`, but through the waypoints without stopping: one trapezoidal speed
+    profile along the whole polyline (a tool's straight line found by inverse kinematics every few
+    millimetres), no joint above its limits on any piece. ``rows`` gets one count."""
+    points = np.asarray(waypoints, dtype=np.float64)
+    deltas = np.diff(points, axis=0)
+    vmax = np.asarray(velocity_limits, dtype=np.float64)
+    # Path parameter u: the time each piece takes at full speed of its slowest joint.
+    pieces = np.max(np.abs(deltas) / vmax, axis=1) if len(deltas) else np.zeros(0)
+    if not len(pieces) or float(pieces.sum()) <= 1e-12:
+        last = points[-1][None, :]
+        return last, np.zeros_like(last)
+    knots = np.concatenate([[0.0], np.cumsum(pieces)])
+    length = float(knots[-1])
+    keep = pieces > 1e-15
+    slopes = deltas[keep] / pieces[keep, None]  # dq/du on each piece: |slope| ≤ vmax, so u̇ ≤ 1
+    sd = 1.0
+    sdd = float(np.min(acceleration / np.maximum(np.abs(slopes), 1e-12)))
+    if sd * sd / sdd >= length:  # triangular profile
+        ramp = math.sqrt(length / sdd)
+        sd = sdd * ramp
+        total = 2.0 * ramp
+    else:
+        ramp = sd / sdd
+        total = ramp + length / sd
+    steps = max(1, math.ceil(total / dt))
+    t = np.arange(1, steps + 1, dtype=np.float64) * (total / steps)
+    u = np.where(
+        t < ramp,
+        0.5 * sdd * t * t,
+        np.where(t > total - ramp, length - 0.5 * sdd * (total - t) ** 2, 0.5 * sdd * ramp * ramp + sd * (t - ramp)),
+    )
+    u = np.clip(u, 0.0, length)
+    speed = np.where(t < ramp, sdd * t, np.where(t > total - ramp, sdd * (total - t), sd))
+    q = np.column_stack([np.interp(u, knots, points[:, j]) for j in range(points.shape[1])])
+    piece = np.clip(np.searchsorted(knots, u, side="right") - 1, 0, len(deltas) - 1)
+    rate = np.where(pieces[piece] > 1e-15, 1.0 / np.maximum(pieces[piece], 1e-15), 0.0)
+    qd = deltas[piece] * (rate * speed)[:, None]
+    q[-1] = points[-1]
+    if rows is not None:
+        rows.append(steps)
+    return q, qd
+
+
 @dataclass(frozen=True)
 class MotionOutcome:
     """How one motion in physics went.
@@ -267,8 +318,14 @@ def follow(
     *,
     speed_scale: float | None = None,
     label: str = "path",
+    through: bool = False,
+    stop: Callable[[], bool] | None = None,
 ) -> MotionOutcome:
     """Drive the arm along ``waypoints`` [rad] in physics, then hold the last one until it arrives.
+
+    ``through``: one motion through every waypoint without stopping (:func:`time_parameterize_through`),
+    else rest to rest between waypoints. ``stop``, called after every step, ends the motion there when it
+    returns True (a guarded move: the lowering stops when the held object touches its support).
 
     Ends early when a held object slips in the hand or the arm falls more than
     ``tracking_tolerance`` behind its reference. Each segment is marked in the
@@ -279,7 +336,8 @@ def follow(
     scale = settings.speed_scale if speed_scale is None else speed_scale
     limits = [v * scale for v in arm.limits.velocity]
     counts: list[int] = []
-    q_ref, qd_ref = time_parameterize(waypoints, limits, settings.acceleration, scene.timestep, counts)
+    timing = time_parameterize_through if through and len(waypoints) > 2 else time_parameterize
+    q_ref, qd_ref = timing(waypoints, limits, settings.acceleration, scene.timestep, counts)
     starts = set(itertools.accumulate([0, *counts[:-1]]))
     if not counts:
         recorder.mark(label)
@@ -311,6 +369,8 @@ def follow(
             saturated += over
         error = float(np.abs(np.array(q) - np.array(target)).max())
         worst_error = max(worst_error, error)
+        if stop is not None and not holding and stop():
+            break
         if cell.held is not None:
             distance, angle = cell.drift()
             if distance > settings.slip_distance or angle > settings.slip_angle:
@@ -418,9 +478,13 @@ def settle(
     linear: float = 5e-3,
     angular: float = 5e-2,
     quiet_steps: int = 24,
+    window: int = 60,
+    still: tuple[float, float] = (1e-3, math.radians(1.0)),
 ) -> SettleOutcome:
     """Step, the arm holding still, until every dynamic body moves slower than ``linear`` [m/s] and
-    ``angular`` [rad/s] for ``quiet_steps`` steps in a row, or ``max_steps`` have passed."""
+    ``angular`` [rad/s] for ``quiet_steps`` steps in a row, or stays within ``still`` (1 mm, 1°) of where it
+    was ``window`` steps before (a disc rocking on a peg's tip by a fraction of a degree), or ``max_steps``
+    have passed."""
     scene = cell.scene
     c = scene.client
     recorder.mark("settle")
@@ -430,6 +494,7 @@ def settle(
     fastest, speed = "", 0.0
     began = time.process_time()
     steps = 0
+    marks = {name: scene.pose(name) for name in names}
     for _ in range(max_steps):
         cell.command_arm(hold)
         pybullet.stepSimulation(physicsClientId=c)
@@ -446,7 +511,12 @@ def settle(
             if lin > linear or ang > angular:
                 moving = True
         quiet = 0 if moving else quiet + 1
-        if quiet >= quiet_steps:
+        steady = False
+        if steps % window == 0:
+            now = {name: scene.pose(name) for name in names}
+            steady = all(d <= still[0] and a <= still[1] for d, a in (now[n].distance(marks[n]) for n in names))
+            marks = now
+        if quiet >= quiet_steps or steady:
             recorder.physics_time += time.process_time() - began
             return SettleOutcome(True, steps, fastest if speed > 0 else "", speed)
     recorder.physics_time += time.process_time() - began
