@@ -113,8 +113,8 @@ def test_shared_outcomes_are_what_replaying_each_plan_alone_gives(tmp_path: Path
     scenario = physplan.load_scenario(str(world))
     for ev in report.evaluations[:4]:
         alone = execute_plan(scenario, ev.plan.actions, physics="pymunk", motion="track", seed=1)
-        assert [o.model_dump(exclude={"planning_time"}) for o in alone] == [
-            o.model_dump(exclude={"planning_time"}) for o in ev.outcomes
+        assert [o.model_dump(exclude={"planning_time", "physics_time"}) for o in alone] == [
+            o.model_dump(exclude={"planning_time", "physics_time"}) for o in ev.outcomes
         ]
 
 
