@@ -61,6 +61,7 @@ __all__ = [
     "FRICTION",
     "HOME",
     "PALM_CLEARANCE",
+    "PALM_GAP",
     "ROBOT_PROPERTIES",
     "BaseChoice",
     "find_base",
@@ -83,6 +84,15 @@ PALM_CLEARANCE = 0.02
 """How far [m] below an object's top a grasp from above holds it at most (as deep as the benchmark's top
 grasps of its blocks): the Panda hand's palm comes down to 37 mm above its tool frame, so it keeps 17 mm over
 the object, more than the 1 cm clearance the arm's paths keep."""
+PALM_GAP = 0.012
+"""The gap [m] a grasp from above of the file's (``top``) keeps between the Panda hand's palm (37 mm above
+its tool frame) and the object's top, as the arm's own grasps from above do (more than the 1 cm the hand
+keeps from what it grasps on the way in): the file's grip point moves down its approach to there when it
+is higher. The benchmark's templates are the PR2 gripper's: Blocksworld's 80 mm blocks are held 20 mm below
+their top, the palm 17 mm over it; now 25 mm below it, the hand and wrist 5 mm lower (Blocksworld's ceiling
+over a tower of three)."""
+_PALM_ABOVE_TOOL = 0.037
+_FINGERTIP_BELOW_TOOL = 0.011
 BODY_PROPERTIES = ("mass", "friction")
 ROBOT_PROPERTIES = ("x", "y", "z", "yaw", "maxForce", "payload", "opening")
 
@@ -203,7 +213,12 @@ def _grasps(families: Sequence[SceneGraspFamily], vertices: Sequence[Sequence[fl
     """The body's grasp families: the file's (``side1``, ``top1``...), after them a grasp from above
     (``above1``...) for every side family that has one (:func:`_top_template`), first."""
     given = [
-        GraspFamily(name=f"{g.type.value}{i}", template=g.template, axis=g.axis, convention="pr2")
+        GraspFamily(
+            name=f"{g.type.value}{i}",
+            template=_deep_template(g, vertices) if g.type is GraspType.TOP else g.template,
+            axis=g.axis,
+            convention="pr2",
+        )
         for i, g in enumerate(families, start=1)
     ]
     above = []
@@ -212,6 +227,26 @@ def _grasps(families: Sequence[SceneGraspFamily], vertices: Sequence[Sequence[fl
         if template is not None:
             above.append(GraspFamily(name=f"above{i}", template=template, axis=family.axis, convention="pr2"))
     return (*above, *given)
+
+
+def _deep_template(
+    family: SceneGraspFamily, vertices: Sequence[Sequence[float]]
+) -> tuple[tuple[float, float, float, float], ...]:
+    """``family``'s template with its grip point moved along the gripper's approach (its x axis, PR2
+    convention) until the palm keeps :data:`PALM_GAP` over the object, never higher than the file has it
+    and never so deep that the fingertips come within 1 cm of the object's far end."""
+    matrix = np.asarray(family.template, dtype=np.float64)
+    approach = matrix[:3, 0] / np.linalg.norm(matrix[:3, 0])
+    back = np.asarray(vertices, dtype=np.float64) @ -approach
+    top, bottom = float(back.max()), float(back.min())
+    point = matrix[:3, 3]
+    height = float(point @ -approach)
+    deepest = max(top + PALM_GAP - _PALM_ABOVE_TOOL, bottom + _FINGERTIP_BELOW_TOOL + 0.01)
+    if deepest >= height:
+        return family.template
+    moved = point + (height - deepest) * approach
+    rows = [(float(matrix[r, 0]), float(matrix[r, 1]), float(matrix[r, 2]), float(moved[r])) for r in range(3)]
+    return (rows[0], rows[1], rows[2], (0.0, 0.0, 0.0, 1.0))
 
 
 def _file_base(problem: TampProblem) -> Pose3D | None:

@@ -370,6 +370,7 @@ class _Plan:
     inward: tuple[tuple[float, ...], ...] = ()  # near → at along the tool's straight line
     outward: tuple[tuple[float, ...], ...] = ()  # at → away along the tool's straight line
     rise: float = 0.0  # how high [m] over the placement the pre-place is (place)
+    side: tuple[float, float] = (0.0, 0.0)  # how far [m] beside the placement it is, in x and y (place)
 
 
 class _Failures:
@@ -886,7 +887,7 @@ def _aligned(
     assert plan.placement is not None
     scene, arm = cell.scene, cell.arm
     c = scene.client
-    above = plan.placement.translated((0.0, 0.0, plan.rise))
+    above = plan.placement.translated((*plan.side, plan.rise))
     now = scene.pose(body).position
     dx, dy = above.position[0] - now[0], above.position[1] - now[1]
     if not settings.align_below <= math.hypot(dx, dy) <= settings.align_within:
@@ -996,10 +997,14 @@ def _plan_place(
         )
         tool = placement @ tool_in_object
         # The pre-place stands as high over the spot as the scene lets it (a low ceiling over a tower, a
-        # joint near its limit on the way down).
+        # joint near its limit on the way down); where no height works, it stands beside the spot, the
+        # object slid in sideways just over its support's top (a tower under a ceiling).
         why = ""
-        for rise in (settings.lower, settings.lower / 2, settings.lower / 4):
-            above = tool.translated((0.0, 0.0, rise))
+        side = (0.0, 0.0)
+        for shift in _pre_places(cell, body, placement, tool, settings):
+            side = (shift[0], shift[1])
+            rise = shift[2]
+            above = tool.translated(shift)
             near = _ik(run, above, rng=rng, start=start, restarts=budget.ik_restarts, checker=transfer)
             if near.q is None:
                 why = f"pre-place {near.reason}"
@@ -1016,17 +1021,20 @@ def _plan_place(
             failures.add(Status.NO_IK, f"{label}: {why}")
             continue
         # The retreat leaves the object where it was put down (not in the hand, where it is now), as far
-        # back as the scene lets it.
+        # back as the scene lets it; after a sideways approach, back out the way the object came in.
         before = scene.pose(body)
         scene.set_pose(body, placement)
         try:
             # Straight back along the tool's axis the hand only leaves the object it let go: it may start
             # closer to it than the margin (where the object sat in the hand).
             retreat = run.checker(CollisionChecker(arm, margin=settings.margin, ignore=(body,), fingers=open_fingers))
-            for back in (held.grasp.approach, held.grasp.approach / 2, held.grasp.approach / 4):
-                away = _ik(run, tool @ Pose((0.0, 0.0, -back)), rng=rng, start=at.q, restarts=2, checker=retreat)
-                if away.q is not None:
-                    break
+            if side != (0.0, 0.0):
+                away = near
+            else:
+                for back in (held.grasp.approach, held.grasp.approach / 2, held.grasp.approach / 4):
+                    away = _ik(run, tool @ Pose((0.0, 0.0, -back)), rng=rng, start=at.q, restarts=2, checker=retreat)
+                    if away.q is not None:
+                        break
             outward, why = _line_ok(cell, retreat, at.q, away.q, rng, settings) if away.q is not None else ((), "")
         finally:
             scene.set_pose(body, before)
@@ -1053,9 +1061,27 @@ def _plan_place(
             failures.add(Status.NO_PATH, f"{label}: transfer {path.message}")
             continue
         plan = _Plan(path.waypoints, near.q, at.q, away.q, held.grasp, placement, supports, opening)
-        return replace(plan, inward=inward, outward=outward, rise=rise), failures, ""
+        return replace(plan, inward=inward, outward=outward, rise=rise, side=side), failures, ""
     empty = "" if spots else f"none of {unsupported} sampled spots in the target has a support under {body!r}"
     return None, failures, empty
+
+
+def _pre_places(cell: Workcell, body: str, placement: Pose, tool: Pose, settings: TaskSettings) -> list[Vector]:
+    """Where [m, world] the tool's pre-place stands relative to the place, in the order tried: over it at
+    :attr:`TaskSettings.lower`, half and a quarter of it; then beside it, along the tool's horizontal x
+    axis (the fingers' faces slide along the object, not into it) either way, ``body``'s width along it
+    and twice the margin away, at the place's height (which is :attr:`TaskSettings.drop` over the
+    support): the object slides in over a narrow support (a block of a tower) under what leaves no room
+    over it."""
+    over: list[Vector] = [(0.0, 0.0, settings.lower / k) for k in (1, 2, 4)]
+    x = tool.rotate((1.0, 0.0, 0.0))
+    length = math.hypot(x[0], x[1])
+    if length < 0.5:  # the tool's x axis is not horizontal (the hand not pointing down): no sideways slide
+        return over
+    ux, uy = x[0] / length, x[1] / length
+    axis = placement.inverse().rotate((ux, uy, 0.0))
+    away = cell.scene.extent(body, axis) + 2.0 * settings.margin
+    return [*over, *((sign * away * ux, sign * away * uy, 0.0) for sign in (1.0, -1.0))]
 
 
 def _spot(
