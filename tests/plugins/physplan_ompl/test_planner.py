@@ -364,7 +364,9 @@ def test_planners_the_bindings_lack_say_so(name: str) -> None:
         assert "cannot construct" in component.unavailable
         with pytest.raises(NotAvailableError, match=rf"motion {name!r} .*is not available on this installation"):
             component.create()
-        with pytest.raises(NotAvailableError, match=r"is not available here: .*; available: (\w+, )*est, kpiece1, rrt\b"):
+        with pytest.raises(
+            NotAvailableError, match=r"is not available here: .*; available: (\w+, )*est, kpiece1, rrt\b"
+        ):
             physplan.select("motion", name)
         # The planner class itself still refuses with the planners that work.
         with pytest.raises(NotAvailableError, match=rf"{name}.*kpiece1"):

@@ -10,11 +10,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from physplan_pybullet.arm import BodySpec, Mesh, Pose, Scene, Status, Surface, pick, place
+from physplan_pybullet.arm import BodySpec, Box, Mesh, Pose, Scene, Status, Surface, pick, place
 from physplan_pybullet.arm.playout import time_parameterize, time_parameterize_through
+from physplan_pybullet.arm.poses import quaternion_about
 from physplan_pybullet.arm.tabletop import tabletop
-from physplan_pybullet.arm.tasks import TaskSettings, _tool_line
+from physplan_pybullet.arm.tasks import TaskSettings, _pre_places, _tool_line
 
+CEILING = 0.45
+"""The underside [m] of the ceiling over the pedestal in the sliding test."""
 DISC = Path(__file__).resolve().parents[3] / "scenarios" / "tamp" / "problem1" / "hanoi_meshes" / "cylinder3.obj"
 
 
@@ -88,3 +91,40 @@ def test_a_grasp_from_above_is_as_wide_as_the_handle_between_the_fingers(cache: 
         assert scene.grip_width("disc", above, (-0.037, 0.011)) == pytest.approx(0.1, abs=1e-3)
     finally:
         scene.close()
+
+
+def test_a_pre_place_stands_over_the_spot_then_beside_it_along_the_fingers_faces(cache: Path) -> None:
+    cell = tabletop(cache)
+    settings = TaskSettings()
+    spot = cell.scene.pose("cube")
+    down = Pose(orientation=quaternion_about((0.0, 0.0, 1.0), math.radians(30.0))) @ Pose(
+        orientation=quaternion_about((1.0, 0.0, 0.0), math.pi)
+    )
+    tool = spot @ Pose((0.0, 0.0, 0.03), down.orientation)
+    shifts = _pre_places(cell, "cube", spot, tool, settings)
+    assert shifts[:3] == [(0.0, 0.0, 0.08), (0.0, 0.0, 0.04), (0.0, 0.0, 0.02)]
+    # Then either way along the tool's horizontal x axis (the closing axis is y), at the place's height,
+    # the cube's width along it (a 5 cm cube seen 30° off its faces) and twice the margin away: it slides
+    # in over its support.
+    x = tool.rotate((1.0, 0.0, 0.0))
+    width = 0.05 * (math.cos(math.radians(30.0)) + math.sin(math.radians(30.0)))
+    for shift, sign in zip(shifts[3:], (1.0, -1.0), strict=True):
+        assert shift[2] == 0.0
+        assert np.allclose(shift[:2], np.array(x[:2]) * sign * (width + 2 * settings.margin), atol=1e-4)
+    # A tool whose x axis points up (a hand not pointing down) slides nowhere.
+    sideways = spot @ Pose((0.0, 0.0, 0.03), quaternion_about((0.0, 1.0, 0.0), math.pi / 2))
+    assert len(_pre_places(cell, "cube", spot, sideways, settings)) == 3
+
+
+@pytest.mark.slow
+def test_a_cube_slides_in_over_a_pedestal_under_a_ceiling_too_low_to_lower_it(cache: Path) -> None:
+    # The wrist stands 0.30 m over the tool frame of a grasp from above: under this ceiling there is room
+    # for it only at the place's own height, so the cube comes in sideways over the pedestal's top.
+    pedestal = BodySpec("pedestal", Box((0.06, 0.06, 0.10)), Pose((0.6, 0.05, 0.05)))
+    ceiling = BodySpec("ceiling", Box((0.36, 0.40, 0.02)), Pose((0.62, 0.10, CEILING + 0.01)))
+    cell = tabletop(cache, extra=(pedestal, ceiling))
+    assert pick(cell, "cube", seed=1).solved
+    result = place(cell, "cube", Surface("pedestal", point=(0.6, 0.05, 0.125)), seed=1)
+    assert result.status is Status.SOLVED, result.message
+    x, y, z = cell.scene.com_pose("cube").position
+    assert (x, y, z) == pytest.approx((0.6, 0.05, 0.125), abs=5e-3)

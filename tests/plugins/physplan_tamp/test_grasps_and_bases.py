@@ -12,7 +12,15 @@ from physplan_tamp import BenchmarkFiles, load_tamp_problem
 from physplan_tamp.endstate import end_state_goal
 from physplan_tamp.scene import GraspFamily as SceneGraspFamily
 from physplan_tamp.scene import GraspType
-from physplan_tamp.world import PALM_CLEARANCE, _home_blocked, _top_template, find_base, scene_scenario
+from physplan_tamp.world import (
+    PALM_CLEARANCE,
+    PALM_GAP,
+    _deep_template,
+    _home_blocked,
+    _top_template,
+    find_base,
+    scene_scenario,
+)
 
 pytest.importorskip("trimesh")
 
@@ -40,6 +48,33 @@ def test_a_side_family_on_its_axis_is_also_a_grasp_from_above_below_the_top() ->
 def test_no_grasp_from_above_for_a_top_family_or_a_grip_point_off_the_axis() -> None:
     assert _top_template(_family(GraspType.TOP, 0.06), HANDLE) is None
     assert _top_template(_family(GraspType.SIDE, 0.06, x=0.05), HANDLE) is None
+
+
+BLOCK = [(x, y, z) for x in (-0.04, 0.04) for y in (-0.04, 0.04) for z in (0.0, 0.08)]
+DOWN = ((0.0, 0.0, -1.0, 0.0), (0.0, -1.0, 0.0, 0.0), (-1.0, 0.0, 0.0, 0.06), (0.0, 0.0, 0.0, 1.0))
+"""Blocksworld's top template (PR2 convention: x approaches, here straight down), 20 mm below the top."""
+
+
+def test_a_top_family_holds_as_deep_as_the_palm_keeps_its_gap_over_the_top() -> None:
+    family = SceneGraspFamily(type=GraspType.TOP, template=DOWN, axis=(0.0, 0.0, 1.0))
+    matrix = np.array(_deep_template(family, BLOCK))
+    # Same orientation, the grip point moved down the approach: the palm (37 mm over the tool) keeps PALM_GAP.
+    assert np.allclose(matrix[:3, :3], np.array(DOWN)[:3, :3])
+    assert matrix[:2, 3] == pytest.approx((0.0, 0.0))
+    assert matrix[2, 3] == pytest.approx(0.08 + PALM_GAP - 0.037)
+    # Never higher than the file has it, never with the fingertips within 1 cm of the far end.
+    deep = ((0.0, 0.0, -1.0, 0.0), (0.0, -1.0, 0.0, 0.0), (-1.0, 0.0, 0.0, 0.04), (0.0, 0.0, 0.0, 1.0))
+    assert _deep_template(SceneGraspFamily(type=GraspType.TOP, template=deep, axis=(0.0, 0.0, 1.0)), BLOCK) == deep
+    flat = [(x, y, z / 4) for x, y, z in BLOCK]  # a 20 mm slab: the fingertips (11 mm past the tool) stop 1 cm up
+    assert np.array(_deep_template(family, flat))[2, 3] == pytest.approx(0.011 + 0.01)
+
+
+def test_blocksworld_blocks_are_held_deeper_than_the_file_says(bundled: dict[str, BenchmarkFiles]) -> None:
+    files = bundled["blocksworldC"]
+    scenario = scene_scenario(load_tamp_problem(files.xml, files.problem, files.domain))
+    assert isinstance(scenario.world, Scene)
+    (grasp,) = scenario.world.body("a").grasps
+    assert grasp.template[2][3] == pytest.approx(0.0803 + PALM_GAP - 0.037, abs=1e-3)
 
 
 def test_a_disc_is_grasped_from_above_first_then_as_the_file_says(bundled: dict[str, BenchmarkFiles]) -> None:
