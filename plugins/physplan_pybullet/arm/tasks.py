@@ -151,7 +151,8 @@ class TaskSettings:
     :ivar margin: clearance [m] every planned configuration keeps from obstacles.
     :ivar lift: how high [m] a pick lifts the object.
     :ivar lower: how high [m] above its resting place the object arrives before it is lowered (half or a
-        quarter of it where the scene leaves no room: a low ceiling over a tower; the retreat likewise).
+        quarter of it where the scene leaves no room, the retreat likewise; where no height does, it comes
+        in sideways at the place's height: a tower under a low ceiling).
     :ivar drop: gap [m] between the object and its support when it is released.
     :ivar place_clearance: room [m] kept around the object's footprint when placements are sampled,
         where the target is wide enough (the fingers stick out beyond the object).
