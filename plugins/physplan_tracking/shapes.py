@@ -258,14 +258,26 @@ class ConvexPolygon:
         return (sum(p[0] for p in self.vertices) / n, sum(p[1] for p in self.vertices) / n)
 
 
+_ON_PLANE = 1e-12
+"""How near a plane [m] a point counts as on it when clipping (rounding errors of metre-scale sums)."""
+
+
 def _clipped(region: list[Point], planes: Sequence[tuple[float, float, float]]) -> ConvexPolygon | Point | None:
-    """The convex ``region`` clipped by the half-planes n·p ≤ c: a polygon, a point, or None when empty."""
+    """The convex ``region`` clipped by the half-planes n·p ≤ c: a polygon, a point, or None when empty.
+
+    A point within :data:`_ON_PLANE` of a plane counts as on it, so an exact fit (a body as wide as the
+    region, whose opposite planes then cross by a rounding error) is the point it is, not nothing.
+    """
     for nx, ny, limit in planes:
         clipped: list[Point] = []
         m = len(region)
         for i in range(m):
             p, q = region[i], region[(i + 1) % m]
             fp, fq = nx * p[0] + ny * p[1] - limit, nx * q[0] + ny * q[1] - limit
+            if abs(fp) <= _ON_PLANE:
+                fp = 0.0
+            if abs(fq) <= _ON_PLANE:
+                fq = 0.0
             if fp <= 0:
                 clipped.append(p)
             if (fp < 0 < fq) or (fq < 0 < fp):

@@ -29,6 +29,7 @@ from typing import Any
 from physplan.errors import CapabilityError, NotAvailableError, PlanningError
 from physplan.models import Domain, GroundAction, PlanLimits, PlanStatus, Problem, TaskPlan
 from physplan.planning.traces import PlanTraces
+from unified_planning.engines import LogLevel, LogMessage, PlanGenerationResult
 from unified_planning.engines import PlanGenerationResultStatus as Status
 from unified_planning.environment import Environment, get_environment
 
@@ -42,6 +43,31 @@ _TOP_QUALITY = {
 """Engine → parameter value that makes it return every loopless plan of optimal length."""
 
 _FAILED = {Status.INTERNAL_ERROR, Status.UNSUPPORTED_PROBLEM, Status.MEMOUT, Status.TIMEOUT}
+
+
+def _report_failures(planner: Any) -> None:
+    """Make an anytime engine's failure a result instead of a hang.
+
+    UP's PDDL anytime planners run the engine in a thread that hands each
+    result to the caller through a queue; when that thread raises (the engine's
+    process could not be started or read), nothing reaches the queue and
+    ``get_solutions`` waits forever. Wrapped here, the failure is the last
+    result, ``INTERNAL_ERROR`` with its message, which :meth:`_solve` reports
+    in one line.
+    """
+    solve = getattr(planner, "_solve", None)
+    if solve is None or not callable(solve):
+        return
+
+    def reported(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return solve(*args, **kwargs)
+        except Exception as exc:
+            message = LogMessage(LogLevel.ERROR, f"{type(exc).__name__}: {exc}")
+            return PlanGenerationResult(Status.INTERNAL_ERROR, None, str(planner.name), log_messages=[message])
+
+    with contextlib.suppress(AttributeError, TypeError):
+        planner._solve = reported
 
 
 def environment() -> Environment:
@@ -121,6 +147,7 @@ class UpPlanStream:
         factory = environment().factory
         if params or not engine.is_oneshot_planner():
             with quiet_credits(), factory.AnytimePlanner(name=self.planner.engine, params=params) as planner:
+                _report_failures(planner)
                 results = list(planner.get_solutions(up_problem))
         else:
             with quiet_credits(), factory.OneshotPlanner(name=self.planner.engine) as planner:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from physplan.models import Bounds, Box, Disc, FixedObstacle, MovableObject, Pose2D, Region, RegionKind, Robot, World
 from physplan_tracking.carrier import Carrier
@@ -32,6 +32,7 @@ points = st.tuples(coordinate, coordinate)
 
 @settings(max_examples=80, deadline=None)
 @given(_boxes(0.6, 2.0), _boxes(0.05, 0.75), points)
+@example(_box(0.0, 0.0, 0.625, 0.75, 1.0), _box(0.0, 0.0, 0.625, 0.5, 1.0), (0.0, 0.0))  # an exact fit: a point
 def test_a_translation_in_the_erosion_puts_the_body_inside(
     region: ConvexPolygon, body: ConvexPolygon, t: tuple[float, float]
 ) -> None:

@@ -14,6 +14,7 @@ import pytest
 from click.testing import Result
 from physplan.errors import CapabilityError, PlanningError
 from physplan.models import PlanLimits, PlanStatus
+from unified_planning.engines import PlanGenerationResultStatus as Status
 
 FIXTURES = Path(__file__).parents[2] / "fixtures" / "pddl"
 
@@ -134,3 +135,33 @@ def test_without_unified_planning_the_plugin_loads_and_registers_nothing() -> No
     assert info["components"] == {}
     assert info["errors"] == []
     assert info["hooks"] == ["physplan_register_task_planners"]
+
+
+def test_an_anytime_engine_that_fails_in_its_thread_is_one_error_not_a_hang() -> None:
+    # UP runs a PDDL anytime engine in a thread; when building its command raises there (here: the
+    # command builder is made to raise, as a missing binary would), UP alone waits forever on its queue.
+    import threading
+
+    from physplan_up.convert import to_up
+    from physplan_up.planners import _report_failures, environment, quiet_credits
+
+    scenario = physplan.load_scenario("two-rooms")
+    up_problem, _ = to_up(scenario.domain, scenario.problem, environment())
+    found: list[object] = []
+
+    def broken(*args: object, **kwargs: object) -> None:
+        raise OSError("the engine's binary is missing")
+
+    def solve() -> None:
+        factory = environment().factory
+        with quiet_credits(), factory.AnytimePlanner(name="symk", params={"number_of_plans": None}) as planner:
+            _report_failures(planner)
+            planner._get_anytime_cmd = broken
+            found.extend(planner.get_solutions(up_problem))
+
+    worker = threading.Thread(target=solve, daemon=True)
+    worker.start()
+    worker.join(120)  # a hang detector, not a time limit: the failure comes back at once
+    assert not worker.is_alive(), "get_solutions hung on the engine's failure"
+    assert [getattr(r, "status", None) for r in found] == [Status.INTERNAL_ERROR]
+    assert "the engine's binary is missing" in found[0].log_messages[0].message  # type: ignore[attr-defined]
