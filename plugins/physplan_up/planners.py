@@ -23,6 +23,7 @@ form, and classes already seen are dropped; the plans are listed by
 from __future__ import annotations
 
 import contextlib
+import os
 from collections.abc import Iterator
 from typing import Any
 
@@ -68,6 +69,31 @@ def _report_failures(planner: Any) -> None:
 
     with contextlib.suppress(AttributeError, TypeError):
         planner._solve = reported
+
+
+def _private_files(planner: Any) -> None:
+    """Keep a Fast Downward-based engine's intermediate file beside its plan file, in UP's private folder.
+
+    Fast Downward's driver (fast-downward, SymK) writes its translated task to
+    ``output.sas`` in the working directory unless ``--sas-file`` names
+    another: two runs at once in one folder (a study's workers, a parallel test
+    run) then read each other's task. UP gives every run its own temporary
+    folder for the domain, problem and plan; the task goes there too.
+    """
+    for name in ("_get_cmd", "_get_anytime_cmd"):
+        build = getattr(planner, name, None)
+        if build is None or not callable(build):
+            continue
+
+        def private(domain: str, problem: str, plan: str, *, _build: Any = build) -> Any:
+            cmd = list(_build(domain, problem, plan))
+            if "--plan-file" in cmd and "--sas-file" not in cmd:
+                at = cmd.index("--plan-file") + 2
+                cmd[at:at] = ["--sas-file", os.path.join(os.path.dirname(plan), "output.sas")]
+            return cmd
+
+        with contextlib.suppress(AttributeError, TypeError):
+            setattr(planner, name, private)
 
 
 def environment() -> Environment:
@@ -148,9 +174,11 @@ class UpPlanStream:
         if params or not engine.is_oneshot_planner():
             with quiet_credits(), factory.AnytimePlanner(name=self.planner.engine, params=params) as planner:
                 _report_failures(planner)
+                _private_files(planner)
                 results = list(planner.get_solutions(up_problem))
         else:
             with quiet_credits(), factory.OneshotPlanner(name=self.planner.engine) as planner:
+                _private_files(planner)
                 results = [planner.solve(up_problem)]
         for result in results:
             if result.status in _FAILED:

@@ -165,3 +165,16 @@ def test_an_anytime_engine_that_fails_in_its_thread_is_one_error_not_a_hang() ->
     assert not worker.is_alive(), "get_solutions hung on the engine's failure"
     assert [getattr(r, "status", None) for r in found] == [Status.INTERNAL_ERROR]
     assert "the engine's binary is missing" in found[0].log_messages[0].message  # type: ignore[attr-defined]
+
+
+@pytest.mark.parametrize("engine", ["symk", "fast-downward"])
+def test_fast_downward_engines_keep_their_task_file_in_the_run_s_own_folder(engine: str, tmp_path: Path) -> None:
+    # Fast Downward's driver writes output.sas in the working directory unless told otherwise: two runs at
+    # once in one folder would read each other's task.
+    from physplan_up.planners import _private_files, environment, quiet_credits
+
+    factory = environment().factory
+    with quiet_credits(), factory.OneshotPlanner(name=engine) as planner:
+        _private_files(planner)
+        cmd = planner._get_cmd("domain.pddl", "problem.pddl", str(tmp_path / "plan.txt"))
+    assert cmd[cmd.index("--sas-file") + 1] == str(tmp_path / "output.sas")
