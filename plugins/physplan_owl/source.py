@@ -8,14 +8,14 @@ from pathlib import Path
 
 from physplan.errors import ScenarioError, ScenarioValidationError
 from physplan.models import Override, Problem, Scenario
-from rdflib import OWL, RDF, RDFS, Literal, URIRef
+from rdflib import OWL, RDF, RDFS, Literal
 
 from physplan_owl.checks import check_world
 from physplan_owl.issues import Issue
 from physplan_owl.overrides import annotate, apply_overrides
 from physplan_owl.reader import GraphReader
 from physplan_owl.reasoning import goal_alternatives, initial_facts
-from physplan_owl.vocabulary import PP, LoadedGraph, load_with_imports
+from physplan_owl.vocabulary import PP, LoadedGraph, load_with_imports, local_name
 
 __all__ = ["SUFFIXES", "OwlKnowledgeSource", "Reading", "read_scenario"]
 
@@ -32,13 +32,6 @@ class Reading:
     graph: LoadedGraph | None = None
     applied: dict[tuple[str, str], str] = field(default_factory=dict)
     """(individual, ``pp:property``) → the override that set it, as written."""
-
-
-def _short(node: object) -> str:
-    """A header's name as the user wrote it: its IRI's last segment (or the IRI)."""
-    text = str(node)
-    tail = text.rstrip("/#").rsplit("/", 1)[-1] if isinstance(node, URIRef) else text
-    return tail or text
 
 
 def _scenario_id(path: Path) -> str:
@@ -133,7 +126,7 @@ def _read(path: Path, loaded: LoadedGraph, source: str | None) -> Reading:
             value = levels.toPython() if isinstance(levels, Literal) else None
             if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 1000 or extra_levels:
                 issue = Issue(
-                    _short(onto),
+                    local_name(onto),
                     f"pp:extraLevels must be one integer 0..1000 (planning levels beyond the default horizon), "
                     f"got {str(levels)!r}",
                     prop="pp:extraLevels",
